@@ -103,8 +103,8 @@ _TIMER = r"""
 import json, sys, time
 import numpy as np
 from npmdm_cli.bench import bench_config, _truncate
-from npmdm_cli.simulation import prepare, run
-from npmdm_cli.plant import simulate_open_loop
+from npmdm_cli.study.simulation import prepare, run
+from npmdm_cli.models.plant import simulate_open_loop
 presets, duration, repeat, out = sys.argv[1].split(","), float(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
 cfg = bench_config(duration)
 res, es = {}, {}
@@ -142,7 +142,7 @@ def function_latency(n: int = 1_000_000, repeat: int = 7) -> dict[str, float]:
 
     from numba import njit
 
-    from npmdm_cli.friction import stribeck_force
+    from npmdm_cli.models.friction import stribeck_force
 
     @njit
     def mul(n, v):

@@ -1,4 +1,4 @@
-"""A straightforward pure-Python twin of :func:`npmdm_cli.kernel.simulate` (baseline only).
+"""A straightforward pure-Python twin of :func:`npmdm_cli.engine.loop.simulate` (baseline only).
 
 Same per-sample steps, same RK4 plant, same features and laws, same arithmetic in the same
 order, so that it agrees with the compiled kernel to rounding (``tests/test_bench.py``
@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 
-# Codes copied from npmdm_cli.kernel / plant / friction (checked by tests/test_bench.py).
+# Codes copied from npmdm_cli.engine.loop / plant / friction (checked by tests/test_bench.py).
 F_X1, F_X2, F_ONE, F_BETA4, F_BETA5, F_X1SQ, F_X2SQ, F_X1X2, F_UN, F_XI, F_R, F_RD, F_RDD = range(
     13
 )

@@ -33,10 +33,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from npmdm_cli import kernel as K
-from npmdm_cli.estimators import classical_dob_ss, differentiator_ss, tau_from_cutoff_hz
-from npmdm_cli.friction import stribeck_force
-from npmdm_cli.plant import (
+from npmdm_cli.engine import loop as K
+from npmdm_cli.models.estimators import classical_dob_ss, differentiator_ss, tau_from_cutoff_hz
+from npmdm_cli.models.friction import stribeck_force
+from npmdm_cli.models.plant import (
     P_DAMP,
     P_DELTA,
     P_FC,

@@ -18,7 +18,7 @@ def _numba_cache_dir() -> None:
     """Give each version of the compiled sources its own numba cache directory.
 
     numba's cache only watches the file of the jitted function, not the njit functions it
-    inlines from other files (friction.py, plant.py), so an edit there would load stale
+    inlines from other files (models/, control/), so an edit there would load stale
     machine code. Keyed on those sources, a changed file gets a fresh cache. A user's own
     NUMBA_CACHE_DIR wins; an unwritable home leaves numba's default.
     """
@@ -29,10 +29,12 @@ def _numba_cache_dir() -> None:
 
     pkg = Path(__file__).resolve().parent
     h = hashlib.sha256()
-    for name in ("friction.py", "plant.py", "kernel.py", "bench.py"):
-        path = pkg / name
-        if path.exists():
-            h.update(path.read_bytes())
+    # every file that holds or inlines jitted code: the models, the control laws, the engine
+    for path in sorted(
+        p for sub in ("models", "control", "engine") for p in (pkg / sub).rglob("*.py")
+    ):
+        h.update(path.read_bytes())
+    h.update((pkg / "bench.py").read_bytes())
     base = Path(_os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "npmdm"
     target = base / f"numba-{h.hexdigest()[:12]}"
     try:

@@ -43,9 +43,9 @@ from typing import Any
 import numpy as np
 from numba import njit, prange
 
-from .config import ExperimentConfig
-from .controllers import PRESETS
-from .simulation import KernelInputs, batch_args, prepare, run
+from npmdm_cli.config.schema import ExperimentConfig
+from npmdm_cli.control.presets import PRESETS
+from npmdm_cli.study.simulation import KernelInputs, batch_args, prepare, run
 
 WORKLOAD = (
     "noisy 100 nm 0.5 Hz sine (noise std 1 nm), Table-10 plant (atan sign), classical DOB, "
@@ -122,7 +122,7 @@ def time_kernel(inputs: KernelInputs, repeat: int = 5) -> tuple[float, float]:
 
     The two are timed alternately so that both see the same machine load.
     """
-    from .plant import simulate_open_loop
+    from npmdm_cli.models.plant import simulate_open_loop
 
     out = run(inputs, trace_every=1)  # warm-up (JIT compile or cache load) and u[k]
     u = np.ascontiguousarray(out.traces["u"])
@@ -257,7 +257,8 @@ import json, sys, time
 t0 = time.perf_counter()
 import numba  # noqa: F401
 t1 = time.perf_counter()
-from npmdm_cli import kernel as K, simulation
+from npmdm_cli.engine import loop as K
+from npmdm_cli.study import simulation
 from npmdm_cli.bench import batch_args, bench_config
 t2 = time.perf_counter()
 cfg = bench_config(0.05)
@@ -323,7 +324,7 @@ def compile_times(
 
 _MEMORY_SCRIPT = r"""
 import json, resource, sys, time, tracemalloc
-from npmdm_cli import simulation
+from npmdm_cli.study import simulation
 from npmdm_cli.bench import bench_config, load_baselines, _truncate
 method, preset, duration, bdir = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4]
 cfg = bench_config(duration)
@@ -391,7 +392,7 @@ def _json_subprocess(code: str, args: Sequence[str], extra_env: dict[str, str]) 
 _PREPARE_SCRIPT = r"""
 import json, sys, time
 from npmdm_cli.bench import bench_config
-from npmdm_cli.simulation import prepare
+from npmdm_cli.study.simulation import prepare
 cfg = bench_config(2.0)
 ctrl = next(c for c in cfg.controllers if c.label == sys.argv[1])
 n = int(sys.argv[2])
@@ -515,7 +516,7 @@ def batch_speedup(
 
     import numba
 
-    from . import kernel as K
+    from npmdm_cli.engine import loop as K
 
     cfg = bench_config(duration_s)
     ctrls = {c.label: c for c in cfg.controllers}

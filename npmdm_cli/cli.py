@@ -17,11 +17,11 @@ from typing import Annotated
 
 import typer
 
-from . import __version__
-from .design import DesignError
-from .experiment import build_runs, load_config
-from .loader import ConfigError
-from .matrix import validate
+from npmdm_cli import __version__
+from npmdm_cli.config.loader import ConfigError
+from npmdm_cli.control.design import DesignError
+from npmdm_cli.study.experiment import build_runs, load_config
+from npmdm_cli.study.matrix import validate
 
 app = typer.Typer(
     add_completion=False,
@@ -71,7 +71,7 @@ def guarded(fn):
         except KeyboardInterrupt:
             _fail([INTERRUPTED], 130)
         except Exception as exc:  # noqa: BLE001
-            from .runner import interrupted
+            from npmdm_cli.study.runner import interrupted
 
             if interrupted(exc):  # Ctrl-C inside a numba kernel arrives as SystemError
                 _fail([INTERRUPTED], 130)
@@ -115,7 +115,7 @@ def design_cmd(
     sets: Annotated[list[str] | None, typer.Option("--set", help="KEY=VALUE override")] = None,
 ) -> None:
     """Print the PI-SFC, feed-forward and reference-model design (Section 1.4.4, Appendix A.1)."""
-    from .simulation import make_design
+    from npmdm_cli.study.simulation import make_design
 
     raw, lines, _ = load_config(config, sets)
     cfg = validate(raw, str(config), lines)
@@ -174,7 +174,7 @@ def run_cmd(
     ] = None,
 ) -> None:
     """Run every experiment of CONFIG's run matrix and write runs.csv and manifest.json."""
-    from .experiment import run_experiment
+    from npmdm_cli.study.experiment import run_experiment
 
     raw, base, runs, name = build_runs(config, sets)
     if dry_run:
@@ -257,7 +257,7 @@ def reproduce_cmd(
     results: Annotated[Path, typer.Option("--results", help="results root")] = Path("results"),
 ) -> None:
     """Run the catalogue of published experiments, report, and check the thesis's claims."""
-    from .reproduce import reproduce
+    from npmdm_cli.thesis.reproduce import reproduce
 
     if do_check and update_expected:
         raise UsageError("--check with --update-expected would check a run against itself")
@@ -289,7 +289,7 @@ def report_cmd(
     ] = None,
 ) -> None:
     """Write tables (rows: swept value, columns: controllers) and plots for results."""
-    from .report import report_all, report_experiment
+    from npmdm_cli.report.pages import report_all, report_experiment
 
     try:
         if results_dir is None:
@@ -342,8 +342,8 @@ def bench_cmd(
     ] = None,
 ) -> None:
     """Kernel speed per preset vs a pure-Python loop and solve_ivp (cf. Figure 58)."""
-    from . import bench as B
-    from .controllers import PRESETS
+    from npmdm_cli import bench as B
+    from npmdm_cli.control.presets import PRESETS
 
     unknown = [p for p in preset or [] if p not in PRESETS]
     if unknown:

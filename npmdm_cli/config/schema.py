@@ -1,0 +1,442 @@
+"""Experiment configuration: pydantic v2 models of the YAML files in ``configs/``.
+
+Every model forbids unknown keys and is immutable; physical bounds are field constraints
+and cross-field rules are ``model_validator(mode="after")``. A config declares the true
+plant and the design model (each a named parameter set with overrides), the nominal loop,
+the controllers, the reference, the sensor, the metrics and a sweep over any dotted key.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, field_validator, model_validator
+
+from npmdm_cli.control import presets as C
+from npmdm_cli.models.friction import sign_code
+from npmdm_cli.models.parameters import (
+    PARAMETER_SETS,
+    TABLE11_Q_LQR,
+    TABLE11_R_LQR,
+    PlantParameters,
+    StribeckFriction,
+    Strict,
+)
+
+Positive = Annotated[float, Field(gt=0)]
+NonNegative = Annotated[float, Field(ge=0)]
+ParameterSetName = Literal["table1", "table10"]
+PresetName = Literal[tuple(C.PRESETS)]  # type: ignore[valid-type]
+FeatureName = Literal[tuple(C.FEATURES)]  # type: ignore[valid-type]
+LawName = Literal[tuple(C.LAWS)]  # type: ignore[valid-type]
+
+#: Default ``k_atg`` of the atan sign approximation (Section 1.4.2 gives none); see README
+#: "Assumptions" for how it was chosen.
+DEFAULT_K_ATG = 100.0
+#: RK4 substeps per sample beyond which a run would take hours: refused at validation.
+MAX_SUBSTEPS = 10_000
+
+
+class FrictionOverrides(Strict):
+    """Overrides of the Stribeck parameters of Eq. (3); unset keys keep the named set's."""
+
+    coulomb_N: NonNegative | None = None
+    static_N: NonNegative | None = None
+    viscous_N_s_per_m: NonNegative | None = None
+    stribeck_velocity_m_per_s: Positive | None = None
+    shape_factor: Positive | None = None
+
+
+class ModelSpec(Strict):
+    """A named parameter set (Table 1 or Table 10) with per-key overrides."""
+
+    parameters: ParameterSetName
+    mass_kg: Positive | None = None
+    stiffness_N_per_m: Positive | None = None
+    damping_N_s_per_m: NonNegative | None = None
+    motor_constant_N_per_A: Positive | None = None
+    resistance_coefficient: Positive | None = None
+    friction: FrictionOverrides | None = None
+
+    def resolved(self) -> PlantParameters:
+        """The named set with the overrides applied."""
+        base = PARAMETER_SETS[self.parameters]
+        top = {
+            k: v
+            for k, v in self.model_dump(exclude={"parameters", "friction"}).items()
+            if k in PlantParameters.model_fields and v is not None
+        }
+        fr = base.friction
+        if self.friction is not None:
+            upd = {k: v for k, v in self.friction.model_dump().items() if v is not None}
+            fr = StribeckFriction(**{**fr.model_dump(), **upd})
+        return PlantParameters(**{**base.model_dump(), **top, "friction": fr})
+
+
+class PlantConfig(ModelSpec):
+    """The simulated ("true") plant, Eq. (1)-(3); default Table 10."""
+
+    parameters: ParameterSetName = "table10"
+    sign: Literal["atan", "exact"] = Field(
+        "atan", description="sign(x2) in Eq. (3): exact or (2/pi) atan(k_atg x2)"
+    )
+    k_atg: Positive = DEFAULT_K_ATG
+    substeps: int | Literal["auto"] = Field(
+        "auto", description="RK4 substeps per sample; 'auto' picks them from the stiffness"
+    )
+
+    initial_state: tuple[float, float] = (0.0, 0.0)
+    saturation: tuple[float, float] = Field(
+        (-0.4, 0.75), description="control saturation [u_min, u_max] (Section 1.4.1)"
+    )
+    position_bound_m: Positive = Field(
+        0.1, description="|x1| beyond this marks the run failed (diverged)"
+    )
+    external_force_N: float = Field(
+        0.0, description="constant external force on the stage (not in the thesis; for tests)"
+    )
+    input_delay_samples: int = Field(
+        0,
+        ge=0,
+        le=1000,
+        description="samples between the computed control and the actuator (computation, "
+        "D/A, amplifier); the thesis models none",
+    )
+
+    @field_validator("substeps")
+    @classmethod
+    def _substeps_in_range(cls, v: int | str) -> int | str:
+        if isinstance(v, int) and v < 1:
+            raise ValueError("must be >= 1 or 'auto'")
+        if isinstance(v, int) and v > MAX_SUBSTEPS:
+            raise ValueError(f"at most {MAX_SUBSTEPS} substeps per sample")
+        return v
+
+    @model_validator(mode="after")
+    def _saturation_ordered(self) -> PlantConfig:
+        lo, hi = self.saturation
+        if not lo < hi:
+            raise ValueError(f"saturation: low ({lo}) must be < high ({hi})")
+        return self
+
+
+class DesignConfig(ModelSpec):
+    """Design model and weights of Section 1.4.4 (Eq. 16-19) and the Lyapunov Q of Eq. (44)."""
+
+    parameters: ParameterSetName = "table1"
+    q_lqr: tuple[NonNegative, NonNegative, NonNegative] = TABLE11_Q_LQR
+    r_lqr: Positive = TABLE11_R_LQR
+    lyapunov_q: tuple[Positive, Positive, Positive] = (1.0, 1.0, 1.0)
+    reference_model: Literal["sampled", "continuous"] = Field(
+        "sampled",
+        description="x_m: the nominal loop under the sampled control (default) or the ZOH "
+        "discretisation of the continuous A_m of Eq. (42)",
+    )
+
+
+class SensorConfig(Strict):
+    """Interferometer: additive Gaussian noise and optional quantisation (Sections 1.4.1, 4.2)."""
+
+    noise_std_m: NonNegative = Field(0.0, description="noise standard deviation (4.2: 1e-9 m)")
+    quantisation_m: NonNegative = Field(0.0, description="resolution, e.g. 5e-12 m; 0 = none")
+    delay_samples: int = Field(
+        0,
+        ge=0,
+        le=1000,
+        description="latency of the reading (interferometer electronics, digital I/O) in "
+        "samples; the thesis models none",
+    )
+
+
+class EstimatorConfig(Strict):
+    """Velocity estimation by the differentiator of Eq. (4) and the feed-forward derivatives."""
+
+    cutoff_hz: Positive = Field(
+        1000.0, description="1/(2 pi tau); see estimators.tau_from_cutoff_hz"
+    )
+    derivatives: Literal["analytic", "filter"] = Field(
+        "analytic", description="r_dot, r_ddot for the feed-forward (Section 1.4.5)"
+    )
+    discretisation: Literal["zoh", "bilinear"] = Field(
+        "bilinear",
+        description="of the differentiator: bilinear (Tustin, default: 0.5 % gain error at "
+        "0.1 Nyquist) or zoh (3.2 % low at Ts/tau = 0.63, unusable for the biproper "
+        "acceleration output)",
+    )
+    velocity: Literal["differentiator", "true"] = Field(
+        "differentiator",
+        description="x2 for the controller: Eq. (4) on the measurement, or the true state "
+        "(an ideal sensor, for studies; the machine has none)",
+    )
+
+    @model_validator(mode="after")
+    def _zoh_needs_analytic(self) -> EstimatorConfig:
+        if self.derivatives == "filter" and self.discretisation == "zoh":
+            raise ValueError(
+                "derivatives: 'filter' needs discretisation 'bilinear' (the ZOH acceleration "
+                "output is ~3800x too large at 0.1 Hz)"
+            )
+        return self
+
+
+class DobConfig(Strict):
+    """Disturbance observer: off, the classical DOB (Section 1.4.7, Q of Eq. 33) or the SNR-DOB."""
+
+    kind: Literal["none", "classical", "snr"] = Field(
+        "none",
+        description="classical: d_hat = Q (P_n^-1 y - u); snr: the simple noise-reduction DOB "
+        "of the outlook (Ch. 6, Fig. 59), d_hat = Q_d (P_n^-1 y - u) and the controller gets "
+        "y_hat = Q_n y + (1 - Q_n) P_n u (our reconstruction; estimators.snr_dob_ss)",
+    )
+    cutoff_rad_s: Positive = 1000.0
+
+
+class ControllerConfig(Strict):
+    """One controller: a preset (Table 12) with optional overrides of its law and gains."""
+
+    preset: PresetName
+    name: str | None = Field(None, description="label in runs.csv; default the preset name")
+    law: LawName | None = None
+    features: list[FeatureName] | None = None
+    gains: list[Positive] | None = Field(None, description="Gamma or K diagonal, per feature")
+    omega: list[Annotated[float, Field(ge=0, lt=1)]] | None = Field(
+        None, description="Omega_1 / Xi diagonal (Eq. 103): 0 <= omega < 1"
+    )
+    delay_samples: int = Field(1, ge=1, le=100_000, description="tau of Eq. (102) in samples")
+    sigma: Positive = Field(1.0e-4, description="sigma-modification leakage (1/s per unit gain)")
+    mu: Positive = Field(1.0e6, description="e-modification rate (s is tiny: e in metres)")
+    w_max: Positive = Field(1.0, description="projection bound on |W|")
+    epsilon: Positive = Field(0.1, description="projection tolerance")
+    initial_weights: list[float] | None = None
+    sign: Literal["atan", "exact"] | None = Field(None, description="default: the plant's")
+    k_atg: Positive | None = None
+    stribeck_velocity_m_per_s: Positive | None = Field(None, description="default: design model's")
+    shape_factor: Positive | None = None
+
+    @property
+    def label(self) -> str:
+        return self.name or self.preset
+
+    def law_features_gains(
+        self,
+    ) -> tuple[str, tuple[str, ...], tuple[float, ...], tuple[float, ...]]:
+        """Resolved ``(law, features, gains, omega)`` after overrides."""
+        law, feats, gains, omega = C.PRESETS[self.preset]
+        law = self.law or law
+        feats = tuple(self.features) if self.features is not None else feats
+        gains = tuple(self.gains) if self.gains is not None else gains
+        if self.omega is not None:
+            omega = tuple(self.omega)
+        elif omega is None:
+            omega = (0.0,) * len(feats)
+        return law, feats, gains, omega
+
+    @model_validator(mode="after")
+    def _shapes(self) -> ControllerConfig:
+        law, feats, gains, omega = self.law_features_gains()
+        if law != "none" and not feats:
+            raise ValueError(f"law {law!r} needs at least one feature")
+        if law != "none" and len(gains) != len(feats):
+            raise ValueError(f"gains: {len(gains)} values for {len(feats)} features {list(feats)}")
+        if law == "derivative_free" and len(omega) != len(feats):
+            raise ValueError(f"omega: {len(omega)} values for {len(feats)} features {list(feats)}")
+        if self.initial_weights is not None and len(self.initial_weights) != len(feats):
+            raise ValueError(
+                f"initial_weights: {len(self.initial_weights)} values for {len(feats)} features"
+            )
+        return self
+
+
+class SineReference(Strict):
+    """``r = A sin(2 pi f t + phi) + offset``."""
+
+    kind: Literal["sine"]
+    amplitude_m: NonNegative
+    frequency_hz: Positive
+    phase_rad: float = 0.0
+    offset_m: float = 0.0
+
+
+class ConstantReference(Strict):
+    kind: Literal["constant"]
+    value_m: float = 0.0
+
+
+class MultiStepReference(Strict):
+    """Smooth moves through waypoints with dwell times (Section 5.2, Figure 51)."""
+
+    kind: Literal["multi_step"]
+    waypoints_m: list[float] = Field(min_length=1)
+    dwell_s: NonNegative | list[NonNegative] = 1.0
+    v_max_m_s: Positive = 1e-3
+    a_max_m_s2: Positive | None = None
+    j_max_m_s3: Positive | None = None
+    start_s: NonNegative = 0.0
+    initial_m: float = 0.0
+    limits: Literal["fixed", "scaled"] = Field(
+        "fixed",
+        description="default a_max/j_max: fixed (Section 5.2 defaults) or scaled with v_max "
+        "(a ~ v^2, j ~ v^3, so that a 10 mm step reaches 1-5 mm/s, Figures 53-54)",
+    )
+
+    @model_validator(mode="after")
+    def _dwell_per_waypoint(self) -> MultiStepReference:
+        if isinstance(self.dwell_s, list) and len(self.dwell_s) != len(self.waypoints_m):
+            raise ValueError(
+                f"dwell_s: {len(self.dwell_s)} values for {len(self.waypoints_m)} waypoints"
+            )
+        return self
+
+
+class DoubleStepReference(Strict):
+    """0 -> height -> 0 as a smooth profile (Section 5.2, Figures 48-50)."""
+
+    kind: Literal["double_step"]
+    height_m: float
+    dwell_s: NonNegative = 1.0
+    v_max_m_s: Positive = 1e-3
+    a_max_m_s2: Positive | None = None
+    j_max_m_s3: Positive | None = None
+    start_s: NonNegative = 0.0
+    limits: Literal["fixed", "scaled"] = "fixed"
+
+
+Reference = Annotated[
+    SineReference | ConstantReference | MultiStepReference | DoubleStepReference,
+    Field(discriminator="kind"),
+]
+
+
+class MetricsConfig(Strict):
+    """Evaluation window and which position enters ``e = r - x1`` (Eq. 35-36)."""
+
+    window_s: tuple[NonNegative, NonNegative | None] = (0.0, None)
+    position: Literal["measured", "true"] = Field(
+        "measured",
+        description="measured: x1 as the interferometer reads it (the machine's only view, "
+        "and Section 4.2 adds the noise 'to the output'); true: the plant state",
+    )
+
+    @model_validator(mode="after")
+    def _window(self) -> MetricsConfig:
+        t0, t1 = self.window_s
+        if t1 is not None and not t1 > t0:
+            raise ValueError(f"window_s: end ({t1}) must be > start ({t0})")
+        return self
+
+
+class SweepConfig(Strict):
+    """Sweep over dotted keys: the cartesian product of ``product``, times the ``zip`` rows."""
+
+    product: dict[str, list] = Field(default_factory=dict)
+    zip: dict[str, list] = Field(default_factory=dict)
+
+    @model_validator(mode="after")
+    def _check(self) -> SweepConfig:
+        for key, values in {**self.product, **self.zip}.items():
+            if not values:
+                raise ValueError(f"{key}: needs at least one value")
+            if key.split(".")[0] in ("sweep", "controllers", "name"):
+                raise ValueError(f"{key}: cannot be swept")
+        both = set(self.product) & set(self.zip)
+        if both:
+            raise ValueError(f"keys both in product and zip: {sorted(both)}")
+        lengths = {len(v) for v in self.zip.values()}
+        if len(lengths) > 1:
+            raise ValueError(f"zip lists must have equal lengths, got {sorted(lengths)}")
+        return self
+
+
+class TraceConfig(Strict):
+    """What ``--save-traces`` keeps: every n-th sample (keeps long runs light)."""
+
+    every: int = Field(1, ge=1)
+    save: bool = Field(False, description="always keep traces, as if --save-traces were given")
+
+
+class ExperimentConfig(Strict):
+    """One experiment: what a YAML file in ``configs/`` declares."""
+
+    name: str | None = Field(
+        None,
+        pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$",
+        description="experiment name, also the results folder (letters, digits, _ . -)",
+    )
+    description: str = ""
+    table: str | None = Field(None, description="thesis table(s) this experiment reproduces")
+    sample_time_s: Positive = Field(1e-4, description="controller sample time (Section 1.4.1)")
+    duration_s: Positive
+    plant: PlantConfig = PlantConfig()
+    design: DesignConfig = DesignConfig()
+    feedforward: bool = Field(True, description="Eq. (31) if true, Eq. (12) if false")
+    sensor: SensorConfig = SensorConfig()
+    estimator: EstimatorConfig = EstimatorConfig()
+    dob: DobConfig = DobConfig()
+    controllers: list[ControllerConfig] = Field(min_length=1)
+    reference: Reference
+    metrics: MetricsConfig = MetricsConfig()
+    sweep: SweepConfig = SweepConfig()
+    traces: TraceConfig = TraceConfig()
+    seed: int = Field(0, ge=0, description="mixed into every run's content-derived seed")
+
+    @field_validator("controllers", mode="before")
+    @classmethod
+    def _names_to_presets(cls, v: object) -> object:
+        if isinstance(v, list):
+            return [{"preset": x} if isinstance(x, str) else x for x in v]
+        return v
+
+    @model_validator(mode="after")
+    def _cross(self) -> ExperimentConfig:
+        labels = [c.label for c in self.controllers]
+        dup = sorted({x for x in labels if labels.count(x) > 1})
+        if dup:
+            raise ValueError(f"controllers: duplicate names {dup}; give each a 'name'")
+        if self.duration_s < self.sample_time_s:
+            raise ValueError(
+                f"duration_s ({self.duration_s}) is shorter than one sample ({self.sample_time_s})"
+            )
+        t0, t1 = self.metrics.window_s
+        if t1 is not None and t1 > self.duration_s:
+            raise ValueError(
+                f"metrics.window_s: ends at {t1} s, after duration_s {self.duration_s}"
+            )
+        if t0 >= self.duration_s:
+            raise ValueError(
+                f"metrics.window_s: starts at {t0} s, after duration_s {self.duration_s}"
+            )
+        nyquist_hz = 0.5 / self.sample_time_s
+        if self.estimator.cutoff_hz > nyquist_hz:
+            raise ValueError(
+                f"estimator.cutoff_hz: {self.estimator.cutoff_hz:g} Hz is above the Nyquist "
+                f"frequency {nyquist_hz:g} Hz of sample_time_s"
+            )
+        if self.dob.cutoff_rad_s > 2 * 3.141592653589793 * nyquist_hz:
+            raise ValueError(
+                f"dob.cutoff_rad_s: {self.dob.cutoff_rad_s:g} rad/s is above the Nyquist "
+                f"frequency of sample_time_s"
+            )
+        from npmdm_cli.models.plant import required_substeps
+
+        try:
+            need = required_substeps(
+                self.plant.resolved(),
+                sign_code(self.plant.sign),
+                self.plant.k_atg,
+                self.sample_time_s,
+            )
+        except (OverflowError, ValueError):
+            need = MAX_SUBSTEPS + 1
+        if need > MAX_SUBSTEPS:
+            raise ValueError(
+                f"plant.k_atg: {self.plant.k_atg:g} makes the friction so stiff that RK4 needs "
+                f"{need:.3g} substeps per sample (limit {MAX_SUBSTEPS}); use a smaller k_atg or "
+                "sign: exact"
+            )
+        if isinstance(self.plant.substeps, int):
+            if self.plant.substeps < need:
+                raise ValueError(
+                    f"plant.substeps: {self.plant.substeps} is below the RK4 stability bound "
+                    f"{need} for k_atg={self.plant.k_atg:g} (use 'auto')"
+                )
+        return self

@@ -1,0 +1,176 @@
+"""Controller design from the nominal model (Sections 1.4.4-1.4.7, 2.2, Appendix A.1).
+
+Everything here is computed from the configuration (nominal parameters, ``Q_lqr``,
+``R_lqr``, Lyapunov ``Q``); nothing is copied from the thesis. Tests compare the results
+with Table 11 and Appendix A.1 (corrected, see ``tests/test_design.py``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import linalg
+
+from npmdm_cli.models.parameters import PlantParameters
+from npmdm_cli.models.plant import state_space
+
+
+class DesignError(ValueError):
+    """The requested design is impossible (uncontrollable, not Hurwitz, ...)."""
+
+
+@dataclass(frozen=True)
+class Design:
+    """Result of :func:`design_controller`; arrays are 1-D or 2-D numpy arrays."""
+
+    A_tilde: np.ndarray  #: Eq. (14), integrator-extended system matrix
+    B_tilde: np.ndarray  #: Eq. (14), shape (3,)
+    R_tilde: np.ndarray  #: Eq. (10), shape (3,)
+    k_tilde: np.ndarray  #: Eq. (17), LQR gain of the extended system
+    k: np.ndarray  #: Eq. (20)
+    k_I: float  #: Eq. (21)
+    k_p: float  #: Eq. (24)
+    K_f: np.ndarray  #: Eq. (26), feed-forward gain on [r, r_dot, r_ddot]
+    K_f_tilde: np.ndarray  #: Eq. (31)
+    A_m: np.ndarray  #: Eq. (42)
+    B_m: np.ndarray  #: Eq. (43), shape (3,)
+    B_mf: np.ndarray  #: Eq. (67), shape (3, 3)
+    P: np.ndarray  #: Eq. (44)
+    poles: np.ndarray  #: eigenvalues of A_m (Eq. 13)
+
+    @property
+    def PB(self) -> np.ndarray:
+        """``P B_tilde``: the adaptive laws' ``s = e^T P B_tilde`` (Eq. 62, 104)."""
+        return self.P @ self.B_tilde
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-friendly view (the keys of ``npmdm design --json``)."""
+        poles = [[float(p.real), float(p.imag)] for p in self.poles]
+        return {
+            "k": self.k.tolist(),
+            "k_I": float(self.k_I),
+            "k_p": float(self.k_p),
+            "k_tilde": self.k_tilde.tolist(),
+            "poles": poles,
+            "A_m": self.A_m.tolist(),
+            "B_m": self.B_m.tolist(),
+            "B_mf": self.B_mf.tolist(),
+            "P": self.P.tolist(),
+            "K_f": self.K_f.tolist(),
+            "K_f_tilde": self.K_f_tilde.tolist(),
+        }
+
+
+def extended_system(p: PlantParameters) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``A_tilde, B_tilde, R_tilde`` of Eq. (10)/(14): the plant plus ``x_I = int e``."""
+    a, b, _, c = state_space(p)
+    at = np.zeros((3, 3))
+    at[:2, :2] = a
+    at[2, :2] = -c[0]
+    bt = np.array([0.0, b[1, 0], 0.0])
+    rt = np.array([0.0, 0.0, 1.0])
+    return at, bt, rt
+
+
+def design_controller(
+    nominal: PlantParameters,
+    q_lqr: np.ndarray,
+    r_lqr: float,
+    lyapunov_q: np.ndarray | None = None,
+) -> Design:
+    """Design the PI-SFC, feed-forward and reference model from the nominal model.
+
+    Parameters
+    ----------
+    nominal
+        Design model (Table 1 by default).
+    q_lqr
+        LQR state weight, Eq. (18): a 3-vector (diagonal) or a 3x3 matrix, ``Q >= 0``.
+    r_lqr
+        LQR input weight, Eq. (19), ``R > 0``.
+    lyapunov_q
+        ``Q`` of the Lyapunov equation (44); the thesis uses the identity.
+
+    Returns
+    -------
+    Design
+
+    Raises
+    ------
+    DesignError
+        If the extended system is not controllable (Eq. 15), the Riccati equation has no
+        stabilising solution, or the closed loop ``A_m`` is not Hurwitz.
+
+    Notes
+    -----
+    ``k_tilde = R^-1 B~^T P_lqr`` (Eq. 17) from :func:`scipy.linalg.solve_continuous_are`;
+    ``k = k~[:2] - k_p C`` (Eq. 20), ``k_I = -k~[2]`` (Eq. 21),
+    ``k_p = -1 / (C (A - B k~[:2])^-1 B)`` (Eq. 24); ``K_f = [c, d, m] / (k_m k_r)`` (Eq. 26),
+    ``K~_f = [k_p, 0, 0] + [k, 0] + K_f`` (Eq. 31); ``A_m = A~ - B~ k~^T`` (Eq. 42),
+    ``B_m = B~ k_p + R~`` (Eq. 43), ``B_mf = B~ K~_f`` (Eq. 67); ``P`` solves
+    ``A_m^T P + P A_m + Q = 0`` (Eq. 44) via :func:`scipy.linalg.solve_continuous_lyapunov`.
+    """
+    at, bt, rt = extended_system(nominal)
+    q = np.asarray(q_lqr, dtype=float)
+    if q.ndim == 1 and np.any(q < 0):
+        raise DesignError("Q_lqr must be symmetric positive semi-definite (negative diagonal)")
+    q = np.diag(q) if q.ndim == 1 else q
+    if q.shape != (3, 3):
+        raise DesignError(f"Q_lqr must be 3 values or a 3x3 matrix, got shape {q.shape}")
+    if not np.allclose(q, q.T) or np.min(np.linalg.eigvalsh(q)) < -1e-12 * max(
+        1.0, np.abs(q).max()
+    ):
+        raise DesignError("Q_lqr must be symmetric positive semi-definite")
+    if not r_lqr > 0:
+        raise DesignError(f"R_lqr must be > 0, got {r_lqr}")
+    if not (np.all(np.isfinite(at)) and np.all(np.isfinite(bt))):
+        raise DesignError("the design model's matrices (Eq. 14) are not finite")
+    try:
+        with np.errstate(over="ignore", invalid="ignore"):
+            ctrb = np.column_stack([bt, at @ bt, at @ at @ bt])  # Eq. (15)
+            rank = np.linalg.matrix_rank(ctrb)
+    except np.linalg.LinAlgError as exc:
+        raise DesignError(f"controllability matrix (Eq. 15) is degenerate: {exc}") from exc
+    if rank < 3:
+        raise DesignError("the integrator-extended system (Eq. 14) is not controllable (Eq. 15)")
+    b2 = bt[:, None]
+    try:
+        p_lqr = linalg.solve_continuous_are(at, b2, q, np.array([[r_lqr]]))
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise DesignError(f"LQR (Eq. 16-17) has no stabilising solution: {exc}") from exc
+    k_tilde = (b2.T @ p_lqr).ravel() / r_lqr
+    a_m = at - np.outer(bt, k_tilde)
+    poles = np.linalg.eigvals(a_m)
+    margin = 1e-12 * max(1.0, float(np.max(np.abs(poles))))  # a structural 0 computes as ~1e-21
+    if not np.all(poles.real < -margin):
+        raise DesignError(f"closed loop A_m (Eq. 42) is not Hurwitz: poles {poles}")
+    a, b, _, c = state_space(nominal)
+    a_cl = a - b @ k_tilde[None, :2]
+    k_p = -1.0 / float((c @ np.linalg.solve(a_cl, b))[0, 0])
+    k = k_tilde[:2] - k_p * c[0]
+    k_i = -float(k_tilde[2])
+    g = nominal.motor_constant_N_per_A * nominal.resistance_coefficient
+    k_f = np.array([nominal.stiffness_N_per_m, nominal.damping_N_s_per_m, nominal.mass_kg]) / g
+    k_f_tilde = np.array([k_p, 0.0, 0.0]) + np.array([k[0], k[1], 0.0]) + k_f
+    b_m = bt * k_p + rt
+    b_mf = np.outer(bt, k_f_tilde)
+    lq = np.eye(3) if lyapunov_q is None else np.asarray(lyapunov_q, dtype=float)
+    p_lyap = linalg.solve_continuous_lyapunov(a_m.T, -lq)
+    p_lyap = 0.5 * (p_lyap + p_lyap.T)
+    return Design(
+        A_tilde=at,
+        B_tilde=bt,
+        R_tilde=rt,
+        k_tilde=k_tilde,
+        k=k,
+        k_I=k_i,
+        k_p=k_p,
+        K_f=k_f,
+        K_f_tilde=k_f_tilde,
+        A_m=a_m,
+        B_m=b_m,
+        B_mf=b_mf,
+        P=p_lyap,
+        poles=poles,
+    )

@@ -1,0 +1,118 @@
+"""Controller presets: every variant is a choice of regressor features and an adaptive law.
+
+All adaptive controllers of the thesis share ``u_ad = W^T phi`` (Eq. 50, 78, 100, 135, 180)
+driven by ``s = e^T P B~`` with ``e = x~ - x_m`` (Eq. 53); they differ only in the features
+``phi`` and the update law. The kernel implements the features and laws once; this module
+names them and holds the gains of Table 12.
+
+Laws
+----
+``integral``
+    ``W_dot = Gamma phi s`` (Eq. 62, 86), discretised with forward Euler:
+    ``W[k+1] = W[k] + Ts Gamma phi[k] s[k]``, and ``u_ad[k] = W[k]^T phi[k]``.
+``derivative_free``
+    ``W(t) = Omega_1 W(t - tau) + K phi s`` (Eq. 102-104, 136-141, 181-182), evaluated at
+    each sample with ``tau`` a whole number of samples (default one); ``K`` has no ``Ts``.
+``sigma``
+    sigma-modification (Ioannou & Kokotovic 1983): ``W_dot = Gamma (phi s - sigma W)``.
+``e_mod``
+    e-modification (Narendra & Annaswamy 1987): ``W_dot = Gamma (phi s - mu |s| W)``.
+    For both, the leakage is discretised implicitly,
+    ``W[k+1] = (W[k] + Ts Gamma phi s) / (1 + Ts Gamma leak)``, which is stable for any gain
+    (explicit Euler diverges once ``Ts Gamma leak > 2``, e.g. Gamma = 1e6, sigma = 0.1).
+``projection``
+    ``W_dot = Proj(W, Gamma phi s)`` with the convex function
+    ``f(W) = ((1 + eps) |W|^2 - W_max^2) / (eps W_max^2)`` (Lavretsky & Wise 2013, Ch. 11).
+"""
+
+from __future__ import annotations
+
+from npmdm_cli.engine import loop as K
+
+#: Feature names as written in configs, with the kernel's code and the equation.
+FEATURES: dict[str, int] = {
+    "x1": K.F_X1,  # Eq. (39): position (measured)
+    "x2": K.F_X2,  # Eq. (39): estimated velocity (Eq. 4)
+    "one": K.F_ONE,  # Eq. (39): constant
+    "beta4": K.F_BETA4,  # Eq. (46)
+    "beta5": K.F_BETA5,  # Eq. (47)
+    "x1_sq": K.F_X1SQ,  # Eq. (187)
+    "x2_sq": K.F_X2SQ,  # Eq. (187)
+    "x1_x2": K.F_X1X2,  # Eq. (187)
+    "u_n": K.F_UN,  # Eq. (77), (94): nominal control
+    "x_i": K.F_XI,  # Eq. (135): integral state, third entry of x~
+    "r": K.F_R,  # Eq. (184): Y~ = [r, r_dot, r_ddot]
+    "r_dot": K.F_RD,
+    "r_ddot": K.F_RDD,
+}
+
+LAWS: dict[str, int] = {
+    "none": K.LAW_NONE,
+    "integral": K.LAW_INTEGRAL,
+    "derivative_free": K.LAW_DERIVATIVE_FREE,
+    "sigma": K.LAW_SIGMA,
+    "e_mod": K.LAW_E_MOD,
+    "projection": K.LAW_PROJECTION,
+}
+
+BETA_S = ("x1", "x2", "one", "beta4", "beta5")  # Eq. (39)
+X_TILDE = ("x1", "x2", "x_i")  # Eq. (135)
+Y_TILDE = ("r", "r_dot", "r_ddot")  # Eq. (184)
+TAYLOR = ("x1", "x2", "one", "x1_sq", "x2_sq", "x1_x2")  # Eq. (187)
+
+# Table 12 gains.
+GAMMA_OLD_1 = (10.0, 10.0, 2e4)
+GAMMA_OLD_2 = (1.0, 100.0, 100.0)
+GAMMA = (10.0, 10.0, 1e6, 1e2, 1e2)
+GAMMA_U = (10.0, 10.0, 1e6, 1e2, 1e2, 10.0)
+K2 = (10.0, 10.0, 1e3, 1e2, 1e2)
+K3 = (10.0, 10.0, 10.0)
+K4 = (10.0, 10.0, 10.0)
+OMEGA1 = (0.8,) * 5
+XI11 = (0.8,) * 3
+XI21 = (0.8,) * 3
+
+#: Presets: name -> (law, features, gains, omega or None). "Reduced" drops u_ad,1 and
+#: u_ad,2 (Sections 5.1.1, 5.2.2). Table 12 gives no Taylor gains; we reuse the new
+#: MRAC / DFMRAC gains for [x1, x2, 1] and the friction gains (1e2) for the three
+#: quadratic terms (a documented choice, not the thesis's). The robust baselines use the
+#: new MRAC's features and Gamma.
+PRESETS: dict[str, tuple[str, tuple[str, ...], tuple[float, ...], tuple[float, ...] | None]] = {
+    "pi_sfc": ("none", (), (), None),
+    "old_mrac": ("integral", ("x1", "x2", "one"), GAMMA_OLD_1, None),
+    "old_mrac_machine": ("integral", ("one", "x1", "x2"), GAMMA_OLD_2, None),
+    "new_mrac": ("integral", BETA_S, GAMMA, None),
+    "mrac_un": ("integral", (*BETA_S, "u_n"), GAMMA_U, None),
+    "dfmrac": ("derivative_free", BETA_S, K2, OMEGA1),
+    "dfmrac_un": (
+        "derivative_free",
+        (*BETA_S, *X_TILDE, *Y_TILDE),
+        (*K2, *K3, *K4),
+        (*OMEGA1, *XI11, *XI21),
+    ),
+    "new_mrac_reduced": ("integral", BETA_S[2:], GAMMA[2:], None),
+    "dfmrac_reduced": ("derivative_free", BETA_S[2:], K2[2:], OMEGA1[2:]),
+    "taylor_mrac": ("integral", TAYLOR, (*GAMMA[:3], 1e2, 1e2, 1e2), None),
+    "taylor_dfmrac": ("derivative_free", TAYLOR, (*K2[:3], 1e2, 1e2, 1e2), (0.8,) * 6),
+    "sigma_mrac": ("sigma", BETA_S, GAMMA, None),
+    "e_mrac": ("e_mod", BETA_S, GAMMA, None),
+    "proj_mrac": ("projection", BETA_S, GAMMA, None),
+}
+
+#: Display names as the thesis prints them in its tables.
+DISPLAY_NAMES: dict[str, str] = {
+    "pi_sfc": "PI-SFC",
+    "old_mrac": "old MRAC",
+    "old_mrac_machine": "old MRAC",
+    "new_mrac": "new MRAC",
+    "mrac_un": "MRAC un",
+    "dfmrac": "DFMRAC",
+    "dfmrac_un": "DFMRAC un",
+    "new_mrac_reduced": "new MRAC reduced",
+    "dfmrac_reduced": "DFMRAC reduced",
+    "taylor_mrac": "Taylor MRAC",
+    "taylor_dfmrac": "Taylor DFMRAC",
+    "sigma_mrac": "sigma-MRAC",
+    "e_mrac": "e-MRAC",
+    "proj_mrac": "projection MRAC",
+}

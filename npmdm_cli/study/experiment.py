@@ -1,0 +1,168 @@
+"""One experiment end to end: config file -> run matrix -> runs -> runs.csv + manifest.json.
+
+Shared by ``npmdm run`` and ``npmdm reproduce``.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+from pydantic import ValidationError
+
+from npmdm_cli import __version__
+from npmdm_cli.config.loader import (
+    ConfigError,
+    apply_override,
+    format_validation_error,
+    load_yaml,
+    parse_set_option,
+    valid_keys_from_model,
+)
+from npmdm_cli.config.schema import ExperimentConfig
+from npmdm_cli.control.design import DesignError
+from npmdm_cli.study.matrix import Run, content_hash, expand
+from npmdm_cli.study.runner import atomic_write_text, run_matrix, write_frame
+
+
+def load_config(path: Path, sets: list[str] | None) -> tuple[dict, dict, str]:
+    """Read a YAML config and apply ``--set`` overrides; returns ``(raw, lines, name)``."""
+    raw, lines = load_yaml(path)
+    for item in sets or []:
+        key, value = parse_set_option(item)
+        apply_override(raw, key, value)
+    name = raw.get("name") if isinstance(raw.get("name"), str) else Path(path).stem
+    return raw, lines, name
+
+
+def _valid_keys() -> dict:
+    try:
+        return valid_keys_from_model(ExperimentConfig)
+    except Exception:  # noqa: BLE001 - suggestions are a nicety
+        return {}
+
+
+def build_runs(path: Path, sets: list[str] | None) -> tuple[dict, ExperimentConfig, list[Run], str]:
+    """Load, validate and expand a config; check every distinct design is possible."""
+    from npmdm_cli.study.simulation import make_design
+
+    raw, lines, name = load_config(path, sets)
+    try:
+        base = ExperimentConfig.model_validate(raw)
+    except ValidationError as exc:
+        raise ConfigError(
+            format_validation_error(exc, str(path), lines, _valid_keys(), data=raw)
+        ) from None
+    runs = expand(raw, str(path), lines, experiment=name)
+    seen: set[str] = set()
+    for r in runs:
+        h = content_hash(r.scenario.design.model_dump(mode="json"))
+        if h in seen:
+            continue
+        seen.add(h)
+        try:
+            make_design(r.scenario)
+        except DesignError as exc:
+            raise ConfigError([f"{path}: design: {exc}"]) from None
+    return raw, base, runs, name
+
+
+def git_provenance() -> dict[str, Any]:
+    """Git revision and dirty flag of the source tree (None outside a checkout)."""
+    root = Path(__file__).resolve().parents[2]
+    try:
+        rev = subprocess.run(
+            ["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5
+        )
+        if rev.returncode != 0:
+            return {"git_revision": None, "git_dirty": None}
+        dirty = subprocess.run(
+            ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True,
+            text=True,
+            timeout=5,
+        )
+        return {"git_revision": rev.stdout.strip(), "git_dirty": bool(dirty.stdout.strip())}
+    except (OSError, subprocess.SubprocessError):
+        return {"git_revision": None, "git_dirty": None}
+
+
+def versions() -> dict[str, str]:
+    import numba
+    import numpy
+    import pandas
+    import pydantic
+    import scipy
+
+    return {
+        "npmdm": __version__,
+        "python": sys.version.split()[0],
+        "numpy": numpy.__version__,
+        "scipy": scipy.__version__,
+        "numba": numba.__version__,
+        "pandas": pandas.__version__,
+        "pydantic": pydantic.__version__,
+    }
+
+
+def run_experiment(
+    config: Path,
+    runs: list[Run],
+    raw: dict,
+    base: ExperimentConfig,
+    name: str,
+    out_dir: Path,
+    *,
+    jobs: int = 1,
+    force: bool = False,
+    save_traces: bool = False,
+    sets: list[str] | None = None,
+    on_done: Callable[[dict[str, Any]], None] | None = None,
+    scheduler: str | None = None,
+) -> tuple[pd.DataFrame, dict[str, Any]]:
+    """Run a matrix into ``out_dir``; write runs.csv and manifest.json; return both."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    save_traces = save_traces or base.traces.save
+    manifest: dict[str, Any] = {
+        "experiment": name,
+        "config_path": str(config),
+        "config_hash": content_hash(raw),
+        "overrides": list(sets or []),
+        "resolved_config": base.model_dump(mode="json"),
+        "table": base.table,
+        "sweep_keys": list(runs[0].swept) if runs else [],
+        "controllers": [c.label for c in base.controllers],
+        "n_runs": len(runs),
+        "started": datetime.now(UTC).isoformat(),
+        **versions(),
+        **git_provenance(),
+    }
+    t0 = time.perf_counter()
+    frame, computed = run_matrix(
+        runs,
+        out_dir,
+        jobs=jobs,
+        force=force,
+        save_traces=save_traces,
+        on_done=on_done,
+        scheduler=scheduler,
+    )
+    write_frame(frame, out_dir / "runs.csv")
+    manifest.update(
+        finished=datetime.now(UTC).isoformat(),
+        wall_s=round(time.perf_counter() - t0, 3),
+        n_computed=computed,
+        n_reused=len(runs) - computed,
+        n_failed=int((frame["status"] != "ok").sum()),
+        jobs=jobs,
+        scheduler=scheduler,
+    )
+    atomic_write_text(out_dir / "manifest.json", json.dumps(manifest, indent=2, default=str))
+    return frame, manifest

@@ -1,0 +1,355 @@
+"""The thesis's conclusions as checkable statements with numbers (``claims.csv``).
+
+Each claim computes one statistic twice: from the published tables (``published``) and from
+the simulated runs (``simulated``), with the same formula, and says whether the simulated
+value meets a stated criterion (``holds``). Nothing here is tuned to make a claim hold; the
+criterion is fixed before looking at the simulation: a claimed reduction of ``X %`` holds if
+the simulated reduction is at least ``X - 20`` percentage points, a claim of "no
+significant difference" holds if the relative difference stays below the stated bound.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from npmdm_cli.thesis.published import load_published
+
+NEW = ("new_mrac", "mrac_un", "dfmrac", "dfmrac_un")
+OLD = ("pi_sfc", "old_mrac_machine")
+COLUMNS = ["claim", "source", "published", "simulated", "criterion", "holds", "note"]
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One statement: its text, where the thesis makes it, and how it is computed."""
+
+    text: str
+    source: str
+    compute: Callable[[Path], dict]
+
+
+def _sim_table(root: Path, experiment: str, metric: str, row_key: str | None) -> pd.DataFrame:
+    """Simulated metric: rows the swept ``row_key`` value (or one row), columns presets."""
+    path = root / experiment / "runs.csv"
+    if not path.exists():
+        raise FileNotFoundError(f"{path} (run `npmdm reproduce` first)")
+    runs = pd.read_csv(path)
+    runs = runs[runs["status"] == "ok"]
+    if row_key is None:
+        return runs.groupby("preset")[metric].first().to_frame().T
+    return runs.pivot_table(index=row_key, columns="preset", values=metric, aggfunc="first")
+
+
+def _pub_table(table: int, metric: str) -> pd.DataFrame:
+    pub = load_published()
+    pub = pub[(pub["table"] == table) & (pub["metric"] == metric) & (pub["row_key"] != "")]
+    return pub.pivot_table(index="row_value", columns="controller", values="value", aggfunc="first")
+
+
+def _reduction(t: pd.DataFrame, rows: Callable[[pd.Index], np.ndarray], new, ref) -> float:
+    """Mean over the selected rows and the ``new`` columns of ``1 - new / mean(ref)``, in %."""
+    t = t[rows(t.index.to_numpy(dtype=float))]
+    ref_mean = t[list(ref)].mean(axis=1)
+    red = 1.0 - t[list(new)].div(ref_mean, axis=0)
+    return float(100.0 * red.to_numpy().mean())
+
+
+def _round_index(t: pd.DataFrame) -> pd.DataFrame:
+    t = t.copy()
+    t.index = np.round(t.index.to_numpy(dtype=float), 12)
+    return t
+
+
+def reduction_claim(
+    experiment: str, table: int, metric: str, row_key: str, rows, new, ref, claimed: float
+) -> Callable[[Path], dict]:
+    def compute(root: Path) -> dict:
+        pub = _reduction(_round_index(_pub_table(table, metric)), rows, new, ref)
+        sim = _reduction(
+            _round_index(_sim_table(root, experiment, metric, row_key)), rows, new, ref
+        )
+        if not np.isfinite(sim):
+            raise ValueError(f"{experiment}: simulated table has missing cells (failed runs)")
+        return {
+            "published": round(pub, 1),
+            "simulated": round(sim, 1),
+            "criterion": f"simulated reduction >= {claimed - 20:.0f} % (claimed ~{claimed:.0f} %)",
+            "holds": bool(sim >= claimed - 20),
+        }
+
+    return compute
+
+
+def spread_claim(experiment, table, metric, row_key, rows, bound) -> Callable[[Path], dict]:
+    """Largest relative spread (max - min) / mean across controllers over the selected rows."""
+
+    def stat(t: pd.DataFrame) -> float:
+        t = t[rows(t.index.to_numpy(dtype=float))]
+        cols = [c for c in (*OLD, *NEW) if c in t.columns]
+        v = t[cols]
+        spread = (v.max(axis=1, skipna=False) - v.min(axis=1, skipna=False)) / v.mean(
+            axis=1, skipna=False
+        )
+        if spread.isna().any():
+            raise ValueError(f"{experiment}: simulated table has missing cells (failed runs)")
+        return float(spread.max() * 100.0)
+
+    def compute(root: Path) -> dict:
+        pub = stat(_round_index(_pub_table(table, metric)))
+        sim = stat(_round_index(_sim_table(root, experiment, metric, row_key)))
+        return {
+            "published": round(pub, 1),
+            "simulated": round(sim, 1),
+            "criterion": f"largest spread between controllers <= {bound:.0f} %",
+            "holds": bool(sim <= bound),
+        }
+
+    return compute
+
+
+UN_EXPERIMENTS = (
+    ("sine_sweep", 4, "max_error_nm", "reference.amplitude_m"),
+    ("sine_sweep", 5, "rmse_nm", "reference.amplitude_m"),
+    ("table06_07_sine_frequency_100nm", 6, "max_error_nm", "reference.frequency_hz"),
+    ("table06_07_sine_frequency_100nm", 7, "rmse_nm", "reference.frequency_hz"),
+    ("table08_09_sine_frequency_1mm", 8, "max_error_nm", "reference.frequency_hz"),
+    ("table08_09_sine_frequency_1mm", 9, "rmse_nm", "reference.frequency_hz"),
+    ("table18_19_velocity_sweep", 18, "max_error_nm", "reference.v_max_m_s"),
+    ("table18_19_velocity_sweep", 19, "rmse_nm", "reference.v_max_m_s"),
+)
+
+
+def unknown_input_claim(bound: float) -> Callable[[Path], dict]:
+    """Mean improvement of MRAC un over new MRAC and DFMRAC un over DFMRAC, in %."""
+
+    def stat(tables: list[pd.DataFrame]) -> float:
+        vals = []
+        for t in tables:
+            vals.append((1 - t["mrac_un"] / t["new_mrac"]).to_numpy())
+            vals.append((1 - t["dfmrac_un"] / t["dfmrac"]).to_numpy())
+        return float(100.0 * np.concatenate(vals).mean())
+
+    def compute(root: Path) -> dict:
+        pub = stat([_pub_table(t, m) for _, t, m, _ in UN_EXPERIMENTS])
+        sim = stat([_sim_table(root, e, m, k) for e, _, m, k in UN_EXPERIMENTS])
+        return {
+            "published": round(pub, 1),
+            "simulated": round(sim, 1),
+            "criterion": f"mean improvement of the 'un' extensions <= {bound:.0f} %",
+            "holds": bool(sim <= bound),
+        }
+
+    return compute
+
+
+def drift_claim(root: Path) -> dict:
+    """Growth of max |W_1|, |W_2| from the first to the last 10 % of the weight-drift run."""
+    exp = root / "weight_drift"
+    runs = pd.read_csv(exp / "runs.csv")
+    growth = {}
+    for _, r in runs.iterrows():
+        path = exp / "traces" / f"{r['run_key']}.npz"
+        if not path.exists():
+            raise FileNotFoundError(f"{path}: weight_drift needs its traces")
+        w = np.abs(np.load(path)["W"][:, :2])
+        n = w.shape[0]
+        growth[r["preset"]] = float(w[-n // 10 :].max() / w[: n // 10].max())
+    mrac, df = growth.get("new_mrac", np.nan), growth.get("dfmrac", np.nan)
+    return {
+        "published": "MRAC W1, W2 grow indefinitely; DFMRAC bounded (Figures 11-13, 17-19)",
+        "simulated": f"growth new MRAC {mrac:.2f}x, old MRAC {growth.get('old_mrac', np.nan):.2f}x, "
+        f"DFMRAC {df:.2f}x",
+        "criterion": "new MRAC growth > 3x and DFMRAC growth < 2x (last vs first 10 % of 300 s)",
+        "holds": bool(mrac > 3 and df < 2),
+    }
+
+
+def reduced_claim(bound: float) -> Callable[[Path], dict]:
+    def compute(root: Path) -> dict:
+        diffs = []
+        for exp in ("reduced_sine_5mm", "reduced_step_5mm_s"):
+            for metric in ("max_error_nm", "rmse_nm"):
+                t = _sim_table(root, exp, metric, None).iloc[0]
+                diffs.append(abs(t["new_mrac_reduced"] / t["new_mrac"] - 1))
+                diffs.append(abs(t["dfmrac_reduced"] / t["dfmrac"] - 1))
+        worst = 100.0 * max(diffs)
+        return {
+            "published": "performance not affected (Figures 42, 57)",
+            "simulated": round(worst, 2),
+            "criterion": f"largest relative difference reduced vs full <= {bound:.0f} %",
+            "holds": bool(worst <= bound),
+        }
+
+    return compute
+
+
+def snr_dob_claim(root: Path) -> dict:
+    exp = root / "snr_dob_fig60"
+    runs = pd.read_csv(exp / "runs.csv")
+    runs = runs[runs["status"] == "ok"].set_index("dob.kind")
+    red_max = 100 * (1 - runs.loc["snr", "max_error_nm"] / runs.loc["classical", "max_error_nm"])
+    red_rmse = 100 * (1 - runs.loc["snr", "rmse_nm"] / runs.loc["classical", "rmse_nm"])
+    return {
+        "published": "max -32.4 %, RMSE -20.5 % (40.24 -> 27.22 nm, 7.33 -> 5.83 nm)",
+        "simulated": f"max {-red_max:+.1f} %, RMSE {-red_rmse:+.1f} %",
+        "criterion": "SNR-DOB lowers both max error and RMSE",
+        "holds": bool(red_max > 0 and red_rmse > 0),
+    }
+
+
+def _above(x):
+    return lambda v: v >= x - 1e-15
+
+
+def _up_to(x):
+    return lambda v: v <= x + 1e-15
+
+
+def _all(v):
+    return np.ones(len(v), dtype=bool)
+
+
+CLAIMS: tuple[Claim, ...] = (
+    Claim(
+        "Sine >= 100 um at 0.2 Hz: new adaptive controllers ~70 % less max error than PI-SFC/old MRAC",
+        "5.1.1, Table 4",
+        reduction_claim(
+            "sine_sweep", 4, "max_error_nm", "reference.amplitude_m", _above(1e-4), NEW, OLD, 70
+        ),
+    ),
+    Claim(
+        "Sine >= 100 um at 0.2 Hz: new adaptive controllers ~85 % less RMSE than PI-SFC/old MRAC",
+        "5.1.1, Table 5",
+        reduction_claim(
+            "sine_sweep", 5, "rmse_nm", "reference.amplitude_m", _above(1e-4), NEW, OLD, 85
+        ),
+    ),
+    Claim(
+        "Sine amplitudes up to 1 um: no significant difference between controllers (max error)",
+        "5.1.1, Table 4",
+        spread_claim("sine_sweep", 4, "max_error_nm", "reference.amplitude_m", _up_to(1e-6), 60),
+    ),
+    Claim(
+        "Sine 1 mm, 0.25-2 Hz: ~95 % less max error than PI-SFC/old MRAC",
+        "5.1.2, Table 8",
+        reduction_claim(
+            "table08_09_sine_frequency_1mm",
+            8,
+            "max_error_nm",
+            "reference.frequency_hz",
+            _all,
+            NEW,
+            OLD,
+            95,
+        ),
+    ),
+    Claim(
+        "Sine 1 mm, 0.25-2 Hz: ~95 % less RMSE than PI-SFC/old MRAC",
+        "5.1.2, Table 9",
+        reduction_claim(
+            "table08_09_sine_frequency_1mm",
+            9,
+            "rmse_nm",
+            "reference.frequency_hz",
+            _all,
+            NEW,
+            OLD,
+            95,
+        ),
+    ),
+    Claim(
+        "Sine 1 mm: DFMRAC ~30 % less max error than new MRAC",
+        "5.1.2, Table 8",
+        reduction_claim(
+            "table08_09_sine_frequency_1mm",
+            8,
+            "max_error_nm",
+            "reference.frequency_hz",
+            _all,
+            ("dfmrac",),
+            ("new_mrac",),
+            30,
+        ),
+    ),
+    Claim(
+        "Sine 1 mm: DFMRAC ~60 % less RMSE than new MRAC",
+        "5.1.2, Table 9",
+        reduction_claim(
+            "table08_09_sine_frequency_1mm",
+            9,
+            "rmse_nm",
+            "reference.frequency_hz",
+            _all,
+            ("dfmrac",),
+            ("new_mrac",),
+            60,
+        ),
+    ),
+    Claim(
+        "10 mm step at 1-5 mm/s: ~60 % less max error than PI-SFC/old MRAC",
+        "5.2.2, Table 18",
+        reduction_claim(
+            "table18_19_velocity_sweep",
+            18,
+            "max_error_nm",
+            "reference.v_max_m_s",
+            _all,
+            NEW,
+            OLD,
+            60,
+        ),
+    ),
+    Claim(
+        "10 mm step at 1-5 mm/s: ~75 % less RMSE than PI-SFC/old MRAC",
+        "5.2.2, Table 19",
+        reduction_claim(
+            "table18_19_velocity_sweep", 19, "rmse_nm", "reference.v_max_m_s", _all, NEW, OLD, 75
+        ),
+    ),
+    Claim(
+        "The unknown-input-matrix extensions bring no significant improvement",
+        "Abstract, Ch. 6; Tables 4-9, 18-19",
+        unknown_input_claim(15),
+    ),
+    Claim("MRAC's weights drift while DFMRAC's stay bounded", "3.1, 4.1-4.2, 5.1", drift_claim),
+    Claim(
+        "The reduced adaptive controllers perform the same",
+        "5.1.1, 5.2.2 (Fig. 42, 57)",
+        reduced_claim(10),
+    ),
+    Claim(
+        "The SNR-DOB lowers max error and RMSE against the classical DOB",
+        "Ch. 6 (Fig. 60)",
+        snr_dob_claim,
+    ),
+)
+
+
+def evaluate(results_root: Path) -> pd.DataFrame:
+    """Evaluate every claim on ``results_root``; a claim whose data is missing is reported."""
+    rows = []
+    for c in CLAIMS:
+        try:
+            out = c.compute(Path(results_root))
+            note = ""
+        except (FileNotFoundError, KeyError, ValueError) as exc:
+            out = {"published": "", "simulated": "", "criterion": "", "holds": None}
+            note = f"not evaluated: {type(exc).__name__}: {exc}"
+        rows.append({"claim": c.text, "source": c.source, **out, "note": note})
+    return pd.DataFrame(rows, columns=COLUMNS)
+
+
+def write_claims(results_root: Path) -> Path:
+    frame = evaluate(results_root)
+    path = Path(results_root) / "claims.csv"
+    frame.to_csv(path, index=False)
+    (Path(results_root) / "claims.json").write_text(
+        json.dumps(frame.to_dict("records"), indent=2, default=str)
+    )
+    return path

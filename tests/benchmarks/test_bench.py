@@ -1,0 +1,172 @@
+"""The benchmark's baselines cross-check the kernel; ``npmdm bench --json`` keeps its fields.
+
+* ``benchmarks/python_loop.py`` repeats the kernel's arithmetic in plain Python: on 200
+  samples of the benchmark workload it must agree with ``kernel.simulate`` to 1e-9 relative
+  in every traced signal, weight and regressor (it agrees bit for bit today).
+* ``benchmarks/solve_ivp_loop.py`` is the continuous-time original of the same loop: its
+  noise-free tracking error follows the sampled one.
+* ``kernel.simulate_batch`` (numba threads) gives the serial kernel's results.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from npmdm_cli.bench import _truncate, batch_args, bench_config, load_baselines
+from npmdm_cli.cli import app
+from npmdm_cli.config.schema import ExperimentConfig
+from npmdm_cli.engine import loop as K
+from npmdm_cli.models import plant as P
+from npmdm_cli.study.simulation import prepare, run
+
+BENCH_DIR = Path(__file__).resolve().parents[2] / "benchmarks"
+PL, IV = load_baselines(BENCH_DIR)
+
+
+def _kernel_table(out) -> np.ndarray:
+    cols = [out.traces[name] for name in K.TRACE_COLUMNS]
+    return np.column_stack([*cols, out.traces["W"], out.traces["phi"]])
+
+
+def test_python_loop_codes_match_the_kernel():
+    names = [n for n in dir(K) if n.startswith(("F_", "LAW_", "STATUS_", "C_"))]
+    names += ["N_TRACE"]
+    for n in names:
+        assert getattr(PL, n) == getattr(K, n), n
+    for n in [n for n in dir(P) if n.startswith("P_")]:
+        assert getattr(PL, n) == getattr(P, n), n
+
+
+@pytest.mark.parametrize("preset", ["pi_sfc", "new_mrac", "dfmrac"])
+def test_python_loop_agrees_with_kernel(preset):
+    """200 samples of the benchmark workload: every signal to 1e-9 of its own scale."""
+    cfg = bench_config(0.02)
+    ctrl = next(c for c in cfg.controllers if c.label == preset)
+    inputs = prepare(cfg, ctrl, 1)
+    assert inputs.n_steps == 200
+    out = run(inputs, trace_every=1)
+    status, done, w, e, trace = PL.run(inputs, trace_every=1)
+    assert (status, done) == (out.status, out.samples_done) == (K.STATUS_OK, 200)
+    ker = _kernel_table(out)
+    py = np.array(trace)
+    assert py.shape == ker.shape
+    scale = np.maximum(np.abs(ker).max(axis=0), 1e-300)
+    assert np.all(np.abs(py - ker) <= 1e-9 * scale)
+    np.testing.assert_allclose(np.array(e), out.e, rtol=1e-9, atol=1e-9 * np.abs(out.e).max())
+    np.testing.assert_allclose(np.array(w), out.w_final, rtol=1e-9, atol=1e-300)
+    if preset != "pi_sfc":
+        assert np.abs(out.traces["u_ad"]).max() > 0  # the adaptive path was exercised
+
+
+def test_python_loop_agrees_on_robust_laws_and_options():
+    """Projection, e-modification, filtered derivatives, quantisation: the other branches."""
+    cfg = ExperimentConfig(
+        duration_s=0.01,
+        sensor={"noise_std_m": 1e-9, "quantisation_m": 1e-10},
+        estimator={"derivatives": "filter"},
+        dob={"kind": "classical"},
+        controllers=["proj_mrac", "e_mrac", "taylor_dfmrac"],
+        reference={"kind": "sine", "amplitude_m": 1e-7, "frequency_hz": 0.5},
+    )
+    for ctrl in cfg.controllers:
+        inputs = prepare(cfg, ctrl, 3)
+        out = run(inputs, trace_every=1)
+        *_, trace = PL.run(inputs, trace_every=1)
+        ker = _kernel_table(out)
+        scale = np.maximum(np.abs(ker).max(axis=0), 1e-300)
+        assert np.all(np.abs(np.array(trace) - ker) <= 1e-9 * scale), ctrl.label
+
+
+@pytest.mark.parametrize(
+    "extra",
+    [
+        {"dob": {"kind": "snr"}},
+        {"sensor": {"noise_std_m": 1e-9, "delay_samples": 2}, "plant": {"input_delay_samples": 1}},
+        {"plant": {"initial_state": (2e-8, 0.0)}},
+        {
+            "dob": {"kind": "none"},
+            "estimator": {"velocity": "true"},
+            "metrics": {"position": "true"},
+        },
+    ],
+    ids=["snr_dob", "delays", "x0_dob_at_rest", "no_dob_true_velocity"],
+)
+def test_python_loop_agrees_on_dob_delay_and_sensor_options(extra):
+    base = {
+        "duration_s": 0.01,
+        "sensor": {"noise_std_m": 1e-9},
+        "dob": {"kind": "classical"},
+        "controllers": ["dfmrac", "new_mrac"],
+        "reference": {"kind": "sine", "amplitude_m": 1e-7, "frequency_hz": 0.5},
+    }
+    cfg = ExperimentConfig(**{**base, **extra})
+    for ctrl in cfg.controllers:
+        inputs = prepare(cfg, ctrl, 5)
+        out = run(inputs, trace_every=1)
+        status, done, _, _, trace = PL.run(inputs, trace_every=1)
+        assert (status, done) == (out.status, out.samples_done)
+        ker = _kernel_table(out)
+        scale = np.maximum(np.abs(ker).max(axis=0), 1e-300)
+        assert np.all(np.abs(np.array(trace) - ker) <= 1e-9 * scale), ctrl.label
+
+
+def test_solve_ivp_loop_follows_the_sampled_loop():
+    """Noise-free: the continuous loop's error tracks the kernel's (corr > 0.95, RMS +-20 %)."""
+    cfg = ExperimentConfig(
+        duration_s=0.02,
+        sensor={"noise_std_m": 0.0},
+        dob={"kind": "classical"},
+        controllers=["pi_sfc"],
+        reference={"kind": "sine", "amplitude_m": 1e-7, "frequency_hz": 0.5},
+    )
+    inputs = prepare(cfg, cfg.controllers[0], 1)
+    e_k = run(inputs).e
+    res = IV.simulate(cfg, inputs, 0.02, noise="none")
+    assert res.success and res.samples == 200
+    rms_k, rms_i = np.sqrt(np.mean(e_k**2)), np.sqrt(np.mean(res.e**2))
+    assert abs(rms_i / rms_k - 1.0) < 0.2
+    assert np.corrcoef(e_k, res.e)[0, 1] > 0.95
+
+
+def test_simulate_batch_matches_serial():
+    cfg = bench_config(0.03)
+    ctrls = {c.label: c for c in cfg.controllers}
+    inputs = [
+        prepare(cfg, ctrls["pi_sfc"], 1),
+        _truncate(prepare(cfg, ctrls["dfmrac_un"], 2), 170),
+        prepare(cfg, ctrls["new_mrac"], 3),
+    ]
+    args = batch_args(inputs)
+    status, done = K.simulate_batch(**args)
+    for j, inp in enumerate(inputs):
+        out = run(inp)
+        assert status[j] == out.status and done[j] == out.samples_done
+        np.testing.assert_array_equal(args["e_out"][j, : inp.n_steps], out.e)
+        np.testing.assert_array_equal(args["w_out"][j, : inp.n_features], out.w_final)
+    assert np.isnan(args["e_out"][1, 170:]).all()
+
+
+def test_bench_json_fields():
+    argv = ["bench", "--json", "--duration", "0.02", "--repeat", "1"]
+    argv += ["--preset", "pi_sfc", "--preset", "dfmrac"]
+    argv += ["--python-duration", "0.005", "--ivp-duration", "0.002", "--baselines", str(BENCH_DIR)]
+    res = CliRunner().invoke(app, argv)
+    assert res.exit_code == 0, res.output
+    rows = json.loads(res.output)
+    assert [r["controller"] for r in rows] == ["pi_sfc", "dfmrac"]
+    for r in rows:
+        for key in ("steps_per_s", "ns_per_step", "ratio_vs_python", "ratio_vs_solve_ivp"):
+            assert isinstance(r[key], float) and r[key] > 0, key
+        assert r["substeps_per_s"] == pytest.approx(r["steps_per_s"] * r["substeps"])
+        assert r["ns_per_step"] == pytest.approx(1e9 / r["steps_per_s"])
+    assert "PI-SFC" in rows[1]["ivp_model"] and "not an ODE" in rows[1]["ivp_model"]
+
+
+def test_bench_rejects_unknown_preset():
+    res = CliRunner().invoke(app, ["bench", "--preset", "nope", "--no-baselines"])
+    assert res.exit_code == 2
