@@ -16,15 +16,15 @@ from __future__ import annotations
 
 import math
 
-# Codes copied from npmdm_cli.engine.loop / plant / friction (checked by tests/test_bench.py).
+# Codes copied from npmdm_cli.control.{features,laws,dob}, engine.codes, models.plant and
+# models.friction (tests/benchmarks/test_bench.py checks them against the registries).
 F_X1, F_X2, F_ONE, F_BETA4, F_BETA5, F_X1SQ, F_X2SQ, F_X1X2, F_UN, F_XI, F_R, F_RD, F_RDD = range(
     13
 )
 LAW_NONE, LAW_INTEGRAL, LAW_DERIVATIVE_FREE, LAW_SIGMA, LAW_E_MOD, LAW_PROJECTION = range(6)
-STATUS_OK, STATUS_NONFINITE, STATUS_BOUND = 0, 1, 2
-C_KP, C_FF, C_FF_FILTER, C_DOB, C_Q, C_XBOUND, C_VS, C_DELTA, C_KATG, C_SIGN = range(10)
-C_LAW_SIGMA, C_LAW_MU, C_LAW_WMAX, C_LAW_EPS, C_E_TRUE, C_V_TRUE, C_UDELAY, C_YDELAY = range(10, 18)
-N_CTRL_PARAMS = 18
+LAW_DEAD_ZONE = 6
+DOB_NONE, DOB_CLASSICAL, DOB_SNR = range(3)
+STATUS_OK, STATUS_NONFINITE, STATUS_BOUND, STATUS_BAD_CODE = range(4)
 P_MASS, P_STIFF, P_DAMP, P_KM, P_KR, P_FC, P_FS, P_SIGMA, P_VS, P_DELTA, P_KATG, P_SIGN = range(12)
 P_FORCE = 12
 SIGN_EXACT = 0
@@ -101,7 +101,9 @@ def feature(code, y, v, xi, un, r, rd, rdd, vs, delta, katg, sign_mode):
         return r
     if code == F_RD:
         return rd
-    return rdd
+    if code == F_RDD:
+        return rdd
+    return math.nan
 
 
 def project(w, y, gamma, wmax, eps):
@@ -146,62 +148,35 @@ def dob_at_rest(a, b, c, d, y0):
     return [float(gm[j, 0]) * y0 + float(gm[j, 1]) * u0 for j in range(n)]
 
 
-def simulate(
-    pp,
-    x0,
-    u_lim,
-    substeps,
-    ts,
-    r,
-    rd,
-    rdd,
-    noise,
-    cp,
-    k_tilde,
-    kf_tilde,
-    dv_a,
-    dv_b,
-    dv_c,
-    dv_d,
-    dob_a,
-    dob_b,
-    dob_c,
-    dob_d,
-    am_d,
-    bm_d,
-    pb,
-    features,
-    law,
-    gain,
-    omega,
-    delay,
-    w0,
-    trace_every=0,
-):
-    """Same arguments as ``kernel.simulate`` (numpy or lists) minus the output arrays.
+def simulate(inputs, trace_every=0):
+    """Same inputs as ``engine.loop.simulate`` (an ``engine.inputs.Inputs``) minus the outputs.
 
     Returns ``(status, samples_done, w_final, e, trace)``: ``e`` the list of errors (NaN
     after a divergence), ``trace`` a list of rows ``(TRACE_COLUMNS..., W..., phi...)``
     every ``trace_every`` samples (empty for 0).
     """
-    pp = [float(v) for v in pp]
-    cp = [float(v) for v in cp]
-    r = [float(v) for v in r]
-    rd = [float(v) for v in rd]
-    rdd = [float(v) for v in rdd]
-    noise = [float(v) for v in noise]
-    k_tilde = [float(v) for v in k_tilde]
-    kf_tilde = [float(v) for v in kf_tilde]
-    dv_a, dv_b, dv_c, dv_d = _mat(dv_a), _mat(dv_b), _mat(dv_c), _mat(dv_d)
-    dob_a, dob_b, dob_c, dob_d = _mat(dob_a), _mat(dob_b), _mat(dob_c), _mat(dob_d)
-    am_d, bm_d = _mat(am_d), _mat(bm_d)
-    pb = [float(v) for v in pb]
-    features = [int(v) for v in features]
-    gain = [float(v) for v in gain]
-    omega = [float(v) for v in omega]
-    law = int(law)
-    substeps = int(substeps)
-    ts = float(ts)
+    run = inputs.run
+    pp = [float(v) for v in inputs.plant.pp]
+    x0, u_lim = inputs.plant.x0, inputs.plant.u_lim
+    r, rd, rdd, noise = ([float(v) for v in a] for a in inputs.signals)
+    k_tilde, kf_tilde = ([float(v) for v in a] for a in inputs.nominal)
+    dv_a, dv_b, dv_c, dv_d = (_mat(a) for a in inputs.filters.dv)
+    dob_a, dob_b, dob_c, dob_d = (_mat(a) for a in inputs.filters.dob)
+    am_d, bm_d = _mat(inputs.model.am_d), _mat(inputs.model.bm_d)
+    pb = [float(v) for v in inputs.model.pb]
+    features = [int(v) for v in inputs.law.features]
+    gain, omega, w0 = ([float(v) for v in a] for a in inputs.law[1:])
+    law = int(run["law"])
+    substeps = int(run["substeps"])
+    ts = float(run["ts"])
+    dob = int(run["dob"])
+    if dob not in (DOB_NONE, DOB_CLASSICAL, DOB_SNR):
+        return STATUS_BAD_CODE, 0, list(w0), [math.nan] * len(r), []
+    if any(
+        math.isnan(feature(c, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0))
+        for c in features
+    ):
+        return STATUS_BAD_CODE, 0, list(w0), [math.nan] * len(r), []
     n = len(r)
     nf = len(features)
     x1, x2 = float(x0[0]), float(x0[1])
@@ -212,29 +187,29 @@ def simulate(
     xm = [x1, 0.0, 0.0]
     xi = 0.0
     u_prev = 0.0
-    kp = cp[C_KP]
-    use_ff = cp[C_FF] > 0.5
-    ff_filter = cp[C_FF_FILTER] > 0.5
-    use_dob = cp[C_DOB] > 0.5  # 1: classical DOB, 2: SNR-DOB
-    filter_y = use_dob and len(dob_c) > 1
+    kp = float(run["k_p"])
+    use_ff = bool(run["feedforward"])
+    ff_filter = bool(run["ff_filter"])
+    use_dob = dob != DOB_NONE
+    filter_y = dob == DOB_SNR
     if use_dob and x1 != 0.0:
         zd = dob_at_rest(dob_a, dob_b, dob_c, dob_d, x1)
-    q = cp[C_Q]
-    xbound = cp[C_XBOUND]
-    vs = cp[C_VS]
-    delta = cp[C_DELTA]
-    katg = cp[C_KATG]
-    fsign = int(cp[C_SIGN])
-    e_true = cp[C_E_TRUE] > 0.5
-    v_true = cp[C_V_TRUE] > 0.5
+    q = float(run["quantisation"])
+    xbound = float(run["x_bound"])
+    vs = float(run["v_s"])
+    delta = float(run["delta"])
+    katg = float(run["k_atg"])
+    fsign = int(run["sign"])
+    e_true = bool(run["e_true"])
+    v_true = bool(run["v_true"])
     lo, hi = float(u_lim[0]), float(u_lim[1])
-    n_delay = int(cp[C_UDELAY])
+    n_delay = int(run["u_delay"])
     ubuf = [0.0] * max(n_delay, 1)
-    n_ydelay = int(cp[C_YDELAY])
+    n_ydelay = int(run["y_delay"])
     ybuf = [x1] * max(n_ydelay, 1)
     w = [float(v) for v in w0]
     phi = [0.0] * nf
-    nbuf = max(int(delay), 1)
+    nbuf = max(int(run["delay_samples"]), 1)
     hist = [list(w) for _ in range(nbuf)]
     e_out = [math.nan] * n
     trace = []
@@ -321,15 +296,22 @@ def simulate(
             for i in range(nf):
                 w[i] += ts * gain[i] * phi[i] * s
         elif law == LAW_SIGMA or law == LAW_E_MOD:
-            leak = cp[C_LAW_SIGMA] if law == LAW_SIGMA else cp[C_LAW_MU] * abs(s)
+            leak = float(run["sigma"]) if law == LAW_SIGMA else float(run["mu"]) * abs(s)
             for i in range(nf):
                 w[i] = (w[i] + ts * gain[i] * phi[i] * s) / (1.0 + ts * gain[i] * leak)
         elif law == LAW_PROJECTION:
             for i in range(nf):
                 phi[i] = phi[i] * s
-            step = project(w, phi, gain, cp[C_LAW_WMAX], cp[C_LAW_EPS])
+            step = project(w, phi, gain, float(run["w_max"]), float(run["epsilon"]))
             for i in range(nf):
                 w[i] += ts * step[i]
+        elif law == LAW_DEAD_ZONE:
+            if abs(s) > float(run["e0"]):
+                for i in range(nf):
+                    w[i] += ts * gain[i] * phi[i] * s
+        elif law not in (LAW_NONE, LAW_DERIVATIVE_FREE):
+            status = STATUS_BAD_CODE
+            break
         # controller states
         z0, z1 = zv
         zv[0] = dv_a[0][0] * z0 + dv_a[0][1] * z1 + dv_b[0][0] * y
@@ -378,4 +360,4 @@ def simulate(
 
 def run(inputs, trace_every=0):
     """``simulation.run``'s counterpart: call with a ``simulation.KernelInputs``."""
-    return simulate(**inputs.args, trace_every=trace_every)
+    return simulate(inputs.kernel, trace_every=trace_every)

@@ -33,7 +33,22 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from npmdm_cli.engine import loop as K
+from npmdm_cli.control.features import (
+    F_BETA4,
+    F_BETA5,
+    F_ONE,
+    F_R,
+    F_RD,
+    F_RDD,
+    F_UN,
+    F_X1,
+    F_X1SQ,
+    F_X1X2,
+    F_X2,
+    F_X2SQ,
+    F_XI,
+)
+from npmdm_cli.control.laws import dead_zone, derivative_free, e_mod, integral, projection, sigma
 from npmdm_cli.models.estimators import classical_dob_ss, differentiator_ss, tau_from_cutoff_hz
 from npmdm_cli.models.friction import stribeck_force
 from npmdm_cli.models.plant import (
@@ -52,7 +67,7 @@ from npmdm_cli.models.plant import (
     P_VS,
 )
 
-ODE_LAWS = (K.LAW_INTEGRAL, K.LAW_SIGMA, K.LAW_E_MOD, K.LAW_PROJECTION)
+ODE_LAWS = (integral.CODE, sigma.CODE, e_mod.CODE, projection.CODE, dead_zone.CODE)
 
 
 @dataclass
@@ -86,15 +101,16 @@ def build_rhs(cfg, inputs, noise: str = "linear"):
         raise ValueError("solve_ivp baseline: classical DOB or none")
     if cfg.sensor.quantisation_m > 0 or cfg.sensor.delay_samples or cfg.plant.input_delay_samples:
         raise ValueError("solve_ivp baseline: no quantisation and no sample delays")
-    a = inputs.args
-    ts = float(a["ts"])
+    k_in = inputs.kernel
+    run = k_in.run
+    ts = float(run["ts"])
     amp, om, ph, off = (
         ref.amplitude_m,
         2.0 * math.pi * ref.frequency_hz,
         ref.phase_rad,
         ref.offset_m,
     )
-    pp = [float(v) for v in a["pp"]]
+    pp = [float(v) for v in k_in.plant.pp]
     m, c, d = pp[P_MASS], pp[P_STIFF], pp[P_DAMP]
     g_u = pp[P_KM] * pp[P_KR]
     f_ext = pp[P_FORCE]
@@ -107,9 +123,9 @@ def build_rhs(cfg, inputs, noise: str = "linear"):
         int(pp[P_SIGN]),
         pp[P_KATG],
     )
-    lo, hi = (float(v) for v in a["u_lim"])
-    k0, k1, k2 = (float(v) for v in a["k_tilde"])
-    f0, f1, f2 = (float(v) for v in a["kf_tilde"])
+    lo, hi = (float(v) for v in k_in.plant.u_lim)
+    k0, k1, k2 = (float(v) for v in k_in.nominal.k_tilde)
+    f0, f1, f2 = (float(v) for v in k_in.nominal.kf_tilde)
     da, db, _, _ = differentiator_ss(tau_from_cutoff_hz(cfg.estimator.cutoff_hz))
     a10, a11, b1 = float(da[1, 0]), float(da[1, 1]), float(db[1, 0])
     use_dob = cfg.dob.kind == "classical"
@@ -117,29 +133,29 @@ def build_rhs(cfg, inputs, noise: str = "linear"):
     oa = [[float(v) for v in row] for row in oa]
     ob = [[float(v) for v in row] for row in ob]
     oc0, oc1, od0, od1 = float(oc[0, 0]), float(oc[0, 1]), float(od[0, 0]), float(od[0, 1])
-    nv = [float(v) for v in a["noise"]]
+    nv = [float(v) for v in k_in.signals.noise]
     nn = len(nv)
-    law = int(a["law"])
+    law = int(run["law"])
     adaptive = law in ODE_LAWS
-    cp = a["cp"]
     vs, de, katg, fsign = (
-        float(cp[K.C_VS]),
-        float(cp[K.C_DELTA]),
-        float(cp[K.C_KATG]),
-        int(cp[K.C_SIGN]),
+        float(run["v_s"]),
+        float(run["delta"]),
+        float(run["k_atg"]),
+        int(run["sign"]),
     )
-    feats = [int(v) for v in a["features"]]
-    gain = [float(v) for v in a["gain"]]
+    feats = [int(v) for v in k_in.law.features]
+    gain = [float(v) for v in k_in.law.gain]
     nf = len(feats)
-    pb0, pb1, pb2 = (float(v) for v in a["pb"])
+    pb0, pb1, pb2 = (float(v) for v in k_in.model.pb)
     design = inputs.design
     b_in = design.B_mf.copy()
     b_in[:, 0] += design.R_tilde
     am = [[float(v) for v in row] for row in design.A_m]
     bm = [[float(v) for v in row] for row in b_in]
-    sigma_leak = float(cp[K.C_LAW_SIGMA])
-    mu = float(cp[K.C_LAW_MU])
-    wmax, eps = float(cp[K.C_LAW_WMAX]), float(cp[K.C_LAW_EPS])
+    sigma_leak = float(run["sigma"])
+    mu = float(run["mu"])
+    wmax, eps = float(run["w_max"]), float(run["epsilon"])
+    e0 = float(run["e0"])
     mode = noise
 
     def noise_at(t: float) -> float:
@@ -156,32 +172,34 @@ def build_rhs(cfg, inputs, noise: str = "linear"):
     def features(y, v, xi, un, r, rd, rdd):
         phi = []
         for code in feats:
-            if code == K.F_X1:
+            if code == F_X1:
                 phi.append(y)
-            elif code == K.F_X2:
+            elif code == F_X2:
                 phi.append(v)
-            elif code == K.F_ONE:
+            elif code == F_ONE:
                 phi.append(1.0)
-            elif code == K.F_BETA4:
+            elif code == F_BETA4:
                 phi.append((1.0 - math.exp(-(abs(v / vs) ** de))) * _sign(v, fsign, katg))
-            elif code == K.F_BETA5:
+            elif code == F_BETA5:
                 phi.append(math.exp(-(abs(v / vs) ** de)) * _sign(v, fsign, katg))
-            elif code == K.F_X1SQ:
+            elif code == F_X1SQ:
                 phi.append(y * y)
-            elif code == K.F_X2SQ:
+            elif code == F_X2SQ:
                 phi.append(v * v)
-            elif code == K.F_X1X2:
+            elif code == F_X1X2:
                 phi.append(y * v)
-            elif code == K.F_UN:
+            elif code == F_UN:
                 phi.append(un)
-            elif code == K.F_XI:
+            elif code == F_XI:
                 phi.append(xi)
-            elif code == K.F_R:
+            elif code == F_R:
                 phi.append(r)
-            elif code == K.F_RD:
+            elif code == F_RD:
                 phi.append(rd)
-            else:
+            elif code == F_RDD:
                 phi.append(rdd)
+            else:
+                raise ValueError(f"solve_ivp baseline: no branch for feature code {code}")
         return phi
 
     def rhs(t, state):
@@ -204,14 +222,18 @@ def build_rhs(cfg, inputs, noise: str = "linear"):
             phi = features(y, v, xi, un, r, rd, rdd)
             for i in range(nf):
                 uad += w[i] * phi[i]
-            if law == K.LAW_INTEGRAL:
+            if law == integral.CODE:
                 dw = [gain[i] * phi[i] * s for i in range(nf)]
-            elif law == K.LAW_SIGMA:
+            elif law == sigma.CODE:
                 dw = [gain[i] * (phi[i] * s - sigma_leak * w[i]) for i in range(nf)]
-            elif law == K.LAW_E_MOD:
+            elif law == e_mod.CODE:
                 dw = [gain[i] * (phi[i] * s - mu * abs(s) * w[i]) for i in range(nf)]
-            else:
+            elif law == projection.CODE:
                 dw = _projection(w, [p * s for p in phi], gain, wmax, eps)
+            elif law == dead_zone.CODE:
+                dw = [gain[i] * phi[i] * s if abs(s) > e0 else 0.0 for i in range(nf)]
+            else:
+                raise ValueError(f"solve_ivp baseline: no branch for law code {law}")
             dm = [
                 am[i][0] * m0
                 + am[i][1] * m1
@@ -236,23 +258,25 @@ def build_rhs(cfg, inputs, noise: str = "linear"):
         dz2 = a10 * z1 + a11 * z2 + b1 * y
         return [x2, acc, z2, dz2, r - y, dq1, dq2, *out_ad]
 
-    x0 = [float(a["x0"][0]), float(a["x0"][1]), float(a["x0"][0]), 0.0, 0.0, 0.0, 0.0]
+    p0 = k_in.plant.x0
+    x0 = [float(p0[0]), float(p0[1]), float(p0[0]), 0.0, 0.0, 0.0, 0.0]
     if adaptive:
-        x0 += [float(a["x0"][0]), 0.0, 0.0] + [float(v) for v in a["w0"]]
+        x0 += [float(p0[0]), 0.0, 0.0] + [float(v) for v in k_in.law.w0]
         model = f"PI-SFC+FF+DOB, {_law_name(law)} law as ODE ({nf} weights)"
     else:
         model = "PI-SFC+FF+DOB only" + (
-            " (derivative-free law is not an ODE)" if law == K.LAW_DERIVATIVE_FREE else ""
+            " (derivative-free law is not an ODE)" if law == derivative_free.CODE else ""
         )
     return rhs, np.array(x0), model
 
 
 def _law_name(law: int) -> str:
     return {
-        K.LAW_INTEGRAL: "integral",
-        K.LAW_SIGMA: "sigma",
-        K.LAW_E_MOD: "e-mod",
-        K.LAW_PROJECTION: "projection",
+        integral.CODE: "integral",
+        sigma.CODE: "sigma",
+        e_mod.CODE: "e-mod",
+        projection.CODE: "projection",
+        dead_zone.CODE: "dead-zone",
     }[law]
 
 
@@ -281,7 +305,7 @@ def pilot_atol(
     method: str = "RK45",
 ) -> np.ndarray:
     """``rtol`` times each state's largest magnitude in a loose (rtol 1e-5) pilot run."""
-    ts = float(inputs.args["ts"])
+    ts = float(inputs.kernel.run["ts"])
     t_end = int(round(duration_s / ts)) * ts
     rhs, x0, _ = build_rhs(cfg, inputs, noise)
     max_step = ts if max_step is None else max_step
@@ -309,7 +333,7 @@ def simulate(
     run at ``rtol = 1e-5`` (the states span 1e-10 to 1e2 in their units, so a scalar atol
     is either meaningless or ruinous). ``max_step`` defaults to the sample time ``Ts``.
     """
-    ts = float(inputs.args["ts"])
+    ts = float(inputs.kernel.run["ts"])
     n = int(round(duration_s / ts))
     t_end = n * ts
     rhs, x0, model = build_rhs(cfg, inputs, noise)
@@ -324,7 +348,7 @@ def simulate(
     ref = cfg.reference
     r = ref.offset_m + ref.amplitude_m * np.sin(2 * np.pi * ref.frequency_hz * t_k + ref.phase_rad)
     x1 = np.interp(t_k, sol.t, sol.y[0], right=np.nan)
-    e = r - (x1 + (inputs.args["noise"][:n] if noise != "none" else 0.0))
+    e = r - (x1 + (inputs.kernel.signals.noise[:n] if noise != "none" else 0.0))
     return IvpResult(
         wall_s=wall,
         samples=n,

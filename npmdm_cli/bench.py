@@ -126,8 +126,8 @@ def time_kernel(inputs: KernelInputs, repeat: int = 5) -> tuple[float, float]:
 
     out = run(inputs, trace_every=1)  # warm-up (JIT compile or cache load) and u[k]
     u = np.ascontiguousarray(out.traces["u"])
-    a = inputs.args
-    x0, pp, ts, sub = a["x0"], a["pp"], float(a["ts"]), int(a["substeps"])
+    plant = inputs.kernel.plant
+    x0, pp, ts, sub = plant.x0, plant.pp, float(inputs.kernel.run["ts"]), inputs.substeps
     simulate_open_loop(x0, u, pp, ts, sub)
     best_k = best_p = np.inf
     for _ in range(repeat):
@@ -211,10 +211,11 @@ def _truncate(inputs: KernelInputs, n: int) -> KernelInputs:
     """The first ``n`` samples of a prepared run (same design, filters and noise)."""
     from dataclasses import replace
 
-    args = dict(inputs.args)
-    for k in ("r", "rd", "rdd", "noise"):
-        args[k] = np.ascontiguousarray(args[k][:n])
-    return replace(inputs, args=args, n_steps=min(n, inputs.n_steps))
+    k = inputs.kernel
+    signals = type(k.signals)(*(np.ascontiguousarray(a[:n]) for a in k.signals))
+    run = np.array(k.run)  # a 0-d copy of the record
+    run["n_steps"] = signals.r.shape[0]
+    return replace(inputs, kernel=k._replace(run=run[()], signals=signals))
 
 
 def _baselines(
@@ -257,7 +258,7 @@ import json, sys, time
 t0 = time.perf_counter()
 import numba  # noqa: F401
 t1 = time.perf_counter()
-from npmdm_cli.engine import loop as K
+from npmdm_cli.engine.batch import simulate_batch
 from npmdm_cli.study import simulation
 from npmdm_cli.bench import batch_args, bench_config
 t2 = time.perf_counter()
@@ -274,9 +275,9 @@ out = {"import_numba_s": t1 - t0, "import_package_s": t2 - t1, "first_run_s": t4
 if sys.argv[2] == "1":
     args = batch_args([inp, inp])
     t6 = time.perf_counter()
-    K.simulate_batch(**args)
+    simulate_batch(*args)
     t7 = time.perf_counter()
-    K.simulate_batch(**args)
+    simulate_batch(*args)
     t8 = time.perf_counter()
     out.update(batch_first_s=t7 - t6, batch_steady_s=t8 - t7)
 print(json.dumps(out))
@@ -516,7 +517,7 @@ def batch_speedup(
 
     import numba
 
-    from npmdm_cli.engine import loop as K
+    from npmdm_cli.engine.batch import simulate_batch
 
     cfg = bench_config(duration_s)
     ctrls = {c.label: c for c in cfg.controllers}
@@ -535,11 +536,11 @@ def batch_speedup(
 
     def batch(nthreads: int) -> None:
         numba.set_num_threads(nthreads)
-        K.simulate_batch(**args)
+        simulate_batch(*args)
 
     def batch_full() -> None:
         numba.set_num_threads(threads)
-        K.simulate_batch(**batch_args([prepare(*sp) for sp in specs]))
+        simulate_batch(*batch_args([prepare(*sp) for sp in specs]))
 
     def spin(nthreads: int) -> None:
         numba.set_num_threads(nthreads)
@@ -583,9 +584,9 @@ def batch_speedup(
                 timed("spin_n", lambda: spin(threads))
     finally:
         numba.set_num_threads(old_threads)
-    K.simulate_batch(**args)
+    simulate_batch(*args)
     same = all(
-        np.array_equal(args["e_out"][j, : inputs[j].n_steps], serial_e[j], equal_nan=True)
+        np.array_equal(args[1][j, : inputs[j].n_steps], serial_e[j], equal_nan=True)
         and np.array_equal(pool_e[j], serial_e[j], equal_nan=True)
         for j in range(n_runs)
     )

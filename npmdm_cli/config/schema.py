@@ -4,6 +4,10 @@ Every model forbids unknown keys and is immutable; physical bounds are field con
 and cross-field rules are ``model_validator(mode="after")``. A config declares the true
 plant and the design model (each a named parameter set with overrides), the nominal loop,
 the controllers, the reference, the sensor, the metrics and a sweep over any dotted key.
+
+A controller is :data:`npmdm_cli.control.laws.ControllerConfig`: a union discriminated by
+the law's kind (its ``law`` key, else its preset's law), whose members live in the law
+modules and accept only their own law's parameters.
 """
 
 from __future__ import annotations
@@ -12,7 +16,8 @@ from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from npmdm_cli.control import presets as C
+from npmdm_cli.control.dob import DOB_KINDS
+from npmdm_cli.control.laws import ControllerConfig
 from npmdm_cli.models.friction import sign_code
 from npmdm_cli.models.parameters import (
     PARAMETER_SETS,
@@ -26,9 +31,7 @@ from npmdm_cli.models.parameters import (
 Positive = Annotated[float, Field(gt=0)]
 NonNegative = Annotated[float, Field(ge=0)]
 ParameterSetName = Literal["table1", "table10"]
-PresetName = Literal[tuple(C.PRESETS)]  # type: ignore[valid-type]
-FeatureName = Literal[tuple(C.FEATURES)]  # type: ignore[valid-type]
-LawName = Literal[tuple(C.LAWS)]  # type: ignore[valid-type]
+DobKind = Literal[tuple(DOB_KINDS)]  # type: ignore[valid-type]
 
 #: Default ``k_atg`` of the atan sign approximation (Section 1.4.2 gives none); see README
 #: "Assumptions" for how it was chosen.
@@ -182,69 +185,13 @@ class EstimatorConfig(Strict):
 class DobConfig(Strict):
     """Disturbance observer: off, the classical DOB (Section 1.4.7, Q of Eq. 33) or the SNR-DOB."""
 
-    kind: Literal["none", "classical", "snr"] = Field(
+    kind: DobKind = Field(
         "none",
         description="classical: d_hat = Q (P_n^-1 y - u); snr: the simple noise-reduction DOB "
         "of the outlook (Ch. 6, Fig. 59), d_hat = Q_d (P_n^-1 y - u) and the controller gets "
         "y_hat = Q_n y + (1 - Q_n) P_n u (our reconstruction; estimators.snr_dob_ss)",
     )
     cutoff_rad_s: Positive = 1000.0
-
-
-class ControllerConfig(Strict):
-    """One controller: a preset (Table 12) with optional overrides of its law and gains."""
-
-    preset: PresetName
-    name: str | None = Field(None, description="label in runs.csv; default the preset name")
-    law: LawName | None = None
-    features: list[FeatureName] | None = None
-    gains: list[Positive] | None = Field(None, description="Gamma or K diagonal, per feature")
-    omega: list[Annotated[float, Field(ge=0, lt=1)]] | None = Field(
-        None, description="Omega_1 / Xi diagonal (Eq. 103): 0 <= omega < 1"
-    )
-    delay_samples: int = Field(1, ge=1, le=100_000, description="tau of Eq. (102) in samples")
-    sigma: Positive = Field(1.0e-4, description="sigma-modification leakage (1/s per unit gain)")
-    mu: Positive = Field(1.0e6, description="e-modification rate (s is tiny: e in metres)")
-    w_max: Positive = Field(1.0, description="projection bound on |W|")
-    epsilon: Positive = Field(0.1, description="projection tolerance")
-    initial_weights: list[float] | None = None
-    sign: Literal["atan", "exact"] | None = Field(None, description="default: the plant's")
-    k_atg: Positive | None = None
-    stribeck_velocity_m_per_s: Positive | None = Field(None, description="default: design model's")
-    shape_factor: Positive | None = None
-
-    @property
-    def label(self) -> str:
-        return self.name or self.preset
-
-    def law_features_gains(
-        self,
-    ) -> tuple[str, tuple[str, ...], tuple[float, ...], tuple[float, ...]]:
-        """Resolved ``(law, features, gains, omega)`` after overrides."""
-        law, feats, gains, omega = C.PRESETS[self.preset]
-        law = self.law or law
-        feats = tuple(self.features) if self.features is not None else feats
-        gains = tuple(self.gains) if self.gains is not None else gains
-        if self.omega is not None:
-            omega = tuple(self.omega)
-        elif omega is None:
-            omega = (0.0,) * len(feats)
-        return law, feats, gains, omega
-
-    @model_validator(mode="after")
-    def _shapes(self) -> ControllerConfig:
-        law, feats, gains, omega = self.law_features_gains()
-        if law != "none" and not feats:
-            raise ValueError(f"law {law!r} needs at least one feature")
-        if law != "none" and len(gains) != len(feats):
-            raise ValueError(f"gains: {len(gains)} values for {len(feats)} features {list(feats)}")
-        if law == "derivative_free" and len(omega) != len(feats):
-            raise ValueError(f"omega: {len(omega)} values for {len(feats)} features {list(feats)}")
-        if self.initial_weights is not None and len(self.initial_weights) != len(feats):
-            raise ValueError(
-                f"initial_weights: {len(self.initial_weights)} values for {len(feats)} features"
-            )
-        return self
 
 
 class SineReference(Strict):

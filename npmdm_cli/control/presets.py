@@ -23,37 +23,18 @@ Laws
 ``projection``
     ``W_dot = Proj(W, Gamma phi s)`` with the convex function
     ``f(W) = ((1 + eps) |W|^2 - W_max^2) / (eps W_max^2)`` (Lavretsky & Wise 2013, Ch. 11).
+``dead_zone``
+    ``W_dot = Gamma phi s`` only while ``|s| > e0`` (Narendra & Annaswamy 1989).
+
+Each law has its module in :mod:`npmdm_cli.control.laws` (schema, kernel step, references);
+the features are :mod:`npmdm_cli.control.features`.
 """
 
 from __future__ import annotations
 
-from npmdm_cli.engine import loop as K
+from npmdm_cli.control.features import FEATURES
 
-#: Feature names as written in configs, with the kernel's code and the equation.
-FEATURES: dict[str, int] = {
-    "x1": K.F_X1,  # Eq. (39): position (measured)
-    "x2": K.F_X2,  # Eq. (39): estimated velocity (Eq. 4)
-    "one": K.F_ONE,  # Eq. (39): constant
-    "beta4": K.F_BETA4,  # Eq. (46)
-    "beta5": K.F_BETA5,  # Eq. (47)
-    "x1_sq": K.F_X1SQ,  # Eq. (187)
-    "x2_sq": K.F_X2SQ,  # Eq. (187)
-    "x1_x2": K.F_X1X2,  # Eq. (187)
-    "u_n": K.F_UN,  # Eq. (77), (94): nominal control
-    "x_i": K.F_XI,  # Eq. (135): integral state, third entry of x~
-    "r": K.F_R,  # Eq. (184): Y~ = [r, r_dot, r_ddot]
-    "r_dot": K.F_RD,
-    "r_ddot": K.F_RDD,
-}
-
-LAWS: dict[str, int] = {
-    "none": K.LAW_NONE,
-    "integral": K.LAW_INTEGRAL,
-    "derivative_free": K.LAW_DERIVATIVE_FREE,
-    "sigma": K.LAW_SIGMA,
-    "e_mod": K.LAW_E_MOD,
-    "projection": K.LAW_PROJECTION,
-}
+__all__ = ["FEATURES", "PRESETS"]
 
 BETA_S = ("x1", "x2", "one", "beta4", "beta5")  # Eq. (39)
 X_TILDE = ("x1", "x2", "x_i")  # Eq. (135)
@@ -76,7 +57,7 @@ XI21 = (0.8,) * 3
 #: u_ad,2 (Sections 5.1.1, 5.2.2). Table 12 gives no Taylor gains; we reuse the new
 #: MRAC / DFMRAC gains for [x1, x2, 1] and the friction gains (1e2) for the three
 #: quadratic terms (a documented choice, not the thesis's). The robust baselines use the
-#: new MRAC's features and Gamma.
+#: new MRAC's features and Gamma, and so does the dead-zone MRAC.
 PRESETS: dict[str, tuple[str, tuple[str, ...], tuple[float, ...], tuple[float, ...] | None]] = {
     "pi_sfc": ("none", (), (), None),
     "old_mrac": ("integral", ("x1", "x2", "one"), GAMMA_OLD_1, None),
@@ -97,6 +78,7 @@ PRESETS: dict[str, tuple[str, tuple[str, ...], tuple[float, ...], tuple[float, .
     "sigma_mrac": ("sigma", BETA_S, GAMMA, None),
     "e_mrac": ("e_mod", BETA_S, GAMMA, None),
     "proj_mrac": ("projection", BETA_S, GAMMA, None),
+    "deadzone_mrac": ("dead_zone", BETA_S, GAMMA, None),
 }
 
 #: Display names as the thesis prints them in its tables.
@@ -115,4 +97,5 @@ DISPLAY_NAMES: dict[str, str] = {
     "sigma_mrac": "sigma-MRAC",
     "e_mrac": "e-MRAC",
     "proj_mrac": "projection MRAC",
+    "deadzone_mrac": "dead-zone MRAC",
 }

@@ -10,12 +10,15 @@ Per sample ``k`` (time ``t_k = k Ts``) it
    feed-forward);
 5. runs the adaptive slot ``u_ad = W^T phi`` with ``s = (x~ - x_m)^T P B~`` (Eq. 50, 62, 102);
 6. subtracts the DOB estimate (Eq. 32-34) and saturates: ``u = sat(u_n - u_ad - u_dob)``;
-7. updates the filters, ``x_I += Ts e`` (forward Euler, as Simulink's discrete integrator)
-   and the reference model ``x_m`` (exact ZOH discretisation of Eq. 41/66);
+7. updates ``W`` by the integral-type laws, the filters, ``x_I += Ts e`` (forward Euler, as
+   Simulink's discrete integrator) and the reference model ``x_m`` (exact ZOH
+   discretisation of Eq. 41/66);
 8. integrates the plant over ``[t_k, t_k + Ts]`` with ``u`` held (RK4 substeps).
 
-Everything is plain floats and arrays; no Python object enters the loop. Traces are kept
-only when the caller passes arrays with rows (``trace_every > 0``).
+The inputs are the NamedTuples and the record of :mod:`npmdm_cli.engine.inputs`; no Python
+object enters the loop. The laws' and features' steps are the ``@kernel_function``\\ s of
+:mod:`npmdm_cli.control`, compiled here. Every dispatch on a code (law, feature, DOB kind,
+sign mode) ends in ``STATUS_BAD_CODE``, never in a default branch.
 """
 
 from __future__ import annotations
@@ -23,102 +26,35 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
-from npmdm_cli.models.friction import sign_approx, stribeck_shape
-from npmdm_cli.models.plant import rk4_hold
+from npmdm_cli.control.kernel import compile_kernel_functions
 
-# ----- feature codes (phi entries); see controllers.FEATURES for names ----------------------
-F_X1, F_X2, F_ONE, F_BETA4, F_BETA5, F_X1SQ, F_X2SQ, F_X1X2, F_UN, F_XI, F_R, F_RD, F_RDD = range(
-    13
+compile_kernel_functions(njit(cache=True))
+
+from npmdm_cli.control import dob as D  # noqa: E402  (after the kernel functions compile)
+from npmdm_cli.control import features as F  # noqa: E402
+from npmdm_cli.control.laws import (  # noqa: E402
+    dead_zone,
+    derivative_free,
+    e_mod,
+    integral,
+    none,
+    projection,
+    sigma,
 )
-# ----- adaptive law codes ------------------------------------------------------------------
-LAW_NONE, LAW_INTEGRAL, LAW_DERIVATIVE_FREE, LAW_SIGMA, LAW_E_MOD, LAW_PROJECTION = range(6)
-# ----- run status codes --------------------------------------------------------------------
-STATUS_OK, STATUS_NONFINITE, STATUS_BOUND = 0, 1, 2
-# ----- trace columns -----------------------------------------------------------------------
-TRACE_COLUMNS = (
-    "t",
-    "r",
-    "y",
-    "x1",
-    "x2",
-    "v_hat",
-    "u",
-    "u_n",
-    "u_ad",
-    "u_dob",
-    "e",
-    "x_m1",
-    "x_m2",
-    "x_m3",
-    "x_i",
-    "s",
-    "r_dot",
-    "r_ddot",
+from npmdm_cli.engine.codes import (  # noqa: E402
+    N_TRACE,
+    STATUS_BAD_CODE,
+    STATUS_BOUND,
+    STATUS_NONFINITE,
+    STATUS_OK,
+    TRACE_COLUMNS,
 )
-N_TRACE = len(TRACE_COLUMNS)
+from npmdm_cli.models.friction import SIGN_ATAN, SIGN_EXACT  # noqa: E402
+from npmdm_cli.models.plant import P_SIGN, rk4_hold  # noqa: E402
 
-# Layout of the small float vector ``cp`` of controller scalars.
-C_KP, C_FF, C_FF_FILTER, C_DOB, C_Q, C_XBOUND, C_VS, C_DELTA, C_KATG, C_SIGN = range(10)
-C_LAW_SIGMA, C_LAW_MU, C_LAW_WMAX, C_LAW_EPS, C_E_TRUE, C_V_TRUE, C_UDELAY, C_YDELAY = range(10, 18)
-N_CTRL_PARAMS = 18
-
-
-@njit(cache=True, inline="always")
-def _feature(code, y, v, xi, un, r, rd, rdd, vs, delta, katg, sign_mode):
-    """One regressor entry ``phi_i`` (Eq. 39, 46-47, 77, 135, 184, 187)."""
-    if code == F_X1:
-        return y
-    if code == F_X2:
-        return v
-    if code == F_ONE:
-        return 1.0
-    if code == F_BETA4:
-        return (1.0 - stribeck_shape(v, vs, delta)) * sign_approx(v, sign_mode, katg)
-    if code == F_BETA5:
-        return stribeck_shape(v, vs, delta) * sign_approx(v, sign_mode, katg)
-    if code == F_X1SQ:
-        return y * y
-    if code == F_X2SQ:
-        return v * v
-    if code == F_X1X2:
-        return y * v
-    if code == F_UN:
-        return un
-    if code == F_XI:
-        return xi
-    if code == F_R:
-        return r
-    if code == F_RD:
-        return rd
-    return rdd
-
-
-@njit(cache=True)
-def _project(w, y, gamma, wmax, eps, out):
-    """Lavretsky & Wise projection ``Proj(W, Gamma y)`` with ``f = ((1+eps)|W|^2 - Wmax^2)/(eps Wmax^2)``.
-
-    Writes the projected update direction (already multiplied by Gamma) into ``out``.
-    """
-    n = w.shape[0]
-    ww = 0.0
-    for i in range(n):
-        ww += w[i] * w[i]
-    f = ((1.0 + eps) * ww - wmax * wmax) / (eps * wmax * wmax)
-    gy = 0.0  # grad_f^T Gamma y  (grad_f = 2 (1+eps) W / (eps Wmax^2))
-    gg = 0.0  # grad_f^T Gamma grad_f
-    scale = 2.0 * (1.0 + eps) / (eps * wmax * wmax)
-    for i in range(n):
-        gi = scale * w[i]
-        gy += gi * gamma[i] * y[i]
-        gg += gi * gamma[i] * gi
-    for i in range(n):
-        out[i] = gamma[i] * y[i]
-    if f > 0.0 and gy > 0.0 and gg > 0.0:
-        c = f * gy / gg
-        for i in range(n):
-            out[i] -= c * gamma[i] * scale * w[i]
+__all__ = ["N_TRACE", "TRACE_COLUMNS", "simulate"]
 
 
 @njit(cache=True)
@@ -141,51 +77,55 @@ def _dob_at_rest(a, b, c, d, y0, z):
 
 
 @njit(cache=True)
-def simulate(
-    pp,  # plant parameters (plant.P_*)
-    x0,  # initial plant state (2,)
-    u_lim,  # (u_min, u_max)
-    substeps,  # RK4 substeps per sample
-    ts,  # sample time [s]
-    r,
-    rd,
-    rdd,  # reference and its analytic derivatives (n,)
-    noise,  # additive sensor noise per sample [m] (n,)
-    cp,  # controller scalars (C_*)
-    k_tilde,  # (3,) Eq. (17)
-    kf_tilde,  # (3,) Eq. (31)
-    dv_a,
-    dv_b,
-    dv_c,
-    dv_d,  # differentiator for y: A (2,2), B (2,1), C (2,2), D (2,1)
-    dob_a,
-    dob_b,
-    dob_c,
-    dob_d,  # DOB: A (nz,nz), B (nz,2) inputs [y,u], C (no,nz), D (no,2); output 0 is u_dob,
-    # output 1 (SNR-DOB, no = 2) the measurement y_hat the controller gets instead of y
-    am_d,
-    bm_d,  # reference model, discrete: x_m+ = Ad x_m + Bd [r, rd, rdd]
-    pb,  # (3,) P B~
-    features,  # int (nf,)
-    law,  # int
-    gain,  # (nf,) Gamma diagonal or K diagonal
-    omega,  # (nf,) Omega_1 / Xi diagonal (derivative-free law)
-    delay,  # int, tau in samples (derivative-free law)
-    w0,  # (nf,) initial weights
-    e_out,  # (n,) error output [m]
-    trace_every,  # int, keep every k-th sample in the traces (0: none)
-    trace,  # (n_rec, N_TRACE)
-    w_trace,  # (n_rec, nf)
-    phi_trace,  # (n_rec, nf)
-):
-    """Simulate one run; returns ``(status, samples_done, w_final)``.
+def _codes_known(run, plant, law):
+    """False if a sign mode or a feature code has no kernel branch (probed once)."""
+    for mode in (run.sign, int(plant.pp[P_SIGN])):
+        if mode != SIGN_EXACT and mode != SIGN_ATAN:
+            return False
+    for i in range(law.features.shape[0]):
+        probe = F.value(law.features[i], 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0)
+        if math.isnan(probe):
+            return False
+    return True
 
-    The error stored in ``e_out`` is ``r - x1`` with the true ``x1`` when
-    ``cp[C_E_TRUE] == 1`` and with the measured ``y`` otherwise (Eq. 35-36 are then
-    computed by the caller over its window).
+
+@njit(cache=True)
+def simulate(inp, out, trace_every):
+    """Simulate one run (:class:`~npmdm_cli.engine.inputs.Inputs`) into ``out``.
+
+    Returns ``(status, samples_done, w_final)``. The error stored in ``out.e`` is
+    ``r - x1`` with the true ``x1`` when ``run.e_true`` and with the measured ``y``
+    otherwise (Eq. 35-36 are then computed by the caller over its window). Traces are kept
+    every ``trace_every``-th sample (0: none) while ``out.trace`` has rows.
     """
+    run, plant, sig, flt, nom, model, lw = inp
+    r, rd, rdd, noise = sig
+    dv_a, dv_b, dv_c, dv_d = flt.dv
+    dob_a, dob_b, dob_c, dob_d = flt.dob
+    k_tilde, kf_tilde = nom
+    am_d, bm_d, pb = model
+    features, gain, omega, w0 = lw
+    e_out, trace, w_trace, phi_trace = out
+    x0 = plant.x0
     n = r.shape[0]
     nf = features.shape[0]
+    w = w0.copy()
+    # DOB kind (Eq. 32-34; SNR: the controller gets y_hat); unknown codes end the run here
+    dob = run.dob
+    if dob == D.DOB_NONE:
+        use_dob = False
+        filter_y = False
+    elif dob == D.DOB_CLASSICAL:
+        use_dob = True
+        filter_y = False
+    elif dob == D.DOB_SNR and dob_c.shape[0] > 1:
+        use_dob = True
+        filter_y = True
+    else:
+        return STATUS_BAD_CODE, 0, w
+    if not _codes_known(run, plant, lw):
+        return STATUS_BAD_CODE, 0, w
+    law = run.law
     x = x0.copy()
     zv = np.zeros(2)
     zv[0] = x0[0]  # differentiator at rest on the initial position
@@ -198,31 +138,31 @@ def simulate(
     xm[0] = x0[0]
     xi = 0.0
     u_prev = 0.0
-    kp = cp[C_KP]
-    use_ff = cp[C_FF] > 0.5
-    ff_filter = cp[C_FF_FILTER] > 0.5
-    use_dob = cp[C_DOB] > 0.5  # 1: classical DOB, 2: SNR-DOB
-    filter_y = use_dob and dob_c.shape[0] > 1
     if use_dob and x0[0] != 0.0:  # at rest on x0 (else a 2.7e5 * x0 kick on the first sample)
         _dob_at_rest(dob_a, dob_b, dob_c, dob_d, x0[0], zd)
-    q = cp[C_Q]
-    xbound = cp[C_XBOUND]
-    vs = cp[C_VS]
-    delta = cp[C_DELTA]
-    katg = cp[C_KATG]
-    fsign = int(cp[C_SIGN])
-    e_true = cp[C_E_TRUE] > 0.5
-    v_true = cp[C_V_TRUE] > 0.5
-    lo = u_lim[0]
-    n_delay = int(cp[C_UDELAY])  # samples between the computed u and the actuator
+    ts = run.ts
+    substeps = run.substeps
+    kp = run.k_p
+    use_ff = run.feedforward
+    ff_filter = run.ff_filter
+    q = run.quantisation
+    xbound = run.x_bound
+    vs = run.v_s
+    delta = run.delta
+    katg = run.k_atg
+    fsign = run.sign
+    e_true = run.e_true
+    v_true = run.v_true
+    lo = plant.u_lim[0]
+    hi = plant.u_lim[1]
+    pp = plant.pp
+    n_delay = run.u_delay  # samples between the computed u and the actuator
     ubuf = np.zeros(max(n_delay, 1))
-    n_ydelay = int(cp[C_YDELAY])  # samples between the stage position and its reading
+    n_ydelay = run.y_delay  # samples between the stage position and its reading
     ybuf = np.full(max(n_ydelay, 1), x0[0])
-    hi = u_lim[1]
-    w = w0.copy()
     phi = np.zeros(nf)
-    step = np.zeros(nf)
-    nbuf = max(delay, 1)
+    scratch = np.zeros(nf)
+    nbuf = max(run.delay_samples, 1)
     hist = np.zeros((nbuf, nf))  # ring buffer of W(t - tau) for the derivative-free law
     for j in range(nbuf):
         hist[j] = w0
@@ -266,19 +206,16 @@ def simulate(
             un += kf_tilde[0] * rk + kf_tilde[1] * rdk + kf_tilde[2] * rddk
         else:
             un += kp * rk
-        # 5. adaptive control u_ad = W^T phi, s = e^T P B~
+        # 5. adaptive control u_ad = W^T phi, s = e^T P B~; the derivative-free law (Eq. 102)
+        #    updates W before u_ad is formed
         uad = 0.0
         s = 0.0
-        if law != LAW_NONE:
+        if law != none.CODE:
             s = (y - xm[0]) * pb[0] + (v - xm[1]) * pb[1] + (xi - xm[2]) * pb[2]
             for i in range(nf):
-                phi[i] = _feature(features[i], y, v, xi, un, rk, rdk, rddk, vs, delta, katg, fsign)
-            if law == LAW_DERIVATIVE_FREE:
-                # Eq. (102)-(104): W(t) = Omega1 W(t - tau) + K2 phi s
-                slot = k % nbuf
-                for i in range(nf):
-                    w[i] = omega[i] * hist[slot, i] + gain[i] * phi[i] * s
-                    hist[slot, i] = w[i]
+                phi[i] = F.value(features[i], y, v, xi, un, rk, rdk, rddk, vs, delta, katg, fsign)
+            if law == derivative_free.CODE:
+                derivative_free.step(w, phi, s, gain, omega, hist, k)
             for i in range(nf):
                 uad += w[i] * phi[i]
         # 6. DOB (Eq. 32-34) and saturation
@@ -322,23 +259,21 @@ def simulate(
                 w_trace[rec, i] = w[i]
                 phi_trace[rec, i] = phi[i]
             rec += 1
-        # 7. integral adaptive laws (Eq. 62, 86 and the robust baselines), forward Euler
-        if law == LAW_INTEGRAL:
-            for i in range(nf):
-                w[i] += ts * gain[i] * phi[i] * s
-        elif law == LAW_SIGMA or law == LAW_E_MOD:
-            # leakage taken implicitly: W+ = (W + Ts G phi s) / (1 + Ts G leak), stable for
-            # any Ts G leak (explicit Euler diverges once Ts G leak > 2)
-            leak = cp[C_LAW_SIGMA] if law == LAW_SIGMA else cp[C_LAW_MU] * abs(s)
-            for i in range(nf):
-                w[i] = (w[i] + ts * gain[i] * phi[i] * s) / (1.0 + ts * gain[i] * leak)
-        elif law == LAW_PROJECTION:
-            for i in range(nf):
-                phi[i] = phi[i] * s
-            _project(w, phi, gain, cp[C_LAW_WMAX], cp[C_LAW_EPS], step)
-            for i in range(nf):
-                w[i] += ts * step[i]
-        # controller states
+        # 7a. integral-type laws (Eq. 62, 86 and the robust variants), one branch per law
+        if law == integral.CODE:
+            integral.step(w, phi, s, gain, ts)
+        elif law == sigma.CODE:
+            sigma.step(w, phi, s, gain, ts, run.sigma)
+        elif law == e_mod.CODE:
+            e_mod.step(w, phi, s, gain, ts, run.mu)
+        elif law == projection.CODE:
+            projection.step(w, phi, s, gain, ts, run.w_max, run.epsilon, scratch)
+        elif law == dead_zone.CODE:
+            dead_zone.step(w, phi, s, gain, ts, run.e0)
+        elif law != none.CODE and law != derivative_free.CODE:
+            status = STATUS_BAD_CODE  # a law without a kernel branch
+            break
+        # 7b. controller states: differentiators, DOB, reference model, x_I
         z0 = zv[0]
         z1 = zv[1]
         zv[0] = dv_a[0, 0] * z0 + dv_a[0, 1] * z1 + dv_b[0, 0] * y
@@ -358,7 +293,7 @@ def simulate(
                 acc += dob_b[i, 0] * ym
                 acc += dob_b[i, 1] * u
                 zd[i] = acc
-        if law != LAW_NONE:
+        if law != none.CODE:
             m0 = xm[0]
             m1 = xm[1]
             m2 = xm[2]
@@ -373,7 +308,7 @@ def simulate(
                 )
         xi += ts * e_k
         u_prev = u
-        # 8. plant
+        # 8. plant (with the actuator delay), and the divergence checks
         if n_delay > 0:
             slot_u = k % n_delay
             u_act = ubuf[slot_u]  # computed n_delay samples ago
@@ -391,97 +326,3 @@ def simulate(
             break
         k += 1
     return status, k, w
-
-
-@njit(cache=True, parallel=True)
-def simulate_batch(
-    pp,
-    x0,
-    u_lim,
-    substeps,
-    ts,
-    r,
-    rd,
-    rdd,
-    noise,
-    n_steps,
-    cp,
-    k_tilde,
-    kf_tilde,
-    dv_a,
-    dv_b,
-    dv_c,
-    dv_d,
-    dob_a,
-    dob_b,
-    dob_c,
-    dob_d,
-    am_d,
-    bm_d,
-    pb,
-    features,
-    n_features,
-    law,
-    gain,
-    omega,
-    delay,
-    w0,
-    e_out,
-    w_out,
-):
-    """Run many simulations in parallel threads (``prange`` over runs).
-
-    Every argument of :func:`simulate` gets a leading run axis; signals are padded to the
-    longest run (``n_steps[j]`` samples of run ``j`` are used) and regressors to the largest
-    feature count (``n_features[j]``). No traces; the final weights go to ``w_out[j, :nf]``.
-    Returns ``(status, samples_done)`` arrays.
-    """
-    nrun = r.shape[0]
-    status = np.zeros(nrun, dtype=np.int64)
-    done = np.zeros(nrun, dtype=np.int64)
-    for j in prange(nrun):
-        m = n_steps[j]
-        nf = n_features[j]
-        empty = np.zeros((0, N_TRACE))
-        empty_w = np.zeros((0, nf))
-        st, kk, wf = simulate(
-            pp[j],
-            x0[j],
-            u_lim[j],
-            substeps[j],
-            ts[j],
-            r[j, :m],
-            rd[j, :m],
-            rdd[j, :m],
-            noise[j, :m],
-            cp[j],
-            k_tilde[j],
-            kf_tilde[j],
-            dv_a[j],
-            dv_b[j],
-            dv_c[j],
-            dv_d[j],
-            dob_a[j],
-            dob_b[j],
-            dob_c[j],
-            dob_d[j],
-            am_d[j],
-            bm_d[j],
-            pb[j],
-            features[j, :nf],
-            law[j],
-            gain[j, :nf],
-            omega[j, :nf],
-            delay[j],
-            w0[j, :nf],
-            e_out[j, :m],
-            0,
-            empty,
-            empty_w,
-            empty_w,
-        )
-        status[j] = st
-        done[j] = kk
-        for i in range(nf):
-            w_out[j, i] = wf[i]
-    return status, done

@@ -166,7 +166,7 @@ def _threads(
                     _record(r, _failed_row(r, _base_row(r), exc), records_dir, rows, on_done)
             by_shape: dict[tuple, list[tuple[Run, Any]]] = {}
             for r, inp in prepared:
-                by_shape.setdefault(inp.args["dob_a"].shape, []).append((r, inp))
+                by_shape.setdefault(inp.kernel.filters.dob.a.shape, []).append((r, inp))
             for items in by_shape.values():
                 t0 = time.perf_counter()
                 outs = run_batch([inp for _, inp in items])

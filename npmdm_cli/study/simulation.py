@@ -1,8 +1,10 @@
-"""From one resolved run (a scenario and one controller) to the kernel's arrays and back.
+"""From one resolved run (a scenario and one controller) to the kernel's inputs and back.
 
-:func:`prepare` turns the configuration into plain numeric arrays (the design, the
-discretised filters, the reference and the noise); :func:`run` calls the compiled kernel
-and returns the error signal, the final weights and, on request, the traces.
+:func:`prepare` packs the configuration into the kernel's typed inputs
+(:class:`npmdm_cli.engine.inputs.Inputs`): the per-run record, the plant, the signals, the
+discretised filters, the nominal loop, the reference model and the adaptive law, each built
+by one small function below. :func:`run` and :func:`run_batch` call the compiled kernel and
+return the error signal, the final weights and, on request, the traces.
 """
 
 from __future__ import annotations
@@ -14,17 +16,13 @@ from scipy.linalg import expm
 
 from npmdm_cli.config.schema import ControllerConfig, ExperimentConfig
 from npmdm_cli.control.design import Design, design_controller
-from npmdm_cli.control.presets import FEATURES, LAWS
-from npmdm_cli.engine import loop as K
+from npmdm_cli.control.dob import DOB_KINDS, dob_filter
+from npmdm_cli.control.features import FEATURES
+from npmdm_cli.control.laws import LAWS
+from npmdm_cli.engine import inputs as I
+from npmdm_cli.engine.codes import STATUS_OK, STATUS_REASONS, TRACE_COLUMNS
 from npmdm_cli.models import references as refs
-from npmdm_cli.models.estimators import (
-    classical_dob_ss,
-    differentiator_ss,
-    discretise,
-    discretise_snr_dob,
-    snr_dob_ss,
-    tau_from_cutoff_hz,
-)
+from npmdm_cli.models.estimators import differentiator_ss, discretise, tau_from_cutoff_hz
 from npmdm_cli.models.friction import sign_code, stribeck_force_array
 from npmdm_cli.models.parameters import PlantParameters
 from npmdm_cli.models.plant import (
@@ -40,11 +38,7 @@ from npmdm_cli.models.plant import (
     state_space,
 )
 
-STATUS_REASONS = {
-    K.STATUS_OK: "",
-    K.STATUS_NONFINITE: "diverged: non-finite state",
-    K.STATUS_BOUND: "diverged: |x1| beyond plant.position_bound_m",
-}
+__all__ = ["STATUS_REASONS", "KernelInputs", "RunOutput", "prepare", "run", "run_batch"]
 
 
 def make_design(cfg: ExperimentConfig) -> Design:
@@ -77,16 +71,126 @@ def reference_signals(cfg: ExperimentConfig, t: np.ndarray) -> tuple[np.ndarray,
 
 @dataclass
 class KernelInputs:
-    """Everything :func:`kernel.simulate` needs, as numpy arrays and scalars."""
+    """One prepared run: the kernel's inputs and what the caller needs to read its outputs."""
 
-    args: dict[str, object]
-    n_steps: int
-    n_features: int
-    substeps: int
+    kernel: I.Inputs
     design: Design
     true_plant: PlantParameters
     nominal: PlantParameters
     feature_names: tuple[str, ...] = ()
+
+    @property
+    def n_steps(self) -> int:
+        return int(self.kernel.run["n_steps"])
+
+    @property
+    def n_features(self) -> int:
+        return int(self.kernel.run["n_features"])
+
+    @property
+    def substeps(self) -> int:
+        return int(self.kernel.run["substeps"])
+
+
+def substeps_for(cfg: ExperimentConfig) -> int:
+    """RK4 substeps per sample: the config's, or the stability bound for ``auto``."""
+    if cfg.plant.substeps != "auto":
+        return int(cfg.plant.substeps)
+    return required_substeps(
+        cfg.plant.resolved(), sign_code(cfg.plant.sign), cfg.plant.k_atg, cfg.sample_time_s
+    )
+
+
+def signals(cfg: ExperimentConfig, noise_seed: int) -> I.Signals:
+    """Reference, its analytic derivatives and the sensor noise for every sample."""
+    ts = cfg.sample_time_s
+    n = int(round(cfg.duration_s / ts))
+    t = np.arange(n) * ts
+    r, rd, rdd = (np.ascontiguousarray(a, dtype=np.float64) for a in reference_signals(cfg, t))
+    std = cfg.sensor.noise_std_m
+    noise = np.random.default_rng(noise_seed).standard_normal(n) * std if std > 0 else np.zeros(n)
+    return I.Signals(r=r, rd=rd, rdd=rdd, noise=noise)
+
+
+def plant_inputs(cfg: ExperimentConfig) -> I.Plant:
+    """The true plant (Eq. 1-3) packed for the kernel, its initial state and saturation."""
+    p = cfg.plant
+    return I.Plant(
+        pp=pack(p.resolved(), sign_code(p.sign), p.k_atg, p.external_force_N),
+        x0=np.array(p.initial_state, dtype=np.float64),
+        u_lim=np.array(p.saturation, dtype=np.float64),
+    )
+
+
+def _filter(f: object) -> I.Filter:
+    return I.Filter(a=f.A, b=f.B, c=f.C, d=f.D)  # type: ignore[attr-defined]
+
+
+def filters(cfg: ExperimentConfig) -> I.Filters:
+    """The differentiator of Eq. (4) (shared by ``y`` and, optionally, ``r``) and the DOB."""
+    ts = cfg.sample_time_s
+    est = cfg.estimator
+    dv = discretise(differentiator_ss(tau_from_cutoff_hz(est.cutoff_hz)), ts, est.discretisation)
+    dob = dob_filter(cfg.dob.kind, cfg.design.resolved(), cfg.dob.cutoff_rad_s, ts)
+    return I.Filters(dv=_filter(dv), dob=_filter(dob))
+
+
+def reference_model(cfg: ExperimentConfig, design: Design) -> I.ReferenceModel:
+    """``x_m' = A_m x_m + B [r, r_dot, r_ddot]`` (Eq. 66 with FF, Eq. 41 without), discrete."""
+    ts = cfg.sample_time_s
+    if cfg.design.reference_model == "sampled":
+        am_d, bm_d = sampled_reference_model(design, cfg.design.resolved(), ts, cfg.feedforward)
+    else:
+        if cfg.feedforward:
+            b_in = design.B_mf.copy()
+            b_in[:, 0] += design.R_tilde
+        else:
+            b_in = np.zeros((3, 3))
+            b_in[:, 0] = design.B_m
+        am_d, bm_d = _zoh(design.A_m, b_in, ts)
+    return I.ReferenceModel(am_d=am_d, bm_d=bm_d, pb=design.PB.astype(np.float64))
+
+
+def law_inputs(ctrl: ControllerConfig) -> I.Law:
+    """The adaptive law's arrays: feature codes, gains, ``Omega_1`` and initial weights."""
+    _, feats, gains, omega = ctrl.law_features_gains()
+    w0 = ctrl.initial_weights if ctrl.initial_weights is not None else [0.0] * len(feats)
+    return I.Law(
+        features=np.array([FEATURES[f] for f in feats], dtype=np.int64),
+        gain=np.array(gains, dtype=np.float64),
+        omega=np.array(omega, dtype=np.float64),
+        w0=np.array(w0, dtype=np.float64),
+    )
+
+
+def run_record(
+    cfg: ExperimentConfig, ctrl: ControllerConfig, design: Design, n_steps: int
+) -> np.void:
+    """The per-run scalars and flags (:data:`~npmdm_cli.engine.inputs.RUN_DTYPE`)."""
+    law, feats, _, _ = ctrl.law_features_gains()
+    fr_nom = cfg.design.resolved().friction
+    return I.run_record(
+        ts=cfg.sample_time_s,
+        substeps=substeps_for(cfg),
+        n_steps=n_steps,
+        n_features=len(feats),
+        law=LAWS[law],
+        dob=DOB_KINDS[cfg.dob.kind],
+        sign=sign_code(ctrl.sign or cfg.plant.sign),
+        k_p=design.k_p,
+        feedforward=cfg.feedforward,
+        ff_filter=cfg.estimator.derivatives == "filter",
+        e_true=cfg.metrics.position == "true",
+        v_true=cfg.estimator.velocity == "true",
+        quantisation=cfg.sensor.quantisation_m,
+        x_bound=cfg.plant.position_bound_m,
+        v_s=ctrl.stribeck_velocity_m_per_s or fr_nom.stribeck_velocity_m_per_s,
+        delta=ctrl.shape_factor or fr_nom.shape_factor,
+        k_atg=ctrl.k_atg or cfg.plant.k_atg,
+        u_delay=cfg.plant.input_delay_samples,
+        y_delay=cfg.sensor.delay_samples,
+        **ctrl.kernel_params(),
+    )
 
 
 def prepare(
@@ -95,111 +199,26 @@ def prepare(
     noise_seed: int,
     design: Design | None = None,
 ) -> KernelInputs:
-    """Build the kernel's arguments for ``cfg`` with controller ``ctrl``."""
+    """The kernel's inputs for ``cfg`` with controller ``ctrl`` and the noise of ``noise_seed``."""
     design = design if design is not None else make_design(cfg)
-    ts = cfg.sample_time_s
-    n = int(round(cfg.duration_s / ts))
-    t = np.arange(n) * ts
-    r, rd, rdd = (np.ascontiguousarray(a, dtype=np.float64) for a in reference_signals(cfg, t))
-    rng = np.random.default_rng(noise_seed)
-    std = cfg.sensor.noise_std_m
-    noise = rng.standard_normal(n) * std if std > 0 else np.zeros(n)
-    plant = cfg.plant.resolved()
-    psign = sign_code(cfg.plant.sign)
-    substeps = (
-        required_substeps(plant, psign, cfg.plant.k_atg, ts)
-        if cfg.plant.substeps == "auto"
-        else int(cfg.plant.substeps)
-    )
-    # differentiator (Eq. 4), shared by y and (optionally) r
-    dv = discretise(
-        differentiator_ss(tau_from_cutoff_hz(cfg.estimator.cutoff_hz)),
-        ts,
-        cfg.estimator.discretisation,
-    )
-    nominal = cfg.design.resolved()
-    if cfg.dob.kind == "classical":
-        dob = discretise(classical_dob_ss(nominal, cfg.dob.cutoff_rad_s), ts, "bilinear")
-    elif cfg.dob.kind == "snr":  # 10 states, outputs [u_dob, y_hat]: y_hat feeds the controller
-        dob = discretise_snr_dob(snr_dob_ss(nominal, cfg.dob.cutoff_rad_s), ts)
-    else:
-        dob = discretise(
-            classical_dob_ss(nominal, 1000.0), ts, "bilinear"
-        )  # unused placeholder shapes
-    # reference model x_m' = A_m x_m + B [r, r_dot, r_ddot] (Eq. 66 with FF, Eq. 41 without)
-    if cfg.feedforward:
-        b_in = design.B_mf.copy()
-        b_in[:, 0] += design.R_tilde
-    else:
-        b_in = np.zeros((3, 3))
-        b_in[:, 0] = design.B_m
-    if cfg.design.reference_model == "sampled":
-        am_d, bm_d = sampled_reference_model(design, nominal, ts, cfg.feedforward)
-    else:
-        am_d, bm_d = _zoh(design.A_m, b_in, ts)
-    law, feats, gains, omega = ctrl.law_features_gains()
-    nf = len(feats)
-    fr_nom = nominal.friction
-    cp = np.zeros(K.N_CTRL_PARAMS)
-    cp[K.C_KP] = design.k_p
-    cp[K.C_FF] = 1.0 if cfg.feedforward else 0.0
-    cp[K.C_FF_FILTER] = 1.0 if cfg.estimator.derivatives == "filter" else 0.0
-    cp[K.C_DOB] = {"none": 0.0, "classical": 1.0, "snr": 2.0}[cfg.dob.kind]
-    cp[K.C_Q] = cfg.sensor.quantisation_m
-    cp[K.C_XBOUND] = cfg.plant.position_bound_m
-    cp[K.C_VS] = ctrl.stribeck_velocity_m_per_s or fr_nom.stribeck_velocity_m_per_s
-    cp[K.C_DELTA] = ctrl.shape_factor or fr_nom.shape_factor
-    cp[K.C_KATG] = ctrl.k_atg or cfg.plant.k_atg
-    cp[K.C_SIGN] = float(sign_code(ctrl.sign or cfg.plant.sign))
-    cp[K.C_LAW_SIGMA] = ctrl.sigma
-    cp[K.C_LAW_MU] = ctrl.mu
-    cp[K.C_LAW_WMAX] = ctrl.w_max
-    cp[K.C_LAW_EPS] = ctrl.epsilon
-    cp[K.C_E_TRUE] = 1.0 if cfg.metrics.position == "true" else 0.0
-    cp[K.C_V_TRUE] = 1.0 if cfg.estimator.velocity == "true" else 0.0
-    cp[K.C_UDELAY] = float(cfg.plant.input_delay_samples)
-    cp[K.C_YDELAY] = float(cfg.sensor.delay_samples)
-    w0 = np.array(ctrl.initial_weights if ctrl.initial_weights is not None else [0.0] * nf, float)
-    args = dict(
-        pp=pack(plant, psign, cfg.plant.k_atg, cfg.plant.external_force_N),
-        x0=np.array(cfg.plant.initial_state, dtype=np.float64),
-        u_lim=np.array(cfg.plant.saturation, dtype=np.float64),
-        substeps=substeps,
-        ts=ts,
-        r=r,
-        rd=rd,
-        rdd=rdd,
-        noise=noise,
-        cp=cp,
-        k_tilde=design.k_tilde.astype(np.float64),
-        kf_tilde=design.K_f_tilde.astype(np.float64),
-        dv_a=dv.A,
-        dv_b=dv.B,
-        dv_c=dv.C,
-        dv_d=dv.D,
-        dob_a=dob.A,
-        dob_b=dob.B,
-        dob_c=dob.C,
-        dob_d=dob.D,
-        am_d=am_d,
-        bm_d=bm_d,
-        pb=design.PB.astype(np.float64),
-        features=np.array([FEATURES[f] for f in feats], dtype=np.int64),
-        law=LAWS[law],
-        gain=np.array(gains, dtype=np.float64),
-        omega=np.array(omega, dtype=np.float64),
-        delay=int(ctrl.delay_samples),
-        w0=w0,
+    sig = signals(cfg, noise_seed)
+    kernel = I.Inputs(
+        run=run_record(cfg, ctrl, design, sig.r.shape[0]),
+        plant=plant_inputs(cfg),
+        signals=sig,
+        filters=filters(cfg),
+        nominal=I.Nominal(
+            k_tilde=design.k_tilde.astype(np.float64), kf_tilde=design.K_f_tilde.astype(np.float64)
+        ),
+        model=reference_model(cfg, design),
+        law=law_inputs(ctrl),
     )
     return KernelInputs(
-        args=args,
-        n_steps=n,
-        n_features=nf,
-        substeps=substeps,
+        kernel=kernel,
         design=design,
-        true_plant=plant,
-        nominal=nominal,
-        feature_names=tuple(feats),
+        true_plant=cfg.plant.resolved(),
+        nominal=cfg.design.resolved(),
+        feature_names=tuple(ctrl.law_features_gains()[1]),
     )
 
 
@@ -290,103 +309,71 @@ class RunOutput:
     traces: dict[str, np.ndarray] = field(default_factory=dict)
 
 
+def _traces(inputs: KernelInputs, out: I.Outputs, n_kept: int) -> dict[str, np.ndarray]:
+    """The kept rows of the trace arrays by name, plus the derived signals."""
+    traces = {name: out.trace[:n_kept, i] for i, name in enumerate(TRACE_COLUMNS)}
+    traces["W"] = out.w_trace[:n_kept]
+    traces["phi"] = out.phi_trace[:n_kept]
+    traces["u_ad_terms"] = traces["W"] * traces["phi"]  # Eq. (186)
+    traces["delta_ideal"] = ideal_matched_uncertainty(
+        traces["x1"],
+        traces["x2"],
+        traces["u_n"],
+        inputs.true_plant,
+        inputs.nominal,
+        inputs.kernel.plant.pp,
+    )
+    traces["features"] = np.array(inputs.feature_names, dtype=str)
+    return traces
+
+
 def run(inputs: KernelInputs, trace_every: int = 0) -> RunOutput:
     """Run the kernel once; ``trace_every > 0`` keeps every n-th sample of the signals."""
-    n, nf = inputs.n_steps, inputs.n_features
-    e = np.full(n, np.nan)
-    n_rec = (n + trace_every - 1) // trace_every if trace_every > 0 else 0
-    trace = np.zeros((n_rec, K.N_TRACE))
-    w_trace = np.zeros((n_rec, nf))
-    phi_trace = np.zeros((n_rec, nf))
-    status, done, w = K.simulate(
-        **inputs.args,
-        e_out=e,
-        trace_every=trace_every,
-        trace=trace,
-        w_trace=w_trace,
-        phi_trace=phi_trace,
-    )
+    from npmdm_cli.engine.loop import simulate
+
+    out = I.outputs(inputs.n_steps, inputs.n_features, trace_every)
+    status, done, w = simulate(inputs.kernel, out, trace_every)
     traces: dict[str, np.ndarray] = {}
     if trace_every > 0:
-        n_kept = (done + trace_every - 1) // trace_every
-        traces = {name: trace[:n_kept, i] for i, name in enumerate(K.TRACE_COLUMNS)}
-        traces["W"] = w_trace[:n_kept]
-        traces["phi"] = phi_trace[:n_kept]
-        traces["u_ad_terms"] = traces["W"] * traces["phi"]  # Eq. (186)
-        traces["delta_ideal"] = ideal_matched_uncertainty(
-            traces["x1"],
-            traces["x2"],
-            traces["u_n"],
-            inputs.true_plant,
-            inputs.nominal,
-            inputs.args["pp"],
-        )
-        traces["features"] = np.array(inputs.feature_names, dtype=str)
-    if status != K.STATUS_OK:
-        e[done:] = np.nan
+        traces = _traces(inputs, out, (done + trace_every - 1) // trace_every)
+    if status != STATUS_OK:
+        out.e[done:] = np.nan
     return RunOutput(
         status=int(status),
         reason=STATUS_REASONS[int(status)],
         samples_done=int(done),
-        e=e,
+        e=out.e,
         w_final=np.asarray(w),
         substeps=inputs.substeps,
         traces=traces,
     )
 
 
-def batch_args(inputs: list[KernelInputs]) -> dict[str, object]:
-    """Stack prepared runs into the arguments of :func:`kernel.simulate_batch`.
+def batch_args(inputs: list[KernelInputs]) -> tuple[I.Inputs, np.ndarray, np.ndarray]:
+    """``(batch, e_out, w_out)`` of :func:`~npmdm_cli.engine.batch.simulate_batch`.
 
-    Signals are padded to the longest run, regressors to the largest feature count; the
-    error output ``e_out`` (runs x samples) starts as NaN. All runs must share the filter
-    shapes (the DOB kind).
+    Signals are padded to the longest run, regressors to the largest feature count; all
+    runs must share the filter shapes (the DOB kind).
     """
-    n_max = max(i.n_steps for i in inputs)
-    nf_max = max(i.n_features for i in inputs)
-    nrun = len(inputs)
+    from npmdm_cli.engine.batch import stack
 
-    def stack(key: str, dtype: object = np.float64) -> np.ndarray:
-        return np.ascontiguousarray(np.stack([np.asarray(i.args[key], dtype) for i in inputs]))
-
-    def pad(key: str, width: int, dtype: object = np.float64) -> np.ndarray:
-        out = np.zeros((nrun, width), dtype)
-        for j, i in enumerate(inputs):
-            v = np.asarray(i.args[key], dtype)
-            out[j, : v.shape[0]] = v
-        return out
-
-    keys = ("pp", "x0", "u_lim", "cp", "k_tilde", "kf_tilde", "dv_a", "dv_b", "dv_c", "dv_d")
-    keys += ("dob_a", "dob_b", "dob_c", "dob_d", "am_d", "bm_d", "pb")
-    out: dict[str, object] = {k: stack(k) for k in keys}
-    for k in ("r", "rd", "rdd", "noise"):
-        out[k] = pad(k, n_max)
-    for k in ("gain", "omega", "w0"):
-        out[k] = pad(k, nf_max)
-    out["features"] = pad("features", nf_max, np.int64)
-    out["substeps"] = stack("substeps", np.int64)
-    out["ts"] = stack("ts")
-    out["law"] = stack("law", np.int64)
-    out["delay"] = stack("delay", np.int64)
-    out["n_steps"] = np.array([i.n_steps for i in inputs], dtype=np.int64)
-    out["n_features"] = np.array([i.n_features for i in inputs], dtype=np.int64)
-    out["e_out"] = np.full((nrun, n_max), np.nan)
-    out["w_out"] = np.zeros((nrun, nf_max))
-    return out
+    return stack([i.kernel for i in inputs])
 
 
 def run_batch(inputs: list[KernelInputs]) -> list[RunOutput]:
-    """Run prepared runs in parallel threads (:func:`kernel.simulate_batch`), no traces.
+    """Run prepared runs in parallel threads (``simulate_batch``), no traces.
 
     Gives the same error signals as :func:`run` on each input, bit for bit.
     """
-    args = batch_args(inputs)
-    status, done = K.simulate_batch(**args)
+    from npmdm_cli.engine.batch import simulate_batch
+
+    batch, e_out, w_out = batch_args(inputs)
+    status, done = simulate_batch(batch, e_out, w_out)
     outs = []
     for j, inp in enumerate(inputs):
-        e = args["e_out"][j, : inp.n_steps].copy()
+        e = e_out[j, : inp.n_steps].copy()
         st = int(status[j])
-        if st != K.STATUS_OK:
+        if st != STATUS_OK:
             e[int(done[j]) :] = np.nan
         outs.append(
             RunOutput(
@@ -394,7 +381,7 @@ def run_batch(inputs: list[KernelInputs]) -> list[RunOutput]:
                 reason=STATUS_REASONS[st],
                 samples_done=int(done[j]),
                 e=e,
-                w_final=args["w_out"][j, : inp.n_features].copy(),
+                w_final=w_out[j, : inp.n_features].copy(),
                 substeps=inp.substeps,
             )
         )

@@ -20,7 +20,11 @@ from typer.testing import CliRunner
 from npmdm_cli.bench import _truncate, batch_args, bench_config, load_baselines
 from npmdm_cli.cli import app
 from npmdm_cli.config.schema import ExperimentConfig
-from npmdm_cli.engine import loop as K
+from npmdm_cli.control import dob as D
+from npmdm_cli.control import features as F
+from npmdm_cli.control.laws import LAWS
+from npmdm_cli.engine import codes as K
+from npmdm_cli.engine.batch import simulate_batch
 from npmdm_cli.models import plant as P
 from npmdm_cli.study.simulation import prepare, run
 
@@ -34,10 +38,15 @@ def _kernel_table(out) -> np.ndarray:
 
 
 def test_python_loop_codes_match_the_kernel():
-    names = [n for n in dir(K) if n.startswith(("F_", "LAW_", "STATUS_", "C_"))]
-    names += ["N_TRACE"]
-    for n in names:
+    for n in [n for n in dir(K) if n.startswith("STATUS_") and n != "STATUS_REASONS"]:
         assert getattr(PL, n) == getattr(K, n), n
+    assert PL.N_TRACE == K.N_TRACE
+    for n in [n for n in dir(F) if n.startswith("F_")]:
+        assert getattr(PL, n) == getattr(F, n), n
+    for name, code in LAWS.items():
+        assert getattr(PL, f"LAW_{name.upper()}") == code, name
+    for name, code in D.DOB_KINDS.items():
+        assert getattr(PL, f"DOB_{name.upper()}") == code, name
     for n in [n for n in dir(P) if n.startswith("P_")]:
         assert getattr(PL, n) == getattr(P, n), n
 
@@ -70,7 +79,7 @@ def test_python_loop_agrees_on_robust_laws_and_options():
         sensor={"noise_std_m": 1e-9, "quantisation_m": 1e-10},
         estimator={"derivatives": "filter"},
         dob={"kind": "classical"},
-        controllers=["proj_mrac", "e_mrac", "taylor_dfmrac"],
+        controllers=["proj_mrac", "e_mrac", "taylor_dfmrac", "sigma_mrac", "deadzone_mrac"],
         reference={"kind": "sine", "amplitude_m": 1e-7, "frequency_hz": 0.5},
     )
     for ctrl in cfg.controllers:
@@ -141,14 +150,14 @@ def test_simulate_batch_matches_serial():
         _truncate(prepare(cfg, ctrls["dfmrac_un"], 2), 170),
         prepare(cfg, ctrls["new_mrac"], 3),
     ]
-    args = batch_args(inputs)
-    status, done = K.simulate_batch(**args)
+    batch, e_out, w_out = batch_args(inputs)
+    status, done = simulate_batch(batch, e_out, w_out)
     for j, inp in enumerate(inputs):
         out = run(inp)
         assert status[j] == out.status and done[j] == out.samples_done
-        np.testing.assert_array_equal(args["e_out"][j, : inp.n_steps], out.e)
-        np.testing.assert_array_equal(args["w_out"][j, : inp.n_features], out.w_final)
-    assert np.isnan(args["e_out"][1, 170:]).all()
+        np.testing.assert_array_equal(e_out[j, : inp.n_steps], out.e)
+        np.testing.assert_array_equal(w_out[j, : inp.n_features], out.w_final)
+    assert np.isnan(e_out[1, 170:]).all()
 
 
 def test_bench_json_fields():

@@ -1,0 +1,49 @@
+"""Dead-zone modification: the integral law, switched off while ``|s|`` is below ``e0``.
+
+``W_dot = Gamma phi s`` if ``|s| > e0``, else ``W_dot = 0``, with ``s = e^T P B~`` of
+Eq. (62)/(104) (Peterson & Narendra, "Bounded error adaptive control", IEEE TAC 27(6),
+1982; Narendra & Annaswamy, *Stable Adaptive Systems*, 1989, Ch. 8.4; Lavretsky & Wise,
+*Robust and Adaptive Control*, 2013, Ch. 11.2). Noise keeps ``s`` from ever being zero, and
+the integral law integrates the noise's correlation with ``phi`` for ever (the drift of
+Sections 3.1, 4.2); inside the zone the weights hold still, so a tracking error at the
+noise level cannot drive them.
+
+The zone is on ``|s|``, not on ``|e|``: ``s`` is the one scalar that drives every law of the
+thesis (Eq. 62, 86, 104), so one threshold with one unit bounds the update directly,
+whereas ``e = x~ - x_m`` mixes metres, m/s and m s and its norm is dominated by the noisy
+velocity estimate. Forward Euler, like Eq. (62): outside the zone the step is the integral
+law's, bit for bit.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field
+
+from npmdm_cli.control.kernel import kernel_function
+from npmdm_cli.control.laws.base import LawConfig, Positive
+
+NAME = "dead_zone"
+CODE = 6
+
+
+class Config(LawConfig):
+    """Dead-zone MRAC (preset ``deadzone_mrac``)."""
+
+    KERNEL_PARAMS = (("e0", "f8"),)
+
+    law: Literal["dead_zone"] = "dead_zone"
+    e0: Positive = Field(
+        2.0e-8,
+        description="dead-zone width on |s| = |e^T P B~| (s in the units of e, mostly m s); "
+        "no adaptation while |s| <= e0",
+    )
+
+
+@kernel_function
+def step(w, phi, s, gain, ts, e0):
+    """``W += Ts Gamma phi s`` when ``|s| > e0``; unchanged inside the zone."""
+    if abs(s) > e0:
+        for i in range(w.shape[0]):
+            w[i] += ts * gain[i] * phi[i] * s

@@ -1,0 +1,111 @@
+"""Many runs in parallel numba threads: :func:`simulate_batch` (``prange`` over runs)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from npmdm_cli.engine.codes import N_TRACE
+from npmdm_cli.engine.inputs import (
+    Filter,
+    Filters,
+    Inputs,
+    Law,
+    Nominal,
+    Outputs,
+    Plant,
+    ReferenceModel,
+    Signals,
+)
+from npmdm_cli.engine.loop import simulate
+
+
+@njit(cache=True, parallel=True)
+def simulate_batch(batch, e_out, w_out):
+    """Run every run of ``batch`` (:class:`Inputs` with a leading run axis) in parallel.
+
+    ``batch.run`` is an array of records; every array has the run axis first. Signals are
+    padded to the longest run (run ``j`` uses ``run[j].n_steps`` samples) and the law's
+    arrays to the largest feature count (``run[j].n_features``). No traces: the errors go
+    to ``e_out[j, :n_steps]`` and the final weights to ``w_out[j, :n_features]``.
+    Returns ``(status, samples_done)`` arrays.
+    """
+    # parfors take arrays, not tuples: unpack every field before the parallel loop
+    runs = batch.run
+    pp, x0, u_lim = batch.plant
+    r, rd, rdd, noise = batch.signals
+    dv_a, dv_b, dv_c, dv_d = batch.filters.dv
+    dob_a, dob_b, dob_c, dob_d = batch.filters.dob
+    k_tilde, kf_tilde = batch.nominal
+    am_d, bm_d, pb = batch.model
+    features, gain, omega, w0 = batch.law
+    nrun = runs.shape[0]
+    status = np.zeros(nrun, dtype=np.int64)
+    done = np.zeros(nrun, dtype=np.int64)
+    for j in prange(nrun):
+        m = runs[j].n_steps
+        nf = runs[j].n_features
+        inp = Inputs(
+            runs[j],
+            Plant(pp[j], x0[j], u_lim[j]),
+            Signals(r[j, :m], rd[j, :m], rdd[j, :m], noise[j, :m]),
+            Filters(
+                Filter(dv_a[j], dv_b[j], dv_c[j], dv_d[j]),
+                Filter(dob_a[j], dob_b[j], dob_c[j], dob_d[j]),
+            ),
+            Nominal(k_tilde[j], kf_tilde[j]),
+            ReferenceModel(am_d[j], bm_d[j], pb[j]),
+            Law(features[j, :nf], gain[j, :nf], omega[j, :nf], w0[j, :nf]),
+        )
+        empty_w = np.zeros((0, nf))
+        out = Outputs(e_out[j, :m], np.zeros((0, N_TRACE)), empty_w, empty_w)
+        st, kk, wf = simulate(inp, out, 0)
+        status[j] = st
+        done[j] = kk
+        for i in range(nf):
+            w_out[j, i] = wf[i]
+    return status, done
+
+
+def stack(inputs: list[Inputs]) -> tuple[Inputs, np.ndarray, np.ndarray]:
+    """Stack runs into :func:`simulate_batch`'s ``(batch, e_out, w_out)``.
+
+    Signals are zero-padded to the longest run, the law's arrays to the largest feature
+    count; ``e_out`` (runs x samples) starts as NaN. All runs must share the filter shapes
+    (the DOB kind).
+    """
+    n_max = max(int(i.run["n_steps"]) for i in inputs)
+    nf_max = max(int(i.run["n_features"]) for i in inputs)
+
+    def rows(get, dtype=np.float64) -> np.ndarray:
+        return np.ascontiguousarray(np.stack([np.asarray(get(i), dtype) for i in inputs]))
+
+    def padded(get, width: int, dtype=np.float64) -> np.ndarray:
+        out = np.zeros((len(inputs), width), dtype)
+        for j, i in enumerate(inputs):
+            v = np.asarray(get(i), dtype)
+            out[j, : v.shape[0]] = v
+        return out
+
+    def named(cls, get, pad: int | None = None, dtypes: dict[str, object] | None = None):
+        return cls(
+            *(
+                padded(lambda i, f=f: getattr(get(i), f), pad, (dtypes or {}).get(f, np.float64))
+                if pad is not None
+                else rows(lambda i, f=f: getattr(get(i), f))
+                for f in cls._fields
+            )
+        )
+
+    batch = Inputs(
+        run=np.array([i.run for i in inputs]),
+        plant=named(Plant, lambda i: i.plant),
+        signals=named(Signals, lambda i: i.signals, n_max),
+        filters=Filters(
+            dv=named(Filter, lambda i: i.filters.dv), dob=named(Filter, lambda i: i.filters.dob)
+        ),
+        nominal=named(Nominal, lambda i: i.nominal),
+        model=named(ReferenceModel, lambda i: i.model),
+        law=named(Law, lambda i: i.law, nf_max, {"features": np.int64}),
+    )
+    return batch, np.full((len(inputs), n_max), np.nan), np.zeros((len(inputs), nf_max))

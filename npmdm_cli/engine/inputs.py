@@ -1,0 +1,143 @@
+"""The kernel's inputs as named, typed structures (numba compiles NamedTuples and records).
+
+One run is an :class:`Inputs`: a per-run record of scalars and flags (:data:`RUN_DTYPE`)
+and NamedTuples of arrays for the plant, the signals, the filters, the nominal loop, the
+reference model and the adaptive law. :func:`npmdm_cli.engine.batch.simulate_batch` takes
+the same structures with a leading run axis (signals and regressors zero-padded; the
+record's ``n_steps`` and ``n_features`` say how much of each row is used).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from npmdm_cli.control.laws import LAW_PARAM_FIELDS
+
+#: Per-run scalars: fixed fields, then every law's own parameters (``KERNEL_PARAMS``).
+_RUN_FIELDS: tuple[tuple[str, str], ...] = (
+    ("ts", "f8"),  # controller sample time [s]
+    ("substeps", "i8"),  # RK4 substeps per sample
+    ("n_steps", "i8"),  # samples (the used length of the signals)
+    ("n_features", "i8"),  # regressor entries (the used length of the law's arrays)
+    ("law", "i8"),  # law code (control.laws.LAWS)
+    ("dob", "i8"),  # DOB code (control.dob.DOB_KINDS)
+    ("sign", "i8"),  # sign mode of the friction features (models.friction.SIGN_*)
+    ("k_p", "f8"),  # Eq. (24): the reference gain without feed-forward (Eq. 12)
+    ("feedforward", "?"),  # Eq. (31) if true, Eq. (12) if false
+    ("ff_filter", "?"),  # r_dot, r_ddot from the differentiator (else analytic)
+    ("e_true", "?"),  # e_out = r - x1 with the true x1 (else the measured y)
+    ("v_true", "?"),  # the controller gets the true x2 (else Eq. 4)
+    ("quantisation", "f8"),  # sensor resolution [m], 0 = none
+    ("x_bound", "f8"),  # |x1| beyond this ends the run (STATUS_BOUND)
+    ("v_s", "f8"),  # Stribeck velocity of the features beta4, beta5 (Eq. 46-47)
+    ("delta", "f8"),  # Stribeck shape factor of the features
+    ("k_atg", "f8"),  # atan sign steepness of the features
+    ("u_delay", "i8"),  # samples between the computed u and the actuator
+    ("y_delay", "i8"),  # samples between the stage position and its reading
+)
+RUN_DTYPE = np.dtype(list(_RUN_FIELDS + LAW_PARAM_FIELDS), align=True)
+
+
+class Plant(NamedTuple):
+    """The simulated plant, Eq. (1)-(3)."""
+
+    pp: np.ndarray  # (13,) parameters, layout models.plant.P_*
+    x0: np.ndarray  # (2,) initial state
+    u_lim: np.ndarray  # (2,) saturation (u_min, u_max)
+
+
+class Signals(NamedTuple):
+    """Per-sample inputs, each ``(n,)``."""
+
+    r: np.ndarray  # reference [m]
+    rd: np.ndarray  # analytic r_dot
+    rdd: np.ndarray  # analytic r_ddot
+    noise: np.ndarray  # additive sensor noise [m]
+
+
+class Filter(NamedTuple):
+    """A discrete state-space filter ``z+ = A z + B w``, ``y = C z + D w``."""
+
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    d: np.ndarray
+
+
+class Filters(NamedTuple):
+    """The differentiator of Eq. (4) (input ``y``; outputs ``[v, a]``) and the DOB.
+
+    The DOB's inputs are ``[y, u]``; output 0 is ``u_dob`` (Eq. 32-34), output 1 (SNR-DOB
+    only) the measurement ``y_hat`` the controller gets instead of ``y``.
+    """
+
+    dv: Filter
+    dob: Filter
+
+
+class Nominal(NamedTuple):
+    """The PI-SFC with feed-forward (Eq. 17, 31)."""
+
+    k_tilde: np.ndarray  # (3,) Eq. (17)
+    kf_tilde: np.ndarray  # (3,) Eq. (31)
+
+
+class ReferenceModel(NamedTuple):
+    """``x_m+ = Ad x_m + Bd [r, r_dot, r_ddot]`` (Eq. 41/66) and ``P B~`` of ``s`` (Eq. 62)."""
+
+    am_d: np.ndarray  # (3, 3)
+    bm_d: np.ndarray  # (3, 3)
+    pb: np.ndarray  # (3,)
+
+
+class Law(NamedTuple):
+    """The adaptive law's arrays, each ``(nf,)``; its code and scalars are in the record."""
+
+    features: np.ndarray  # int64 feature codes (control.features.FEATURES)
+    gain: np.ndarray  # Gamma or K diagonal
+    omega: np.ndarray  # Omega_1 / Xi diagonal (derivative-free law)
+    w0: np.ndarray  # initial weights
+
+
+class Inputs(NamedTuple):
+    """Everything one kernel call reads (a run axis in front for the batch)."""
+
+    run: np.void  # a record of RUN_DTYPE (an array of them for the batch)
+    plant: Plant
+    signals: Signals
+    filters: Filters
+    nominal: Nominal
+    model: ReferenceModel
+    law: Law
+
+
+class Outputs(NamedTuple):
+    """What the kernel writes: the error per sample and, optionally, traces."""
+
+    e: np.ndarray  # (n,) error r - x1 [m]
+    trace: np.ndarray  # (n_rec, N_TRACE), columns engine.codes.TRACE_COLUMNS
+    w_trace: np.ndarray  # (n_rec, nf)
+    phi_trace: np.ndarray  # (n_rec, nf)
+
+
+def run_record(**fields: float | int | bool) -> np.void:
+    """A zeroed :data:`RUN_DTYPE` record with ``fields`` set (unknown names are errors)."""
+    rec = np.zeros((), dtype=RUN_DTYPE)
+    for name, value in fields.items():
+        rec[name] = value
+    return rec[()]
+
+
+def outputs(n: int, nf: int, trace_every: int = 0) -> Outputs:
+    """Output arrays for ``n`` samples: ``e`` NaN, traces for every ``trace_every``-th."""
+    from npmdm_cli.engine.codes import N_TRACE
+
+    n_rec = (n + trace_every - 1) // trace_every if trace_every > 0 else 0
+    return Outputs(
+        e=np.full(n, np.nan),
+        trace=np.zeros((n_rec, N_TRACE)),
+        w_trace=np.zeros((n_rec, nf)),
+        phi_trace=np.zeros((n_rec, nf)),
+    )
