@@ -116,12 +116,12 @@ for p in presets:
     for _ in range(repeat):
         t0 = time.perf_counter(); run(inp); best = min(best, time.perf_counter() - t0)
     res[p] = best / inp.n_steps * 1e9
-a = inp.args
+pl, ts, sub = inp.kernel.plant, float(inp.kernel.run["ts"]), inp.substeps
 u = np.ascontiguousarray(o.traces["u"])
-simulate_open_loop(a["x0"], u, a["pp"], a["ts"], a["substeps"])
+simulate_open_loop(pl.x0, u, pl.pp, ts, sub)
 best = 1e9
 for _ in range(repeat):
-    t0 = time.perf_counter(); simulate_open_loop(a["x0"], u, a["pp"], a["ts"], a["substeps"])
+    t0 = time.perf_counter(); simulate_open_loop(pl.x0, u, pl.pp, ts, sub)
     best = min(best, time.perf_counter() - t0)
 res["plant_only"] = best / len(u) * 1e9
 np.savez(out, **es)

@@ -13,6 +13,12 @@ thesis (Eq. 62, 86, 104), so one threshold with one unit bounds the update direc
 whereas ``e = x~ - x_m`` mixes metres, m/s and m s and its norm is dominated by the noisy
 velocity estimate. Forward Euler, like Eq. (62): outside the zone the step is the integral
 law's, bit for bit.
+
+The default ``e0 = 8e-8`` is 6.4 standard deviations of ``s`` under the Section 4.2 noise
+(1 nm; ``std(s) = 1.25e-8`` measured with the new MRAC, 100 nm sine at 5 rad/s, seed 1), so
+noise alone leaves the zone about once in 1e10 samples. The price is the textbook one: an
+error whose ``|s|`` stays below ``e0`` is not adapted to (in that noisy 100 nm set-up the
+weights never leave 0).
 """
 
 from __future__ import annotations
@@ -35,7 +41,7 @@ class Config(LawConfig):
 
     law: Literal["dead_zone"] = "dead_zone"
     e0: Positive = Field(
-        2.0e-8,
+        8.0e-8,
         description="dead-zone width on |s| = |e^T P B~| (s in the units of e, mostly m s); "
         "no adaptation while |s| <= e0",
     )

@@ -33,7 +33,6 @@ from scipy.linalg import expm
 
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control import presets as C
-from npmdm_cli.engine import loop as K
 from npmdm_cli.models.plant import P_FORCE, state_space
 from npmdm_cli.study import simulation
 
@@ -50,7 +49,7 @@ def sampled_reference_model(inputs: simulation.KernelInputs) -> tuple[np.ndarray
     kernel's sampled control: the nominal plant discretised with ``u`` held (ZOH), the
     state feedback and feed-forward of Eq. (31) evaluated at ``t_k`` and ``x_I`` integrated by
     forward Euler, exactly as :func:`npmdm_cli.engine.loop.simulate` does it."""
-    ts = inputs.args["ts"]
+    ts = float(inputs.kernel.run["ts"])
     a, b, _, _ = state_space(inputs.nominal)
     blk = np.zeros((3, 3))
     blk[:2, :2] = a
@@ -58,7 +57,7 @@ def sampled_reference_model(inputs: simulation.KernelInputs) -> tuple[np.ndarray
     e = expm(blk * ts)
     phi, gam = e[:2, :2], e[:2, 2]
     k = inputs.design.k_tilde
-    ff = inputs.args["cp"][K.C_FF] > 0.5
+    ff = bool(inputs.kernel.run["feedforward"])
     kf = inputs.design.K_f_tilde if ff else np.array([inputs.design.k_p, 0.0, 0.0])
     am = np.zeros((3, 3))
     bm = np.zeros((3, 3))
@@ -73,7 +72,9 @@ def sampled_reference_model(inputs: simulation.KernelInputs) -> tuple[np.ndarray
 def run(cfg: ExperimentConfig, seed: int = 0, every: int = 1, sampled_model: bool = False):
     inputs = simulation.prepare(cfg, cfg.controllers[0], seed)
     if sampled_model:
-        inputs.args["am_d"], inputs.args["bm_d"] = sampled_reference_model(inputs)
+        am, bm = sampled_reference_model(inputs)
+        model = inputs.kernel.model._replace(am_d=am, bm_d=bm)
+        inputs.kernel = inputs.kernel._replace(model=model)
     return inputs, simulation.run(inputs, trace_every=every)
 
 
@@ -148,7 +149,7 @@ def w_true_eq39(inputs: simulation.KernelInputs, features: tuple[str, ...]) -> n
     m = n.mass_kg
     dc = t.stiffness_N_per_m - n.stiffness_N_per_m
     dd = t.damping_N_s_per_m - n.damping_N_s_per_m
-    force = inputs.args["pp"][P_FORCE]
+    force = inputs.kernel.plant.pp[P_FORCE]
     ws = {"x1": m / g * (-dc / m), "x2": m / g * (-dd / m), "one": force / g}
     return np.array([ws[f] for f in features])
 
@@ -159,7 +160,7 @@ def lyapunov(inputs, out, w_true: np.ndarray) -> np.ndarray:
     e = np.column_stack([tr["y"] - tr["x_m1"], tr["x2"] - tr["x_m2"], tr["x_i"] - tr["x_m3"]])
     w_err = w_true - tr["W"]
     p = inputs.design.P
-    gamma = inputs.args["gain"]
+    gamma = inputs.kernel.law.gain
     return np.einsum("ki,ij,kj->k", e, p, e) + np.sum(w_err**2 / gamma, axis=1)
 
 
@@ -258,7 +259,7 @@ def test_constant_feature_weight_stalls():
     w_true = w_true_eq39(inputs, features)
     w_end = out.traces["W"][-1]
     d = inputs.design
-    gamma_one = inputs.args["gain"][2]
+    gamma_one = inputs.kernel.law.gain[2]
     predicted = 1.0 / (1.0 + gamma_one * d.P[2, 2] / d.k_tilde[2] ** 2)
     assert (w_true[2] - w_end[2]) / w_true[2] == pytest.approx(predicted, rel=0.01)
     # still converging at 3 s with the constant feature present: 3.4e-3 and 1.7e-4 off W*
@@ -270,8 +271,8 @@ def test_package_reference_model_is_the_sampled_loop():
     cfg = linear_cfg(("x1", "x2"), (3e7, 1e6))
     inputs = simulation.prepare(cfg, cfg.controllers[0], 0)
     am, bm = sampled_reference_model(inputs)
-    np.testing.assert_allclose(inputs.args["am_d"], am, rtol=1e-12, atol=1e-15)
-    np.testing.assert_allclose(inputs.args["bm_d"], bm, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(inputs.kernel.model.am_d, am, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(inputs.kernel.model.bm_d, bm, rtol=1e-12, atol=1e-15)
 
 
 def test_continuous_reference_model_option_shows_the_half_sample_lag():
@@ -350,7 +351,7 @@ def test_dfmrac_omega_zero_is_k_phi_s():
     inputs, out = run(cfg)
     assert out.status == 0
     tr = out.traces
-    k = inputs.args["gain"]
+    k = inputs.kernel.law.gain
     np.testing.assert_array_equal(k, C.K2)
     assert np.abs(tr["s"]).max() > 0
     np.testing.assert_allclose(tr["W"], k * tr["phi"] * tr["s"][:, None], rtol=1e-12, atol=0)
@@ -372,7 +373,7 @@ def test_dfmrac_delayed_recursion():
     inputs, out = run(cfg)
     assert out.status == 0
     tr = out.traces
-    w, kps = tr["W"], inputs.args["gain"] * tr["phi"] * tr["s"][:, None]
+    w, kps = tr["W"], inputs.kernel.law.gain * tr["phi"] * tr["s"][:, None]
     np.testing.assert_allclose(w[n_delay:], omega * w[:-n_delay] + kps[n_delay:], rtol=1e-12)
     np.testing.assert_allclose(w[:n_delay], omega * np.array(W0_DF) + kps[:n_delay], rtol=1e-12)
     # the delay matters: the one-sample recursion does not hold
@@ -441,7 +442,7 @@ def test_integral_law_is_forward_euler(ctrl):
     assert out.status == 0
     tr = out.traces
     w, phi, s = tr["W"], tr["phi"], tr["s"]
-    step = TS * inputs.args["gain"] * phi[:-1] * s[:-1, None]
+    step = TS * inputs.kernel.law.gain * phi[:-1] * s[:-1, None]
     assert np.abs(step).max(axis=0).min() > 0
     # exact up to the rounding of W[k] + step (a few ulps of |W|)
     tol = 4 * EPS * np.abs(w).max(axis=0) + 1e-12 * np.abs(step)
@@ -456,12 +457,12 @@ def test_integral_law_is_forward_euler(ctrl):
 def test_leakage_laws_are_implicit_euler(law):
     """As documented in controllers.py: W[k+1] = (W[k] + Ts G phi s) / (1 + Ts G leak),
     leak = sigma or mu |s|."""
-    ctrl = {"preset": "new_mrac", "law": law, "sigma": 0.1, "mu": 1e6}
+    ctrl = {"preset": "new_mrac", "law": law, **({"sigma": 0.1} if law == "sigma" else {"mu": 1e6})}
     inputs, out = run(short_cfg(ctrl))
     assert out.status == 0
     tr = out.traces
     w, phi, s = tr["W"], tr["phi"], tr["s"]
-    g = inputs.args["gain"]
+    g = inputs.kernel.law.gain
     leak = 0.1 if law == "sigma" else 1e6 * np.abs(s[:-1, None])
     pred = (w[:-1] + TS * g * phi[:-1] * s[:-1, None]) / (1.0 + TS * g * leak)
     np.testing.assert_allclose(w[1:], pred, rtol=1e-12, atol=1e-300)

@@ -24,7 +24,7 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
 from npmdm_cli.config.schema import ExperimentConfig
-from npmdm_cli.engine import loop as K
+from npmdm_cli.engine import codes as K
 from npmdm_cli.models.parameters import TABLE1
 from npmdm_cli.study import simulation as S
 
@@ -87,7 +87,7 @@ def _discrete_loop(ki, ff, dob):
     a_v = np.array([[0.0, 1.0], [-1.0 / TAU_V**2, -2.0 / TAU_V]])  # 1/(tau s + 1)^2, z2 = z1'
     b_v = np.array([[0.0], [1.0 / TAU_V**2]])
     av_d, bv_d = _zoh(a_v, b_v, TS)
-    ad, bd, cd, dd = (ki.args[k] for k in ("dob_a", "dob_b", "dob_c", "dob_d"))
+    ad, bd, cd, dd = ki.kernel.filters.dob
     kt = ki.design.k_tilde
     kr = _ref_gain(ki.design, ff)
     nx = 8
@@ -116,7 +116,7 @@ def _discrete_loop(ki, ff, dob):
         nr[5:7] += np.outer(bd[:, 1], kr)
     mx[7] = ku
     nr[7] = kr
-    refs = np.column_stack([ki.args["r"], ki.args["rd"], ki.args["rdd"]])
+    refs = np.column_stack(ki.kernel.signals[:3])
     x = np.zeros(nx)
     n = refs.shape[0]
     x1 = np.empty(n)
@@ -147,12 +147,12 @@ def test_kernel_equals_exact_discrete_closed_loop(ff, dob):
     assert ki.substeps == 1  # friction-free Table 1: the linear part needs one RK4 step
     x1, u = _discrete_loop(ki, ff, dob)
     tr = out.traces
-    lo, hi = ki.args["u_lim"]
+    lo, hi = ki.kernel.plant.u_lim
     assert np.abs(tr["u"]).max() < 0.1 < min(-lo, hi)
     np.testing.assert_allclose(tr["x1"], x1, rtol=0, atol=1e-9 * np.abs(x1).max())
     np.testing.assert_allclose(tr["u"], u, rtol=0, atol=1e-9 * np.abs(u).max())
     # the error output is r - x1 (measured = true without noise)
-    np.testing.assert_allclose(out.e, ki.args["r"] - tr["x1"], rtol=0, atol=1e-18)
+    np.testing.assert_allclose(out.e, ki.kernel.signals.r - tr["x1"], rtol=0, atol=1e-18)
     assert np.abs(x1).max() == pytest.approx(AMP, rel=5e-3)  # it tracks the 0.1 mm sine
 
 
@@ -318,9 +318,9 @@ def test_nan_noise_sample_reports_nonfinite_status():
     e[100] = r - y is NaN (measured position), all later e are NaN."""
     cfg = _cfg(True, False)
     ki = S.prepare(cfg, cfg.controllers[0], noise_seed=0)
-    noise = ki.args["noise"].copy()
+    noise = ki.kernel.signals.noise.copy()
     noise[100] = np.nan
-    ki.args["noise"] = noise
+    ki.kernel = ki.kernel._replace(signals=ki.kernel.signals._replace(noise=noise))
     out = S.run(ki, trace_every=1)
     assert out.status == K.STATUS_NONFINITE
     assert out.reason == S.STATUS_REASONS[K.STATUS_NONFINITE]

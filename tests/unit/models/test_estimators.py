@@ -197,8 +197,7 @@ def _kernel_dob():
         reference={"kind": "constant"},
         dob={"kind": "classical", "cutoff_rad_s": 1000.0},
     )
-    a = S.prepare(cfg, cfg.controllers[0], noise_seed=0).args
-    return a["dob_a"], a["dob_b"], a["dob_c"], a["dob_d"]
+    return tuple(S.prepare(cfg, cfg.controllers[0], noise_seed=0).kernel.filters.dob)
 
 
 def _dob_refs():

@@ -25,7 +25,8 @@ from scipy import signal
 
 from npmdm_cli.config.loader import load_yaml
 from npmdm_cli.config.schema import ExperimentConfig
-from npmdm_cli.engine import loop as K
+from npmdm_cli.control.dob import DOB_KINDS, DOB_SNR
+from npmdm_cli.engine import codes as K
 from npmdm_cli.models.estimators import SNR_DOB_Y_STATES, discretise_snr_dob, snr_dob_ss
 from npmdm_cli.models.parameters import TABLE1, TABLE10
 from npmdm_cli.study import simulation as S
@@ -160,8 +161,7 @@ def _kernel_snr():
         duration_s=0.01, controllers=["pi_sfc"], reference={"kind": "constant"}, dob={"kind": "snr"}
     )
     inp = S.prepare(cfg, cfg.controllers[0], noise_seed=0)
-    a = inp.args
-    return inp, a["dob_a"], a["dob_b"], a["dob_c"], a["dob_d"]
+    return (inp, *inp.kernel.filters.dob)
 
 
 def test_kernel_gets_the_discrete_snr_dob():
@@ -171,7 +171,7 @@ def test_kernel_gets_the_discrete_snr_dob():
     u -> y_hat within 1 % of (1 - F) P_n (ZOH)."""
     inp, a, b, c, d = _kernel_snr()
     assert a.shape == (10, 10) and b.shape == (10, 2) and c.shape == (2, 10) and d.shape == (2, 2)
-    assert inp.args["cp"][K.C_DOB] == 2.0
+    assert inp.kernel.run["dob"] == DOB_SNR
     assert np.all(d[:, 1] == 0.0)
     assert np.abs(np.linalg.eigvals(a)).max() < 1.0
     dc = c @ np.linalg.solve(np.eye(10) - a, b) + d
@@ -294,6 +294,6 @@ def test_fig60_config_validates_and_runs():
     for r in runs:
         scen = r.scenario.model_copy(update={"duration_s": 0.2})
         inp = S.prepare(scen, r.ctrl, r.noise_seed)
-        assert inp.args["cp"][K.C_DOB] == {"classical": 1.0, "snr": 2.0}[scen.dob.kind]
+        assert inp.kernel.run["dob"] == DOB_KINDS[scen.dob.kind]
         out = S.run(inp)
         assert out.status == K.STATUS_OK and np.isfinite(out.e).all()

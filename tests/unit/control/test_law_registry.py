@@ -1,0 +1,179 @@
+"""Every registered law, feature and DOB kind has its kernel branch and its packing.
+
+Iterates the registries (``control.laws.MODULES``, ``control.features.FEATURES``,
+``control.dob.DOB_KINDS``): each runs a tiny simulation with status ok, each law parameter
+changes the result, and a code without a kernel branch ends in ``STATUS_BAD_CODE``.
+"""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from pydantic import ValidationError
+
+from npmdm_cli.config.schema import ExperimentConfig
+from npmdm_cli.control import dob as D
+from npmdm_cli.control.features import FEATURES
+from npmdm_cli.control.laws import LAW_PARAM_FIELDS, LAWS, MODULES
+from npmdm_cli.engine import codes as K
+from npmdm_cli.engine.inputs import RUN_DTYPE
+from npmdm_cli.study import simulation as S
+
+
+def _cfg(controller: dict | str, duration_s: float = 0.05, **extra) -> ExperimentConfig:
+    """The Section 4.2 set-up, short (friction, noise and every regressor exercised)."""
+    return ExperimentConfig(
+        duration_s=duration_s,
+        sensor={"noise_std_m": 1e-9},
+        controllers=[controller],
+        reference={"kind": "sine", "amplitude_m": 1e-7, "frequency_hz": 5 / (2 * math.pi)},
+        **extra,
+    )
+
+
+def _run(controller: dict | str, **extra) -> S.RunOutput:
+    cfg = _cfg(controller, **extra)
+    return S.run(S.prepare(cfg, cfg.controllers[0], 0), trace_every=1)
+
+
+#: A value of each law parameter that changes the result of ``_run`` (with the base keys).
+#: A law whose parameter is missing here fails ``test_every_law_parameter_is_listed``.
+ALTERED: dict[str, tuple[dict, object]] = {
+    "delay_samples": ({"omega": [0.8] * 5}, 3),  # with omega = 0, W(t - tau) drops out
+    "sigma": ({}, 1e3),
+    "mu": ({}, 1e12),
+    "w_max": ({}, 1e-9),
+    "epsilon": ({"w_max": 1e-9}, 0.9),
+    "e0": ({}, 1e-9),
+}
+
+
+def test_registry_codes_are_unique_and_the_record_has_every_law_field():
+    assert sorted(LAWS.values()) == list(range(len(LAWS)))
+    assert [m.CODE for m in MODULES] == list(LAWS.values())
+    names = [name for name, _ in LAW_PARAM_FIELDS]
+    assert len(names) == len(set(names)), "two laws share a parameter name"
+    assert set(names) <= set(RUN_DTYPE.names)
+    assert sorted(FEATURES.values()) == list(range(len(FEATURES)))
+    assert sorted(D.DOB_KINDS.values()) == list(range(len(D.DOB_KINDS)))
+
+
+@pytest.mark.parametrize("module", MODULES, ids=[m.NAME for m in MODULES])
+def test_every_law_has_a_kernel_branch(module):
+    """Status ok, and an adaptive law moves W (a missed branch would leave W at w0).
+
+    The law's parameters take their ``ALTERED`` values (the dead zone's default e0 keeps
+    the weights at 0 in this set-up, by design)."""
+    law = module.NAME
+    params = {}
+    for name, _ in module.Config.KERNEL_PARAMS:
+        params.update(ALTERED[name][0])
+        params[name] = ALTERED[name][1]
+    out = _run({"preset": "new_mrac", "law": law, **params})
+    assert out.status == K.STATUS_OK, out.reason
+    moved = np.abs(out.traces["W"][-1] - out.traces["W"][0]).max()
+    if law == "none":
+        assert moved == 0.0 and np.all(out.traces["u_ad"] == 0.0)
+    else:
+        assert moved > 0.0, law
+
+
+def test_every_law_parameter_is_listed():
+    assert {name for name, _ in LAW_PARAM_FIELDS} == set(ALTERED)
+
+
+@pytest.mark.parametrize(
+    "law,param", [(m.NAME, name) for m in MODULES for name, _ in m.Config.KERNEL_PARAMS]
+)
+def test_every_law_parameter_reaches_the_kernel(law, param):
+    """A missed packing line would leave the record's field at 0 or its default."""
+    base, value = ALTERED[param]
+    ctrl = {"preset": "new_mrac", "law": law, **base}
+    a = _run(ctrl)
+    b = _run({**ctrl, param: value})
+    assert a.status == b.status == K.STATUS_OK
+    assert not np.array_equal(a.traces["W"], b.traces["W"]), (law, param)
+
+
+@pytest.mark.parametrize("feature", list(FEATURES))
+def test_every_feature_has_a_kernel_branch(feature):
+    out = _run({"preset": "new_mrac", "features": [feature], "gains": [1.0]})
+    assert out.status == K.STATUS_OK, out.reason
+    assert np.isfinite(out.traces["phi"]).all()
+
+
+@pytest.mark.parametrize("kind", list(D.DOB_KINDS))
+def test_every_dob_kind_has_a_kernel_branch(kind):
+    out = _run("pi_sfc", dob={"kind": kind})
+    assert out.status == K.STATUS_OK, out.reason
+    assert (np.abs(out.traces["u_dob"]).max() > 0) == (kind != "none")
+    if kind == "snr":  # the controller gets y_hat, not y: u differs from the classical DOB's
+        classical = _run("pi_sfc", dob={"kind": "classical"})
+        assert not np.array_equal(out.traces["u"], classical.traces["u"])
+
+
+def _with_run_field(inputs: S.KernelInputs, **fields) -> S.KernelInputs:
+    run = np.array(inputs.kernel.run)
+    for k, v in fields.items():
+        run[k] = v
+    inputs.kernel = inputs.kernel._replace(run=run[()])
+    return inputs
+
+
+@pytest.mark.parametrize(
+    "field,value", [("law", 99), ("dob", 7), ("sign", 5)], ids=["law", "dob", "sign"]
+)
+def test_unknown_codes_end_in_bad_code(field, value):
+    cfg = _cfg("new_mrac")
+    out = S.run(_with_run_field(S.prepare(cfg, cfg.controllers[0], 0), **{field: value}))
+    assert out.status == K.STATUS_BAD_CODE
+    assert out.reason == K.STATUS_REASONS[K.STATUS_BAD_CODE] != ""
+
+
+def test_unknown_feature_code_ends_in_bad_code():
+    cfg = _cfg("new_mrac")
+    inputs = S.prepare(cfg, cfg.controllers[0], 0)
+    law = inputs.kernel.law
+    features = law.features.copy()
+    features[2] = len(FEATURES)  # one past the last feature
+    inputs.kernel = inputs.kernel._replace(law=law._replace(features=features))
+    out = S.run(inputs)
+    assert out.status == K.STATUS_BAD_CODE and out.samples_done == 0
+
+
+@pytest.mark.parametrize(
+    "controller,key",
+    [
+        ({"preset": "new_mrac", "sigma": 1e-3}, "sigma"),
+        ({"preset": "sigma_mrac", "mu": 1.0}, "mu"),
+        ({"preset": "new_mrac", "omega": [0.5] * 5}, "omega"),
+        ({"preset": "dfmrac", "law": "integral", "delay_samples": 2}, "delay_samples"),
+        ({"preset": "proj_mrac", "e0": 1e-8}, "e0"),
+        ({"preset": "deadzone_mrac", "w_max": 1.0}, "w_max"),
+    ],
+)
+def test_a_law_accepts_only_its_own_parameters(controller, key):
+    with pytest.raises(ValidationError, match="Extra inputs are not permitted") as info:
+        _cfg(controller)
+    assert key in str(info.value)
+
+
+def test_law_override_picks_the_member_of_the_given_law():
+    cfg = _cfg({"preset": "new_mrac", "law": "sigma", "sigma": 1e-3})
+    ctrl = cfg.controllers[0]
+    assert ctrl.law == "sigma" and ctrl.kernel_params() == {"sigma": 1e-3}
+    assert ctrl.law_features_gains()[1] == ("x1", "x2", "one", "beta4", "beta5")
+
+
+def test_config_does_not_load_the_kernel():
+    code = (
+        "import sys, npmdm_cli.config.schema, npmdm_cli.config.loader\n"
+        "bad = [m for m in sys.modules if m.startswith('npmdm_cli.engine.')"
+        " and m not in ('npmdm_cli.engine.codes',)]\n"
+        "assert not bad, bad"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)
