@@ -24,19 +24,14 @@ def _numba_cache_dir() -> None:
     """
     if "NUMBA_CACHE_DIR" in _os.environ:
         return
-    import hashlib
     from pathlib import Path
 
-    pkg = Path(__file__).resolve().parent
-    h = hashlib.sha256()
+    from npmdm_cli.fingerprint import source_hash
+
     # every file that holds or inlines jitted code: the models, the control laws, the engine
-    for path in sorted(
-        p for sub in ("models", "control", "engine") for p in (pkg / sub).rglob("*.py")
-    ):
-        h.update(path.read_bytes())
-    h.update((pkg / "bench.py").read_bytes())
+    digest = source_hash("models", "control", "engine", "bench.py", length=12)
     base = Path(_os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "npmdm"
-    target = base / f"numba-{h.hexdigest()[:12]}"
+    target = base / f"numba-{digest}"
     try:
         target.mkdir(parents=True, exist_ok=True)
     except OSError:

@@ -37,7 +37,7 @@ def load_config(path: Path, sets: list[str] | None) -> tuple[dict, dict, str]:
     raw, lines = load_yaml(path)
     for item in sets or []:
         key, value = parse_set_option(item)
-        apply_override(raw, key, value)
+        apply_override(raw, key, value, lines)  # a problem there names the --set argument
     name = raw.get("name") if isinstance(raw.get("name"), str) else Path(path).stem
     return raw, lines, name
 

@@ -13,41 +13,32 @@ position in the matrix.
 from __future__ import annotations
 
 import copy
+import functools
 import hashlib
 import itertools
 import json
 import math
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 from pydantic import ValidationError
 
 from npmdm_cli import __version__
-from npmdm_cli.config.loader import ConfigError, format_validation_error
+from npmdm_cli.config.errors import ConfigError, short_repr, where
+from npmdm_cli.config.messages import format_validation_error, valid_keys_from_model
+from npmdm_cli.config.overrides import PathError, set_path
 from npmdm_cli.config.schema import ControllerConfig, ExperimentConfig
+from npmdm_cli.fingerprint import source_hash
 
 #: A sweep larger than this is refused before anything is allocated.
 MAX_RUNS = 1_000_000
 
 
-def _code_fingerprint() -> str:
-    """Hash of the package's source files: a run key changes whenever the code does.
-
-    With the version alone, a development change (same version, new kernel) would silently
-    reuse stale records; with the source hash it never does.
-    """
-    h = hashlib.sha256()
-    pkg = Path(__file__).resolve().parents[1]
-    for path in sorted(pkg.rglob("*")):
-        if path.suffix in (".py", ".csv") and "__pycache__" not in path.parts:
-            h.update(path.relative_to(pkg).as_posix().encode())
-            h.update(path.read_bytes())
-    return h.hexdigest()[:16]
-
-
-CODE_FINGERPRINT = _code_fingerprint()
+#: Hash of the package's source (``.py`` and the published ``.csv``): a run key changes
+#: whenever the code does. With the version alone, a development change (same version,
+#: new kernel) would silently reuse stale records; with the source hash it never does.
+CODE_FINGERPRINT = source_hash(suffixes=(".py", ".csv"))
 
 
 @dataclass(frozen=True)
@@ -76,29 +67,6 @@ def noise_seed(scenario_hash: str, base_seed: int) -> int:
     """Seed for the run's noise: ``SeedSequence([hash, base_seed])`` reduced to 64 bits."""
     ss = np.random.SeedSequence([int(scenario_hash[:32], 16), base_seed])
     return int(ss.generate_state(2, dtype=np.uint32).view(np.uint64)[0])
-
-
-def set_dotted(data: dict, dotted: str, value: Any) -> None:
-    """Set ``data[a][b][c] = value`` for ``dotted = "a.b.c"``; list indices allowed."""
-    parts = dotted.split(".")
-    cur: Any = data
-    for i, part in enumerate(parts[:-1]):
-        if isinstance(cur, list) and part.isdigit():
-            cur = cur[int(part)]
-            continue
-        if not isinstance(cur, dict):
-            raise ConfigError([f"{dotted}: {'.'.join(parts[: i + 1])} is not a mapping"])
-        nxt = cur.get(part)
-        if nxt is None:
-            nxt = cur[part] = {}
-        cur = nxt
-    last = parts[-1]
-    if isinstance(cur, list) and last.isdigit():
-        cur[int(last)] = value
-    elif isinstance(cur, dict):
-        cur[last] = value
-    else:
-        raise ConfigError([f"{dotted}: {'.'.join(parts[:-1])} is not a mapping"])
 
 
 def validate(raw: dict, source: str, lines: dict | None = None) -> ExperimentConfig:
@@ -133,6 +101,82 @@ def matrix_size(cfg: ExperimentConfig) -> int:
     return n * len(cfg.controllers)
 
 
+@functools.cache
+def _valid_keys() -> dict[tuple, list[str]]:
+    return valid_keys_from_model(ExperimentConfig)
+
+
+def _apply_combo(
+    template: dict, combo: dict[str, Any], base: ExperimentConfig, source: str, lines: dict
+) -> tuple[dict, dict[tuple, Any]]:
+    """The scenario's raw mapping, and the file place of each swept key path."""
+    data = copy.deepcopy(template)
+    places: dict[tuple, Any] = {}
+    for key, value in combo.items():
+        kind = "product" if key in base.sweep.product else "zip"
+        line = lines.get(("sweep", kind, key))
+        try:
+            path = set_path(data, key, value)
+        except PathError as exc:
+            raise ConfigError([f"{where(source, line)}: sweep.{kind}.{key}: {exc}"]) from None
+        places[path] = line
+    return data, places
+
+
+def _scenario(data: dict, combo: dict, places: dict, source: str, lines: dict) -> ExperimentConfig:
+    """Validate one scenario; a problem names the sweep entry's line and the combination."""
+    try:
+        return ExperimentConfig.model_validate(data)
+    except ValidationError as exc:
+        located = {k: v for k, v in lines.items() if not any(k[: len(p)] == p for p in places)}
+        located.update({p: line for p, line in places.items() if line is not None})
+        problems = format_validation_error(exc, source, located, _valid_keys(), data=data)
+        combination = ", ".join(f"{k}={short_repr(v)}" for k, v in combo.items())
+        raise ConfigError([f"{p} (with sweep {combination})" for p in problems]) from None
+
+
+def _scenario_runs(scenario: ExperimentConfig, combo: dict, name: str) -> list[Run]:
+    """The runs of one scenario: one per controller, keyed by content."""
+    # defaults left out: a new config field (at its default) changes no seed or key
+    scen_dump = scenario.model_dump(
+        mode="json",
+        exclude_defaults=True,
+        exclude={"sweep", "controllers", "name", "description", "table", "traces"},
+    )
+    # Common random numbers: the noise depends only on what generates it (the sensor and
+    # the sample time), so scenarios that differ elsewhere (a DOB kind, an amplitude,
+    # k_atg) and every controller of a scenario are compared on the same noise.
+    noise_hash = content_hash(
+        {
+            "sensor": scenario.sensor.model_dump(mode="json", exclude_defaults=True),
+            "sample_time_s": scenario.sample_time_s,
+        }
+    )
+    seed = noise_seed(noise_hash, scenario.seed)
+    runs = []
+    for ctrl in scenario.controllers:
+        key = content_hash(
+            {
+                "version": __version__,
+                "code": CODE_FINGERPRINT,
+                "scenario": scen_dump,
+                "controller": ctrl.model_dump(mode="json", exclude_defaults=True),
+            }
+        )[:16]
+        runs.append(
+            Run(
+                key=key,
+                experiment=name,
+                controller=ctrl.label,
+                swept=dict(combo),
+                scenario=scenario,
+                ctrl=ctrl,
+                noise_seed=seed,
+            )
+        )
+    return runs
+
+
 def expand(
     raw: dict, source: str, lines: dict | None = None, experiment: str | None = None
 ) -> list[Run]:
@@ -141,9 +185,11 @@ def expand(
     Raises
     ------
     ConfigError
-        On an invalid config, an invalid swept value (named by its sweep key), or a
-        matrix larger than :data:`MAX_RUNS`.
+        On an invalid config, an invalid swept value or key path (named by its sweep
+        entry's line, with "did you mean" for an unknown key), a matrix larger than
+        :data:`MAX_RUNS`, or two cells of the matrix that are the same run.
     """
+    lines = lines or {}
     base = validate(raw, source, lines)
     size = matrix_size(base)
     if size > MAX_RUNS:
@@ -154,57 +200,24 @@ def expand(
         )
     name = experiment or base.name or "experiment"
     runs: list[Run] = []
+    seen: dict[str, dict] = {}
     template = {k: v for k, v in raw.items() if k != "sweep"}
     for combo in combinations(base):
-        data = copy.deepcopy(template)
-        for key, value in combo.items():
-            try:
-                set_dotted(data, key, value)
-            except ConfigError as exc:
-                kind = "product" if key in base.sweep.product else "zip"
-                line = (lines or {}).get(("sweep", kind, key))
-                where = f"{source}:{line}" if line is not None else source
-                raise ConfigError([f"{where}: sweep.{kind}.{p}" for p in exc.problems]) from None
-        try:
-            scenario = ExperimentConfig.model_validate(data)
-        except ValidationError as exc:
-            where = ", ".join(f"{k}={v!r}" for k, v in combo.items())
-            problems = format_validation_error(exc, source, {}, data=data)
-            raise ConfigError([f"{p} (with sweep {where})" for p in problems]) from None
-        # defaults left out: a new config field (at its default) changes no seed or key
-        scen_dump = scenario.model_dump(
-            mode="json",
-            exclude_defaults=True,
-            exclude={"sweep", "controllers", "name", "description", "table", "traces"},
-        )
-        # Common random numbers: the noise depends only on what generates it (the sensor and
-        # the sample time), so scenarios that differ elsewhere (a DOB kind, an amplitude,
-        # k_atg) and every controller of a scenario are compared on the same noise.
-        noise_hash = content_hash(
-            {
-                "sensor": scenario.sensor.model_dump(mode="json", exclude_defaults=True),
-                "sample_time_s": scenario.sample_time_s,
-            }
-        )
-        seed = noise_seed(noise_hash, scenario.seed)
-        for ctrl in scenario.controllers:
-            key = content_hash(
-                {
-                    "version": __version__,
-                    "code": CODE_FINGERPRINT,
-                    "scenario": scen_dump,
-                    "controller": ctrl.model_dump(mode="json", exclude_defaults=True),
-                }
-            )[:16]
-            runs.append(
-                Run(
-                    key=key,
-                    experiment=name,
-                    controller=ctrl.label,
-                    swept=dict(combo),
-                    scenario=scenario,
-                    ctrl=ctrl,
-                    noise_seed=seed,
-                )
-            )
+        data, places = _apply_combo(template, combo, base, source, lines)
+        scenario = _scenario(data, combo, places, source, lines)
+        for run in _scenario_runs(scenario, combo, name):
+            if run.key in seen:
+                raise ConfigError([_same_run(source, lines, run, seen[run.key])])
+            seen[run.key] = combo
+            runs.append(run)
     return runs
+
+
+def _same_run(source: str, lines: dict, run: Run, first: dict) -> str:
+    def show(combo: dict) -> str:
+        return ", ".join(f"{k}={short_repr(v)}" for k, v in combo.items()) or "no sweep"
+
+    return (
+        f"{where(source, lines.get(('sweep',)))}: sweep: {show(first)} and {show(run.swept)} "
+        f"are the same run of {run.controller!r} (a repeated value?)"
+    )

@@ -475,12 +475,17 @@ def test_every_key_and_item_has_a_line(tmp_path):
     assert set(paths(data)) == set(lines)
 
 
-def test_aliases_and_cycles_terminate(tmp_path):
-    data, lines = load_text(tmp_path, "a: &a {x: 1}\nb: *a\nc: &c [1, *c]\n")
+def test_aliases_are_described_once(tmp_path):
+    data, lines = load_text(tmp_path, "a: &a {x: 1}\nb: *a\n")
     assert data["b"] == {"x": 1}
-    assert data["c"][1] is data["c"]
     assert lines[("b",)] == 2
     assert lines[("a", "x")] == 1
+
+
+def test_a_cycle_through_an_alias_is_a_config_error(tmp_path):
+    # a self-containing list would recurse forever in validation and hashing
+    problems = problems_of(write(tmp_path, "a: 1\nc: &c [1, *c]\n"))
+    assert problems == [f"{tmp_path / 'cfg.yaml'}:2: an alias refers to a node that contains it"]
 
 
 # --------------------------------------------------------------------------------------

@@ -1,0 +1,125 @@
+"""The config error type and the pieces every config message is made of.
+
+A problem is one line, ``WHERE: KEY.PATH: message``, where ``WHERE`` is ``FILE:LINE``,
+``FILE`` or, for a value that came from the command line, ``--set KEY=VALUE``. Values
+are shown through :func:`short_repr`, which never builds the full ``repr()`` of a large
+or shared structure (a "billion laughs" document expands to 10^9 items).
+"""
+
+from __future__ import annotations
+
+import reprlib
+
+from npmdm_cli.config.limits import REPR_LIMIT
+
+__all__ = ["ROOT", "ConfigError", "clip", "format_path", "problem", "short_repr", "where"]
+
+ROOT = "<root>"
+#: Problems listed at most; the rest are counted in one last line.
+MAX_PROBLEMS = 20
+
+_REPR = reprlib.Repr()
+_REPR.maxlevel = 3
+_REPR.maxlist = _REPR.maxtuple = _REPR.maxdict = _REPR.maxset = 6
+_REPR.maxstring = _REPR.maxother = _REPR.maxlong = 4 * REPR_LIMIT  # then clipped
+
+
+class ConfigError(Exception):
+    """A user's configuration problem: never shown with a traceback.
+
+    Parameters
+    ----------
+    problems : list of str or str
+        One already formatted line per problem (typically
+        ``"FILE:LINE: KEY.PATH: message"``). A single string is accepted as a
+        one-problem list. Embedded newlines are folded into spaces so that every
+        problem stays on one line. Past 20 problems, the rest are counted in one
+        last line.
+
+    Attributes
+    ----------
+    problems : list of str
+        The formatted problem lines.
+
+    Examples
+    --------
+    >>> err = ConfigError(["a.yaml:3: x: unknown key", "a.yaml: y: required key missing"])
+    >>> print(err)
+    a.yaml:3: x: unknown key
+    a.yaml: y: required key missing
+    """
+
+    def __init__(self, problems: list[str] | str):
+        if isinstance(problems, str):
+            problems = [problems]
+        lines = [" ".join(str(p).splitlines()) for p in problems]
+        if len(lines) > MAX_PROBLEMS:
+            more = len(lines) - MAX_PROBLEMS + 1
+            lines = [*lines[: MAX_PROBLEMS - 1], f"... and {more} more problems"]
+        self.problems: list[str] = lines
+        super().__init__(self.problems)
+
+    def __str__(self) -> str:
+        return "\n".join(self.problems)
+
+
+def format_path(path: tuple) -> str:
+    """Format a key path tuple as a dotted key.
+
+    Parameters
+    ----------
+    path : tuple
+        Mapping keys and list indices, outermost first.
+
+    Returns
+    -------
+    str
+        The components joined with ``"."`` (list indices as plain numbers, the same
+        spelling ``--set`` accepts; a component longer than 60 characters is
+        truncated with ``...``), or ``"<root>"`` for the empty path.
+
+    Examples
+    --------
+    >>> format_path(("controllers", 0, "gains"))
+    'controllers.0.gains'
+    >>> format_path(())
+    '<root>'
+    """
+    if not path:
+        return ROOT
+    return ".".join(clip(str(part)) for part in path)
+
+
+def clip(text: str, limit: int = REPR_LIMIT) -> str:
+    """``text`` cut to ``limit`` characters, ending in ``...`` when cut."""
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def short_repr(value: object, limit: int = REPR_LIMIT) -> str:
+    """A bounded ``repr(value)``: at most ``limit`` characters, built in bounded time.
+
+    :mod:`reprlib` shows at most 6 items per container and 3 levels, so a shared or
+    huge structure costs no more than a small one.
+
+    Examples
+    --------
+    >>> short_repr([1.5, "a"])
+    "[1.5, 'a']"
+    >>> short_repr(list(range(10**6)))
+    '[0, 1, 2, 3, 4, 5, ...]'
+    """
+    return clip(_REPR.repr(value), limit)
+
+
+def where(source: str, line: int | str | None) -> str:
+    """``FILE:LINE``, ``FILE``, or the ``--set`` argument a value came from (a str)."""
+    if isinstance(line, str):
+        return line
+    return f"{source}:{line}" if line is not None else str(source)
+
+
+def problem(source: str, line: int | str | None, path: tuple | None, message: str) -> str:
+    """Format one problem line ``WHERE: [KEY.PATH: ]message`` (see :func:`where`)."""
+    if path is None:
+        return f"{where(source, line)}: {message}"
+    return f"{where(source, line)}: {format_path(path)}: {message}"

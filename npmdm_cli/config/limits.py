@@ -1,0 +1,107 @@
+"""The stated limits a config must respect: one place, cited by the README.
+
+Every limit here turns hostile or mistaken input into a one-line config error (exit 2)
+within a second, instead of a hang, a crash or a run that "succeeds" with nonsense. The
+shipped catalogue configs are far inside every limit (the largest is 2.6 KiB, 4 levels
+deep, no aliases; the longest run, ``weight_drift``, needs about 0.2 GiB).
+"""
+
+from __future__ import annotations
+
+import re
+
+#: Largest config file read, in bytes (checked before parsing).
+MAX_DOCUMENT_BYTES = 1024 * 1024
+#: Deepest nesting of mappings and lists (the root mapping is depth 1).
+MAX_DEPTH = 32
+#: Most ``*alias`` references in one document.
+MAX_ALIASES = 100
+#: Most nodes in the document with every alias expanded ("billion laughs" guard).
+MAX_EXPANDED_NODES = 100_000
+#: Most digits in an integer scalar (Python refuses ``int()`` beyond 4300).
+MAX_INT_DIGITS = 100
+#: Longest ``--set`` argument, in characters.
+MAX_SET_CHARS = 64 * 1024
+#: Longest name that becomes a file or folder name: NAME_MAX of Linux, macOS and Windows.
+NAME_MAX_BYTES = 255
+#: Characters shown of a value inside an error message.
+REPR_LIMIT = 60
+
+#: Memory one run may need (its signals and traces); a config past it is refused.
+RUN_MEMORY_BUDGET_BYTES = 2 * 1024**3
+#: Float64 arrays of one sample each that a run holds: t, r, r_dot, r_ddot, noise, e and
+#: two temporaries of the reference generator (study/simulation.py ``prepare`` and ``run``).
+ARRAYS_PER_SAMPLE = 8
+#: Trace columns kept per saved sample beside the 2 x n_features weight and feature
+#: columns; at least ``engine.loop.N_TRACE`` (a test holds them together).
+TRACE_COLUMNS = 18
+
+#: C0 control characters except TAB, LF and CR, and DEL: rejected anywhere, comments too.
+CONTROL_CHARACTERS = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f]")
+
+
+def control_character(text: str) -> tuple[int, int, str] | None:
+    """Find the first control character of ``text``.
+
+    Parameters
+    ----------
+    text : str
+        A config document or a ``--set`` argument.
+
+    Returns
+    -------
+    tuple of (int, int, str) or None
+        ``(line, column, "U+0007")`` (1-based) of the first character matched by
+        :data:`CONTROL_CHARACTERS`, or ``None`` when there is none.
+
+    Examples
+    --------
+    >>> control_character("a: 1\\nb: \\x1b[31m")
+    (2, 4, 'U+001B')
+    """
+    match = CONTROL_CHARACTERS.search(text)
+    if match is None:
+        return None
+    start = match.start()
+    line = text.count("\n", 0, start) + 1
+    column = start - (text.rfind("\n", 0, start) + 1) + 1
+    return line, column, f"U+{ord(match.group()):04X}"
+
+
+def run_memory_bytes(
+    duration_s: float, sample_time_s: float, n_features: int, trace_every: int
+) -> float:
+    """Memory one run needs: its per-sample arrays and, if kept, its traces.
+
+    Parameters
+    ----------
+    duration_s, sample_time_s : float
+        The run's length and the controller sample time, in seconds.
+    n_features : int
+        Regressor features of the controller (the weight and feature traces).
+    trace_every : int
+        Every n-th sample is kept in the traces.
+
+    Returns
+    -------
+    float
+        ``8 * (n * ARRAYS_PER_SAMPLE + ceil(n / every) * (TRACE_COLUMNS + 2 n_features))``
+        bytes with ``n = duration_s / sample_time_s`` samples (traces counted as if
+        saved: ``--save-traces`` is not known at validation).
+
+    Examples
+    --------
+    >>> round(run_memory_bytes(300.0, 1e-4, 6, 100) / 2**20)
+    190
+    """
+    n = duration_s / sample_time_s
+    kept = -(-n // trace_every)
+    return 8.0 * (n * ARRAYS_PER_SAMPLE + kept * (TRACE_COLUMNS + 2 * n_features))
+
+
+def name_problem(name: str) -> str | None:
+    """Why ``name`` cannot be a file name, or ``None``: too long in UTF-8 bytes."""
+    size = len(name.encode("utf-8", "surrogatepass"))
+    if size > NAME_MAX_BYTES:
+        return f"is {size} bytes long; a file name holds at most {NAME_MAX_BYTES}"
+    return None

@@ -1,0 +1,337 @@
+"""pydantic validation errors as one-line messages: ``WHERE: dotted.key: message``.
+
+Pydantic's locations carry union-member and validator tags (``controllers.0.dfmrac``,
+``amplitude.list[float]``); :func:`format_validation_error` removes them, finds the line
+of each key (or the ``--set`` argument that set it), suggests the closest valid key for
+an unknown one ("did you mean", :mod:`difflib`) and shows the offending input through
+the bounded :func:`~npmdm_cli.config.errors.short_repr`.
+"""
+
+import collections.abc
+import difflib
+import re
+import types
+import typing
+from typing import TYPE_CHECKING, Any
+
+from npmdm_cli.config.errors import problem, short_repr
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pydantic
+
+__all__ = ["format_validation_error", "line_for", "suggest", "valid_keys_from_model"]
+
+_MISSING = object()
+_GENERATED_LOC = re.compile(r"[\[\]()]")  # 'list[float]', 'function-after[...]', '[key]'
+_QUOTED = re.compile(r"'((?:[^'\\]|\\.)*)'")
+
+
+def _display_loc(loc: tuple, etype: str, lines: dict[tuple, int | str], data: object) -> tuple:
+    """Drop pydantic's union/validator tags from ``loc``, keeping the user's key path.
+
+    With ``data`` (the validated input) the loc is walked through the actual
+    containers: a component that is not a key/index of the current container is a
+    pydantic tag, except the final component of a ``missing`` error. Without
+    ``data``, components are tags when they look generated (``list[float]``), when
+    skipping them makes the next component a key known from ``lines``, or when they
+    would be a child of a scalar (``amplitude.float``).
+    """
+    out: list = []
+    node = data
+    for i, part in enumerate(loc):
+        last = i == len(loc) - 1
+        if data is not _MISSING:
+            if isinstance(node, dict) and part in node:
+                out.append(part)
+                node = node[part]
+            elif (
+                isinstance(node, list) and isinstance(part, int) and -len(node) <= part < len(node)
+            ):
+                out.append(part)
+                node = node[part]
+            elif last and etype == "missing" and isinstance(node, dict):
+                out.append(part)
+            continue
+        here = tuple(out)
+        if here + (part,) in lines:
+            out.append(part)
+        elif isinstance(part, str) and _GENERATED_LOC.search(part):
+            continue
+        elif not last and here + (loc[i + 1],) in lines:
+            continue
+        elif here in lines and etype != "missing" and not any(_extends(k, here) for k in lines):
+            continue  # ``here`` is a scalar in the file: ``part`` can only be a tag
+        else:
+            out.append(part)
+    return tuple(out)
+
+
+def _extends(path: tuple, prefix: tuple) -> bool:
+    return len(path) > len(prefix) and path[: len(prefix)] == prefix
+
+
+def line_for(loc: tuple, lines: dict[tuple, int | str]) -> int | str | None:
+    """Line (or ``--set`` argument) of the longest prefix of ``loc`` found in ``lines``."""
+    for end in range(len(loc), 0, -1):
+        line = lines.get(loc[:end])
+        if line is not None:
+            return line
+    return None
+
+
+def _lookup_valid_keys(parent: tuple, valid_keys: dict[tuple, list[str]] | None) -> list[str]:
+    """Valid keys at ``parent``; ``"*"`` in a ``valid_keys`` path matches any component."""
+    if not valid_keys:
+        return []
+    if parent in valid_keys:
+        return list(valid_keys[parent])
+    found: list[str] = []
+    for pattern, keys in valid_keys.items():
+        if len(pattern) == len(parent) and all(
+            p == "*" or p == q for p, q in zip(pattern, parent, strict=True)
+        ):
+            found.extend(k for k in keys if k not in found)
+    return found
+
+
+def suggest(word: object, candidates: list[str]) -> str | None:
+    """The candidate closest to ``word`` (:func:`difflib.get_close_matches`, cutoff 0.6)."""
+    if not isinstance(word, str) or not candidates:
+        return None
+    match = difflib.get_close_matches(word, candidates, n=1, cutoff=0.6)
+    return match[0] if match else None
+
+
+def _discriminator(ctx: dict) -> str | None:
+    quoted = _QUOTED.fullmatch(str(ctx.get("discriminator", "")))
+    return quoted.group(1) if quoted else None
+
+
+_KEY_PREFIX = re.compile(r"^([A-Za-z_][A-Za-z0-9_.]*): (.+)$", re.DOTALL)
+
+
+def _relocate(loc: tuple, message: str, value: object) -> tuple[tuple, str] | None:
+    """Move a model validator's ``"KEY: message"`` error from the model to ``KEY``."""
+    match = _KEY_PREFIX.match(message)
+    if match is None or not isinstance(value, dict):
+        return None
+    node: object = value
+    path: list = []
+    for part in match.group(1).split("."):
+        if isinstance(node, dict) and part in node:
+            node = node[part]
+            path.append(part)
+        elif isinstance(node, list) and part.isdigit() and int(part) < len(node):
+            node = node[int(part)]
+            path.append(int(part))
+        else:
+            return None
+    return loc + tuple(path), f"{match.group(2)} (got {short_repr(node)})"
+
+
+def _humanize(
+    error: dict,
+    loc: tuple,
+    valid_keys: dict[tuple, list[str]] | None,
+    missing_keys: dict[tuple, list[str]],
+) -> tuple[tuple, str]:
+    """Return ``(loc, message)`` for one pydantic error dict."""
+    etype = error["type"]
+    ctx = error.get("ctx") or {}
+    value = error.get("input", _MISSING)
+    got = f" (got {short_repr(value)})" if value is not _MISSING else ""
+
+    if etype == "extra_forbidden":
+        parent = loc[:-1]
+        candidates = _lookup_valid_keys(parent, valid_keys)
+        candidates += [k for k in missing_keys.get(parent, []) if k not in candidates]
+        guess = suggest(loc[-1] if loc else None, candidates)
+        if guess is not None:
+            return loc, f"unknown key (did you mean {guess!r}?)"
+        if candidates:
+            shown = ", ".join(sorted(candidates)[:15]) + (", ..." if len(candidates) > 15 else "")
+            return loc, f"unknown key (valid keys: {shown})"
+        return loc, "unknown key"
+    if etype == "missing":
+        index = error["loc"][-1] if error["loc"] else None
+        if isinstance(index, int) and isinstance(value, (list, tuple)):
+            return loc, f"too few values: item {index} is missing{got}"
+        return loc, "required key missing"
+    if etype == "union_tag_not_found" and (key := _discriminator(ctx)):
+        return loc + (key,), "required key missing"
+    if etype == "union_tag_invalid" and (key := _discriminator(ctx)):
+        tag = ctx.get("tag")
+        expected = _QUOTED.findall(str(ctx.get("expected_tags", "")))
+        message = f"unknown value {tag!r} (expected one of: {', '.join(map(repr, expected))})"
+        guess = suggest(tag, expected)
+        if guess is not None:
+            message = f"unknown value {tag!r} (did you mean {guess!r}?)"
+        return loc + (key,), message
+    if etype in {"model_type", "dataclass_type", "model_attributes_type"}:
+        return loc, f"expected a mapping of keys{got}"
+
+    message = str(error.get("msg", etype))
+    for noise in ("Value error, ", "Assertion failed, "):
+        if message.startswith(noise):
+            message = message[len(noise) :]
+    if etype == "value_error":
+        moved = _relocate(loc, message, value)
+        if moved is not None:
+            return moved
+    if etype == "literal_error" and isinstance(value, str):
+        guess = suggest(value, _QUOTED.findall(str(ctx.get("expected", ""))))
+        if guess is not None and guess != value:
+            return loc, f"{message}{got}; did you mean {guess!r}?"
+    return loc, f"{message}{got}"
+
+
+def format_validation_error(
+    err: "pydantic.ValidationError",
+    source: str,
+    lines: dict[tuple, int | str],
+    valid_keys: dict[tuple, list[str]] | None = None,
+    *,
+    data: object = _MISSING,
+) -> list[str]:
+    """Format a pydantic validation error as one ``SOURCE:LINE: dotted.loc: message`` line per error.
+
+    Parameters
+    ----------
+    err : pydantic.ValidationError
+        The error raised by ``Model.model_validate(data)``.
+    source : str
+        Name of the configuration (usually the file path) to start each line with.
+    lines : dict of tuple to int or str
+        Key-path line numbers from :func:`~npmdm_cli.config.yaml.load_yaml`, or the
+        ``--set KEY=VALUE`` text for a key set on the command line
+        (:func:`~npmdm_cli.config.overrides.apply_override`). The place of an error is
+        that of the longest prefix of its location found here; ``":LINE"`` is omitted
+        when no prefix is known (e.g. a required top-level key).
+    valid_keys : dict of tuple to list of str, optional
+        Valid keys per parent key path, used to suggest the closest valid key for an
+        unknown one (:func:`difflib.get_close_matches`). ``"*"`` in a path matches any
+        list index or mapping key; :func:`valid_keys_from_model` builds this mapping
+        from a model. Required keys reported missing in the same mapping are always
+        candidates too.
+    data : object, optional
+        The input that was validated. When given, pydantic's union-member and
+        validator tags in locations (``controllers.0.dfmrac.gains``,
+        ``amplitude.list[float]``) are removed exactly by walking the data; without
+        it, a heuristic based on ``lines`` is used.
+
+    Returns
+    -------
+    list of str
+        One line per distinct error, ordered by line number (errors without a line
+        last). Messages are: ``unknown key`` (with a suggestion when possible),
+        ``required key missing``, or pydantic's message followed by the offending
+        input, ``(got <repr truncated to 60 chars>)``; model names and documentation
+        URLs are dropped.
+
+    Examples
+    --------
+    >>> from pydantic import BaseModel, ConfigDict, ValidationError
+    >>> class Ref(BaseModel):
+    ...     model_config = ConfigDict(extra="forbid")
+    ...     amplitude_m: float
+    >>> try:
+    ...     Ref.model_validate({"amplitud_m": 1.0})
+    ... except ValidationError as exc:
+    ...     print("\\n".join(format_validation_error(exc, "c.yaml", {("amplitud_m",): 2})))
+    c.yaml:2: amplitud_m: unknown key (did you mean 'amplitude_m'?)
+    c.yaml: amplitude_m: required key missing
+    """
+    errors = err.errors(include_url=False)
+    located = [
+        (error, _display_loc(tuple(error["loc"]), error["type"], lines, data)) for error in errors
+    ]
+    missing_keys: dict[tuple, list[str]] = {}
+    for error, loc in located:
+        if error["type"] == "missing" and loc and isinstance(loc[-1], str):
+            missing_keys.setdefault(loc[:-1], []).append(loc[-1])
+
+    result: list[tuple[tuple[int, float], str]] = []
+    seen: set[str] = set()
+    for error, loc in located:
+        loc, message = _humanize(error, loc, valid_keys, missing_keys)
+        line = line_for(loc, lines)
+        text = problem(source, line, loc, message)
+        if text not in seen:
+            seen.add(text)
+            result.append((_order(line), text))
+    result.sort(key=lambda item: item[0])
+    return [text for _, text in result]
+
+
+def valid_keys_from_model(model: type) -> dict[tuple, list[str]]:
+    """Collect the valid keys of a pydantic model and its nested models.
+
+    Parameters
+    ----------
+    model : type
+        A :class:`pydantic.BaseModel` subclass.
+
+    Returns
+    -------
+    dict of tuple to list of str
+        Valid keys (field aliases when set, else names) per parent path, with ``"*"``
+        standing for any list index or mapping key; suitable as ``valid_keys`` for
+        :func:`format_validation_error`. Members of a union at the same path have
+        their keys merged.
+
+    Examples
+    --------
+    >>> from pydantic import BaseModel
+    >>> class Gains(BaseModel):
+    ...     kp: float
+    >>> class Ctrl(BaseModel):
+    ...     name: str
+    ...     gains: Gains
+    >>> class Cfg(BaseModel):
+    ...     controllers: list[Ctrl]
+    >>> valid_keys_from_model(Cfg)
+    {(): ['controllers'], ('controllers', '*'): ['name', 'gains'], ('controllers', '*', 'gains'): ['kp']}
+    """
+    import pydantic
+
+    result: dict[tuple, list[str]] = {}
+    sequences = (list, tuple, set, frozenset, collections.abc.Sequence, collections.abc.Set)
+    mappings = (dict, collections.abc.Mapping)
+
+    def visit(annotation: Any, path: tuple, active: frozenset) -> None:
+        origin = typing.get_origin(annotation)
+        args = typing.get_args(annotation)
+        if origin is typing.Annotated:
+            visit(args[0], path, active)
+        elif origin is typing.Union or origin is types.UnionType:
+            for arg in args:
+                visit(arg, path, active)
+        elif origin in mappings:
+            if len(args) == 2:
+                visit(args[1], path + ("*",), active)
+        elif origin in sequences:
+            for arg in args:
+                if arg is not Ellipsis:
+                    visit(arg, path + ("*",), active)
+        elif isinstance(annotation, type) and issubclass(annotation, pydantic.BaseModel):
+            if annotation in active:
+                return
+            keys = result.setdefault(path, [])
+            for name, info in annotation.model_fields.items():
+                alias = (
+                    info.validation_alias if isinstance(info.validation_alias, str) else info.alias
+                )
+                key = alias or name
+                if key not in keys:
+                    keys.append(key)
+                visit(info.annotation, path + (key,), active | {annotation})
+
+    visit(model, (), frozenset())
+    return result
+
+
+def _order(line: int | str | None) -> tuple[int, float]:
+    """File lines first (by number), then ``--set`` arguments, then unlocated problems."""
+    if isinstance(line, int):
+        return (0, line)
+    return (1, 0.0) if isinstance(line, str) else (2, 0.0)

@@ -1,0 +1,276 @@
+"""``--set KEY=VALUE`` overrides and the one dotted-path setter of the project.
+
+:func:`set_path` is the only code that writes a value at a dotted key path: ``--set``
+(:func:`apply_override`) and the sweep expansion (:func:`npmdm_cli.study.matrix.expand`)
+both call it, so a key means the same on the command line and in ``sweep:``.
+
+Path rules: a component indexes a list when the container is a list (``0``, or ``-1``
+for the last item); otherwise it is a mapping key (an existing integer key is used when
+the file has one, e.g. ``5:``). Missing intermediate mappings are created, and so are
+intermediate keys whose value is ``null``. Under ``sweep.product`` and ``sweep.zip`` the
+rest of the path is one key (their keys are dotted paths themselves). A controller given
+by name (``controllers: [pi_sfc, dfmrac]``) is the shorthand of ``{preset: NAME}``: a
+path that descends into it (``controllers.1.gains``) expands it first, as the schema does.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+from yaml.nodes import MappingNode, SequenceNode
+
+from npmdm_cli.config import limits
+from npmdm_cli.config.errors import ConfigError, clip, format_path, short_repr
+from npmdm_cli.config.yaml import compose_and_construct
+
+__all__ = ["PathError", "apply_override", "parse_scalar", "parse_set_option", "set_path"]
+
+#: Mappings whose keys are dotted paths: ``--set sweep.product.a.b=[..]`` sets key ``a.b``.
+DOTTED_KEY_MAPPINGS = {("sweep", "product"), ("sweep", "zip")}
+#: A string at these paths stands for ``{KEY: string}`` (``"*"``: any index or key).
+SHORTHANDS: dict[tuple, str] = {("controllers", "*"): "preset"}
+_INDEX = re.compile(r"-?[0-9]+")
+
+
+class PathError(ValueError):
+    """A dotted path that cannot be set; the message names the failing component."""
+
+
+def parse_scalar(text: str) -> object:
+    """Parse one ``--set`` value with the same rules as config files.
+
+    Parameters
+    ----------
+    text : str
+        The value as typed, e.g. ``"1e-9"``, ``"[1, 2]"``, ``"{kp: 1}"``, ``"off"``.
+
+    Returns
+    -------
+    object
+        A scalar (``str``, ``int``, ``float``, ``bool`` or ``None``; an empty value is
+        ``None``) or a flow-style list/dict. Quote a value to force a string:
+        ``'"1e-9"'``.
+
+    Raises
+    ------
+    ConfigError
+        ``"cannot parse value ...: ..."`` when the text is not valid YAML (e.g. an
+        unclosed ``[``), is a block collection such as ``a: b`` (which is almost
+        always an unquoted string by mistake), or is only a comment (``#3``).
+
+    Examples
+    --------
+    >>> parse_scalar("1e-9"), parse_scalar("off"), parse_scalar("TRUE"), parse_scalar("[1, 2]")
+    (1e-09, 'off', True, [1, 2])
+    """
+    try:
+        node, data, _ = compose_and_construct(text, "<value>")
+    except ConfigError as exc:
+        reason = exc.problems[0].split(": ", 1)[-1]
+        raise ConfigError([f"cannot parse value {short_repr(text)}: {reason}"]) from None
+    if node is None and text.strip():
+        raise ConfigError(
+            [
+                f"cannot parse value {short_repr(text)}: it is only a YAML comment; quote it for a string"
+            ]
+        )
+    if isinstance(node, (MappingNode, SequenceNode)) and not node.flow_style:
+        raise ConfigError(
+            [
+                f"cannot parse value {short_repr(text)}: it reads as a YAML block "
+                "collection; quote it for a string or use [..] / {..} flow syntax"
+            ]
+        )
+    return data
+
+
+def parse_set_option(item: str) -> tuple[str, str]:
+    """Split a ``--set KEY=VALUE`` option at the first ``=``.
+
+    Parameters
+    ----------
+    item : str
+        The option argument.
+
+    Returns
+    -------
+    key : str
+        The dotted key, stripped of surrounding whitespace.
+    value : str
+        The raw value text (everything after the first ``=``, possibly empty).
+
+    Raises
+    ------
+    ConfigError
+        ``"--set ITEM: expected KEY=VALUE"`` when there is no ``=`` or no key; a
+        control character (NUL, BEL, ESC, ...) or more than
+        :data:`~npmdm_cli.config.limits.MAX_SET_CHARS` characters.
+
+    Examples
+    --------
+    >>> parse_set_option("reference.amplitude_m=1e-6")
+    ('reference.amplitude_m', '1e-6')
+    >>> parse_set_option("label=a=b")
+    ('label', 'a=b')
+    """
+    shown = clip(item)
+    found = limits.control_character(item)
+    if found is not None:
+        raise ConfigError([f"--set {shown!r}: control character {found[2]} (remove it)"])
+    if len(item) > limits.MAX_SET_CHARS:
+        message = f"--set {shown}: longer than {limits.MAX_SET_CHARS:,} characters"
+        raise ConfigError([message])
+    key, sep, value = item.partition("=")
+    if not sep or not key.strip():
+        raise ConfigError([f"--set {shown}: expected KEY=VALUE"])
+    return key.strip(), value
+
+
+def _describe(value: object) -> str:
+    kind = "list" if isinstance(value, list) else type(value).__name__
+    article = "an" if kind[0] in "aeiou" else "a"
+    return f"{article} {kind} ({short_repr(value)})"
+
+
+def _shorthand(path: tuple) -> str | None:
+    for pattern, key in SHORTHANDS.items():
+        if len(pattern) == len(path) and all(
+            p == "*" or p == q for p, q in zip(pattern, path, strict=True)
+        ):
+            return key
+    return None
+
+
+def _step(container: Any, part: str, where: tuple) -> Any:
+    """The key or index ``part`` names in ``container`` (a list or a mapping)."""
+    if isinstance(container, list):
+        if not _INDEX.fullmatch(part):
+            raise PathError(f"{format_path(where)} is a list; {part!r} is not an index")
+        index = int(part)
+        if not -len(container) <= index < len(container):
+            raise PathError(
+                f"index {index} is out of range for {format_path(where)} (length {len(container)})"
+            )
+        return index % len(container)
+    if _INDEX.fullmatch(part) and part not in container and int(part) in container:
+        return int(part)
+    return part
+
+
+def set_path(data: dict, dotted_key: str, value: Any) -> tuple:
+    """Set ``value`` at ``dotted_key`` in ``data`` (in place); the one dotted setter.
+
+    Parameters
+    ----------
+    data : dict
+        A raw (not yet validated) config mapping.
+    dotted_key : str
+        ``"reference.amplitude_m"``, ``"controllers.0.gains"``, ... (module docstring).
+    value : object
+        The value to store (not copied).
+
+    Returns
+    -------
+    tuple
+        The key path that was set, list indices as non-negative ints, e.g.
+        ``("controllers", 1, "gains")``.
+
+    Raises
+    ------
+    PathError
+        An empty key or component, a component that crosses a scalar, a list index that
+        is not an integer or is out of range.
+
+    Examples
+    --------
+    >>> cfg = {"controllers": ["pi_sfc", "dfmrac"]}
+    >>> set_path(cfg, "controllers.-1.gains", [1, 2])
+    ('controllers', 1, 'gains')
+    >>> cfg
+    {'controllers': ['pi_sfc', {'preset': 'dfmrac', 'gains': [1, 2]}]}
+    """
+    if not dotted_key or not dotted_key.strip():
+        raise PathError("empty key")
+    parts = dotted_key.split(".")
+    if any(not part for part in parts):
+        raise PathError("empty path component")
+    container: Any = data
+    path: tuple = ()
+    for depth, part in enumerate(parts):
+        if isinstance(container, dict) and path in DOTTED_KEY_MAPPINGS:
+            key: Any = ".".join(parts[depth:])
+            container[key] = value
+            return path + (key,)
+        key = _step(container, part, path)
+        if depth == len(parts) - 1:
+            container[key] = value
+            return path + (key,)
+        child = container[key] if isinstance(container, list) else container.get(key)
+        if child is None:
+            child = container[key] = {}
+        elif isinstance(child, str) and (wrap := _shorthand(path + (key,))) is not None:
+            child = container[key] = {wrap: child}
+        if not isinstance(child, (dict, list)):
+            raise PathError(
+                f"cannot set {parts[depth + 1]!r} inside {format_path(path + (key,))}, "
+                f"which is {_describe(child)}"
+            )
+        container, path = child, path + (key,)
+    raise AssertionError("unreachable")  # pragma: no cover
+
+
+def apply_override(
+    data: dict, dotted_key: str, raw_value: str, lines: dict[tuple, int | str] | None = None
+) -> tuple:
+    """Apply one ``--set KEY=VALUE`` override in place.
+
+    Parameters
+    ----------
+    data : dict
+        The loaded configuration, modified in place.
+    dotted_key : str
+        The key path (see :func:`set_path`).
+    raw_value : str
+        The value text, parsed with :func:`parse_scalar`.
+    lines : dict, optional
+        The key-path lines of :func:`~npmdm_cli.config.yaml.load_yaml`. The entries at
+        and below the key are replaced by the ``--set KEY=VALUE`` text, so that a problem
+        with the value names the ``--set`` argument, not a line of the file.
+
+    Returns
+    -------
+    tuple
+        The key path that was set.
+
+    Raises
+    ------
+    ConfigError
+        ``"--set KEY: message"`` for a path :func:`set_path` refuses or a value that
+        cannot be parsed.
+
+    Examples
+    --------
+    >>> cfg = {"reference": {"amplitude_m": 1e-9}, "controllers": [{"gains": [1]}]}
+    >>> apply_override(cfg, "reference.amplitude_m", "1e-6")
+    ('reference', 'amplitude_m')
+    >>> apply_override(cfg, "controllers.0.gains", "[2, 3]")
+    ('controllers', 0, 'gains')
+    >>> _ = apply_override(cfg, "sim.dt", "5e-4")
+    >>> cfg
+    {'reference': {'amplitude_m': 1e-06}, 'controllers': [{'gains': [2, 3]}], 'sim': {'dt': 0.0005}}
+    """
+    label = f"--set {clip(dotted_key)}"
+    try:
+        value = parse_scalar(raw_value)
+    except ConfigError as exc:
+        raise ConfigError([f"{label}: {exc.problems[0]}"]) from None
+    try:
+        path = set_path(data, dotted_key, value)
+    except PathError as exc:
+        raise ConfigError([f"{label}: {exc}"]) from None
+    if lines is not None:
+        for known in [k for k in lines if k[: len(path)] == path]:
+            del lines[known]
+        lines[path] = f"{label}={clip(raw_value)}"
+    return path

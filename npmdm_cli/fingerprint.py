@@ -1,0 +1,52 @@
+"""The one hash of the package's own source files.
+
+Two things key on the source: a run's key (:data:`npmdm_cli.study.matrix.CODE_FINGERPRINT`,
+so a changed kernel never reuses a stale record) and numba's cache folder (numba watches
+only the file of a jitted function, not the njit functions it inlines from other files).
+Both call :func:`source_hash`. Standard library only: it runs at import time.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+__all__ = ["PACKAGE_ROOT", "source_hash"]
+
+PACKAGE_ROOT = Path(__file__).resolve().parent
+
+
+def source_hash(*parts: str, suffixes: tuple[str, ...] = (".py",), length: int = 16) -> str:
+    """SHA-256 of the package files under ``parts``, names and contents.
+
+    Parameters
+    ----------
+    *parts : str
+        Subfolders or files of the package (``"engine"``, ``"bench.py"``); none means
+        the whole package. A part that does not exist is skipped.
+    suffixes : tuple of str, optional
+        File suffixes hashed (``__pycache__`` is always left out).
+    length : int, optional
+        Hex digits returned.
+
+    Returns
+    -------
+    str
+        The first ``length`` hex digits of the SHA-256 of every selected file's path
+        (relative to the package, POSIX spelling) and bytes, in sorted path order.
+
+    Examples
+    --------
+    >>> len(source_hash("engine", length=12))
+    12
+    """
+    roots = [PACKAGE_ROOT / part for part in parts] or [PACKAGE_ROOT]
+    files: set[Path] = set()
+    for root in roots:
+        candidates = root.rglob("*") if root.is_dir() else [root] if root.is_file() else []
+        files.update(p for p in candidates if p.suffix in suffixes and "__pycache__" not in p.parts)
+    digest = hashlib.sha256()
+    for path in sorted(files):
+        digest.update(path.relative_to(PACKAGE_ROOT).as_posix().encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:length]
