@@ -21,6 +21,8 @@ from scipy import signal
 __all__ = [
     "BANDS_HZ",
     "METRIC_COLUMNS",
+    "METRIC_LABELS",
+    "METRIC_TITLES",
     "error_metrics",
     "error_psd",
     "welch_nperseg",
@@ -51,6 +53,15 @@ METRIC_COLUMNS: tuple[str, ...] = (
     *(name for name, _, _ in BANDS_HZ),
 )
 """Keys returned by :func:`error_metrics`, in a stable order (use it for CSV columns)."""
+
+METRIC_LABELS: dict[str, str] = {"max_error_nm": "max error (nm)", "rmse_nm": "RMSE (nm)"}
+"""Axis and legend labels of the thesis's two metrics (plots, comparison figures)."""
+
+METRIC_TITLES: dict[str, str] = {
+    "max_error_nm": "Maximum error (nm), Eq. (36)",
+    "rmse_nm": "RMSE (nm), Eq. (35)",
+}
+"""Table titles of the thesis's two metrics, with the equation that defines each."""
 
 _TARGET_RESOLUTION_HZ = 1.0
 _MIN_SEGMENTS = 8

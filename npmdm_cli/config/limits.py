@@ -32,6 +32,8 @@ RUN_MEMORY_BUDGET_BYTES = 2 * 1024**3
 #: Float64 arrays of one sample each that a run holds: t, r, r_dot, r_ddot, noise, e and
 #: two temporaries of the reference generator (study/simulation.py ``prepare`` and ``run``).
 ARRAYS_PER_SAMPLE = 8
+#: Features counted per controller in the memory estimate (the largest preset has 11).
+MAX_FEATURES = 12
 #: Trace columns kept per saved sample beside the 2 x n_features weight and feature
 #: columns; at least ``engine.loop.N_TRACE`` (a test holds them together).
 TRACE_COLUMNS = 18

@@ -117,13 +117,19 @@ def _relocate(loc: tuple, message: str, value: object) -> tuple[tuple, str] | No
         return None
     node: object = value
     path: list = []
-    for part in match.group(1).split("."):
-        if isinstance(node, dict) and part in node:
-            node = node[part]
-            path.append(part)
-        elif isinstance(node, list) and part.isdigit() and int(part) < len(node):
-            node = node[int(part)]
-            path.append(int(part))
+    parts = match.group(1).split(".")
+    while parts:
+        if isinstance(node, dict):
+            # the longest run of components that is one key: sweep keys are dotted paths
+            size = next((n for n in range(len(parts), 0, -1) if ".".join(parts[:n]) in node), 0)
+            if not size:
+                return None
+            key = ".".join(parts[:size])
+            node, parts = node[key], parts[size:]
+            path.append(key)
+        elif isinstance(node, list) and parts[0].isdigit() and int(parts[0]) < len(node):
+            node = node[int(parts[0])]
+            path.append(int(parts.pop(0)))
         else:
             return None
     return loc + tuple(path), f"{match.group(2)} (got {short_repr(node)})"
@@ -146,6 +152,8 @@ def _humanize(
         candidates = _lookup_valid_keys(parent, valid_keys)
         candidates += [k for k in missing_keys.get(parent, []) if k not in candidates]
         guess = suggest(loc[-1] if loc else None, candidates)
+        if guess is not None and guess == loc[-1]:  # a key of another member of a union
+            return loc, "unknown key here (it belongs to another kind)"
         if guess is not None:
             return loc, f"unknown key (did you mean {guess!r}?)"
         if candidates:

@@ -8,10 +8,13 @@ the controllers, the reference, the sensor, the metrics and a sweep over any dot
 
 from __future__ import annotations
 
+import json
+import math
 from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
+from npmdm_cli.config import limits
 from npmdm_cli.control import presets as C
 from npmdm_cli.models.friction import sign_code
 from npmdm_cli.models.parameters import (
@@ -338,6 +341,11 @@ class SweepConfig(Strict):
                 raise ValueError(f"{key}: needs at least one value")
             if key.split(".")[0] in ("sweep", "controllers", "name"):
                 raise ValueError(f"{key}: cannot be swept")
+        for key, values in self.product.items():
+            _no_repeats(f"product.{key}", [canonical(v) for v in values])
+        if len({len(v) for v in self.zip.values()}) == 1:
+            rows = [canonical(row) for row in zip(*self.zip.values(), strict=True)]
+            _no_repeats(f"zip.{next(iter(self.zip))}", rows)
         both = set(self.product) & set(self.zip)
         if both:
             raise ValueError(f"keys both in product and zip: {sorted(both)}")
@@ -345,6 +353,22 @@ class SweepConfig(Strict):
         if len(lengths) > 1:
             raise ValueError(f"zip lists must have equal lengths, got {sorted(lengths)}")
         return self
+
+
+def canonical(value: object) -> str:
+    """A swept value as its run key sees it (``1e-7`` and ``1.0e-7`` are one value)."""
+    return json.dumps(value, sort_keys=True, separators=(",", ":"), default=str)
+
+
+def _no_repeats(key: str, values: list[str]) -> None:
+    first: dict[str, int] = {}
+    for index, value in enumerate(values):
+        if value in first:
+            raise ValueError(
+                f"{key}: {value} is given twice (items {first[value]} and {index}): "
+                "the same runs twice"
+            )
+        first[value] = index
 
 
 class TraceConfig(Strict):
@@ -440,3 +464,96 @@ class ExperimentConfig(Strict):
                     f"{need} for k_atg={self.plant.k_atg:g} (use 'auto')"
                 )
         return self
+
+    @model_validator(mode="after")
+    def _fits_files_and_memory(self) -> ExperimentConfig:
+        if self.name is not None and (why := limits.name_problem(self.name)):
+            raise ValueError(f"name: {why}")
+        for index, ctrl in enumerate(self.controllers):
+            if why := limits.name_problem(ctrl.label):
+                raise ValueError(f"controllers.{index}.name: {why}")
+        need = limits.run_memory_bytes(
+            self.duration_s, self.sample_time_s, limits.MAX_FEATURES, self.traces.every
+        )
+        if need > limits.RUN_MEMORY_BUDGET_BYTES:
+            samples = self.duration_s / self.sample_time_s
+            raise ValueError(
+                f"duration_s: {self.duration_s:g} s at sample_time_s {self.sample_time_s:g} s "
+                f"is {samples:.3g} samples, about {need / 2**30:.3g} GiB per run; the budget is "
+                f"{limits.RUN_MEMORY_BUDGET_BYTES / 2**30:g} GiB (shorten the run)"
+            )
+        return self
+
+    @model_validator(mode="after")
+    def _reference_reachable(self) -> ExperimentConfig:
+        problem = reference_problem(self)
+        if problem is not None:
+            raise ValueError(problem)
+        return self
+
+
+def _extremes(ref: SineReference | ConstantReference | MultiStepReference | DoubleStepReference):
+    """``(key, positions)``: the positions where the reference rests or turns."""
+    if isinstance(ref, SineReference):
+        key = "amplitude_m" if ref.amplitude_m >= abs(ref.offset_m) else "offset_m"
+        return key, [ref.offset_m + ref.amplitude_m, ref.offset_m - ref.amplitude_m]
+    if isinstance(ref, ConstantReference):
+        return "value_m", [ref.value_m]
+    if isinstance(ref, MultiStepReference):
+        return "waypoints_m", [ref.initial_m, *ref.waypoints_m]
+    return "height_m", [0.0, ref.height_m]
+
+
+def reference_problem(cfg: ExperimentConfig) -> str | None:
+    """Why the plant cannot follow ``cfg.reference``, or ``None``.
+
+    Three rules, each a config error at validation:
+
+    1. a sine's ``frequency_hz`` is below the Nyquist frequency ``1 / (2 sample_time_s)``;
+    2. every position the reference reaches (a sine's ``offset_m +- amplitude_m``, a
+       constant, every waypoint and ``initial_m``, a double step's ``0`` and ``height_m``)
+       lies within ``plant.position_bound_m``;
+    3. the actuator can hold it: the force the linear part of Eq. (1) asks for,
+       ``F = c r + d r_dot + m r_ddot - F_ext`` of the true plant, lies within
+       ``k_m k_r [u_min, u_max]`` (the saturation of Section 1.4.1). For a sine
+       ``F = c offset +- A |c - m w^2 + j d w|`` exactly; for the steps and the constant,
+       the static force ``c r`` at every rest position (their accelerations are small:
+       ``m a_max`` is below 0.01 N by default). Friction (Eq. 3) is left out: it vanishes at
+       rest, and the integral action is there to overcome it.
+
+    With Table 10 and the default saturation the reach is 6.75 N up and 3.6 N down:
+    about 19 mm and -10 mm at rest, and a 1 mm sine up to 7.6 Hz.
+    """
+    ref, plant = cfg.reference, cfg.plant
+    nyquist_hz = 0.5 / cfg.sample_time_s
+    if isinstance(ref, SineReference) and ref.frequency_hz >= nyquist_hz:
+        return (
+            f"reference.frequency_hz: {ref.frequency_hz:g} Hz is at or above the Nyquist "
+            f"frequency {nyquist_hz:g} Hz of sample_time_s {cfg.sample_time_s:g} s"
+        )
+    key, positions = _extremes(ref)
+    far = max(positions, key=abs)
+    if abs(far) > plant.position_bound_m:
+        return (
+            f"reference.{key}: reaches {far:g} m, beyond plant.position_bound_m "
+            f"{plant.position_bound_m:g} m (positions are in metres: 1 mm is 1.0e-3)"
+        )
+    p = plant.resolved()
+    gain = p.motor_constant_N_per_A * p.resistance_coefficient
+    low, high = (gain * u for u in plant.saturation)
+    swing = 0.0
+    forces = [p.stiffness_N_per_m * x - plant.external_force_N for x in positions]
+    if isinstance(ref, SineReference):
+        w = 2 * math.pi * ref.frequency_hz
+        swing = ref.amplitude_m * math.hypot(
+            p.stiffness_N_per_m - p.mass_kg * w * w, p.damping_N_s_per_m * w
+        )
+        centre = p.stiffness_N_per_m * ref.offset_m - plant.external_force_N
+        forces = [centre - swing, centre + swing]
+    if min(forces) < low or max(forces) > high:
+        worst = min(forces) if min(forces) < low else max(forces)
+        return (
+            f"reference.{key}: needs {worst:.3g} N from the actuator, beyond its reach "
+            f"[{low:.3g}, {high:.3g}] N (k_m k_r times plant.saturation)"
+        )
+    return None

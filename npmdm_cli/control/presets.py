@@ -98,21 +98,3 @@ PRESETS: dict[str, tuple[str, tuple[str, ...], tuple[float, ...], tuple[float, .
     "e_mrac": ("e_mod", BETA_S, GAMMA, None),
     "proj_mrac": ("projection", BETA_S, GAMMA, None),
 }
-
-#: Display names as the thesis prints them in its tables.
-DISPLAY_NAMES: dict[str, str] = {
-    "pi_sfc": "PI-SFC",
-    "old_mrac": "old MRAC",
-    "old_mrac_machine": "old MRAC",
-    "new_mrac": "new MRAC",
-    "mrac_un": "MRAC un",
-    "dfmrac": "DFMRAC",
-    "dfmrac_un": "DFMRAC un",
-    "new_mrac_reduced": "new MRAC reduced",
-    "dfmrac_reduced": "DFMRAC reduced",
-    "taylor_mrac": "Taylor MRAC",
-    "taylor_dfmrac": "Taylor DFMRAC",
-    "sigma_mrac": "sigma-MRAC",
-    "e_mrac": "e-MRAC",
-    "proj_mrac": "projection MRAC",
-}

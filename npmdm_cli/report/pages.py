@@ -43,6 +43,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from npmdm_cli.analysis.metrics import METRIC_LABELS, METRIC_TITLES  # noqa: E402
 from npmdm_cli.report import traces as trace_figures  # noqa: E402
 from npmdm_cli.thesis.compare import COLUMNS as COMPARISON_COLUMNS  # noqa: E402
 from npmdm_cli.thesis.compare import markdown as comparison_markdown  # noqa: E402
@@ -74,7 +75,7 @@ _UNIT_SUFFIXES = {  # longest first: "_m_s" before "_s"
     "_hz": "Hz",
     "_s": "s",
 }
-_PLOT_METRICS = (("max_error_nm", "max error (nm)"), ("rmse_nm", "RMSE (nm)"))
+_PLOT_METRICS = tuple(METRIC_LABELS.items())
 
 
 def _load(results_dir: Path) -> tuple[pd.DataFrame, dict]:
@@ -323,10 +324,7 @@ def report_all(results_root: Path) -> list[Path]:
 # ("open", summary, expanded) ... ("close",) around a collapsible section. Texts may hold
 # `code` spans; everything else is literal.
 
-_METRIC_TITLES = (
-    ("max_error_nm", "Maximum error (nm), Eq. (36)"),
-    ("rmse_nm", "RMSE (nm), Eq. (35)"),
-)
+_METRIC_TITLES = tuple(METRIC_TITLES.items())
 _FIGURE_CAPTIONS = {
     "error.png": "tracking error e(t)",
     "weights.png": "adaptive weights |W_i(t)|",

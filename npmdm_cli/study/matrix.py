@@ -26,7 +26,7 @@ from pydantic import ValidationError
 
 from npmdm_cli import __version__
 from npmdm_cli.config.errors import ConfigError, short_repr, where
-from npmdm_cli.config.messages import format_validation_error, valid_keys_from_model
+from npmdm_cli.config.messages import format_validation_error, line_for, valid_keys_from_model
 from npmdm_cli.config.overrides import PathError, set_path
 from npmdm_cli.config.schema import ControllerConfig, ExperimentConfig
 from npmdm_cli.fingerprint import source_hash
@@ -114,7 +114,7 @@ def _apply_combo(
     places: dict[tuple, Any] = {}
     for key, value in combo.items():
         kind = "product" if key in base.sweep.product else "zip"
-        line = lines.get(("sweep", kind, key))
+        line = line_for(("sweep", kind, key), lines)
         try:
             path = set_path(data, key, value)
         except PathError as exc:
@@ -129,7 +129,11 @@ def _scenario(data: dict, combo: dict, places: dict, source: str, lines: dict) -
         return ExperimentConfig.model_validate(data)
     except ValidationError as exc:
         located = {k: v for k, v in lines.items() if not any(k[: len(p)] == p for p in places)}
-        located.update({p: line for p, line in places.items() if line is not None})
+        for path, line in places.items():  # the swept path and what setting it created
+            for end in range(len(path), 0, -1):
+                if line is None or (end < len(path) and path[:end] in lines):
+                    break
+                located[path[:end]] = line
         problems = format_validation_error(exc, source, located, _valid_keys(), data=data)
         combination = ", ".join(f"{k}={short_repr(v)}" for k, v in combo.items())
         raise ConfigError([f"{p} (with sweep {combination})" for p in problems]) from None

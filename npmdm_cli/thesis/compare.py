@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from npmdm_cli.analysis.metrics import METRIC_LABELS
 from npmdm_cli.thesis.published import load_published
 
 COLUMNS = ["table", "row", "controller", "metric", "published", "simulated", "ratio"]
@@ -150,11 +151,11 @@ def plot_comparison(frame: pd.DataFrame, path: Path, title: str) -> None:
     import matplotlib.pyplot as plt
 
     frame = frame[frame["simulated"].notna()]
-    metrics = [m for m in ("max_error_nm", "rmse_nm") if m in set(frame["metric"])]
+    metrics = [m for m in METRIC_LABELS if m in set(frame["metric"])]
     fig, axes = plt.subplots(1, len(metrics), figsize=(6.2 * len(metrics), 4.4), squeeze=False)
     for ax, metric in zip(axes[0], metrics, strict=True):
         sub = frame[frame["metric"] == metric]
-        label = "max error (nm)" if metric == "max_error_nm" else "RMSE (nm)"
+        label = METRIC_LABELS[metric]
         if sub["row_value"].notna().any():
             sub = sub[sub["row_value"].notna()]
             for i, (ctrl, g) in enumerate(sub.groupby("controller", sort=False)):

@@ -1,12 +1,19 @@
-"""Named parameter sets of the NPMDM vertical axis (thesis Tables 1, 10, 11 and 12).
+"""Named parameter sets of the NPMDM vertical axis, one module per thesis table.
 
+* :mod:`.table1`: Table 1, the nominal design model;
+* :mod:`.table10`: Table 10, the simulated ("true") plant;
+* :mod:`.table11`: Table 11, the LQR weights of Eq. (18)-(19).
+
+(The adaptive gains of Table 12 are the controller presets, :mod:`npmdm_cli.control.presets`.)
 Each set is data, cited to the table it comes from; units are carried in the field
 names. The *design* model (what the controller designer believes) defaults to
 ``table1``; the *true* plant that is simulated defaults to ``table10``.
+:func:`parameter_set` looks a set up by name, with "did you mean" for a typo.
 """
 
 from __future__ import annotations
 
+import difflib
 import typing
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
@@ -113,38 +120,57 @@ class PlantParameters(Strict):
         return self.motor_constant_N_per_A * self.resistance_coefficient / self.mass_kg
 
 
-#: Table 1 ("Parameters of the system. Adapted from [19]"): the nominal design model.
-#: The table gives no friction; the design needs none. v_s and delta default to the
-#: Table 10 values so that controllers' friction features have something to use.
-TABLE1 = PlantParameters(
-    mass_kg=1.875,
-    stiffness_N_per_m=299.0,
-    damping_N_s_per_m=10.34,
-    motor_constant_N_per_A=7.0,
-    resistance_coefficient=1.0,
-)
+# The table modules build their sets from the models above.
+from npmdm_cli.models.parameters.table1 import TABLE1  # noqa: E402
+from npmdm_cli.models.parameters.table10 import TABLE10  # noqa: E402
+from npmdm_cli.models.parameters.table11 import TABLE11_Q_LQR, TABLE11_R_LQR  # noqa: E402
 
-#: Table 10 ("Parameters of the system for the simulations"): the simulated plant.
-#: Table 10 swaps the labels of v_s ("Stribeck velocity delta") and delta ("Stribeck shape
-#: factor v_s"); both values are 0.2, so the swap changes nothing numerically. The viscous
-#: coefficient is printed with unit "N"; we read it as N s/m (it multiplies a velocity).
-TABLE10 = PlantParameters(
-    mass_kg=1.7,
-    stiffness_N_per_m=350.0,
-    damping_N_s_per_m=15.0,
-    motor_constant_N_per_A=7.5,
-    resistance_coefficient=1.2,
-    friction=StribeckFriction(
-        coulomb_N=2.5,
-        static_N=5.0,
-        viscous_N_s_per_m=1.0,
-        stribeck_velocity_m_per_s=0.2,
-        shape_factor=0.2,
-    ),
-)
-
+#: The plant parameter sets by name, as a config's ``parameters:`` key gives them.
 PARAMETER_SETS: dict[str, PlantParameters] = {"table1": TABLE1, "table10": TABLE10}
 
-#: Table 11 / Eq. (18)-(19): LQR weights "studied and proposed before for this plant in [19]".
-TABLE11_Q_LQR: tuple[float, float, float] = (1e8, 1e3, 4e13)
-TABLE11_R_LQR: float = 10.0
+__all__ = [
+    "PARAMETER_SETS",
+    "TABLE1",
+    "TABLE10",
+    "TABLE11_Q_LQR",
+    "TABLE11_R_LQR",
+    "PlantParameters",
+    "Strict",
+    "StribeckFriction",
+    "parameter_set",
+]
+
+
+def parameter_set(name: str) -> PlantParameters:
+    """The plant parameter set called ``name``.
+
+    Parameters
+    ----------
+    name : str
+        ``"table1"`` or ``"table10"`` (the keys of :data:`PARAMETER_SETS`).
+
+    Returns
+    -------
+    PlantParameters
+        The set (immutable).
+
+    Raises
+    ------
+    KeyError
+        For an unknown name, with the closest known one ("did you mean") and the list.
+
+    Examples
+    --------
+    >>> parameter_set("table10").mass_kg
+    1.7
+    >>> parameter_set("tabel10")
+    Traceback (most recent call last):
+    KeyError: "unknown parameter set 'tabel10' (did you mean 'table10'?); known: table1, table10"
+    """
+    try:
+        return PARAMETER_SETS[name]
+    except KeyError:
+        close = difflib.get_close_matches(str(name), PARAMETER_SETS, n=1, cutoff=0.6)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        known = ", ".join(PARAMETER_SETS)
+        raise KeyError(f"unknown parameter set {name!r}{hint}; known: {known}") from None
