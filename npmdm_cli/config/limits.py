@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import re
 
-#: Largest config file read, in bytes (checked before parsing).
-MAX_DOCUMENT_BYTES = 1024 * 1024
+#: Largest config file read, in bytes (checked before parsing): 25 times the largest
+#: shipped config, and small enough for PyYAML's pure-Python scanner to finish in ~0.3 s.
+MAX_DOCUMENT_BYTES = 64 * 1024
 #: Deepest nesting of mappings and lists (the root mapping is depth 1).
 MAX_DEPTH = 32
 #: Most ``*alias`` references in one document.

@@ -351,31 +351,31 @@ def _children(node: Node) -> list[Node]:
 def _expanded_size(root: Node) -> int:
     """Nodes of ``root`` with every alias expanded; raises ``_Cycle`` for a self-containing node.
 
-    Each node is sized once (memoised), so the count costs time linear in the document
-    even when it stands for 10^9 nodes; the count stops past the limit. Nesting through
-    aliases deeper than the limit is reported as a cycle is (``_TooDeep``).
+    Each node is sized once (memoised with its height), so the count costs time linear
+    in the document even when it stands for 10^9 nodes; the count stops past the limit.
+    Nesting through aliases deeper than the limit raises ``_TooDeep``.
     """
-    sizes: dict[int, int] = {}
+    memo: dict[int, tuple[int, int]] = {}  # id -> (expanded size, height)
     active: set[int] = set()
     cap = limits.MAX_EXPANDED_NODES + 1
 
-    def size(node: Node, depth: int) -> int:
+    def visit(node: Node, depth: int) -> tuple[int, int]:
         key = id(node)
-        if key in sizes:
-            return sizes[key]
         if key in active:
             raise _Cycle(node)
-        if depth > limits.MAX_DEPTH:
+        if key not in memo:
+            active.add(key)
+            total, height = 1, 1
+            for child in _children(node):
+                size, tall = visit(child, depth + 1)
+                total, height = min(cap, total + size), max(height, tall + 1)
+            active.discard(key)
+            memo[key] = (total, height)
+        if depth + memo[key][1] - 1 > limits.MAX_DEPTH:
             raise _TooDeep(node)
-        active.add(key)
-        total = 1
-        for child in _children(node):
-            total = min(cap, total + size(child, depth + 1))
-        active.discard(key)
-        sizes[key] = total
-        return total
+        return memo[key]
 
-    return size(root, 1)
+    return visit(root, 1)[0]
 
 
 class _Cycle(Exception):
@@ -394,6 +394,46 @@ def _check_text(text: str, source: str) -> None:
         line, column, code = found
         message = f"control character {code} at column {column} (remove it)"
         raise ConfigError([problem(source, line, None, message)])
+
+
+_FLOW_TOKENS = re.compile(r"""[\[\]{}'"#\n\\]""")
+
+
+def _flow_depth_exceeded(text: str) -> int | None:
+    """The line where ``[``/``{`` nesting passes the depth limit, found without parsing.
+
+    PyYAML's scanner costs time quadratic in the flow nesting depth (10 s for 3000
+    levels), so deep flow nesting is refused before parsing. Quoted scalars and comments
+    are skipped; an unbalanced bracket in a plain scalar can only make the count high
+    by one per bracket. The composer checks the true depth anyway.
+    """
+    depth, quote, escaped, comment, line = 0, "", False, False, 1
+    for match in _FLOW_TOKENS.finditer(text):
+        char = match.group()
+        if char == "\n":
+            line, comment = line + 1, False
+            continue
+        if comment:
+            continue
+        if quote:
+            if quote == '"' and char == "\\":
+                escaped = not escaped
+                continue
+            if char == quote and not escaped:
+                quote = ""
+            escaped = False
+            continue
+        if char in "'\"":
+            quote = char
+        elif char == "#":
+            comment = match.start() == 0 or text[match.start() - 1] in " \t\n"
+        elif char in "[{":
+            depth += 1
+            if depth > limits.MAX_DEPTH:
+                return line
+        elif char in "]}":
+            depth = max(0, depth - 1)
+    return None
 
 
 def _check_expansion(node: Node, source: str) -> None:
@@ -441,6 +481,10 @@ def compose_and_construct(text: str, source: str) -> tuple[Node | None, Any, Str
         :mod:`npmdm_cli.config.limits` exceeded.
     """
     _check_text(text, source)
+    deep = _flow_depth_exceeded(text)
+    if deep is not None:
+        message = f"nested deeper than {limits.MAX_DEPTH} levels"
+        raise ConfigError([problem(source, deep, None, message)])
     try:
         loader = StrictLoader(text)
     except yaml.YAMLError as exc:  # the reader checks the characters up front
