@@ -54,6 +54,7 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from npmdm_cli.config import limits
 from npmdm_cli.config.errors import ConfigError, problem, short_repr
+from npmdm_cli.config.guards import check_expansion, check_text
 
 __all__ = ["StrictLoader", "compose_and_construct", "load_yaml"]
 
@@ -340,121 +341,6 @@ def _yaml_error_problem(source: str, exc: yaml.YAMLError) -> str:
     return problem(source, None, None, f"YAML error: {exc}")
 
 
-def _children(node: Node) -> list[Node]:
-    if isinstance(node, MappingNode):
-        return [n for pair in node.value for n in pair]
-    if isinstance(node, SequenceNode):
-        return list(node.value)
-    return []
-
-
-def _expanded_size(root: Node) -> int:
-    """Nodes of ``root`` with every alias expanded; raises ``_Cycle`` for a self-containing node.
-
-    Each node is sized once (memoised with its height), so the count costs time linear
-    in the document even when it stands for 10^9 nodes; the count stops past the limit.
-    Nesting through aliases deeper than the limit raises ``_TooDeep``.
-    """
-    memo: dict[int, tuple[int, int]] = {}  # id -> (expanded size, height)
-    active: set[int] = set()
-    cap = limits.MAX_EXPANDED_NODES + 1
-
-    def visit(node: Node, depth: int) -> tuple[int, int]:
-        key = id(node)
-        if key in active:
-            raise _Cycle(node)
-        if key not in memo:
-            active.add(key)
-            total, height = 1, 1
-            for child in _children(node):
-                size, tall = visit(child, depth + 1)
-                total, height = min(cap, total + size), max(height, tall + 1)
-            active.discard(key)
-            memo[key] = (total, height)
-        if depth + memo[key][1] - 1 > limits.MAX_DEPTH:
-            raise _TooDeep(node)
-        return memo[key]
-
-    return visit(root, 1)[0]
-
-
-class _Cycle(Exception):
-    def __init__(self, node: Node):
-        self.node = node
-
-
-class _TooDeep(_Cycle):
-    pass
-
-
-def _check_text(text: str, source: str) -> None:
-    """Refuse control characters anywhere in ``text`` (comments included)."""
-    found = limits.control_character(text)
-    if found is not None:
-        line, column, code = found
-        message = f"control character {code} at column {column} (remove it)"
-        raise ConfigError([problem(source, line, None, message)])
-
-
-_FLOW_TOKENS = re.compile(r"""[\[\]{}'"#\n\\]""")
-
-
-def _flow_depth_exceeded(text: str) -> int | None:
-    """The line where ``[``/``{`` nesting passes the depth limit, found without parsing.
-
-    PyYAML's scanner costs time quadratic in the flow nesting depth (10 s for 3000
-    levels), so deep flow nesting is refused before parsing. Quoted scalars and comments
-    are skipped; an unbalanced bracket in a plain scalar can only make the count high
-    by one per bracket. The composer checks the true depth anyway.
-    """
-    depth, quote, escaped, comment, line = 0, "", False, False, 1
-    for match in _FLOW_TOKENS.finditer(text):
-        char = match.group()
-        if char == "\n":
-            line, comment = line + 1, False
-            continue
-        if comment:
-            continue
-        if quote:
-            if quote == '"' and char == "\\":
-                escaped = not escaped
-                continue
-            if char == quote and not escaped:
-                quote = ""
-            escaped = False
-            continue
-        if char in "'\"":
-            quote = char
-        elif char == "#":
-            comment = match.start() == 0 or text[match.start() - 1] in " \t\n"
-        elif char in "[{":
-            depth += 1
-            if depth > limits.MAX_DEPTH:
-                return line
-        elif char in "]}":
-            depth = max(0, depth - 1)
-    return None
-
-
-def _check_expansion(node: Node, source: str) -> None:
-    try:
-        total = _expanded_size(node)
-    except _TooDeep as deep:
-        line = deep.node.start_mark.line + 1
-        message = f"nested deeper than {limits.MAX_DEPTH} levels once aliases are expanded"
-        raise ConfigError([problem(source, line, None, message)]) from None
-    except _Cycle as cycle:
-        line = cycle.node.start_mark.line + 1
-        message = "an alias refers to a node that contains it"
-        raise ConfigError([problem(source, line, None, message)]) from None
-    if total > limits.MAX_EXPANDED_NODES:
-        message = (
-            f"the document expands to more than {limits.MAX_EXPANDED_NODES:,} nodes "
-            "through its aliases and merges"
-        )
-        raise ConfigError([problem(source, None, None, message)])
-
-
 def compose_and_construct(text: str, source: str) -> tuple[Node | None, Any, StrictLoader]:
     """Parse ``text`` into one node and construct it within the limits.
 
@@ -480,11 +366,7 @@ def compose_and_construct(text: str, source: str) -> tuple[Node | None, Any, Str
         A control character, a YAML error, or a limit of
         :mod:`npmdm_cli.config.limits` exceeded.
     """
-    _check_text(text, source)
-    deep = _flow_depth_exceeded(text)
-    if deep is not None:
-        message = f"nested deeper than {limits.MAX_DEPTH} levels"
-        raise ConfigError([problem(source, deep, None, message)])
+    check_text(text, source)
     try:
         loader = StrictLoader(text)
     except yaml.YAMLError as exc:  # the reader checks the characters up front
@@ -492,7 +374,7 @@ def compose_and_construct(text: str, source: str) -> tuple[Node | None, Any, Str
     try:
         node = loader.get_single_node()
         if node is not None:
-            _check_expansion(node, source)
+            check_expansion(node, source)
         data = loader.construct_document(node) if node is not None else None
     except yaml.YAMLError as exc:
         raise ConfigError([_yaml_error_problem(source, exc)]) from None
