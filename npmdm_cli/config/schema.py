@@ -12,10 +12,13 @@ modules and accept only their own law's parameters.
 
 from __future__ import annotations
 
+import json
 from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
+from npmdm_cli.config import limits
+from npmdm_cli.config.reach import reference_problem
 from npmdm_cli.control.dob import DOB_KINDS
 from npmdm_cli.control.laws import ControllerConfig
 from npmdm_cli.models.friction import sign_code
@@ -285,6 +288,11 @@ class SweepConfig(Strict):
                 raise ValueError(f"{key}: needs at least one value")
             if key.split(".")[0] in ("sweep", "controllers", "name"):
                 raise ValueError(f"{key}: cannot be swept")
+        for key, values in self.product.items():
+            _no_repeats(f"product.{key}", [canonical(v) for v in values])
+        if len({len(v) for v in self.zip.values()}) == 1:
+            rows = [canonical(row) for row in zip(*self.zip.values(), strict=True)]
+            _no_repeats(f"zip.{next(iter(self.zip))}", rows)
         both = set(self.product) & set(self.zip)
         if both:
             raise ValueError(f"keys both in product and zip: {sorted(both)}")
@@ -292,6 +300,22 @@ class SweepConfig(Strict):
         if len(lengths) > 1:
             raise ValueError(f"zip lists must have equal lengths, got {sorted(lengths)}")
         return self
+
+
+def canonical(value: object) -> str:
+    """A swept value as its run key sees it (``1e-7`` and ``1.0e-7`` are one value)."""
+    return json.dumps(value, sort_keys=True, separators=(",", ":"), default=str)
+
+
+def _no_repeats(key: str, values: list[str]) -> None:
+    first: dict[str, int] = {}
+    for index, value in enumerate(values):
+        if value in first:
+            raise ValueError(
+                f"{key}: {value} is given twice (items {first[value]} and {index}): "
+                "the same runs twice"
+            )
+        first[value] = index
 
 
 class TraceConfig(Strict):
@@ -386,4 +410,30 @@ class ExperimentConfig(Strict):
                     f"plant.substeps: {self.plant.substeps} is below the RK4 stability bound "
                     f"{need} for k_atg={self.plant.k_atg:g} (use 'auto')"
                 )
+        return self
+
+    @model_validator(mode="after")
+    def _fits_files_and_memory(self) -> ExperimentConfig:
+        if self.name is not None and (why := limits.name_problem(self.name)):
+            raise ValueError(f"name: {why}")
+        for index, ctrl in enumerate(self.controllers):
+            if why := limits.name_problem(ctrl.label):
+                raise ValueError(f"controllers.{index}.name: {why}")
+        need = limits.run_memory_bytes(
+            self.duration_s, self.sample_time_s, limits.MAX_FEATURES, self.traces.every
+        )
+        if need > limits.RUN_MEMORY_BUDGET_BYTES:
+            samples = self.duration_s / self.sample_time_s
+            raise ValueError(
+                f"duration_s: {self.duration_s:g} s at sample_time_s {self.sample_time_s:g} s "
+                f"is {samples:.3g} samples, about {need / 2**30:.3g} GiB per run; the budget is "
+                f"{limits.RUN_MEMORY_BUDGET_BYTES / 2**30:g} GiB (shorten the run)"
+            )
+        return self
+
+    @model_validator(mode="after")
+    def _reference_reachable(self) -> ExperimentConfig:
+        problem = reference_problem(self)
+        if problem is not None:
+            raise ValueError(problem)
         return self
