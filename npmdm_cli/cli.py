@@ -20,8 +20,10 @@ import typer
 from npmdm_cli import __version__
 from npmdm_cli.config.loader import ConfigError
 from npmdm_cli.control.design import DesignError
+from npmdm_cli.study.executors import SchedulerError
 from npmdm_cli.study.experiment import build_runs, load_config
 from npmdm_cli.study.matrix import validate
+from npmdm_cli.study.records import OutputDirError
 
 app = typer.Typer(
     add_completion=False,
@@ -66,10 +68,10 @@ def guarded(fn):
             if STATE.debug:
                 traceback.print_exc()
             _fail(exc.problems)
-        except UsageError as exc:
+        except (UsageError, OutputDirError, SchedulerError) as exc:
             _fail([f"npmdm: {exc}"])
-        except KeyboardInterrupt:
-            _fail([INTERRUPTED], 130)
+        except KeyboardInterrupt as exc:  # SIGINT 130, SIGTERM 143 (executors.Interrupted)
+            _fail([INTERRUPTED], 128 + getattr(exc, "signum", 2))
         except Exception as exc:  # noqa: BLE001
             from npmdm_cli.study.runner import interrupted
 
@@ -150,7 +152,7 @@ def design_cmd(
 def run_cmd(
     config: Annotated[Path, typer.Argument(help="config file")],
     out: Annotated[
-        Path | None, typer.Option("--out", help="results dir (default results/<name>)")
+        str | None, typer.Option("--out", help="results dir (default results/<name>)")
     ] = None,
     jobs: Annotated[
         int,
@@ -186,7 +188,9 @@ def run_cmd(
         n_scen = len(runs) // len(base.controllers)
         typer.echo(f"{len(runs)} runs ({len(base.controllers)} controllers x {n_scen} scenarios)")
         return
-    out_dir = out if out is not None else Path("results") / name
+    if out == "":
+        raise UsageError("--out: empty path (give a folder)")
+    out_dir = Path(out) if out is not None else Path("results") / name
     if out_dir.exists() and not out_dir.is_dir():
         raise UsageError(f"--out {out_dir}: exists and is not a directory")
     with _progress(out_dir.name, len(runs)) as advance:

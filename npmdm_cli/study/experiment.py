@@ -29,7 +29,8 @@ from npmdm_cli.config.loader import (
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control.design import DesignError
 from npmdm_cli.study.matrix import Run, content_hash, expand
-from npmdm_cli.study.runner import atomic_write_text, run_matrix, write_frame
+from npmdm_cli.study.records import atomic_write_text, check_out_dir, write_frame
+from npmdm_cli.study.runner import run_matrix
 
 
 def load_config(path: Path, sets: list[str] | None) -> tuple[dict, dict, str]:
@@ -127,8 +128,14 @@ def run_experiment(
     on_done: Callable[[dict[str, Any]], None] | None = None,
     scheduler: str | None = None,
 ) -> tuple[pd.DataFrame, dict[str, Any]]:
-    """Run a matrix into ``out_dir``; write runs.csv and manifest.json; return both."""
-    out_dir.mkdir(parents=True, exist_ok=True)
+    """Run a matrix into ``out_dir``; write runs.csv and manifest.json; return both.
+
+    Raises
+    ------
+    records.OutputDirError
+        If ``out_dir`` cannot be created or written (checked before any run).
+    """
+    check_out_dir(out_dir)
     save_traces = save_traces or base.traces.save
     manifest: dict[str, Any] = {
         "experiment": name,

@@ -46,6 +46,7 @@ from typer.testing import CliRunner
 
 import npmdm_cli
 import npmdm_cli.study.matrix as matrix_mod
+import npmdm_cli.study.rows as rows_mod
 import npmdm_cli.study.runner as runner_mod
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS
 from npmdm_cli.cli import app
@@ -326,8 +327,8 @@ def test_ctrl_c_inside_the_kernel_is_not_a_failed_run(monkeypatch, tmp_path: Pat
         controllers=["pi_sfc"], duration_s=LONG_DURATION_S, plant={"substeps": LONG_SUBSTEPS}
     )
     (run_,) = expand(cfg, "c.yaml")
-    runner_mod.execute(expand(tiny_config(controllers=["pi_sfc"]), "w.yaml")[0])  # JIT warm
-    real_run = runner_mod.run
+    rows_mod.execute(expand(tiny_config(controllers=["pi_sfc"]), "w.yaml")[0])  # JIT warm
+    real_run = rows_mod.run
 
     def raise_interrupt(signum, frame):
         raise KeyboardInterrupt
@@ -337,9 +338,9 @@ def test_ctrl_c_inside_the_kernel_is_not_a_failed_run(monkeypatch, tmp_path: Pat
         return real_run(*args, **kwargs)
 
     old = signal.signal(signal.SIGALRM, raise_interrupt)
-    monkeypatch.setattr(runner_mod, "run", run_with_alarm)
+    monkeypatch.setattr(rows_mod, "run", run_with_alarm)
     try:
-        row = runner_mod.execute(run_)
+        row = rows_mod.execute(run_)
     except KeyboardInterrupt:
         row = None
     finally:
@@ -376,7 +377,7 @@ def _crash_on(monkeypatch, key: str, marker: Path | None, others_s: float = 0.0)
     The other runs first sleep ``others_s``, so that they are surely in flight when the
     crash breaks the pool.
     """
-    real_execute = runner_mod.execute
+    real_execute = rows_mod.execute
 
     def crashing(run_, trace_dir=None):
         if run_.key == key and (marker is None or not marker.exists()):
@@ -386,7 +387,7 @@ def _crash_on(monkeypatch, key: str, marker: Path | None, others_s: float = 0.0)
         time.sleep(others_s)
         return real_execute(run_, trace_dir)
 
-    monkeypatch.setattr(runner_mod, "execute", crashing)
+    monkeypatch.setattr(rows_mod, "execute", crashing)
 
 
 @needs_fork

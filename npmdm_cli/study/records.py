@@ -1,0 +1,182 @@
+"""Per-run records on disk: atomic writes, verification before reuse, runs.csv.
+
+Layout of an experiment's results directory::
+
+    runs/<run_key>.json    one record per finished run (temporary file, then os.replace)
+    traces/<run_key>.npz   signals, with --save-traces
+    runs.csv               rebuilt from verified records of the current matrix, never appended
+    manifest.json          provenance
+
+A record is reused only if it parses to a mapping that matches :data:`RecordModel` (the
+required fields and their types), carries its own ``run_key`` equal to its file name, and
+carries the content hash of its run's scenario and controller (:func:`scenario_hash`).
+Anything else is recomputed, with one warning line naming the file.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import pandas as pd
+from pydantic import BaseModel, ConfigDict, StrictFloat, StrictInt, StrictStr, ValidationError
+
+from npmdm_cli.analysis.metrics import METRIC_COLUMNS
+from npmdm_cli.study.matrix import Run, content_hash
+
+
+class OutputDirError(ValueError):
+    """The results folder cannot be created or written (a usage error)."""
+
+
+@functools.cache
+def _file_mode() -> int:
+    """The mode an ordinary ``open(path, "w")`` would give: ``0o666`` less the umask."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` via a temporary file in the same folder and os.replace.
+
+    The file gets the umask's mode (``tempfile.mkstemp`` alone would make it 0600).
+    """
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        os.fchmod(fd, _file_mode())
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def check_out_dir(out_dir: Path) -> None:
+    """Create ``out_dir`` and prove it writable, or raise :class:`OutputDirError`."""
+    if str(out_dir) == "":
+        raise OutputDirError("--out: empty path")
+    try:
+        (out_dir / "runs").mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(dir=out_dir / "runs", prefix=".probe.", suffix=".tmp")
+        os.close(fd)
+        os.unlink(probe)
+    except FileExistsError:
+        raise OutputDirError(f"--out {out_dir}: a file is in the way") from None
+    except NotADirectoryError:
+        raise OutputDirError(f"--out {out_dir}: a parent is a file, not a folder") from None
+    except PermissionError:
+        raise OutputDirError(f"--out {out_dir}: not writable (permission denied)") from None
+    except OSError as exc:
+        raise OutputDirError(f"--out {out_dir}: {exc.strerror or exc}") from None
+
+
+def scenario_hash(run_: Run) -> str:
+    """Content hash of everything a run computes from: its resolved scenario and controller."""
+    scenario = run_.scenario.model_dump(mode="json", exclude=_NOT_COMPUTED_FROM)
+    return content_hash({"scenario": scenario, "controller": run_.ctrl.model_dump(mode="json")})
+
+
+#: Fields a run's numbers do not depend on (the run key leaves them out too).
+_NOT_COMPUTED_FROM = {"sweep", "controllers", "name", "description", "table", "traces"}
+
+
+Number = StrictFloat | StrictInt | None
+
+
+class _RecordBase(BaseModel):
+    """The fields every record must carry, with their types; others are kept as they are."""
+
+    model_config = ConfigDict(extra="allow", strict=True)
+
+    run_key: StrictStr
+    controller: StrictStr
+    preset: StrictStr
+    status: Literal["ok", "failed"]
+    reason: StrictStr
+    noise_seed: StrictStr
+    scenario_hash: StrictStr
+
+
+#: A record's schema: the fields of :class:`_RecordBase` and one number per metric.
+RecordModel: type[BaseModel] = type(
+    "RecordModel",
+    (_RecordBase,),
+    {"__annotations__": {m: Number for m in METRIC_COLUMNS}},
+)
+
+
+def record_path(records_dir: str | Path, key: str) -> Path:
+    return Path(records_dir) / f"{key}.json"
+
+
+def write_record(records_dir: str | Path, key: str, row: dict[str, Any]) -> None:
+    """A finished run's record, written atomically: ``runs/<key>.json``."""
+    atomic_write_text(record_path(records_dir, key), json.dumps(row, default=float))
+
+
+def verify_record(path: Path, run_: Run, expected_hash: str) -> tuple[dict | None, str | None]:
+    """``(record, None)`` if ``path`` holds ``run_``'s valid record, else ``(None, why)``.
+
+    A missing file is ``(None, None)``: nothing to warn about.
+    """
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        return None, None
+    except (OSError, UnicodeDecodeError) as exc:
+        return None, f"unreadable ({type(exc).__name__})"
+    try:
+        rec = json.loads(text)
+    except ValueError:
+        return None, "not valid JSON (truncated?)"
+    if not isinstance(rec, dict):
+        return None, f"a JSON {type(rec).__name__}, not a record"
+    try:
+        RecordModel.model_validate(rec)
+    except ValidationError as exc:
+        first = exc.errors()[0]
+        where = ".".join(str(p) for p in first["loc"]) or "record"
+        return None, f"{where}: {first['msg'].lower()} ({exc.error_count()} problem(s))"
+    if rec["run_key"] != path.stem:
+        return None, f"holds run {rec['run_key']!r}, not {path.stem!r}"
+    if rec["scenario_hash"] != expected_hash:
+        return None, "its scenario hash does not match the run's scenario"
+    if rec["status"] == "failed" and not rec["reason"]:
+        return None, "a failed run without a reason"
+    return rec, None
+
+
+LEADING = ["run_key", "controller", "preset", "status", "reason"]
+#: Record-only fields: wall time and bookkeeping differ between reruns, runs.csv must not.
+VOLATILE = ("wall_s", "trace_every", "scenario_hash")
+
+
+def build_frame(runs: list[Run], rows: dict[str, dict[str, Any]]) -> pd.DataFrame:
+    """runs.csv in matrix order: keys and status, swept keys, metrics, bookkeeping.
+
+    A key listed twice in ``runs`` gives one row (at its first position).
+    """
+    swept = list(runs[0].swept) if runs else []
+    keys = list(dict.fromkeys(r.key for r in runs if r.key in rows))
+    frame = pd.DataFrame([rows[k] for k in keys])
+    cols = LEADING + swept + list(METRIC_COLUMNS)
+    rest = [c for c in frame.columns if c not in cols and c not in VOLATILE]
+    for c in cols:
+        if c not in frame.columns:
+            frame[c] = np.nan
+    return frame[cols + rest]
+
+
+def write_frame(frame: pd.DataFrame, path: Path) -> None:
+    atomic_write_text(path, frame.to_csv(index=False, float_format="%.10g"))

@@ -1,0 +1,107 @@
+"""One run's row (its record, and its line of runs.csv): simulate, then metrics and status."""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from npmdm_cli.analysis.metrics import METRIC_COLUMNS, error_metrics
+from npmdm_cli.engine import loop as K
+from npmdm_cli.study.matrix import Run
+from npmdm_cli.study.records import scenario_hash
+from npmdm_cli.study.simulation import RunOutput, prepare, run
+
+
+def window_slice(n: int, ts: float, window: tuple[float, float | None]) -> slice:
+    """Samples of the metrics window ``[t0, t1)``."""
+    t0, t1 = window
+    i0 = min(n, int(np.ceil(t0 / ts - 1e-9)))
+    i1 = n if t1 is None else min(n, int(np.ceil(t1 / ts - 1e-9)))
+    return slice(i0, i1)
+
+
+def base_row(run_: Run) -> dict[str, Any]:
+    """The identity of a run: key, controller, swept values and its scenario's hash."""
+    return {
+        "run_key": run_.key,
+        "controller": run_.controller,
+        "preset": run_.ctrl.preset,
+        **{k: v for k, v in run_.swept.items()},
+        "scenario_hash": scenario_hash(run_),
+    }
+
+
+def finish_row(run_: Run, row: dict[str, Any], inputs, out: RunOutput) -> dict[str, Any]:
+    """Metrics over the window, status and reason, from one kernel output."""
+    cfg = run_.scenario
+    sl = window_slice(inputs.n_steps, cfg.sample_time_s, cfg.metrics.window_s)
+    e = out.e[sl]
+    metrics = error_metrics(e, cfg.sample_time_s) if e.size else {}
+    status = "ok" if out.status == K.STATUS_OK else "failed"
+    reason = out.reason
+    if status == "ok" and not e.size:
+        status, reason = "failed", "the metrics window holds no samples"
+    elif status == "ok" and not all(np.isfinite(v) for v in metrics.values()):
+        status, reason = "failed", "non-finite error metrics"
+    if status == "failed" and out.status != K.STATUS_OK:
+        reason = f"{reason} at t={out.samples_done * cfg.sample_time_s:.4g} s"
+    row.update(status=status, reason=reason)
+    row.update({m: metrics.get(m, float("nan")) for m in METRIC_COLUMNS})
+    row.update(
+        substeps=out.substeps,
+        samples=inputs.n_steps,
+        w_final=json.dumps([float(x) for x in out.w_final]),
+    )
+    return row
+
+
+def failed_row(run_: Run, row: dict[str, Any], exc: BaseException) -> dict[str, Any]:
+    """A run that raised: status failed, the exception as its reason, NaN metrics."""
+    row.update(status="failed", reason=f"{type(exc).__name__}: {exc}")
+    row.update({m: float("nan") for m in METRIC_COLUMNS})
+    return row
+
+
+def interrupted(exc: BaseException | None) -> bool:
+    """True if ``exc`` is, or was caused by, a KeyboardInterrupt.
+
+    Ctrl-C while a compiled (numba) kernel runs surfaces as ``SystemError: CPUDispatcher(...)
+    returned a result with an exception set``, chained to the KeyboardInterrupt.
+    """
+    seen: set[int] = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return False
+
+
+def execute(run_: Run, trace_dir: Path | None = None) -> dict[str, Any]:
+    """Simulate one run and return its record (a flat dict: the runs.csv row)."""
+    cfg = run_.scenario
+    t_wall = time.perf_counter()
+    row = base_row(run_)
+    try:
+        inputs = prepare(cfg, run_.ctrl, run_.noise_seed)
+        trace_every = cfg.traces.every if trace_dir is not None else 0
+        out = run(inputs, trace_every=trace_every)
+        row["trace_every"] = trace_every
+        finish_row(run_, row, inputs, out)
+        if trace_dir is not None and out.traces:
+            trace_dir.mkdir(parents=True, exist_ok=True)
+            tmp = trace_dir / f".{run_.key}.tmp.npz"
+            np.savez_compressed(tmp, **out.traces)
+            os.replace(tmp, trace_dir / f"{run_.key}.npz")
+    except Exception as exc:  # a failing run is reported, never fatal to the sweep
+        if interrupted(exc):  # Ctrl-C is not a failed run: nothing is recorded
+            raise KeyboardInterrupt from exc
+        failed_row(run_, row, exc)
+    row["wall_s"] = time.perf_counter() - t_wall
+    row["noise_seed"] = str(run_.noise_seed)
+    return row
