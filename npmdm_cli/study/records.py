@@ -66,6 +66,8 @@ def check_out_dir(out_dir: Path) -> None:
     """Create ``out_dir`` and prove it writable, or raise :class:`OutputDirError`."""
     if str(out_dir) == "":
         raise OutputDirError("--out: empty path")
+    if out_dir.exists() and not out_dir.is_dir():
+        raise OutputDirError(f"--out {out_dir}: a file is in the way (not a folder)")
     try:
         (out_dir / "runs").mkdir(parents=True, exist_ok=True)
         fd, probe = tempfile.mkstemp(dir=out_dir / "runs", prefix=".probe.", suffix=".tmp")
