@@ -318,8 +318,8 @@ def _dask_client(scheduler: str, workers: int):
         raise SchedulerError(f"--scheduler {scheduler!r}: expected 'local' or HOST:PORT")
     try:
         return Client(scheduler, timeout=CONNECT_TIMEOUT_S), None
-    except (OSError, TimeoutError, ValueError, TypeError) as exc:
-        why = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    except Exception as exc:  # noqa: BLE001 - whatever answers there, it is no scheduler
+        why = str(exc).splitlines()[0][:200] if str(exc) else type(exc).__name__
         raise SchedulerError(
             f"--scheduler {scheduler}: cannot connect within {CONNECT_TIMEOUT_S} s ({why})"
         ) from None
