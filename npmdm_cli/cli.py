@@ -8,8 +8,6 @@ from __future__ import annotations
 
 import contextlib
 import json
-import os
-import sys
 import traceback
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,13 +16,13 @@ from typing import Annotated
 import typer
 
 from npmdm_cli import __version__
-from npmdm_cli.config.loader import ConfigError
-from npmdm_cli.control.design import DesignError
-from npmdm_cli.study.experiment import build_runs, load_config
-from npmdm_cli.study.matrix import validate
+from npmdm_cli.progress import plural, progress
+
+# Start-up is kept short (`npmdm --help` imports typer and nothing heavy): numpy, scipy,
+# pandas, numba and matplotlib are imported inside the commands that need them.
 
 app = typer.Typer(
-    add_completion=False,
+    add_completion=True,
     no_args_is_help=True,
     pretty_exceptions_enable=False,
     help="Simulate and compare adaptive controllers on the NPMDM vertical axis.",
@@ -34,6 +32,13 @@ app = typer.Typer(
 @dataclass
 class State:
     debug: bool = False
+    verbosity: int = 0  # -1 quiet, 0 normal, 1 verbose
+
+
+def say(text: str, level: int = 0) -> None:
+    """Print ``text`` on stdout if the verbosity is at least ``level`` (0: normal)."""
+    if STATE.verbosity >= level:
+        typer.echo(text)
 
 
 STATE = State()
@@ -58,6 +63,8 @@ def guarded(fn):
 
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
+        from npmdm_cli.config.loader import ConfigError
+
         try:
             return fn(*args, **kwargs)
         except typer.Exit:
@@ -82,11 +89,30 @@ def guarded(fn):
     return wrapper
 
 
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"npmdm {__version__}")
+        raise typer.Exit()
+
+
 @app.callback()
 def main_callback(
     debug: Annotated[bool, typer.Option("--debug", help="show tracebacks")] = False,
+    quiet: Annotated[
+        bool, typer.Option("--quiet", "-q", help="errors and results only: no progress, no hints")
+    ] = False,
+    verbose: Annotated[
+        bool, typer.Option("--verbose", "-v", help="also one line per finished run")
+    ] = False,
+    version: Annotated[
+        bool,
+        typer.Option("--version", callback=_version, is_eager=True, help="print the version"),
+    ] = False,
 ) -> None:
+    if quiet and verbose:
+        raise typer.BadParameter("--quiet and --verbose exclude each other")
     STATE.debug = debug
+    STATE.verbosity = -1 if quiet else (1 if verbose else 0)
 
 
 @app.command("validate")
@@ -96,11 +122,14 @@ def validate_cmd(
     sets: Annotated[list[str] | None, typer.Option("--set", help="KEY=VALUE override")] = None,
 ) -> None:
     """Validate config files (and their whole run matrix)."""
+    from npmdm_cli.config.loader import ConfigError
+    from npmdm_cli.study.experiment import build_runs
+
     problems: list[str] = []
     for path in configs:
         try:
             _, _, runs, _ = build_runs(path, sets)
-            typer.echo(f"{path}: ok ({len(runs)} runs)")
+            typer.echo(f"{path}: ok ({plural(len(runs), 'run')})")
         except ConfigError as exc:
             problems.extend(exc.problems)
     if problems:
@@ -115,6 +144,10 @@ def design_cmd(
     sets: Annotated[list[str] | None, typer.Option("--set", help="KEY=VALUE override")] = None,
 ) -> None:
     """Print the PI-SFC, feed-forward and reference-model design (Section 1.4.4, Appendix A.1)."""
+    from npmdm_cli.config.loader import ConfigError
+    from npmdm_cli.control.design import DesignError
+    from npmdm_cli.study.experiment import load_config
+    from npmdm_cli.study.matrix import validate
     from npmdm_cli.study.simulation import make_design
 
     raw, lines, _ = load_config(config, sets)
@@ -169,12 +202,12 @@ def run_cmd(
         typer.Option(
             "--scheduler",
             help="Dask scheduler address, or 'local' for an embedded LocalCluster "
-            "(needs npmdm[dask])",
+            "(needs npmdm\\[dask])",  # \\[: literal bracket, not rich markup
         ),
     ] = None,
 ) -> None:
     """Run every experiment of CONFIG's run matrix and write runs.csv and manifest.json."""
-    from npmdm_cli.study.experiment import run_experiment
+    from npmdm_cli.study.experiment import build_runs, run_experiment
 
     raw, base, runs, name = build_runs(config, sets)
     if dry_run:
@@ -184,12 +217,15 @@ def run_cmd(
             vals = "  ".join(f"{r.swept[k]!s}" for k in keys)
             typer.echo(f"{r.key}  {r.controller:<16}  {vals}")
         n_scen = len(runs) // len(base.controllers)
-        typer.echo(f"{len(runs)} runs ({len(base.controllers)} controllers x {n_scen} scenarios)")
+        typer.echo(
+            f"{plural(len(runs), 'run')} ({plural(len(base.controllers), 'controller')} x "
+            f"{plural(n_scen, 'scenario')})"
+        )
         return
     out_dir = out if out is not None else Path("results") / name
     if out_dir.exists() and not out_dir.is_dir():
         raise UsageError(f"--out {out_dir}: exists and is not a directory")
-    with _progress(out_dir.name, len(runs)) as advance:
+    with _run_progress(name, len(runs)) as advance:
         frame, manifest = run_experiment(
             config,
             runs,
@@ -206,10 +242,11 @@ def run_cmd(
         )
     n_failed = manifest["n_failed"]
     typer.echo(
-        f"{name}: {len(runs)} runs ({manifest['n_computed']} computed, "
+        f"{name}: {plural(len(runs), 'run')} ({manifest['n_computed']} computed, "
         f"{manifest['n_reused']} reused, {n_failed} failed) in {manifest['wall_s']:.1f} s "
         f"-> {out_dir / 'runs.csv'}"
     )
+    say(f"next: npmdm report {out_dir}")
     if n_failed:
         for _, row in frame[frame["status"] != "ok"].iterrows():
             typer.echo(f"failed: {row['run_key']} {row['controller']}: {row['reason']}", err=True)
@@ -217,22 +254,20 @@ def run_cmd(
 
 
 @contextlib.contextmanager
-def _progress(label: str, total: int):
-    """A rich progress bar on a terminal; nothing when piped or in CI."""
-    if not sys.stderr.isatty() or os.environ.get("CI"):
-        yield None
-        return
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
+def _run_progress(label: str, total: int):
+    """Progress for ``total`` runs (none with --quiet; one line per run with --verbose)."""
+    with progress(label, total, enabled=STATE.verbosity >= 0) as advance:
+        if STATE.verbosity < 1:
+            yield advance
+            return
 
-    with Progress(
-        "[progress.description]{task.description}",
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeRemainingColumn(),
-        transient=True,
-    ) as progress:
-        task = progress.add_task(label, total=total)
-        yield lambda _row: progress.advance(task)
+        def advance_verbose(row: dict) -> None:
+            text = f"{row.get('run_key', '?')} {row.get('controller', '?')}: {row.get('status')}"
+            typer.echo(f"{text} {row.get('reason') or ''}".rstrip(), err=True)
+            if advance:
+                advance(row)
+
+        yield advance_verbose
 
 
 @app.command("reproduce")

@@ -16,7 +16,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy import signal
 
 __all__ = [
     "BANDS_HZ",
@@ -133,6 +132,8 @@ def error_psd(e_m: np.ndarray, sample_time_s: float) -> tuple[np.ndarray, np.nda
     psd_nm2_per_hz : numpy.ndarray
         One-sided PSD in nm^2/Hz.
     """
+    from scipy import signal  # imported on use: scipy.signal costs seconds at start-up
+
     e = _validate(e_m, sample_time_s)
     fs = 1.0 / sample_time_s
     e_nm = (e - e.mean()) * M_TO_NM

@@ -11,7 +11,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
 
 from npmdm_cli.models.parameters import PlantParameters
 
@@ -182,5 +181,7 @@ def discretise_snr_dob(
 
 def discretise(ss: tuple[np.ndarray, ...], sample_time_s: float, method: str) -> DiscreteFilter:
     """Discretise ``(A, B, C, D)`` with :func:`scipy.signal.cont2discrete`."""
+    from scipy import signal  # imported on use: scipy.signal costs seconds at start-up
+
     ad, bd, cd, dd, _ = signal.cont2discrete(ss, sample_time_s, method=method)
     return DiscreteFilter(np.asarray(ad), np.asarray(bd), np.asarray(cd), np.asarray(dd))

@@ -12,9 +12,8 @@ import time
 from collections.abc import Callable
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import pandas as pd
 from pydantic import ValidationError
 
 from npmdm_cli import __version__
@@ -27,9 +26,10 @@ from npmdm_cli.config.loader import (
     valid_keys_from_model,
 )
 from npmdm_cli.config.schema import ExperimentConfig
-from npmdm_cli.control.design import DesignError
 from npmdm_cli.study.matrix import Run, content_hash, expand
-from npmdm_cli.study.runner import atomic_write_text, run_matrix, write_frame
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 def load_config(path: Path, sets: list[str] | None) -> tuple[dict, dict, str]:
@@ -51,6 +51,7 @@ def _valid_keys() -> dict:
 
 def build_runs(path: Path, sets: list[str] | None) -> tuple[dict, ExperimentConfig, list[Run], str]:
     """Load, validate and expand a config; check every distinct design is possible."""
+    from npmdm_cli.control.design import DesignError
     from npmdm_cli.study.simulation import make_design
 
     raw, lines, name = load_config(path, sets)
@@ -74,9 +75,13 @@ def build_runs(path: Path, sets: list[str] | None) -> tuple[dict, ExperimentConf
     return raw, base, runs, name
 
 
-def git_provenance() -> dict[str, Any]:
-    """Git revision and dirty flag of the source tree (None outside a checkout)."""
-    root = Path(__file__).resolve().parents[2]
+def git_provenance(directory: Path | None = None) -> dict[str, Any]:
+    """Git revision and dirty flag of the checkout holding ``directory`` (default: cwd).
+
+    The working directory, not the installed package, is what a run is made from: the
+    configs and the results live there (None outside a checkout, or without git).
+    """
+    root = Path.cwd() if directory is None else Path(directory)
     try:
         rev = subprocess.run(
             ["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5
@@ -128,6 +133,8 @@ def run_experiment(
     scheduler: str | None = None,
 ) -> tuple[pd.DataFrame, dict[str, Any]]:
     """Run a matrix into ``out_dir``; write runs.csv and manifest.json; return both."""
+    from npmdm_cli.study.runner import atomic_write_text, run_matrix, write_frame
+
     out_dir.mkdir(parents=True, exist_ok=True)
     save_traces = save_traces or base.traces.save
     manifest: dict[str, Any] = {

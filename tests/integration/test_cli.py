@@ -875,7 +875,7 @@ def test_set_dotted_sweep_key(tmp_path: Path) -> None:
     cfg_path = write_config(tmp_path / "c.yaml", sweep_config())
     result = cli("run", cfg_path, "--dry-run", "--set", f"sweep.product.{SWEEP_KEY}=[2e-6]")
     assert_ok(result)
-    assert "2 runs (2 controllers x 1 scenarios)" in result.stdout
+    assert "2 runs (2 controllers x 1 scenario)" in result.stdout
 
 
 @pytest.mark.parametrize(

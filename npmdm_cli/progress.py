@@ -1,0 +1,112 @@
+"""Progress of a run matrix: a rich bar on a terminal, a line every few seconds otherwise.
+
+On a terminal (stderr is a TTY and ``CI`` is unset) :func:`progress` shows a transient
+rich bar with done/total and the time left. Piped or in CI it writes one plain line to
+stderr every :data:`LINE_INTERVAL_S` seconds (and one when the last run finishes)::
+
+    sine_sweep: 12/36 runs (33 %), 10 s elapsed, ETA 20 s
+
+The ETA is the elapsed time per finished run times the runs left (reused runs finish at
+once, so the estimate settles after the first computed runs).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import sys
+import time
+from collections.abc import Callable, Iterator
+from typing import Any, TextIO
+
+__all__ = ["LINE_INTERVAL_S", "LineProgress", "plural", "progress"]
+
+LINE_INTERVAL_S = 5.0
+"""Seconds between two progress lines when stderr is not a terminal."""
+
+
+def plural(n: int, word: str) -> str:
+    """``plural(1, "run")`` -> ``"1 run"``, ``plural(2, "run")`` -> ``"2 runs"``."""
+    return f"{n} {word}" if n == 1 else f"{n} {word}s"
+
+
+def _duration(seconds: float) -> str:
+    seconds = max(0.0, seconds)
+    if seconds < 60:
+        return f"{seconds:.0f} s"
+    minutes, sec = divmod(int(round(seconds)), 60)
+    if minutes < 60:
+        return f"{minutes} min {sec:02d} s"
+    hours, minutes = divmod(minutes, 60)
+    return f"{hours} h {minutes:02d} min"
+
+
+class LineProgress:
+    """Plain-text progress: one line per :data:`LINE_INTERVAL_S` seconds, and at the end.
+
+    Parameters
+    ----------
+    label : str
+        Shown first on each line (the experiment's name).
+    total : int
+        Number of runs.
+    stream : TextIO, optional
+        Where the lines go (default ``sys.stderr``).
+    interval_s : float, optional
+        Least time between two lines.
+    clock : callable, optional
+        Monotonic clock in seconds (a parameter so that tests need not sleep).
+    """
+
+    def __init__(
+        self,
+        label: str,
+        total: int,
+        stream: TextIO | None = None,
+        interval_s: float = LINE_INTERVAL_S,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.label, self.total, self.done = label, total, 0
+        self.stream = stream if stream is not None else sys.stderr
+        self.interval_s, self.clock = interval_s, clock
+        self.start = self.last = clock()
+
+    def line(self) -> str:
+        """The current state as one line (done/total, share, elapsed, ETA)."""
+        elapsed = self.clock() - self.start
+        share = self.done / self.total if self.total else 1.0
+        text = f"{self.label}: {self.done}/{plural(self.total, 'run')} ({share:.0%}), "
+        text += f"{_duration(elapsed)} elapsed"
+        if 0 < self.done < self.total:
+            text += f", ETA {_duration(elapsed / self.done * (self.total - self.done))}"
+        return text
+
+    def advance(self, _row: Any = None) -> None:
+        """Count one finished run; write a line if the interval has passed or all are done."""
+        self.done += 1
+        now = self.clock()
+        if now - self.last >= self.interval_s or self.done == self.total:
+            self.last = now
+            print(self.line(), file=self.stream, flush=True)
+
+
+@contextlib.contextmanager
+def progress(label: str, total: int, enabled: bool = True) -> Iterator[Callable | None]:
+    """Yield a callback to call once per finished run (None when ``enabled`` is False)."""
+    if not enabled or total == 0:
+        yield None
+        return
+    if not sys.stderr.isatty() or os.environ.get("CI"):
+        yield LineProgress(label, total).advance
+        return
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
+
+    with Progress(
+        "[progress.description]{task.description}",
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+        transient=True,
+    ) as bar:
+        task = bar.add_task(label, total=total)
+        yield lambda _row=None: bar.advance(task)
