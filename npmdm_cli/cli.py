@@ -288,11 +288,16 @@ def reproduce_cmd(
     update_expected: Annotated[
         bool, typer.Option("--update-expected", help="write the expectation from this run")
     ] = False,
-    configs: Annotated[Path, typer.Option("--configs", help="catalogue dir")] = Path("configs"),
-    results: Annotated[Path, typer.Option("--results", help="results root")] = Path("results"),
+    configs: Annotated[
+        Path | None,
+        typer.Option("--configs", help="catalogue dir (default: the one shipped with npmdm)"),
+    ] = None,
+    results: Annotated[
+        Path, typer.Option("--results", help="folder of the catalogue's results and report")
+    ] = Path("results/reproduction"),
 ) -> None:
     """Run the catalogue of published experiments, report, and check the thesis's claims."""
-    from npmdm_cli.thesis.reproduce import reproduce
+    from npmdm_cli.thesis.reproduce import CatalogueError, reproduce
 
     if do_check and update_expected:
         raise UsageError("--check with --update-expected would check a run against itself")
@@ -302,15 +307,20 @@ def reproduce_cmd(
             tables = [int(x) for x in only.replace(" ", "").split(",") if x]
         except ValueError:
             raise UsageError(f"--only {only!r}: expected table numbers like '2,3,13'") from None
-    code = reproduce(
-        configs,
-        results,
-        only=tables,
-        jobs=jobs,
-        do_check=do_check,
-        update_expected=update_expected,
-        echo=typer.echo,
-    )
+    try:
+        code = reproduce(
+            configs,
+            results,
+            only=tables,
+            jobs=jobs,
+            do_check=do_check,
+            update_expected=update_expected,
+            echo=say,
+            progress=_run_progress,
+            show_rows=True if only or STATE.verbosity > 0 else None,
+        )
+    except CatalogueError as exc:
+        raise UsageError(str(exc)) from None
     if code:
         raise typer.Exit(code)
 
@@ -320,23 +330,31 @@ def reproduce_cmd(
 def report_cmd(
     results_dir: Annotated[
         Path | None,
-        typer.Argument(help="an experiment's results dir (default: all under results/)"),
+        typer.Argument(
+            help="an experiment's results dir (`npmdm run --out`), or a folder of them "
+            "(default: results/)"
+        ),
     ] = None,
+    jobs: Annotated[int, typer.Option("--jobs", "-j", min=1, help="plot in parallel")] = 1,
 ) -> None:
-    """Write tables (rows: swept value, columns: controllers) and plots for results."""
+    """Write tables (rows: swept value, columns: controllers) and plots, and report.html.
+
+    Plots whose inputs have not changed since the last report are kept (content hash).
+    """
     from npmdm_cli.report.pages import report_all, report_experiment
 
+    root = Path("results") if results_dir is None else results_dir
     try:
-        if results_dir is None:
-            paths = report_all(Path("results"))
-        elif (results_dir / "runs.csv").exists():
-            paths = report_experiment(results_dir)
+        if (root / "runs.csv").exists():
+            paths = report_experiment(root, jobs=jobs)
         else:
-            paths = report_all(results_dir)
+            paths = report_all(root, jobs=jobs)
     except (FileNotFoundError, ValueError) as exc:
         raise UsageError(str(exc)) from None
     for p in paths:
-        typer.echo(str(p))
+        say(str(p), level=1)
+    say(f"{plural(len(paths), 'file')} written or up to date")
+    typer.echo(f"report: {root / 'report.html'}")
 
 
 @app.command("bench")

@@ -4,8 +4,9 @@ For every scenario (one combination of the swept values) whose runs kept traces,
 :func:`trace_plots` writes into ``<results_dir>/plots/traces/<scenario_slug>/``:
 
 ``error.png``
-    e(t) in nm, one line per controller, and below it the same without the first 10 %
-    of the run (the start transient), cf. the thesis's Figures 10, 16, 29, 33-35, 49-52.
+    e(t) in nm, one line per controller; below it the same over the metric window (or,
+    when that starts at 0, without the first 10 % of the run: the start transient), and
+    the moving RMS of e on a log axis, cf. the thesis's Figures 10, 16, 29, 33-35, 49-52.
 ``weights.png``
     |W_i(t)| on a log axis, one panel per adaptive controller, one line per weight named
     by its feature (Figures 11-13, 17-19, 30-32).
@@ -17,6 +18,10 @@ For every scenario (one combination of the swept values) whose runs kept traces,
 ``uncertainty.png``
     the ideal matched uncertainty (Eq. 45, 75-77) against the estimate u_ad, one panel per
     adaptive controller (Figures 14, 20, 26).
+
+The metric window (``metrics.window_s``) is shaded on every time plot. A scenario's figures
+are redrawn only when its inputs change (its runs' records and trace files, the window, the
+plotting code): the hash of the inputs is kept in ``plots/.hash/traces/<scenario_slug>.hash``.
 
 The figures about weights are written only if some controller of the scenario has
 features. Long traces are drawn through a min/max envelope (a few thousand points per
@@ -40,7 +45,17 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-__all__ = ["MAX_SCENARIOS", "TRACE_FIGURES", "Scenario", "trace_plots", "trace_scenarios"]
+from npmdm_cli.report.plots import Task, run_tasks  # noqa: E402
+
+__all__ = [
+    "MAX_SCENARIOS",
+    "TRACE_FIGURES",
+    "Scenario",
+    "trace_plots",
+    "trace_pngs",
+    "trace_scenarios",
+    "trace_tasks",
+]
 
 MAX_SCENARIOS = 12
 """Most scenarios drawn per experiment."""
@@ -289,6 +304,28 @@ def _grid_axes(axes) -> None:
         ax.grid(True, which="major", alpha=0.3)
 
 
+WINDOW_COLOR = "#f2c14e"
+
+
+def _shade(axes, window: tuple[float, float | None] | None, t_end: float, label: bool = False):
+    """Shade the metric window ``[t0, t1]`` (``t1`` None: to the end) on time axes."""
+    if window is None:
+        return
+    t0, t1 = float(window[0]), float(t_end if window[1] is None else window[1])
+    for k, ax in enumerate(np.atleast_1d(axes).ravel()):
+        if not ax.axison:
+            continue
+        ax.axvspan(
+            t0,
+            t1,
+            color=WINDOW_COLOR,
+            alpha=0.16,
+            lw=0,
+            zorder=0,
+            label=f"metric window {t0:g}–{t1:g} s" if label and k == 0 else None,
+        )
+
+
 # ----- the figures -------------------------------------------------------------------------
 
 
@@ -305,7 +342,7 @@ def _moving_rms(t: np.ndarray, e: np.ndarray, width: int) -> tuple[np.ndarray, n
     return t[width // 2 : width // 2 + len(rms)], rms
 
 
-def _error_figure(traces: list[_Trace], title: str, ylabel: str, path: Path) -> Path:
+def _error_figure(traces: list[_Trace], title: str, ylabel: str, path: Path, window=None) -> Path:
     fig, (ax_full, ax_zoom, ax_rms) = plt.subplots(
         3,
         1,
@@ -315,11 +352,13 @@ def _error_figure(traces: list[_Trace], title: str, ylabel: str, path: Path) -> 
     )
     t_end = max(float(tr.data["t"][-1]) for tr in traces)
     t_start = min(float(tr.data["t"][0]) for tr in traces)
-    t_zoom = t_start + ZOOM_SKIP * (t_end - t_start)
+    w0 = float(window[0]) if window is not None else 0.0
+    t_zoom = w0 if w0 > t_start else t_start + ZOOM_SKIP * (t_end - t_start)
     n_max = max(len(tr.data["t"]) for tr in traces)
     width = max(5, n_max // 100)
     dt = (t_end - t_start) / max(1, n_max - 1)
     n = len(traces)
+    rms_all = []
     for j, tr in enumerate(traces):
         t, e = tr.data["t"], tr.data["e"] * NM
         kw = dict(color=tr.color, lw=0.7, alpha=0.8)
@@ -331,12 +370,14 @@ def _error_figure(traces: list[_Trace], title: str, ylabel: str, path: Path) -> 
         if tm.size:
             # widest first: coinciding curves stay visible as coloured edges
             _line(ax_rms, tm, rms, color=tr.color, lw=0.8 + 2.0 * (n - 1 - j) / max(1, n - 1))
+            rms_all.append(rms[tm >= t_zoom])
+    _shade((ax_full, ax_zoom, ax_rms), window, t_end, label=True)
     ax_full.set_title("whole run", fontsize="medium")
-    ax_zoom.set_title(
-        f"without the first {ZOOM_SKIP:.0%} (start transient), t \u2265 {t_zoom:.3g} s",
-        fontsize="medium",
+    what = "over the metric window" if w0 > t_start else f"without the first {ZOOM_SKIP:.0%}"
+    ax_zoom.set_title(f"{what} (start transient left out), t ≥ {t_zoom:.3g} s", fontsize="medium")
+    ax_rms.set_title(
+        f"moving RMS of e over {width * dt:.3g} s (1 % of the run), log scale", fontsize="medium"
     )
-    ax_rms.set_title(f"moving RMS of e over {width * dt:.3g} s (1 % of the run)", fontsize="medium")
     for ax in (ax_full, ax_zoom, ax_rms):
         ax.set_xlabel("time t (s)")
         ax.set_ylabel(ylabel)
@@ -344,7 +385,13 @@ def _error_figure(traces: list[_Trace], title: str, ylabel: str, path: Path) -> 
     ax_full.set_xlim(t_start, t_end)
     ax_zoom.set_xlim(t_zoom, t_end)
     ax_rms.set_xlim(t_start, t_end)
-    ax_rms.set_ylim(bottom=0)
+    floor = _log_floor(rms_all)
+    if floor is not None:
+        ax_rms.set_yscale("log")
+        top = max((np.nanmax(r) for r in rms_all if np.isfinite(r).any()), default=np.nan)
+        # the start transient may rise far above: the limits follow the signal after it
+        if np.isfinite(top) and top > floor:
+            ax_rms.set_ylim(floor, top * 3)
     _grid_axes((ax_full, ax_zoom, ax_rms))
     fig.legend(loc="outside lower center", ncols=n if n <= 3 else 2, fontsize="small")
     fig.suptitle(title)
@@ -363,7 +410,7 @@ def _log_floor(values: list[np.ndarray]) -> float | None:
     return 10.0 ** math.floor(math.log10(min(lows)))
 
 
-def _weights_figure(traces: list[_Trace], title: str, path: Path) -> Path:
+def _weights_figure(traces: list[_Trace], title: str, path: Path, window=None) -> Path:
     n = len(traces)
     fig, axes = plt.subplots(
         n, 1, figsize=(11, 0.6 + 2.6 * n), sharex=True, layout="constrained", squeeze=False
@@ -392,12 +439,13 @@ def _weights_figure(traces: list[_Trace], title: str, path: Path) -> Path:
         ax.set_ylabel("|W_i| (-)")
         ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize="small")
     axes[-1, 0].set_xlabel("time t (s)")
+    _shade(axes[:, 0], window, max(float(tr.data["t"][-1]) for tr in traces))
     _grid_axes(axes)
     fig.suptitle(title)
     return _save(fig, path)
 
 
-def _control_figure(traces: list[_Trace], title: str, path: Path) -> Path:
+def _control_figure(traces: list[_Trace], title: str, path: Path, window=None) -> Path:
     def nonzero(name):
         return any(np.nanmax(np.abs(tr.data[name]), initial=0.0) > 0 for tr in traces)
 
@@ -419,6 +467,7 @@ def _control_figure(traces: list[_Trace], title: str, path: Path) -> Path:
     for tr in traces:
         axes[0, 0].plot([], [], color=tr.color, label=_label(tr))
     axes[-1, 0].set_xlabel("time t (s)")
+    _shade(axes[:, 0], window, max(float(tr.data["t"][-1]) for tr in traces), label=True)
     _grid_axes(axes)
     fig.legend(loc="outside lower center", ncols=min(6, len(traces)), fontsize="small")
     note = f"  ({', '.join(absent)} \u2261 0 for every controller: not drawn)" if absent else ""
@@ -474,7 +523,7 @@ def _rms(a: np.ndarray) -> float:
     return float(np.sqrt(np.mean(a**2))) if a.size else float("nan")
 
 
-def _uncertainty_figure(traces: list[_Trace], title: str, path: Path) -> Path:
+def _uncertainty_figure(traces: list[_Trace], title: str, path: Path, window=None) -> Path:
     n = len(traces)
     fig, axes = plt.subplots(
         n, 1, figsize=(11, 0.6 + 2.5 * n), sharex=True, layout="constrained", squeeze=False
@@ -493,6 +542,7 @@ def _uncertainty_figure(traces: list[_Trace], title: str, path: Path) -> Path:
             title_fontsize="medium",
         )
     axes[-1, 0].set_xlabel("time t (s)")
+    _shade(axes[:, 0], window, max(float(tr.data["t"][-1]) for tr in traces))
     _grid_axes(axes)
     fig.suptitle(title)
     return _save(fig, path)
@@ -501,72 +551,127 @@ def _uncertainty_figure(traces: list[_Trace], title: str, path: Path) -> Path:
 # ----- entry point -------------------------------------------------------------------------
 
 
-def trace_plots(results_dir: Path) -> list[Path]:
+def _context(results_dir: Path) -> dict:
+    _, manifest = _read(results_dir)
+    cfg = manifest.get("resolved_config") or {}
+    position = cfg.get("metrics", {}).get("position", "measured")
+    window = cfg.get("metrics", {}).get("window_s")
+    return {
+        "experiment": str(manifest.get("experiment", results_dir.name)),
+        "controllers": [str(c) for c in manifest.get("controllers", [])],
+        "ylabel": "e = r \u2212 y (nm)" if position == "measured" else "e = r \u2212 x\u2081 (nm)",
+        "window": tuple(window) if window else None,
+    }
+
+
+def render_scenario(results_dir: Path, sc: Scenario, ctx: dict) -> list[Path]:
+    """Draw the figures of one scenario into ``plots/traces/<slug>/`` (emptied first)."""
+    out = results_dir / "plots" / "traces" / sc.slug
+    if out.is_dir():
+        shutil.rmtree(out)
+    traces = _load_traces(results_dir, sc, ctx["controllers"])
+    if not traces:
+        return []
+    exp, window = ctx["experiment"], ctx["window"]
+    written = [
+        _error_figure(
+            traces, _title(exp, sc, "tracking error"), ctx["ylabel"], out / "error.png", window
+        )
+    ]
+    adaptive = [tr for tr in traces if tr.adaptive]
+    if adaptive:
+        written.append(
+            _weights_figure(
+                adaptive, _title(exp, sc, "adaptive weights"), out / "weights.png", window
+            )
+        )
+    written.append(
+        _control_figure(traces, _title(exp, sc, "control signals"), out / "control.png", window)
+    )
+    if adaptive:
+        written.append(
+            _terms_figure(
+                adaptive,
+                _title(exp, sc, "adaptive terms W_i \u03c6_i (Eq. 186)"),
+                out / "adaptive_terms.png",
+            )
+        )
+        written.append(
+            _uncertainty_figure(
+                adaptive,
+                _title(exp, sc, "ideal vs estimated matched uncertainty"),
+                out / "uncertainty.png",
+                window,
+            )
+        )
+    return written
+
+
+def trace_tasks(results_dir: Path) -> list[Task]:
+    """One rendering task per scenario, keyed on its runs, their trace files and the window.
+
+    Scenario folders under ``plots/traces/`` that are no longer drawn are removed.
+    """
+    results_dir = Path(results_dir)
+    scenarios = trace_scenarios(results_dir)
+    out_root = results_dir / "plots" / "traces"
+    slugs = {sc.slug for sc in scenarios}
+    if out_root.is_dir():
+        for d in out_root.iterdir():
+            if d.name not in slugs:
+                shutil.rmtree(d) if d.is_dir() else d.unlink()
+    if not scenarios:
+        if out_root.is_dir():
+            shutil.rmtree(out_root)
+        return []
+    ctx = _context(results_dir)
+    tasks = []
+    for sc in scenarios:
+        files = []
+        for r in sc.runs.itertuples(index=False):
+            st = (results_dir / "traces" / f"{r.run_key}.npz").stat()
+            files.append([r.run_key, r.status, st.st_size, st.st_mtime_ns])
+        out = out_root / sc.slug
+        tasks.append(
+            Task(
+                outputs=[out / "error.png", out / "control.png"],
+                key={"ctx": ctx, "label": sc.label, "files": files},
+                fn=render_scenario,
+                args=(results_dir, sc, ctx),
+                sidecar=results_dir / "plots" / ".hash" / "traces" / f"{sc.slug}.hash",
+            )
+        )
+    return tasks
+
+
+def trace_pngs(results_dir: Path) -> list[Path]:
+    """The trace figures on disk, scenario by scenario in the order of :data:`TRACE_FIGURES`."""
+    out = []
+    for sc in trace_scenarios(results_dir):
+        d = Path(results_dir) / "plots" / "traces" / sc.slug
+        out += [d / name for name in TRACE_FIGURES if (d / name).is_file()]
+    return out
+
+
+def trace_plots(results_dir: Path, jobs: int = 1) -> list[Path]:
     """Write the trace figures of every scenario of an experiment (see the module docstring).
 
-    ``plots/traces/`` is rebuilt from scratch, so figures of scenarios no longer present
-    do not linger.
+    Figures of scenarios no longer present do not linger; a scenario whose inputs are
+    unchanged since the last call is not redrawn.
 
     Parameters
     ----------
     results_dir : pathlib.Path
         An ``npmdm run`` output directory; runs without a ``traces/<run_key>.npz`` are left
         out.
+    jobs : int, optional
+        Worker processes drawing scenarios in parallel.
 
     Returns
     -------
     list[pathlib.Path]
-        The PNGs written, scenario by scenario in the order of :data:`TRACE_FIGURES`; empty
-        when there are no traces.
+        The PNGs (drawn now or kept), scenario by scenario in the order of
+        :data:`TRACE_FIGURES`; empty when there are no traces.
     """
-    results_dir = Path(results_dir)
-    scenarios = trace_scenarios(results_dir)
-    out_root = results_dir / "plots" / "traces"
-    if out_root.is_dir():
-        shutil.rmtree(out_root)
-    if not scenarios:
-        return []
-    _, manifest = _read(results_dir)
-    experiment = str(manifest.get("experiment", results_dir.name))
-    controllers = [str(c) for c in manifest.get("controllers", [])]
-    position = (
-        (manifest.get("resolved_config") or {}).get("metrics", {}).get("position", "measured")
-    )
-    ylabel = "e = r \u2212 y (nm)" if position == "measured" else "e = r \u2212 x\u2081 (nm)"
-    written: list[Path] = []
-    for sc in scenarios:
-        traces = _load_traces(results_dir, sc, controllers)
-        if not traces:
-            continue
-        out = out_root / sc.slug
-        written.append(
-            _error_figure(
-                traces, _title(experiment, sc, "tracking error"), ylabel, out / "error.png"
-            )
-        )
-        adaptive = [tr for tr in traces if tr.adaptive]
-        if adaptive:
-            written.append(
-                _weights_figure(
-                    adaptive, _title(experiment, sc, "adaptive weights"), out / "weights.png"
-                )
-            )
-        written.append(
-            _control_figure(traces, _title(experiment, sc, "control signals"), out / "control.png")
-        )
-        if adaptive:
-            written.append(
-                _terms_figure(
-                    adaptive,
-                    _title(experiment, sc, "adaptive terms W_i \u03c6_i (Eq. 186)"),
-                    out / "adaptive_terms.png",
-                )
-            )
-            written.append(
-                _uncertainty_figure(
-                    adaptive,
-                    _title(experiment, sc, "ideal vs estimated matched uncertainty"),
-                    out / "uncertainty.png",
-                )
-            )
-    return written
+    run_tasks(trace_tasks(results_dir), jobs=jobs)
+    return trace_pngs(results_dir)

@@ -27,11 +27,16 @@ COLUMNS = ["claim", "source", "published", "simulated", "criterion", "holds", "n
 
 @dataclass(frozen=True)
 class Claim:
-    """One statement: its text, where the thesis makes it, and how it is computed."""
+    """One statement: its text, where the thesis makes it, and how it is computed.
+
+    ``needs`` names the catalogue experiments whose results the computation reads; a
+    claim is evaluated only when all of them are under the results root.
+    """
 
     text: str
     source: str
     compute: Callable[[Path], dict]
+    needs: tuple[str, ...] = ()
 
 
 def _sim_table(root: Path, experiment: str, metric: str, row_key: str | None) -> pd.DataFrame:
@@ -222,6 +227,7 @@ CLAIMS: tuple[Claim, ...] = (
         reduction_claim(
             "sine_sweep", 4, "max_error_nm", "reference.amplitude_m", _above(1e-4), NEW, OLD, 70
         ),
+        ("sine_sweep",),
     ),
     Claim(
         "Sine >= 100 um at 0.2 Hz: new adaptive controllers ~85 % less RMSE than PI-SFC/old MRAC",
@@ -229,11 +235,13 @@ CLAIMS: tuple[Claim, ...] = (
         reduction_claim(
             "sine_sweep", 5, "rmse_nm", "reference.amplitude_m", _above(1e-4), NEW, OLD, 85
         ),
+        ("sine_sweep",),
     ),
     Claim(
         "Sine amplitudes up to 1 um: no significant difference between controllers (max error)",
         "5.1.1, Table 4",
         spread_claim("sine_sweep", 4, "max_error_nm", "reference.amplitude_m", _up_to(1e-6), 60),
+        ("sine_sweep",),
     ),
     Claim(
         "Sine 1 mm, 0.25-2 Hz: ~95 % less max error than PI-SFC/old MRAC",
@@ -248,6 +256,7 @@ CLAIMS: tuple[Claim, ...] = (
             OLD,
             95,
         ),
+        ("table08_09_sine_frequency_1mm",),
     ),
     Claim(
         "Sine 1 mm, 0.25-2 Hz: ~95 % less RMSE than PI-SFC/old MRAC",
@@ -262,6 +271,7 @@ CLAIMS: tuple[Claim, ...] = (
             OLD,
             95,
         ),
+        ("table08_09_sine_frequency_1mm",),
     ),
     Claim(
         "Sine 1 mm: DFMRAC ~30 % less max error than new MRAC",
@@ -276,6 +286,7 @@ CLAIMS: tuple[Claim, ...] = (
             ("new_mrac",),
             30,
         ),
+        ("table08_09_sine_frequency_1mm",),
     ),
     Claim(
         "Sine 1 mm: DFMRAC ~60 % less RMSE than new MRAC",
@@ -290,6 +301,7 @@ CLAIMS: tuple[Claim, ...] = (
             ("new_mrac",),
             60,
         ),
+        ("table08_09_sine_frequency_1mm",),
     ),
     Claim(
         "10 mm step at 1-5 mm/s: ~60 % less max error than PI-SFC/old MRAC",
@@ -304,6 +316,7 @@ CLAIMS: tuple[Claim, ...] = (
             OLD,
             60,
         ),
+        ("table18_19_velocity_sweep",),
     ),
     Claim(
         "10 mm step at 1-5 mm/s: ~75 % less RMSE than PI-SFC/old MRAC",
@@ -311,36 +324,74 @@ CLAIMS: tuple[Claim, ...] = (
         reduction_claim(
             "table18_19_velocity_sweep", 19, "rmse_nm", "reference.v_max_m_s", _all, NEW, OLD, 75
         ),
+        ("table18_19_velocity_sweep",),
     ),
     Claim(
         "The unknown-input-matrix extensions bring no significant improvement",
         "Abstract, Ch. 6; Tables 4-9, 18-19",
         unknown_input_claim(15),
+        tuple(dict.fromkeys(e for e, *_ in UN_EXPERIMENTS)),
     ),
-    Claim("MRAC's weights drift while DFMRAC's stay bounded", "3.1, 4.1-4.2, 5.1", drift_claim),
+    Claim(
+        "MRAC's weights drift while DFMRAC's stay bounded",
+        "3.1, 4.1-4.2, 5.1",
+        drift_claim,
+        ("weight_drift",),
+    ),
     Claim(
         "The reduced adaptive controllers perform the same",
         "5.1.1, 5.2.2 (Fig. 42, 57)",
         reduced_claim(10),
+        ("reduced_sine_5mm", "reduced_step_5mm_s"),
     ),
     Claim(
         "The SNR-DOB lowers max error and RMSE against the classical DOB",
         "Ch. 6 (Fig. 60)",
         snr_dob_claim,
+        ("snr_dob_fig60",),
     ),
 )
 
 
+NOT_RUN = "not run"
+"""The note of a claim whose experiments are not under the results root."""
+
+
+def missing_experiments(claim: Claim, results_root: Path) -> list[str]:
+    """The experiments ``claim`` needs that have no ``runs.csv`` under ``results_root``."""
+    return [e for e in claim.needs if not (Path(results_root) / e / "runs.csv").is_file()]
+
+
+def verdict(holds: object) -> str:
+    """``True`` -> "holds", ``False`` -> "does not hold", anything else -> "not run"."""
+    if holds is None or (isinstance(holds, float) and np.isnan(holds)):
+        return NOT_RUN
+    text = str(holds).strip().lower()
+    if text in ("true", "1"):
+        return "holds"
+    if text in ("false", "0"):
+        return "does not hold"
+    return NOT_RUN
+
+
 def evaluate(results_root: Path) -> pd.DataFrame:
-    """Evaluate every claim on ``results_root``; a claim whose data is missing is reported."""
+    """Evaluate the claims whose experiments are under ``results_root``.
+
+    A claim lacking one of its experiments (:attr:`Claim.needs`) is not computed: its
+    ``holds`` is empty and its note says "not run: needs ...". A claim whose data is
+    present but incomplete (failed runs, missing traces) is reported in its note.
+    """
     rows = []
+    empty = {"published": "", "simulated": "", "criterion": "", "holds": None}
     for c in CLAIMS:
-        try:
-            out = c.compute(Path(results_root))
-            note = ""
-        except (FileNotFoundError, KeyError, ValueError) as exc:
-            out = {"published": "", "simulated": "", "criterion": "", "holds": None}
-            note = f"not evaluated: {type(exc).__name__}: {exc}"
+        missing = missing_experiments(c, results_root)
+        if missing:
+            out, note = empty, f"{NOT_RUN}: needs {', '.join(missing)}"
+        else:
+            try:
+                out, note = c.compute(Path(results_root)), ""
+            except (FileNotFoundError, KeyError, ValueError) as exc:
+                out, note = empty, f"not evaluated: {type(exc).__name__}: {exc}"
         rows.append({"claim": c.text, "source": c.source, **out, "note": note})
     return pd.DataFrame(rows, columns=COLUMNS)
 

@@ -74,20 +74,21 @@ def compare(runs: pd.DataFrame, tables: list[int], sweep_keys: list[str]) -> pd.
     return frame[COLUMNS + rest]
 
 
-def write_comparison(results_dir: Path, runs: pd.DataFrame, manifest: dict) -> list[Path]:
-    """Write ``comparison.csv`` and ``plots/published.png`` when the experiment names tables."""
+def write_comparison(
+    results_dir: Path, runs: pd.DataFrame, manifest: dict
+) -> tuple[pd.DataFrame | None, list[Path]]:
+    """Write ``comparison.csv`` and the thesis-layout tables when the experiment names tables.
+
+    Returns the comparison (None if the experiment names no table) and the paths written;
+    the figure ``plots/published.png`` is drawn by :mod:`npmdm_cli.report.plots`.
+    """
     tables = parse_tables(manifest.get("table"))
     if not tables:
-        return []
+        return None, []
     frame = compare(runs, tables, list(manifest.get("sweep_keys", [])))
     path = Path(results_dir) / "comparison.csv"
     frame.to_csv(path, index=False, float_format="%.6g")
-    written = [path, *write_thesis_tables(Path(results_dir) / "tables", frame)]
-    if len(frame) and frame["simulated"].notna().any():
-        plot_path = Path(results_dir) / "plots" / "published.png"
-        plot_comparison(frame, plot_path, str(manifest.get("experiment", "")))
-        written.append(plot_path)
-    return written
+    return frame, [path, *write_thesis_tables(Path(results_dir) / "tables", frame)]
 
 
 def write_thesis_tables(tables_dir: Path, frame: pd.DataFrame) -> list[Path]:
@@ -138,58 +139,11 @@ def write_thesis_tables(tables_dir: Path, frame: pd.DataFrame) -> list[Path]:
     return written
 
 
-def plot_comparison(frame: pd.DataFrame, path: Path, title: str) -> None:
-    """Published values as hollow markers (dashed) beside the simulated lines, per metric.
-
-    Rows that vary a key are drawn against its value (log axes as in the thesis's
-    Figures 37-39, 43-47, 55); rows that are controllers (Tables 2, 3, 13) as paired bars.
-    """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    frame = frame[frame["simulated"].notna()]
-    metrics = [m for m in ("max_error_nm", "rmse_nm") if m in set(frame["metric"])]
-    fig, axes = plt.subplots(1, len(metrics), figsize=(6.2 * len(metrics), 4.4), squeeze=False)
-    for ax, metric in zip(axes[0], metrics, strict=True):
-        sub = frame[frame["metric"] == metric]
-        label = "max error (nm)" if metric == "max_error_nm" else "RMSE (nm)"
-        if sub["row_value"].notna().any():
-            sub = sub[sub["row_value"].notna()]
-            for i, (ctrl, g) in enumerate(sub.groupby("controller", sort=False)):
-                g = g.sort_values("row_value")
-                ax.plot(g["row_value"], g["simulated"], "-o", color=f"C{i}", label=f"{ctrl} sim")
-                ax.plot(
-                    g["row_value"],
-                    g["published"],
-                    "--o",
-                    color=f"C{i}",
-                    mfc="none",
-                    label=f"{ctrl} thesis",
-                )
-            x = sub["row_value"].to_numpy(dtype=float)
-            if x.min() > 0 and x.max() / x.min() > 20:
-                ax.set_xscale("log")
-            ax.set_yscale("log")
-            ax.set_xlabel("row value (SI units)")
-        else:
-            ctrls = list(dict.fromkeys(sub["controller"]))
-            xs = np.arange(len(ctrls))
-            sim = [sub[sub["controller"] == c]["simulated"].iloc[0] for c in ctrls]
-            pub = [sub[sub["controller"] == c]["published"].iloc[0] for c in ctrls]
-            ax.bar(xs - 0.2, pub, 0.4, label="thesis", color="0.7")
-            ax.bar(xs + 0.2, sim, 0.4, label="simulated", color="C0")
-            ax.set_xticks(xs, ctrls)
-        ax.set_ylabel(label)
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize="x-small", ncols=2)
-    tables = ", ".join(str(t) for t in sorted(set(frame["table"])))
-    fig.suptitle(f"{title}: simulated (filled) vs thesis Table {tables} (hollow, dashed)")
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+def row_keys() -> dict[int, str]:
+    """Thesis table -> the config key its rows vary (tables whose rows are values)."""
+    pub = load_published()
+    keyed = pub[pub["row_key"] != ""]
+    return {int(t): str(g["row_key"].iloc[0]) for t, g in keyed.groupby("table")}
 
 
 def markdown(frame: pd.DataFrame) -> str:

@@ -1,26 +1,28 @@
 """``npmdm reproduce``: run the catalogue of published experiments, report, check claims.
 
-Runs every config of :data:`CATALOGUE` (finished runs are reused from their records), writes
-each experiment's tables and ``comparison.csv``, gathers them in
-``results/reproduction.csv``, evaluates the thesis's claims into ``results/claims.csv`` and
-writes ``results/report.md`` / ``report.html``. With ``check`` it compares against the
-committed expectation in ``configs/expected/``: every simulated cell within
-:data:`CHECK_RTOL` of its expected value and every claim's verdict unchanged; any
-difference is a regression (exit code 1).
+Runs every config of :data:`CATALOGUE` (finished runs are reused from their records) from
+the catalogue shipped with the package (:func:`catalogue_dir`, so it works from any
+directory), each into ``<results>/<experiment>/`` with its tables and ``comparison.csv``;
+gathers them in ``<results>/reproduction.csv``, evaluates the thesis's claims into
+``<results>/claims.csv`` and writes the catalogue report ``<results>/report.md`` /
+``report.html``: reproduction table and claims first, then one section per catalogue
+experiment (never other experiments that happen to be under the same folder). The default
+results folder is ``results/reproduction`` (:data:`DEFAULT_RESULTS`), apart from the
+scratch experiments of ``npmdm run``. With ``check`` it compares against the committed
+expectation (``catalogue/expected/``, linked as ``configs/expected/``): every simulated
+cell within :data:`CHECK_RTOL` of its expected value and every claim's verdict unchanged;
+any difference is a regression (exit code 1).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import numpy as np
-import pandas as pd
-
-from npmdm_cli.report.pages import report_all, report_experiment
-from npmdm_cli.study.experiment import build_runs, run_experiment
-from npmdm_cli.thesis.claims import write_claims
-from npmdm_cli.thesis.compare import parse_tables
+if TYPE_CHECKING:
+    import pandas as pd
 
 #: The published experiments, in the thesis's order (config stems under configs/).
 CATALOGUE: tuple[str, ...] = (
@@ -43,26 +45,69 @@ CATALOGUE: tuple[str, ...] = (
 #: the margin absorbs floating-point differences between machines and library versions).
 CHECK_RTOL = 0.01
 KEY = ["table", "row", "controller", "metric"]
+DEFAULT_RESULTS = Path("results") / "reproduction"
+"""Where ``npmdm reproduce`` writes unless given ``--results``."""
+
+
+class CatalogueError(ValueError):
+    """A usage problem with the catalogue (missing folder, no config for a table)."""
+
+
+def catalogue_dir() -> Path:
+    """The catalogue configs shipped with the package (``npmdm_cli/thesis/catalogue``)."""
+    return Path(str(resources.files("npmdm_cli.thesis") / "catalogue"))
+
+
+def catalogue_tables(configs_dir: Path) -> dict[str, list[int]]:
+    """Catalogue stem -> the thesis tables its config reproduces (configs that exist)."""
+    from npmdm_cli.config.loader import load_yaml
+    from npmdm_cli.thesis.compare import parse_tables
+
+    out = {}
+    for stem in CATALOGUE:
+        path = configs_dir / f"{stem}.yaml"
+        if path.is_file():
+            raw, _ = load_yaml(path)
+            out[stem] = parse_tables(raw.get("table") if isinstance(raw, dict) else None)
+    return out
 
 
 def select(configs_dir: Path, only: list[int] | None) -> list[Path]:
-    """Catalogue configs that exist, restricted to those reproducing ``only`` tables."""
-    from npmdm_cli.config.loader import load_yaml
+    """Catalogue configs that exist, restricted to those reproducing ``only`` tables.
 
-    chosen = []
-    for stem in CATALOGUE:
-        path = configs_dir / f"{stem}.yaml"
-        if not path.exists():
-            continue
-        if only:
-            raw, _ = load_yaml(path)
-            if not set(parse_tables(raw.get("table"))) & set(only):
-                continue
-        chosen.append(path)
-    return chosen
+    Raises
+    ------
+    CatalogueError
+        If ``configs_dir`` is not a folder, holds no catalogue config, or ``only`` names
+        a table no catalogue config reproduces (the message lists the valid tables).
+    """
+    configs_dir = Path(configs_dir)
+    if not configs_dir.is_dir():
+        raise CatalogueError(f"--configs {configs_dir}: no such folder")
+    tables = catalogue_tables(configs_dir)
+    if not tables:
+        raise CatalogueError(
+            f"--configs {configs_dir}: holds none of the catalogue configs "
+            f"({', '.join(f'{s}.yaml' for s in CATALOGUE[:3])}, ...)"
+        )
+    valid = sorted({t for ts in tables.values() for t in ts})
+    unknown = sorted(set(only or []) - set(valid))
+    if unknown:
+        raise CatalogueError(
+            f"--only: no catalogue config reproduces table(s) {', '.join(map(str, unknown))}; "
+            f"valid tables: {', '.join(map(str, valid))}"
+        )
+    return [
+        configs_dir / f"{stem}.yaml"
+        for stem, ts in tables.items()
+        if not only or set(ts) & set(only)
+    ]
 
 
 def gather(results_root: Path, names: list[str]) -> pd.DataFrame:
+    """The ``comparison.csv`` of each experiment in ``names``, one frame with "experiment"."""
+    import pandas as pd
+
     frames = []
     for name in names:
         path = results_root / name / "comparison.csv"
@@ -76,6 +121,9 @@ def gather(results_root: Path, names: list[str]) -> pd.DataFrame:
 
 def check(results_root: Path, expected_dir: Path, reproduced: pd.DataFrame) -> list[str]:
     """Differences from the committed expectation (empty list: no regression)."""
+    import numpy as np
+    import pandas as pd
+
     problems: list[str] = []
     exp_path = expected_dir / "reproduction.csv"
     if exp_path.exists() and len(reproduced):
@@ -115,8 +163,51 @@ def check(results_root: Path, expected_dir: Path, reproduced: pd.DataFrame) -> l
     return problems
 
 
+def summary_rows(reproduced: pd.DataFrame) -> list[str]:
+    """Per table and metric: cells reproduced and the ratio simulated / published."""
+    import numpy as np
+
+    lines = []
+    if reproduced.empty:
+        return lines
+    for (table, metric), g in reproduced.groupby(["table", "metric"], sort=True):
+        r = g["ratio"].to_numpy(dtype=float)
+        r = r[np.isfinite(r)]
+        span = f"median {np.median(r):.3g}, {r.min():.3g}-{r.max():.3g}" if r.size else "-"
+        lines.append(f"  Table {table:>2} {metric:<13} {len(g):>3} cells  ratio {span}")
+    return lines
+
+
+def comparison_rows(reproduced: pd.DataFrame) -> list[str]:
+    """Every published-vs-simulated row as a fixed-width line (header first)."""
+    if reproduced.empty:
+        return []
+    lines = [
+        f"  {'table':>5}  {'row':<12} {'controller':<17} {'metric':<13} "
+        f"{'published':>10} {'simulated':>10} {'ratio':>6}"
+    ]
+    for r in reproduced.itertuples(index=False):
+        lines.append(
+            f"  {r.table:>5}  {str(r.row):<12} {str(r.controller):<17} {r.metric:<13} "
+            f"{r.published:>10.4g} {r.simulated:>10.4g} {r.ratio:>6.2f}"
+        )
+    return lines
+
+
+def claim_rows(claims: pd.DataFrame) -> list[str]:
+    """One line per claim: verdict, then the claim (and why it was not run)."""
+    from npmdm_cli.thesis.claims import verdict
+
+    lines = []
+    for r in claims.itertuples(index=False):
+        v = verdict(r.holds)
+        note = f" ({r.note})" if v == "not run" and r.note else ""
+        lines.append(f"  {v:<13} {r.claim}{note}")
+    return lines
+
+
 def reproduce(
-    configs_dir: Path,
+    configs_dir: Path | None,
     results_root: Path,
     *,
     only: list[int] | None = None,
@@ -125,38 +216,72 @@ def reproduce(
     update_expected: bool = False,
     expected_dir: Path | None = None,
     echo: Callable[[str], None] = print,
+    progress: Callable | None = None,
+    show_rows: bool | None = None,
 ) -> int:
-    """Run, report and (optionally) check the catalogue; returns the exit code."""
+    """Run, report and (optionally) check the catalogue; returns the exit code.
+
+    Parameters
+    ----------
+    configs_dir : pathlib.Path or None
+        Catalogue folder; None: the one shipped with the package (:func:`catalogue_dir`).
+    results_root : pathlib.Path
+        Folder of the catalogue's results and report (only catalogue experiments).
+    progress : callable, optional
+        ``progress(label, total)`` -> context manager yielding a per-run callback.
+    show_rows : bool, optional
+        Print every published-vs-simulated row (default: with ``only``).
+
+    Raises
+    ------
+    CatalogueError
+        See :func:`select`.
+    """
+    import contextlib
+
+    import pandas as pd
+
+    from npmdm_cli.report.pages import report_catalogue, report_experiment
+    from npmdm_cli.study.experiment import build_runs, run_experiment
+    from npmdm_cli.thesis.claims import write_claims
+
+    configs_dir = catalogue_dir() if configs_dir is None else Path(configs_dir)
     expected_dir = expected_dir or configs_dir / "expected"
     paths = select(configs_dir, only)
-    if not paths:
-        echo(f"npmdm: no catalogue config in {configs_dir} matches --only {only}")
-        return 2
-    names = []
-    failed = 0
+    results_root.mkdir(parents=True, exist_ok=True)
+    names, failed = [], 0
     for path in paths:
         raw, base, runs, name = build_runs(path, None)
-        frame, manifest = run_experiment(
-            path, runs, raw, base, name, results_root / name, jobs=jobs
-        )
-        report_experiment(results_root / name)
+        ctx = progress(name, len(runs)) if progress else contextlib.nullcontext()
+        with ctx as advance:
+            _, manifest = run_experiment(
+                path, runs, raw, base, name, results_root / name, jobs=jobs, on_done=advance
+            )
+        report_experiment(results_root / name, jobs=jobs)
         failed += manifest["n_failed"]
         names.append(name)
         echo(
-            f"{name}: {len(runs)} runs ({manifest['n_computed']} computed, "
+            f"{name}: {len(runs)} run{'s' if len(runs) != 1 else ''} "
+            f"({manifest['n_computed']} computed, {manifest['n_reused']} reused, "
             f"{manifest['n_failed']} failed) in {manifest['wall_s']:.1f} s"
         )
     reproduced = gather(results_root, names)
     reproduced.to_csv(results_root / "reproduction.csv", index=False, float_format="%.6g")
-    write_claims(results_root)
-    report_all(results_root)
-    echo(
-        f"-> {results_root / 'reproduction.csv'}, {results_root / 'claims.csv'}, {results_root / 'report.html'}"
-    )
+    claims = pd.read_csv(write_claims(results_root))
+    html = report_catalogue(results_root, names)
+    show = bool(only) if show_rows is None else show_rows
+    echo("published vs simulated (ratio = simulated / published):")
+    for line in comparison_rows(reproduced) if show else summary_rows(reproduced):
+        echo(line)
+    echo("claims:")
+    for line in claim_rows(claims):
+        echo(line)
+    echo(f"-> {results_root / 'reproduction.csv'}, {results_root / 'claims.csv'}")
+    echo(f"report: {html}")
     if update_expected:
         expected_dir.mkdir(parents=True, exist_ok=True)
         reproduced.to_csv(expected_dir / "reproduction.csv", index=False, float_format="%.8g")
-        pd.read_csv(results_root / "claims.csv").to_csv(expected_dir / "claims.csv", index=False)
+        claims.to_csv(expected_dir / "claims.csv", index=False)
         echo(f"expectation written to {expected_dir}")
     if do_check:
         problems = check(results_root, expected_dir, reproduced)

@@ -92,7 +92,7 @@ def results(tmp_path_factory) -> Path:
     root = tmp_path_factory.mktemp("results")
     out = _run(root, EXPERIMENT, save_traces=True)
     assert len(list((out / "traces").glob("*.npz"))) == len(CONTROLLERS) * len(AMPLITUDES)
-    report_output = _cli("report", str(out))
+    report_output = _cli("--verbose", "report", str(out))  # --verbose lists every file
     (out / "report_output.txt").write_text(report_output)
     return out
 
@@ -193,7 +193,8 @@ def test_results_without_traces_still_report(tmp_path):
     assert not (out / "plots" / "traces").exists()  # stale trace figures are removed
     md = (out / "report.md").read_text()
     assert "No traces saved" in md
-    assert _image_links(md) == ["plots/errors.png"]
+    # config names Table 2: the published-vs-simulated figure, then the error metrics
+    assert _image_links(md) == ["plots/published.png", "plots/errors.png"]
     _assert_self_contained((out / "report.html").read_text())
 
 

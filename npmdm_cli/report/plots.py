@@ -1,0 +1,369 @@
+"""Error and published-vs-simulated figures, drawn to be read at a glance, and their cache.
+
+``plots/errors.png``
+    Max error and RMSE against the first swept key (its name and unit on the x axis, e.g.
+    "amplitude (µm)"), one line per controller; bars per controller when nothing is swept.
+``plots/published.png``
+    Simulated values (filled markers, solid) beside the thesis's (hollow, dashed).
+
+Conventions: legends outside the data; a controller whose values equal another's
+(``mrac_un`` and ``new_mrac`` in the simulation, say) is drawn dashed with hollow markers and
+labelled "= new_mrac", so no curve hides another unannounced; log axes carry plain decade
+ticks (0.1, 1, 10, ...) and no "9×10⁰" minor labels.
+
+Every figure is rendered through :func:`render`: a figure whose inputs (data, title, and the
+source of this module and :mod:`npmdm_cli.report.traces`) hash to the value in its
+sidecar ``plots/.hash/<name>.png.hash`` is kept; :func:`run_tasks` renders the others, in parallel
+worker processes with ``jobs > 1``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+__all__ = [
+    "Task",
+    "axis_quantity",
+    "comparison_plot",
+    "decade_ticks",
+    "errors_plot",
+    "identical_to",
+    "render",
+    "run_tasks",
+]
+
+DPI = 120
+LOG_SPAN = 20.0
+"""Swept values spanning more than this factor are drawn on log axes."""
+_PLOT_METRICS = (("max_error_nm", "max error (nm)"), ("rmse_nm", "RMSE (nm)"))
+_MARKERS = "osd^v<>p*h"
+_DISPLAY_UNITS = {  # suffix -> (unit, scale) candidates, longest suffix first
+    "_rad_s": (("rad/s", 1.0),),
+    "_m_s2": (("m/s²", 1.0),),
+    "_m_s3": (("m/s³", 1.0),),
+    "_m_s": (("mm/s", 1e3),),
+    "_nm": (("nm", 1.0),),
+    "_m": (("mm", 1e3), ("µm", 1e6)),
+    "_hz": (("Hz", 1.0),),
+    "_s": (("s", 1.0),),
+}
+
+
+def _code_hash() -> str:
+    here = Path(__file__).resolve().parent
+    h = hashlib.sha256()
+    for name in ("plots.py", "traces.py"):
+        h.update((here / name).read_bytes())
+    return h.hexdigest()
+
+
+def _mpl():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+# ----- axes --------------------------------------------------------------------------------
+
+
+def axis_quantity(key: str, values: Sequence[float] = ()) -> tuple[str, float]:
+    """Axis label and scale of a swept key: ``"reference.amplitude_m"`` -> ("amplitude (µm)", 1e6).
+
+    Metres are shown in mm when every value is at least 0.1 mm, else in µm; m/s in mm/s.
+    Unknown suffixes keep the key and a scale of 1.
+    """
+    name = key.rsplit(".", 1)[-1]
+    for suffix, choices in _DISPLAY_UNITS.items():
+        if name.endswith(suffix):
+            quantity = name[: -len(suffix)].replace("_", " ") or name
+            unit, scale = choices[0]
+            x = np.asarray([v for v in values if isinstance(v, int | float)], dtype=float)
+            if len(choices) > 1 and x.size and np.nanmin(np.abs(x)) < 1e-4:
+                unit, scale = choices[1]
+            return f"{quantity} ({unit})", scale
+    return key, 1.0
+
+
+def log_axis(values) -> bool:
+    """True for positive values spanning more than :data:`LOG_SPAN`."""
+    try:
+        x = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        return False
+    x = x[np.isfinite(x)]
+    return x.size > 0 and bool(np.all(x > 0)) and x.max() / x.min() > LOG_SPAN
+
+
+def _plain(v: float, _pos=None) -> str:
+    if v <= 0 or not np.isfinite(v):
+        return ""
+    if 1e-4 <= v < 1e5:
+        return f"{v:.10g}"
+    exp = round(math.log10(v))
+    sup = str(exp).translate(str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹"))
+    mant = v / 10.0**exp
+    return f"10{sup}" if abs(mant - 1) < 1e-9 else f"{mant:g}·10{sup}"
+
+
+def decade_ticks(axis, lo: float, hi: float) -> None:
+    """Plain labels at decades (and at 2 and 5 when the data span under two decades)."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    few = hi / lo < 100 if lo > 0 and np.isfinite(hi / lo) else False
+    axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0) if few else (1.0,)))
+    axis.set_major_formatter(FuncFormatter(_plain))
+    axis.set_minor_formatter(NullFormatter())
+
+
+def identical_to(table: pd.DataFrame) -> dict[str, str]:
+    """Controller -> the earlier controller whose column has the same values (rtol 1e-9)."""
+    out: dict[str, str] = {}
+    cols = list(table.columns)
+    for j, c in enumerate(cols):
+        a = table[c].to_numpy(dtype=float)
+        for prev in cols[:j]:
+            if prev in out:
+                continue
+            b = table[prev].to_numpy(dtype=float)
+            if np.isfinite(a).any() and np.allclose(a, b, rtol=1e-9, atol=0.0, equal_nan=True):
+                out[str(c)] = str(prev)
+                break
+    return out
+
+
+# ----- errors.png --------------------------------------------------------------------------
+
+
+def errors_plot(
+    tables: dict[str, pd.DataFrame], sweep_keys: list[str], title: str, path: Path
+) -> Path:
+    """Max error and RMSE against the first swept key (or bars per controller)."""
+    plt = _mpl()
+    ncols = 2 if sweep_keys else 1
+    fig, axes = plt.subplots(1, ncols, figsize=(5.0 * ncols + 2.4, 4.2), layout="constrained")
+    try:
+        if sweep_keys:
+            _sweep_axes(np.atleast_1d(axes), tables, sweep_keys)
+        else:
+            _bar_axes(axes, tables)
+        fig.suptitle(title)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(path, dpi=DPI)
+    finally:
+        plt.close(fig)
+    return path
+
+
+def _style(i: int, j: int, same: str | None) -> dict[str, Any]:
+    marker = _MARKERS[j % len(_MARKERS)]
+    if same is None:
+        return dict(color=f"C{i % 10}", marker=marker, ls="-", lw=1.4, ms=5)
+    return dict(color=f"C{i % 10}", marker=marker, ls=(0, (4, 3)), lw=1.6, ms=9, mfc="none")
+
+
+def _sweep_axes(axes, tables: dict[str, pd.DataFrame], sweep_keys: list[str]) -> None:
+    first, rest = sweep_keys[0], sweep_keys[1:]
+    index = tables["max_error_nm"].index.to_frame(index=False)
+    # keys swept together with the first (a zip sweep) label no groups of their own
+    rest = [
+        k for k in rest if index.groupby(first, dropna=False)[k].nunique(dropna=False).max() > 1
+    ]
+    x_all = tables["max_error_nm"].index.get_level_values(first)
+    xlabel, scale = axis_quantity(first, list(x_all))
+    log_x = log_axis(x_all)
+    same = identical_to(tables["max_error_nm"])
+    same = {c: p for c, p in same.items() if identical_to(tables["rmse_nm"]).get(c) == p}
+    for ax, (metric, label) in zip(axes, _PLOT_METRICS, strict=True):
+        table = tables[metric].reset_index()
+        groups = table.groupby(rest, sort=False) if rest else [((), table)]
+        for j, (combo, sub) in enumerate(groups):
+            combo = combo if isinstance(combo, tuple) else (combo,)
+            suffix = ", ".join(f"{k}={v}" for k, v in zip(rest, combo, strict=True))
+            for i, c in enumerate(tables[metric].columns):
+                name = f"{c} (= {same[c]})" if c in same else str(c)
+                x = np.asarray(sub[first], dtype=float) * scale
+                ax.plot(
+                    x,
+                    sub[c],
+                    label=f"{name}, {suffix}" if suffix else name,
+                    **_style(i, j, same.get(c)),
+                )
+        y = tables[metric].to_numpy(dtype=float)
+        y = y[np.isfinite(y)]
+        if log_x:
+            ax.set_xscale("log")
+            xs = np.asarray(x_all, dtype=float) * scale
+            decade_ticks(ax.xaxis, np.nanmin(xs), np.nanmax(xs))
+        if y.size and np.all(y > 0) and (log_x or y.max() / y.min() > LOG_SPAN):
+            ax.set_yscale("log")
+            decade_ticks(ax.yaxis, y.min(), y.max())
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(label)
+        ax.grid(True, which="major", alpha=0.35)
+        ax.grid(True, which="minor", alpha=0.12)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig = axes[0].figure
+    if len(labels) <= 10:
+        fig.legend(handles, labels, loc="outside right upper", fontsize="small")
+    else:
+        fig.legend(handles, labels, loc="outside lower center", ncols=3, fontsize="small")
+        width, height = fig.get_size_inches()
+        fig.set_size_inches(width, height + 0.2 * -(-len(labels) // 3))
+
+
+def _bar_axes(ax, tables: dict[str, pd.DataFrame]) -> None:
+    controllers = [str(c) for c in tables["max_error_nm"].columns]
+    x = np.arange(len(controllers))
+    width = 0.8 / len(_PLOT_METRICS)
+    for k, (metric, label) in enumerate(_PLOT_METRICS):
+        values = tables[metric].iloc[0].to_numpy(dtype=float)
+        ax.bar(x + (k - (len(_PLOT_METRICS) - 1) / 2) * width, values, width, label=label)
+    ax.set_xticks(x, controllers, rotation=20, ha="right")
+    ax.set_xlabel("controller")
+    ax.set_ylabel("error (nm)")
+    ax.grid(True, axis="y", alpha=0.3)
+    ax.figure.legend(loc="outside right upper", fontsize="small")
+
+
+# ----- published.png -----------------------------------------------------------------------
+
+
+def comparison_plot(frame: pd.DataFrame, row_keys: dict[int, str], path: Path, title: str) -> Path:
+    """Published values as hollow markers (dashed) beside the simulated ones, per metric.
+
+    Rows that vary a key are drawn against its value (log axes as in the thesis's
+    Figures 37-39, 43-47, 55), its name and unit on the x axis (``row_keys``: table ->
+    key); rows that are controllers (Tables 2, 3, 13) as paired bars.
+    """
+    plt = _mpl()
+    frame = frame[frame["simulated"].notna()]
+    metrics = [m for m, _ in _PLOT_METRICS if m in set(frame["metric"])]
+    fig, axes = plt.subplots(
+        1,
+        len(metrics),
+        figsize=(5.2 * len(metrics) + 2.6, 4.4),
+        squeeze=False,
+        layout="constrained",
+    )
+    try:
+        for ax, metric in zip(axes[0], metrics, strict=True):
+            sub = frame[frame["metric"] == metric]
+            if sub["row_value"].notna().any():
+                key = next((row_keys[t] for t in sub["table"].unique() if t in row_keys), "")
+                _comparison_lines(ax, sub[sub["row_value"].notna()], key)
+            else:
+                _comparison_bars(ax, sub)
+            ax.set_ylabel(dict(_PLOT_METRICS)[metric])
+            ax.grid(True, which="major", alpha=0.35)
+        handles, labels = axes[0, 0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="outside right upper", fontsize="small")
+        tables = ", ".join(str(t) for t in sorted(set(frame["table"])))
+        fig.suptitle(
+            f"{title}: simulated (filled, solid) vs thesis Table {tables} (hollow, dashed)"
+        )
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(path, dpi=DPI)
+    finally:
+        plt.close(fig)
+    return path
+
+
+def _comparison_lines(ax, sub: pd.DataFrame, key: str) -> None:
+    xlabel, scale = axis_quantity(key, list(sub["row_value"])) if key else ("row value", 1.0)
+    for i, (ctrl, g) in enumerate(sub.groupby("controller", sort=False)):
+        g = g.sort_values("row_value")
+        x = g["row_value"].to_numpy(dtype=float) * scale
+        ax.plot(x, g["simulated"], "-o", color=f"C{i}", label=f"{ctrl} simulated")
+        ax.plot(x, g["published"], "--o", color=f"C{i}", mfc="none", label=f"{ctrl} thesis")
+    x = sub["row_value"].to_numpy(dtype=float) * scale
+    if log_axis(x):
+        ax.set_xscale("log")
+        decade_ticks(ax.xaxis, x.min(), x.max())
+    y = sub[["simulated", "published"]].to_numpy(dtype=float)
+    y = y[np.isfinite(y) & (y > 0)]
+    if y.size:
+        ax.set_yscale("log")
+        decade_ticks(ax.yaxis, y.min(), y.max())
+    ax.set_xlabel(xlabel)
+
+
+def _comparison_bars(ax, sub: pd.DataFrame) -> None:
+    ctrls = list(dict.fromkeys(sub["controller"]))
+    xs = np.arange(len(ctrls))
+    first = sub.groupby("controller").first()
+    ax.bar(xs - 0.2, first.loc[ctrls, "published"], 0.4, label="thesis", color="0.7")
+    ax.bar(xs + 0.2, first.loc[ctrls, "simulated"], 0.4, label="simulated", color="C0")
+    ax.set_xticks(xs, ctrls, rotation=20, ha="right")
+    ax.set_xlabel("controller")
+
+
+# ----- cache and parallel rendering ----------------------------------------------------------
+
+
+@dataclass
+class Task:
+    """One rendering job: ``fn(*args)`` writes ``outputs``; ``key`` describes its inputs."""
+
+    outputs: list[Path]
+    key: Any
+    fn: Callable[..., Any]
+    args: tuple = ()
+    sidecar: Path | None = None
+    digest: str = field(default="", init=False)
+
+    def __post_init__(self) -> None:
+        text = json.dumps(self.key, sort_keys=True, default=str)
+        self.digest = hashlib.sha256((text + _code_hash()).encode()).hexdigest()
+        if self.sidecar is None:
+            out = self.outputs[0]
+            self.sidecar = out.parent / ".hash" / f"{out.name}.hash"
+
+    def fresh(self) -> bool:
+        """True if every output exists and the sidecar holds this task's input hash."""
+        return (
+            all(p.is_file() for p in self.outputs)
+            and self.sidecar.is_file()
+            and self.sidecar.read_text().strip() == self.digest
+        )
+
+
+def _call(fn, args):
+    return fn(*args)
+
+
+def render(task: Task) -> bool:
+    """Render ``task`` unless it is fresh; True if it was rendered."""
+    return run_tasks([task]) == 1
+
+
+def run_tasks(tasks: list[Task], jobs: int = 1) -> int:
+    """Render the tasks that are not fresh (``jobs`` worker processes); returns their number."""
+    stale = [t for t in tasks if not t.fresh()]
+    for t in stale:
+        t.sidecar.unlink(missing_ok=True)
+    if jobs > 1 and len(stale) > 1:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        ctx = multiprocessing.get_context("fork")
+        with ProcessPoolExecutor(max_workers=min(jobs, len(stale)), mp_context=ctx) as pool:
+            list(pool.map(_call, [t.fn for t in stale], [t.args for t in stale]))
+    else:
+        for t in stale:
+            t.fn(*t.args)
+    for t in stale:
+        t.sidecar.parent.mkdir(parents=True, exist_ok=True)
+        t.sidecar.write_text(t.digest + "\n")
+    return len(stale)

@@ -1,0 +1,160 @@
+"""An experiment's results as tables laid out like the thesis's Tables 4 and 5.
+
+Reads the ``runs.csv`` and ``manifest.json`` that ``npmdm run`` writes and builds one
+table per metric of :data:`TABLE_METRICS`: one row per swept value, ascending (the index
+is named by the swept key; with several swept keys one index column per key; with none a
+single row "-"), one column per controller in manifest order, cells in nm. Runs that did
+not finish "ok" leave an empty cell.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+__all__ = [
+    "TABLE_METRICS",
+    "fmt",
+    "fmt_key",
+    "frame_table",
+    "load_results",
+    "metric_table",
+    "window_text",
+    "write_tables",
+]
+
+TABLE_METRICS: tuple[str, ...] = (
+    "max_error_nm",
+    "rmse_nm",
+    "p95_abs_error_nm",
+    "p99_abs_error_nm",
+)
+"""Metrics written as one table each."""
+
+_REQUIRED_COLUMNS = ("run_key", "controller", "status", "reason")
+NO_SWEEP_LABEL = "-"
+
+
+def load_results(results_dir: Path) -> tuple[pd.DataFrame, dict]:
+    """``runs.csv`` and ``manifest.json`` of an ``npmdm run`` output, checked.
+
+    Raises
+    ------
+    FileNotFoundError
+        If either file is missing.
+    ValueError
+        If ``runs.csv`` lacks a required, swept or table-metric column, or two runs share
+        the same swept values and controller.
+    """
+    runs_path, manifest_path = results_dir / "runs.csv", results_dir / "manifest.json"
+    for path in (runs_path, manifest_path):
+        if not path.is_file():
+            raise FileNotFoundError(f"{path} not found (is {results_dir} an `npmdm run` output?)")
+    manifest = json.loads(manifest_path.read_text())
+    runs = pd.read_csv(
+        runs_path, dtype={"run_key": str, "controller": str, "status": str, "reason": str}
+    )
+    sweep_keys = list(manifest.get("sweep_keys", []))
+    missing = [c for c in (*_REQUIRED_COLUMNS, *sweep_keys, *TABLE_METRICS) if c not in runs]
+    if missing:
+        raise ValueError(f"{runs_path} lacks column(s) {missing}")
+    runs["reason"] = runs["reason"].fillna("").astype(str)
+    dup = runs.duplicated([*sweep_keys, "controller"], keep=False)
+    if dup.any():
+        raise ValueError(
+            f"{runs_path}: several runs share swept values and controller "
+            f"(run_key {runs.loc[dup, 'run_key'].tolist()}); a table cell would be ambiguous"
+        )
+    return runs, manifest
+
+
+def metric_table(
+    runs: pd.DataFrame, metric: str, sweep_keys: list[str], controllers: list[str]
+) -> pd.DataFrame:
+    """One metric: rows the swept values (ascending), columns the controllers."""
+    df = runs.assign(_value=runs[metric].where(runs["status"] == "ok"))
+    if not sweep_keys:
+        df = df.assign(sweep=NO_SWEEP_LABEL)
+    keys = sweep_keys or ["sweep"]
+    table = df.pivot_table(
+        index=keys, columns="controller", values="_value", aggfunc="first", dropna=False
+    )
+    if len(keys) > 1:
+        # dropna=False spans the Cartesian product of the keys; keep only the combinations
+        # that were run (a zip sweep has one combination per value, not the product).
+        table = table[table.index.isin(pd.MultiIndex.from_frame(df[keys]).unique())]
+    # Rows sorted by swept value (pivot_table's order; runs.csv may be in completion
+    # order), controllers in manifest order, then any controller the manifest omits.
+    extra = [c for c in df["controller"].drop_duplicates() if c not in controllers]
+    table = table.reindex(columns=[*controllers, *extra])
+    table.columns.name = None
+    return table
+
+
+def write_tables(
+    results_dir: Path, runs: pd.DataFrame, manifest: dict
+) -> tuple[dict[str, pd.DataFrame], list[Path]]:
+    """Write ``tables/<metric>.csv`` and ``tables/failed.csv`` (if any run failed).
+
+    A stale ``failed.csv`` is removed when every run is "ok". Returns the tables and the
+    paths written.
+    """
+    sweep_keys = list(manifest.get("sweep_keys", []))
+    controllers = [str(c) for c in manifest.get("controllers", [])]
+    tables_dir = results_dir / "tables"
+    tables_dir.mkdir(exist_ok=True)
+    written: list[Path] = []
+    tables = {m: metric_table(runs, m, sweep_keys, controllers) for m in TABLE_METRICS}
+    for metric, table in tables.items():
+        path = tables_dir / f"{metric}.csv"
+        table.to_csv(path, na_rep="")
+        written.append(path)
+    failed = runs.loc[runs["status"] != "ok", ["run_key", "controller", "reason"]]
+    failed_path = tables_dir / "failed.csv"
+    if len(failed):
+        failed.to_csv(failed_path, index=False)
+        written.append(failed_path)
+    else:
+        failed_path.unlink(missing_ok=True)
+    return tables, written
+
+
+def window_text(manifest: dict) -> str:
+    """The metric window of an experiment in words, for captions ("t from 1 s to the end")."""
+    cfg = manifest.get("resolved_config") or {}
+    window = (cfg.get("metrics") or {}).get("window_s")
+    if not window:
+        return "metric window: not recorded"
+    t0, t1 = window[0], window[1] if len(window) > 1 else None
+    end = "the end of the run" if t1 is None else f"{float(t1):g} s"
+    return f"metric window: t from {float(t0):g} s to {end}"
+
+
+def fmt(v) -> str:
+    """A table cell: 4 significant digits, "–" for missing."""
+    if v is None:
+        return "–"
+    if isinstance(v, float | np.floating):
+        return "–" if not np.isfinite(v) else f"{float(v):.4g}"
+    return str(v)
+
+
+def fmt_key(v) -> str:
+    """A swept value: enough digits to tell neighbouring sweep points apart."""
+    if isinstance(v, float | np.floating) and np.isfinite(v):
+        return f"{float(v):.6g}"
+    return fmt(v)
+
+
+def frame_table(table: pd.DataFrame) -> tuple[list[str], list[list[str]]]:
+    """Header and rows of a metric table (index columns first)."""
+    names = [n if n is not None else "" for n in table.index.names]
+    header = [*names, *[str(c) for c in table.columns]]
+    rows = []
+    for idx, values in zip(table.index, table.to_numpy(), strict=True):
+        idx = idx if isinstance(idx, tuple) else (idx,)
+        rows.append([*(fmt_key(i) for i in idx), *(fmt(v) for v in values)])
+    return header, rows
