@@ -5,6 +5,9 @@ name: sensitivity_katg_table02
 description: Table 2 set-up against the undocumented k_atg
 table: "2"
 duration_s: 4.0
+# The whole run is evaluated, the start included (the window this table was computed with,
+# pinned: the default window leaves out the first second).
+metrics: {window_s: [0.0, null]}
 plant: {parameters: table10}
 dob: {kind: none}
 controllers: [old_mrac, new_mrac, dfmrac]

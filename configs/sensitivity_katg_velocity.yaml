@@ -6,6 +6,9 @@
 name: sensitivity_katg_velocity
 description: 10 mm step at 5 mm/s against k_atg
 duration_s: 5.333
+# The whole run is evaluated, the start included (the window this table was computed with,
+# pinned: the default window leaves out the first second).
+metrics: {window_s: [0.0, null]}
 plant: {parameters: table10}
 sensor: {noise_std_m: 1.0e-9}
 dob: {kind: classical}

@@ -6,6 +6,9 @@ name: sensitivity_noise_table03
 description: Table 3 set-up against noise level and differentiator cut-off
 table: "3"
 duration_s: 4.0
+# The whole run is evaluated, the start included (the window this table was computed with,
+# pinned: the default window leaves out the first second).
+metrics: {window_s: [0.0, null]}
 plant: {parameters: table10}
 dob: {kind: none}
 sensor: {noise_std_m: 1.0e-9}

@@ -307,8 +307,18 @@ Reference = Annotated[
 ]
 
 
+DEFAULT_WINDOW_START_S = 1.0
+"""A config that states no ``metrics.window_s`` is evaluated from ``min(1 s, duration_s / 2)``
+to the end: the start transient (the integrator and the adaptive weights settling from rest)
+is left out of the metrics."""
+
+
 class MetricsConfig(Strict):
-    """Evaluation window and which position enters ``e = r - x1`` (Eq. 35-36)."""
+    """Evaluation window and which position enters ``e = r - x1`` (Eq. 35-36).
+
+    Without ``window_s`` the window is ``[min(DEFAULT_WINDOW_START_S, duration_s / 2), end]``
+    (filled in by :class:`ExperimentConfig`).
+    """
 
     window_s: tuple[NonNegative, NonNegative | None] = (0.0, None)
     position: Literal["measured", "true"] = Field(
@@ -378,6 +388,20 @@ class ExperimentConfig(Strict):
     sweep: SweepConfig = SweepConfig()
     traces: TraceConfig = TraceConfig()
     seed: int = Field(0, ge=0, description="mixed into every run's content-derived seed")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _default_window(cls, data: object) -> object:
+        """Fill in the default metric window (:data:`DEFAULT_WINDOW_START_S`)."""
+        if not isinstance(data, dict):
+            return data
+        metrics, duration = data.get("metrics", {}), data.get("duration_s")
+        if not isinstance(metrics, dict) or "window_s" in metrics:
+            return data
+        if isinstance(duration, bool) or not isinstance(duration, int | float) or duration <= 0:
+            return data  # reported by the field's own validation
+        start = min(DEFAULT_WINDOW_START_S, float(duration) / 2)
+        return {**data, "metrics": {**metrics, "window_s": (start, None)}}
 
     @field_validator("controllers", mode="before")
     @classmethod

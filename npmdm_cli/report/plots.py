@@ -106,29 +106,38 @@ def log_axis(values) -> bool:
     return x.size > 0 and bool(np.all(x > 0)) and x.max() / x.min() > LOG_SPAN
 
 
-def _plain(v: float, _pos=None) -> str:
-    if v <= 0 or not np.isfinite(v):
-        return ""
-    if 1e-4 <= v < 1e5:
-        return f"{v:.10g}"
-    exp = round(math.log10(v))
+def _power(v: float) -> str:
+    exp = math.floor(math.log10(v) + 1e-9)
     sup = str(exp).translate(str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹"))
     mant = v / 10.0**exp
     return f"10{sup}" if abs(mant - 1) < 1e-9 else f"{mant:g}·10{sup}"
 
 
 def decade_ticks(axis, lo: float, hi: float) -> None:
-    """Plain labels at decades (and at 2 and 5 when the data span under two decades)."""
+    """Decade ticks labelled plainly (0.1, 1, 10) or, on axes reaching below 10⁻³ or above
+    10⁴, all as powers of ten (10⁻⁶, 10⁻⁴); at 1, 2 and 5 when the data span under two
+    decades; no minor labels ("9×10⁰")."""
     from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
     few = hi / lo < 100 if lo > 0 and np.isfinite(hi / lo) else False
+    powers = lo > 0 and (lo < 1e-3 or hi > 1e4)
+
+    def label(v: float, _pos=None) -> str:
+        if v <= 0 or not np.isfinite(v):
+            return ""
+        return _power(v) if powers else f"{v:.10g}"
+
     axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0) if few else (1.0,)))
-    axis.set_major_formatter(FuncFormatter(_plain))
+    axis.set_major_formatter(FuncFormatter(label))
     axis.set_minor_formatter(NullFormatter())
 
 
-def identical_to(table: pd.DataFrame) -> dict[str, str]:
-    """Controller -> the earlier controller whose column has the same values (rtol 1e-9)."""
+COINCIDE_RTOL = 1e-3
+"""Curves within this relative difference everywhere are drawn as coinciding."""
+
+
+def identical_to(table: pd.DataFrame, rtol: float = COINCIDE_RTOL) -> dict[str, str]:
+    """Controller -> the earlier controller whose column has the same values (within ``rtol``)."""
     out: dict[str, str] = {}
     cols = list(table.columns)
     for j, c in enumerate(cols):
@@ -137,10 +146,19 @@ def identical_to(table: pd.DataFrame) -> dict[str, str]:
             if prev in out:
                 continue
             b = table[prev].to_numpy(dtype=float)
-            if np.isfinite(a).any() and np.allclose(a, b, rtol=1e-9, atol=0.0, equal_nan=True):
+            if np.isfinite(a).any() and np.allclose(a, b, rtol=rtol, atol=0.0, equal_nan=True):
                 out[str(c)] = str(prev)
                 break
     return out
+
+
+def coincide_label(name: str, table: pd.DataFrame, same: dict[str, str]) -> str:
+    """``"mrac_un (= new_mrac)"``, or ``"(≈ new_mrac, < 0.1 %)"`` when not bit-equal."""
+    if name not in same:
+        return name
+    a, b = table[name].to_numpy(dtype=float), table[same[name]].to_numpy(dtype=float)
+    exact = np.allclose(a, b, rtol=1e-12, atol=0.0, equal_nan=True)
+    return f"{name} (= {same[name]})" if exact else f"{name} (\u2248 {same[name]}, < 0.1 %)"
 
 
 # ----- errors.png --------------------------------------------------------------------------
@@ -185,6 +203,7 @@ def _sweep_axes(axes, tables: dict[str, pd.DataFrame], sweep_keys: list[str]) ->
     log_x = log_axis(x_all)
     same = identical_to(tables["max_error_nm"])
     same = {c: p for c, p in same.items() if identical_to(tables["rmse_nm"]).get(c) == p}
+    names = {c: coincide_label(str(c), tables["rmse_nm"], same) for c in tables["rmse_nm"]}
     for ax, (metric, label) in zip(axes, _PLOT_METRICS, strict=True):
         table = tables[metric].reset_index()
         groups = table.groupby(rest, sort=False) if rest else [((), table)]
@@ -192,7 +211,7 @@ def _sweep_axes(axes, tables: dict[str, pd.DataFrame], sweep_keys: list[str]) ->
             combo = combo if isinstance(combo, tuple) else (combo,)
             suffix = ", ".join(f"{k}={v}" for k, v in zip(rest, combo, strict=True))
             for i, c in enumerate(tables[metric].columns):
-                name = f"{c} (= {same[c]})" if c in same else str(c)
+                name = names[c]
                 x = np.asarray(sub[first], dtype=float) * scale
                 ax.plot(
                     x,
@@ -282,10 +301,22 @@ def comparison_plot(frame: pd.DataFrame, row_keys: dict[int, str], path: Path, t
 
 def _comparison_lines(ax, sub: pd.DataFrame, key: str) -> None:
     xlabel, scale = axis_quantity(key, list(sub["row_value"])) if key else ("row value", 1.0)
+    wide = sub.pivot_table(index="row_value", columns="controller", values="simulated")
+    wide = wide[[c for c in dict.fromkeys(sub["controller"]) if c in wide.columns]]
+    same = identical_to(wide)
     for i, (ctrl, g) in enumerate(sub.groupby("controller", sort=False)):
         g = g.sort_values("row_value")
         x = g["row_value"].to_numpy(dtype=float) * scale
-        ax.plot(x, g["simulated"], "-o", color=f"C{i}", label=f"{ctrl} simulated")
+        # hollow and dashed mean "thesis" here: a coinciding simulated curve gets crosses
+        style = dict(color=f"C{i}", ls="-", marker="o", ms=5)
+        if ctrl in same:
+            style.update(marker="x", ms=10, mew=2, lw=0.8, zorder=3)
+        ax.plot(
+            x,
+            g["simulated"],
+            label=f"{coincide_label(str(ctrl), wide, same)} simulated",
+            **style,
+        )
         ax.plot(x, g["published"], "--o", color=f"C{i}", mfc="none", label=f"{ctrl} thesis")
     x = sub["row_value"].to_numpy(dtype=float) * scale
     if log_axis(x):

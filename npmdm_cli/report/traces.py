@@ -45,7 +45,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from npmdm_cli.report.plots import Task, run_tasks  # noqa: E402
+from npmdm_cli.report.plots import Task, decade_ticks, run_tasks  # noqa: E402
 
 __all__ = [
     "MAX_SCENARIOS",
@@ -392,6 +392,7 @@ def _error_figure(traces: list[_Trace], title: str, ylabel: str, path: Path, win
         # the start transient may rise far above: the limits follow the signal after it
         if np.isfinite(top) and top > floor:
             ax_rms.set_ylim(floor, top * 3)
+            decade_ticks(ax_rms.yaxis, floor, top * 3)
     _grid_axes((ax_full, ax_zoom, ax_rms))
     fig.legend(loc="outside lower center", ncols=n if n <= 3 else 2, fontsize="small")
     fig.suptitle(title)
@@ -433,6 +434,7 @@ def _weights_figure(traces: list[_Trace], title: str, path: Path, window=None) -
             top = max(np.nanmax(m) for m in mags if np.isfinite(m).any())
             if floor is not None and np.isfinite(top) and top > floor:
                 ax.set_ylim(floor, top * 3)
+                decade_ticks(ax.yaxis, floor, top * 3)
         else:
             ax.text(0.5, 0.5, "all weights are zero", transform=ax.transAxes, ha="center")
         ax.set_title(_label(tr), fontsize="medium", loc="left")

@@ -3,6 +3,9 @@
 name: reduced_step_5mm_s
 description: Full against reduced new MRAC and DFMRAC, 10 mm step at 5 mm/s (Figure 57)
 duration_s: 5.333
+# The whole run is evaluated, the start included (the window this table was computed with,
+# pinned: the default window leaves out the first second).
+metrics: {window_s: [0.0, null]}
 plant: {parameters: table10}
 design: {parameters: table1}
 sensor: {noise_std_m: 1.0e-9}

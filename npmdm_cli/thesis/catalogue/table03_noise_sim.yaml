@@ -7,6 +7,9 @@ name: table03_noise_sim
 description: Noise-case simulation of Section 4.2 (Table 3)
 table: "3"
 duration_s: 4.0
+# The whole run is evaluated, the start included (the window this table was computed with,
+# pinned: the default window leaves out the first second).
+metrics: {window_s: [0.0, null]}
 sample_time_s: 1.0e-4
 plant:
   parameters: table10

@@ -6,6 +6,9 @@ name: table16_17_double_steps
 description: Double steps of 10 um and 1 mm at v_max = 1 mm/s (Section 5.2)
 table: "16, 17"
 duration_s: 10.0
+# The whole run is evaluated, the start included (the window this table was computed with,
+# pinned: the default window leaves out the first second).
+metrics: {window_s: [0.0, null]}
 plant: {parameters: table10}
 design: {parameters: table1}
 sensor: {noise_std_m: 1.0e-9}

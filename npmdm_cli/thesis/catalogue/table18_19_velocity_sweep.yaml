@@ -7,6 +7,9 @@ name: table18_19_velocity_sweep
 description: 10 mm step at v_max = 1-5 mm/s (Section 5.2.2)
 table: "18, 19"
 duration_s: 14.667
+# The whole run is evaluated, the start included (the window this table was computed with,
+# pinned: the default window leaves out the first second).
+metrics: {window_s: [0.0, null]}
 design: {parameters: table1}
 sensor: {noise_std_m: 1.0e-9}
 dob: {kind: classical, cutoff_rad_s: 1000.0}
