@@ -1,0 +1,97 @@
+"""Claims evaluate only with their data; the catalogue is package data; --only is checked."""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from npmdm_cli.progress import LineProgress, plural
+from npmdm_cli.thesis import claims as C
+from npmdm_cli.thesis.reproduce import (
+    CATALOGUE,
+    CatalogueError,
+    catalogue_dir,
+    claim_rows,
+    select,
+)
+
+
+def test_every_claim_names_catalogue_experiments():
+    for claim in C.CLAIMS:
+        assert claim.needs, claim.text
+        assert set(claim.needs) <= set(CATALOGUE), claim.text
+
+
+def test_claims_without_their_data_are_not_run(tmp_path):
+    frame = C.evaluate(tmp_path)
+    assert len(frame) == len(C.CLAIMS)
+    assert frame["holds"].isna().all()
+    assert frame["note"].str.startswith("not run: needs ").all()
+    assert not frame["note"].str.contains("Error").any()
+    assert {C.verdict(v) for v in frame["holds"]} == {"not run"}
+    lines = claim_rows(frame)
+    assert all(line.strip().startswith("not run") for line in lines)
+
+
+@pytest.mark.parametrize(
+    "value,text", [(True, "holds"), ("False", "does not hold"), (None, "not run")]
+)
+def test_verdict_words(value, text):
+    assert C.verdict(value) == text
+
+
+def test_catalogue_is_shipped_with_the_package():
+    d = catalogue_dir()
+    assert d.name == "catalogue" and d.parent.name == "thesis"
+    assert all((d / f"{stem}.yaml").is_file() for stem in CATALOGUE)
+    expected = pd.read_csv(d / "expected" / "reproduction.csv")
+    assert set(expected["experiment"]) <= set(CATALOGUE)
+
+
+def test_only_an_unknown_table_lists_the_valid_ones():
+    with pytest.raises(CatalogueError) as err:
+        select(catalogue_dir(), [99])
+    assert "99" in str(err.value)
+    assert "valid tables: 2, 3, 4, 5, 6" in str(err.value)
+    assert [p.stem for p in select(catalogue_dir(), [2])] == ["table02_sine_sim"]
+
+
+def test_missing_catalogue_folder_names_the_cause(tmp_path):
+    with pytest.raises(CatalogueError, match="no such folder"):
+        select(tmp_path / "configs", None)
+    with pytest.raises(CatalogueError, match="holds none of the catalogue configs"):
+        select(tmp_path, None)
+
+
+def test_progress_lines_with_eta_every_few_seconds():
+    now = [0.0]
+    out = io.StringIO()
+    p = LineProgress("sine_sweep", 4, stream=out, interval_s=5.0, clock=lambda: now[0])
+    now[0] = 1.0
+    p.advance()  # within the interval: silent
+    now[0] = 6.0
+    p.advance()
+    now[0] = 7.0
+    p.advance()
+    now[0] = 8.0
+    p.advance()  # the last one always prints
+    lines = out.getvalue().splitlines()
+    assert lines == [
+        "sine_sweep: 2/4 runs (50%), 6 s elapsed, ETA 6 s",
+        "sine_sweep: 4/4 runs (100%), 8 s elapsed",
+    ]
+    assert plural(1, "run") == "1 run" and plural(2, "run") == "2 runs"
+
+
+def test_git_provenance_comes_from_the_working_directory(tmp_path, monkeypatch):
+    from npmdm_cli.study.experiment import git_provenance
+
+    monkeypatch.chdir(tmp_path)  # not a checkout
+    assert git_provenance() == {"git_revision": None, "git_dirty": None}
+    root = Path(__file__).resolve().parents[3]
+    if (root / ".git").exists():
+        monkeypatch.chdir(root)
+        assert isinstance(git_provenance()["git_revision"], str)
