@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -33,17 +34,25 @@ ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "configs" / "sine_sweep.yaml"
 
 
-def _best(cmd: list[str], repeat: int) -> float:
-    best = float("inf")
+def _best(cmd: list[str], repeat: int) -> tuple[float, float]:
+    """Best wall and best CPU (user + system) seconds of ``cmd`` over ``repeat`` runs."""
+    best, best_cpu = float("inf"), float("inf")
     for _ in range(repeat):
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
         subprocess.run(cmd, check=True, capture_output=True, cwd=ROOT)
         best = min(best, time.perf_counter() - t0)
-    return best
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+        best_cpu = min(best_cpu, cpu)
+    return best, best_cpu
 
 
 def startup(repeat: int) -> dict[str, float]:
-    """Wall time of each command in a fresh interpreter (best of ``repeat``)."""
+    """Wall and CPU time of each command in a fresh interpreter (best of ``repeat``).
+
+    On a loaded machine the CPU time (user + system) is the steadier figure.
+    """
     npmdm = [sys.executable, "-m", "npmdm_cli.cli"]
     cmds = {
         "python -c pass": [sys.executable, "-c", "pass"],
@@ -51,9 +60,13 @@ def startup(repeat: int) -> dict[str, float]:
         "npmdm --version": [*npmdm, "--version"],
         "npmdm validate configs/sine_sweep.yaml": [*npmdm, "validate", str(CONFIG)],
     }
-    out = {name: _best(cmd, repeat) for name, cmd in cmds.items()}
-    base = out["python -c pass"]
-    out.update({f"{k} (over python -c pass)": v - base for k, v in list(out.items())[1:]})
+    out: dict[str, float] = {}
+    for name, cmd in cmds.items():
+        out[f"{name} wall"], out[f"{name} cpu"] = _best(cmd, repeat)
+    for kind in ("wall", "cpu"):
+        base = out[f"python -c pass {kind}"]
+        for name in list(cmds)[1:]:
+            out[f"{name} {kind} over python -c pass"] = out[f"{name} {kind}"] - base
     return out
 
 

@@ -23,6 +23,8 @@ from npmdm_cli.progress import plural, progress
 
 app = typer.Typer(
     add_completion=True,
+    # plain click help: no rich/markdown-it import (~0.3 s at start-up), no markup to escape
+    rich_markup_mode=None,
     no_args_is_help=True,
     pretty_exceptions_enable=False,
     help="Simulate and compare adaptive controllers on the NPMDM vertical axis.",
@@ -202,7 +204,7 @@ def run_cmd(
         typer.Option(
             "--scheduler",
             help="Dask scheduler address, or 'local' for an embedded LocalCluster "
-            "(needs npmdm\\[dask])",  # \\[: literal bracket, not rich markup
+            "(needs npmdm[dask])",
         ),
     ] = None,
 ) -> None:
