@@ -8,8 +8,6 @@ from __future__ import annotations
 
 import contextlib
 import json
-import os
-import sys
 import traceback
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,15 +16,15 @@ from typing import Annotated
 import typer
 
 from npmdm_cli import __version__
-from npmdm_cli.config.loader import ConfigError
-from npmdm_cli.control.design import DesignError
-from npmdm_cli.study.executors import SchedulerError
-from npmdm_cli.study.experiment import build_runs, load_config
-from npmdm_cli.study.matrix import validate
-from npmdm_cli.study.records import OutputDirError
+from npmdm_cli.progress import plural, progress
+
+# Start-up is kept short (`npmdm --help` imports typer and nothing heavy): numpy, scipy,
+# pandas, numba and matplotlib are imported inside the commands that need them.
 
 app = typer.Typer(
-    add_completion=False,
+    add_completion=True,
+    # plain click help: no rich/markdown-it import (~0.3 s at start-up), no markup to escape
+    rich_markup_mode=None,
     no_args_is_help=True,
     pretty_exceptions_enable=False,
     help="Simulate and compare adaptive controllers on the NPMDM vertical axis.",
@@ -36,6 +34,13 @@ app = typer.Typer(
 @dataclass
 class State:
     debug: bool = False
+    verbosity: int = 0  # -1 quiet, 0 normal, 1 verbose
+
+
+def say(text: str, level: int = 0) -> None:
+    """Print ``text`` on stdout if the verbosity is at least ``level`` (0: normal)."""
+    if STATE.verbosity >= level:
+        typer.echo(text)
 
 
 STATE = State()
@@ -60,6 +65,8 @@ def guarded(fn):
 
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
+        from npmdm_cli.config.loader import ConfigError
+
         try:
             return fn(*args, **kwargs)
         except typer.Exit:
@@ -68,11 +75,17 @@ def guarded(fn):
             if STATE.debug:
                 traceback.print_exc()
             _fail(exc.problems)
-        except (UsageError, OutputDirError, SchedulerError) as exc:
+        except UsageError as exc:
             _fail([f"npmdm: {exc}"])
         except KeyboardInterrupt as exc:  # SIGINT 130, SIGTERM 143 (executors.Interrupted)
             _fail([INTERRUPTED], 128 + getattr(exc, "signum", 2))
         except Exception as exc:  # noqa: BLE001
+            # imported only on failure: they pull in numpy/pandas, which start-up avoids
+            from npmdm_cli.study.executors import SchedulerError
+            from npmdm_cli.study.records import OutputDirError
+
+            if isinstance(exc, (OutputDirError, SchedulerError)):
+                _fail([f"npmdm: {exc}"])
             from npmdm_cli.study.runner import interrupted
 
             if interrupted(exc):  # Ctrl-C inside a numba kernel arrives as SystemError
@@ -84,11 +97,30 @@ def guarded(fn):
     return wrapper
 
 
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"npmdm {__version__}")
+        raise typer.Exit()
+
+
 @app.callback()
 def main_callback(
     debug: Annotated[bool, typer.Option("--debug", help="show tracebacks")] = False,
+    quiet: Annotated[
+        bool, typer.Option("--quiet", "-q", help="errors and results only: no progress, no hints")
+    ] = False,
+    verbose: Annotated[
+        bool, typer.Option("--verbose", "-v", help="also one line per finished run")
+    ] = False,
+    version: Annotated[
+        bool,
+        typer.Option("--version", callback=_version, is_eager=True, help="print the version"),
+    ] = False,
 ) -> None:
+    if quiet and verbose:
+        raise typer.BadParameter("--quiet and --verbose exclude each other")
     STATE.debug = debug
+    STATE.verbosity = -1 if quiet else (1 if verbose else 0)
 
 
 @app.command("validate")
@@ -98,11 +130,14 @@ def validate_cmd(
     sets: Annotated[list[str] | None, typer.Option("--set", help="KEY=VALUE override")] = None,
 ) -> None:
     """Validate config files (and their whole run matrix)."""
+    from npmdm_cli.config.loader import ConfigError
+    from npmdm_cli.study.experiment import build_runs
+
     problems: list[str] = []
     for path in configs:
         try:
             _, _, runs, _ = build_runs(path, sets)
-            typer.echo(f"{path}: ok ({len(runs)} runs)")
+            typer.echo(f"{path}: ok ({plural(len(runs), 'run')})")
         except ConfigError as exc:
             problems.extend(exc.problems)
     if problems:
@@ -117,6 +152,10 @@ def design_cmd(
     sets: Annotated[list[str] | None, typer.Option("--set", help="KEY=VALUE override")] = None,
 ) -> None:
     """Print the PI-SFC, feed-forward and reference-model design (Section 1.4.4, Appendix A.1)."""
+    from npmdm_cli.config.loader import ConfigError
+    from npmdm_cli.control.design import DesignError
+    from npmdm_cli.study.experiment import load_config
+    from npmdm_cli.study.matrix import validate
     from npmdm_cli.study.simulation import make_design
 
     raw, lines, _ = load_config(config, sets)
@@ -176,7 +215,7 @@ def run_cmd(
     ] = None,
 ) -> None:
     """Run every experiment of CONFIG's run matrix and write runs.csv and manifest.json."""
-    from npmdm_cli.study.experiment import run_experiment
+    from npmdm_cli.study.experiment import build_runs, run_experiment
 
     raw, base, runs, name = build_runs(config, sets)
     if dry_run:
@@ -186,14 +225,17 @@ def run_cmd(
             vals = "  ".join(f"{r.swept[k]!s}" for k in keys)
             typer.echo(f"{r.key}  {r.controller:<16}  {vals}")
         n_scen = len(runs) // len(base.controllers)
-        typer.echo(f"{len(runs)} runs ({len(base.controllers)} controllers x {n_scen} scenarios)")
+        typer.echo(
+            f"{plural(len(runs), 'run')} ({plural(len(base.controllers), 'controller')} x "
+            f"{plural(n_scen, 'scenario')})"
+        )
         return
     if out == "":
         raise UsageError("--out: empty path (give a folder)")
     out_dir = Path(out) if out is not None else Path("results") / name
     if out_dir.exists() and not out_dir.is_dir():
         raise UsageError(f"--out {out_dir}: exists and is not a directory")
-    with _progress(out_dir.name, len(runs)) as advance:
+    with _run_progress(name, len(runs)) as advance:
         frame, manifest = run_experiment(
             config,
             runs,
@@ -210,10 +252,11 @@ def run_cmd(
         )
     n_failed = manifest["n_failed"]
     typer.echo(
-        f"{name}: {len(runs)} runs ({manifest['n_computed']} computed, "
+        f"{name}: {plural(len(runs), 'run')} ({manifest['n_computed']} computed, "
         f"{manifest['n_reused']} reused, {n_failed} failed) in {manifest['wall_s']:.1f} s "
         f"-> {out_dir / 'runs.csv'}"
     )
+    say(f"next: npmdm report {out_dir}")
     if n_failed:
         for _, row in frame[frame["status"] != "ok"].iterrows():
             typer.echo(f"failed: {row['run_key']} {row['controller']}: {row['reason']}", err=True)
@@ -221,22 +264,20 @@ def run_cmd(
 
 
 @contextlib.contextmanager
-def _progress(label: str, total: int):
-    """A rich progress bar on a terminal; nothing when piped or in CI."""
-    if not sys.stderr.isatty() or os.environ.get("CI"):
-        yield None
-        return
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
+def _run_progress(label: str, total: int):
+    """Progress for ``total`` runs (none with --quiet; one line per run with --verbose)."""
+    with progress(label, total, enabled=STATE.verbosity >= 0) as advance:
+        if STATE.verbosity < 1:
+            yield advance
+            return
 
-    with Progress(
-        "[progress.description]{task.description}",
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeRemainingColumn(),
-        transient=True,
-    ) as progress:
-        task = progress.add_task(label, total=total)
-        yield lambda _row: progress.advance(task)
+        def advance_verbose(row: dict) -> None:
+            text = f"{row.get('run_key', '?')} {row.get('controller', '?')}: {row.get('status')}"
+            typer.echo(f"{text} {row.get('reason') or ''}".rstrip(), err=True)
+            if advance:
+                advance(row)
+
+        yield advance_verbose
 
 
 @app.command("reproduce")
@@ -257,11 +298,16 @@ def reproduce_cmd(
     update_expected: Annotated[
         bool, typer.Option("--update-expected", help="write the expectation from this run")
     ] = False,
-    configs: Annotated[Path, typer.Option("--configs", help="catalogue dir")] = Path("configs"),
-    results: Annotated[Path, typer.Option("--results", help="results root")] = Path("results"),
+    configs: Annotated[
+        Path | None,
+        typer.Option("--configs", help="catalogue dir (default: the one shipped with npmdm)"),
+    ] = None,
+    results: Annotated[
+        Path, typer.Option("--results", help="folder of the catalogue's results and report")
+    ] = Path("results/reproduction"),
 ) -> None:
     """Run the catalogue of published experiments, report, and check the thesis's claims."""
-    from npmdm_cli.thesis.reproduce import reproduce
+    from npmdm_cli.thesis.reproduce import CatalogueError, reproduce
 
     if do_check and update_expected:
         raise UsageError("--check with --update-expected would check a run against itself")
@@ -271,15 +317,20 @@ def reproduce_cmd(
             tables = [int(x) for x in only.replace(" ", "").split(",") if x]
         except ValueError:
             raise UsageError(f"--only {only!r}: expected table numbers like '2,3,13'") from None
-    code = reproduce(
-        configs,
-        results,
-        only=tables,
-        jobs=jobs,
-        do_check=do_check,
-        update_expected=update_expected,
-        echo=typer.echo,
-    )
+    try:
+        code = reproduce(
+            configs,
+            results,
+            only=tables,
+            jobs=jobs,
+            do_check=do_check,
+            update_expected=update_expected,
+            echo=say,
+            progress=_run_progress,
+            show_rows=True if only or STATE.verbosity > 0 else None,
+        )
+    except CatalogueError as exc:
+        raise UsageError(str(exc)) from None
     if code:
         raise typer.Exit(code)
 
@@ -289,23 +340,31 @@ def reproduce_cmd(
 def report_cmd(
     results_dir: Annotated[
         Path | None,
-        typer.Argument(help="an experiment's results dir (default: all under results/)"),
+        typer.Argument(
+            help="an experiment's results dir (`npmdm run --out`), or a folder of them "
+            "(default: results/)"
+        ),
     ] = None,
+    jobs: Annotated[int, typer.Option("--jobs", "-j", min=1, help="plot in parallel")] = 1,
 ) -> None:
-    """Write tables (rows: swept value, columns: controllers) and plots for results."""
+    """Write tables (rows: swept value, columns: controllers) and plots, and report.html.
+
+    Plots whose inputs have not changed since the last report are kept (content hash).
+    """
     from npmdm_cli.report.pages import report_all, report_experiment
 
+    root = Path("results") if results_dir is None else results_dir
     try:
-        if results_dir is None:
-            paths = report_all(Path("results"))
-        elif (results_dir / "runs.csv").exists():
-            paths = report_experiment(results_dir)
+        if (root / "runs.csv").exists():
+            paths = report_experiment(root, jobs=jobs)
         else:
-            paths = report_all(results_dir)
+            paths = report_all(root, jobs=jobs)
     except (FileNotFoundError, ValueError) as exc:
         raise UsageError(str(exc)) from None
     for p in paths:
-        typer.echo(str(p))
+        say(str(p), level=1)
+    say(f"{plural(len(paths), 'file')} written or up to date")
+    typer.echo(f"report: {root / 'report.html'}")
 
 
 @app.command("bench")

@@ -12,9 +12,8 @@ import time
 from collections.abc import Callable
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import pandas as pd
 from pydantic import ValidationError
 
 from npmdm_cli import __version__
@@ -27,10 +26,10 @@ from npmdm_cli.config.loader import (
     valid_keys_from_model,
 )
 from npmdm_cli.config.schema import ExperimentConfig
-from npmdm_cli.control.design import DesignError
 from npmdm_cli.study.matrix import Run, content_hash, expand
-from npmdm_cli.study.records import atomic_write_text, check_out_dir, write_frame
-from npmdm_cli.study.runner import run_matrix
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 def load_config(path: Path, sets: list[str] | None) -> tuple[dict, dict, str]:
@@ -52,6 +51,7 @@ def _valid_keys() -> dict:
 
 def build_runs(path: Path, sets: list[str] | None) -> tuple[dict, ExperimentConfig, list[Run], str]:
     """Load, validate and expand a config; check every distinct design is possible."""
+    from npmdm_cli.control.design import DesignError
     from npmdm_cli.study.simulation import make_design
 
     raw, lines, name = load_config(path, sets)
@@ -75,9 +75,13 @@ def build_runs(path: Path, sets: list[str] | None) -> tuple[dict, ExperimentConf
     return raw, base, runs, name
 
 
-def git_provenance() -> dict[str, Any]:
-    """Git revision and dirty flag of the source tree (None outside a checkout)."""
-    root = Path(__file__).resolve().parents[2]
+def git_provenance(directory: Path | None = None) -> dict[str, Any]:
+    """Git revision and dirty flag of the checkout holding ``directory`` (default: cwd).
+
+    The working directory, not the installed package, is what a run is made from: the
+    configs and the results live there (None outside a checkout, or without git).
+    """
+    root = Path.cwd() if directory is None else Path(directory)
     try:
         rev = subprocess.run(
             ["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5
@@ -135,6 +139,9 @@ def run_experiment(
     records.OutputDirError
         If ``out_dir`` cannot be created or written (checked before any run).
     """
+    from npmdm_cli.study.records import atomic_write_text, check_out_dir, write_frame
+    from npmdm_cli.study.runner import run_matrix
+
     check_out_dir(out_dir)
     save_traces = save_traces or base.traces.save
     manifest: dict[str, Any] = {
