@@ -1,0 +1,225 @@
+"""Calibration config: the pydantic schema of ``configs/calibration/*.yaml``.
+
+A calibration declares the free parameters (dotted paths into an experiment config, with
+bounds and a linear or log scale), the experiments and published cells to fit, the
+objective's weights, the optimiser and its budget. Every model forbids unknown keys
+(:class:`npmdm_cli.models.parameters.Strict`). A free parameter is any dotted path that the
+experiment schema (:class:`npmdm_cli.config.schema.ExperimentConfig`) knows, so a new model
+option is a new calibration knob without a code change here.
+
+Example
+-------
+.. code-block:: yaml
+
+    name: machine_today
+    protocol: machine
+    parameters:
+      sensor.noise_std_m: {bounds: [1.0e-10, 1.0e-9], scale: log, initial: 5.0e-10}
+      plant.k_atg: {bounds: [30, 1000], scale: log}
+    experiments:
+      - {config: sine_sweep, tables: [4, 5], controllers: [pi_sfc, old_mrac_machine]}
+    optimiser: {method: least_squares, starts: 2, max_evaluations: 40, seed: 0}
+"""
+
+from __future__ import annotations
+
+import difflib
+from pathlib import Path
+from typing import Annotated, Literal
+
+from pydantic import Field, ValidationError, model_validator
+
+from npmdm_cli.config.loader import ConfigError, format_validation_error, load_yaml
+from npmdm_cli.config.loader import valid_keys_from_model as _valid_keys_from_model
+from npmdm_cli.config.schema import ExperimentConfig
+from npmdm_cli.models.parameters import Strict
+
+Metric = Literal["max_error_nm", "rmse_nm"]
+#: A published table number, or ``"fig60"`` for the two DFMRAC runs of Figure 60.
+TableId = int | Literal["fig60"]
+Positive = Annotated[float, Field(gt=0)]
+
+#: Top-level keys of an experiment that define the experiment (what was measured, how
+#: long, with which controllers), not the model of the machine: never free parameters.
+EXPERIMENT_KEYS = (
+    "name",
+    "description",
+    "table",
+    "sample_time_s",
+    "duration_s",
+    "controllers",
+    "reference",
+    "metrics",
+    "sweep",
+    "traces",
+    "seed",
+)
+
+
+class FreeParameter(Strict):
+    """One free parameter: bounds, scale and an optional start value."""
+
+    bounds: tuple[float, float] = Field(description="[low, high], low < high")
+    scale: Literal["linear", "log"] = Field(
+        "linear", description="log: the optimiser moves log10 of the value (bounds > 0)"
+    )
+    initial: float | None = Field(None, description="first start (default: the bounds' centre)")
+    integer: bool = Field(
+        False, description="round to an integer (e.g. a delay in samples); differential_evolution"
+    )
+
+    @model_validator(mode="after")
+    def _bounds(self) -> FreeParameter:
+        lo, hi = self.bounds
+        if not lo < hi:
+            raise ValueError(f"bounds: low ({lo:g}) must be < high ({hi:g})")
+        if self.scale == "log" and lo <= 0:
+            raise ValueError(f"bounds: a log scale needs positive bounds (low is {lo:g})")
+        if self.initial is not None and not lo <= self.initial <= hi:
+            raise ValueError(f"initial: {self.initial:g} is outside the bounds [{lo:g}, {hi:g}]")
+        return self
+
+
+class FitExperiment(Strict):
+    """One experiment and the published cells of it that enter the objective."""
+
+    config: str = Field(
+        description="experiment config: a path (relative to this file or the working "
+        "directory) or the stem of a catalogue config, e.g. sine_sweep"
+    )
+    tables: list[TableId] = Field(min_length=1, description="published tables to fit")
+    controllers: list[str] = Field(min_length=1, description="published columns (presets)")
+    metrics: list[Metric] = Field(["max_error_nm", "rmse_nm"], min_length=1)
+    rows: list[str] | None = Field(None, description="row labels as printed; default all rows")
+    weight: Positive = 1.0
+
+
+class ObjectiveConfig(Strict):
+    """Weighted mean of squared log10(simulated / published) over the training cells."""
+
+    metric_weights: dict[Metric, Positive] = Field(
+        default_factory=dict, description="per metric; default 1"
+    )
+    failed_penalty_log10: Positive = Field(
+        3.0,
+        description="a cell whose run failed (diverged) counts as this |log10 ratio| "
+        "(3: a factor 1000)",
+    )
+
+
+class OptimiserConfig(Strict):
+    """scipy.optimize: multi-start least_squares or differential_evolution, with a budget."""
+
+    method: Literal["least_squares", "differential_evolution"] = "least_squares"
+    max_evaluations: int = Field(100, ge=1, description="objective evaluations in total")
+    starts: int = Field(3, ge=1, description="least_squares starts (Latin hypercube after #1)")
+    seed: int = Field(0, ge=0)
+    fd_step: float = Field(
+        0.02, gt=0, le=0.5, description="finite-difference step in unit-scaled coordinates"
+    )
+    popsize: int = Field(8, ge=2, description="differential_evolution population per parameter")
+    tolerance: Positive = Field(1e-3, description="least_squares ftol/xtol, DE tol")
+
+
+class IdentifiabilityConfig(Strict):
+    """What is computed at the optimum."""
+
+    jacobian: bool = Field(True, description="singular values of the scaled Jacobian")
+    profile_points: int = Field(0, ge=0, description="points of each 1-D objective profile")
+
+
+class CalibrationConfig(Strict):
+    """A calibration: what ``npmdm calibrate CONFIG`` reads."""
+
+    name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+    description: str = ""
+    protocol: Literal["machine", "thesis_simulation"]
+    parameters: dict[str, FreeParameter] = Field(min_length=1)
+    experiments: list[FitExperiment] = Field(min_length=1)
+    objective: ObjectiveConfig = ObjectiveConfig()
+    optimiser: OptimiserConfig = OptimiserConfig()
+    identifiability: IdentifiabilityConfig = IdentifiabilityConfig()
+    overlay: str | None = Field(
+        None, description="where the fitted overlay goes (default ../machine/<name>.yaml)"
+    )
+
+    @model_validator(mode="after")
+    def _integers_need_de(self) -> CalibrationConfig:
+        ints = [k for k, p in self.parameters.items() if p.integer]
+        if ints and self.optimiser.method != "differential_evolution":
+            raise ValueError(
+                f"parameters {ints} are integers: use optimiser.method differential_evolution"
+            )
+        return self
+
+
+def _valid_keys() -> dict[tuple, list[str]]:
+    return _valid_keys_from_model(ExperimentConfig)
+
+
+def check_path(path: str) -> str | None:
+    """Why ``path`` cannot be a free parameter (None if it can).
+
+    A valid path names a leaf of :class:`ExperimentConfig` (numeric indices into lists are
+    allowed) outside the experiment's own definition (:data:`EXPERIMENT_KEYS`).
+    """
+    keys = _valid_keys()
+    parts = path.split(".")
+    if not all(parts):
+        return "empty path component"
+    if parts[0] in EXPERIMENT_KEYS:
+        return f"{parts[0]!r} defines the experiment, not the model; it cannot be fitted"
+    cur: tuple = ()
+    for i, part in enumerate(parts):
+        if part in keys.get(cur, []):
+            cur += (part,)
+        elif part.isdigit() and (cur + ("*",)) in keys:
+            cur += ("*",)
+        elif part.isdigit() and cur not in keys and i > 0:
+            cur += ("*",)  # an index into a list of numbers (e.g. plant.saturation.0)
+        else:
+            valid = keys.get(cur, [])
+            near = difflib.get_close_matches(part, valid, n=1)
+            hint = f" (did you mean {near[0]!r}?)" if near else ""
+            where = ".".join(parts[:i]) or "the top level"
+            return f"unknown key {part!r} in {where}{hint}"
+    if cur in keys:
+        return f"{path!r} is a section, not a value"
+    return None
+
+
+def load_calibration(path: Path) -> tuple[CalibrationConfig, dict]:
+    """Read and validate a calibration config; every problem is a one-line ConfigError.
+
+    Returns
+    -------
+    (CalibrationConfig, dict)
+        The config and the loader's line map (for messages that name a line).
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError([f"{path}: no such calibration config"])
+    raw, lines = load_yaml(path)
+    try:
+        cfg = CalibrationConfig.model_validate(raw)
+    except ValidationError as exc:
+        valid = _valid_keys_from_model(CalibrationConfig)
+        raise ConfigError(format_validation_error(exc, str(path), lines, valid, data=raw)) from None
+    problems = []
+    for key in cfg.parameters:
+        why = check_path(key)
+        if why is not None:
+            line = lines.get(("parameters", key))
+            where = f"{path}:{line}" if line is not None else str(path)
+            problems.append(f"{where}: parameters.{key}: {why}")
+    if problems:
+        raise ConfigError(problems)
+    return cfg, lines
+
+
+def overlay_path(cfg: CalibrationConfig, source: Path) -> Path:
+    """Where the calibration's overlay lives: ``overlay`` or ``../machine/<name>.yaml``."""
+    if cfg.overlay:
+        p = Path(cfg.overlay)
+        return p if p.is_absolute() else Path(source).parent / p
+    return Path(source).resolve().parent.parent / "machine" / f"{cfg.name}.yaml"

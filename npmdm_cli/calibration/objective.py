@@ -1,0 +1,388 @@
+"""The objective: a parameter vector -> runs (study executors) -> published cells -> residuals.
+
+The objective of a calibration is the weighted mean of squared decimal log ratios,
+
+.. math:: J(p) = \\frac{\\sum_i w_i \\log_{10}^2(s_i(p) / m_i)}{\\sum_i w_i},
+
+over the training cells ``i`` (published value ``m_i``, simulated ``s_i``); the residual
+vector handed to ``least_squares`` is ``sqrt(w_i / sum w) log10(s_i / m_i)``, so that its
+squared norm is ``J``. A cell whose run failed (diverged, non-finite) counts as
+``failed_penalty_log10``: a large penalty, never a crash.
+
+Runs go through :func:`npmdm_cli.study.runner.run_matrix` (serial, numba threads with
+``jobs``, or Dask with ``scheduler``) into a scratch folder. The sensor noise of every run
+is pinned to the seed its experiment config gives without the free parameters (common
+random numbers), so that ``sensor.noise_std_m`` scales one noise realisation and the
+objective is a smooth function of it.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import math
+import shutil
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from npmdm_cli.calibration.config import CalibrationConfig, FitExperiment
+from npmdm_cli.calibration.protocol import (
+    PROTOCOLS,
+    Protocol,
+    assert_train_only,
+    check_training,
+    published_cells,
+    select_cells,
+)
+from npmdm_cli.config.loader import ConfigError, load_yaml
+from npmdm_cli.study.matrix import Run, expand, set_dotted
+from npmdm_cli.study.runner import run_matrix
+from npmdm_cli.thesis.compare import compare, parse_tables
+
+CATALOGUE_DIR = Path(__file__).resolve().parents[1] / "thesis" / "catalogue"
+CELL_COLUMNS = [
+    "table",
+    "row",
+    "controller",
+    "metric",
+    "published",
+    "simulated",
+    "ratio",
+    "split",
+    "weight",
+    "experiment",
+]
+
+
+class BudgetExhausted(Exception):
+    """The optimiser asked for more evaluations than ``optimiser.max_evaluations``."""
+
+
+def resolve_config(name: str, base_dir: Path) -> Path:
+    """An experiment config: a path (relative to ``base_dir`` or the cwd) or a catalogue stem."""
+    for cand in (Path(name), base_dir / name, CATALOGUE_DIR / f"{name}.yaml"):
+        if cand.is_file():
+            return cand
+    stems = sorted(p.stem for p in CATALOGUE_DIR.glob("*.yaml"))
+    raise ConfigError([f"{name}: no such experiment config (catalogue: {', '.join(stems)})"])
+
+
+@dataclass
+class Plan:
+    """One experiment prepared for repeated evaluation.
+
+    ``cell_run[i]`` is the position, in the experiment's run matrix, of the run that
+    produces ``cells.iloc[i]``; the matrix order does not depend on the parameter values.
+    """
+
+    name: str
+    path: Path
+    raw: dict
+    lines: dict
+    cells: pd.DataFrame  # selected published cells, with ``weight`` and ``split``
+    seeds: list[int]
+    cell_run: list[int]
+
+
+def _restrict_controllers(raw: dict, presets: set[str]) -> None:
+    ctrls = raw.get("controllers") or []
+    keep = [c for c in ctrls if (c if isinstance(c, str) else (c or {}).get("preset")) in presets]
+    raw["controllers"] = keep
+
+
+def _key(c: pd.Series) -> tuple:
+    table = c["table"] if c["table"] == "fig60" else int(c["table"])
+    return (table, str(c["row_label"]), c["controller"], c["metric"])
+
+
+def locate(runs: list[Run], tables: list) -> dict[tuple, int]:
+    """Which run produces each published cell of ``tables``: ``{cell key: run position}``.
+
+    :func:`npmdm_cli.thesis.compare.compare` does the matching (controller preset, and the
+    row's swept key and value), on a frame of the runs whose metric columns hold each run's
+    position, so the "simulated" value it returns is the run's position. Figure 60's cells
+    match the ``dfmrac`` runs by their swept ``dob.kind``.
+    """
+    frame = pd.DataFrame(
+        [
+            {"run_key": r.key, "preset": r.ctrl.preset, "status": "ok", **r.swept,
+             "max_error_nm": float(i), "rmse_nm": float(i)}
+            for i, r in enumerate(runs)
+        ]
+    )  # fmt: skip
+    sweep_keys = list(runs[0].swept) if runs else []
+    out: dict[tuple, int] = {}
+    ints = sorted(t for t in tables if t != "fig60")
+    if ints and len(frame):
+        for _, r in compare(frame, ints, sweep_keys).iterrows():
+            if not np.isfinite(r["simulated"]):
+                continue  # a column whose controller this experiment does not run
+            key = (int(r["table"]), str(r["row"]), r["controller"], r["metric"])
+            if key in out:
+                raise ConfigError([f"{key}: meets more than one run of the experiment"])
+            out[key] = int(r["simulated"])
+    if "fig60" in tables and "dob.kind" in frame:
+        for i, r in enumerate(runs):
+            if r.ctrl.preset == "dfmrac":
+                for m in ("max_error_nm", "rmse_nm"):
+                    out[("fig60", str(r.swept["dob.kind"]), "dfmrac", m)] = i
+    return out
+
+
+def plan(path: Path, cells: pd.DataFrame, free: list[str], strict: bool = True) -> Plan:
+    """Load ``path``, keep the controllers the cells need, pin the noise seeds.
+
+    ``strict``: every cell must be one the experiment produces (else a ConfigError);
+    otherwise the cells it does not produce are dropped (hold-out experiments that share
+    a table, e.g. Table 16's double steps and its multi-step row).
+    """
+    raw, lines = load_yaml(path)
+    _restrict_controllers(raw, set(cells["controller"]))
+    name = raw.get("name") if isinstance(raw.get("name"), str) else path.stem
+    runs = expand(raw, str(path), lines, experiment=name)
+    sweep = raw.get("sweep") or {}
+    swept = {**(sweep.get("product") or {}), **(sweep.get("zip") or {})}
+    for key in free:
+        clash = [s for s in swept if s == key or s.startswith(key + ".") or key.startswith(s + ".")]
+        if clash:
+            raise ConfigError(
+                [f"parameters.{key}: {path} sweeps {clash[0]!r}; it cannot be a free parameter"]
+            )
+    where = locate(runs, sorted(set(cells["table"]), key=str))
+    keys = [_key(c) for _, c in cells.iterrows()]
+    missing = [k for k in keys if k not in where]
+    if strict and missing:
+        t, row, c, m = missing[0]
+        raise ConfigError(
+            [f"{path}: no run produces table {t} row {row!r} {c} {m} (not a cell of it)"]
+        )
+    keep = [k in where for k in keys]
+    return Plan(
+        name, path, raw, lines, cells[keep].reset_index(drop=True),
+        [r.noise_seed for r in runs], [where[k] for k in keys if k in where],
+    )  # fmt: skip
+
+
+def runs_for(p: Plan, values: dict[str, float]) -> list[Run]:
+    """The experiment's runs with ``values`` set at their dotted paths (seeds pinned)."""
+    raw = copy.deepcopy(p.raw)
+    for key, value in values.items():
+        set_dotted(raw, key, value)
+    runs = expand(raw, str(p.path), p.lines, experiment=p.name)
+    return [dataclasses.replace(r, noise_seed=s) for r, s in zip(runs, p.seeds, strict=True)]
+
+
+def to_values(cfg: CalibrationConfig, z: np.ndarray) -> dict[str, float]:
+    """Unit coordinates ``z`` in [0, 1]^n -> parameter values (log or linear in the bounds)."""
+    out = {}
+    for zi, (key, spec) in zip(np.clip(z, 0.0, 1.0), cfg.parameters.items(), strict=True):
+        lo, hi = spec.bounds
+        if spec.scale == "log":
+            v = 10.0 ** (math.log10(lo) + float(zi) * (math.log10(hi) - math.log10(lo)))
+        else:
+            v = lo + float(zi) * (hi - lo)
+        out[key] = int(round(v)) if spec.integer else min(max(v, lo), hi)
+    return out
+
+
+def to_unit(cfg: CalibrationConfig, values: dict[str, float]) -> np.ndarray:
+    """Inverse of :func:`to_values`."""
+    z = []
+    for key, spec in cfg.parameters.items():
+        lo, hi, v = *spec.bounds, float(values[key])
+        if spec.scale == "log":
+            z.append((math.log10(v) - math.log10(lo)) / (math.log10(hi) - math.log10(lo)))
+        else:
+            z.append((v - lo) / (hi - lo))
+    return np.clip(np.array(z, dtype=float), 0.0, 1.0)
+
+
+def initial_values(cfg: CalibrationConfig) -> dict[str, float]:
+    """Each parameter's ``initial`` or, without one, its bounds' centre (in its scale)."""
+    centre = to_values(cfg, np.full(len(cfg.parameters), 0.5))
+    return {
+        k: (p.initial if p.initial is not None else centre[k]) for k, p in cfg.parameters.items()
+    }
+
+
+@dataclass
+class Evaluation:
+    """One evaluation: values, objective, cells and wall time."""
+
+    values: dict[str, float]
+    objective: float
+    cells: pd.DataFrame
+    wall_s: float
+    n_failed: int
+
+
+@dataclass
+class Evaluator:
+    """Builds the training (and hold-out) plans of a calibration and evaluates vectors."""
+
+    cfg: CalibrationConfig
+    source: Path
+    scratch: Path
+    jobs: int = 1
+    scheduler: str | None = None
+    published: pd.DataFrame | None = None
+    budget: int | None = None
+    on_eval: Callable[[Evaluation, Evaluation], None] | None = None
+    protocol: Protocol = field(init=False)
+    train: list[Plan] = field(init=False)
+    history: list[dict[str, Any]] = field(init=False, default_factory=list)
+    best: Evaluation | None = field(init=False, default=None)
+    n_evals: int = field(init=False, default=0)
+
+    def __post_init__(self) -> None:
+        self.protocol = PROTOCOLS[self.cfg.protocol]
+        self.published = published_cells() if self.published is None else self.published
+        base = Path(self.source).parent
+        self.train = []
+        for i, spec in enumerate(self.cfg.experiments):
+            where = f"{self.source}: experiments.{i}"
+            cells = self._select(spec, where)
+            check_training(self.protocol, cells, where)
+            cells = cells.assign(
+                split="train",
+                weight=[
+                    spec.weight * self.cfg.objective.metric_weights.get(m, 1.0)
+                    for m in cells["metric"]
+                ],
+            )
+            self.train.append(
+                plan(resolve_config(spec.config, base), cells, list(self.cfg.parameters))
+            )
+        self._check_bounds()
+        shutil.rmtree(self.scratch, ignore_errors=True)
+
+    def _select(self, spec: FitExperiment, where: str) -> pd.DataFrame:
+        return select_cells(
+            spec.tables, spec.controllers, spec.metrics, spec.rows, where, self.published
+        )
+
+    def _check_bounds(self) -> None:
+        """Every parameter at each bound (others at their start) must make valid configs."""
+        start = initial_values(self.cfg)
+        for key, spec in self.cfg.parameters.items():
+            for bound in spec.bounds:
+                for p in self.train:
+                    try:
+                        runs_for(p, {**start, key: int(bound) if spec.integer else bound})
+                    except ConfigError as exc:
+                        raise ConfigError(
+                            [f"{self.source}: parameters.{key}: bound {bound:g}: {exc.problems[0]}"]
+                        ) from None
+
+    def holdout_plans(self, configs_dir: Path | None = None) -> list[Plan]:
+        """Plans of the protocol's hold-out experiments, with their hold-out cells only."""
+        plans = []
+        for stem in self.protocol.holdout_experiments:
+            path = (configs_dir / f"{stem}.yaml") if configs_dir else resolve_config(stem, Path())
+            raw, _ = load_yaml(path)
+            tables = parse_tables(raw.get("table"))
+            pub = self.published
+            cells = pub[pub["table"].isin(tables)]
+            split = [
+                self.protocol.split(t, c)
+                for t, c in zip(cells["table"], cells["controller"], strict=True)
+            ]
+            cells = cells.assign(split=split, weight=0.0)
+            cells = cells[cells["split"] == "holdout"]
+            if len(cells):
+                plans.append(plan(path, cells, list(self.cfg.parameters), strict=False))
+        return plans
+
+    def simulate(self, plans: list[Plan], values: dict[str, float]) -> tuple[pd.DataFrame, int]:
+        """Cells of ``plans`` simulated at ``values``: (CELL_COLUMNS frame, failed runs).
+
+        A cell whose run failed, or whose values the schema refuses, is NaN.
+        """
+        runs_by_plan = []
+        for p in plans:
+            try:
+                runs_by_plan.append(runs_for(p, values))
+            except ConfigError:
+                runs_by_plan.append([])
+        every = [r for rs in runs_by_plan for r in rs]
+        by_key: dict[str, tuple[str, float, float]] = {}
+        n_failed = sum(len(p.seeds) for p, rs in zip(plans, runs_by_plan, strict=True) if not rs)
+        if every:
+            frame, _ = run_matrix(every, self.scratch, jobs=self.jobs, scheduler=self.scheduler)
+            cols = zip(
+                frame["run_key"],
+                frame["status"],
+                frame["max_error_nm"],
+                frame["rmse_nm"],
+                strict=True,
+            )
+            by_key = {k: (s, float(a), float(b)) for k, s, a, b in cols}
+            n_failed += int((frame["status"] != "ok").sum())
+        rows = []
+        for p, rs in zip(plans, runs_by_plan, strict=True):
+            for (_, c), i in zip(p.cells.iterrows(), p.cell_run, strict=True):
+                status, mx, rms = (
+                    by_key.get(rs[i].key, ("failed", np.nan, np.nan))
+                    if rs
+                    else ("failed", np.nan, np.nan)
+                )
+                sim = (mx if c["metric"] == "max_error_nm" else rms) if status == "ok" else np.nan
+                pub = float(c["value"])
+                rows.append([*_key(c), pub, sim, sim / pub, c["split"], float(c["weight"]), p.name])
+        return pd.DataFrame(rows, columns=CELL_COLUMNS), n_failed
+
+    def residuals_of(self, cells: pd.DataFrame) -> np.ndarray:
+        """``sqrt(w_i / sum w) log10(ratio_i)``; failed cells get the penalty."""
+        assert_train_only(
+            self.protocol,
+            zip(cells["table"], cells["row"], cells["controller"], cells["metric"], strict=True),
+        )
+        w = cells["weight"].to_numpy(dtype=float)
+        ratio = cells["ratio"].to_numpy(dtype=float)
+        good = np.isfinite(ratio) & (ratio > 0)
+        logr = np.where(
+            good, np.log10(np.where(good, ratio, 1.0)), self.cfg.objective.failed_penalty_log10
+        )
+        return np.sqrt(w / w.sum()) * logr
+
+    def evaluate(
+        self, values: dict[str, float], count: bool = True
+    ) -> tuple[Evaluation, np.ndarray]:
+        """Simulate the training cells at ``values``; record history and the best point."""
+        if count and self.budget is not None and self.n_evals >= self.budget:
+            raise BudgetExhausted
+        t0 = time.perf_counter()
+        cells, n_failed = self.simulate(self.train, values)
+        res = self.residuals_of(cells)
+        ev = Evaluation(values, float(res @ res), cells, time.perf_counter() - t0, n_failed)
+        if count:
+            self.n_evals += 1
+            self.history.append(
+                {
+                    "evaluation": self.n_evals,
+                    "parameters": dict(values),
+                    "objective": ev.objective,
+                    "wall_s": round(ev.wall_s, 3),
+                    "failed_runs": n_failed,
+                }
+            )
+            improved = self.best is None or ev.objective < self.best.objective
+            if improved:
+                self.best = ev
+            if self.on_eval:
+                self.on_eval(ev, self.best)
+        return ev, res
+
+    def residuals(self, z: np.ndarray) -> np.ndarray:
+        """Residual vector at unit coordinates ``z`` (what ``least_squares`` calls)."""
+        return self.evaluate(to_values(self.cfg, z))[1]
+
+    def objective(self, z: np.ndarray) -> float:
+        """Objective at unit coordinates ``z`` (what ``differential_evolution`` calls)."""
+        return self.evaluate(to_values(self.cfg, z))[0].objective

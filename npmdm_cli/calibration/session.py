@@ -1,0 +1,248 @@
+"""``npmdm calibrate``: fit, evaluate the hold-out, write the results; and ``--check``.
+
+A fit writes ``results/<name>/calibration.json`` atomically on every improvement of the
+objective (so Ctrl-C keeps the best point), then at the end adds the identifiability, the
+hold-out cells and the train / hold-out summary, draws ``fit.png`` and writes the overlay
+(``configs/machine/<name>.yaml`` by default). ``--check`` evaluates the overlay's values once
+and compares the objective with the committed one (:data:`CHECK_RTOL`).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import sys
+import time
+from collections.abc import Callable
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from npmdm_cli.calibration.config import CalibrationConfig, load_calibration, overlay_path
+from npmdm_cli.calibration.objective import Evaluation, Evaluator, initial_values
+from npmdm_cli.calibration.optimise import identifiability, optimise
+from npmdm_cli.calibration.output import (
+    Overlay,
+    cell_records,
+    plot_fit,
+    read_overlay,
+    summary,
+    write_json,
+    write_overlay,
+)
+from npmdm_cli.config.loader import ConfigError
+from npmdm_cli.study.runner import interrupted
+
+#: ``--check``: the objective at the committed values may differ by this relative amount.
+CHECK_RTOL = 0.01
+#: Seconds between progress lines when stderr is not a terminal.
+LINE_EVERY_S = 5.0
+
+
+class Progress:
+    """Objective and best so far: a rich live line on a terminal, a line every few seconds
+    otherwise (and always the first and every improving evaluation's)."""
+
+    def __init__(self, label: str, budget: int, stream=None):
+        self.label, self.budget = label, budget
+        self.stream = stream or sys.stderr
+        self.tty = self.stream.isatty() and not os.environ.get("CI")
+        self.last = -1e9
+        self.live = None
+
+    def __enter__(self) -> Progress:
+        if self.tty:
+            from rich.console import Console
+            from rich.live import Live
+
+            self.live = Live("", console=Console(file=self.stream), transient=True)
+            self.live.__enter__()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self.live is not None:
+            self.live.__exit__(*exc)
+
+    def __call__(self, n: int, ev: Evaluation, best: Evaluation) -> None:
+        text = (
+            f"{self.label}: evaluation {n}/{self.budget}  objective {ev.objective:.5g}  "
+            f"best {best.objective:.5g}  ({ev.wall_s:.1f} s, {ev.n_failed} failed runs)"
+        )
+        if self.live is not None:
+            self.live.update(text)
+        elif time.monotonic() - self.last >= LINE_EVERY_S or ev is best:
+            print(text, file=self.stream, flush=True)
+            self.last = time.monotonic()
+
+
+def _document(cfg: CalibrationConfig, source: Path, ev: Evaluator, status: str) -> dict[str, Any]:
+    from npmdm_cli.study.experiment import git_provenance, versions
+
+    best = ev.best
+    walls = [h["wall_s"] for h in ev.history]
+    return {
+        "name": cfg.name,
+        "config": str(source),
+        "protocol": cfg.protocol,
+        "status": status,
+        "parameters": dict(best.values) if best else {},
+        "objective": best.objective if best else None,
+        "initial": initial_values(cfg),
+        "bounds": {
+            k: {"bounds": list(p.bounds), "scale": p.scale} for k, p in cfg.parameters.items()
+        },
+        "optimiser": cfg.optimiser.model_dump(),
+        "n_evaluations": ev.n_evals,
+        "evaluation_wall_s": {"median": float(np.median(walls)), "max": float(max(walls))}
+        if walls
+        else {},
+        "jobs": ev.jobs,
+        "scheduler": ev.scheduler,
+        "history": ev.history,
+        "cells": cell_records(best.cells) if best else [],
+        "updated": datetime.now(UTC).isoformat(),
+        **versions(),
+        **git_provenance(),
+    }
+
+
+def calibrate(
+    config: Path,
+    *,
+    results_root: Path = Path("results"),
+    jobs: int = 1,
+    scheduler: str | None = None,
+    max_evaluations: int | None = None,
+    holdout: bool = True,
+    published: pd.DataFrame | None = None,
+    echo: Callable[[str], None] = print,
+) -> dict[str, Any]:
+    """Fit ``config``; return the final calibration.json document.
+
+    Raises
+    ------
+    ConfigError
+        Any problem with the calibration config (one line each).
+    KeyboardInterrupt
+        On Ctrl-C, after calibration.json holds the best point so far (status
+        ``interrupted``).
+    """
+    config = Path(config)
+    cfg, _ = load_calibration(config)
+    if max_evaluations is not None:
+        cfg = cfg.model_copy(
+            update={
+                "optimiser": cfg.optimiser.model_copy(update={"max_evaluations": max_evaluations})
+            }
+        )
+    out_dir = Path(results_root) / cfg.name
+    json_path = out_dir / "calibration.json"
+    budget = cfg.optimiser.max_evaluations
+    with Progress(cfg.name, budget) as progress:
+
+        def on_eval(e: Evaluation, best: Evaluation) -> None:
+            if e is best:
+                write_json(json_path, _document(cfg, config, ev, "running"))
+            progress(ev.n_evals, e, best)
+
+        ev = Evaluator(
+            cfg, config, out_dir / "scratch", jobs=jobs, scheduler=scheduler,
+            published=published, on_eval=on_eval,
+        )  # fmt: skip
+        try:
+            optimise(ev)
+            if ev.best is None:
+                raise ConfigError([f"{config}: optimiser.max_evaluations: no evaluation ran"])
+            ident = identifiability(ev, ev.best.values)
+            cells = ev.best.cells
+            if holdout:
+                hold, _ = ev.simulate(ev.holdout_plans(), ev.best.values)
+                cells = pd.concat([cells, hold], ignore_index=True)
+        except BaseException as exc:
+            if (isinstance(exc, KeyboardInterrupt) or interrupted(exc)) and ev.best is not None:
+                write_json(json_path, _document(cfg, config, ev, "interrupted"))
+                raise KeyboardInterrupt from exc
+            raise
+        finally:
+            shutil.rmtree(ev.scratch, ignore_errors=True)
+    doc = _document(cfg, config, ev, "finished")
+    doc["cells"] = cell_records(cells)
+    doc["summary"] = summary(cells, ev.protocol.train_tables)
+    doc["identifiability"] = ident
+    write_json(json_path, doc)
+    plot_fit(
+        cells,
+        out_dir / "fit.png",
+        f"{cfg.name} ({cfg.protocol}): objective {ev.best.objective:.4g}",
+    )
+    ov_path = overlay_path(cfg, config)
+    ov = Overlay(
+        name=cfg.name,
+        calibration=str(config),
+        protocol=cfg.protocol,
+        objective=ev.best.objective,
+        summary={k: v for k, v in doc["summary"].items()},
+        set=dict(ev.best.values),
+    )
+    write_overlay(
+        ov_path, ov, f"Fitted by `npmdm calibrate {config}` ({doc['updated']}).\n"
+        f"Use: npmdm reproduce --model {cfg.name}; --check compares `objective` (1 %)."
+    )  # fmt: skip
+    for line in report_lines(doc):
+        echo(line)
+    echo(f"-> {json_path}, {out_dir / 'fit.png'}, {ov_path}")
+    return doc
+
+
+def report_lines(doc: dict[str, Any]) -> list[str]:
+    """The outcome in a few lines: values, objective, train and hold-out errors."""
+    lines = [f"{doc['name']}: {doc['n_evaluations']} evaluations, objective {doc['objective']:.5g}"]
+    lines += [f"  {k} = {v:.6g}" for k, v in doc["parameters"].items()]
+    for part, s in doc.get("summary", {}).items():
+        if s.get("n") and "median_abs_log10" in s:
+            lines.append(
+                f"  {part}: {s['n']} cells, median |log10| {s['median_abs_log10']:.3f} "
+                f"(x{s['median_factor']:.3g}), worst {s['worst_abs_log10']:.3f} "
+                f"(x{s['worst_factor']:.3g}), {s['n_missing']} without a value"
+            )
+    return lines
+
+
+def check(
+    config: Path,
+    *,
+    jobs: int = 1,
+    scheduler: str | None = None,
+    results_root: Path = Path("results"),
+    echo: Callable[[str], None] = print,
+) -> int:
+    """Evaluate the overlay's committed values once; 0 if the objective is within
+    :data:`CHECK_RTOL` of the committed one, 1 on drift."""
+    config = Path(config)
+    cfg, _ = load_calibration(config)
+    path = overlay_path(cfg, config)
+    if not path.is_file():
+        raise ConfigError([f"{config}: no committed overlay {path} (run npmdm calibrate first)"])
+    ov = read_overlay(path)
+    if set(ov.set) != set(cfg.parameters) or ov.objective is None:
+        raise ConfigError(
+            [f"{path}: set: keys {sorted(ov.set)} differ from {config}'s parameters "
+             f"{sorted(cfg.parameters)} or no objective (recalibrate)"]
+        )  # fmt: skip
+    ev = Evaluator(
+        cfg, config, Path(results_root) / cfg.name / "scratch-check", jobs=jobs, scheduler=scheduler
+    )
+    try:
+        e, _ = ev.evaluate(dict(ov.set), count=False)
+    finally:
+        shutil.rmtree(ev.scratch, ignore_errors=True)
+    rel = abs(e.objective - ov.objective) / abs(ov.objective) if ov.objective else abs(e.objective)
+    verdict = "ok" if rel <= CHECK_RTOL else "DRIFT"
+    echo(
+        f"{cfg.name}: objective {e.objective:.6g} vs committed {ov.objective:.6g} "
+        f"({rel:.2%}, tolerance {CHECK_RTOL:.0%}) in {e.wall_s:.1f} s: {verdict}"
+    )
+    return 0 if rel <= CHECK_RTOL else 1

@@ -1,0 +1,131 @@
+"""End to end on the cheap synthetic target: recovery, --check, drift, Ctrl-C, leak guard."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+from conftest import TRUE_SIGMA
+
+from npmdm_cli.calibration import objective, session
+from npmdm_cli.calibration.protocol import PROTOCOLS, ProtocolViolation
+
+
+@pytest.fixture
+def fitted(workdir, synthetic_published):
+    doc = session.calibrate(
+        workdir / "tiny.yaml", results_root=workdir / "results", holdout=False,
+        published=synthetic_published, echo=lambda s: None,
+    )  # fmt: skip
+    return workdir, doc
+
+
+def test_recovers_known_noise_level(fitted):
+    """The fit starts at 1.5 nm and must find the 0.6 nm that made the target: within 1 %."""
+    workdir, doc = fitted
+    sigma = doc["parameters"]["sensor.noise_std_m"]
+    assert sigma == pytest.approx(TRUE_SIGMA, rel=0.01)
+    assert doc["objective"] < 1e-5
+    saved = json.loads((workdir / "results" / "tiny" / "calibration.json").read_text())
+    assert saved["status"] == "finished"
+    assert {c["split"] for c in saved["cells"]} == {"train"}
+    assert len(saved["cells"]) == 6 and len(saved["history"]) == doc["n_evaluations"] <= 25
+    ident = saved["identifiability"]
+    assert len(ident["singular_values"]) == 1 and ident["singular_values"][0] > 0
+    assert len(ident["profiles"]["sensor.noise_std_m"]) == 3
+    assert (workdir / "results" / "tiny" / "fit.png").stat().st_size > 0
+    assert (workdir / "machine" / "tiny.yaml").is_file()
+
+
+def test_check_passes_then_detects_drift(fitted, monkeypatch, synthetic_published):
+    workdir, doc = fitted
+    monkeypatch.setattr(objective, "published_cells", lambda: synthetic_published)
+    assert (
+        session.check(workdir / "tiny.yaml", results_root=workdir / "r", echo=lambda s: None) == 0
+    )
+    ov = workdir / "machine" / "tiny.yaml"
+    text = ov.read_text().replace("sensor.noise_std_m: ", "sensor.noise_std_m: 1.1e-9 #")
+    ov.write_text(text)
+    lines = []
+    assert session.check(workdir / "tiny.yaml", results_root=workdir / "r", echo=lines.append) == 1
+    assert "DRIFT" in lines[0]
+
+
+def test_ctrl_c_keeps_the_best_point(workdir, synthetic_published, monkeypatch):
+    real = objective.Evaluator.simulate
+    calls = {"n": 0}
+
+    def interrupting(self, plans, values):
+        calls["n"] += 1
+        if calls["n"] == 4:
+            raise KeyboardInterrupt
+        return real(self, plans, values)
+
+    monkeypatch.setattr(objective.Evaluator, "simulate", interrupting)
+    with pytest.raises(KeyboardInterrupt):
+        session.calibrate(
+            workdir / "tiny.yaml", results_root=workdir / "results",
+            published=synthetic_published, echo=lambda s: None,
+        )  # fmt: skip
+    saved = json.loads((workdir / "results" / "tiny" / "calibration.json").read_text())
+    assert saved["status"] == "interrupted"
+    best = min(saved["history"], key=lambda h: h["objective"])
+    assert len(saved["history"]) == 3
+    assert saved["objective"] == best["objective"]
+    assert saved["parameters"] == best["parameters"]
+
+
+def test_no_holdout_cell_reaches_the_objective(workdir, synthetic_published, monkeypatch):
+    """Instrument the objective: every cell it sums is a training cell; and a hold-out cell
+    slipped into the training plan makes it raise."""
+    seen: set = set()
+    real = objective.Evaluator.residuals_of
+
+    def spy(self, cells):
+        seen.update(
+            zip(cells["table"], cells["row"], cells["controller"], cells["metric"], strict=True)
+        )
+        return real(self, cells)
+
+    monkeypatch.setattr(objective.Evaluator, "residuals_of", spy)
+    session.calibrate(
+        workdir / "tiny.yaml", results_root=workdir / "results", holdout=True,
+        published=synthetic_published, echo=lambda s: None, max_evaluations=3,
+    )  # fmt: skip
+    proto = PROTOCOLS["thesis_simulation"]
+    assert seen and all(proto.split(t, c) == "train" for t, _, c, _ in seen)
+    saved = json.loads((workdir / "results" / "tiny" / "calibration.json").read_text())
+    held = [c for c in saved["cells"] if c["split"] == "holdout"]
+    assert held and not {(c["table"], c["row"], c["controller"], c["metric"]) for c in held} & seen
+
+    from npmdm_cli.calibration.config import load_calibration
+
+    cfg, _ = load_calibration(workdir / "tiny.yaml")
+    ev = objective.Evaluator(
+        cfg, workdir / "tiny.yaml", workdir / "s", published=synthetic_published
+    )
+    cells = ev.train[0].cells
+    ev.train[0].cells = cells.assign(table=[14] + list(cells["table"][1:]))  # a leak
+    with pytest.raises(ProtocolViolation):
+        ev.evaluate({"sensor.noise_std_m": 1e-9})
+
+
+def test_diverging_runs_are_a_penalty_not_a_crash(workdir, synthetic_published):
+    """Every run fails (|x1| over a 1e-12 m bound): each cell counts |log10| = 3."""
+    (workdir / "tiny.yaml").write_text(
+        (workdir / "tiny.yaml")
+        .read_text()
+        .replace(
+            "sensor.noise_std_m: {bounds: [1.0e-10, 3.0e-9], scale: log, initial: 1.5e-9}",
+            "plant.position_bound_m: {bounds: [1.0e-13, 1.0e-12], scale: log}",
+        )
+    )
+    doc = session.calibrate(
+        workdir / "tiny.yaml", results_root=workdir / "results", holdout=False,
+        published=synthetic_published, echo=lambda s: None, max_evaluations=2,
+    )  # fmt: skip
+    assert doc["objective"] == pytest.approx(9.0)
+    assert all(h["failed_runs"] == 3 for h in doc["history"])
+    assert all(c["simulated"] is None for c in doc["cells"])
+    assert math.isfinite(doc["objective"])
