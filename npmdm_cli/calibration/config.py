@@ -89,7 +89,9 @@ class FitExperiment(Strict):
     )
     tables: list[TableId] = Field(min_length=1, description="published tables to fit")
     controllers: list[str] = Field(min_length=1, description="published columns (presets)")
-    metrics: list[Metric] = Field(["max_error_nm", "rmse_nm"], min_length=1)
+    metrics: list[Metric] | None = Field(
+        None, min_length=1, description="default: every metric the tables print"
+    )
     rows: list[str] | None = Field(None, description="row labels as printed; default all rows")
     weight: Positive = 1.0
 

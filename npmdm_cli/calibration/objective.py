@@ -143,6 +143,17 @@ def plan(path: Path, cells: pd.DataFrame, free: list[str], strict: bool = True) 
     a table, e.g. Table 16's double steps and its multi-step row).
     """
     raw, lines = load_yaml(path)
+    have = {
+        c if isinstance(c, str) else (c or {}).get("preset") for c in raw.get("controllers") or []
+    }
+    absent = sorted(set(cells["controller"]) - have)
+    if strict and absent:
+        raise ConfigError(
+            [f"{path}: runs no {absent} controller (it runs {sorted(map(str, have))})"]
+        )
+    cells = cells[cells["controller"].isin(have)]
+    if cells.empty:
+        raise ConfigError([f"{path}: produces none of the cells asked for"])
     _restrict_controllers(raw, set(cells["controller"]))
     name = raw.get("name") if isinstance(raw.get("name"), str) else path.stem
     runs = expand(raw, str(path), lines, experiment=name)

@@ -138,7 +138,7 @@ def published_cells() -> pd.DataFrame:
 def select_cells(
     tables: Iterable,
     controllers: Iterable[str],
-    metrics: Iterable[str],
+    metrics: Iterable[str] | None,
     rows: Iterable[str] | None,
     where: str,
     cells: pd.DataFrame | None = None,
@@ -148,6 +148,8 @@ def select_cells(
     Every table, controller (per table), metric (per table) and row label must exist.
     """
     cells = published_cells() if cells is None else cells
+    if metrics is None:
+        metrics = sorted(set(cells[cells["table"].isin(list(tables))]["metric"]))
     problems: list[str] = []
     chosen = []
     for t in tables:
