@@ -255,6 +255,10 @@ def reproduce_cmd(
     ] = False,
     configs: Annotated[Path, typer.Option("--configs", help="catalogue dir")] = Path("configs"),
     results: Annotated[Path, typer.Option("--results", help="results root")] = Path("results"),
+    model: Annotated[
+        str | None,
+        typer.Option("--model", help="also run on a calibrated model (configs/machine/NAME.yaml)"),
+    ] = None,
 ) -> None:
     """Run the catalogue of published experiments, report, and check the thesis's claims."""
     from npmdm_cli.thesis.reproduce import reproduce
@@ -275,6 +279,7 @@ def reproduce_cmd(
         do_check=do_check,
         update_expected=update_expected,
         echo=typer.echo,
+        model=model,
     )
     if code:
         raise typer.Exit(code)

@@ -125,8 +125,17 @@ def reproduce(
     update_expected: bool = False,
     expected_dir: Path | None = None,
     echo: Callable[[str], None] = print,
+    model: str | None = None,
 ) -> int:
-    """Run, report and (optionally) check the catalogue; returns the exit code."""
+    """Run, report and (optionally) check the catalogue; returns the exit code.
+
+    ``model``: also run the catalogue on that calibrated overlay (configs/machine/), beside
+    the nominal (:mod:`npmdm_cli.calibration.models`).
+    """
+    if model is not None:
+        from npmdm_cli.calibration.output import resolve_overlay
+
+        resolve_overlay(model, configs_dir)  # an unknown model fails before any run
     expected_dir = expected_dir or configs_dir / "expected"
     paths = select(configs_dir, only)
     if not paths:
@@ -153,6 +162,10 @@ def reproduce(
     echo(
         f"-> {results_root / 'reproduction.csv'}, {results_root / 'claims.csv'}, {results_root / 'report.html'}"
     )
+    if model is not None:
+        from npmdm_cli.calibration.models import reproduce_model
+
+        failed += reproduce_model(model, paths, configs_dir, results_root, jobs=jobs, echo=echo)
     if update_expected:
         expected_dir.mkdir(parents=True, exist_ok=True)
         reproduced.to_csv(expected_dir / "reproduction.csv", index=False, float_format="%.8g")

@@ -1,0 +1,57 @@
+"""Overlays: --set round trip, and ``reproduce --model`` beside the nominal."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+from conftest import EXPERIMENT
+
+from npmdm_cli.calibration.output import Overlay, overlay_sets, resolve_overlay, write_overlay
+from npmdm_cli.config.loader import ConfigError, apply_override, parse_set_option
+
+
+def test_overlay_sets_round_trip_exactly(tmp_path):
+    values = {
+        "sensor.noise_std_m": 5.123456789012345e-10,
+        "plant.k_atg": 123.456,
+        "sensor.delay_samples": 2,
+    }
+    path = tmp_path / "m.yaml"
+    write_overlay(path, Overlay(name="m", objective=0.5, set=values), "header")
+    raw: dict = {}
+    for item in overlay_sets(path):
+        apply_override(raw, *parse_set_option(item))
+    assert raw == {"sensor": {"noise_std_m": values["sensor.noise_std_m"], "delay_samples": 2},
+                   "plant": {"k_atg": 123.456}}  # fmt: skip
+
+
+def test_unknown_model_is_one_line(tmp_path):
+    (tmp_path / "machine").mkdir()
+    (tmp_path / "machine" / "npmdm_fit.yaml").write_text("name: x\nset: {}\n")
+    with pytest.raises(ConfigError) as exc:
+        resolve_overlay("npmdm_fti", tmp_path)
+    assert len(exc.value.problems) == 1 and "did you mean 'npmdm_fit'" in exc.value.problems[0]
+
+
+def test_reproduce_with_model_side_by_side(tmp_path):
+    from npmdm_cli.thesis.reproduce import reproduce
+
+    configs = tmp_path / "configs"
+    (configs / "machine").mkdir(parents=True)
+    (configs / "table03_noise_sim.yaml").write_text(
+        EXPERIMENT.replace("tiny_noise", "table03_noise_sim")
+    )
+    write_overlay(configs / "machine" / "quiet.yaml",
+                  Overlay(name="quiet", set={"sensor.noise_std_m": 2.0e-10}), "test")  # fmt: skip
+    code = reproduce(configs, tmp_path / "results", jobs=1, model="quiet", echo=lambda s: None)
+    assert code == 0
+    comp = pd.read_csv(tmp_path / "results" / "models" / "comparison.csv")
+    assert set(comp["model"]) == {"nominal", "quiet"}
+    piv = comp[comp["metric"] == "rmse_nm"].pivot_table(
+        index="controller", columns="model", values="simulated"
+    )
+    assert (piv["quiet"] < 0.5 * piv["nominal"]).all()  # 0.2 nm against 1 nm of noise
+    assert (piv.index == sorted(["old_mrac", "new_mrac", "dfmrac"])).all()
+    claims = pd.read_csv(tmp_path / "results" / "models" / "claims.csv")
+    assert set(claims["model"]) == {"nominal", "quiet"}
+    assert (tmp_path / "results" / "models" / "quiet" / "table03_noise_sim" / "runs.csv").is_file()
