@@ -67,6 +67,11 @@ class FreeParameter(Strict):
     integer: bool = Field(
         False, description="round to an integer (e.g. a delay in samples); differential_evolution"
     )
+    only: list[str] | None = Field(
+        None,
+        description="set it only in these experiments (their `config` entries); default all "
+        "(e.g. a noise level that must stay 0 in the noise-free Table 2)",
+    )
 
     @model_validator(mode="after")
     def _bounds(self) -> FreeParameter:
@@ -144,6 +149,15 @@ class CalibrationConfig(Strict):
     overlay: str | None = Field(
         None, description="where the fitted overlay goes (default ../machine/<name>.yaml)"
     )
+
+    @model_validator(mode="after")
+    def _only_names_experiments(self) -> CalibrationConfig:
+        names = {e.config for e in self.experiments}
+        for key, p in self.parameters.items():
+            bad = sorted(set(p.only or []) - names)
+            if bad:
+                raise ValueError(f"parameters.{key}.only: {bad} are not experiments' config")
+        return self
 
     @model_validator(mode="after")
     def _integers_need_de(self) -> CalibrationConfig:

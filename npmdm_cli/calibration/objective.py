@@ -88,6 +88,7 @@ class Plan:
     cells: pd.DataFrame  # selected published cells, with ``weight`` and ``split``
     seeds: list[int]
     cell_run: list[int]
+    label: str = ""  # the calibration's ``config`` entry (for ``only``)
 
 
 def _restrict_controllers(raw: dict, presets: set[str]) -> None:
@@ -267,9 +268,12 @@ class Evaluator:
                     for m in cells["metric"]
                 ],
             )
-            self.train.append(
-                plan(resolve_config(spec.config, base), cells, list(self.cfg.parameters))
-            )
+            free = [
+                k for k, p in self.cfg.parameters.items() if p.only is None or spec.config in p.only
+            ]
+            p = plan(resolve_config(spec.config, base), cells, free)
+            p.label = spec.config
+            self.train.append(p)
         self._check_bounds()
         shutil.rmtree(self.scratch, ignore_errors=True)
 
@@ -285,11 +289,24 @@ class Evaluator:
             for bound in spec.bounds:
                 for p in self.train:
                     try:
-                        runs_for(p, {**start, key: int(bound) if spec.integer else bound})
+                        runs_for(
+                            p,
+                            self.values_for(
+                                p, {**start, key: int(bound) if spec.integer else bound}
+                            ),
+                        )
                     except ConfigError as exc:
                         raise ConfigError(
                             [f"{self.source}: parameters.{key}: bound {bound:g}: {exc.problems[0]}"]
                         ) from None
+
+    def values_for(self, p: Plan, values: dict[str, float]) -> dict[str, float]:
+        """The values that apply to plan ``p`` (``only``; hold-out plans get all)."""
+        spec = self.cfg.parameters
+        return {
+            k: v for k, v in values.items()
+            if not p.label or spec[k].only is None or p.label in spec[k].only
+        }  # fmt: skip
 
     def holdout_plans(self, configs_dir: Path | None = None) -> list[Plan]:
         """Plans of the protocol's hold-out experiments, with their hold-out cells only."""
@@ -318,7 +335,7 @@ class Evaluator:
         runs_by_plan = []
         for p in plans:
             try:
-                runs_by_plan.append(runs_for(p, values))
+                runs_by_plan.append(runs_for(p, self.values_for(p, values)))
             except ConfigError:
                 runs_by_plan.append([])
         every = [r for rs in runs_by_plan for r in rs]

@@ -63,6 +63,10 @@ CASES = {
         {"parameters": "\n  plant.input_delay_samples: {bounds: [0, 5], integer: true}"},
         "use optimiser.method differential_evolution",
     ),
+    "only names no experiment": (
+        {"parameters": "\n  sensor.noise_std_m: {bounds: [1.0e-10, 1.0e-9], only: [table03]}"},
+        "parameters.sensor.noise_std_m.only: ['table03'] are not experiments' config",
+    ),
     "unknown key": ({"optimizer": "{method: least_squares}"}, "optimizer"),
     "missing column": (
         {

@@ -55,3 +55,22 @@ def test_reproduce_with_model_side_by_side(tmp_path):
     claims = pd.read_csv(tmp_path / "results" / "models" / "claims.csv")
     assert set(claims["model"]) == {"nominal", "quiet"}
     assert (tmp_path / "results" / "models" / "quiet" / "table03_noise_sim" / "runs.csv").is_file()
+
+
+def test_only_scopes_a_parameter_to_its_experiments():
+    """thesis_simulation: the noise level is not set in the noise-free Table 2 config."""
+    from pathlib import Path
+
+    from npmdm_cli.calibration.config import load_calibration
+    from npmdm_cli.calibration.objective import Evaluator
+
+    path = (
+        Path(__file__).resolve().parents[3] / "configs" / "calibration" / "thesis_simulation.yaml"
+    )
+    cfg, _ = load_calibration(path)
+    ev = Evaluator(cfg, path, Path("/nonexistent-scratch"))
+    values = {"sensor.noise_std_m": 7e-10, "plant.k_atg": 90.0, "dob.cutoff_rad_s": 800.0}
+    got = {p.label: sorted(ev.values_for(p, values)) for p in ev.train}
+    assert got["table02_sine_sim"] == ["plant.k_atg"]
+    assert got["snr_dob_fig60"] == sorted(values)
+    assert [len(p.cells) for p in ev.train] == [6, 6, 4, 4]

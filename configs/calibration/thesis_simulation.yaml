@@ -1,0 +1,29 @@
+# The thesis's own simulation (issue 9, item 4): fit the Simulink model's unknowns to the
+# simulated results of Chapter 4 (Tables 2, 3), Appendix A.2 (Table 13) and Figure 60
+# (DFMRAC with the classical DOB 40.24 / 7.33 nm, with the SNR-DOB 27.22 / 5.83 nm).
+# Hold-out: every machine cell (Tables 4-9, 14-19): does that model explain Chapter 5?
+# The noise level is free only where Section 4.2 adds noise (Tables 3, 13, Figure 60);
+# Table 2 stays noise-free. With today's knobs only; the physics extensions come later.
+# Run:   npmdm calibrate configs/calibration/thesis_simulation.yaml --jobs 2
+name: thesis_simulation
+description: Noise level, k_atg and DOB cutoff of the thesis's Simulink model
+protocol: thesis_simulation
+parameters:
+  sensor.noise_std_m:
+    bounds: [2.0e-10, 5.0e-9]
+    scale: log
+    initial: 1.0e-9
+    only: [table03_noise_sim, table13_unknown_input_sim, snr_dob_fig60]
+  plant.k_atg: {bounds: [30.0, 1000.0], scale: log, initial: 100.0}
+  dob.cutoff_rad_s:
+    bounds: [100.0, 3000.0]
+    scale: log
+    initial: 1000.0
+    only: [snr_dob_fig60]
+experiments:
+  - {config: table02_sine_sim, tables: [2], controllers: [old_mrac, new_mrac, dfmrac]}
+  - {config: table03_noise_sim, tables: [3], controllers: [old_mrac, new_mrac, dfmrac]}
+  - {config: table13_unknown_input_sim, tables: [13], controllers: [mrac_un, dfmrac_un]}
+  - {config: snr_dob_fig60, tables: [fig60], controllers: [dfmrac]}
+optimiser: {method: least_squares, starts: 2, max_evaluations: 40, seed: 0, fd_step: 0.05}
+identifiability: {jacobian: true, profile_points: 0}
