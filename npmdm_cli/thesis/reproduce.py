@@ -218,6 +218,7 @@ def reproduce(
     echo: Callable[[str], None] = print,
     progress: Callable | None = None,
     show_rows: bool | None = None,
+    model: str | None = None,
 ) -> int:
     """Run, report and (optionally) check the catalogue; returns the exit code.
 
@@ -231,6 +232,10 @@ def reproduce(
         ``progress(label, total)`` -> context manager yielding a per-run callback.
     show_rows : bool, optional
         Print every published-vs-simulated row (default: with ``only``).
+    model : str, optional
+        Also run the catalogue on that calibrated overlay (``configs/machine/NAME.yaml`` in
+        the working directory, or a path), beside the nominal
+        (:mod:`npmdm_cli.calibration.models`).
 
     Raises
     ------
@@ -246,6 +251,10 @@ def reproduce(
     from npmdm_cli.thesis.claims import write_claims
 
     configs_dir = catalogue_dir() if configs_dir is None else Path(configs_dir)
+    if model is not None:
+        from npmdm_cli.calibration.output import resolve_overlay
+
+        resolve_overlay(model)  # an unknown model fails before any run
     expected_dir = expected_dir or configs_dir / "expected"
     paths = select(configs_dir, only)
     results_root.mkdir(parents=True, exist_ok=True)
@@ -278,6 +287,10 @@ def reproduce(
         echo(line)
     echo(f"-> {results_root / 'reproduction.csv'}, {results_root / 'claims.csv'}")
     echo(f"report: {html}")
+    if model is not None:
+        from npmdm_cli.calibration.models import reproduce_model
+
+        failed += reproduce_model(model, paths, Path("configs"), results_root, jobs=jobs, echo=echo)
     if update_expected:
         expected_dir.mkdir(parents=True, exist_ok=True)
         reproduced.to_csv(expected_dir / "reproduction.csv", index=False, float_format="%.8g")
