@@ -213,10 +213,20 @@ def run_cmd(
             "(needs npmdm[dask])",
         ),
     ] = None,
+    model: Annotated[
+        str | None,
+        typer.Option(
+            "--model", help="apply a calibrated overlay: configs/machine/NAME.yaml or a path"
+        ),
+    ] = None,
 ) -> None:
     """Run every experiment of CONFIG's run matrix and write runs.csv and manifest.json."""
     from npmdm_cli.study.experiment import build_runs, run_experiment
 
+    if model is not None:  # the overlay's settings first, so an explicit --set wins
+        from npmdm_cli.calibration.output import overlay_sets, resolve_overlay
+
+        sets = overlay_sets(resolve_overlay(model)) + (sets or [])
     raw, base, runs, name = build_runs(config, sets)
     if dry_run:
         keys = list(runs[0].swept) if runs else []
