@@ -301,8 +301,15 @@ def test_traces_only_when_asked():
 
 
 def test_tiny_position_bound_reports_bound_status():
-    """plant.position_bound_m = 1e-9 m: |x1| passes it within the first samples -> STATUS_BOUND."""
-    ki, out = _run(True, False, trace_every=1, plant={"position_bound_m": 1e-9})
+    """plant.position_bound_m = 1e-9 m: |x1| passes it within the first samples -> STATUS_BOUND.
+
+    The config validator refuses a reference beyond the bound, so the bound is set on the
+    validated config (the kernel's own check is what is tested here).
+    """
+    cfg = _cfg(True, False)
+    cfg = cfg.model_copy(update={"plant": cfg.plant.model_copy(update={"position_bound_m": 1e-9})})
+    ki = S.prepare(cfg, cfg.controllers[0], noise_seed=0)
+    out = S.run(ki, trace_every=1)
     assert out.status == K.STATUS_BOUND
     assert out.reason == S.STATUS_REASONS[K.STATUS_BOUND] != ""
     assert 0 < out.samples_done < ki.n_steps
