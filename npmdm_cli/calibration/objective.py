@@ -41,7 +41,8 @@ from npmdm_cli.calibration.protocol import (
     select_cells,
 )
 from npmdm_cli.config.loader import ConfigError, load_yaml
-from npmdm_cli.study.matrix import Run, expand, set_dotted
+from npmdm_cli.config.overrides import set_path
+from npmdm_cli.study.matrix import Run, expand
 from npmdm_cli.study.runner import run_matrix
 from npmdm_cli.thesis.compare import compare, parse_tables
 
@@ -185,7 +186,7 @@ def runs_for(p: Plan, values: dict[str, float]) -> list[Run]:
     """The experiment's runs with ``values`` set at their dotted paths (seeds pinned)."""
     raw = copy.deepcopy(p.raw)
     for key, value in values.items():
-        set_dotted(raw, key, value)
+        set_path(raw, key, value)
     runs = expand(raw, str(p.path), p.lines, experiment=p.name)
     return [dataclasses.replace(r, noise_seed=s) for r, s in zip(runs, p.seeds, strict=True)]
 
