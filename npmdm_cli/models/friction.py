@@ -17,8 +17,11 @@ SIGN_ATAN = 1
 
 
 def sign_code(name: str) -> int:
-    """The ``sign_mode`` code of a config's ``sign: exact | atan``."""
-    return SIGN_EXACT if name == "exact" else SIGN_ATAN
+    """The ``sign_mode`` code of a config's ``sign: exact | atan`` (ValueError otherwise)."""
+    codes = {"exact": SIGN_EXACT, "atan": SIGN_ATAN}
+    if name not in codes:
+        raise ValueError(f"unknown sign {name!r}; choose from {sorted(codes)}")
+    return codes[name]
 
 
 @njit(cache=True, inline="always")
