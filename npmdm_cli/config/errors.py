@@ -112,9 +112,9 @@ def short_repr(value: object, limit: int = REPR_LIMIT) -> str:
 
 
 def where(source: str, line: int | str | None) -> str:
-    """``FILE:LINE``, ``FILE``, or the ``--set`` argument a value came from (a str)."""
+    """``FILE:LINE``, ``FILE``, or ``FILE: --set KEY=VALUE`` for a value set there (a str)."""
     if isinstance(line, str):
-        return line
+        return f"{source}: {line}"
     return f"{source}:{line}" if line is not None else str(source)
 
 

@@ -668,7 +668,11 @@ def test_scientific_notation_is_a_float(tmp_path: Path) -> None:
 
 def test_failed_run_exits_1_and_others_are_written(tmp_path: Path) -> None:
     bound = "plant.position_bound_m"
-    cfg_path = write_config(tmp_path / "c.yaml", sweep_config([0.1, 1e-12, 0.05], key=bound))
+    # a reference inside every bound (validate refuses one beyond it); the noise-driven
+    # motion (~1e-10 m) still crosses 1e-12 m at run time
+    tiny = {"kind": "sine", "amplitude_m": 1e-13, "frequency_hz": 5.0}
+    cfg = sweep_config([0.1, 1e-12, 0.05], key=bound, reference=tiny)
+    cfg_path = write_config(tmp_path / "c.yaml", cfg)
     out = tmp_path / "out"
     result = cli("run", cfg_path, "--out", out)
     assert result.exit_code == 1, result.output

@@ -63,7 +63,7 @@ CASES = {
     "nul_in_comment": (VALID + "# \x00\n", [], "control character U+0000"),
     "esc_in_set": (VALID, ["name=a\x1bb"], "control character U+001B"),
     "set_index": (VALID, ["controllers.99.gains=[1]"], "index 99 is out of range"),
-    "set_blame": (VALID, ["design.r_lqr=0"], "--set design.r_lqr=0: design.r_lqr:"),
+    "set_blame": (VALID, ["design.r_lqr=0"], "c.yaml: --set design.r_lqr=0: design.r_lqr:"),
     "amplitude_1": (VALID, ["reference.amplitude_m=1"], "beyond plant.position_bound_m"),
     "nyquist": (VALID, ["reference.frequency_hz=8000"], "at or above the Nyquist"),
     "memory": (VALID, ["duration_s=1e9"], "the budget is 2 GiB"),

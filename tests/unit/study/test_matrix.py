@@ -111,10 +111,10 @@ def test_duplicate_sweep_values_are_refused(tmp_path, sweep, fragment):
 def test_set_problems_name_the_set_argument(tmp_path):
     text = BASE + "design:\n  parameters: table1\n"
     assert problems(tmp_path, text, ["design.r_lqr=0"]) == [
-        "--set design.r_lqr=0: design.r_lqr: Input should be greater than 0 (got 0)"
+        "c.yaml: --set design.r_lqr=0: design.r_lqr: Input should be greater than 0 (got 0)"
     ]
     (line,) = problems(tmp_path, text, ["controllers.1.gains=[1, 1]"])
-    assert line.startswith("--set controllers.1.gains=[1, 1]: controllers.1.gains: 2 values for")
+    assert line.startswith("c.yaml: --set controllers.1.gains=[1, 1]: controllers.1.gains: 2 values")
 
 
 def test_readme_override_example_works_on_a_controller_given_by_name(tmp_path):
@@ -145,7 +145,7 @@ def test_run_keys_do_not_depend_on_the_controller_shorthand(tmp_path):
 )
 def test_scenarios_outside_the_limits_are_config_errors(tmp_path, setting, fragment):
     (line,) = problems(tmp_path, BASE, [setting])
-    assert line.startswith(f"--set {setting[:60]}")
+    assert line.startswith(f"c.yaml: --set {setting[:60]}")
     assert fragment in line
 
 
