@@ -1,9 +1,11 @@
 """Hostile configs through the real CLI: ``npmdm validate`` exits 2 with one line, quickly.
 
-Each case runs ``npmdm validate`` in a subprocess. The wall-clock bound is the time of a
-valid config's ``validate`` on the same machine plus 5 s: the interpreter's start-up (a
-few seconds on a loaded 2-core machine) is not what is tested, the refusal is. Before
-the limits, the billion-laughs document took minutes.
+Each case runs ``npmdm validate`` in a subprocess. The wall-clock bound is twice the time
+of a valid config's ``validate`` on the same machine plus 10 s: the interpreter's start-up
+(5-15 s on the loaded shared 2-core machine, varying from call to call) is not what is
+tested, the refusal is; the strict 2 s bound on the refusal itself is in
+tests/unit/config/test_hostile.py. Before the limits, the billion-laughs document took
+minutes.
 """
 
 from __future__ import annotations
@@ -89,7 +91,7 @@ def test_hostile_config_is_one_line_exit_2(tmp_path, baseline_s, case):
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and fragment in lines[0], done.stderr
     assert "Traceback" not in done.stderr
-    assert elapsed < baseline_s + 5.0
+    assert elapsed < 2 * baseline_s + 10.0
 
 
 def test_readme_override_example_on_a_shipped_config():

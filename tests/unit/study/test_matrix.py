@@ -114,7 +114,9 @@ def test_set_problems_name_the_set_argument(tmp_path):
         "c.yaml: --set design.r_lqr=0: design.r_lqr: Input should be greater than 0 (got 0)"
     ]
     (line,) = problems(tmp_path, text, ["controllers.1.gains=[1, 1]"])
-    assert line.startswith("c.yaml: --set controllers.1.gains=[1, 1]: controllers.1.gains: 2 values")
+    assert line.startswith(
+        "c.yaml: --set controllers.1.gains=[1, 1]: controllers.1.gains: 2 values"
+    )
 
 
 def test_readme_override_example_works_on_a_controller_given_by_name(tmp_path):
