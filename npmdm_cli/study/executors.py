@@ -361,7 +361,7 @@ def dask(
                 pending.discard(fut)
                 r = by_future[fut]
                 try:
-                    row = fut.result()
+                    row = _dask_result(fut, stop)
                 except Exception as exc:  # noqa: BLE001 - a lost task is a failed run
                     if interrupted(exc):
                         raise Interrupted(signal.SIGINT) from None
@@ -371,8 +371,36 @@ def dask(
                     sink.finished(r, row, write=False)
                 else:
                     sink.finished(r, row)
+    except BaseException:
+        if cluster is not None:  # stop our LocalCluster's workers at once
+            _kill_children()
+        raise
     finally:
         _close_quietly(client, cluster)
+
+
+def _dask_result(fut, stop: StopFlag) -> Any:
+    """``fut.result()``, looking at the flag meanwhile (a killed worker's result waits for
+    a recomputation that may never come)."""
+    while True:
+        stop.check()
+        try:
+            return fut.result(timeout=5 * POLL_S)
+        except TimeoutError:
+            continue
+
+
+def _kill_children() -> None:
+    """SIGKILL the LocalCluster's workers: every descendant but the resource tracker."""
+    from multiprocessing import resource_tracker
+
+    import psutil  # a dependency of distributed
+
+    tracker = getattr(resource_tracker._resource_tracker, "_pid", None)
+    for child in psutil.Process().children(recursive=True):
+        if child.pid != tracker:
+            with contextlib.suppress(psutil.Error):
+                child.kill()
 
 
 def _close_quietly(client, cluster) -> None:
@@ -381,12 +409,18 @@ def _close_quietly(client, cluster) -> None:
     levels = [lg.level for lg in quiet]
     for lg in quiet:
         lg.setLevel(logging.CRITICAL + 1)
-    try:
+
+    def close() -> None:
         with contextlib.suppress(Exception):
             client.close(timeout=CONNECT_TIMEOUT_S)
         if cluster is not None:
             with contextlib.suppress(Exception):
                 cluster.close(timeout=CONNECT_TIMEOUT_S)
+
+    try:  # bounded: a cluster whose workers were killed may never answer
+        closer = threading.Thread(target=close, daemon=True)
+        closer.start()
+        closer.join(3 * CONNECT_TIMEOUT_S)
     finally:
         for lg, level in zip(quiet, levels, strict=True):
             lg.setLevel(level)
