@@ -96,6 +96,14 @@ def axis_quantity(key: str, values: Sequence[float] = ()) -> tuple[str, float]:
     return key, 1.0
 
 
+def _scaled(values, scale: float):
+    """Numeric swept values times ``scale``; others (``dob.kind: snr``) as they are."""
+    try:
+        return np.asarray(values, dtype=float) * scale
+    except (TypeError, ValueError):
+        return np.asarray(values, dtype=str)
+
+
 def log_axis(values) -> bool:
     """True for positive values spanning more than :data:`LOG_SPAN`."""
     try:
@@ -212,7 +220,7 @@ def _sweep_axes(axes, tables: dict[str, pd.DataFrame], sweep_keys: list[str]) ->
             suffix = ", ".join(f"{k}={v}" for k, v in zip(rest, combo, strict=True))
             for i, c in enumerate(tables[metric].columns):
                 name = names[c]
-                x = np.asarray(sub[first], dtype=float) * scale
+                x = _scaled(sub[first], scale)
                 ax.plot(
                     x,
                     sub[c],
@@ -223,7 +231,7 @@ def _sweep_axes(axes, tables: dict[str, pd.DataFrame], sweep_keys: list[str]) ->
         y = y[np.isfinite(y)]
         if log_x:
             ax.set_xscale("log")
-            xs = np.asarray(x_all, dtype=float) * scale
+            xs = _scaled(x_all, scale)
             decade_ticks(ax.xaxis, np.nanmin(xs), np.nanmax(xs))
         if y.size and np.all(y > 0) and (log_x or y.max() / y.min() > LOG_SPAN):
             ax.set_yscale("log")

@@ -103,3 +103,13 @@ def test_parallel_rendering_writes_every_figure(tmp_path):
     assert all(p.stat().st_size > 100 for p in pngs)
     assert P.run_tasks(tasks, jobs=2) == 0
     assert np.isfinite(len(pngs))
+
+
+def test_a_sweep_over_words_is_drawn_as_categories(tmp_path):
+    """``dob.kind: [classical, snr]`` (Figure 60): categorical x, no unit scaling."""
+    index = pd.Index(["classical", "snr"], name="dob.kind")
+    tables = {
+        m: pd.DataFrame({"dfmrac": [4.6, 6.3]}, index=index) for m in ("max_error_nm", "rmse_nm")
+    }
+    path = P.errors_plot(tables, ["dob.kind"], "snr", tmp_path / "e.png")
+    assert path.stat().st_size > 1000
