@@ -387,8 +387,9 @@ def test_report_writes_tables_and_plot(sweep_run, tmp_path: Path) -> None:
     _, out, _ = sweep_run
     copy = tmp_path / "exp"
     shutil.copytree(out, copy)
-    result = cli("report", copy)
+    result = cli("--verbose", "report", copy)  # --verbose lists every file written
     assert_ok(result)
+    assert f"report: {copy / 'report.html'}" in result.stdout  # always printed
     for metric in ("max_error_nm", "rmse_nm", "p95_abs_error_nm", "p99_abs_error_nm"):
         table_path = copy / "tables" / f"{metric}.csv"
         assert table_path.is_file() and str(table_path) in result.stdout
