@@ -84,7 +84,9 @@ def test_shipped_config_runs_shortened(path: Path, tmp_path: Path) -> None:
     out = tmp_path / "out"
     dry = cli("run", path, "--dry-run", *_set_args(sets))
     assert_ok(dry)
-    assert f"{n_controllers} runs ({n_controllers} controllers x 1 scenarios)" in dry.stdout
+    runs = "1 run" if n_controllers == 1 else f"{n_controllers} runs"
+    ctrls = "1 controller" if n_controllers == 1 else f"{n_controllers} controllers"
+    assert f"{runs} ({ctrls} x 1 scenario)" in dry.stdout
     result = cli("run", path, "--out", out, *_set_args(sets))
     assert_ok(result)
     frame = read_runs(out)

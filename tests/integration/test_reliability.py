@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import os
 import random
+import re
 import signal
 import subprocess
 import time
@@ -47,6 +48,9 @@ EXECUTORS: dict[str, list[str]] = {
     "processes": ["--jobs", "2", "--save-traces"],
     "dask": ["--jobs", "2", "--scheduler", "local"],
 }
+
+
+PROGRESS_LINE = re.compile(r"^\S+: \d+/\d+ runs? \(")
 
 
 def sweep_config() -> dict[str, Any]:
@@ -145,7 +149,10 @@ def test_signal_at_a_random_point_keeps_finished_runs(clean, tmp_path, executor,
         assert len(record_files(out)) == N_RUNS, why
         return
     assert p.returncode == 128 + sig, f"{why}: exit {p.returncode}\n{stderr}"
-    assert stderr.strip().splitlines() == [stderr.strip()] and INTERRUPTED_MSG in stderr, stderr
+    # piped, the progress display prints 'NAME: done/total runs ...' lines; besides those the
+    # interruption is one line
+    messages = [line for line in stderr.strip().splitlines() if not PROGRESS_LINE.match(line)]
+    assert len(messages) == 1 and INTERRUPTED_MSG in messages[0], stderr
     assert stopped_s < 30, f"{why}: took {stopped_s:.1f} s to stop"
     assert len(assert_complete_records(out, keys)) >= after, why
     assert not session_pids(p.pid), f"{why}: processes left behind"
