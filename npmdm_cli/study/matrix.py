@@ -35,10 +35,12 @@ from npmdm_cli.fingerprint import source_hash
 MAX_RUNS = 1_000_000
 
 
-#: Hash of the package's source (``.py`` and the published ``.csv``): a run key changes
-#: whenever the code does. With the version alone, a development change (same version,
-#: new kernel) would silently reuse stale records; with the source hash it never does.
-CODE_FINGERPRINT = source_hash(suffixes=(".py", ".csv"))
+#: Hash of the sources that compute a run's record: a run key changes whenever that code
+#: does. With the version alone, a development change (same version, new kernel) would
+#: silently reuse stale records; with the source hash it never does. The report, thesis
+#: comparison, calibration and CLI code only read records, so editing them keeps records.
+NUMERICAL_SOURCES = ("__init__.py", "config", "models", "control", "engine", "analysis", "study")
+CODE_FINGERPRINT = source_hash(*NUMERICAL_SOURCES)
 
 
 @dataclass(frozen=True)

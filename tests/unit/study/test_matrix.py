@@ -165,6 +165,9 @@ def test_memory_estimate_matches_the_trace_layout():
 
 
 def test_one_source_hash():
-    assert fingerprint.source_hash(suffixes=(".py", ".csv")) == matrix.CODE_FINGERPRINT
+    assert fingerprint.source_hash(*matrix.NUMERICAL_SOURCES) == matrix.CODE_FINGERPRINT
+    # the numerical code is in the key; the report code (which only reads records) is not
+    assert {"engine", "models", "control", "study"} <= set(matrix.NUMERICAL_SOURCES)
+    assert "report" not in matrix.NUMERICAL_SOURCES
     assert fingerprint.source_hash("engine") != fingerprint.source_hash("models")
     assert fingerprint.source_hash("no_such_folder") == fingerprint.source_hash("no_such_too")
