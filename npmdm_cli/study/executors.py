@@ -372,6 +372,7 @@ def dask(
                 else:
                     sink.finished(r, row)
     except BaseException:
+        _silence_dask_logs()  # for good: the process is ending, with one line
         if cluster is not None:  # stop our LocalCluster's workers at once
             _kill_children()
         raise
@@ -403,12 +404,22 @@ def _kill_children() -> None:
                 child.kill()
 
 
-def _close_quietly(client, cluster) -> None:
-    """Close the client and cluster with Dask's shutdown noise (tracebacks) silenced."""
-    quiet = [logging.getLogger(n) for n in ("distributed", "tornado", "asyncio")]
+_DASK_LOGGERS = ("distributed", "tornado", "asyncio")
+
+
+def _silence_dask_logs() -> list[int]:
+    """Silence the loggers that print Dask's shutdown tracebacks; return their levels."""
+    quiet = [logging.getLogger(n) for n in _DASK_LOGGERS]
     levels = [lg.level for lg in quiet]
     for lg in quiet:
         lg.setLevel(logging.CRITICAL + 1)
+    return levels
+
+
+def _close_quietly(client, cluster) -> None:
+    """Close the client and cluster with Dask's shutdown noise (tracebacks) silenced."""
+    quiet = [logging.getLogger(n) for n in _DASK_LOGGERS]
+    levels = _silence_dask_logs()
 
     def close() -> None:
         with contextlib.suppress(Exception):
