@@ -37,6 +37,8 @@ from test_robustness import (  # the helpers of the neighbouring file
 )
 
 N_RUNS = 8
+#: Seconds to wait for the first records: a cold numba cache compiles the batch kernel first.
+WAIT_S = 600.0
 SEED = int(os.environ.get("NPMDM_TEST_SEED", time.time_ns() % 2**31))
 RNG = random.Random(SEED)
 
@@ -134,7 +136,7 @@ def test_signal_at_a_random_point_keeps_finished_runs(clean, tmp_path, executor,
     after, pause = RNG.randint(1, 3), RNG.uniform(0.0, 0.3)
     why = f"NPMDM_TEST_SEED={SEED}: {sig.name} after {after} records + {pause:.2f} s"
     with session_process(cli_cmd("run", cfg, "--out", out, *EXECUTORS[executor]), tmp_path) as p:
-        wait_for_records(p, out, after)
+        wait_for_records(p, out, after, timeout=WAIT_S)
         time.sleep(pause)
         os.killpg(p.pid, sig)  # the whole group, as a terminal's Ctrl-C does
         t0 = time.monotonic()
@@ -159,7 +161,7 @@ def test_kill_9_of_the_parent_leaves_no_worker_and_rerun_matches(clean, tmp_path
     cfg, reference, keys = clean
     out = tmp_path / "out"
     with session_process(cli_cmd("run", cfg, "--out", out, *EXECUTORS[executor]), tmp_path) as p:
-        wait_for_records(p, out, RNG.randint(1, 2))
+        wait_for_records(p, out, RNG.randint(1, 2), timeout=WAIT_S)
         os.kill(p.pid, signal.SIGKILL)  # the parent alone: its workers must follow
         p.wait(timeout=60)
         deadline = time.monotonic() + 20
