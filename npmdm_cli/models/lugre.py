@@ -1,0 +1,111 @@
+"""LuGre dynamic friction with pre-sliding, on the Stribeck curve of Eq. (3).
+
+The bristle model of Canudas de Wit, Olsson, Åström and Lischinsky (1995)::
+
+    dz/dt = v - sigma0 |v| z / g(v)
+    F_r   = sigma0 z + sigma1 dz/dt + sigma2 v
+    g(v)  = F_c + (F_s - F_c) exp(-|v / v_s|^delta)
+
+``g`` is the Stribeck curve of thesis Eq. (3) (one implementation:
+:func:`npmdm_cli.models.friction.stribeck_shape`), ``z`` the mean bristle deflection (m).
+
+* **Steady sliding** (constant ``v``, ``dz/dt = 0``): ``z = g(v) sign(v) / sigma0`` and
+  ``F_r = g(v) sign(v) + sigma2 v``, which is Eq. (3) with the exact sign and
+  ``sigma = sigma2``; hence the default ``sigma2`` is the plant's viscous term (Table 10:
+  1 N s/m).
+* **Pre-sliding** (``|x| << F_c / sigma0``): ``z ~ x`` and ``F_r ~ sigma0 x + (sigma1 +
+  sigma2) v``, a spring and a damper. The bristles slide once the deflection reaches
+  ``g / sigma0`` (F_c = 2.5 N, sigma0 = 2e6 N/m: 1.25 µm), so the force saturates near F_s.
+
+Why it could or could not produce the machine's signatures (research notes
+``/work/scratch/physics/FINDINGS.md`` §2, §4 row 1, scripts ``a1_force_sens.py``,
+``a7_fit100nm.py``, ``lugre.py``): it is a force on the stage. Under the classical DOB the
+PI-SFC error of Tables 5/9 at 1 mm would need a disturbance of ~1260 N, 190x the actuator
+range of [-3.6, 6.75] N, and sliding friction is bounded by F_s = 5 N independent of the
+amplitude while the measured error is linear in the amplitude to 3 % from 10 µm to 5 mm; so
+it cannot make signature (a) e ~ 1.4e-4 s^2 r_ddot, (b) the omega^2 law nor (c) the adaptive
+reduction. In pre-sliding it is a spring sigma0 x, and under the DOB ``|e/F| ~ omega^2``:
+with sigma0 = 2e6 N/m (or 4.5e6 with the opposite sign of the velocity mismatch) it fits
+the 2-3x excess of Table 7 at 100 nm, 1-2 Hz, with an RMS log error of 0.22 (signature d),
+with a spring force of 0.2-0.45 N inside the saturation. It should also give reversal peaks
+(Figure 60's max/RMSE = 5.5, signature e, partly).
+
+State stiffness: ``dz/dt`` has the eigenvalue ``-sigma0 |v| / g(v)`` while sliding, and the
+pre-sliding spring adds ``sqrt(sigma0 / m)`` (2e6 N/m on 1.7 kg: 172 Hz);
+:func:`stiffness_rate` bounds both for the RK4 substep rule.
+
+References
+----------
+C. Canudas de Wit, H. Olsson, K. J. Åström, P. Lischinsky, "A new model for control of
+systems with friction", IEEE Trans. Automatic Control 40(3):419-425, 1995, Eq. (2)-(5).
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from npmdm_cli.models.friction import stribeck_shape
+
+
+@njit(cache=True, inline="always")
+def stribeck_level(v: float, coulomb: float, static: float, v_s: float, delta: float) -> float:
+    """``g(v) = F_c + (F_s - F_c) exp(-|v/v_s|^delta)`` (N): the magnitude of Eq. (3)."""
+    return coulomb + (static - coulomb) * stribeck_shape(v, v_s, delta)
+
+
+@njit(cache=True, inline="always")
+def bristle_rate(
+    v: float, z: float, sigma0: float, coulomb: float, static: float, v_s: float, delta: float
+) -> float:
+    """``dz/dt = v - sigma0 |v| z / g(v)`` (m/s), Canudas de Wit et al. (1995) Eq. (2)."""
+    return v - sigma0 * abs(v) * z / stribeck_level(v, coulomb, static, v_s, delta)
+
+
+@njit(cache=True, inline="always")
+def lugre_force(
+    v: float, z: float, zdot: float, sigma0: float, sigma1: float, sigma2: float
+) -> float:
+    """``F_r = sigma0 z + sigma1 dz/dt + sigma2 v`` (N), Canudas de Wit et al. (1995) Eq. (3)."""
+    return sigma0 * z + sigma1 * zdot + sigma2 * v
+
+
+def steady_state_force(
+    v: float, coulomb: float, static: float, sigma2: float, v_s: float, delta: float
+) -> float:
+    """Steady-state LuGre force at constant ``v``: ``g(v) sign(v) + sigma2 v`` (Eq. 3, exact sign)."""
+    if v == 0.0:
+        return 0.0
+    return math.copysign(stribeck_level(v, coulomb, static, v_s, delta), v) + sigma2 * v
+
+
+def stiffness_rate(
+    sigma0: float,
+    sigma1: float,
+    sigma2: float,
+    mass_kg: float,
+    coulomb: float,
+    static: float,
+    v_max: float,
+) -> float:
+    """Largest rate (1/s) the LuGre terms add to the plant: bounds the RK4 step.
+
+    The larger of the sliding bristle eigenvalue ``sigma0 v_max / min(F_c, F_s)``, the
+    pre-sliding spring-damper's ``|lambda|`` of ``m s^2 + (sigma1 + sigma2) s + sigma0``,
+    i.e. ``(sigma1 + sigma2) / m`` or ``sqrt(sigma0 / m)``, whichever is larger.
+    """
+    g_min = min(coulomb, static)
+    sliding = sigma0 * abs(v_max) / g_min
+    damp = (sigma1 + sigma2) / mass_kg
+    spring = math.sqrt(sigma0 / mass_kg)
+    return max(sliding, damp, spring)
+
+
+__all__ = [
+    "bristle_rate",
+    "lugre_force",
+    "steady_state_force",
+    "stiffness_rate",
+    "stribeck_level",
+]
