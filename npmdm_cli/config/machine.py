@@ -1,0 +1,290 @@
+"""Config options of the machine extensions (issue 9): each off by default.
+
+Mixins and sub-models that :mod:`npmdm_cli.config.schema` adds to ``PlantConfig``,
+``SensorConfig``, ``DobConfig``, ``ControllerConfig`` and ``ExperimentConfig``. With every
+option at its default the simulation is the thesis's model, bit for bit. The physics and
+the reasons each candidate can or cannot produce the machine's Chapter-5 signatures are in
+the docstrings of :mod:`npmdm_cli.models.lugre`, ``actuator``, ``position_force``,
+``structure`` and ``sensor`` (numbers from ``/work/scratch/physics/FINDINGS.md`` §4).
+
+Keys (all optional)::
+
+    plant:
+      friction_model: stribeck | lugre        # lugre: Canudas de Wit et al. 1995 on Eq. (3)
+      lugre: {sigma0_N_per_m, sigma1_N_s_per_m, sigma2_N_s_per_m}
+      actuator: {time_constant_s, gain_scale}  # the delay is plant.input_delay_samples
+      position_force_N_per_m_k: [a0, a1, ...] # F_x = sum a_k x^k on the stage
+      two_mass: {measured_mass_kg, stiffness_N_per_m, damping_N_s_per_m}
+    sensor:
+      correlation_time_s: 0                   # first-order Gauss-Markov noise, same sigma
+      periodic_error: {amplitude_m, period_m, phase_rad}
+    dob:
+      nominal: {parameters, mass_scale, damping_scale, stiffness_scale, gain_scale}
+    controllers: [{preset: ..., feedforward_offset: [dp, dv, da]}]
+    controller_defaults: {<preset>: {feedforward_offset: [dp, dv, da]}}
+
+Numba-free: only pydantic and the parameter sets.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, field_validator
+
+from npmdm_cli.models.parameters import PARAMETER_SETS, PlantParameters, Strict
+
+Positive = Annotated[float, Field(gt=0)]
+NonNegative = Annotated[float, Field(ge=0)]
+Scale = Annotated[float, Field(gt=0, le=1e3)]
+#: Coefficients a_0 ... a_5 of the position force (``models.position_force.MAX_DEGREE`` + 1;
+#: not imported, to keep the config numba-free; a test checks they agree).
+MAX_POSITION_COEFFS = 6
+
+
+# ---- plant ---------------------------------------------------------------------------------
+
+
+class LugreConfig(Strict):
+    """LuGre bristle parameters (Canudas de Wit et al., IEEE TAC 40(3):419-425, 1995).
+
+    ``dz/dt = v - sigma0 |v| z / g(v)``, ``F_r = sigma0 z + sigma1 dz/dt + sigma2 v`` with
+    ``g`` the Stribeck curve of Eq. (3) from the plant's friction parameters. Defaults:
+    sigma0 = 2e6 N/m (the pre-sliding spring that fits Table 7's 100 nm excess,
+    FINDINGS §4 (d), ``a7_fit100nm.py``), sigma1 = 1e3 N s/m (damping ratio ~0.25 of the
+    172 Hz bristle mode on 1.7 kg), sigma2 = the plant's viscous term (Table 10: 1 N s/m),
+    so that the steady state is Eq. (3).
+    """
+
+    sigma0_N_per_m: float = Field(2.0e6, gt=0, le=1e9, description="bristle stiffness")
+    sigma1_N_s_per_m: float = Field(1.0e3, ge=0, le=1e6, description="bristle damping")
+    sigma2_N_s_per_m: NonNegative | None = Field(
+        None, description="viscous term; default the plant's friction.viscous_N_s_per_m"
+    )
+
+    def values(self, plant: PlantParameters) -> tuple[float, float, float]:
+        """``(sigma0, sigma1, sigma2)`` with sigma2 defaulted to the plant's viscous term."""
+        s2 = self.sigma2_N_s_per_m
+        s2 = plant.friction.viscous_N_s_per_m if s2 is None else s2
+        return self.sigma0_N_per_m, self.sigma1_N_s_per_m, s2
+
+
+class ActuatorConfig(Strict):
+    """Amplifier/coil lag ``tau_a di/dt = u - i`` and force ``gain_scale k_m k_r i``.
+
+    ``time_constant_s = 0`` (default) is no lag, ``gain_scale = 1`` no gain error; the
+    transport delay is ``plant.input_delay_samples``. See :mod:`npmdm_cli.models.actuator`.
+    """
+
+    time_constant_s: float = Field(0.0, ge=0, le=1.0, description="tau_a; 0 = no lag")
+    gain_scale: float = Field(1.0, gt=0, le=10.0, description="actual / nominal k_m k_r")
+
+    @property
+    def active(self) -> bool:
+        return self.time_constant_s > 0.0 or self.gain_scale != 1.0
+
+
+class TwoMassConfig(Strict):
+    """A structural mode: the measured body ``m_2`` hangs on the actuated one by k12, d12.
+
+    ``m_1 = mass_kg - m_2``; friction, spring, damper and the position force act on body 1
+    and the interferometer reads body 2. See :mod:`npmdm_cli.models.structure`.
+    """
+
+    measured_mass_kg: Positive = Field(description="m_2 (kg), less than the plant's mass")
+    stiffness_N_per_m: float = Field(gt=0, le=1e12, description="k12")
+    damping_N_s_per_m: float = Field(0.0, ge=0, le=1e7, description="d12")
+
+    def values(self) -> tuple[float, float, float]:
+        return self.measured_mass_kg, self.stiffness_N_per_m, self.damping_N_s_per_m
+
+
+class PlantExtensions(Strict):
+    """Plant options beyond Eq. (1)-(3); mixed into ``PlantConfig``."""
+
+    friction_model: Literal["stribeck", "lugre"] = Field(
+        "stribeck", description="stribeck: Eq. (3); lugre: dynamic friction with pre-sliding"
+    )
+    lugre: LugreConfig = LugreConfig()
+    actuator: ActuatorConfig = ActuatorConfig()
+    position_force_N_per_m_k: list[float] = Field(
+        default_factory=list,
+        max_length=MAX_POSITION_COEFFS,
+        description="F_x(x1) = sum_k a_k x1^k (N) on the stage, a_k in N/m^k; [] = none",
+    )
+    two_mass: TwoMassConfig | None = None
+
+    @property
+    def extended(self) -> bool:
+        """Whether the plant needs the extended RK4 step (any plant option on)."""
+        return (
+            self.friction_model == "lugre"
+            or self.actuator.active
+            or any(a != 0.0 for a in self.position_force_N_per_m_k)
+            or self.two_mass is not None
+        )
+
+    def extension_problem(self, plant: PlantParameters) -> str | None:
+        """A cross-field problem with the resolved plant, or None."""
+        fr = plant.friction
+        if self.friction_model == "lugre" and min(fr.coulomb_N, fr.static_N) <= 0.0:
+            return (
+                "plant.friction_model: lugre needs friction.coulomb_N and static_N > 0 "
+                "(g(v) of Eq. 3 divides the bristle rate)"
+            )
+        if self.two_mass is not None and not self.two_mass.measured_mass_kg < plant.mass_kg:
+            return (
+                f"plant.two_mass.measured_mass_kg: {self.two_mass.measured_mass_kg:g} kg must "
+                f"be less than the plant's mass {plant.mass_kg:g} kg"
+            )
+        return None
+
+
+# ---- sensor --------------------------------------------------------------------------------
+
+
+class PeriodicErrorConfig(Strict):
+    """Interferometer periodic error ``A sin(2 pi x / Lambda + phi)`` of the true position."""
+
+    amplitude_m: float = Field(0.0, ge=0, le=1e-6, description="A; 0 = none")
+    period_m: float = Field(
+        316.5e-9, gt=0, le=1e-3, description="Lambda; lambda/2 of a He-Ne laser by default"
+    )
+    phase_rad: float = 0.0
+
+
+class SensorExtensions(Strict):
+    """Sensor options beyond white noise; mixed into ``SensorConfig``."""
+
+    correlation_time_s: float = Field(
+        0.0,
+        ge=0,
+        le=1e3,
+        description="first-order Gauss-Markov noise of the same sigma; 0 = white",
+    )
+    periodic_error: PeriodicErrorConfig = PeriodicErrorConfig()
+
+
+# ---- DOB -----------------------------------------------------------------------------------
+
+
+class DobNominalConfig(Strict):
+    """The DOB's nominal model P_n of Eq. (32): a parameter set and scale factors.
+
+    ``parameters`` (default: the design model) picks the set; the scales multiply its mass,
+    damping, stiffness and input gain ``k_m k_r``. All defaults: P_n is the design model
+    (today's behaviour). FINDINGS §4 rows 6b-6d: a gain or stiffness mismatch gives a
+    position-channel error bounded by the machine's pure omega^2 law; a mass mismatch an
+    omega^3 law (c = 1.9e-7 s^2 for Table 1 vs Table 10); only a damping mismatch of
+    ~1960 N s/m against 10.34 (190x) reaches the machine's c = 1.4e-4 s^2.
+    """
+
+    parameters: Literal["table1", "table10"] | None = None
+    mass_scale: Scale = 1.0
+    damping_scale: Annotated[float, Field(ge=0, le=1e3)] = 1.0
+    stiffness_scale: Scale = 1.0
+    gain_scale: Scale = 1.0
+
+    def resolve(self, design: PlantParameters) -> PlantParameters:
+        """P_n's parameters; ``design`` itself (the same object) when nothing is changed."""
+        base = PARAMETER_SETS[self.parameters] if self.parameters is not None else design
+        scales = (self.mass_scale, self.damping_scale, self.stiffness_scale, self.gain_scale)
+        if all(s == 1.0 for s in scales):
+            return base
+        return base.model_copy(
+            update={
+                "mass_kg": base.mass_kg * self.mass_scale,
+                "damping_N_s_per_m": base.damping_N_s_per_m * self.damping_scale,
+                "stiffness_N_per_m": base.stiffness_N_per_m * self.stiffness_scale,
+                "motor_constant_N_per_A": base.motor_constant_N_per_A * self.gain_scale,
+            }
+        )
+
+
+class DobExtensions(Strict):
+    """DOB options; mixed into ``DobConfig``."""
+
+    nominal: DobNominalConfig = DobNominalConfig()
+
+
+# ---- controllers ---------------------------------------------------------------------------
+
+FeedforwardOffset = tuple[float, float, float]
+
+
+def _offset_from_mapping(value: object) -> object:
+    """``{"1": 280}`` (what a dotted path ``...feedforward_offset.1`` builds) -> (0, 280, 0)."""
+    if not isinstance(value, dict):
+        return value
+    out = [0.0, 0.0, 0.0]
+    for key, v in value.items():
+        idx = int(key) if isinstance(key, int) or str(key).isdigit() else -1
+        if not 0 <= idx <= 2:
+            raise ValueError(f"index {key!r}: feedforward_offset has entries 0, 1, 2")
+        if isinstance(v, (bool, str)) or not isinstance(v, (int, float)):
+            raise ValueError(f"entry {key}: expected a number, got {v!r}")
+        out[idx] = float(v)
+    return tuple(out)
+
+
+class ControllerExtensions(Strict):
+    """Per-controller options; mixed into ``ControllerConfig``.
+
+    ``feedforward_offset = [dp, dv, da]`` is added to K~_f of Eq. (31) in the control law
+    only, **not** to the reference model's B_mf, so the controller's feed-forward and its
+    reference model disagree. This is not physics: it is the implementation-mismatch
+    hypothesis of FINDINGS §3/§5b. A velocity offset dv leaves the integrator to supply
+    ``dv r_dot``, so ``e ~ (dv / k_I) r_ddot``: dv = 280 u s/m gives the PI-SFC's
+    c = 1.4e-4 s^2 of Tables 5/9 within 3-7 % with |u| <= 0.18 (``n1_nonlinear_dv.py``); a
+    position offset dp = -c/g = -42.7 u/m (the spring term of Eq. 26 left out) gives
+    DFMRAC's ``e ~ 2e-5 s r_dot`` of Table 9 within 4 % (``n2_nonlinear_dp.py``,
+    ``a10_fit_dp.py``). Without feed-forward (``feedforward: false``, Eq. 12) it has no
+    effect. Default: none.
+    """
+
+    feedforward_offset: FeedforwardOffset | None = Field(
+        None, description="[dp, dv, da] added to K~_f (Eq. 31), not to B_mf; not physics"
+    )
+
+    @field_validator("feedforward_offset", mode="before")
+    @classmethod
+    def _indexed(cls, v: object) -> object:
+        return _offset_from_mapping(v)
+
+
+class ControllerDefaults(Strict):
+    """Defaults for every controller of one preset (``controller_defaults.<preset>``)."""
+
+    feedforward_offset: FeedforwardOffset | None = None
+
+    @field_validator("feedforward_offset", mode="before")
+    @classmethod
+    def _indexed(cls, v: object) -> object:
+        return _offset_from_mapping(v)
+
+
+def resolved_feedforward_offset(
+    preset: str,
+    own: FeedforwardOffset | None,
+    defaults: dict[str, ControllerDefaults],
+) -> FeedforwardOffset | None:
+    """The controller's own offset, else its preset's ``controller_defaults`` entry."""
+    if own is not None:
+        return own
+    entry = defaults.get(preset)
+    return entry.feedforward_offset if entry is not None else None
+
+
+__all__ = [
+    "ActuatorConfig",
+    "ControllerDefaults",
+    "ControllerExtensions",
+    "DobExtensions",
+    "DobNominalConfig",
+    "LugreConfig",
+    "PeriodicErrorConfig",
+    "PlantExtensions",
+    "SensorExtensions",
+    "TwoMassConfig",
+    "resolved_feedforward_offset",
+]

@@ -1,0 +1,124 @@
+"""Tests of npmdm_cli.config.machine: the machine-extension options (issue 9).
+
+Each option: the default is off (``extended`` False, P_n unchanged, no offset), bad values
+are rejected with the key named, and the dotted-path form of ``feedforward_offset`` that an
+overlay or a sweep builds (``{"1": 280}``) is read as a full vector.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+from pydantic import ValidationError
+
+from npmdm_cli.config import machine as M
+from npmdm_cli.models.parameters import TABLE1, TABLE10
+
+
+def test_defaults_are_off():
+    ext = M.PlantExtensions()
+    assert not ext.extended
+    assert ext.extension_problem(TABLE10) is None
+    assert M.SensorExtensions().correlation_time_s == 0.0
+    assert M.SensorExtensions().periodic_error.amplitude_m == 0.0
+    assert M.DobNominalConfig().resolve(TABLE1) is TABLE1
+    assert M.resolved_feedforward_offset("pi_sfc", None, {}) is None
+
+
+@pytest.mark.parametrize(
+    "opt",
+    [
+        {"friction_model": "lugre"},
+        {"actuator": {"time_constant_s": 1e-3}},
+        {"actuator": {"gain_scale": 0.9}},
+        {"position_force_N_per_m_k": [0.0, -3000.0]},
+        {"two_mass": {"measured_mass_kg": 0.4, "stiffness_N_per_m": 1e6}},
+    ],
+)
+def test_each_plant_option_switches_the_extended_plant_on(opt):
+    assert M.PlantExtensions(**opt).extended
+
+
+def test_zero_polynomial_is_off():
+    assert not M.PlantExtensions(position_force_N_per_m_k=[0.0, 0.0]).extended
+
+
+def test_lugre_sigma2_defaults_to_the_viscous_term():
+    """sigma2 = Table 10's 1 N s/m, so that the steady state is Eq. (3)."""
+    assert M.LugreConfig().values(TABLE10) == (2.0e6, 1.0e3, 1.0)
+    assert M.LugreConfig(sigma2_N_s_per_m=3.0).values(TABLE10)[2] == 3.0
+
+
+@pytest.mark.parametrize(
+    ("model", "data", "key"),
+    [
+        (M.LugreConfig, {"sigma0_N_per_m": 0.0}, "sigma0_N_per_m"),
+        (M.LugreConfig, {"sigma0_N_per_m": "2e6"}, "sigma0_N_per_m"),
+        (M.LugreConfig, {"sigma3": 1.0}, "sigma3"),
+        (M.ActuatorConfig, {"time_constant_s": -1e-3}, "time_constant_s"),
+        (M.ActuatorConfig, {"gain_scale": 0.0}, "gain_scale"),
+        (M.PlantExtensions, {"friction_model": "dahl"}, "friction_model"),
+        (M.PlantExtensions, {"position_force_N_per_m_k": [0.0] * 7}, "position_force"),
+        (M.TwoMassConfig, {"measured_mass_kg": 0.4}, "stiffness_N_per_m"),
+        (M.PeriodicErrorConfig, {"period_m": 0.0}, "period_m"),
+        (M.PeriodicErrorConfig, {"amplitude_m": 1e-3}, "amplitude_m"),
+        (M.SensorExtensions, {"correlation_time_s": -1.0}, "correlation_time_s"),
+        (M.DobNominalConfig, {"mass_scale": 0.0}, "mass_scale"),
+        (M.DobNominalConfig, {"parameters": "table2"}, "parameters"),
+        (M.ControllerExtensions, {"feedforward_offset": [1.0, 2.0]}, "feedforward_offset"),
+        (M.ControllerExtensions, {"feedforward_offset": {"3": 1.0}}, "feedforward_offset"),
+        (M.ControllerExtensions, {"feedforward_offset": {"1": "280"}}, "feedforward_offset"),
+        (M.ControllerExtensions, {"feedforward_offset": [0, True, 0]}, "feedforward_offset"),
+    ],
+)
+def test_bad_values_name_their_key(model, data, key):
+    with pytest.raises(ValidationError, match=key):
+        model(**data)
+
+
+def test_cross_checks_with_the_resolved_plant():
+    no_friction = TABLE10.model_copy(update={"friction": TABLE1.friction})
+    assert "coulomb_N" in M.PlantExtensions(friction_model="lugre").extension_problem(no_friction)
+    heavy = M.PlantExtensions(two_mass={"measured_mass_kg": 1.7, "stiffness_N_per_m": 1e6})
+    assert "measured_mass_kg" in heavy.extension_problem(TABLE10)
+
+
+def test_dob_nominal_scales_and_parameter_set():
+    n = M.DobNominalConfig(mass_scale=2.0, gain_scale=0.5).resolve(TABLE1)
+    assert n.mass_kg == 2.0 * TABLE1.mass_kg
+    assert n.motor_constant_N_per_A == 0.5 * TABLE1.motor_constant_N_per_A
+    assert n.stiffness_N_per_m == TABLE1.stiffness_N_per_m
+    assert M.DobNominalConfig(parameters="table10").resolve(TABLE1) is TABLE10
+
+
+def test_feedforward_offset_from_a_dotted_path():
+    """``controller_defaults.pi_sfc.feedforward_offset.1=280`` builds {"1": 280}."""
+    d = M.ControllerDefaults(feedforward_offset={"1": 280})
+    assert d.feedforward_offset == (0.0, 280.0, 0.0)
+    assert M.ControllerDefaults(feedforward_offset={0: -42.7, "2": 1}).feedforward_offset == (
+        -42.7,
+        0.0,
+        1.0,
+    )
+    assert M.ControllerExtensions(feedforward_offset=[1, 2, 3]).feedforward_offset == (1, 2, 3)
+
+
+def test_own_offset_wins_over_the_preset_default():
+    defaults = {"pi_sfc": M.ControllerDefaults(feedforward_offset=(0.0, 280.0, 0.0))}
+    assert M.resolved_feedforward_offset("pi_sfc", None, defaults) == (0.0, 280.0, 0.0)
+    assert M.resolved_feedforward_offset("pi_sfc", (1.0, 0, 0), defaults) == (1.0, 0, 0)
+    assert M.resolved_feedforward_offset("dfmrac", None, defaults) is None
+
+
+def test_position_force_limit_matches_the_kernel():
+    from npmdm_cli.models.position_force import MAX_DEGREE
+
+    assert M.MAX_POSITION_COEFFS == MAX_DEGREE + 1
+
+
+def test_config_module_is_numba_free():
+    code = "import sys, npmdm_cli.config.machine; print('numba' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
