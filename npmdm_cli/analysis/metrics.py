@@ -16,11 +16,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy import signal
 
 __all__ = [
     "BANDS_HZ",
     "METRIC_COLUMNS",
+    "METRIC_LABELS",
+    "METRIC_TITLES",
     "error_metrics",
     "error_psd",
     "welch_nperseg",
@@ -51,6 +52,15 @@ METRIC_COLUMNS: tuple[str, ...] = (
     *(name for name, _, _ in BANDS_HZ),
 )
 """Keys returned by :func:`error_metrics`, in a stable order (use it for CSV columns)."""
+
+METRIC_LABELS: dict[str, str] = {"max_error_nm": "max error (nm)", "rmse_nm": "RMSE (nm)"}
+"""Axis and legend labels of the thesis's two metrics (plots, comparison figures)."""
+
+METRIC_TITLES: dict[str, str] = {
+    "max_error_nm": "Maximum error (nm), Eq. (36)",
+    "rmse_nm": "RMSE (nm), Eq. (35)",
+}
+"""Table titles of the thesis's two metrics, with the equation that defines each."""
 
 _TARGET_RESOLUTION_HZ = 1.0
 _MIN_SEGMENTS = 8
@@ -133,6 +143,8 @@ def error_psd(e_m: np.ndarray, sample_time_s: float) -> tuple[np.ndarray, np.nda
     psd_nm2_per_hz : numpy.ndarray
         One-sided PSD in nm^2/Hz.
     """
+    from scipy import signal  # imported on use: scipy.signal costs seconds at start-up
+
     e = _validate(e_m, sample_time_s)
     fs = 1.0 / sample_time_s
     e_nm = (e - e.mean()) * M_TO_NM

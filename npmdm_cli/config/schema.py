@@ -4,15 +4,23 @@ Every model forbids unknown keys and is immutable; physical bounds are field con
 and cross-field rules are ``model_validator(mode="after")``. A config declares the true
 plant and the design model (each a named parameter set with overrides), the nominal loop,
 the controllers, the reference, the sensor, the metrics and a sweep over any dotted key.
+
+A controller is :data:`npmdm_cli.control.laws.ControllerConfig`: a union discriminated by
+the law's kind (its ``law`` key, else its preset's law), whose members live in the law
+modules and accept only their own law's parameters.
 """
 
 from __future__ import annotations
 
+import json
 from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from npmdm_cli.control import presets as C
+from npmdm_cli.config import limits
+from npmdm_cli.config.reach import reference_problem
+from npmdm_cli.control.dob import DOB_KINDS
+from npmdm_cli.control.laws import ControllerConfig
 from npmdm_cli.models.friction import sign_code
 from npmdm_cli.models.parameters import (
     PARAMETER_SETS,
@@ -26,9 +34,7 @@ from npmdm_cli.models.parameters import (
 Positive = Annotated[float, Field(gt=0)]
 NonNegative = Annotated[float, Field(ge=0)]
 ParameterSetName = Literal["table1", "table10"]
-PresetName = Literal[tuple(C.PRESETS)]  # type: ignore[valid-type]
-FeatureName = Literal[tuple(C.FEATURES)]  # type: ignore[valid-type]
-LawName = Literal[tuple(C.LAWS)]  # type: ignore[valid-type]
+DobKind = Literal[tuple(DOB_KINDS)]  # type: ignore[valid-type]
 
 #: Default ``k_atg`` of the atan sign approximation (Section 1.4.2 gives none); see README
 #: "Assumptions" for how it was chosen.
@@ -182,69 +188,13 @@ class EstimatorConfig(Strict):
 class DobConfig(Strict):
     """Disturbance observer: off, the classical DOB (Section 1.4.7, Q of Eq. 33) or the SNR-DOB."""
 
-    kind: Literal["none", "classical", "snr"] = Field(
+    kind: DobKind = Field(
         "none",
         description="classical: d_hat = Q (P_n^-1 y - u); snr: the simple noise-reduction DOB "
         "of the outlook (Ch. 6, Fig. 59), d_hat = Q_d (P_n^-1 y - u) and the controller gets "
         "y_hat = Q_n y + (1 - Q_n) P_n u (our reconstruction; estimators.snr_dob_ss)",
     )
     cutoff_rad_s: Positive = 1000.0
-
-
-class ControllerConfig(Strict):
-    """One controller: a preset (Table 12) with optional overrides of its law and gains."""
-
-    preset: PresetName
-    name: str | None = Field(None, description="label in runs.csv; default the preset name")
-    law: LawName | None = None
-    features: list[FeatureName] | None = None
-    gains: list[Positive] | None = Field(None, description="Gamma or K diagonal, per feature")
-    omega: list[Annotated[float, Field(ge=0, lt=1)]] | None = Field(
-        None, description="Omega_1 / Xi diagonal (Eq. 103): 0 <= omega < 1"
-    )
-    delay_samples: int = Field(1, ge=1, le=100_000, description="tau of Eq. (102) in samples")
-    sigma: Positive = Field(1.0e-4, description="sigma-modification leakage (1/s per unit gain)")
-    mu: Positive = Field(1.0e6, description="e-modification rate (s is tiny: e in metres)")
-    w_max: Positive = Field(1.0, description="projection bound on |W|")
-    epsilon: Positive = Field(0.1, description="projection tolerance")
-    initial_weights: list[float] | None = None
-    sign: Literal["atan", "exact"] | None = Field(None, description="default: the plant's")
-    k_atg: Positive | None = None
-    stribeck_velocity_m_per_s: Positive | None = Field(None, description="default: design model's")
-    shape_factor: Positive | None = None
-
-    @property
-    def label(self) -> str:
-        return self.name or self.preset
-
-    def law_features_gains(
-        self,
-    ) -> tuple[str, tuple[str, ...], tuple[float, ...], tuple[float, ...]]:
-        """Resolved ``(law, features, gains, omega)`` after overrides."""
-        law, feats, gains, omega = C.PRESETS[self.preset]
-        law = self.law or law
-        feats = tuple(self.features) if self.features is not None else feats
-        gains = tuple(self.gains) if self.gains is not None else gains
-        if self.omega is not None:
-            omega = tuple(self.omega)
-        elif omega is None:
-            omega = (0.0,) * len(feats)
-        return law, feats, gains, omega
-
-    @model_validator(mode="after")
-    def _shapes(self) -> ControllerConfig:
-        law, feats, gains, omega = self.law_features_gains()
-        if law != "none" and not feats:
-            raise ValueError(f"law {law!r} needs at least one feature")
-        if law != "none" and len(gains) != len(feats):
-            raise ValueError(f"gains: {len(gains)} values for {len(feats)} features {list(feats)}")
-        if law == "derivative_free" and len(omega) != len(feats):
-            raise ValueError(f"omega: {len(omega)} values for {len(feats)} features {list(feats)}")
-        if self.initial_weights is not None and len(self.initial_weights) != len(feats):
-            raise ValueError(
-                f"initial_weights: {len(self.initial_weights)} values for {len(feats)} features"
-            )
-        return self
 
 
 class SineReference(Strict):
@@ -307,8 +257,18 @@ Reference = Annotated[
 ]
 
 
+DEFAULT_WINDOW_START_S = 1.0
+"""A config that states no ``metrics.window_s`` is evaluated from ``min(1 s, duration_s / 2)``
+to the end: the start transient (the integrator and the adaptive weights settling from rest)
+is left out of the metrics."""
+
+
 class MetricsConfig(Strict):
-    """Evaluation window and which position enters ``e = r - x1`` (Eq. 35-36)."""
+    """Evaluation window and which position enters ``e = r - x1`` (Eq. 35-36).
+
+    Without ``window_s`` the window is ``[min(DEFAULT_WINDOW_START_S, duration_s / 2), end]``
+    (filled in by :class:`ExperimentConfig`).
+    """
 
     window_s: tuple[NonNegative, NonNegative | None] = (0.0, None)
     position: Literal["measured", "true"] = Field(
@@ -338,6 +298,11 @@ class SweepConfig(Strict):
                 raise ValueError(f"{key}: needs at least one value")
             if key.split(".")[0] in ("sweep", "controllers", "name"):
                 raise ValueError(f"{key}: cannot be swept")
+        for key, values in self.product.items():
+            _no_repeats(f"product.{key}", [canonical(v) for v in values])
+        if len({len(v) for v in self.zip.values()}) == 1:
+            rows = [canonical(row) for row in zip(*self.zip.values(), strict=True)]
+            _no_repeats(f"zip.{next(iter(self.zip))}", rows)
         both = set(self.product) & set(self.zip)
         if both:
             raise ValueError(f"keys both in product and zip: {sorted(both)}")
@@ -345,6 +310,22 @@ class SweepConfig(Strict):
         if len(lengths) > 1:
             raise ValueError(f"zip lists must have equal lengths, got {sorted(lengths)}")
         return self
+
+
+def canonical(value: object) -> str:
+    """A swept value as its run key sees it (``1e-7`` and ``1.0e-7`` are one value)."""
+    return json.dumps(value, sort_keys=True, separators=(",", ":"), default=str)
+
+
+def _no_repeats(key: str, values: list[str]) -> None:
+    first: dict[str, int] = {}
+    for index, value in enumerate(values):
+        if value in first:
+            raise ValueError(
+                f"{key}: {value} is given twice (items {first[value]} and {index}): "
+                "the same runs twice"
+            )
+        first[value] = index
 
 
 class TraceConfig(Strict):
@@ -378,6 +359,20 @@ class ExperimentConfig(Strict):
     sweep: SweepConfig = SweepConfig()
     traces: TraceConfig = TraceConfig()
     seed: int = Field(0, ge=0, description="mixed into every run's content-derived seed")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _default_window(cls, data: object) -> object:
+        """Fill in the default metric window (:data:`DEFAULT_WINDOW_START_S`)."""
+        if not isinstance(data, dict):
+            return data
+        metrics, duration = data.get("metrics", {}), data.get("duration_s")
+        if not isinstance(metrics, dict) or "window_s" in metrics:
+            return data
+        if isinstance(duration, bool) or not isinstance(duration, int | float) or duration <= 0:
+            return data  # reported by the field's own validation
+        start = min(DEFAULT_WINDOW_START_S, float(duration) / 2)
+        return {**data, "metrics": {**metrics, "window_s": (start, None)}}
 
     @field_validator("controllers", mode="before")
     @classmethod
@@ -439,4 +434,30 @@ class ExperimentConfig(Strict):
                     f"plant.substeps: {self.plant.substeps} is below the RK4 stability bound "
                     f"{need} for k_atg={self.plant.k_atg:g} (use 'auto')"
                 )
+        return self
+
+    @model_validator(mode="after")
+    def _fits_files_and_memory(self) -> ExperimentConfig:
+        if self.name is not None and (why := limits.name_problem(self.name)):
+            raise ValueError(f"name: {why}")
+        for index, ctrl in enumerate(self.controllers):
+            if why := limits.name_problem(ctrl.label):
+                raise ValueError(f"controllers.{index}.name: {why}")
+        need = limits.run_memory_bytes(
+            self.duration_s, self.sample_time_s, limits.MAX_FEATURES, self.traces.every
+        )
+        if need > limits.RUN_MEMORY_BUDGET_BYTES:
+            samples = self.duration_s / self.sample_time_s
+            raise ValueError(
+                f"duration_s: {self.duration_s:g} s at sample_time_s {self.sample_time_s:g} s "
+                f"is {samples:.3g} samples, about {need / 2**30:.3g} GiB per run; the budget is "
+                f"{limits.RUN_MEMORY_BUDGET_BYTES / 2**30:g} GiB (shorten the run)"
+            )
+        return self
+
+    @model_validator(mode="after")
+    def _reference_reachable(self) -> ExperimentConfig:
+        problem = reference_problem(self)
+        if problem is not None:
+            raise ValueError(problem)
         return self

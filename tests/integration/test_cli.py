@@ -387,8 +387,9 @@ def test_report_writes_tables_and_plot(sweep_run, tmp_path: Path) -> None:
     _, out, _ = sweep_run
     copy = tmp_path / "exp"
     shutil.copytree(out, copy)
-    result = cli("report", copy)
+    result = cli("--verbose", "report", copy)  # --verbose lists every file written
     assert_ok(result)
+    assert f"report: {copy / 'report.html'}" in result.stdout  # always printed
     for metric in ("max_error_nm", "rmse_nm", "p95_abs_error_nm", "p99_abs_error_nm"):
         table_path = copy / "tables" / f"{metric}.csv"
         assert table_path.is_file() and str(table_path) in result.stdout
@@ -668,7 +669,11 @@ def test_scientific_notation_is_a_float(tmp_path: Path) -> None:
 
 def test_failed_run_exits_1_and_others_are_written(tmp_path: Path) -> None:
     bound = "plant.position_bound_m"
-    cfg_path = write_config(tmp_path / "c.yaml", sweep_config([0.1, 1e-12, 0.05], key=bound))
+    # a reference inside every bound (validate refuses one beyond it); the noise-driven
+    # motion (~1e-10 m) still crosses 1e-12 m at run time
+    tiny = {"kind": "sine", "amplitude_m": 1e-13, "frequency_hz": 5.0}
+    cfg = sweep_config([0.1, 1e-12, 0.05], key=bound, reference=tiny)
+    cfg_path = write_config(tmp_path / "c.yaml", cfg)
     out = tmp_path / "out"
     result = cli("run", cfg_path, "--out", out)
     assert result.exit_code == 1, result.output
@@ -875,7 +880,7 @@ def test_set_dotted_sweep_key(tmp_path: Path) -> None:
     cfg_path = write_config(tmp_path / "c.yaml", sweep_config())
     result = cli("run", cfg_path, "--dry-run", "--set", f"sweep.product.{SWEEP_KEY}=[2e-6]")
     assert_ok(result)
-    assert "2 runs (2 controllers x 1 scenarios)" in result.stdout
+    assert "2 runs (2 controllers x 1 scenario)" in result.stdout
 
 
 @pytest.mark.parametrize(
