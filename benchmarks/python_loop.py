@@ -76,6 +76,67 @@ def rk4_hold(x1, x2, u, pp, dt, substeps):
     return x1, x2
 
 
+# ---- machine extensions (npmdm_cli.models.extended_plant, lugre, actuator, position_force,
+# structure, sensor), same arithmetic in the same order
+E_LUGRE, E_S0, E_S1, E_S2, E_ACT_TAU, E_ACT_GAIN, E_TWO_MASS, E_M1, E_M2 = range(9)
+E_K12, E_D12, E_POLY_N, E_POLY0 = range(9, 13)
+N_EXT_PARAMS = 19
+X_POS2 = 4
+
+
+def stribeck_level(v, coulomb, static, v_s, delta):
+    return coulomb + (static - coulomb) * stribeck_shape(v, v_s, delta)
+
+
+def ext_rates(x1, v1, z, cur, x2, v2, u, pp, pe):
+    tau = pe[E_ACT_TAU]
+    if tau > 0.0:
+        dcur = (u - cur) / tau
+        drive = cur
+    else:
+        dcur = 0.0
+        drive = u
+    f = pp[P_KM] * pp[P_KR] * pe[E_ACT_GAIN] * drive - pp[P_STIFF] * x1 - pp[P_DAMP] * v1
+    f += pp[P_FORCE]
+    if pe[E_LUGRE] > 0.5:
+        s0 = pe[E_S0]
+        dz = v1 - s0 * abs(v1) * z / stribeck_level(v1, pp[P_FC], pp[P_FS], pp[P_VS], pp[P_DELTA])
+        f -= s0 * z + pe[E_S1] * dz + pe[E_S2] * v1
+    else:
+        dz = 0.0
+        f -= stribeck_force(
+            v1, pp[P_FC], pp[P_FS], pp[P_SIGMA], pp[P_VS], pp[P_DELTA], int(pp[P_SIGN]), pp[P_KATG]
+        )
+    n_poly = int(pe[E_POLY_N])
+    if n_poly > 0:
+        fx = 0.0
+        for k in range(n_poly - 1, -1, -1):
+            fx = fx * x1 + pe[E_POLY0 + k]
+        f += fx
+    if pe[E_TWO_MASS] > 0.5:
+        f12 = pe[E_K12] * (x1 - x2) + pe[E_D12] * (v1 - v2)
+        return v1, (f - f12) / pe[E_M1], dz, dcur, v2, f12 / pe[E_M2]
+    return v1, f / pe[E_M1], dz, dcur, 0.0, 0.0
+
+
+def rk4_hold_ext(s, u, pp, pe, dt, substeps):
+    """One sample of the extended ZOH plant; returns the new 6-state list."""
+    h = dt / substeps
+    hh = 0.5 * h
+    s = list(s)
+    for _ in range(substeps):
+        a = ext_rates(*s, u, pp, pe)
+        b = ext_rates(*[s[i] + hh * a[i] for i in range(6)], u, pp, pe)
+        c = ext_rates(*[s[i] + hh * b[i] for i in range(6)], u, pp, pe)
+        d = ext_rates(*[s[i] + h * c[i] for i in range(6)], u, pp, pe)
+        s = [s[i] + h / 6.0 * (a[i] + 2.0 * b[i] + 2.0 * c[i] + d[i]) for i in range(6)]
+    return s
+
+
+def periodic_error(x, amplitude, period, phase):
+    return amplitude * math.sin(2.0 * math.pi * x / period + phase)
+
+
 def feature(code, y, v, xi, un, r, rd, rdd, vs, delta, katg, sign_mode):
     if code == F_X1:
         return y
@@ -179,7 +240,14 @@ def simulate(inputs, trace_every=0):
         return STATUS_BAD_CODE, 0, list(w0), [math.nan] * len(r), []
     n = len(r)
     nf = len(features)
-    x1, x2 = float(x0[0]), float(x0[1])
+    x1, x2 = float(x0[0]), float(x0[1])  # the measured body's position and velocity
+    ext = bool(run["plant_ext"])
+    pe = [float(v) for v in inputs.plant.pe]
+    xs = [x1, x2, 0.0, 0.0, x1, x2]  # the extended plant's state (models.extended_plant)
+    im = X_POS2 if ext and pe[E_TWO_MASS] > 0.5 else 0
+    pe_amp = float(run["periodic_amp"])
+    pe_period = float(run["periodic_period"])
+    pe_phase = float(run["periodic_phase"])
     zv = [x1, 0.0]
     zr = [r[0], 0.0]
     nzd = len(dob_a)
@@ -219,10 +287,13 @@ def simulate(inputs, trace_every=0):
         # 1. sensor
         if n_ydelay > 0:
             slot_y = k % n_ydelay
-            y = ybuf[slot_y] + noise[k]
+            xr = ybuf[slot_y]
             ybuf[slot_y] = x1
         else:
-            y = x1 + noise[k]
+            xr = x1
+        y = xr + noise[k]
+        if pe_amp > 0.0:
+            y += periodic_error(xr, pe_amp, pe_period, pe_phase)
         if q > 0.0:
             y = q * math.floor(y / q + 0.5)
         ym = y  # raw measurement; y is what the controller gets
@@ -345,8 +416,14 @@ def simulate(inputs, trace_every=0):
             ubuf[slot_u] = u
         else:
             u_act = u
-        x1, x2 = rk4_hold(x1, x2, u_act, pp, ts, substeps)
-        if not (math.isfinite(x1) and math.isfinite(x2)):
+        if ext:
+            xs = rk4_hold_ext(xs, u_act, pp, pe, ts, substeps)
+            x1, x2 = xs[im], xs[im + 1]
+            finite = math.isfinite(xs[0]) and math.isfinite(xs[1]) and math.isfinite(x1)
+        else:
+            x1, x2 = rk4_hold(x1, x2, u_act, pp, ts, substeps)
+            finite = math.isfinite(x1) and math.isfinite(x2)
+        if not finite:
             status = STATUS_NONFINITE
             k += 1
             break

@@ -28,6 +28,7 @@ Numba-free: only pydantic and the parameter sets.
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Literal
 
 from pydantic import Field, field_validator
@@ -124,6 +125,16 @@ class PlantExtensions(Strict):
             or self.two_mass is not None
         )
 
+    def extension_kwargs(self, plant: PlantParameters) -> dict[str, object]:
+        """Keyword arguments of :func:`npmdm_cli.models.extended_plant.pack_extensions`."""
+        return {
+            "lugre": self.lugre.values(plant) if self.friction_model == "lugre" else None,
+            "actuator_tau_s": self.actuator.time_constant_s,
+            "actuator_gain": self.actuator.gain_scale,
+            "two_mass": self.two_mass.values() if self.two_mass is not None else None,
+            "position_coeffs": tuple(self.position_force_N_per_m_k),
+        }
+
     def extension_problem(self, plant: PlantParameters) -> str | None:
         """A cross-field problem with the resolved plant, or None."""
         fr = plant.friction
@@ -138,6 +149,39 @@ class PlantExtensions(Strict):
                 f"be less than the plant's mass {plant.mass_kg:g} kg"
             )
         return None
+
+
+def reference_speed(reference: object) -> float:
+    """Largest |r_dot| of a reference config (m/s): ``2 pi f A`` for a sine, ``v_max`` of a
+    step profile, 0 for a constant."""
+    kind = getattr(reference, "kind", "constant")
+    if kind == "sine":
+        return 2.0 * math.pi * reference.frequency_hz * reference.amplitude_m  # type: ignore[attr-defined]
+    if kind in ("multi_step", "double_step"):
+        return float(reference.v_max_m_s)  # type: ignore[attr-defined]
+    return 0.0
+
+
+#: Margin on the reference's speed for LuGre's sliding bristle rate, and the floor (m/s).
+SPEED_MARGIN = 2.0
+SPEED_FLOOR_M_S = 1e-3
+
+
+def extended_substeps(plant_cfg: object, sample_time_s: float, reference: object) -> int:
+    """RK4 substeps per sample of the extended plant (:func:`extended_plant.required_substeps_ext`).
+
+    The speed that sets LuGre's bristle rate is ``max(2 |r_dot|_max, 1 mm/s)``. Imports the
+    compiled plant lazily so that this module stays numba-free.
+    """
+    from npmdm_cli.models.extended_plant import pack_extensions, required_substeps_ext
+    from npmdm_cli.models.friction import sign_code
+    from npmdm_cli.models.plant import pack
+
+    true = plant_cfg.resolved()  # type: ignore[attr-defined]
+    pp = pack(true, sign_code(plant_cfg.sign), plant_cfg.k_atg)  # type: ignore[attr-defined]
+    pe = pack_extensions(true, **plant_cfg.extension_kwargs(true))  # type: ignore[attr-defined]
+    v_max = max(SPEED_MARGIN * reference_speed(reference), SPEED_FLOOR_M_S)
+    return required_substeps_ext(pp, pe, sample_time_s, v_max)
 
 
 # ---- sensor --------------------------------------------------------------------------------

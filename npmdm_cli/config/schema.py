@@ -19,8 +19,16 @@ from pydantic import Field, field_validator, model_validator
 
 from npmdm_cli.config import limits
 from npmdm_cli.config.reach import reference_problem
+from npmdm_cli.config.machine import (
+    ControllerDefaults,
+    DobExtensions,
+    PlantExtensions,
+    SensorExtensions,
+    extended_substeps,
+)
 from npmdm_cli.control.dob import DOB_KINDS
 from npmdm_cli.control.laws import ControllerConfig
+from npmdm_cli.control.laws.base import PresetName
 from npmdm_cli.models.friction import sign_code
 from npmdm_cli.models.parameters import (
     PARAMETER_SETS,
@@ -79,7 +87,7 @@ class ModelSpec(Strict):
         return PlantParameters(**{**base.model_dump(), **top, "friction": fr})
 
 
-class PlantConfig(ModelSpec):
+class PlantConfig(ModelSpec, PlantExtensions):
     """The simulated ("true") plant, Eq. (1)-(3); default Table 10."""
 
     parameters: ParameterSetName = "table10"
@@ -123,6 +131,9 @@ class PlantConfig(ModelSpec):
         lo, hi = self.saturation
         if not lo < hi:
             raise ValueError(f"saturation: low ({lo}) must be < high ({hi})")
+        problem = self.extension_problem(self.resolved())  # config.machine options
+        if problem is not None:
+            raise ValueError(problem)
         return self
 
 
@@ -140,7 +151,7 @@ class DesignConfig(ModelSpec):
     )
 
 
-class SensorConfig(Strict):
+class SensorConfig(SensorExtensions):
     """Interferometer: additive Gaussian noise and optional quantisation (Sections 1.4.1, 4.2)."""
 
     noise_std_m: NonNegative = Field(0.0, description="noise standard deviation (4.2: 1e-9 m)")
@@ -185,7 +196,7 @@ class EstimatorConfig(Strict):
         return self
 
 
-class DobConfig(Strict):
+class DobConfig(DobExtensions):
     """Disturbance observer: off, the classical DOB (Section 1.4.7, Q of Eq. 33) or the SNR-DOB."""
 
     kind: DobKind = Field(
@@ -354,6 +365,11 @@ class ExperimentConfig(Strict):
     estimator: EstimatorConfig = EstimatorConfig()
     dob: DobConfig = DobConfig()
     controllers: list[ControllerConfig] = Field(min_length=1)
+    controller_defaults: dict[PresetName, ControllerDefaults] = Field(
+        default_factory=dict,
+        description="per preset: options for every controller of that preset "
+        "(feedforward_offset; config.machine)",
+    )
     reference: Reference
     metrics: MetricsConfig = MetricsConfig()
     sweep: SweepConfig = SweepConfig()
@@ -428,6 +444,13 @@ class ExperimentConfig(Strict):
                 f"{need:.3g} substeps per sample (limit {MAX_SUBSTEPS}); use a smaller k_atg or "
                 "sign: exact"
             )
+        if self.plant.extended:  # config.machine: the extended plant's own bound
+            need = extended_substeps(self.plant, self.sample_time_s, self.reference)
+            if need > MAX_SUBSTEPS:
+                raise ValueError(
+                    f"plant: the machine extensions (lugre, actuator, two_mass) need {need} "
+                    f"RK4 substeps per sample (limit {MAX_SUBSTEPS}); soften them"
+                )
         if isinstance(self.plant.substeps, int):
             if self.plant.substeps < need:
                 raise ValueError(

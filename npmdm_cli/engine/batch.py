@@ -32,7 +32,7 @@ def simulate_batch(batch, e_out, w_out):
     """
     # parfors take arrays, not tuples: unpack every field before the parallel loop
     runs = batch.run
-    pp, x0, u_lim = batch.plant
+    pp, x0, u_lim, pe = batch.plant
     r, rd, rdd, noise = batch.signals
     dv_a, dv_b, dv_c, dv_d = batch.filters.dv
     dob_a, dob_b, dob_c, dob_d = batch.filters.dob
@@ -47,7 +47,7 @@ def simulate_batch(batch, e_out, w_out):
         nf = runs[j].n_features
         inp = Inputs(
             runs[j],
-            Plant(pp[j], x0[j], u_lim[j]),
+            Plant(pp[j], x0[j], u_lim[j], pe[j]),
             Signals(r[j, :m], rd[j, :m], rdd[j, :m], noise[j, :m]),
             Filters(
                 Filter(dv_a[j], dv_b[j], dv_c[j], dv_d[j]),

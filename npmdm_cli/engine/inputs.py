@@ -36,6 +36,10 @@ _RUN_FIELDS: tuple[tuple[str, str], ...] = (
     ("k_atg", "f8"),  # atan sign steepness of the features
     ("u_delay", "i8"),  # samples between the computed u and the actuator
     ("y_delay", "i8"),  # samples between the stage position and its reading
+    ("plant_ext", "?"),  # the extended plant (models.extended_plant) instead of Eq. (1)-(3)
+    ("periodic_amp", "f8"),  # interferometer periodic error amplitude [m], 0 = none
+    ("periodic_period", "f8"),  # its period in the true position [m]
+    ("periodic_phase", "f8"),  # its phase [rad]
 )
 RUN_DTYPE = np.dtype(list(_RUN_FIELDS + LAW_PARAM_FIELDS), align=True)
 
@@ -46,6 +50,7 @@ class Plant(NamedTuple):
     pp: np.ndarray  # (13,) parameters, layout models.plant.P_*
     x0: np.ndarray  # (2,) initial state
     u_lim: np.ndarray  # (2,) saturation (u_min, u_max)
+    pe: np.ndarray  # (N_EXT_PARAMS,) machine extensions, layout models.extended_plant.E_*
 
 
 class Signals(NamedTuple):

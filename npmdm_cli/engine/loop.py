@@ -13,7 +13,10 @@ Per sample ``k`` (time ``t_k = k Ts``) it
 7. updates ``W`` by the integral-type laws, the filters, ``x_I += Ts e`` (forward Euler, as
    Simulink's discrete integrator) and the reference model ``x_m`` (exact ZOH
    discretisation of Eq. 41/66);
-8. integrates the plant over ``[t_k, t_k + Ts]`` with ``u`` held (RK4 substeps).
+8. integrates the plant over ``[t_k, t_k + Ts]`` with ``u`` held (RK4 substeps): Eq. (1)-(3)
+   (``plant.rk4_hold``), or, with ``run.plant_ext``, the plant with the machine extensions
+   (``extended_plant.rk4_hold_ext``: LuGre, actuator lag, F_x(x), a second mass whose
+   position the sensor then reads), plus an interferometer periodic error in step 1.
 
 The inputs are the NamedTuples and the record of :mod:`npmdm_cli.engine.inputs`; no Python
 object enters the loop. The laws' and features' steps are the ``@kernel_function``\\ s of
@@ -51,8 +54,15 @@ from npmdm_cli.engine.codes import (  # noqa: E402
     STATUS_OK,
     TRACE_COLUMNS,
 )
+from npmdm_cli.models.extended_plant import (  # noqa: E402
+    E_TWO_MASS,
+    N_EXT_STATE,
+    X_POS2,
+    rk4_hold_ext,
+)
 from npmdm_cli.models.friction import SIGN_ATAN, SIGN_EXACT  # noqa: E402
 from npmdm_cli.models.plant import P_SIGN, rk4_hold  # noqa: E402
+from npmdm_cli.models.sensor import periodic_error  # noqa: E402
 
 __all__ = ["N_TRACE", "TRACE_COLUMNS", "simulate"]
 
@@ -126,7 +136,19 @@ def simulate(inp, out, trace_every):
     if not _codes_known(run, plant, lw):
         return STATUS_BAD_CODE, 0, w
     law = run.law
-    x = x0.copy()
+    # plant state: [x1, x2] of Eq. (2a), or the extended [x1, v1, z, i, x2, v2]; the sensor
+    # reads x[im] (im = 0, or the second mass's X_POS2) and x[im + 1] is its velocity
+    x = np.zeros(N_EXT_STATE)
+    x[0] = x0[0]
+    x[1] = x0[1]
+    x[X_POS2] = x0[0]
+    x[X_POS2 + 1] = x0[1]
+    ext = run.plant_ext
+    pe = plant.pe
+    im = X_POS2 if ext and pe[E_TWO_MASS] > 0.5 else 0
+    pe_amp = run.periodic_amp
+    pe_period = run.periodic_period
+    pe_phase = run.periodic_phase
     zv = np.zeros(2)
     zv[0] = x0[0]  # differentiator at rest on the initial position
     zr = np.zeros(2)
@@ -173,10 +195,13 @@ def simulate(inp, out, trace_every):
         # 1. sensor
         if n_ydelay > 0:
             slot_y = k % n_ydelay
-            y = ybuf[slot_y] + noise[k]  # the position n_ydelay samples ago
-            ybuf[slot_y] = x[0]
+            xr = ybuf[slot_y]  # the position n_ydelay samples ago
+            ybuf[slot_y] = x[im]
         else:
-            y = x[0] + noise[k]
+            xr = x[im]
+        y = xr + noise[k]
+        if pe_amp > 0.0:
+            y += periodic_error(xr, pe_amp, pe_period, pe_phase)
         if q > 0.0:
             y = q * math.floor(y / q + 0.5)
         ym = y  # the raw measurement (DOB input, measured error); y is what the controller gets
@@ -188,7 +213,7 @@ def simulate(inp, out, trace_every):
             y += dob_d[1, 1] * u_prev
         # 2. velocity estimate (Eq. 4)
         if v_true:
-            v = x[1]  # ideal velocity sensor (not the thesis's machine)
+            v = x[im + 1]  # ideal velocity sensor (not the thesis's machine)
         else:
             v = dv_c[0, 0] * zv[0] + dv_c[0, 1] * zv[1] + dv_d[0, 0] * y
         # 3. reference derivatives
@@ -235,13 +260,13 @@ def simulate(inp, out, trace_every):
             u = hi
         udob += d_u * u
         # outputs at t_k
-        e_out[k] = rk - (x[0] if e_true else ym)
+        e_out[k] = rk - (x[im] if e_true else ym)
         if trace_every > 0 and k % trace_every == 0 and rec < trace.shape[0]:
             trace[rec, 0] = k * ts
             trace[rec, 1] = rk
             trace[rec, 2] = ym
-            trace[rec, 3] = x[0]
-            trace[rec, 4] = x[1]
+            trace[rec, 3] = x[im]
+            trace[rec, 4] = x[im + 1]
             trace[rec, 5] = v
             trace[rec, 6] = u
             trace[rec, 7] = un
@@ -315,12 +340,15 @@ def simulate(inp, out, trace_every):
             ubuf[slot_u] = u
         else:
             u_act = u
-        rk4_hold(x, u_act, pp, ts, substeps)
-        if not (math.isfinite(x[0]) and math.isfinite(x[1])):
+        if ext:
+            rk4_hold_ext(x, u_act, pp, pe, ts, substeps)
+        else:
+            rk4_hold(x, u_act, pp, ts, substeps)
+        if not (math.isfinite(x[0]) and math.isfinite(x[1]) and math.isfinite(x[im])):
             status = STATUS_NONFINITE
             k += 1
             break
-        if abs(x[0]) > xbound:
+        if abs(x[im]) > xbound:
             status = STATUS_BOUND
             k += 1
             break

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import expm
 
+from npmdm_cli.config.machine import extended_substeps, resolved_feedforward_offset
 from npmdm_cli.config.schema import ControllerConfig, ExperimentConfig
 from npmdm_cli.control.design import Design, design_controller
 from npmdm_cli.control.dob import DOB_KINDS, dob_filter
@@ -23,6 +24,7 @@ from npmdm_cli.engine import inputs as I
 from npmdm_cli.engine.codes import STATUS_OK, STATUS_REASONS, TRACE_COLUMNS
 from npmdm_cli.models import references as refs
 from npmdm_cli.models.estimators import differentiator_ss, discretise, tau_from_cutoff_hz
+from npmdm_cli.models.extended_plant import pack_extensions
 from npmdm_cli.models.friction import sign_code, stribeck_force_array
 from npmdm_cli.models.parameters import PlantParameters
 from npmdm_cli.models.plant import (
@@ -37,6 +39,7 @@ from npmdm_cli.models.plant import (
     required_substeps,
     state_space,
 )
+from npmdm_cli.models.sensor import gauss_markov_noise
 
 __all__ = ["STATUS_REASONS", "KernelInputs", "RunOutput", "prepare", "run", "run_batch"]
 
@@ -93,32 +96,55 @@ class KernelInputs:
 
 
 def substeps_for(cfg: ExperimentConfig) -> int:
-    """RK4 substeps per sample: the config's, or the stability bound for ``auto``."""
+    """RK4 substeps per sample: the config's, or the stability bound for ``auto``.
+
+    With a machine extension on, the bound of the extended plant
+    (:func:`npmdm_cli.config.machine.extended_substeps`).
+    """
     if cfg.plant.substeps != "auto":
         return int(cfg.plant.substeps)
+    if cfg.plant.extended:
+        return extended_substeps(cfg.plant, cfg.sample_time_s, cfg.reference)
     return required_substeps(
         cfg.plant.resolved(), sign_code(cfg.plant.sign), cfg.plant.k_atg, cfg.sample_time_s
     )
 
 
 def signals(cfg: ExperimentConfig, noise_seed: int) -> I.Signals:
-    """Reference, its analytic derivatives and the sensor noise for every sample."""
+    """Reference, its analytic derivatives and the sensor noise for every sample.
+
+    The noise is white (Section 4.2), or first-order Gauss-Markov from the same draws with
+    ``sensor.correlation_time_s > 0`` (:func:`npmdm_cli.models.sensor.gauss_markov_noise`).
+    """
     ts = cfg.sample_time_s
     n = int(round(cfg.duration_s / ts))
     t = np.arange(n) * ts
     r, rd, rdd = (np.ascontiguousarray(a, dtype=np.float64) for a in reference_signals(cfg, t))
     std = cfg.sensor.noise_std_m
-    noise = np.random.default_rng(noise_seed).standard_normal(n) * std if std > 0 else np.zeros(n)
+    tau_c = cfg.sensor.correlation_time_s
+    if std > 0 and tau_c > 0:
+        draws = np.random.default_rng(noise_seed).standard_normal(n)
+        noise = gauss_markov_noise(draws, std, ts, tau_c)
+    elif std > 0:
+        noise = np.random.default_rng(noise_seed).standard_normal(n) * std
+    else:
+        noise = np.zeros(n)
     return I.Signals(r=r, rd=rd, rdd=rdd, noise=noise)
 
 
 def plant_inputs(cfg: ExperimentConfig) -> I.Plant:
-    """The true plant (Eq. 1-3) packed for the kernel, its initial state and saturation."""
+    """The true plant (Eq. 1-3) packed for the kernel, its initial state and saturation.
+
+    ``pe`` carries the machine extensions (:func:`extended_plant.pack_extensions`); the
+    kernel reads it only when the run record's ``plant_ext`` is set.
+    """
     p = cfg.plant
+    true = p.resolved()
     return I.Plant(
-        pp=pack(p.resolved(), sign_code(p.sign), p.k_atg, p.external_force_N),
+        pp=pack(true, sign_code(p.sign), p.k_atg, p.external_force_N),
         x0=np.array(p.initial_state, dtype=np.float64),
         u_lim=np.array(p.saturation, dtype=np.float64),
+        pe=pack_extensions(true, **p.extension_kwargs(true)),
     )
 
 
@@ -127,11 +153,15 @@ def _filter(f: object) -> I.Filter:
 
 
 def filters(cfg: ExperimentConfig) -> I.Filters:
-    """The differentiator of Eq. (4) (shared by ``y`` and, optionally, ``r``) and the DOB."""
+    """The differentiator of Eq. (4) (shared by ``y`` and, optionally, ``r``) and the DOB.
+
+    The DOB's P_n (Eq. 32) is the design model unless ``dob.nominal`` changes it.
+    """
     ts = cfg.sample_time_s
     est = cfg.estimator
     dv = discretise(differentiator_ss(tau_from_cutoff_hz(est.cutoff_hz)), ts, est.discretisation)
-    dob = dob_filter(cfg.dob.kind, cfg.design.resolved(), cfg.dob.cutoff_rad_s, ts)
+    p_n = cfg.dob.nominal.resolve(cfg.design.resolved())
+    dob = dob_filter(cfg.dob.kind, p_n, cfg.dob.cutoff_rad_s, ts)
     return I.Filters(dv=_filter(dv), dob=_filter(dob))
 
 
@@ -189,8 +219,28 @@ def run_record(
         k_atg=ctrl.k_atg or cfg.plant.k_atg,
         u_delay=cfg.plant.input_delay_samples,
         y_delay=cfg.sensor.delay_samples,
+        plant_ext=cfg.plant.extended,
+        periodic_amp=cfg.sensor.periodic_error.amplitude_m,
+        periodic_period=cfg.sensor.periodic_error.period_m,
+        periodic_phase=cfg.sensor.periodic_error.phase_rad,
         **ctrl.kernel_params(),
     )
+
+
+def nominal_inputs(cfg: ExperimentConfig, ctrl: ControllerConfig, design: Design) -> I.Nominal:
+    """``K~`` (Eq. 17) and ``K~_f`` (Eq. 31) of the control law.
+
+    A ``feedforward_offset`` (the controller's own, else ``controller_defaults`` of its
+    preset) is added to ``K~_f`` here only; the reference model keeps the design's ``B_mf``
+    (the implementation-mismatch hypothesis of ``config.machine.ControllerExtensions``).
+    """
+    kf = design.K_f_tilde.astype(np.float64)
+    offset = resolved_feedforward_offset(
+        ctrl.preset, ctrl.feedforward_offset, cfg.controller_defaults
+    )
+    if offset is not None:
+        kf = kf + np.array(offset, dtype=np.float64)
+    return I.Nominal(k_tilde=design.k_tilde.astype(np.float64), kf_tilde=kf)
 
 
 def prepare(
@@ -207,9 +257,7 @@ def prepare(
         plant=plant_inputs(cfg),
         signals=sig,
         filters=filters(cfg),
-        nominal=I.Nominal(
-            k_tilde=design.k_tilde.astype(np.float64), kf_tilde=design.K_f_tilde.astype(np.float64)
-        ),
+        nominal=nominal_inputs(cfg, ctrl, design),
         model=reference_model(cfg, design),
         law=law_inputs(ctrl),
     )

@@ -13,16 +13,16 @@ from typing import Annotated, ClassVar, Literal
 
 from pydantic import Field, model_validator
 
+from npmdm_cli.config.machine import ControllerExtensions
 from npmdm_cli.control.features import FEATURES
 from npmdm_cli.control.presets import PRESETS
-from npmdm_cli.models.parameters import Strict
 
 Positive = Annotated[float, Field(gt=0)]
 PresetName = Literal[tuple(PRESETS)]  # type: ignore[valid-type]
 FeatureName = Literal[tuple(FEATURES)]  # type: ignore[valid-type]
 
 
-class LawConfig(Strict):
+class LawConfig(ControllerExtensions):
     """One controller: a preset (Table 12) with optional overrides of its features and gains."""
 
     #: ``(field, numpy dtype)`` of the law's own parameters, copied into the run record.
