@@ -80,7 +80,7 @@ def rk4_hold(x1, x2, u, pp, dt, substeps):
 # structure, sensor), same arithmetic in the same order
 E_LUGRE, E_S0, E_S1, E_S2, E_ACT_TAU, E_ACT_GAIN, E_TWO_MASS, E_M1, E_M2 = range(9)
 E_K12, E_D12, E_POLY_N, E_POLY0 = range(9, 13)
-N_EXT_PARAMS = 19
+N_EXT_PARAMS = 18
 X_POS2 = 4
 
 

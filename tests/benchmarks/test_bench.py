@@ -25,6 +25,7 @@ from npmdm_cli.control import features as F
 from npmdm_cli.control.laws import LAWS
 from npmdm_cli.engine import codes as K
 from npmdm_cli.engine.batch import simulate_batch
+from npmdm_cli.models import extended_plant as XP
 from npmdm_cli.models import plant as P
 from npmdm_cli.study.simulation import prepare, run
 
@@ -49,6 +50,8 @@ def test_python_loop_codes_match_the_kernel():
         assert getattr(PL, f"DOB_{name.upper()}") == code, name
     for n in [n for n in dir(P) if n.startswith("P_")]:
         assert getattr(PL, n) == getattr(P, n), n
+    for n in [n for n in dir(XP) if n.startswith(("E_", "X_POS2", "N_EXT_PARAMS"))]:
+        assert getattr(PL, n) == getattr(XP, n), n
 
 
 @pytest.mark.parametrize("preset", ["pi_sfc", "new_mrac", "dfmrac"])
@@ -122,6 +125,62 @@ def test_python_loop_agrees_on_dob_delay_and_sensor_options(extra):
         ker = _kernel_table(out)
         scale = np.maximum(np.abs(ker).max(axis=0), 1e-300)
         assert np.all(np.abs(np.array(trace) - ker) <= 1e-9 * scale), ctrl.label
+
+
+MACHINE = {
+    "sensor": {
+        "noise_std_m": 1e-9,
+        "correlation_time_s": 1e-3,
+        "periodic_error": {"amplitude_m": 1e-9, "phase_rad": 0.4},
+        "delay_samples": 1,
+    },
+    "dob": {"kind": "classical", "nominal": {"mass_scale": 1.1, "damping_scale": 2.0}},
+    "plant": {
+        "friction_model": "lugre",
+        "lugre": {"sigma0_N_per_m": 3e6, "sigma1_N_s_per_m": 2e3},
+        "actuator": {"time_constant_s": 1e-3, "gain_scale": 0.9},
+        "position_force_N_per_m_k": [0.01, -100.0, 1e4],
+        "two_mass": {"measured_mass_kg": 0.4, "stiffness_N_per_m": 1e7, "damping_N_s_per_m": 30},
+        "input_delay_samples": 1,
+    },
+    "controllers": [{"preset": "pi_sfc", "feedforward_offset": [0, 280, 0]}, "dfmrac"],
+    "controller_defaults": {"dfmrac": {"feedforward_offset": {"0": -42.7}}},
+}
+
+
+@pytest.mark.parametrize(
+    "extra",
+    [
+        MACHINE,
+        {"plant": {"friction_model": "lugre"}, "metrics": {"position": "true"}},
+        {
+            "plant": {"two_mass": {"measured_mass_kg": 0.5, "stiffness_N_per_m": 4e6}},
+            "estimator": {"velocity": "true"},
+        },
+        {"plant": {"actuator": {"time_constant_s": 5e-6}}},  # 15 RK4 substeps
+    ],
+    ids=["all_extensions", "lugre_true_position", "two_mass_true_velocity", "stiff_lag"],
+)
+def test_python_loop_agrees_with_the_machine_extensions(extra):
+    """Issue 9's extensions on: the twin stays bit-identical to the kernel (1 mm, 1 Hz)."""
+    base = {
+        "duration_s": 0.02,
+        "sensor": {"noise_std_m": 1e-9},
+        "dob": {"kind": "classical"},
+        "controllers": ["pi_sfc", "dfmrac"],
+        "reference": {"kind": "sine", "amplitude_m": 1e-3, "frequency_hz": 1.0},
+    }
+    cfg = ExperimentConfig(**{**base, **extra})
+    assert cfg.plant.extended
+    for ctrl in cfg.controllers:
+        inputs = prepare(cfg, ctrl, 5)
+        assert bool(inputs.kernel.run["plant_ext"])
+        out = run(inputs, trace_every=1)
+        status, done, w, e, trace = PL.run(inputs, trace_every=1)
+        assert (status, done) == (out.status, out.samples_done) == (K.STATUS_OK, 200)
+        assert np.array_equal(np.array(trace), _kernel_table(out)), ctrl.label
+        assert np.array_equal(np.array(e), out.e), ctrl.label
+        assert np.array_equal(np.array(w), out.w_final), ctrl.label
 
 
 def test_solve_ivp_loop_follows_the_sampled_loop():
