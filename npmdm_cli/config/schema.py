@@ -18,7 +18,6 @@ from typing import Annotated, Literal
 from pydantic import Field, field_validator, model_validator
 
 from npmdm_cli.config import limits
-from npmdm_cli.config.reach import reference_problem
 from npmdm_cli.config.machine import (
     ControllerDefaults,
     DobExtensions,
@@ -26,6 +25,7 @@ from npmdm_cli.config.machine import (
     SensorExtensions,
     extended_substeps,
 )
+from npmdm_cli.config.reach import reference_problem
 from npmdm_cli.control.dob import DOB_KINDS
 from npmdm_cli.control.laws import ControllerConfig
 from npmdm_cli.control.laws.base import PresetName
