@@ -25,8 +25,12 @@ sweep:
     reference.frequency_hz: [0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0]
   zip:
     description: [baseline, lugre, actuator, position_force, two_mass, sensor, dob_nominal, feedforward_offset]
-    # LuGre (Canudas de Wit et al. 1995) on Eq. 3: sigma0 = 2e6 N/m (fits Table 7), sigma1 = 1e3
+    # LuGre (Canudas de Wit et al. 1995) on Eq. 3: sigma0 = 2e6 N/m (fits Table 7), sigma1 = 1e3.
+    # LuGre has true stiction: with Table 10's F_s = 5 N the stage cannot break away downwards
+    # (the saturation gives -0.4 k_m k_r = -3.6 N), and the 1 mm runs stick at the first top
+    # (RMSE 1.2 mm); this row uses F_s = 3 N.
     plant.friction_model: [stribeck, lugre, stribeck, stribeck, stribeck, stribeck, stribeck, stribeck]
+    plant.friction.static_N: [5.0, 3.0, 5.0, 5.0, 5.0, 5.0, 5.0, 5.0]
     # amplifier lag 1 ms, gain 10 % low, and a 2-sample transport delay
     plant.actuator:
       - {}
@@ -38,8 +42,9 @@ sweep:
       - {}
       - {}
     plant.input_delay_samples: [0, 0, 2, 0, 0, 0, 0, 0]
-    # a cable/flexure of 3000 N/m (F_x = -3000 x)
-    plant.position_force_N_per_m_k: [[], [], [], [0.0, -3000.0], [], [], [], []]
+    # a cable/flexure of 1000 N/m (F_x = -1000 x); the research notes' 3000 N/m saturates the
+    # actuator at 1 mm from 1 Hz on (3.35 N of spring plus friction against -3.6 N)
+    plant.position_force_N_per_m_k: [[], [], [], [0.0, -1000.0], [], [], [], []]
     # a 0.5 kg measured body on a 1e7 N/m coupling: an 850 Hz mode (below ~600 Hz the DOB
     # loop is unstable, research notes §4 row 4)
     plant.two_mass:

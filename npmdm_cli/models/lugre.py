@@ -30,6 +30,14 @@ the 2-3x excess of Table 7 at 100 nm, 1-2 Hz, with an RMS log error of 0.22 (sig
 with a spring force of 0.2-0.45 N inside the saturation. It should also give reversal peaks
 (Figure 60's max/RMSE = 5.5, signature e, partly).
 
+**Stiction and the saturation.** LuGre holds the stage until the applied force exceeds
+``g(0) = F_s``; Eq. (3) with the atan sign of Section 1.4.2 has no such threshold. With
+Table 10's F_s = 5 N and the saturation's downward force ``-0.4 k_m k_r = -3.6 N`` the
+stage cannot break away downwards: measured in the closed loop (1 mm sine, classical DOB),
+it sticks at the first top and RMSE = 1.2-1.4 mm. With F_s = 3 N it moves, with reversal
+peaks: PI-SFC RMSE 138 / 589 / 1032 nm and max 1.2 / 3.1 / 4.8 µm at 0.25 / 1 / 2 Hz, not
+the machine's omega^2 law (236 / 3667 / 14553 nm).
+
 State stiffness: ``dz/dt`` has the eigenvalue ``-sigma0 |v| / g(v)`` while sliding, and the
 pre-sliding spring adds ``sqrt(sigma0 / m)`` (2e6 N/m on 1.7 kg: 172 Hz);
 :func:`stiffness_rate` bounds both for the RK4 substep rule.
