@@ -193,6 +193,8 @@ def check_path(path: str) -> str | None:
             cur += ("*",)
         elif part.isdigit() and cur not in keys and i > 0:
             cur += ("*",)  # an index into a list of numbers (e.g. plant.saturation.0)
+        elif not part.isdigit() and cur not in keys and (cur + ("*",)) in keys:
+            cur += ("*",)  # a mapping's key (controller_defaults.<preset>; pydantic checks it)
         else:
             valid = keys.get(cur, [])
             near = difflib.get_close_matches(part, valid, n=1)

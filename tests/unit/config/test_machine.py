@@ -122,3 +122,21 @@ def test_config_module_is_numba_free():
     code = "import sys, npmdm_cli.config.machine; print('numba' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_calibration_accepts_the_extension_paths():
+    """Every option can be a free parameter of ``npmdm calibrate`` (a dotted config path)."""
+    from npmdm_cli.calibration.config import check_path
+
+    for path in (
+        "controller_defaults.pi_sfc.feedforward_offset.1",
+        "plant.lugre.sigma0_N_per_m",
+        "plant.actuator.time_constant_s",
+        "plant.position_force_N_per_m_k.1",
+        "plant.two_mass.stiffness_N_per_m",
+        "sensor.correlation_time_s",
+        "sensor.periodic_error.amplitude_m",
+        "dob.nominal.damping_scale",
+    ):
+        assert check_path(path) is None, path
+    assert "unknown key" in check_path("plant.lugre.sigma9")

@@ -17,11 +17,11 @@ import pytest
 from pydantic import ValidationError
 from scipy.optimize import brentq
 
+from npmdm_cli.config.overrides import set_path
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.models import extended_plant as XP
 from npmdm_cli.models.sensor import gauss_markov_noise
 from npmdm_cli.study import simulation as S
-from npmdm_cli.study.matrix import set_dotted
 
 NO_FRICTION = {"friction": {"coulomb_N": 0.0, "static_N": 0.0}}
 
@@ -69,7 +69,7 @@ def test_controller_defaults_by_preset_and_dotted_path():
         ],
         "reference": {"kind": "constant"},
     }
-    set_dotted(raw, "controller_defaults.pi_sfc.feedforward_offset.1", 280.0)
+    set_path(raw, "controller_defaults.pi_sfc.feedforward_offset.1", 280.0)
     c = ExperimentConfig(**raw)
     kf = {x.label: S.prepare(c, x, 0).kernel.nominal.kf_tilde for x in c.controllers}
     design = S.make_design(c).K_f_tilde
