@@ -301,8 +301,60 @@ class DoubleStepReference(Strict):
     limits: Literal["fixed", "scaled"] = "fixed"
 
 
+class VelocitySegmentsReference(Strict):
+    """Constant-velocity segments both ways over log-spaced speeds (friction identification).
+
+    See :func:`npmdm_cli.models.references.velocity_segments`; the estimator is
+    :mod:`npmdm_cli.identification`.
+    """
+
+    kind: Literal["velocity_segments"]
+    v_min_m_s: Positive = Field(5.0e-5, description="lowest cruise speed")
+    v_max_m_s: Positive = Field(4.0e-3, description="highest cruise speed")
+    n_levels: int = Field(14, ge=1, le=1000, description="log-spaced speeds")
+    dwell_s: Positive = Field(
+        1.0, description="cruise time per direction (shorter if the stroke ends)"
+    )
+    stroke_m: tuple[float, float] = Field(
+        (3.75e-3, 5.25e-3), description="(low, high) positions; inside plant.position_bound_m"
+    )
+    a_max_m_s2: Positive = 0.1
+    j_max_m_s3: Positive | None = 5.0
+    rest_s: NonNegative = Field(0.2, description="hold after each move")
+    start_s: NonNegative = 0.5
+    initial_m: float | None = Field(
+        None, description="position before the first move; default stroke low"
+    )
+
+    @model_validator(mode="after")
+    def _feasible(self) -> VelocitySegmentsReference:
+        from npmdm_cli.models.references import velocity_segments_duration
+
+        if self.v_min_m_s > self.v_max_m_s:
+            raise ValueError(
+                f"v_min_m_s ({self.v_min_m_s}) must be <= v_max_m_s ({self.v_max_m_s})"
+            )
+        velocity_segments_duration(  # raises ValueError for a stroke too short to cruise
+            self.v_min_m_s,
+            self.v_max_m_s,
+            self.n_levels,
+            self.dwell_s,
+            self.stroke_m,
+            self.a_max_m_s2,
+            self.j_max_m_s3,
+            self.rest_s,
+            self.start_s,
+            self.initial_m,
+        )
+        return self
+
+
 Reference = Annotated[
-    SineReference | ConstantReference | MultiStepReference | DoubleStepReference,
+    SineReference
+    | ConstantReference
+    | MultiStepReference
+    | DoubleStepReference
+    | VelocitySegmentsReference,
     Field(discriminator="kind"),
 ]
 

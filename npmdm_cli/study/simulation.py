@@ -62,6 +62,11 @@ def reference_signals(cfg: ExperimentConfig, t: np.ndarray) -> tuple[np.ndarray,
         return refs.sine(t, ref.amplitude_m, ref.frequency_hz, ref.phase_rad, ref.offset_m)
     if ref.kind == "constant":
         return refs.constant(t, ref.value_m)
+    if ref.kind == "velocity_segments":
+        return refs.velocity_segments(
+            t, ref.v_min_m_s, ref.v_max_m_s, ref.n_levels, ref.dwell_s, ref.stroke_m,
+            ref.a_max_m_s2, ref.j_max_m_s3, ref.rest_s, ref.start_s, ref.initial_m,
+        )  # fmt: skip
     if ref.limits == "scaled":
         a_def, j_def = refs.scaled_limits(ref.v_max_m_s)
     else:
