@@ -59,7 +59,8 @@ class SegmentOptions:
         A sample belongs to a cruise when its speed is within this fraction of the move's
         top speed.
     ripple_max : float
-        Largest ``std(v) / |v|`` of the measured velocity in a window for steady motion.
+        Largest ``std(v) / |v|`` of the measured velocity in a window for steady motion
+        (steady windows of the 1 nm simulation: <= 0.03 %; stick-slip: >= 2 %).
     smooth_s : float
         Savitzky-Golay window [s] of the velocity estimate from ``y``.
     hold_samples : float
@@ -71,10 +72,10 @@ class SegmentOptions:
 
     trim: float = 0.2
     settle_s: float = 0.1
-    min_duration_s: float = 0.1
+    min_duration_s: float = 0.05
     v_floor_m_s: float = 1.0e-6
     plateau_tol: float = 0.02
-    ripple_max: float = 0.05
+    ripple_max: float = 0.01
     smooth_s: float = 0.02
     hold_samples: float = 0.5
 

@@ -107,28 +107,32 @@ class FrictionFit:
         return stribeck_model(self.estimate, np.asarray(v, float), self.sign, self.k_atg)
 
 
-def _linear_part(v: np.ndarray, f: np.ndarray, vs: float, delta: float, sgn: np.ndarray):
-    """Best ``(F_c, F_s, F_v, F_0)`` and RSS for fixed ``v_s, delta``: Eq. (3) is linear in them."""
-    g = np.exp(-(np.abs(v / vs) ** delta))
-    a = np.column_stack([sgn * (1.0 - g), sgn * g, v, np.ones_like(v)])
-    coef, *_ = np.linalg.lstsq(a, f, rcond=None)
-    return coef, float(np.sum((a @ coef - f) ** 2))
-
-
 def _start(v: np.ndarray, f: np.ndarray, sgn: np.ndarray) -> np.ndarray:
     """Start of the nonlinear fit: the best point of a (v_s, delta) grid (variable projection).
 
+    For fixed ``(v_s, delta)`` Eq. (3) is linear in ``(F_c, F_s, F_v, F_0)``; each grid
+    point gets its linear least-squares solution (batched normal equations, column-scaled).
     ``v_s`` spans a tenth of the lowest speed to 1000x the highest (at most 100 m/s),
-    log-spaced; ``delta`` 0.05-5, log-spaced; 25 x 25 points.
+    ``delta`` 0.05-5, both log-spaced, 41 x 41 points.
     """
     speed = np.abs(v)
-    best = (np.inf, None)
-    for vs in np.geomspace(speed.min() / 10.0, min(speed.max() * 1e3, 100.0), 25):
-        for delta in np.geomspace(0.05, 5.0, 25):
-            coef, rss = _linear_part(v, f, vs, delta, sgn)
-            if rss < best[0]:
-                best = (rss, np.array([coef[0], coef[1], vs, delta, coef[2], coef[3]]))
-    return best[1]
+    vs, delta = np.meshgrid(
+        np.geomspace(speed.min() / 10.0, min(speed.max() * 1e3, 100.0), 41),
+        np.geomspace(0.05, 5.0, 41),
+        indexing="ij",
+    )
+    vs, delta = vs.ravel(), delta.ravel()
+    g = np.exp(-(np.abs(v[None, :] / vs[:, None]) ** delta[:, None]))
+    cols = [sgn * (1.0 - g), sgn * g, np.broadcast_to(v, g.shape), np.ones_like(g)]
+    a = np.stack(cols, axis=2)  # (grid, N, 4)
+    scale = np.sqrt(np.sum(a * a, axis=1, keepdims=True)) + 1e-300
+    a = a / scale
+    ata = np.einsum("gni,gnj->gij", a, a) + 1e-12 * np.eye(4)
+    coef = np.linalg.solve(ata, np.einsum("gni,n->gi", a, f)[..., None])[..., 0]
+    rss = np.sum((np.einsum("gni,gi->gn", a, coef) - f) ** 2, axis=1)
+    k = int(np.argmin(rss))
+    c = coef[k] / scale[k, 0]
+    return np.array([c[0], c[1], vs[k], delta[k], c[2], c[3]])
 
 
 def fit_stribeck(
@@ -192,7 +196,7 @@ def fit_stribeck(
 
     x0 = np.clip(_start(v, f, sgn), _LOWER + 1e-12, _UPPER - 1e-12)
     best = least_squares(resid, x0, jac=jac, bounds=(_LOWER, _UPPER), x_scale="jac",
-                         xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=5000)  # fmt: skip
+                         xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=1000)  # fmt: skip
     rss = float(2.0 * best.cost)
     dof = v.size - p
     s2 = rss / dof

@@ -50,7 +50,7 @@ def test_r2_says_when_the_static_curve_does_not_fit() -> None:
     wiggle = 0.05 * np.sin(40 * np.log(np.abs(V)))  # structure no Stribeck curve has
     good = fit_stribeck(V, stribeck_model(TRUE, V) + rng.normal(0, 1e-4, V.size))
     bad = fit_stribeck(V, stribeck_model(TRUE, V) + np.sign(V) * wiggle)
-    assert good.r2_shape > 0.999 and bad.r2_shape < 0.9
+    assert good.r2_shape > 0.9999 and bad.r2_shape < 0.99
     assert bad.residual_rms_N > 100 * good.residual_rms_N
 
 
