@@ -102,7 +102,7 @@ VARIANTS: dict[str, list[tuple[str, str, str]]] = {
 _TIMER = r"""
 import json, sys, time
 import numpy as np
-from npmdm_cli.bench import bench_config, _truncate
+from npmdm_cli.bench import bench_config
 from npmdm_cli.study.simulation import prepare, run
 from npmdm_cli.models.plant import simulate_open_loop
 presets, duration, repeat, out = sys.argv[1].split(","), float(sys.argv[2]), int(sys.argv[3]), sys.argv[4]

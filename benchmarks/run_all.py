@@ -7,7 +7,9 @@
 Sections: per-preset speed (kernel, Python loop, solve_ivp; controller cost), JIT compile
 time cold and warm, peak memory, 8 runs on 2 workers (numba threads vs processes vs
 serial), the friction's cost per call, and candidate kernel speed-ups (patched copies of
-the package, see ``kernel_variants.py``). The machine is shared: every number is a best of
+the package, see ``kernel_variants.py``). The sections live in ``speed.py`` (per preset),
+``costs.py`` (compile time, memory, prepare), ``parallel.py`` (batch speed-up) and
+``report.py`` (targets, Markdown); ``probes/`` holds the scripts run in fresh processes. The machine is shared: every number is a best of
 several repetitions, and the load average is printed with it.
 """
 
@@ -21,11 +23,15 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
+import report as R  # noqa: E402
+from costs import prepare_cost  # noqa: E402
 from kernel_variants import PRESETS as VARIANT_PRESETS  # noqa: E402
 from kernel_variants import function_latency, measure  # noqa: E402
 from kernel_variants import markdown as variants_markdown  # noqa: E402
+from parallel import batch_when_free  # noqa: E402
+from speed import LARGEST_PRESET  # noqa: E402
 
-from npmdm_cli import bench as B  # noqa: E402
+from npmdm_cli.bench import bench_config  # noqa: E402
 
 
 def analysis(report: dict) -> list[str]:
@@ -36,7 +42,7 @@ def analysis(report: dict) -> list[str]:
     out.append(
         f"The plant dominates the kernel: the RK4 plant alone is {min(share):.0%}-{max(share):.0%} "
         f"of the time per sample ({rows['pi_sfc']['substeps']} RK4 substep(s) per sample at "
-        f"k_atg = {B.bench_config().plant.k_atg:g}: 4 friction evaluations per substep, each a "
+        f"k_atg = {bench_config().plant.k_atg:g}: 4 friction evaluations per substep, each a "
         "dependent pow -> exp chain with an atan beside it)."
     )
     if "friction_latency" in report:
@@ -49,10 +55,10 @@ def analysis(report: dict) -> list[str]:
             f"plant-only run spends {per:.0f} ns per friction evaluation, so the plant is "
             "latency-bound by it."
         )
-    big = rows.get(B.LARGEST_PRESET)
+    big = rows.get(LARGEST_PRESET)
     if big:
         out.append(
-            f"Controller cost of {B.LARGEST_PRESET} ({big['n_features']} regressors): "
+            f"Controller cost of {LARGEST_PRESET} ({big['n_features']} regressors): "
             f"{big['controller_ns_per_step']:.0f} ns per sample (kernel - plant alone); "
             f"{big['adaptive_ns_per_step']:.0f} ns of it on top of the PI-SFC."
         )
@@ -113,7 +119,7 @@ def sweep_times(config: Path, repeat: int = 2) -> list[dict]:
 
 
 def render(report: dict) -> str:
-    md = B.report_markdown(report)
+    md = R.report_markdown(report)
     lat = report["friction_latency"]
     md += "\n## Where the time goes\n\n"
     md += "Latency per call in a dependent chain (ns): "
@@ -158,16 +164,16 @@ def main() -> None:
         report = json.loads(json_path.read_text())
         for sec in a.redo:
             if sec == "batch":
-                report["batch"] = B.batch_when_free(9, attempts=20, wait_s=15.0)
+                report["batch"] = batch_when_free(9, attempts=20, wait_s=15.0)
             elif sec == "prepare":
-                report["prepare"] = B.prepare_cost()
+                report["prepare"] = prepare_cost()
             elif SWEEP.is_file():
                 report["sweep"] = {"config": "configs/sine_sweep.yaml", "times": sweep_times(SWEEP)}
     else:
         if a.quick:
-            report = B.full_report(0.25, 9, 0.05, 0.01, 2, HERE, batch_repeat=3)
+            report = R.full_report(0.25, 9, 0.05, 0.01, 2, batch_repeat=3)
         else:
-            report = B.full_report(0.5, 61, 0.2, 0.05, 3, HERE, batch_repeat=9)
+            report = R.full_report(0.5, 61, 0.2, 0.05, 3, batch_repeat=9)
         report["friction_latency"] = function_latency()
         if not a.quick:
             report["variants"] = measure(None, VARIANT_PRESETS, 1.0, 15, 2)

@@ -29,7 +29,7 @@ def _numba_cache_dir() -> None:
     from npmdm_cli.fingerprint import source_hash
 
     # every file that holds or inlines jitted code: the models, the control laws, the engine
-    digest = source_hash("models", "control", "engine", "bench.py", length=12)
+    digest = source_hash("models", "control", "engine", length=12)
     base = Path(_os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "npmdm"
     target = base / f"numba-{digest}"
     try:

@@ -431,60 +431,59 @@ def bench_cmd(
         float, typer.Option("--duration", min=0.01, help="simulated s per kernel run")
     ] = 0.5,
     repeat: Annotated[int, typer.Option("--repeat", min=1, help="timed repetitions (best)")] = 15,
+    preset: Annotated[
+        list[str] | None, typer.Option("--preset", help="only these presets (repeatable)")
+    ] = None,
     full: Annotated[
         bool,
         typer.Option(
             "--full",
-            help="longer baseline runs, plus JIT compile time, peak memory and batch speed-up",
+            help="also the plant alone, the pure-Python loop and solve_ivp (needs benchmarks/)",
         ),
     ] = False,
-    preset: Annotated[
-        list[str] | None, typer.Option("--preset", help="only these presets (repeatable)")
-    ] = None,
-    baselines: Annotated[
+    benchmarks: Annotated[
         Path | None,
-        typer.Option("--baselines", help="folder with python_loop.py and solve_ivp_loop.py"),
+        typer.Option("--benchmarks", help="the repository's benchmarks/ folder (default: found)"),
     ] = None,
-    no_baselines: Annotated[
-        bool, typer.Option("--no-baselines", help="kernel only (no Python loop, no solve_ivp)")
-    ] = False,
     python_duration: Annotated[
-        float | None, typer.Option("--python-duration", min=0.001, help="simulated s, Python loop")
-    ] = None,
+        float, typer.Option("--python-duration", min=0.001, help="simulated s, Python loop")
+    ] = 0.02,
     ivp_duration: Annotated[
-        float | None, typer.Option("--ivp-duration", min=0.001, help="simulated s, solve_ivp")
-    ] = None,
-    out: Annotated[
-        Path | None, typer.Option("--out", help="also write the full report as JSON here")
-    ] = None,
+        float, typer.Option("--ivp-duration", min=0.001, help="simulated s, solve_ivp")
+    ] = 0.01,
 ) -> None:
-    """Kernel speed per preset vs a pure-Python loop and solve_ivp (cf. Figure 58)."""
+    """Compiled kernel speed per preset; --full adds the baselines of benchmarks/ (Figure 58).
+
+    The whole suite (compile time, memory, batch speed-up) is ``python benchmarks/run_all.py``
+    in a checkout.
+    """
     from npmdm_cli import bench as B
     from npmdm_cli.control.presets import PRESETS
 
     unknown = [p for p in preset or [] if p not in PRESETS]
     if unknown:
         raise UsageError(f"unknown preset(s) {unknown}; choose from {sorted(PRESETS)}")
-    bdir: Path | bool | None = False
-    if not no_baselines:
-        try:
-            bdir = B.find_baselines_dir(baselines)  # None: not found, ratios left empty
-        except FileNotFoundError as exc:
-            raise UsageError(str(exc)) from None
-    py_s = python_duration or (0.2 if full else 0.02)
-    ivp_s = ivp_duration or (0.05 if full else 0.01)
+    try:
+        suite_dir = B.find_benchmarks(benchmarks)
+    except FileNotFoundError as exc:
+        raise UsageError(str(exc)) from None
+    if full and suite_dir is None:
+        raise UsageError(f"--full: {B.NO_SUITE}")
     if full:
-        report = B.full_report(duration, repeat, py_s, ivp_s, 3, bdir, presets=preset)
+        S = B.load_suite(suite_dir)
+        rows = S.bench(duration, repeat, python_duration, ivp_duration, 2, True, presets=preset)
+        text = S.report_text(S.short_report(rows, duration, repeat, python_duration, ivp_duration))
     else:
-        rows = B.bench(duration, repeat, py_s, ivp_s, 2, bdir, presets=preset)
-        report = B.short_report(rows, duration, repeat, py_s, ivp_s)
-    if out is not None:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(json.dumps(report, indent=2, default=float) + "\n")
+        rows = B.kernel_rows(duration, repeat, preset)
+        text = B.kernel_table(rows)
     if as_json:
-        typer.echo(json.dumps(report["rows"], indent=2, default=float))
+        typer.echo(json.dumps(rows, indent=2, default=float))
         return
-    typer.echo(B.report_text(report))
+    typer.echo(text)
+    if not full:
+        typer.echo(
+            B.NO_SUITE if suite_dir is None else f"baselines: npmdm bench --full ({suite_dir})"
+        )
 
 
 @app.command("version")

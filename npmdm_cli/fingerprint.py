@@ -22,7 +22,7 @@ def source_hash(*parts: str, suffixes: tuple[str, ...] = (".py",), length: int =
     Parameters
     ----------
     *parts : str
-        Subfolders or files of the package (``"engine"``, ``"bench.py"``); none means
+        Subfolders or files of the package (``"engine"``, ``"cli.py"``); none means
         the whole package. A part that does not exist is skipped.
     suffixes : tuple of str, optional
         File suffixes hashed (``__pycache__`` is always left out).

@@ -1,4 +1,4 @@
-"""The benchmark's baselines cross-check the kernel; ``npmdm bench --json`` keeps its fields.
+"""The benchmark's baselines cross-check the kernel; ``npmdm bench`` keeps its fields.
 
 * ``benchmarks/python_loop.py`` repeats the kernel's arithmetic in plain Python: on 200
   samples of the benchmark workload it must agree with ``kernel.simulate`` to 1e-9 relative
@@ -11,13 +11,16 @@
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from npmdm_cli.bench import _truncate, batch_args, bench_config, load_baselines
+from npmdm_cli.bench import bench_config, find_benchmarks, load_suite, truncate
 from npmdm_cli.cli import app
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control import dob as D
@@ -26,10 +29,10 @@ from npmdm_cli.control.laws import LAWS
 from npmdm_cli.engine import codes as K
 from npmdm_cli.engine.batch import simulate_batch
 from npmdm_cli.models import plant as P
-from npmdm_cli.study.simulation import prepare, run
+from npmdm_cli.study.simulation import batch_args, prepare, run
 
 BENCH_DIR = Path(__file__).resolve().parents[2] / "benchmarks"
-PL, IV = load_baselines(BENCH_DIR)
+PL, IV = load_suite(BENCH_DIR).load_baselines()
 
 
 def _kernel_table(out) -> np.ndarray:
@@ -147,7 +150,7 @@ def test_simulate_batch_matches_serial():
     ctrls = {c.label: c for c in cfg.controllers}
     inputs = [
         prepare(cfg, ctrls["pi_sfc"], 1),
-        _truncate(prepare(cfg, ctrls["dfmrac_un"], 2), 170),
+        truncate(prepare(cfg, ctrls["dfmrac_un"], 2), 170),
         prepare(cfg, ctrls["new_mrac"], 3),
     ]
     batch, e_out, w_out = batch_args(inputs)
@@ -160,10 +163,18 @@ def test_simulate_batch_matches_serial():
     assert np.isnan(e_out[1, 170:]).all()
 
 
-def test_bench_json_fields():
-    argv = ["bench", "--json", "--duration", "0.02", "--repeat", "1"]
+def test_bench_full_json_fields():
+    """``--full`` delegates to benchmarks/speed.py: the rows carry both ratios."""
+    argv = ["bench", "--json", "--full", "--duration", "0.02", "--repeat", "1"]
     argv += ["--preset", "pi_sfc", "--preset", "dfmrac"]
-    argv += ["--python-duration", "0.005", "--ivp-duration", "0.002", "--baselines", str(BENCH_DIR)]
+    argv += [
+        "--python-duration",
+        "0.005",
+        "--ivp-duration",
+        "0.002",
+        "--benchmarks",
+        str(BENCH_DIR),
+    ]
     res = CliRunner().invoke(app, argv)
     assert res.exit_code == 0, res.output
     rows = json.loads(res.output)
@@ -173,9 +184,55 @@ def test_bench_json_fields():
             assert isinstance(r[key], float) and r[key] > 0, key
         assert r["substeps_per_s"] == pytest.approx(r["steps_per_s"] * r["substeps"])
         assert r["ns_per_step"] == pytest.approx(1e9 / r["steps_per_s"])
+        assert r["ratio_vs_python"] == pytest.approx(r["steps_per_s"] / r["python_steps_per_s"])
     assert "PI-SFC" in rows[1]["ivp_model"] and "not an ODE" in rows[1]["ivp_model"]
 
 
+def _npmdm(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
+    """``npmdm ARGS`` in a real interpreter, run from ``cwd``, no benchmarks/ hint in the env."""
+    env = {k: v for k, v in os.environ.items() if k != "NPMDM_BENCHMARKS_DIR"}
+    cmd = [sys.executable, "-c", "from npmdm_cli.cli import main; main()", *args]
+    return subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=300)
+
+
+def test_thin_bench_runs_the_kernel_without_a_checkout(tmp_path, monkeypatch):
+    """Kernel rows only; the missing suite is one line, and ``--full`` is a user's error."""
+    import npmdm_cli.bench as B
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("NPMDM_BENCHMARKS_DIR", raising=False)
+    monkeypatch.setattr(B, "__file__", str(tmp_path / "pkg" / "npmdm_cli" / "bench.py"))
+    assert find_benchmarks() is None
+    argv = ["bench", "--duration", "0.02", "--repeat", "2", "--preset", "dfmrac"]
+    res = CliRunner().invoke(app, argv)
+    assert res.exit_code == 0, res.output
+    lines = res.output.strip().splitlines()
+    assert lines[0].split()[:3] == ["controller", "law", "features"]
+    assert lines[1].split()[0] == "dfmrac" and len(lines) == 3
+    assert lines[-1] == B.NO_SUITE
+    full = CliRunner().invoke(app, [*argv, "--full"])
+    assert full.exit_code == 2 and "benchmarks/ folder" in full.output
+    assert "Traceback" not in full.output
+
+
+def test_thin_bench_json_in_a_subprocess(tmp_path):
+    """The real command from a folder without benchmarks/: JSON rows of the kernel alone."""
+    res = _npmdm(["bench", "--json", "--duration", "0.02", "--repeat", "2"], tmp_path)
+    assert res.returncode == 0, res.stderr
+    rows = json.loads(res.stdout)
+    assert [r["controller"] for r in rows] == [c.label for c in bench_config().controllers]
+    for r in rows:
+        assert r["samples"] == 200 and r["ns_per_step"] == pytest.approx(1e9 / r["steps_per_s"])
+        assert r["real_time_factor"] == pytest.approx(r["steps_per_s"] * 1e-4)
+        assert "ratio_vs_python" not in r
+
+
+def test_bench_rejects_bad_benchmarks_folder(tmp_path):
+    argv = ["bench", "--benchmarks", str(tmp_path), "--duration", "0.02", "--repeat", "1"]
+    res = CliRunner().invoke(app, argv)
+    assert res.exit_code == 2 and str(tmp_path) in res.output
+
+
 def test_bench_rejects_unknown_preset():
-    res = CliRunner().invoke(app, ["bench", "--preset", "nope", "--no-baselines"])
+    res = CliRunner().invoke(app, ["bench", "--preset", "nope", "--duration", "0.02"])
     assert res.exit_code == 2

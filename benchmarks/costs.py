@@ -1,0 +1,99 @@
+"""Costs outside the steady kernel, each measured in fresh processes (``probes/*.py``).
+
+* :func:`compile_times`: the JIT compile time of ``simulate`` and ``simulate_batch``,
+  cold (empty ``NUMBA_CACHE_DIR``) and warm (that cache);
+* :func:`peak_memory`: tracemalloc's and the process's peak memory of one run of the
+  kernel, the pure-Python twin or solve_ivp;
+* :func:`prepare_cost`: the wall time of ``simulation.prepare`` with BLAS threads as found
+  and with ``OPENBLAS_NUM_THREADS=1``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import npmdm_cli
+
+PROBES = Path(__file__).resolve().parent / "probes"
+LARGEST_PRESET = "dfmrac_un"
+
+
+def _python_env(extra: dict[str, str]) -> dict[str, str]:
+    """The environment of a probe: the package under test first on ``PYTHONPATH``."""
+    env = dict(os.environ)
+    root = str(Path(npmdm_cli.__file__).resolve().parent.parent)
+    env["PYTHONPATH"] = root + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    env.update(extra)
+    return env
+
+
+def run_probe(name: str, args: Sequence[str], extra_env: dict[str, str] | None = None) -> Any:
+    """Run ``probes/<name>.py ARGS`` in a fresh interpreter; its last stdout line as JSON."""
+    proc = subprocess.run(
+        [sys.executable, str(PROBES / f"{name}.py"), *args],
+        env=_python_env(extra_env or {}),
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def compile_times(
+    preset: str = LARGEST_PRESET, with_batch: bool = True, repeat: int = 1
+) -> dict[str, Any]:
+    """JIT compile time of ``kernel.simulate`` (and ``simulate_batch``) cold and warm.
+
+    Cold: a new process with ``NUMBA_CACHE_DIR`` set to a fresh empty folder, so numba
+    compiles ``simulate`` and its callees and writes the cache; warm: a second process with
+    that cache. ``compile_s = first_run_s - steady_run_s``. Best of ``repeat`` pairs.
+    """
+    results: dict[str, dict[str, float]] = {}
+    for _ in range(repeat):
+        with tempfile.TemporaryDirectory(prefix="npmdm-numba-cache-") as cache:
+            env = {"NUMBA_CACHE_DIR": cache}
+            for kind in ("cold", "warm"):
+                r = run_probe("compile_time", [preset, "1" if with_batch else "0"], env)
+                r["compile_s"] = r["first_run_s"] - r["steady_run_s"]
+                if with_batch:
+                    r["batch_compile_s"] = r["batch_first_s"] - r["batch_steady_s"]
+                old = results.get(kind)
+                if old is None or r["compile_s"] < old["compile_s"]:
+                    results[kind] = r
+    return {"preset": preset, **results}
+
+
+def peak_memory(
+    method: str, preset: str = LARGEST_PRESET, duration_s: float = 0.2
+) -> dict[str, Any]:
+    """Peak memory of one run of ``method`` (kernel, python, solve_ivp) in a fresh process.
+
+    ``traced_peak_mb``: tracemalloc's peak of Python and numpy allocations during
+    ``prepare`` + the run (the run's own memory); ``maxrss_mb``: the process's peak resident
+    set (interpreter, numpy/scipy/numba, LLVM if it compiled, plus the run);
+    ``maxrss_before_mb`` the same just before the run.
+    """
+    r = run_probe("peak_memory", [method, preset, str(duration_s)])
+    return {"method": method, "preset": preset, "duration_s": duration_s, **r}
+
+
+def prepare_cost(preset: str = LARGEST_PRESET, n: int = 30) -> dict[str, Any]:
+    """Mean and best wall time of ``simulation.prepare`` (2 s run), BLAS threads as found
+    and with ``OPENBLAS_NUM_THREADS=1``, each in a fresh process.
+
+    prepare() solves a CARE, a Lyapunov equation and a few 2x2-5x5 matrix exponentials;
+    with OpenBLAS's default thread pool every tiny LAPACK call may wake (and on a busy
+    machine wait for) the pool's threads.
+    """
+    out: dict[str, Any] = {"preset": preset, "n": n}
+    for key, env in (("default", {}), ("openblas_1", {"OPENBLAS_NUM_THREADS": "1"})):
+        out[key] = run_probe("prepare_cost", [preset, str(n)], env)
+    out["blas_threads_env"] = os.environ.get("OPENBLAS_NUM_THREADS", "default")
+    return out
