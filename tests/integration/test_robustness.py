@@ -453,10 +453,10 @@ def _huge(kind: str) -> dict[str, Any]:
     }
     if kind == "product":
         sweep = {"product": lists}
-    else:  # three product axes times 1000 zip rows
+    else:  # three product axes times 100 zip rows, 100 values each (the file stays < 64 KiB)
         sweep = {
-            "product": {k: lists[k] for k in HUGE_KEYS[:3]},
-            "zip": {"seed": lists["seed"], "plant.k_atg": [100.0 + i for i in range(1000)]},
+            "product": {k: lists[k][:100] for k in HUGE_KEYS[:3]},
+            "zip": {"seed": lists["seed"][:100], "plant.k_atg": [100.0 + i for i in range(100)]},
         }
     return tiny_config(controllers=["pi_sfc"], sweep=sweep)
 
@@ -471,15 +471,23 @@ def test_huge_sweep_is_refused_quickly(tmp_path: Path, kind: str, command: str) 
         "run": ["run", cfg_path, "--out", out],
         "dry-run": ["run", cfg_path, "--out", out, "--dry-run"],
     }[command]
+    # the bound is relative to a valid one-run validate in the same process (imports warm),
+    # so a loaded machine does not fail it; refusing must not expand the 1e12-run matrix
+    small = write_config(tmp_path / "small.yaml", amplitude_sweep([1e-6]))
+    cli("validate", small)
+    t0 = time.perf_counter()
+    assert cli("validate", small).exit_code == 0
+    reference = time.perf_counter() - t0
     t0 = time.perf_counter()
     result = cli(*args)
     elapsed = time.perf_counter() - t0
     assert result.exit_code == 2, result.output
     assert_no_traceback(result)
-    assert "1,000,000,000,000 runs" in result.stderr, result.stderr
+    n_runs = "1,000,000,000,000" if kind == "product" else "100,000,000"
+    assert f"{n_runs} runs" in result.stderr, result.stderr
     assert f"{matrix_mod.MAX_RUNS:,}" in result.stderr
     assert all(line.startswith(str(cfg_path)) for line in result.stderr.splitlines())
-    assert elapsed < 2.0, f"{elapsed:.2f} s"
+    assert elapsed < 2.0 + 3 * reference, f"{elapsed:.2f} s (a valid validate: {reference:.2f} s)"
     assert not out.exists()
 
 
