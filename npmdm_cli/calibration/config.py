@@ -142,6 +142,11 @@ class CalibrationConfig(Strict):
     description: str = ""
     protocol: Literal["machine", "thesis_simulation"]
     parameters: dict[str, FreeParameter] = Field(min_length=1)
+    fixed: dict[str, float | int | str] = Field(
+        default_factory=dict,
+        description="dotted path -> value, set in every training and hold-out run and "
+        "written into the overlay (a model option held fixed, e.g. plant.friction_model)",
+    )
     experiments: list[FitExperiment] = Field(min_length=1)
     objective: ObjectiveConfig = ObjectiveConfig()
     optimiser: OptimiserConfig = OptimiserConfig()
@@ -157,6 +162,13 @@ class CalibrationConfig(Strict):
             bad = sorted(set(p.only or []) - names)
             if bad:
                 raise ValueError(f"parameters.{key}.only: {bad} are not experiments' config")
+        return self
+
+    @model_validator(mode="after")
+    def _fixed_not_free(self) -> CalibrationConfig:
+        both = sorted(set(self.fixed) & set(self.parameters))
+        if both:
+            raise ValueError(f"fixed: {both} are also free parameters")
         return self
 
     @model_validator(mode="after")
@@ -224,12 +236,13 @@ def load_calibration(path: Path) -> tuple[CalibrationConfig, dict]:
         valid = _valid_keys_from_model(CalibrationConfig)
         raise ConfigError(format_validation_error(exc, str(path), lines, valid, data=raw)) from None
     problems = []
-    for key in cfg.parameters:
-        why = check_path(key)
-        if why is not None:
-            line = lines.get(("parameters", key))
-            where = f"{path}:{line}" if line is not None else str(path)
-            problems.append(f"{where}: parameters.{key}: {why}")
+    for section, keys in (("parameters", cfg.parameters), ("fixed", cfg.fixed)):
+        for key in keys:
+            why = check_path(key)
+            if why is not None:
+                line = lines.get((section, key))
+                where = f"{path}:{line}" if line is not None else str(path)
+                problems.append(f"{where}: {section}.{key}: {why}")
     if problems:
         raise ConfigError(problems)
     return cfg, lines

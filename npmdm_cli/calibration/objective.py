@@ -302,12 +302,13 @@ class Evaluator:
                         ) from None
 
     def values_for(self, p: Plan, values: dict[str, float]) -> dict[str, float]:
-        """The values that apply to plan ``p`` (``only``; hold-out plans get all)."""
+        """The values that apply to plan ``p`` (``only``; hold-out plans get all), after
+        the config's ``fixed`` settings (which apply to every plan)."""
         spec = self.cfg.parameters
-        return {
+        return {**self.cfg.fixed, **{
             k: v for k, v in values.items()
             if not p.label or spec[k].only is None or p.label in spec[k].only
-        }  # fmt: skip
+        }}  # fmt: skip
 
     def holdout_plans(self, configs_dir: Path | None = None) -> list[Plan]:
         """Plans of the protocol's hold-out experiments, with their hold-out cells only."""

@@ -89,6 +89,7 @@ def _document(cfg: CalibrationConfig, source: Path, ev: Evaluator, status: str) 
         "protocol": cfg.protocol,
         "status": status,
         "parameters": dict(best.values) if best else {},
+        "fixed": dict(cfg.fixed),
         "objective": best.objective if best else None,
         "initial": initial_values(cfg),
         "bounds": {
@@ -185,7 +186,7 @@ def calibrate(
         protocol=cfg.protocol,
         objective=ev.best.objective,
         summary={k: v for k, v in doc["summary"].items()},
-        set=dict(ev.best.values),
+        set={**cfg.fixed, **ev.best.values},
     )
     write_overlay(
         ov_path, ov, f"Fitted by `npmdm calibrate {config}` ({doc['updated']}).\n"
@@ -227,16 +228,19 @@ def check(
     if not path.is_file():
         raise ConfigError([f"{config}: no committed overlay {path} (run npmdm calibrate first)"])
     ov = read_overlay(path)
-    if set(ov.set) != set(cfg.parameters) or ov.objective is None:
+    keys = set(cfg.parameters) | set(cfg.fixed)
+    stale = [k for k, v in cfg.fixed.items() if ov.set.get(k) != v]
+    if set(ov.set) != keys or stale or ov.objective is None:
         raise ConfigError(
-            [f"{path}: set: keys {sorted(ov.set)} differ from {config}'s parameters "
-             f"{sorted(cfg.parameters)} or no objective (recalibrate)"]
+            [f"{path}: set: keys {sorted(ov.set)} differ from {config}'s parameters and "
+             f"fixed {sorted(keys)}, a fixed value differs {stale}, or no objective "
+             "(recalibrate)"]
         )  # fmt: skip
     ev = Evaluator(
         cfg, config, Path(results_root) / cfg.name / "scratch-check", jobs=jobs, scheduler=scheduler
     )
     try:
-        e, _ = ev.evaluate(dict(ov.set), count=False)
+        e, _ = ev.evaluate({k: ov.set[k] for k in cfg.parameters}, count=False)
     finally:
         shutil.rmtree(ev.scratch, ignore_errors=True)
     rel = abs(e.objective - ov.objective) / abs(ov.objective) if ov.objective else abs(e.objective)

@@ -67,6 +67,14 @@ CASES = {
         {"parameters": "\n  sensor.noise_std_m: {bounds: [1.0e-10, 1.0e-9], only: [table03]}"},
         "parameters.sensor.noise_std_m.only: ['table03'] are not experiments' config",
     ),
+    "fixed: unknown path": (
+        {"fixed": "\n  plant.k_atgg: 200.0"},
+        "fixed.plant.k_atgg: unknown key 'k_atgg' in plant (did you mean 'k_atg'?)",
+    ),
+    "fixed: also free": (
+        {"fixed": "\n  sensor.noise_std_m: 1.0e-9"},
+        "fixed: ['sensor.noise_std_m'] are also free parameters",
+    ),
     "unknown key": ({"optimizer": "{method: least_squares}"}, "optimizer"),
     "missing column": (
         {

@@ -129,3 +129,34 @@ def test_diverging_runs_are_a_penalty_not_a_crash(workdir, synthetic_published):
     assert all(h["failed_runs"] == 3 for h in doc["history"])
     assert all(c["simulated"] is None for c in doc["cells"])
     assert math.isfinite(doc["objective"])
+
+
+def test_fixed_settings_reach_every_run_and_the_overlay(workdir, synthetic_published, monkeypatch):
+    """`fixed:` is set in every training and hold-out run, written into the overlay, and
+    --check refuses an overlay whose fixed value differs from the config's."""
+    from npmdm_cli.calibration.config import load_calibration
+    from npmdm_cli.config.loader import ConfigError
+
+    text = (workdir / "tiny.yaml").read_text().replace("max_evaluations: 25", "max_evaluations: 2")
+    (workdir / "tiny.yaml").write_text(text + "fixed:\n  plant.k_atg: 250.0\n")
+    cfg, _ = load_calibration(workdir / "tiny.yaml")
+    ev = objective.Evaluator(
+        cfg, workdir / "tiny.yaml", workdir / "s", published=synthetic_published
+    )
+    plans = ev.train + ev.holdout_plans()
+    assert len(plans) > len(ev.train)
+    for p in plans:
+        runs = objective.runs_for(p, ev.values_for(p, {"sensor.noise_std_m": 1e-9}))
+        assert {r.scenario.plant.k_atg for r in runs} == {250.0}, p.name
+    doc = session.calibrate(
+        workdir / "tiny.yaml", results_root=workdir / "results", holdout=False,
+        published=synthetic_published, echo=lambda s: None,
+    )  # fmt: skip
+    assert doc["fixed"] == {"plant.k_atg": 250.0}
+    ov = workdir / "machine" / "tiny.yaml"
+    assert session.read_overlay(ov).set["plant.k_atg"] == 250.0
+    monkeypatch.setattr(objective, "published_cells", lambda: synthetic_published)
+    assert session.check(workdir / "tiny.yaml", results_root=workdir / "r", echo=print) == 0
+    ov.write_text(ov.read_text().replace("plant.k_atg: 250.0", "plant.k_atg: 300.0"))
+    with pytest.raises(ConfigError, match="a fixed value differs"):
+        session.check(workdir / "tiny.yaml", results_root=workdir / "r", echo=print)
