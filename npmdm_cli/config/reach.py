@@ -22,7 +22,13 @@ def _extremes(ref: Any) -> tuple[str, list[float]]:
         return "value_m", [ref.value_m]
     if ref.kind == "multi_step":
         return "waypoints_m", [ref.initial_m, *ref.waypoints_m]
-    return "height_m", [0.0, ref.height_m]
+    if ref.kind == "double_step":
+        return "height_m", [0.0, ref.height_m]
+    if ref.kind == "velocity_segments":  # moves between the stroke's ends, from initial_m
+        start = [] if ref.initial_m is None else [ref.initial_m]
+        return "stroke_m", [*ref.stroke_m, *start]
+    # a new reference kind needs its rule here (not a user error: no ValueError)
+    raise NotImplementedError(f"config.reach: no rule for reference kind {ref.kind!r}")
 
 
 def reference_problem(cfg: Any) -> str | None:

@@ -171,3 +171,21 @@ def test_one_source_hash():
     assert "report" not in matrix.NUMERICAL_SOURCES
     assert fingerprint.source_hash("engine") != fingerprint.source_hash("models")
     assert fingerprint.source_hash("no_such_folder") == fingerprint.source_hash("no_such_too")
+
+
+VELOCITY_SEGMENTS = """\
+name: t
+duration_s: 40.0
+controllers: [pi_sfc]
+plant: {parameters: table10, sign: exact}
+reference: {kind: velocity_segments, stroke_m: [3.75e-3, 5.25e-3]}
+"""
+
+
+def test_velocity_segments_are_checked_against_the_bound_and_the_reach(tmp_path):
+    """The identification reference's stroke ends are its rest positions (config.reach)."""
+    assert expand_text(tmp_path, VELOCITY_SEGMENTS)  # the shipped stroke is reachable
+    (line,) = problems(tmp_path, VELOCITY_SEGMENTS, ["reference.stroke_m=[0.2,0.3]"])
+    assert "reference.stroke_m: reaches 0.3 m, beyond plant.position_bound_m" in line
+    (line,) = problems(tmp_path, VELOCITY_SEGMENTS, ["reference.stroke_m=[1.0e-3,2.5e-2]"])
+    assert "reference.stroke_m: needs" in line and "beyond its reach" in line
