@@ -45,6 +45,7 @@ from numba import njit, prange
 
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control.presets import PRESETS
+from npmdm_cli.engine.inputs import run_record
 from npmdm_cli.study.simulation import KernelInputs, batch_args, prepare, run
 
 WORKLOAD = (
@@ -213,9 +214,8 @@ def _truncate(inputs: KernelInputs, n: int) -> KernelInputs:
 
     k = inputs.kernel
     signals = type(k.signals)(*(np.ascontiguousarray(a[:n]) for a in k.signals))
-    run = np.array(k.run)  # a 0-d copy of the record
-    run["n_steps"] = signals.r.shape[0]
-    return replace(inputs, kernel=k._replace(run=run[()], signals=signals))
+    run = run_record(k.run, n_steps=signals.r.shape[0])  # a copy
+    return replace(inputs, kernel=k._replace(run=run, signals=signals))
 
 
 def _baselines(

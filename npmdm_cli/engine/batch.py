@@ -7,6 +7,7 @@ from numba import njit, prange
 
 from npmdm_cli.engine.codes import N_TRACE
 from npmdm_cli.engine.inputs import (
+    RUN_DTYPE,
     Filter,
     Filters,
     Inputs,
@@ -16,6 +17,7 @@ from npmdm_cli.engine.inputs import (
     Plant,
     ReferenceModel,
     Signals,
+    run_record,
 )
 from npmdm_cli.engine.loop import simulate
 
@@ -74,8 +76,12 @@ def stack(inputs: list[Inputs]) -> tuple[Inputs, np.ndarray, np.ndarray]:
     count; ``e_out`` (runs x samples) starts as NaN. All runs must share the filter shapes
     (the DOB kind).
     """
-    n_max = max(int(i.run["n_steps"]) for i in inputs)
-    nf_max = max(int(i.run["n_features"]) for i in inputs)
+    runs = [
+        run_record(i.run, n_steps=i.signals.r.shape[0], n_features=i.law.features.shape[0])
+        for i in inputs
+    ]  # the lengths from the arrays themselves
+    n_max = max(int(r["n_steps"]) for r in runs)
+    nf_max = max(int(r["n_features"]) for r in runs)
 
     def rows(get, dtype=np.float64) -> np.ndarray:
         return np.ascontiguousarray(np.stack([np.asarray(get(i), dtype) for i in inputs]))
@@ -98,7 +104,7 @@ def stack(inputs: list[Inputs]) -> tuple[Inputs, np.ndarray, np.ndarray]:
         )
 
     batch = Inputs(
-        run=np.array([i.run for i in inputs]),
+        run=np.array(runs, dtype=RUN_DTYPE),
         plant=named(Plant, lambda i: i.plant),
         signals=named(Signals, lambda i: i.signals, n_max),
         filters=Filters(

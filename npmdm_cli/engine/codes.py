@@ -8,7 +8,7 @@ The codes of features, laws and DOB kinds live with what they name
 from __future__ import annotations
 
 #: Run status codes returned by the kernel.
-STATUS_OK, STATUS_NONFINITE, STATUS_BOUND, STATUS_BAD_CODE = range(4)
+STATUS_OK, STATUS_NONFINITE, STATUS_BOUND, STATUS_BAD_CODE, STATUS_BAD_SHAPE = range(5)
 
 #: ``runs.csv`` reason of each status.
 STATUS_REASONS: dict[int, str] = {
@@ -16,6 +16,7 @@ STATUS_REASONS: dict[int, str] = {
     STATUS_NONFINITE: "diverged: non-finite state",
     STATUS_BOUND: "diverged: |x1| beyond plant.position_bound_m",
     STATUS_BAD_CODE: "kernel inputs: unknown law, feature, DOB or sign code (no kernel branch)",
+    STATUS_BAD_SHAPE: "kernel inputs: a signal or output array shorter than the reference",
 }
 
 #: Columns of the kernel's trace array, in order.

@@ -122,9 +122,15 @@ class Outputs(NamedTuple):
     phi_trace: np.ndarray  # (n_rec, nf)
 
 
-def run_record(**fields: float | int | bool) -> np.void:
-    """A zeroed :data:`RUN_DTYPE` record with ``fields`` set (unknown names are errors)."""
+def run_record(base: np.void | None = None, **fields: float | int | bool) -> np.void:
+    """A new :data:`RUN_DTYPE` record: a copy of ``base`` (or zeros) with ``fields`` set.
+
+    Always a copy: ``np.array(record)`` would share the record's memory. Unknown field
+    names are errors.
+    """
     rec = np.zeros((), dtype=RUN_DTYPE)
+    if base is not None:
+        rec[()] = base
     for name, value in fields.items():
         rec[name] = value
     return rec[()]

@@ -30,7 +30,9 @@ from numba import njit
 
 from npmdm_cli.control.kernel import compile_kernel_functions
 
-compile_kernel_functions(njit(cache=True))
+compile_kernel_functions(
+    njit(cache=True, inline="always")
+)  # as the old _feature: no call per sample
 
 from npmdm_cli.control import dob as D  # noqa: E402  (after the kernel functions compile)
 from npmdm_cli.control import features as F  # noqa: E402
@@ -46,6 +48,7 @@ from npmdm_cli.control.laws import (  # noqa: E402
 from npmdm_cli.engine.codes import (  # noqa: E402
     N_TRACE,
     STATUS_BAD_CODE,
+    STATUS_BAD_SHAPE,
     STATUS_BOUND,
     STATUS_NONFINITE,
     STATUS_OK,
@@ -110,6 +113,11 @@ def simulate(inp, out, trace_every):
     n = r.shape[0]
     nf = features.shape[0]
     w = w0.copy()
+    # the loop indexes without bounds checks: every per-sample array must be long enough
+    if min(rd.shape[0], rdd.shape[0], noise.shape[0], e_out.shape[0]) < n:
+        return STATUS_BAD_SHAPE, 0, w
+    if min(gain.shape[0], omega.shape[0], w_trace.shape[1], phi_trace.shape[1]) < nf:
+        return STATUS_BAD_SHAPE, 0, w
     # DOB kind (Eq. 32-34; SNR: the controller gets y_hat); unknown codes end the run here
     dob = run.dob
     if dob == D.DOB_NONE:

@@ -81,11 +81,11 @@ class KernelInputs:
 
     @property
     def n_steps(self) -> int:
-        return int(self.kernel.run["n_steps"])
+        return int(self.kernel.signals.r.shape[0])
 
     @property
     def n_features(self) -> int:
-        return int(self.kernel.run["n_features"])
+        return int(self.kernel.law.features.shape[0])
 
     @property
     def substeps(self) -> int:

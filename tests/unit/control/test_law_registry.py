@@ -20,7 +20,7 @@ from npmdm_cli.control import dob as D
 from npmdm_cli.control.features import FEATURES
 from npmdm_cli.control.laws import LAW_PARAM_FIELDS, LAWS, MODULES
 from npmdm_cli.engine import codes as K
-from npmdm_cli.engine.inputs import RUN_DTYPE
+from npmdm_cli.engine.inputs import RUN_DTYPE, run_record
 from npmdm_cli.study import simulation as S
 
 
@@ -117,10 +117,7 @@ def test_every_dob_kind_has_a_kernel_branch(kind):
 
 
 def _with_run_field(inputs: S.KernelInputs, **fields) -> S.KernelInputs:
-    run = np.array(inputs.kernel.run)
-    for k, v in fields.items():
-        run[k] = v
-    inputs.kernel = inputs.kernel._replace(run=run[()])
+    inputs.kernel = inputs.kernel._replace(run=run_record(inputs.kernel.run, **fields))
     return inputs
 
 
@@ -177,3 +174,20 @@ def test_config_does_not_load_the_kernel():
         "assert not bad, bad"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_short_arrays_end_in_bad_shape():
+    """The loop has no bounds checks: a noise array shorter than r is refused up front."""
+    cfg = _cfg("new_mrac")
+    inputs = S.prepare(cfg, cfg.controllers[0], 0)
+    sig = inputs.kernel.signals
+    inputs.kernel = inputs.kernel._replace(signals=sig._replace(noise=sig.noise[:10].copy()))
+    out = S.run(inputs)
+    assert out.status == K.STATUS_BAD_SHAPE and out.samples_done == 0
+
+
+def test_run_record_copies_its_base():
+    cfg = _cfg("new_mrac")
+    rec = S.prepare(cfg, cfg.controllers[0], 0).kernel.run
+    new = run_record(rec, n_steps=3)
+    assert new["n_steps"] == 3 and rec["n_steps"] != 3
