@@ -27,6 +27,7 @@ import numpy as np
 
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control.presets import PRESETS
+from npmdm_cli.engine.inputs import run_record
 from npmdm_cli.study.simulation import KernelInputs, prepare, run
 
 WORKLOAD = (
@@ -54,9 +55,9 @@ def truncate(inputs: KernelInputs, n: int) -> KernelInputs:
     """The first ``n`` samples of a prepared run (same design, filters and noise)."""
     k = inputs.kernel
     signals = type(k.signals)(*(np.ascontiguousarray(a[:n]) for a in k.signals))
-    record = np.array(k.run)  # a 0-d copy of the per-run record
-    record["n_steps"] = signals.r.shape[0]
-    return replace(inputs, kernel=k._replace(run=record[()], signals=signals))
+    # a copy: np.array(record) would share the source run's memory
+    record = run_record(k.run, n_steps=signals.r.shape[0])
+    return replace(inputs, kernel=k._replace(run=record, signals=signals))
 
 
 def best_of(fn: Callable[[], Any], repeat: int) -> float:
