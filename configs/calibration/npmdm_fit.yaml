@@ -1,5 +1,5 @@
 # Issue 9: the machine protocol with the model extensions of the research notes
-# (/work/scratch/physics/FINDINGS.md §3, §7): a velocity feed-forward mismatch dv (NOT
+# (docs/research/machine/FINDINGS.md §3, §7): a velocity feed-forward mismatch dv (NOT
 # physics: an implementation-mismatch hypothesis, added to K~_f[1] of Eq. 31, not to B_mf),
 # fitted separately for the PI-SFC and the old MRAC so that one can see whether both
 # implementations agree; LuGre pre-sliding friction (Canudas de Wit et al., IEEE TAC 1995)

@@ -5,7 +5,7 @@ on the actuated body in the +x direction (like ``plant.external_force_N``): a ca
 flexure of stiffness ``k_c`` is ``a_1 = -k_c``; a weight-compensation spring that is not
 linear over the stroke gives ``a_2, a_3``. Evaluated by Horner's rule.
 
-Why it could or could not produce the machine's signatures (``/work/scratch/physics/
+Why it could or could not produce the machine's signatures (``docs/research/machine/
 FINDINGS.md`` §4 row 3, script ``a2_variants.py``): a linear term k_x x has the right shape
 (signature b, ``e ~ omega^2`` under the DOB) but k_x = 3000 N/m gives c = 3.3-4.0e-7 s^2,
 400x short of the machine's 1.4e-4; matching c would need k_x ~ 1e6 N/m (the model already

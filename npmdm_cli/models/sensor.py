@@ -21,7 +21,7 @@ departures of a laser interferometer are modelled:
   interferometers", Applied Optics 20(19):3382-3384, 1981; N. Bobroff, "Recent advances in
   displacement measuring interferometry", Meas. Sci. Technol. 4:907-926, 1993.
 
-Why they could or could not produce the machine's signatures (``/work/scratch/physics/
+Why they could or could not produce the machine's signatures (``docs/research/machine/
 FINDINGS.md`` §4 row 5, script ``t0.py``): the loop tracks the measured ``y`` and the
 metric (``metrics.position: measured``) uses the same ``y``, so a sensor error does not show
 in ``r - y`` except as the noise floor: no to (a)-(d). The noise level sets the floor
