@@ -75,7 +75,7 @@ def _set_args(sets: list[str]) -> list[str]:
 def test_shipped_config_validates(path: Path) -> None:
     result = cli("validate", path)
     assert_ok(result)
-    assert re.fullmatch(rf"{re.escape(str(path))}: ok \(\d+ runs\)", result.stdout.strip())
+    assert re.fullmatch(rf"{re.escape(str(path))}: ok \(\d+ runs?\)", result.stdout.strip())
 
 
 @pytest.mark.parametrize("path", CONFIG_FILES, ids=lambda p: p.name)

@@ -112,14 +112,17 @@ def test_no_holdout_cell_reaches_the_objective(workdir, synthetic_published, mon
 
 
 def test_diverging_runs_are_a_penalty_not_a_crash(workdir, synthetic_published):
-    """Every run fails (|x1| over a 1e-12 m bound): each cell counts |log10| = 3."""
+    """Every run fails: 0.1 mm of sensor noise drives |x1| past a position bound just above
+    the 100 nm reference (validate accepts the config; the run diverges). Each cell counts
+    |log10| = 3."""
     (workdir / "tiny.yaml").write_text(
         (workdir / "tiny.yaml")
         .read_text()
         .replace(
             "sensor.noise_std_m: {bounds: [1.0e-10, 3.0e-9], scale: log, initial: 1.5e-9}",
-            "plant.position_bound_m: {bounds: [1.0e-13, 1.0e-12], scale: log}",
+            "plant.position_bound_m: {bounds: [1.1e-7, 1.2e-7], scale: log}",
         )
+        + "fixed:\n  sensor.noise_std_m: 1.0e-4\n"
     )
     doc = session.calibrate(
         workdir / "tiny.yaml", results_root=workdir / "results", holdout=False,
