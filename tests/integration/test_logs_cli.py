@@ -31,6 +31,9 @@ SHORT_IDENT = {
     "reference": {"kind": "velocity_segments", "v_min_m_s": 2e-4, "v_max_m_s": 2e-3,
                   "n_levels": 4, "dwell_s": 0.5, "rest_s": 0.1, "start_s": 0.3},
     "traces": {"save": True},
+    # the whole run, as `npmdm metrics` measures a whole log by default (the config default
+    # would leave out the first min(1 s, duration / 2))
+    "metrics": {"window_s": [0.0, None]},
 }  # fmt: skip
 
 
