@@ -856,6 +856,9 @@ def test_diverging_run_is_a_failed_run(tmp_path: Path, jobs: int) -> None:
 def test_tiny_position_bound_diverges_in_workers(tmp_path: Path) -> None:
     bound = "plant.position_bound_m"
     cfg = tiny_config(controllers=["pi_sfc"], sweep={"product": {bound: [0.1, 1e-12, 0.05]}})
+    # a reference inside every bound (validate refuses one beyond it); the 1 nm noise then
+    # drives |x1| past 1e-12 m at run time
+    cfg["reference"]["amplitude_m"] = 1e-13
     cfg_path = write_config(tmp_path / "c.yaml", cfg)
     out = tmp_path / "out"
     result = cli("run", cfg_path, "--out", out, "--jobs", "2")
