@@ -233,8 +233,8 @@ def reproduce(
     show_rows : bool, optional
         Print every published-vs-simulated row (default: with ``only``).
     model : str, optional
-        Also run the catalogue on that calibrated overlay (``configs/machine/NAME.yaml`` in
-        the working directory, or a path), beside the nominal
+        Also run the catalogue on that calibrated overlay (``machine/NAME.yaml`` in the
+        configs folder given, default ./configs, or a path), beside the nominal
         (:mod:`npmdm_cli.calibration.models`).
 
     Raises
@@ -250,11 +250,13 @@ def reproduce(
     from npmdm_cli.study.experiment import build_runs, run_experiment
     from npmdm_cli.thesis.claims import write_claims
 
+    # overlays (--model) live in the configs folder given, else in ./configs
+    overlay_root = Path("configs") if configs_dir is None else Path(configs_dir)
     configs_dir = catalogue_dir() if configs_dir is None else Path(configs_dir)
     if model is not None:
         from npmdm_cli.calibration.output import resolve_overlay
 
-        resolve_overlay(model)  # an unknown model fails before any run
+        resolve_overlay(model, overlay_root)  # an unknown model fails before any run
     expected_dir = expected_dir or configs_dir / "expected"
     paths = select(configs_dir, only)
     results_root.mkdir(parents=True, exist_ok=True)
@@ -290,7 +292,7 @@ def reproduce(
     if model is not None:
         from npmdm_cli.calibration.models import reproduce_model
 
-        failed += reproduce_model(model, paths, Path("configs"), results_root, jobs=jobs, echo=echo)
+        failed += reproduce_model(model, paths, overlay_root, results_root, jobs=jobs, echo=echo)
     if update_expected:
         expected_dir.mkdir(parents=True, exist_ok=True)
         reproduced.to_csv(expected_dir / "reproduction.csv", index=False, float_format="%.8g")
