@@ -86,7 +86,11 @@ def test_q0_r0_act_only_relative_to_the_input_direction(design):
     a, b = design.A_tilde, design.B_tilde
     _, l_scaled = O.riccati_gain(a, b, O.C_OUT, 0.5, alpha * q0, alpha * r0)
     _, l_b = O.riccati_gain(a, b / np.sqrt(alpha), O.C_OUT, 0.5, q0, r0)
-    np.testing.assert_allclose(l_scaled, l_b, rtol=1e-4)  # ARE conditioning: 6e-6 measured
+    # The ARE solution is accurate relative to the gain's norm, not element by element: its
+    # small off-diagonal entries (~1e-5 of the norm) moved by 1e-4 relative with scipy 1.17
+    # (6e-6 with the scipy of 2026-12-16), the whole gain by 1e-7 of its norm.
+    err = np.linalg.norm(l_scaled - l_b) / np.linalg.norm(l_b)
+    assert err < 1e-6, err
 
 
 def test_the_x_i_weight_gives_the_observer_integral_its_own_pole(design):
