@@ -24,13 +24,13 @@ def _numba_cache_dir() -> None:
     """
     if "NUMBA_CACHE_DIR" in _os.environ:
         return
-    from pathlib import Path
-
-    from npmdm_cli.fingerprint import source_hash
+    from npmdm_cli.fingerprint import cache_root, source_hash
 
     # every file that holds or inlines jitted code: the models, the control laws, the engine
     digest = source_hash("models", "control", "engine", length=12)
-    base = Path(_os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "npmdm"
+    base = cache_root()
+    if base is None:
+        return
     target = base / f"numba-{digest}"
     try:
         target.mkdir(parents=True, exist_ok=True)

@@ -9,9 +9,10 @@ Both call :func:`source_hash`. Standard library only: it runs at import time.
 from __future__ import annotations
 
 import hashlib
+import os
 from pathlib import Path
 
-__all__ = ["PACKAGE_ROOT", "source_hash"]
+__all__ = ["PACKAGE_ROOT", "cache_root", "source_hash"]
 
 PACKAGE_ROOT = Path(__file__).resolve().parent
 
@@ -50,3 +51,17 @@ def source_hash(*parts: str, suffixes: tuple[str, ...] = (".py",), length: int =
         digest.update(path.relative_to(PACKAGE_ROOT).as_posix().encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()[:length]
+
+
+def cache_root() -> Path | None:
+    """The package's folder in the user's cache: ``$XDG_CACHE_HOME/npmdm`` or ``~/.cache/npmdm``.
+
+    Holds numba's compiled code and the records of designs known to succeed
+    (:mod:`npmdm_cli.study.design_check`). None if there is no home directory to put it in.
+    Not created here.
+    """
+    base = os.environ.get("XDG_CACHE_HOME")
+    try:
+        return Path(base or Path.home() / ".cache") / "npmdm"
+    except RuntimeError:  # Path.home() without HOME or a passwd entry
+        return None

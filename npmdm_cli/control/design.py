@@ -14,7 +14,6 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import linalg
 
 from npmdm_cli.models.parameters import PlantParameters
 from npmdm_cli.models.plant_setup import state_space
@@ -123,6 +122,8 @@ def lqr_gain(
     ``P_lqr`` from :func:`scipy.linalg.solve_continuous_are`. Raises :class:`DesignError`
     if the Riccati equation has no stabilising solution or ``A_m`` is not Hurwitz.
     """
+    from scipy import linalg  # on use: ~0.25 s, and a known-good design skips it (study.design_check)
+
     b2 = bt[:, None]
     try:
         p_lqr = linalg.solve_continuous_are(at, b2, q, np.array([[r_lqr]]))
@@ -202,6 +203,8 @@ def design_controller(
     b_m = bt * k_p + rt
     b_mf = np.outer(bt, k_f_tilde)
     lq = np.eye(3) if lyapunov_q is None else np.asarray(lyapunov_q, dtype=float)
+    from scipy import linalg  # imported by lqr_gain above: a dict look-up here
+
     p_lyap = linalg.solve_continuous_lyapunov(a_m.T, -lq)
     p_lyap = 0.5 * (p_lyap + p_lyap.T)
     return Design(

@@ -16,8 +16,19 @@ from npmdm_cli.control.design import Design, DesignError, cached_design
 if TYPE_CHECKING:
     from npmdm_cli.config.schema import ControllerConfig, ExperimentConfig
     from npmdm_cli.control.observer import ObserverDesign
+    from npmdm_cli.models.parameters import PlantParameters
 
-__all__ = ["make_design", "observer_design"]
+__all__ = ["design_inputs", "make_design", "observer_design"]
+
+
+def design_inputs(
+    cfg: ExperimentConfig,
+) -> tuple[PlantParameters, np.ndarray, float, np.ndarray]:
+    """The arguments of :func:`~npmdm_cli.control.design.design_controller` for ``cfg``:
+    the resolved design model, ``Q_lqr`` (Eq. 18), ``R_lqr`` (Eq. 19) and the Lyapunov ``Q``
+    of Eq. (44)."""
+    d = cfg.design
+    return d.resolved(), np.array(d.q_lqr), d.r_lqr, np.diag(np.array(d.lyapunov_q))
 
 
 def make_design(cfg: ExperimentConfig) -> Design:
@@ -25,8 +36,7 @@ def make_design(cfg: ExperimentConfig) -> Design:
 
     Memoized on its numeric inputs (:func:`npmdm_cli.control.design.cached_design`).
     """
-    d = cfg.design
-    return cached_design(d.resolved(), np.array(d.q_lqr), d.r_lqr, np.diag(np.array(d.lyapunov_q)))
+    return cached_design(*design_inputs(cfg))
 
 
 def observer_design(

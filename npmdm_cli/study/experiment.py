@@ -52,6 +52,7 @@ def _valid_keys() -> dict:
 def build_runs(path: Path, sets: list[str] | None) -> tuple[dict, ExperimentConfig, list[Run], str]:
     """Load, validate and expand a config; check every distinct design is possible."""
     from npmdm_cli.control.design import DesignError
+    from npmdm_cli.study.design_check import check_design
     from npmdm_cli.study.designs import make_design, observer_design
 
     raw, lines, name = load_config(path, sets)
@@ -71,8 +72,10 @@ def build_runs(path: Path, sets: list[str] | None) -> tuple[dict, ExperimentConf
             continue
         seen.update((h, ho))
         try:
-            design = make_design(r.scenario)
-            observer_design(r.scenario, r.ctrl, design)
+            if obs is None:  # skips the solve for a design known to succeed
+                check_design(r.scenario)
+            else:
+                observer_design(r.scenario, r.ctrl, make_design(r.scenario))
         except DesignError as exc:
             raise ConfigError([f"{path}: design: {exc}"]) from None
     return raw, base, runs, name
