@@ -122,7 +122,8 @@ def lqr_gain(
     ``P_lqr`` from :func:`scipy.linalg.solve_continuous_are`. Raises :class:`DesignError`
     if the Riccati equation has no stabilising solution or ``A_m`` is not Hurwitz.
     """
-    from scipy import linalg  # on use: ~0.25 s, and a known-good design skips it (study.design_check)
+    # on use (~0.25 s): validate skips it for a design known to succeed (study.design_check)
+    from scipy import linalg
 
     b2 = bt[:, None]
     try:
