@@ -1,8 +1,10 @@
 """The configuration and ``npmdm validate`` stay free of numba and scipy.signal (issue 10).
 
 Start-up is the cost of the CLI's imports: numba (~1 s) and scipy.signal (~2 s) belong to
-the engine and the report, never to loading or validating a config. Each check runs in a
-fresh interpreter, since this test session has long imported both.
+the engine and the report, never to loading or validating a config. scipy.linalg (~0.25 s,
+half of a validate) is imported only to solve a design that is not yet known to succeed
+(:mod:`npmdm_cli.study.design_check`): a second validate of the same config does without it.
+Each check runs in a fresh interpreter, since this test session has long imported all of them.
 """
 
 from __future__ import annotations
@@ -17,6 +19,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[3]
 HEAVY = ("numba", "scipy.signal", "scipy.stats", "pandas", "matplotlib")
+#: Imported by the first validate of a design, never by a config import or a later validate.
+SOLVER = ("scipy.linalg",)
 
 VALIDATE = """
 from pathlib import Path
@@ -25,12 +29,19 @@ validate_cmd([Path({config!r})], None)
 """
 
 
-def _modules_after(code: str) -> dict[str, bool]:
-    """Which of :data:`HEAVY` are in ``sys.modules`` after ``code`` ran in a new interpreter."""
+def _modules_after(
+    code: str, modules: tuple[str, ...] = HEAVY, cache: Path | None = None
+) -> dict[str, bool]:
+    """Which of ``modules`` are in ``sys.modules`` after ``code`` ran in a new interpreter.
+
+    ``cache`` is the user cache folder (``XDG_CACHE_HOME``) of that interpreter, if given.
+    """
     probe = (
-        f"{code}\nimport json, sys\nprint(json.dumps({{m: m in sys.modules for m in {HEAVY!r}}}))"
+        f"{code}\nimport json, sys\nprint(json.dumps({{m: m in sys.modules for m in {modules!r}}}))"
     )
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    if cache is not None:
+        env["XDG_CACHE_HOME"] = str(cache)
     out = subprocess.run(
         [sys.executable, "-c", probe], capture_output=True, text=True, cwd=ROOT, env=env
     )
@@ -46,10 +57,11 @@ def _modules_after(code: str) -> dict[str, bool]:
         "import npmdm_cli.config.loader",
         "import npmdm_cli.cli",
         "import npmdm_cli.models.friction, npmdm_cli.models.plant_setup",
+        "import npmdm_cli.control.design, npmdm_cli.study.design_check",
     ],
 )
 def test_config_imports_no_heavy_module(code: str) -> None:
-    loaded = _modules_after(code)
+    loaded = _modules_after(code, HEAVY + SOLVER)
     assert not any(loaded.values()), f"{code} imports {[m for m, v in loaded.items() if v]}"
 
 
@@ -58,6 +70,18 @@ def test_validate_code_path_no_heavy_module(config: str) -> None:
     """``npmdm validate`` (schema, run matrix, every distinct design) loads no heavy module."""
     loaded = _modules_after(VALIDATE.format(config=str(ROOT / config)))
     assert not any(loaded.values()), f"validate {config} imports {loaded}"
+
+
+@pytest.mark.parametrize("config", ["configs/sine_sweep.yaml", "configs/table02_sine_sim.yaml"])
+def test_validate_again_does_not_import_scipy_linalg(config: str, tmp_path: Path) -> None:
+    """The first validate solves each distinct design (scipy.linalg) and records that it
+    succeeds; a second validate in a new interpreter needs neither the solve nor scipy.linalg."""
+    code = VALIDATE.format(config=str(ROOT / config))
+    first = _modules_after(code, HEAVY + SOLVER, cache=tmp_path)
+    assert first["scipy.linalg"], "the first validate solves the design"
+    assert any((tmp_path / "npmdm" / "designs").iterdir())
+    again = _modules_after(code, HEAVY + SOLVER, cache=tmp_path)
+    assert not any(again.values()), f"a second validate {config} imports {again}"
 
 
 def test_probe_sees_a_heavy_import() -> None:
