@@ -3,11 +3,20 @@
 Run from the repository root::
 
     python benchmarks/startup.py [--repeat 5] [--out benchmarks/startup.json] [--startup-only]
+                                 [--baseline OTHER_CHECKOUT]
 
-Measures (wall seconds, best of ``--repeat``, in fresh interpreters for the start-up):
+Measures (wall and CPU seconds, best of ``--repeat``, in fresh interpreters for the start-up;
+each child runs this checkout's code, ``PYTHONPATH`` set to it):
 
 * ``python -c pass``, ``npmdm --help``, ``npmdm --version`` and
-  ``npmdm validate configs/sine_sweep.yaml``, and their margin over ``python -c pass``;
+  ``npmdm validate configs/sine_sweep.yaml``, and their margin over ``python -c pass``.
+  validate is measured twice (Section 1.4.4, :mod:`npmdm_cli.study.design_check`): *warm*,
+  the design already recorded as succeeding in the user cache folder (``XDG_CACHE_HOME``,
+  a temporary one), so no solve and no scipy.linalg, and *cold*, an empty cache folder for
+  every repeat, so the design is solved each time;
+* with ``--baseline``, the same commands for another checkout (``PYTHONPATH`` on it),
+  alternating with this one command by command, and this checkout's margin over the
+  baseline's;
 * for every run of ``configs/sine_sweep.yaml`` (numba cache warm, one warm-up run first):
   design (Section 1.4.4), preparation of the kernel inputs (reference, noise, filters),
   the kernel, the metrics (Eq. 35-36 and the spectrum), and writing the run's record;
@@ -34,39 +43,80 @@ ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "configs" / "sine_sweep.yaml"
 
 
-def _best(cmd: list[str], repeat: int) -> tuple[float, float]:
-    """Best wall and best CPU (user + system) seconds of ``cmd`` over ``repeat`` runs."""
-    best, best_cpu = float("inf"), float("inf")
-    for _ in range(repeat):
-        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-        t0 = time.perf_counter()
-        subprocess.run(cmd, check=True, capture_output=True, cwd=ROOT)
-        best = min(best, time.perf_counter() - t0)
-        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-        cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
-        best_cpu = min(best_cpu, cpu)
-    return best, best_cpu
+def _run_cpu(cmd: list[str], env: dict[str, str]) -> tuple[float, float]:
+    """Wall and CPU (user + system, from ``getrusage`` of the child) seconds of ``cmd``."""
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, capture_output=True, cwd=ROOT, env=env)
+    wall = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
 
 
-def startup(repeat: int) -> dict[str, float]:
+def _env(checkout: Path, cache: Path | None) -> dict[str, str]:
+    env = {**os.environ, "PYTHONPATH": str(checkout)}
+    if cache is not None:
+        env["XDG_CACHE_HOME"] = str(cache)
+    return env
+
+
+def startup(repeat: int, baseline: Path | None = None) -> dict[str, float]:
     """Wall and CPU time of each command in a fresh interpreter (best of ``repeat``).
 
-    On a loaded machine the CPU time (user + system) is the steadier figure.
+    On a loaded machine the CPU time (user + system) is the steadier figure. With
+    ``baseline``, each command also runs for that checkout, alternating with this one.
     """
     npmdm = [sys.executable, "-m", "npmdm_cli.cli"]
+    validate = [*npmdm, "validate", str(CONFIG)]
     cmds = {
         "python -c pass": [sys.executable, "-c", "pass"],
         "npmdm --help": [*npmdm, "--help"],
         "npmdm --version": [*npmdm, "--version"],
-        "npmdm validate configs/sine_sweep.yaml": [*npmdm, "validate", str(CONFIG)],
+        "npmdm validate configs/sine_sweep.yaml": validate,  # warm: the design recorded
+        "npmdm validate configs/sine_sweep.yaml (cold: design solved)": validate,
     }
+    trees = {"": ROOT} if baseline is None else {"": ROOT, "baseline ": baseline.resolve()}
+    tmp = Path(tempfile.mkdtemp(prefix="npmdm-startup-"))
     out: dict[str, float] = {}
-    for name, cmd in cmds.items():
-        out[f"{name} wall"], out[f"{name} cpu"] = _best(cmd, repeat)
+    try:
+        for label, tree in trees.items():  # the warm cache: one validate records the design
+            subprocess.run(
+                validate,
+                check=True,
+                capture_output=True,
+                cwd=ROOT,
+                env=_env(tree, tmp / f"warm{len(label)}"),
+            )
+        best: dict[str, list[float]] = {}
+        for i in range(repeat):
+            for name, cmd in cmds.items():
+                for label, tree in trees.items():  # alternating: the same load for both
+                    if name.startswith("python"):
+                        cache = None
+                    elif "cold" in name:
+                        cache = tmp / f"cold{len(label)}-{i}"  # empty: the design is solved
+                    else:
+                        cache = tmp / f"warm{len(label)}"
+                    wall, cpu = _run_cpu(cmd, _env(tree, cache))
+                    b = best.setdefault(label + name, [float("inf"), float("inf")])
+                    b[0], b[1] = min(b[0], wall), min(b[1], cpu)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    for key, (wall, cpu) in best.items():
+        out[f"{key} wall"], out[f"{key} cpu"] = wall, cpu
     for kind in ("wall", "cpu"):
-        base = out[f"python -c pass {kind}"]
-        for name in list(cmds)[1:]:
-            out[f"{name} {kind} over python -c pass"] = out[f"{name} {kind}"] - base
+        for label in trees:
+            base = out[f"{label}python -c pass {kind}"]
+            for name in list(cmds)[1:]:
+                out[f"{label}{name} {kind} over python -c pass"] = (
+                    out[f"{label}{name} {kind}"] - base
+                )
+        if baseline is not None:
+            for name in list(cmds)[1:]:
+                out[f"{name} {kind} over python -c pass, this / baseline"] = (
+                    out[f"{name} {kind} over python -c pass"]
+                    / out[f"baseline {name} {kind} over python -c pass"]
+                )
     return out
 
 
@@ -117,12 +167,16 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "startup.json")
     ap.add_argument("--startup-only", action="store_true", help="skip the per-run stages")
+    ap.add_argument(
+        "--baseline", type=Path, help="another checkout to time alternately (start-up only)"
+    )
     args = ap.parse_args()
     load = os.getloadavg()
     report = {
         "load_average_before": [round(x, 2) for x in load],
         "cpus": os.cpu_count(),
-        "startup_s": startup(args.repeat),
+        "baseline": None if args.baseline is None else str(args.baseline),
+        "startup_s": startup(args.repeat, args.baseline),
         "sine_sweep_stages_s": None if args.startup_only else stages(max(1, args.repeat // 2)),
         "load_average_after": [round(x, 2) for x in os.getloadavg()],
     }
