@@ -43,11 +43,14 @@ ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "configs" / "sine_sweep.yaml"
 
 
-def _run_cpu(cmd: list[str], env: dict[str, str]) -> tuple[float, float]:
-    """Wall and CPU (user + system, from ``getrusage`` of the child) seconds of ``cmd``."""
+def _run_cpu(cmd: list[str], tree: Path, env: dict[str, str]) -> tuple[float, float]:
+    """Wall and CPU (user + system, from ``getrusage`` of the child) seconds of ``cmd``.
+
+    Run in ``tree``: ``python -m`` puts the working directory before ``PYTHONPATH``.
+    """
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    subprocess.run(cmd, check=True, capture_output=True, cwd=ROOT, env=env)
+    subprocess.run(cmd, check=True, capture_output=True, cwd=tree, env=env)
     wall = time.perf_counter() - t0
     r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     return wall, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
@@ -80,11 +83,21 @@ def startup(repeat: int, baseline: Path | None = None) -> dict[str, float]:
     out: dict[str, float] = {}
     try:
         for label, tree in trees.items():  # the warm cache: one validate records the design
+            where = subprocess.run(
+                [sys.executable, "-c", "import npmdm_cli; print(npmdm_cli.__file__)"],
+                check=True,
+                capture_output=True,
+                text=True,
+                cwd=tree,
+                env=_env(tree, None),
+            ).stdout.strip()
+            if not Path(where).is_relative_to(tree):  # e.g. an editable install elsewhere
+                raise SystemExit(f"{label or 'this '}checkout {tree} runs {where}")
             subprocess.run(
                 validate,
                 check=True,
                 capture_output=True,
-                cwd=ROOT,
+                cwd=tree,
                 env=_env(tree, tmp / f"warm{len(label)}"),
             )
         best: dict[str, list[float]] = {}
@@ -97,7 +110,7 @@ def startup(repeat: int, baseline: Path | None = None) -> dict[str, float]:
                         cache = tmp / f"cold{len(label)}-{i}"  # empty: the design is solved
                     else:
                         cache = tmp / f"warm{len(label)}"
-                    wall, cpu = _run_cpu(cmd, _env(tree, cache))
+                    wall, cpu = _run_cpu(cmd, tree, _env(tree, cache))
                     b = best.setdefault(label + name, [float("inf"), float("inf")])
                     b[0], b[1] = min(b[0], wall), min(b[1], cpu)
     finally:
