@@ -1,9 +1,11 @@
 """The one hash of the package's own source files.
 
-Two things key on the source: a run's key (:data:`npmdm_cli.study.matrix.CODE_FINGERPRINT`,
-so a changed kernel never reuses a stale record) and numba's cache folder (numba watches
-only the file of a jitted function, not the njit functions it inlines from other files).
-Both call :func:`source_hash`. Standard library only: it runs at import time.
+Three things key on the source: a run's key (:data:`npmdm_cli.study.matrix.CODE_FINGERPRINT`,
+so a changed kernel never reuses a stale record), numba's cache folder (numba watches
+only the file of a jitted function, not the njit functions it inlines from other files) and
+the records of designs known to succeed (:mod:`npmdm_cli.study.design_check`). All call
+:func:`source_hash`; the last two live under :func:`cache_root`. Standard library only: it
+runs at import time.
 """
 
 from __future__ import annotations

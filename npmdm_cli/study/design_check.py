@@ -21,7 +21,8 @@ the user's cache directory (beside numba's, ``$XDG_CACHE_HOME/npmdm`` or
 A design with a record is not computed again; any change of these inputs gives a new name
 and so a fresh solve. Failures are never recorded: a failing design is computed every time
 and raises its :class:`~npmdm_cli.control.design.DesignError`, word for word as without
-this module. A cache that cannot be read or written only costs the solve. The records are
+this module; nor is a design whose solve shows a warning (scipy's perturbed Lyapunov
+solve, say), so that every validate shows it. A cache that cannot be read or written only costs the solve. The records are
 empty files, one per distinct design; deleting the folder is always safe.
 """
 
@@ -32,6 +33,7 @@ import hashlib
 import importlib.util
 import platform
 import sys
+import warnings
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -91,8 +93,11 @@ def check_design(cfg: ExperimentConfig) -> None:
     record = record_path(cfg)
     if record is not None and record.is_file():
         return
-    make_design(cfg)  # raises DesignError, which is never recorded
-    if record is None:
+    with warnings.catch_warnings(record=True) as shown:  # the filters in force still apply
+        make_design(cfg)  # raises DesignError, which is never recorded
+    for w in shown:  # shown as without the catch; a design that warns warns every time
+        warnings.showwarning(w.message, w.category, w.filename, w.lineno, w.file, w.line)
+    if record is None or shown:
         return
     try:
         record.parent.mkdir(parents=True, exist_ok=True)

@@ -7,6 +7,7 @@ inputs, the source and the libraries; a failure is never recorded and always rec
 from __future__ import annotations
 
 import math
+import warnings
 from pathlib import Path
 
 import pytest
@@ -133,3 +134,17 @@ def test_cache_root_follows_xdg_and_home(tmp_path: Path, monkeypatch) -> None:
     monkeypatch.delenv("XDG_CACHE_HOME")
     monkeypatch.setenv("HOME", str(tmp_path / "home"))
     assert fingerprint.cache_root() == tmp_path / "home" / ".cache" / "npmdm"
+
+
+def test_a_design_that_warns_is_not_recorded_and_warns_each_time(cache, monkeypatch) -> None:
+    real = DC.make_design
+
+    def warning(cfg):
+        warnings.warn("perturbed solve", RuntimeWarning, stacklevel=1)
+        return real(cfg)
+
+    monkeypatch.setattr(DC, "make_design", warning)
+    for _ in range(2):
+        with pytest.warns(RuntimeWarning, match="perturbed solve"):
+            DC.check_design(config())
+    assert not cache.exists() or not any(cache.iterdir())
