@@ -8,9 +8,9 @@ tables and the comparison with the published values, the error plots and the tim
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from npmdm_cli.analysis.metrics import METRIC_TITLES
 from npmdm_cli.analysis.recovery import RECOVERY_TITLES
@@ -18,6 +18,9 @@ from npmdm_cli.report.render import parse_md_table
 from npmdm_cli.report.tables import fmt_key, frame_table, window_text
 from npmdm_cli.thesis.compare import COLUMNS as COMPARISON_COLUMNS
 from npmdm_cli.thesis.compare import markdown as comparison_markdown
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = ["config_info", "experiment_page", "headline", "provenance", "read_comparison"]
 
@@ -53,6 +56,8 @@ def provenance(manifest: dict) -> str:
 
 def read_comparison(results_dir: Path) -> pd.DataFrame | None:
     """``comparison.csv`` of an experiment, None if absent or empty."""
+    import pandas as pd
+
     path = results_dir / "comparison.csv"
     if not path.is_file():
         return None
@@ -78,6 +83,8 @@ def comparison_table(frame: pd.DataFrame) -> tuple[list[str], list[list[str]]]:
 
 def ratio_span(r: pd.Series) -> str:
     """Ratios as "median (min–max, n=count)", the one value, or "–" if none is finite."""
+    import pandas as pd
+
     r = pd.to_numeric(r, errors="coerce")
     r = r[np.isfinite(r)]
     if r.empty:
@@ -104,6 +111,8 @@ def headline(frame: pd.DataFrame) -> tuple[list[str], list[list[str]]]:
 
 def thesis_tables(results_dir: Path, caption: str) -> list[tuple]:
     """The simulated thesis-layout tables (``tables/tableNN_*.csv``), captioned."""
+    import pandas as pd
+
     blocks: list[tuple] = []
     for path in sorted((results_dir / "tables").glob("table[0-9][0-9]_*.csv")):
         if path.stem.endswith("_published"):

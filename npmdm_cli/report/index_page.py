@@ -9,8 +9,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-
-import pandas as pd
+from typing import TYPE_CHECKING
 
 from npmdm_cli.report import stamp
 from npmdm_cli.report.experiment_page import (
@@ -25,11 +24,16 @@ from npmdm_cli.report.experiment_page import (
 from npmdm_cli.report.tables import window_text
 from npmdm_cli.thesis.compare import COLUMNS as COMPARISON_COLUMNS
 
-__all__ = ["index_page"]
+if TYPE_CHECKING:
+    import pandas as pd
+
+__all__ = ["index_blocks", "index_page", "provenance_mark", "provenances"]
 
 
 def _reproduction_blocks(frames: dict[str, pd.DataFrame]) -> list[tuple]:
     """The reproduction table (per thesis table and metric), then every cell per table."""
+    import pandas as pd
+
     if not frames:
         return [("p", "No experiment here names a thesis table (config key `table`).")]
     every = pd.concat([f.assign(experiment=n) for n, f in frames.items()], ignore_index=True)
@@ -75,12 +79,37 @@ def _claims_blocks(claims: pd.DataFrame) -> list[tuple]:
     return [("table", header, rows, {"id": "claims", "caption": caption})]
 
 
+def provenance_mark(i: int) -> str:
+    """The placeholder of the provenance line of the ``i``-th experiment of the page."""
+    return f"\x00provenance {i}\x00"
+
+
+def provenances(dirs: list[Path]) -> dict[str, str]:
+    """Placeholder -> provenance line of each experiment (from its current manifest)."""
+    return {
+        provenance_mark(i): provenance(json.loads((d / "manifest.json").read_text()))
+        for i, d in enumerate(dirs)
+    }
+
+
 def index_page(
     results_root: Path, dirs: list[Path], claims: pd.DataFrame, title: str
 ) -> tuple[str, list[tuple]]:
     """The index page ``(title, blocks)``: reproduction, claims, then each of ``dirs``."""
+    title, blocks = index_blocks(results_root, dirs, claims, title)
+    frozen = stamp.freeze(blocks, results_root)
+    return title, stamp.thaw(frozen, results_root, provenances(dirs))
+
+
+def index_blocks(
+    results_root: Path, dirs: list[Path], claims: pd.DataFrame, title: str
+) -> tuple[str, list[tuple]]:
+    """:func:`index_page` with each experiment's provenance line a placeholder
+    (:func:`provenance_mark`): the only text of the page that changes at every call."""
+    import pandas as pd
+
     summary_rows, sections, frames = [], [], {}
-    for d in dirs:
+    for i, d in enumerate(dirs):
         manifest = json.loads((d / "manifest.json").read_text())
         runs = pd.read_csv(d / "runs.csv", dtype={"status": str})
         name = str(manifest.get("experiment", d.name))
@@ -94,7 +123,7 @@ def index_page(
         sec.append(
             ("links", [(f"full report of {name}", f"{rel}/report.md", f"{rel}/report.html")])
         )
-        facts = [f"Runs: {len(runs)}, failed: {n_failed}", f"Provenance: {provenance(manifest)}"]
+        facts = [f"Runs: {len(runs)}, failed: {n_failed}", f"Provenance: {provenance_mark(i)}"]
         facts.append(window_text(manifest))
         if table:
             facts.insert(0, f"Reproduces thesis Table {table}")

@@ -31,12 +31,26 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from npmdm_cli.report import stamp
 from npmdm_cli.report.render import REPORT_PAGES, write_pages
-from npmdm_cli.report.tables import TABLE_METRICS
+
+if TYPE_CHECKING:
+    from npmdm_cli.report.tables import TABLE_METRICS
 
 __all__ = ["REPORT_PAGES", "TABLE_METRICS", "report_all", "report_catalogue", "report_experiment"]
+
+INDEX_STAMP = ".index-stamp.json"
+"""The stamp of a results folder's index page (``npmdm report``, ``npmdm reproduce``)."""
+
+
+def __getattr__(name: str) -> Any:
+    if name == "TABLE_METRICS":  # report.tables imports pandas: only when asked for
+        from npmdm_cli.report.tables import TABLE_METRICS
+
+        return TABLE_METRICS
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 # ----- building one experiment -------------------------------------------------------------
@@ -187,6 +201,72 @@ def experiment_dirs(results_root: Path) -> list[Path]:
     return found
 
 
+def _index_inputs(d: Path) -> dict | None:
+    """What the index page shows of experiment ``d`` besides its provenance line, as
+    digests; None if that cannot be told without rendering (trace scenarios not stamped)."""
+    manifest = json.loads((d / "manifest.json").read_text())
+    scenarios: list | None = []
+    first_trace = None
+    if (d / "traces").is_dir():
+        scenarios = stamp.scenarios(d, manifest)
+        if scenarios is None:
+            return None
+        if scenarios:
+            first_trace = (d / "plots" / "traces" / scenarios[0][0] / "error.png").is_file()
+    tables = sorted((d / "tables").glob("table[0-9][0-9]_*.csv"))
+    return {
+        "inputs": stamp.input_digest(d, manifest),
+        "comparison": stamp.file_sha(d / "comparison.csv"),
+        "tables": [[p.name, stamp.file_sha(p)] for p in tables],
+        "plots": [(d / "plots" / png).is_file() for png in ("published.png", "errors.png")],
+        "scenarios": scenarios,
+        "first_trace": first_trace,
+    }
+
+
+def _index_digest(
+    results_root: Path, dirs: list[Path], title: str, claims: str | None
+) -> str | None:
+    """SHA-256 of the index page's inputs (each experiment's :func:`_index_inputs`, the
+    claims' digest, title, folder and code), None if one cannot be told."""
+    if claims is None:
+        return None
+    parts: dict[str, Any] = {
+        "root": str(results_root),
+        "title": title,
+        "claims": claims,
+        "code": stamp.code_digest(*stamp._CODE_PARTS, "thesis/claims.py"),
+        "dirs": [],
+    }
+    for d in dirs:
+        inputs = _index_inputs(d)
+        if inputs is None:
+            return None
+        parts["dirs"].append([d.relative_to(results_root).as_posix(), inputs])
+    return stamp.digest_of(parts)
+
+
+def _write_index(
+    results_root: Path, dirs: list[Path], title: str, claims_digest: str | None, claims
+) -> None:
+    """Write the index page; reuse its stamped blocks while :func:`_index_digest` matches.
+
+    ``claims()`` gives the claims frame, called only when the page is rendered.
+    """
+    from npmdm_cli.report.index_page import provenances
+
+    digest = _index_digest(results_root, dirs, title, claims_digest)
+    cached = stamp.load(results_root / INDEX_STAMP, digest)
+    if cached is None:
+        from npmdm_cli.report.index_page import index_blocks
+
+        title, blocks = index_blocks(results_root, dirs, claims(), title)
+        cached = [title, stamp.freeze(blocks, results_root)]
+        stamp.save(results_root / INDEX_STAMP, digest, [], cached)
+    title, frozen = cached
+    write_pages(results_root, (title, stamp.thaw(frozen, results_root, provenances(dirs))))
+
+
 def report_all(results_root: Path, jobs: int = 1) -> list[Path]:
     """Report every experiment under ``results_root`` and write its index page.
 
@@ -210,8 +290,7 @@ def report_all(results_root: Path, jobs: int = 1) -> list[Path]:
     FileNotFoundError
         If no folder below ``results_root`` contains a ``runs.csv``.
     """
-    from npmdm_cli.report.index_page import index_page
-    from npmdm_cli.thesis.claims import evaluate
+    from npmdm_cli.thesis import claims
 
     results_root = Path(results_root)
     dirs = experiment_dirs(results_root)
@@ -223,8 +302,8 @@ def report_all(results_root: Path, jobs: int = 1) -> list[Path]:
     prepared = [_prepare(d) for d in dirs]
     _run_tasks([t for tasks, _ in prepared for t in tasks], jobs)
     written = [p for _, state in prepared for p in _finish(state)]
-    page = index_page(results_root, dirs, evaluate(results_root), "npmdm results")
-    write_pages(results_root, page)
+    digest = claims.inputs_digest(results_root)
+    _write_index(results_root, dirs, "npmdm results", digest, lambda: claims.evaluate(results_root))
     return written
 
 
@@ -235,20 +314,26 @@ def report_catalogue(results_root: Path, names: list[str], model: str | None = N
     section after the claims puts nominal and calibrated side by side
     (:func:`npmdm_cli.report.model_pages.model_blocks`). Returns the path of ``report.html``.
     """
-    import pandas as pd
-
-    from npmdm_cli.report.index_page import index_page
-    from npmdm_cli.thesis.compare import row_keys
-
     results_root = Path(results_root)
-    claims = pd.read_csv(results_root / "claims.csv")
+    claims_csv = results_root / "claims.csv"
     dirs = [results_root / n for n in names if (results_root / n / "runs.csv").is_file()]
     title = "npmdm reproduce: the thesis's tables and claims"
-    title, blocks = index_page(results_root, dirs, claims, title)
-    if model is not None:
-        from npmdm_cli.report.model_pages import model_blocks
 
-        at = next(i for i, b in enumerate(blocks) if b[:3] == ("h", 2, "Experiments"))
-        blocks[at:at] = model_blocks(results_root, model, row_keys())
+    def claims():
+        import pandas as pd
+
+        return pd.read_csv(claims_csv)
+
+    if model is None:
+        _write_index(results_root, dirs, title, stamp.file_sha(claims_csv), claims)
+        return results_root / "report.html"
+    from npmdm_cli.report.index_page import index_page
+    from npmdm_cli.report.model_pages import model_blocks
+    from npmdm_cli.thesis.compare import row_keys
+
+    title, blocks = index_page(results_root, dirs, claims(), title)
+    at = next(i for i, b in enumerate(blocks) if b[:3] == ("h", 2, "Experiments"))
+    blocks[at:at] = model_blocks(results_root, model, row_keys())
+    stamp.save(results_root / INDEX_STAMP, None, [], None)  # the nominal page is not this one
     write_pages(results_root, (title, blocks))
     return results_root / "report.html"

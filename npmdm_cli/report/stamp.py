@@ -22,10 +22,18 @@ disk with its recorded content; otherwise None and the caller renders everything
 paths write the pages from the same blocks, so a cached render is byte-identical to an
 uncached one. Standard library only, so a reused experiment needs neither pandas nor
 matplotlib.
+
+The same pattern keys the pages and files of a whole results folder
+(:func:`load` / :func:`save`): the claims (``claims.csv``, :mod:`npmdm_cli.thesis.claims`),
+the reproduction table and the lines ``npmdm reproduce`` prints
+(:mod:`npmdm_cli.thesis.reproduce`) and the index page (:mod:`npmdm_cli.report.pages`),
+whose provenance lines are placeholders filled in at each call (:func:`freeze`,
+:func:`thaw`).
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 from importlib import metadata
@@ -37,10 +45,18 @@ __all__ = [
     "STAMP",
     "VOLATILE",
     "clear",
+    "code_digest",
+    "digest_of",
+    "file_sha",
+    "freeze",
     "fresh_page",
     "input_digest",
+    "load",
     "roundtrip",
+    "save",
     "scenarios",
+    "thaw",
+    "trace_files",
     "write_stamp",
 ]
 
@@ -64,55 +80,72 @@ VOLATILE: frozenset[str] = frozenset(
 _CODE_PARTS = ("report", "analysis", "thesis/compare.py", "thesis/published.py", "fingerprint.py")
 _LIBRARIES = ("numpy", "pandas", "matplotlib")
 _PROVENANCE = "\x00provenance\x00"
-_code: list[str] = []
+
+
+@functools.cache
+def code_digest(*parts: str) -> str:
+    """Source hash of the package files ``parts`` and the versions of numpy, pandas and
+    matplotlib (once per process and ``parts``)."""
+    versions = []
+    for lib in _LIBRARIES:
+        try:
+            versions.append(f"{lib}={metadata.version(lib)}")
+        except metadata.PackageNotFoundError:
+            versions.append(f"{lib}=none")
+    return source_hash(*parts) + ";" + ";".join(versions)
 
 
 def _code_digest() -> str:
-    """Source hash of the rendering code and the libraries' versions (once per process)."""
-    if not _code:
-        versions = []
-        for lib in _LIBRARIES:
-            try:
-                versions.append(f"{lib}={metadata.version(lib)}")
-            except metadata.PackageNotFoundError:
-                versions.append(f"{lib}=none")
-        _code.append(source_hash(*_CODE_PARTS) + ";" + ";".join(versions))
-    return _code[0]
+    """:func:`code_digest` of the rendering code (:data:`_CODE_PARTS`)."""
+    return code_digest(*_CODE_PARTS)
 
 
 def _sha(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
+def file_sha(path: Path) -> str | None:
+    """SHA-256 of a file's bytes, None if it is not a file."""
+    path = Path(path)
+    return _sha(path) if path.is_file() else None
+
+
+def trace_files(traces: Path) -> list[list]:
+    """``[name, size, mtime_ns]`` of each ``*.npz`` in ``traces`` (empty if no folder)."""
+    traces = Path(traces)
+    if not traces.is_dir():
+        return []
+    return [[p.name, p.stat().st_size, p.stat().st_mtime_ns] for p in sorted(traces.glob("*.npz"))]
+
+
+def digest_of(parts: object) -> str:
+    """SHA-256 of ``parts`` as sorted-key JSON (non-JSON values as ``str``)."""
+    return hashlib.sha256(json.dumps(parts, sort_keys=True, default=str).encode()).hexdigest()
+
+
 def input_digest(results_dir: Path, manifest: dict) -> str:
     """SHA-256 of everything an experiment's artefacts and page body depend on."""
     results_dir = Path(results_dir)
     stable = {k: v for k, v in manifest.items() if k not in VOLATILE}
-    traces = results_dir / "traces"
-    files = (
-        [[p.name, p.stat().st_size, p.stat().st_mtime_ns] for p in sorted(traces.glob("*.npz"))]
-        if traces.is_dir()
-        else []
-    )
     parts = {
         "runs": _sha(results_dir / "runs.csv"),
         "manifest": stable,
         "published": _sha(PACKAGE_ROOT / "thesis" / "data" / "published.csv"),
         "code": _code_digest(),
-        "traces": files,
+        "traces": trace_files(results_dir / "traces"),
     }
-    text = json.dumps(parts, sort_keys=True, default=str)
-    return hashlib.sha256(text.encode()).hexdigest()
+    return digest_of(parts)
 
 
-def _freeze(blocks: list[tuple], base: Path, provenance: str) -> list[list]:
-    """Blocks as JSON-able lists: image paths relative to ``base``, provenance a placeholder."""
+def _freeze(blocks: list[tuple], base: Path, provenance: str | None) -> list[list]:
+    """Blocks as JSON-able lists: image paths relative to ``base``, provenance a placeholder
+    (``provenance`` None: texts as they are)."""
 
     def conv(x):
         if isinstance(x, Path):
             return {"path": x.resolve().relative_to(base.resolve()).as_posix()}
         if isinstance(x, str):
-            return x.replace(provenance, _PROVENANCE)
+            return x if provenance is None else x.replace(provenance, _PROVENANCE)
         if isinstance(x, list | tuple):
             return [conv(y) for y in x]
         if isinstance(x, dict):
@@ -198,3 +231,66 @@ def scenarios(results_dir: Path, manifest: dict) -> list[tuple[str, str]] | None
 def clear(results_dir: Path) -> None:
     """Remove the stamp (the next report renders everything)."""
     (Path(results_dir) / STAMP).unlink(missing_ok=True)
+
+
+# ----- stamps of a results folder: claims, reproduction, index page ------------------------
+
+
+def freeze(blocks: list[tuple], base: Path) -> list[list]:
+    """Page blocks as JSON-able lists, image paths relative to ``base`` (see :func:`thaw`)."""
+    return _freeze(blocks, Path(base), None)
+
+
+def thaw(frozen: list[list], base: Path, fills: dict[str, str]) -> list[tuple]:
+    """The blocks of :func:`freeze`, each placeholder of ``fills`` replaced by its text.
+
+    The placeholders must not occur in one another or in the texts filled in.
+    """
+
+    def conv(x, top=False):
+        if isinstance(x, dict) and set(x) == {"path"}:
+            return Path(base) / x["path"]
+        if isinstance(x, str):
+            for key, text in fills.items():
+                x = x.replace(key, text)
+            return x
+        if isinstance(x, list):
+            items = [conv(y) for y in x]
+            return tuple(items) if top else items
+        if isinstance(x, dict):
+            return {k: conv(v) for k, v in x.items()}
+        return x
+
+    return [conv(b, top=True) for b in frozen]
+
+
+def load(stamp_path: Path, digest: str | None) -> object | None:
+    """The payload saved in ``stamp_path`` if its digest is ``digest`` and every output it
+    records is on disk with the recorded SHA-256; else (or if ``digest`` is None) None."""
+    if digest is None:
+        return None
+    stamp_path = Path(stamp_path)
+    try:
+        data = json.loads(stamp_path.read_text(encoding="utf-8"))
+        if data["digest"] != digest:
+            return None
+        for rel, sha in data["outputs"].items():
+            path = stamp_path.parent / rel
+            if not path.is_file() or _sha(path) != sha:
+                return None
+        return data["payload"]
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return None
+
+
+def save(stamp_path: Path, digest: str | None, outputs: list[Path], payload: object) -> None:
+    """Record ``digest``, the SHA-256 of ``outputs`` (files beside or below the stamp) and
+    ``payload`` (JSON) in ``stamp_path``; with ``digest`` None remove the stamp instead."""
+    stamp_path = Path(stamp_path)
+    if digest is None:
+        stamp_path.unlink(missing_ok=True)
+        return
+    base = stamp_path.parent.resolve()
+    files = {Path(p).resolve().relative_to(base).as_posix(): _sha(Path(p)) for p in outputs}
+    data = {"digest": digest, "outputs": files, "payload": payload}
+    stamp_path.write_text(json.dumps(data), encoding="utf-8")

@@ -11,11 +11,14 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from npmdm_cli.analysis.recovery import RECOVERY_COLUMNS
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "TABLE_METRICS",
@@ -51,6 +54,8 @@ def load_results(results_dir: Path) -> tuple[pd.DataFrame, dict]:
         If ``runs.csv`` lacks a required, swept or table-metric column, or two runs share
         the same swept values and controller.
     """
+    import pandas as pd
+
     runs_path, manifest_path = results_dir / "runs.csv", results_dir / "manifest.json"
     for path in (runs_path, manifest_path):
         if not path.is_file():
@@ -77,6 +82,8 @@ def metric_table(
     runs: pd.DataFrame, metric: str, sweep_keys: list[str], controllers: list[str]
 ) -> pd.DataFrame:
     """One metric: rows the swept values (ascending), columns the controllers."""
+    import pandas as pd
+
     df = runs.assign(_value=runs[metric].where(runs["status"] == "ok"))
     if not sweep_keys:
         df = df.assign(sweep=NO_SWEEP_LABEL)

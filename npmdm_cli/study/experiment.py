@@ -11,6 +11,7 @@ import sys
 import time
 from collections.abc import Callable
 from datetime import UTC, datetime
+from importlib import metadata
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -32,9 +33,15 @@ if TYPE_CHECKING:
     import pandas as pd
 
 
-def load_config(path: Path, sets: list[str] | None) -> tuple[dict, dict, str]:
-    """Read a YAML config and apply ``--set`` overrides; returns ``(raw, lines, name)``."""
-    raw, lines = load_yaml(path)
+def load_config(
+    path: Path, sets: list[str] | None, loaded: tuple[dict, dict] | None = None
+) -> tuple[dict, dict, str]:
+    """Read a YAML config and apply ``--set`` overrides; returns ``(raw, lines, name)``.
+
+    ``loaded`` is ``load_yaml(path)`` when the caller has read the file already (the
+    overrides are applied to it in place).
+    """
+    raw, lines = load_yaml(path) if loaded is None else loaded
     for item in sets or []:
         key, value = parse_set_option(item)
         apply_override(raw, key, value, lines)  # a problem there names the --set argument
@@ -49,12 +56,36 @@ def _valid_keys() -> dict:
         return {}
 
 
-def build_runs(path: Path, sets: list[str] | None) -> tuple[dict, ExperimentConfig, list[Run], str]:
-    """Load, validate and expand a config; check every distinct design is possible."""
-    from npmdm_cli.control.design import DesignError
-    from npmdm_cli.study.designs import make_design, observer_design
+def build_runs(
+    path: Path,
+    sets: list[str] | None,
+    *,
+    loaded: tuple[dict, dict] | None = None,
+    records_dir: Path | None = None,
+) -> tuple[dict, ExperimentConfig, list[Run], str]:
+    """Load, validate and expand a config; check every distinct design is possible.
 
-    raw, lines, name = load_config(path, sets)
+    Parameters
+    ----------
+    path : pathlib.Path
+        The config file.
+    sets : list of str or None
+        ``--set KEY=VALUE`` overrides.
+    loaded : tuple, optional
+        ``load_yaml(path)`` if the caller has read the file already.
+    records_dir : pathlib.Path, optional
+        The ``runs/`` folder the runs will be recorded in. A run whose record file is
+        there has its design checked no more: its key hashes the code and the scenario,
+        so that very design was computed when the record was made (the design is
+        deterministic). A record that then fails verification is recomputed with the
+        same design.
+
+    Raises
+    ------
+    ConfigError
+        On an invalid config or a design that cannot be computed.
+    """
+    raw, lines, name = load_config(path, sets, loaded)
     try:
         base = ExperimentConfig.model_validate(raw)
     except ValidationError as exc:
@@ -64,12 +95,17 @@ def build_runs(path: Path, sets: list[str] | None) -> tuple[dict, ExperimentConf
     runs = expand(raw, str(path), lines, experiment=name)
     seen: set[str] = set()
     for r in runs:
+        if records_dir is not None and (records_dir / f"{r.key}.json").is_file():
+            continue
         h = content_hash(r.scenario.design.model_dump(mode="json"))
         obs = r.ctrl.observer_settings()  # -- observer: its Riccati design is checked, too
         ho = content_hash([h, r.scenario.sample_time_s, r.scenario.feedforward, r.ctrl.label])
         if h in seen and (obs is None or ho in seen):
             continue
         seen.update((h, ho))
+        from npmdm_cli.control.design import DesignError  # scipy.linalg: only when checked
+        from npmdm_cli.study.designs import make_design, observer_design
+
         try:
             design = make_design(r.scenario)
             observer_design(r.scenario, r.ctrl, design)
@@ -103,21 +139,15 @@ def git_provenance(directory: Path | None = None) -> dict[str, Any]:
 
 
 def versions() -> dict[str, str]:
-    import numba
-    import numpy
-    import pandas
-    import pydantic
-    import scipy
-
-    return {
-        "npmdm": __version__,
-        "python": sys.version.split()[0],
-        "numpy": numpy.__version__,
-        "scipy": scipy.__version__,
-        "numba": numba.__version__,
-        "pandas": pandas.__version__,
-        "pydantic": pydantic.__version__,
-    }
+    """Versions of npmdm, Python and the numerical libraries (from their metadata: a
+    reused experiment imports neither numba nor scipy nor pandas for them)."""
+    out = {"npmdm": __version__, "python": sys.version.split()[0]}
+    for lib in ("numpy", "scipy", "numba", "pandas", "pydantic"):
+        try:
+            out[lib] = metadata.version(lib)
+        except metadata.PackageNotFoundError:
+            out[lib] = "none"
+    return out
 
 
 def run_experiment(
@@ -134,16 +164,28 @@ def run_experiment(
     sets: list[str] | None = None,
     on_done: Callable[[dict[str, Any]], None] | None = None,
     scheduler: str | None = None,
-) -> tuple[pd.DataFrame, dict[str, Any]]:
+    frame: bool = True,
+    git: dict[str, Any] | None = None,
+) -> tuple[pd.DataFrame | None, dict[str, Any]]:
     """Run a matrix into ``out_dir``; write runs.csv and manifest.json; return both.
+
+    ``frame`` False returns None instead of the runs.csv frame when runs.csv was already
+    up to date (:func:`records.write_runs_csv`: pandas is then not needed). ``git`` is
+    :func:`git_provenance` if the caller has it (one call for many experiments).
 
     Raises
     ------
     records.OutputDirError
         If ``out_dir`` cannot be created or written (checked before any run).
     """
-    from npmdm_cli.study.records import atomic_write_text, check_out_dir, write_frame
-    from npmdm_cli.study.runner import run_matrix
+    from npmdm_cli.study.records import (
+        atomic_write_text,
+        build_frame,
+        check_out_dir,
+        frame_keys,
+        write_runs_csv,
+    )
+    from npmdm_cli.study.runner import run_records
 
     check_out_dir(out_dir)
     save_traces = save_traces or base.traces.save
@@ -159,10 +201,10 @@ def run_experiment(
         "n_runs": len(runs),
         "started": datetime.now(UTC).isoformat(),
         **versions(),
-        **git_provenance(),
+        **(git_provenance() if git is None else git),
     }
     t0 = time.perf_counter()
-    frame, computed = run_matrix(
+    rows, computed = run_records(
         runs,
         out_dir,
         jobs=jobs,
@@ -171,15 +213,17 @@ def run_experiment(
         on_done=on_done,
         scheduler=scheduler,
     )
-    write_frame(frame, out_dir / "runs.csv")
+    table = write_runs_csv(out_dir / "runs.csv", runs, rows)
+    if table is None and frame:
+        table = build_frame(runs, rows)
     manifest.update(
         finished=datetime.now(UTC).isoformat(),
         wall_s=round(time.perf_counter() - t0, 3),
         n_computed=computed,
         n_reused=len(runs) - computed,
-        n_failed=int((frame["status"] != "ok").sum()),
+        n_failed=sum(rows[k]["status"] != "ok" for k in frame_keys(runs, rows)),
         jobs=jobs,
         scheduler=scheduler,
     )
     atomic_write_text(out_dir / "manifest.json", json.dumps(manifest, indent=2, default=str))
-    return frame, manifest
+    return table, manifest

@@ -5,29 +5,40 @@ Layout of an experiment's results directory::
     runs/<run_key>.json    one record per finished run (temporary file, then os.replace)
     traces/<run_key>.npz   signals, with --save-traces
     runs.csv               rebuilt from verified records of the current matrix, never appended
+    .runs.csv.stamp.json   the digest of the records runs.csv was built from (see below)
     manifest.json          provenance
 
 A record is reused only if it parses to a mapping that matches :data:`RecordModel` (the
 required fields and their types), carries its own ``run_key`` equal to its file name, and
 carries the content hash of its run's scenario and controller (:func:`scenario_hash`).
 Anything else is recomputed, with one warning line naming the file.
+
+runs.csv is a function of the matrix's record keys in order, the records' contents and
+the code that writes it (:func:`build_frame`, pandas): :func:`write_runs_csv` keeps the
+SHA-256 of these and of the file it wrote in ``.runs.csv.stamp.json``, and leaves a
+runs.csv that still matches both alone (it neither builds the frame nor imports pandas).
 """
 
 from __future__ import annotations
 
 import functools
+import hashlib
 import json
 import os
 import tempfile
+from importlib import metadata
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
-import pandas as pd
 from pydantic import BaseModel, ConfigDict, StrictFloat, StrictInt, StrictStr, ValidationError
 
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS
+from npmdm_cli.fingerprint import source_hash
 from npmdm_cli.study.matrix import Run, content_hash
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 class OutputDirError(ValueError):
@@ -171,14 +182,20 @@ LEADING = ["run_key", "controller", "preset", "status", "reason"]
 VOLATILE = ("wall_s", "trace_every", "scenario_hash")
 
 
+def frame_keys(runs: list[Run], rows: dict[str, dict[str, Any]]) -> list[str]:
+    """The run keys of runs.csv, in matrix order: each key once, only keys with a row."""
+    return list(dict.fromkeys(r.key for r in runs if r.key in rows))
+
+
 def build_frame(runs: list[Run], rows: dict[str, dict[str, Any]]) -> pd.DataFrame:
     """runs.csv in matrix order: keys and status, swept keys, metrics, bookkeeping.
 
     A key listed twice in ``runs`` gives one row (at its first position).
     """
+    import pandas as pd
+
     swept = list(runs[0].swept) if runs else []
-    keys = list(dict.fromkeys(r.key for r in runs if r.key in rows))
-    frame = pd.DataFrame([rows[k] for k in keys])
+    frame = pd.DataFrame([rows[k] for k in frame_keys(runs, rows)])
     cols = LEADING + swept + list(METRIC_COLUMNS)
     rest = [c for c in frame.columns if c not in cols and c not in VOLATILE]
     for c in cols:
@@ -189,3 +206,70 @@ def build_frame(runs: list[Run], rows: dict[str, dict[str, Any]]) -> pd.DataFram
 
 def write_frame(frame: pd.DataFrame, path: Path) -> None:
     atomic_write_text(path, frame.to_csv(index=False, float_format="%.10g"))
+
+
+@functools.cache
+def _frame_code() -> str:
+    """This module's source hash and the pandas and numpy versions (what formats runs.csv)."""
+    libs = []
+    for lib in ("pandas", "numpy"):
+        try:
+            libs.append(f"{lib}={metadata.version(lib)}")
+        except metadata.PackageNotFoundError:
+            libs.append(f"{lib}=none")
+    return ";".join([source_hash("study/records.py"), *libs])
+
+
+def _rows_digest(runs: list[Run], rows: dict[str, dict[str, Any]]) -> str | None:
+    """SHA-256 of what runs.csv is built from; None if a row holds a non-JSON value.
+
+    Plain JSON values only (no ``default``): a numpy integer or bool of a freshly computed
+    row is written to its record as a float, and a frame of the reread record would format
+    it differently, so such rows get no digest and the next call rebuilds runs.csv.
+    """
+    swept = list(runs[0].swept) if runs else []
+    data = {"code": _frame_code(), "swept": swept}
+    data["rows"] = [rows[k] for k in frame_keys(runs, rows)]
+    try:
+        text = json.dumps(data)
+    except (TypeError, ValueError):
+        return None
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _stamp_path(path: Path) -> Path:
+    return path.with_name(f".{path.name}.stamp.json")
+
+
+def write_runs_csv(
+    path: Path, runs: list[Run], rows: dict[str, dict[str, Any]]
+) -> pd.DataFrame | None:
+    """Write runs.csv of ``runs`` from ``rows`` (:func:`build_frame`, :func:`write_frame`).
+
+    If ``path`` already holds exactly that file (its stamp's digest of the rows matches and
+    so does the file's SHA-256) nothing is built or written.
+
+    Returns
+    -------
+    pandas.DataFrame or None
+        The frame written, or None when the file on disk was already up to date.
+    """
+    path = Path(path)
+    digest = _rows_digest(runs, rows)
+    try:
+        stamp = json.loads(_stamp_path(path).read_text())
+        if (
+            digest is not None
+            and stamp["rows"] == digest
+            and stamp["csv"] == hashlib.sha256(path.read_bytes()).hexdigest()
+        ):
+            return None
+    except (OSError, ValueError, KeyError, TypeError):
+        pass
+    frame = build_frame(runs, rows)
+    _stamp_path(path).unlink(missing_ok=True)  # never a stamp beside another file
+    write_frame(frame, path)
+    if digest is not None:
+        csv = hashlib.sha256(path.read_bytes()).hexdigest()
+        atomic_write_text(_stamp_path(path), json.dumps({"rows": digest, "csv": csv}), False)
+    return frame

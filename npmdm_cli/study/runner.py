@@ -11,11 +11,8 @@ from __future__ import annotations
 import sys
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import pandas as pd
-
-from npmdm_cli.study import executors as X
 from npmdm_cli.study.matrix import Run
 from npmdm_cli.study.records import (
     LEADING,
@@ -27,7 +24,11 @@ from npmdm_cli.study.records import (
     verify_record,
     write_frame,
 )
-from npmdm_cli.study.rows import execute, interrupted, window_slice
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from npmdm_cli.study.rows import execute, interrupted, window_slice
 
 __all__ = [
     "LEADING",
@@ -40,6 +41,18 @@ __all__ = [
     "window_slice",
     "write_frame",
 ]
+
+#: Re-exported from :mod:`npmdm_cli.study.rows` on first use: that module imports the
+#: simulation (numba, the kernel's models), which a matrix of reused runs never needs.
+_FROM_ROWS = ("execute", "interrupted", "window_slice")
+
+
+def __getattr__(name: str) -> Any:
+    if name in _FROM_ROWS:
+        from npmdm_cli.study import rows
+
+        return getattr(rows, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def _warn(line: str) -> None:
@@ -76,6 +89,50 @@ def reusable(
     return rows, list(todo.values())
 
 
+def run_records(
+    runs: list[Run],
+    out_dir: Path,
+    jobs: int = 1,
+    force: bool = False,
+    save_traces: bool = False,
+    on_done: Callable[[dict[str, Any]], None] | None = None,
+    scheduler: str | None = None,
+    executor: str = "threads",
+) -> tuple[dict[str, dict[str, Any]], int]:
+    """Run every missing run of ``runs``; return ``(record by run key, number computed)``.
+
+    What :func:`run_matrix` does, without building the runs.csv frame (see there). The
+    executors (and with them numba and the simulation) are imported only when a run has
+    to be computed.
+    """
+    records_dir = out_dir / "runs"
+    records_dir.mkdir(parents=True, exist_ok=True)
+    trace_dir = str(out_dir / "traces") if save_traces else None
+    if force:
+        rows: dict[str, dict[str, Any]] = {}
+        todo = list({r.key: r for r in runs}.values())
+    else:
+        rows, todo = reusable(runs, out_dir, save_traces)
+    if on_done:
+        for rec in rows.values():
+            on_done(rec)
+    if not todo:
+        return rows, 0
+    from npmdm_cli.study import executors as X
+
+    sink = X.Sink(str(records_dir), rows, on_done)
+    with X.deferred_signals() as stop:
+        if scheduler is not None:
+            X.dask(todo, jobs, scheduler, sink, trace_dir, stop)
+        elif jobs > 1 and len(todo) > 1 and executor == "threads" and not save_traces:
+            X.threads(todo, jobs, sink, stop)
+        elif jobs <= 1 or len(todo) <= 1:
+            X.serial(todo, sink, trace_dir, stop)
+        else:
+            X.processes(todo, jobs, sink, trace_dir, stop)
+    return rows, len(todo)
+
+
 def run_matrix(
     runs: list[Run],
     out_dir: Path,
@@ -102,25 +159,7 @@ def run_matrix(
     executors.SchedulerError
         If ``scheduler`` cannot be used.
     """
-    records_dir = out_dir / "runs"
-    records_dir.mkdir(parents=True, exist_ok=True)
-    trace_dir = str(out_dir / "traces") if save_traces else None
-    if force:
-        rows: dict[str, dict[str, Any]] = {}
-        todo = list({r.key: r for r in runs}.values())
-    else:
-        rows, todo = reusable(runs, out_dir, save_traces)
-    if on_done:
-        for rec in rows.values():
-            on_done(rec)
-    sink = X.Sink(str(records_dir), rows, on_done)
-    with X.deferred_signals() as stop:
-        if scheduler is not None and todo:
-            X.dask(todo, jobs, scheduler, sink, trace_dir, stop)
-        elif jobs > 1 and len(todo) > 1 and executor == "threads" and not save_traces:
-            X.threads(todo, jobs, sink, stop)
-        elif jobs <= 1 or len(todo) <= 1:
-            X.serial(todo, sink, trace_dir, stop)
-        else:
-            X.processes(todo, jobs, sink, trace_dir, stop)
-    return build_frame(runs, rows), len(todo)
+    rows, computed = run_records(
+        runs, out_dir, jobs, force, save_traces, on_done, scheduler, executor
+    )
+    return build_frame(runs, rows), computed

@@ -6,6 +6,11 @@ value meets a stated criterion (``holds``). Nothing here is tuned to make a clai
 criterion is fixed before looking at the simulation: a claimed reduction of ``X %`` holds if
 the simulated reduction is at least ``X - 20`` percentage points, a claim of "no
 significant difference" holds if the relative difference stays below the stated bound.
+
+``claims.csv`` depends only on the ``runs.csv`` of the experiments the claims need, the
+weight-drift traces, the published data and this code: :func:`write_claims` keeps their
+SHA-256 in a stamp (``.claims-stamp.json``, :func:`npmdm_cli.report.stamp.load`) and does
+not evaluate again while it matches and the files it wrote are unchanged.
 """
 
 from __future__ import annotations
@@ -15,11 +20,14 @@ import json
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
-from npmdm_cli.thesis.published import load_published
+from npmdm_cli.thesis.published import DATA_PATH, load_published
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 NEW = ("new_mrac", "mrac_un", "dfmrac", "dfmrac_un")
 OLD = ("pi_sfc", "old_mrac_machine")
@@ -42,6 +50,8 @@ class Claim:
 
 def _sim_table(root: Path, experiment: str, metric: str, row_key: str | None) -> pd.DataFrame:
     """Simulated metric: rows the swept ``row_key`` value (or one row), columns presets."""
+    import pandas as pd
+
     path = root / experiment / "runs.csv"
     if not path.exists():
         raise FileNotFoundError(f"{path} (run `npmdm reproduce` first)")
@@ -163,6 +173,8 @@ def unknown_input_claim(bound: float) -> Callable[[Path], dict]:
 
 def drift_claim(root: Path) -> dict:
     """Growth of max |W_1|, |W_2| from the first to the last 10 % of the weight-drift run."""
+    import pandas as pd
+
     exp = root / "weight_drift"
     runs = pd.read_csv(exp / "runs.csv")
     growth = {}
@@ -203,6 +215,8 @@ def reduced_claim(bound: float) -> Callable[[Path], dict]:
 
 
 def snr_dob_claim(root: Path) -> dict:
+    import pandas as pd
+
     exp = root / "snr_dob_fig60"
     runs = pd.read_csv(exp / "runs.csv")
     runs = runs[runs["status"] == "ok"].set_index("dob.kind")
@@ -389,6 +403,8 @@ def evaluate(results_root: Path) -> pd.DataFrame:
     ``holds`` is empty and its note says "not run: needs ...". A claim whose data is
     present but incomplete (failed runs, missing traces) is reported in its note.
     """
+    import pandas as pd
+
     rows = []
     empty = {"published": "", "simulated": "", "criterion": "", "holds": None}
     for c in CLAIMS:
@@ -404,11 +420,47 @@ def evaluate(results_root: Path) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=COLUMNS)
 
 
+STAMP = ".claims-stamp.json"
+"""The claims' stamp in a results folder."""
+
+
+def inputs_digest(results_root: Path) -> str:
+    """SHA-256 of everything :func:`evaluate` reads under ``results_root``.
+
+    The ``runs.csv`` of every experiment a claim needs (or its absence), the name, size and
+    modification time of the weight-drift traces, the published data, the source of this
+    module and of :mod:`npmdm_cli.thesis.published`, the library versions, and the folder's
+    name (the notes of claims not evaluated quote paths).
+    """
+    from npmdm_cli.report import stamp
+
+    root = Path(results_root)
+    needs = sorted({e for c in CLAIMS for e in c.needs})
+    parts = {
+        "root": str(root),
+        "runs": {e: stamp.file_sha(root / e / "runs.csv") for e in needs},
+        "traces": stamp.trace_files(root / "weight_drift" / "traces"),
+        "published": stamp.file_sha(Path(str(DATA_PATH))),
+        "code": stamp.code_digest("thesis/claims.py", "thesis/published.py"),
+    }
+    return stamp.digest_of(parts)
+
+
 def write_claims(results_root: Path) -> Path:
-    frame = evaluate(results_root)
-    path = Path(results_root) / "claims.csv"
+    """Evaluate the claims into ``claims.csv`` and ``claims.json``; returns the csv's path.
+
+    Nothing is evaluated when the stamp matches :func:`inputs_digest` and both files are
+    unchanged since they were written.
+    """
+    from npmdm_cli.report import stamp
+
+    root = Path(results_root)
+    path, as_json = root / "claims.csv", root / "claims.json"
+    digest = inputs_digest(root)
+    if stamp.load(root / STAMP, digest) is not None:
+        return path
+    frame = evaluate(root)
     frame.to_csv(path, index=False)
-    (Path(results_root) / "claims.json").write_text(
-        json.dumps(frame.to_dict("records"), indent=2, default=str)
-    )
+    as_json.write_text(json.dumps(frame.to_dict("records"), indent=2, default=str))
+    stamp.save(root / STAMP, digest, [path, as_json], {})
     return path

@@ -11,11 +11,14 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from npmdm_cli.thesis.published import load_published
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 COLUMNS = ["table", "row", "controller", "metric", "published", "simulated", "ratio"]
 
@@ -63,6 +66,8 @@ def compare(runs: pd.DataFrame, tables: list[int], sweep_keys: list[str]) -> pd.
     :data:`COLUMNS`: ``row_value`` (the row's value of its key, NaN when rows are
     controllers), then the swept keys other than the row's key, with the matched run's value.
     """
+    import pandas as pd
+
     pub = load_published()
     pub = pub[pub["table"].isin(tables)]
     ok = runs[runs["status"] == "ok"]
@@ -135,6 +140,8 @@ def write_thesis_tables(tables_dir: Path, frame: pd.DataFrame) -> list[Path]:
     labelled as printed (rows in the printed order), cells simulated; a twin
     ``..._published.csv`` holds the printed values for a side-by-side read.
     """
+    import pandas as pd
+
     pub = load_published()
     written: list[Path] = []
     if frame.empty:

@@ -70,8 +70,11 @@ Printed names map to ``pi_sfc`` ("PI-SFC"), ``new_mrac`` ("new MRAC"),
 from __future__ import annotations
 
 from importlib import resources
+from typing import TYPE_CHECKING
 
-import pandas as pd
+if TYPE_CHECKING:
+    import pandas as pd
+
 
 __all__ = ["CONTROLLERS", "DATA_PATH", "METRICS", "TABLES", "load_published", "table"]
 
@@ -128,6 +131,8 @@ def load_published() -> pd.DataFrame:
         ``value`` are ``float64`` (``row_value`` is NaN where the row has no
         numeric value); the text columns are ``str`` with ``""`` for empty.
     """
+    import pandas as pd
+
     with DATA_PATH.open("r", encoding="utf-8") as fh:
         df = pd.read_csv(
             fh,

@@ -58,8 +58,14 @@ def catalogue_dir() -> Path:
     return Path(str(resources.files("npmdm_cli.thesis") / "catalogue"))
 
 
-def catalogue_tables(configs_dir: Path) -> dict[str, list[int]]:
-    """Catalogue stem -> the thesis tables its config reproduces (configs that exist)."""
+def catalogue_tables(
+    configs_dir: Path, loaded: dict[Path, tuple[dict, dict]] | None = None
+) -> dict[str, list[int]]:
+    """Catalogue stem -> the thesis tables its config reproduces (configs that exist).
+
+    ``loaded``, if given, receives ``load_yaml(path)`` of each config read, so the run
+    does not parse the YAML a second time.
+    """
     from npmdm_cli.config.loader import load_yaml
     from npmdm_cli.thesis.compare import parse_tables
 
@@ -67,13 +73,21 @@ def catalogue_tables(configs_dir: Path) -> dict[str, list[int]]:
     for stem in CATALOGUE:
         path = configs_dir / f"{stem}.yaml"
         if path.is_file():
-            raw, _ = load_yaml(path)
+            raw, lines = load_yaml(path)
+            if loaded is not None:
+                loaded[path] = (raw, lines)
             out[stem] = parse_tables(raw.get("table") if isinstance(raw, dict) else None)
     return out
 
 
-def select(configs_dir: Path, only: list[int] | None) -> list[Path]:
+def select(
+    configs_dir: Path,
+    only: list[int] | None,
+    loaded: dict[Path, tuple[dict, dict]] | None = None,
+) -> list[Path]:
     """Catalogue configs that exist, restricted to those reproducing ``only`` tables.
+
+    ``loaded`` receives the parsed configs (see :func:`catalogue_tables`).
 
     Raises
     ------
@@ -84,7 +98,7 @@ def select(configs_dir: Path, only: list[int] | None) -> list[Path]:
     configs_dir = Path(configs_dir)
     if not configs_dir.is_dir():
         raise CatalogueError(f"--configs {configs_dir}: no such folder")
-    tables = catalogue_tables(configs_dir)
+    tables = catalogue_tables(configs_dir, loaded)
     if not tables:
         raise CatalogueError(
             f"--configs {configs_dir}: holds none of the catalogue configs "
@@ -212,20 +226,40 @@ def _run_catalogue(
     jobs: int,
     echo: Callable[[str], None],
     progress: Callable | None,
+    loaded: dict[Path, tuple[dict, dict]] | None = None,
 ) -> tuple[list[str], int]:
-    """Run (or reuse) and report each catalogue config; the experiment names and failures."""
+    """Run (or reuse) and report each catalogue config; the experiment names and failures.
+
+    ``loaded`` holds configs already parsed by :func:`select`. The git provenance is read
+    once for the whole catalogue, and the design of a run with a record on disk is not
+    checked again (:func:`npmdm_cli.study.experiment.build_runs`).
+    """
     import contextlib
 
     from npmdm_cli.report.pages import report_experiment
-    from npmdm_cli.study.experiment import build_runs, run_experiment
+    from npmdm_cli.study.experiment import build_runs, git_provenance, run_experiment
 
     names, failed = [], 0
+    git = git_provenance()
     for path in paths:
-        raw, base, runs, name = build_runs(path, None)
+        parsed = (loaded or {}).pop(path, None)
+        # the experiment's folder is named as load_config names it: "name", else the stem
+        named = parsed[0].get("name") if parsed is not None else None
+        records = results_root / (named if isinstance(named, str) else path.stem) / "runs"
+        raw, base, runs, name = build_runs(path, None, loaded=parsed, records_dir=records)
         ctx = progress(name, len(runs)) if progress else contextlib.nullcontext()
         with ctx as advance:
             _, manifest = run_experiment(
-                path, runs, raw, base, name, results_root / name, jobs=jobs, on_done=advance
+                path,
+                runs,
+                raw,
+                base,
+                name,
+                results_root / name,
+                jobs=jobs,
+                on_done=advance,
+                frame=False,
+                git=git,
             )
         report_experiment(results_root / name, jobs=jobs)
         failed += manifest["n_failed"]
@@ -238,16 +272,51 @@ def _run_catalogue(
     return names, failed
 
 
-def _echo_results(
-    reproduced: pd.DataFrame, claims: pd.DataFrame, show: bool, echo: Callable[[str], None]
-) -> None:
-    """Print the published-vs-simulated rows (or the per-table summary) and the claims."""
-    echo("published vs simulated (ratio = simulated / published):")
-    for line in comparison_rows(reproduced) if show else summary_rows(reproduced):
-        echo(line)
-    echo("claims:")
-    for line in claim_rows(claims):
-        echo(line)
+def _echo_lines(reproduced: pd.DataFrame, claims: pd.DataFrame) -> dict[str, list[str]]:
+    """What is printed: the published-vs-simulated rows (``"rows"``) or the per-table
+    summary (``"summary"``), each followed by the claims."""
+    head = ["published vs simulated (ratio = simulated / published):"]
+    tail = ["claims:", *claim_rows(claims)]
+    return {
+        "rows": [*head, *comparison_rows(reproduced), *tail],
+        "summary": [*head, *summary_rows(reproduced), *tail],
+    }
+
+
+STAMP = ".reproduce-stamp.json"
+"""The stamp of ``reproduction.csv`` and the printed lines in the results folder."""
+
+
+def _reproduction(
+    results_root: Path, names: list[str], claims_path: Path, need_frame: bool
+) -> tuple[pd.DataFrame | None, dict[str, list[str]]]:
+    """Write ``reproduction.csv``; return the reproduction (None if not needed) and the
+    lines to print (:func:`_echo_lines`).
+
+    Both follow from the experiments' ``comparison.csv``, ``claims.csv`` and this code:
+    while the stamp (:data:`STAMP`) matches them and ``reproduction.csv`` is unchanged,
+    nothing is read or written (and pandas is not imported) unless ``need_frame``.
+    """
+    from npmdm_cli.report import stamp
+
+    parts = {
+        "names": names,
+        "comparisons": [stamp.file_sha(results_root / n / "comparison.csv") for n in names],
+        "claims": stamp.file_sha(claims_path),
+        "code": stamp.code_digest("thesis/reproduce.py", "thesis/claims.py"),
+    }
+    digest = stamp.digest_of(parts)
+    out = results_root / "reproduction.csv"
+    lines = stamp.load(results_root / STAMP, digest)
+    if lines is not None and not need_frame:
+        return None, lines
+    import pandas as pd
+
+    reproduced = gather(results_root, names)
+    reproduced.to_csv(out, index=False, float_format="%.6g")
+    lines = _echo_lines(reproduced, pd.read_csv(claims_path))
+    stamp.save(results_root / STAMP, digest, [out], lines)
+    return reproduced, lines
 
 
 def _write_expected(
@@ -308,8 +377,6 @@ def reproduce(
     CatalogueError
         See :func:`select`.
     """
-    import pandas as pd
-
     from npmdm_cli.report.pages import report_catalogue
     from npmdm_cli.thesis.claims import write_claims
 
@@ -321,14 +388,15 @@ def reproduce(
 
         resolve_overlay(model, overlay_root)  # an unknown model fails before any run
     expected_dir = expected_dir or configs_dir / "expected"
-    paths = select(configs_dir, only)
+    loaded: dict[Path, tuple[dict, dict]] = {}
+    paths = select(configs_dir, only, loaded)
     results_root.mkdir(parents=True, exist_ok=True)
-    names, failed = _run_catalogue(paths, results_root, jobs, echo, progress)
-    reproduced = gather(results_root, names)
-    reproduced.to_csv(results_root / "reproduction.csv", index=False, float_format="%.6g")
-    claims = pd.read_csv(write_claims(results_root))
+    names, failed = _run_catalogue(paths, results_root, jobs, echo, progress, loaded)
+    claims_path = write_claims(results_root)
+    reproduced, lines = _reproduction(results_root, names, claims_path, do_check or update_expected)
     html = report_catalogue(results_root, names)
-    _echo_results(reproduced, claims, bool(only) if show_rows is None else show_rows, echo)
+    for line in lines["rows" if (bool(only) if show_rows is None else show_rows) else "summary"]:
+        echo(line)
     echo(f"-> {results_root / 'reproduction.csv'}, {results_root / 'claims.csv'}")
     echo(f"report: {html}")
     if model is not None:
@@ -339,7 +407,9 @@ def reproduce(
         html = report_catalogue(results_root, names, model=stem)
         echo(f"report (nominal and {stem} side by side): {html}")
     if update_expected:
-        _write_expected(expected_dir, reproduced, claims, echo)
+        import pandas as pd
+
+        _write_expected(expected_dir, reproduced, pd.read_csv(claims_path), echo)
     if do_check and not _check_expected(results_root, expected_dir, reproduced, echo):
         return 1
     return 1 if failed else 0
