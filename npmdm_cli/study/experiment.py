@@ -5,6 +5,7 @@ Shared by ``npmdm run`` and ``npmdm reproduce``.
 
 from __future__ import annotations
 
+import functools
 import json
 import subprocess
 import sys
@@ -141,13 +142,19 @@ def git_provenance(directory: Path | None = None) -> dict[str, Any]:
 def versions() -> dict[str, str]:
     """Versions of npmdm, Python and the numerical libraries (from their metadata: a
     reused experiment imports neither numba nor scipy nor pandas for them)."""
-    out = {"npmdm": __version__, "python": sys.version.split()[0]}
+    return dict(_versions())
+
+
+@functools.cache
+def _versions() -> tuple[tuple[str, str], ...]:
+    """:func:`versions`, read once per process (reading the metadata is ~5 ms a package)."""
+    out = [("npmdm", __version__), ("python", sys.version.split()[0])]
     for lib in ("numpy", "scipy", "numba", "pandas", "pydantic"):
         try:
-            out[lib] = metadata.version(lib)
+            out.append((lib, metadata.version(lib)))
         except metadata.PackageNotFoundError:
-            out[lib] = "none"
-    return out
+            out.append((lib, "none"))
+    return tuple(out)
 
 
 def run_experiment(
