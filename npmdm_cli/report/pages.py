@@ -235,7 +235,7 @@ def _index_digest(
         "root": str(results_root),
         "title": title,
         "claims": claims,
-        "code": stamp.code_digest(*stamp._CODE_PARTS, "thesis/claims.py"),
+        "code": stamp.code_digest(*stamp.CODE_PARTS, "thesis/claims.py"),
         "dirs": [],
     }
     for d in dirs:

@@ -77,7 +77,8 @@ VOLATILE: frozenset[str] = frozenset(
     }
 )
 """Manifest fields that change at each call and appear only in the provenance line."""
-_CODE_PARTS = ("report", "analysis", "thesis/compare.py", "thesis/published.py", "fingerprint.py")
+CODE_PARTS = ("report", "analysis", "thesis/compare.py", "thesis/published.py", "fingerprint.py")
+"""The package files whose source the rendered artefacts depend on (with the libraries)."""
 _LIBRARIES = ("numpy", "pandas", "matplotlib")
 _PROVENANCE = "\x00provenance\x00"
 
@@ -96,8 +97,8 @@ def code_digest(*parts: str) -> str:
 
 
 def _code_digest() -> str:
-    """:func:`code_digest` of the rendering code (:data:`_CODE_PARTS`)."""
-    return code_digest(*_CODE_PARTS)
+    """:func:`code_digest` of the rendering code (:data:`CODE_PARTS`)."""
+    return code_digest(*CODE_PARTS)
 
 
 def _sha(path: Path) -> str:
