@@ -41,6 +41,9 @@ def _dask_client(scheduler: str, workers: int):
                 threads_per_worker=1,
                 processes=True,
                 dashboard_address=None,
+                # no dashboard, but the scheduler's HTTP routes still bind a port (8787 by
+                # default: a second cluster on the machine then warns); a free loopback one
+                scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
                 silence_logs=logging.CRITICAL,  # failures are rows, not log tracebacks
             )
         finally:
