@@ -69,7 +69,7 @@ def compile_kernel_functions(jit: Callable[[Callable[..., Any]], Any] | None = N
     import numba
 
     if not _JITS:
-        _JITS[:] = [jit or numba.njit(cache=True, inline="always"), numba.njit(cache=True)]
+        _JITS[:] = [jit or numba.njit(cache=True, inline="always"), numba.njit(cache=True, error_model="numpy")]
     inlined, standalone = _JITS
     fresh = [fn for fn in KERNEL_FUNCTIONS if fn not in COMPILED]
     for fn in fresh:

@@ -24,7 +24,7 @@ from npmdm_cli.engine.inputs import (
 from npmdm_cli.engine.loop import simulate
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, error_model="numpy", parallel=True)
 def simulate_batch(batch, e_out, w_out):
     """Run every run of ``batch`` (:class:`Inputs` with a leading run axis) in parallel.
 

@@ -37,7 +37,7 @@ from numba import njit
 from npmdm_cli.control.kernel import compile_kernel_functions
 
 compile_kernel_functions(
-    njit(cache=True, inline="always")
+    njit(cache=True, error_model="numpy", inline="always")
 )  # as the old _feature: no call per sample
 
 from npmdm_cli.control import dob as D  # noqa: E402  (after the kernel functions compile)
@@ -75,7 +75,7 @@ from npmdm_cli.models.sensor import periodic_error  # noqa: E402
 __all__ = ["N_TRACE", "TRACE_COLUMNS", "simulate"]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _dob_at_rest(a, b, c, d, y0, z):
     """Set the DOB states ``z`` to rest at ``y = y0`` and the ``u`` that zeroes ``u_dob``.
 
@@ -94,7 +94,7 @@ def _dob_at_rest(a, b, c, d, y0, z):
         z[j] = gm[j, 0] * y0 + gm[j, 1] * u0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _codes_known(run, plant, law):
     """False if a sign mode or a feature code has no kernel branch (probed once)."""
     for mode in (run.sign, int(plant.pp[P_SIGN])):
@@ -107,7 +107,7 @@ def _codes_known(run, plant, law):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", nogil=True)
 def simulate(inp, out, trace_every):
     """Simulate one run (:class:`~npmdm_cli.engine.inputs.Inputs`) into ``out``.
 

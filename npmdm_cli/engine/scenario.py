@@ -15,7 +15,7 @@ from numba import njit
 __all__ = ["apply_events", "scheduled_value"]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def scheduled_value(k, k0, n_ramp, v0, v1):
     """The value of one event at sample ``k >= k0``: the ramp ``v0 -> v1`` over ``n_ramp``."""
     if k - k0 >= n_ramp:
@@ -23,7 +23,7 @@ def scheduled_value(k, k0, n_ramp, v0, v1):
     return v0 + (v1 - v0) * ((k - k0) / n_ramp)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def apply_events(pp, pe, sc, k):
     """Set the parameters of every event active at sample ``k`` (from ``k0`` to its end).
 

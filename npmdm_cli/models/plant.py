@@ -41,7 +41,7 @@ from npmdm_cli.models.plant_setup import (
 compile_kernel_functions()  # stribeck_force (Eq. 3) is a kernel function: compile it first
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def acceleration(x1: float, x2: float, u: float, pp: np.ndarray) -> float:
     """``z_ddot`` of Eq. (1): ``(k_m k_r u - c z - d z_dot - F_r(z_dot) + F_ext) / m``."""
     fr = stribeck_force(
@@ -52,7 +52,7 @@ def acceleration(x1: float, x2: float, u: float, pp: np.ndarray) -> float:
     ]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rk4_hold(x: np.ndarray, u: float, pp: np.ndarray, dt: float, substeps: int) -> None:
     """Advance ``x`` in place over ``dt`` with ``u`` held (ZOH), by ``substeps`` RK4 steps."""
     h = dt / substeps
@@ -73,7 +73,7 @@ def rk4_hold(x: np.ndarray, u: float, pp: np.ndarray, dt: float, substeps: int) 
     x[1] = x2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def simulate_open_loop(
     x0: np.ndarray, u: np.ndarray, pp: np.ndarray, dt: float, substeps: int
 ) -> np.ndarray:
