@@ -72,11 +72,12 @@ def reference_signals(cfg: ExperimentConfig, t: np.ndarray) -> tuple[np.ndarray,
     return refs.double_step(t, ref.height_m, ref.dwell_s, ref.v_max_m_s, a_max, j_max, ref.start_s)
 
 
-def substeps_for(cfg: ExperimentConfig) -> int:
+def substeps_for(cfg: ExperimentConfig, true: PlantParameters | None = None) -> int:
     """RK4 substeps per sample: the config's, or the stability bound for ``auto``.
 
     With a machine extension on, the bound of the extended plant
-    (:func:`npmdm_cli.config.machine.extended_substeps`).
+    (:func:`npmdm_cli.config.machine.extended_substeps`). ``true``: ``cfg.plant.resolved()``
+    if the caller has it already.
     """
     if cfg.plant.substeps != "auto":
         return int(cfg.plant.substeps)
@@ -84,9 +85,10 @@ def substeps_for(cfg: ExperimentConfig) -> int:
         return max(substeps_for(c) for c in scenario_states(cfg))
     if cfg.plant.extended:
         return extended_substeps(cfg.plant, cfg.sample_time_s, cfg.reference)
-    return required_substeps(
-        cfg.plant.resolved(), sign_code(cfg.plant.sign), cfg.plant.k_atg, cfg.sample_time_s
-    )
+    true = true if true is not None else cfg.plant.resolved()
+    sign, k_atg, ts = sign_code(cfg.plant.sign), cfg.plant.k_atg, cfg.sample_time_s
+    key = (true.model_dump_json(), sign, k_atg, ts)
+    return _SUBSTEPS.get(key, lambda: required_substeps(true, sign, k_atg, ts))
 
 
 def signals(cfg: ExperimentConfig, noise_seed: int) -> I.Signals:
@@ -113,11 +115,25 @@ def signals(cfg: ExperimentConfig, noise_seed: int) -> I.Signals:
 _REFERENCES: Memo[tuple[np.ndarray, ...]] = Memo(4)
 _NOISE: Memo[np.ndarray] = Memo(2)
 _FILTERS: Memo[I.Filters] = Memo(16)
+_SUBSTEPS: Memo[int] = Memo(16)
+_REFERENCE_MODELS: Memo[tuple[np.ndarray, np.ndarray]] = Memo(16)
+
+
+#: The amplitude-free sin/cos of the sine references, shared by a sweep over the amplitude.
+_UNIT_SINES: Memo[refs.UnitSine] = Memo(2)
 
 
 def _reference_arrays(cfg: ExperimentConfig, ts: float, n: int) -> tuple[np.ndarray, ...]:
-    t = np.arange(n) * ts
-    return tuple(np.ascontiguousarray(a, dtype=np.float64) for a in reference_signals(cfg, t))
+    ref = cfg.reference
+    if ref.kind == "sine":  # sin and cos once per frequency, phase and length: same numbers
+        f, phase = ref.frequency_hz, ref.phase_rad
+        unit = _UNIT_SINES.get(
+            (f, phase, ts, n), lambda: refs.unit_sine(np.arange(n) * ts, f, phase)
+        )
+        profile = refs.scaled_sine(unit, ref.amplitude_m, ref.offset_m)
+    else:
+        profile = reference_signals(cfg, np.arange(n) * ts)
+    return tuple(np.ascontiguousarray(a, dtype=np.float64) for a in profile)
 
 
 def _noise(seed: int, n: int, std: float, ts: float, tau_c: float) -> np.ndarray:
@@ -131,14 +147,14 @@ def _noise(seed: int, n: int, std: float, ts: float, tau_c: float) -> np.ndarray
     return np.zeros(n)
 
 
-def plant_inputs(cfg: ExperimentConfig) -> I.Plant:
+def plant_inputs(cfg: ExperimentConfig, true: PlantParameters | None = None) -> I.Plant:
     """The true plant (Eq. 1-3) packed for the kernel, its initial state and saturation.
 
     ``pe`` carries the machine extensions (:func:`extended_plant.pack_extensions`); the
     kernel reads it only when the run record's ``plant_ext`` is set.
     """
     p = cfg.plant
-    true = p.resolved()
+    true = true if true is not None else p.resolved()
     return I.Plant(
         pp=pack(true, sign_code(p.sign), p.k_atg, p.external_force_N),
         x0=np.array(p.initial_state, dtype=np.float64),
@@ -151,7 +167,7 @@ def _filter(f: object) -> I.Filter:
     return I.Filter(a=f.A, b=f.B, c=f.C, d=f.D)  # type: ignore[attr-defined]
 
 
-def filters(cfg: ExperimentConfig) -> I.Filters:
+def filters(cfg: ExperimentConfig, nominal: PlantParameters | None = None) -> I.Filters:
     """The differentiator of Eq. (4) (shared by ``y`` and, optionally, ``r``) and the DOB.
 
     The DOB's P_n (Eq. 32) is the design model unless ``dob.nominal`` changes it.
@@ -159,7 +175,7 @@ def filters(cfg: ExperimentConfig) -> I.Filters:
     """
     ts = cfg.sample_time_s
     est = cfg.estimator
-    p_n = cfg.dob.nominal.resolve(cfg.design.resolved())
+    p_n = cfg.dob.nominal.resolve(nominal if nominal is not None else cfg.design.resolved())
     key = (est.model_dump_json(), cfg.dob.kind, cfg.dob.cutoff_rad_s, p_n.model_dump_json(), ts)
 
     def compute() -> I.Filters:
@@ -173,11 +189,22 @@ def filters(cfg: ExperimentConfig) -> I.Filters:
     return I.Filters(*(I.Filter(*(np.array(m, copy=True) for m in flt)) for flt in f))
 
 
-def reference_model(cfg: ExperimentConfig, design: Design) -> I.ReferenceModel:
+def reference_model(
+    cfg: ExperimentConfig, design: Design, nominal: PlantParameters | None = None
+) -> I.ReferenceModel:
     """``x_m' = A_m x_m + B [r, r_dot, r_ddot]`` (Eq. 66 with FF, Eq. 41 without), discrete."""
     ts = cfg.sample_time_s
     if cfg.design.reference_model == "sampled":
-        am_d, bm_d = sampled_reference_model(design, cfg.design.resolved(), ts, cfg.feedforward)
+        nominal = nominal if nominal is not None else cfg.design.resolved()
+        ff = cfg.feedforward
+        key = (nominal.model_dump_json(), ts, ff, design.k_p, design.k_tilde.tobytes(),
+               design.K_f_tilde.tobytes())  # fmt: skip
+        am_d, bm_d = (
+            np.array(m, copy=True)  # each run its own copy
+            for m in _REFERENCE_MODELS.get(
+                key, lambda: sampled_reference_model(design, nominal, ts, ff)
+            )
+        )
     else:
         if cfg.feedforward:
             b_in = design.B_mf.copy()
@@ -202,14 +229,22 @@ def law_inputs(ctrl: ControllerConfig) -> I.Law:
 
 
 def run_record(
-    cfg: ExperimentConfig, ctrl: ControllerConfig, design: Design, n_steps: int
+    cfg: ExperimentConfig,
+    ctrl: ControllerConfig,
+    design: Design,
+    n_steps: int,
+    nominal: PlantParameters | None = None,
+    true: PlantParameters | None = None,
 ) -> np.void:
-    """The per-run scalars and flags (:data:`~npmdm_cli.engine.inputs.RUN_DTYPE`)."""
+    """The per-run scalars and flags (:data:`~npmdm_cli.engine.inputs.RUN_DTYPE`).
+
+    ``nominal``, ``true``: ``cfg.design.resolved()``, ``cfg.plant.resolved()`` if known.
+    """
     law, feats, _, _ = ctrl.law_features_gains()
-    fr_nom = cfg.design.resolved().friction
+    fr_nom = (nominal if nominal is not None else cfg.design.resolved()).friction
     return I.run_record(
         ts=cfg.sample_time_s,
-        substeps=substeps_for(cfg),
+        substeps=substeps_for(cfg, true),
         n_steps=n_steps,
         n_features=len(feats),
         law=LAWS[law],

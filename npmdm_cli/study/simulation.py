@@ -95,15 +95,16 @@ def prepare(
 ) -> KernelInputs:
     """The kernel's inputs for ``cfg`` with controller ``ctrl`` and the noise of ``noise_seed``."""
     design = design if design is not None else make_design(cfg)
+    true, nominal = cfg.plant.resolved(), cfg.design.resolved()  # once: each is ~0.1 ms
     sig = with_outliers(signals(cfg, noise_seed), cfg, noise_seed)  # outliers: issue 12
     od = observer_design(cfg, ctrl, design)  # -- observer
     kernel = I.Inputs(
-        run=run_record(cfg, ctrl, design, sig.r.shape[0]),
-        plant=plant_inputs(cfg),
+        run=run_record(cfg, ctrl, design, sig.r.shape[0], nominal, true),
+        plant=plant_inputs(cfg, true),
         signals=sig,
-        filters=filters(cfg),
+        filters=filters(cfg, nominal),
         nominal=nominal_inputs(cfg, ctrl, design),
-        model=reference_model(cfg, design),
+        model=reference_model(cfg, design, nominal),
         law=law_inputs(ctrl),
         observer=observer_inputs(od),  # -- observer
         scenario=scenario_inputs(cfg, sig.r.shape[0]),  # issue 12
@@ -111,8 +112,8 @@ def prepare(
     return KernelInputs(
         kernel=kernel,
         design=design,
-        true_plant=cfg.plant.resolved(),
-        nominal=cfg.design.resolved(),
+        true_plant=true,
+        nominal=nominal,
         feature_names=tuple(ctrl.law_features_gains()[1]),
         observer=od,  # -- observer
     )

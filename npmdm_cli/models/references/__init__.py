@@ -8,7 +8,8 @@ of the PI-SFC with feed-forward, Equation (28). The thesis obtains them on the m
 with the second-order differentiating filter of Section 1.4.3; in simulation they are
 exact.
 
-* :func:`sine` - the sine references of Section 5.1.
+* :func:`sine` - the sine references of Section 5.1 (:func:`unit_sine` and
+  :func:`scaled_sine` split it for sweeps over the amplitude).
 * :func:`constant` - a set point.
 * :func:`multi_step`, :func:`double_step` - the step references of Section 5.2.
 * :func:`velocity_segments` - constant-velocity runs in both directions over a log-spaced
@@ -42,7 +43,7 @@ from npmdm_cli.models.references.moves import (
     move_duration,
     scaled_limits,
 )
-from npmdm_cli.models.references.periodic import constant, sine
+from npmdm_cli.models.references.periodic import UnitSine, constant, scaled_sine, sine, unit_sine
 from npmdm_cli.models.references.segments import (
     VelocitySegments,
     velocity_levels,
@@ -62,6 +63,7 @@ __all__ = [
     "DEFAULT_V_MAX_M_S",
     "MultiStep",
     "Profile",
+    "UnitSine",
     "VelocitySegments",
     "constant",
     "double_step",
@@ -69,7 +71,9 @@ __all__ = [
     "multi_step",
     "multi_step_duration",
     "scaled_limits",
+    "scaled_sine",
     "sine",
+    "unit_sine",
     "velocity_levels",
     "velocity_segments",
     "velocity_segments_duration",

@@ -3,10 +3,19 @@
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from npmdm_cli.models.references.moves import Profile
+
+
+class UnitSine(NamedTuple):
+    """``sin(w t + phase)``, ``cos(w t + phase)`` and ``w`` [rad/s] (:func:`unit_sine`)."""
+
+    sin: np.ndarray
+    cos: np.ndarray
+    w: float
 
 
 def sine(
@@ -42,10 +51,25 @@ def sine(
     0.25-2 Hz). ``rd = A w cos(w t + phase)`` and ``rdd = -A w^2 sin(w t + phase)`` with
     ``w = 2 pi f``.
     """
+    return scaled_sine(unit_sine(t, frequency_hz, phase_rad), amplitude_m, offset_m)
+
+
+def unit_sine(t: np.ndarray, frequency_hz: float, phase_rad: float = 0.0) -> UnitSine:
+    """``(sin, cos, w)`` of ``w t + phase`` with ``w = 2 pi f``: the amplitude-free part.
+
+    The two transcendental passes of :func:`sine`; a sweep over the amplitude computes them
+    once (``study.packing`` memoizes them) and scales them per amplitude with
+    :func:`scaled_sine`, with the same numbers as :func:`sine`.
+    """
     t = np.asarray(t, dtype=float)
     w = 2.0 * math.pi * frequency_hz
     arg = w * t + phase_rad
-    sin, cos = np.sin(arg), np.cos(arg)
+    return UnitSine(np.sin(arg), np.cos(arg), w)
+
+
+def scaled_sine(unit: UnitSine, amplitude_m: float, offset_m: float = 0.0) -> Profile:
+    """:func:`sine` from its :func:`unit_sine`: ``r, rd, rdd`` (new arrays; ``unit`` is kept)."""
+    sin, cos, w = unit
     return offset_m + amplitude_m * sin, amplitude_m * w * cos, -amplitude_m * w * w * sin
 
 

@@ -69,6 +69,23 @@ def test_sine_values():
     assert all(x.dtype == np.float64 and x.shape == t.shape for x in (r, rd, rdd))
 
 
+def test_sine_from_its_unit_sine_is_the_closed_form_bit_for_bit():
+    """A sweep shares :func:`unit_sine` over its amplitudes (``study.packing``): each
+    amplitude's :func:`scaled_sine` equals the closed form evaluated from scratch."""
+    t = np.arange(150_000) * 1e-4
+    unit = ref.unit_sine(t, 0.2, 0.3)
+    for amp, offset in ((5e-8, 0.0), (5e-3, 1e-4), (1e-6, -2e-6)):
+        w = 2.0 * math.pi * 0.2
+        arg = w * t + 0.3
+        want = (offset + amp * np.sin(arg), amp * w * np.cos(arg), -amp * w * w * np.sin(arg))
+        got = ref.scaled_sine(unit, amp, offset)
+        for x, y in zip(got, want, strict=True):
+            assert x.tobytes() == y.tobytes()
+        direct = ref.sine(t, amp, 0.2, 0.3, offset)
+        assert all(x.tobytes() == y.tobytes() for x, y in zip(direct, want, strict=True))
+    assert ref.scaled_sine(unit, 1.0)[0] is not unit.sin  # new arrays: the unit stays shared
+
+
 def test_constant():
     t = np.linspace(0.0, 1.0, 7)
     r, rd, rdd = ref.constant(t, -2.5e-3)

@@ -40,7 +40,7 @@ def test_memoized_inputs_equal_fresh_ones_and_the_kernel_leaves_them_unchanged()
     signals are shared, and running the kernel (serial and batch) does not change them."""
     _, _, runs, _ = build_runs(CONFIG, None)
     r = runs[0]
-    for memo in (P._REFERENCES, P._NOISE, P._FILTERS):
+    for memo in (P._REFERENCES, P._NOISE, P._FILTERS, P._SUBSTEPS, P._REFERENCE_MODELS):
         memo.clear()
     fresh = S.prepare(r.scenario, r.ctrl, r.noise_seed).kernel
     again_inputs = S.prepare(r.scenario, r.ctrl, r.noise_seed)
@@ -74,3 +74,35 @@ def test_memoized_inputs_equal_fresh_ones_and_the_kernel_leaves_them_unchanged()
     other = next(q for q in runs if q.swept != r.swept)  # another amplitude: another reference
     r_other = S.prepare(other.scenario, other.ctrl, other.noise_seed).kernel.signals.r
     assert not np.array_equal(r_other, fresh.signals.r)
+
+
+def test_memoized_sine_substeps_and_reference_model_equal_direct_computations():
+    """The sine's shared sin/cos, the RK4 substeps and the sampled reference model from the
+    memo equal what the unmemoized functions compute, for every amplitude of the sweep."""
+    _, _, runs, _ = build_runs(CONFIG, None)
+    for memo in (P._UNIT_SINES, P._REFERENCES, P._SUBSTEPS, P._REFERENCE_MODELS):
+        memo.clear()
+    seen = set()
+    for r in runs:
+        cfg = r.scenario
+        amp = cfg.reference.amplitude_m
+        if amp in seen:
+            continue
+        seen.add(amp)
+        k = S.prepare(cfg, r.ctrl, r.noise_seed).kernel
+        ts = cfg.sample_time_s
+        t = np.arange(k.signals.r.shape[0]) * ts
+        for x, y in zip(k.signals[:3], P.reference_signals(cfg, t), strict=True):
+            assert x.tobytes() == np.ascontiguousarray(y).tobytes()
+        true = cfg.plant.resolved()
+        assert k.run["substeps"] == P.required_substeps(
+            true, P.sign_code(cfg.plant.sign), cfg.plant.k_atg, ts
+        )
+        design = S.make_design(cfg)
+        am, bm = P.sampled_reference_model(design, cfg.design.resolved(), ts, cfg.feedforward)
+        assert k.model.am_d.tobytes() == am.tobytes() and k.model.bm_d.tobytes() == bm.tobytes()
+    assert P._UNIT_SINES.misses == 1 and P._UNIT_SINES.hits == len(seen) - 1
+    assert P._SUBSTEPS.misses == 1 and P._REFERENCE_MODELS.misses == 1
+    a = S.prepare(runs[0].scenario, runs[0].ctrl, runs[0].noise_seed).kernel.model
+    b = S.prepare(runs[1].scenario, runs[1].ctrl, runs[1].noise_seed).kernel.model
+    assert not np.shares_memory(a.am_d, b.am_d)  # each run its own copy
