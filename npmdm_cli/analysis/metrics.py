@@ -205,15 +205,16 @@ def error_metrics(e_m: np.ndarray, sample_time_s: float) -> dict[str, float]:
     read here as "over all samples of the evaluation window".
     """
     e = _validate(e_m, sample_time_s)
-    if not np.all(np.isfinite(e)):
-        return dict.fromkeys(METRIC_COLUMNS, math.nan)
 
     # e * 1e9 and |e * 1e9| in per-thread scratch arrays (fresh large arrays cost page faults)
     e_nm = np.multiply(e, M_TO_NM, out=scratch("e_nm", e.shape))
     abs_nm = np.abs(e_nm, out=scratch("abs_nm", e.shape))
+    max_nm = float(abs_nm.max())  # NaN if any e is NaN, inf if any is infinite
+    if not math.isfinite(max_nm) and not np.all(np.isfinite(e)):  # no pass of its own
+        return dict.fromkeys(METRIC_COLUMNS, math.nan)
     p95, p99 = percentiles(abs_nm, (95.0, 99.0))
     out: dict[str, float] = {
-        "max_error_nm": float(abs_nm.max()),
+        "max_error_nm": max_nm,
         "mean_error_nm": float(e_nm.mean()),
         "p95_abs_error_nm": float(p95),
         "p99_abs_error_nm": float(p99),
