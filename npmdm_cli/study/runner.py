@@ -91,9 +91,10 @@ def run_matrix(
     ``scheduler`` None runs locally; ``"local"`` starts an embedded Dask LocalCluster with
     ``jobs`` workers; any other value is the address of a Dask distributed scheduler.
     Locally, ``executor`` "threads" runs the kernel's parallel batch in numba threads
-    (faster: 2.0x on 2 cores against 1.2-1.5x for processes, see benchmarks/results.md)
-    and "processes" a process pool; runs that keep traces always use processes. Workers
-    are capped at ``min(jobs, runs, CPUs)``. Results do not depend on the executor.
+    (faster: 2.0x on 2 cores against 1.2-1.5x for processes, see benchmarks/results.md),
+    or, for runs that keep traces, the serial kernel (which releases the GIL) on Python
+    threads; "processes" is a process pool. Workers are capped at ``min(jobs, runs,
+    CPUs)``. Results do not depend on the executor.
 
     Raises
     ------
@@ -117,7 +118,9 @@ def run_matrix(
     with X.deferred_signals() as stop:
         if scheduler is not None and todo:
             X.dask(todo, jobs, scheduler, sink, trace_dir, stop)
-        elif jobs > 1 and len(todo) > 1 and executor == "threads" and not save_traces:
+        elif jobs > 1 and len(todo) > 1 and executor == "threads" and save_traces:
+            X.traced_threads(todo, jobs, sink, str(trace_dir), stop)
+        elif jobs > 1 and len(todo) > 1 and executor == "threads":
             X.threads(todo, jobs, sink, stop)
         elif jobs <= 1 or len(todo) <= 1:
             X.serial(todo, sink, trace_dir, stop)

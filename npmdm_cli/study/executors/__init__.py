@@ -6,18 +6,19 @@ What a kill (even ``kill -9``) can cost:
 
 * serial: the one run in flight;
 * numba threads: the chunk in flight, at most ``jobs`` runs (runs are batched by
-  estimated cost, shortest first, ``jobs`` at a time);
+  estimated cost, shortest first, ``jobs`` at a time); runs that keep traces: the runs in
+  flight on the Python threads, at most ``jobs``;
 * process pool and Dask: the runs in flight, at most ``jobs``.
 
 Ctrl-C (SIGINT) and SIGTERM only set a flag (:func:`deferred_signals`): the compiled kernel
 cannot be interrupted, and an exception raised while a numba parallel region returns
 crashes the interpreter (exit 139). The serial and thread executors let the run or chunk in
-flight finish and record it; the process pool terminates its workers and Dask cancels its
-tasks at once. Then :class:`Interrupted` is raised. Pool workers ignore SIGINT (the parent
+flight finish and record it (the traced threads cancel the runs not started); the process
+pool terminates its workers and Dask cancels its tasks at once. Then :class:`Interrupted` is raised. Pool workers ignore SIGINT (the parent
 decides) and die with their parent (``PR_SET_PDEATHSIG``).
 
 The executors live in one module each: :mod:`.base` (the shared flag, worker count and
-sink), :mod:`.local` (serial, numba threads), :mod:`.pool` (process pool) and
+sink), :mod:`.local` (serial, numba threads, Python threads for traced runs), :mod:`.pool` (process pool) and
 :mod:`.dask_cluster` (Dask); every name stays importable from here.
 """
 
@@ -34,7 +35,7 @@ from npmdm_cli.study.executors.base import (
     worker_count,
 )
 from npmdm_cli.study.executors.dask_cluster import dask
-from npmdm_cli.study.executors.local import cost_chunks, serial, threads
+from npmdm_cli.study.executors.local import cost_chunks, serial, threads, traced_threads
 from npmdm_cli.study.executors.pool import processes
 
 __all__ = [
@@ -50,5 +51,6 @@ __all__ = [
     "processes",
     "serial",
     "threads",
+    "traced_threads",
     "worker_count",
 ]

@@ -87,3 +87,38 @@ def _clock() -> float:
     import time
 
     return time.perf_counter()
+
+
+def traced_threads(todo: list[Run], jobs: int, sink: Sink, trace_dir: str, stop: StopFlag) -> None:
+    """Runs that keep traces on ``jobs`` Python threads of this process.
+
+    The serial kernel releases the GIL (``nogil``), so the threads simulate in parallel;
+    the rest of a run (prepare, metrics, the trace file) is numpy that mostly releases it
+    too. No worker processes to fork and no kernel to load in each (a process pool costs
+    0.3-1.5 s per experiment here). Each record is written as its run finishes; a signal
+    cancels the runs not started and lets those in flight (at most ``jobs``) finish and
+    be recorded.
+    """
+    from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+
+    from npmdm_cli.study.executors.base import POLL_S
+
+    workers = worker_count(jobs, len(todo))
+    with ThreadPoolExecutor(workers, thread_name_prefix="npmdm-run") as pool:
+        futs = {pool.submit(execute, r, Path(trace_dir)): r for r in todo}
+        remaining = set(futs)
+        try:
+            while remaining:
+                if stop:
+                    for f in remaining:
+                        f.cancel()
+                done, remaining = wait(remaining, timeout=POLL_S, return_when=FIRST_COMPLETED)
+                for f in done:
+                    if not f.cancelled():
+                        sink.finished(futs[f], f.result())
+                remaining = {f for f in remaining if not f.cancelled()}
+        except BaseException:
+            for f in remaining:
+                f.cancel()
+            raise
+    stop.check()

@@ -122,3 +122,57 @@ def test_missing_dask_gives_the_install_hint(tmp_path, runs, monkeypatch) -> Non
 def test_records_are_not_left_half_written(tmp_path: Path, runs) -> None:
     runner.run_matrix(runs, tmp_path)
     assert not [p for p in (tmp_path / "runs").iterdir() if p.name.startswith(".")]
+
+
+def _rows_and_traces(out: Path) -> tuple[dict, dict]:
+    import numpy as np
+
+    from npmdm_cli.study.records import VOLATILE
+
+    rows = {}
+    for p in (out / "runs").glob("*.json"):
+        rows[p.stem] = {k: v for k, v in json.loads(p.read_text()).items() if k not in VOLATILE}
+    traces = {}
+    for p in (out / "traces").glob("*.npz"):
+        with np.load(p) as z:
+            traces[p.stem] = {k: z[k].tobytes() for k in z.files}
+    return rows, traces
+
+
+def test_traced_runs_on_threads_equal_serial_and_processes(tmp_path, runs) -> None:
+    """Runs that keep traces run on Python threads around the GIL-free kernel: the same
+    records and trace files as one after the other, and as the process pool."""
+    want = _rows_and_traces_of(tmp_path / "serial", runs, jobs=1)
+    assert want[0] and len(want[1]) == len(runs)
+    assert _rows_and_traces_of(tmp_path / "threads", runs, jobs=2) == want
+    got = _rows_and_traces_of(tmp_path / "processes", runs, jobs=2, executor="processes")
+    assert got == want
+
+
+def _rows_and_traces_of(out: Path, runs, jobs: int, executor: str = "threads"):
+    runner.run_matrix(runs, out, jobs=jobs, save_traces=True, executor=executor)
+    return _rows_and_traces(out)
+
+
+def test_traced_threads_stop_after_the_runs_in_flight_and_record_them(tmp_path, monkeypatch):
+    from npmdm_cli.study import rows as rows_mod
+    from npmdm_cli.study.executors import local
+
+    many = expand(
+        {**CFG, "sweep": {"product": {"reference.amplitude_m": [i * 1e-7 for i in range(1, 9)]}}},
+        "many.yaml",
+    )
+    real = rows_mod.execute
+
+    def execute_then_signal(run_, trace_dir=None):
+        row = real(run_, trace_dir)
+        os.kill(os.getpid(), signal.SIGINT)  # the main thread's handler sets the flag
+        return row
+
+    monkeypatch.setattr(local, "execute", execute_then_signal)
+    with pytest.raises(X.Interrupted):
+        runner.run_matrix(many, tmp_path, jobs=2, save_traces=True)
+    done = {p.stem for p in (tmp_path / "runs").glob("*.json")}
+    assert 1 <= len(done) < len(many)  # the runs not started were cancelled
+    for key in done:  # every recorded run has its trace file
+        assert (tmp_path / "traces" / f"{key}.npz").exists()
