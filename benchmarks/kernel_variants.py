@@ -10,7 +10,11 @@ Variants
 --------
 ``error_model_numpy``
     ``error_model="numpy"`` on every compiled function: no ZeroDivisionError branch on
-    every float division (the divisions are by Ts/substeps, m, v_s, ...).
+    every float division (the divisions are by Ts/substeps, m, v_s, ...). The kernel
+    itself (``engine/``, ``models/plant.py``, the standalone kernel functions) has it
+    since issue 10 item 1; the variant adds the rest of ``models/``.
+``error_model_python``
+    The kernel as before that: numba's default (Python) error model everywhere.
 ``fastmath``
     ``fastmath=True`` everywhere, for scale only: it is *not* a correct change, because it
     lets LLVM assume finite values (the kernel's ``math.isfinite`` divergence check may be
@@ -42,7 +46,10 @@ PRESETS = ("pi_sfc", "new_mrac", "dfmrac", "dfmrac_un")
 #: Each variant: ``(regex, replacement)`` applied to every ``.py`` file of the copy.
 VARIANTS: dict[str, list[tuple[str, str]]] = {
     "baseline": [],
-    "error_model_numpy": [(r"njit\(cache=True", 'njit(error_model="numpy", cache=True')],
+    "error_model_numpy": [
+        (r"njit\(cache=True(?!, error_model)", 'njit(error_model="numpy", cache=True')
+    ],
+    "error_model_python": [(r', error_model="numpy"', "")],
     "fastmath": [(r"njit\(cache=True", "njit(fastmath=True, cache=True")],
 }
 
