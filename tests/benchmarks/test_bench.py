@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -428,8 +429,14 @@ def test_kernel_variants_patch_every_numba_decorator_of_the_current_kernel(tmp_p
             KV._package_dir(), root / "npmdm_cli", ignore=shutil.ignore_patterns("__pycache__")
         )
         KV.apply(root, patches)
-        if patches:
+        if patches:  # every decorator of the loop carries the variant's setting (or none)
             loop = (root / "npmdm_cli" / "engine" / "loop.py").read_text()
-            assert "njit(cache=True" not in loop, name
+            decorators = re.findall(r"njit\([^)]*\)", loop)
+            assert decorators, name
+            if name == "error_model_python":
+                assert not any("error_model" in d for d in decorators), name
+            else:
+                setting = patches[0][1].split("(", 1)[1].split(",")[0]  # e.g. fastmath=True
+                assert all(setting in d for d in decorators), (name, setting)
     with pytest.raises(ValueError, match="matches nothing"):
         KV.apply(tmp_path / "baseline", [("no such decorator", "")])
