@@ -60,13 +60,13 @@ def kernel_function(fn=None, *, inline=True):
 def compile_kernel_functions(jit: Callable[[Callable[..., Any]], Any] | None = None) -> None:
     """Replace every recorded function by its compilation, wherever it is bound (idempotent).
 
-        ``jit`` compiles the inlined functions (default ``numba.njit(cache=True,
-        inline="always")``; the first call's choice holds); the ``inline=False`` ones get
-        ``numba.njit(cache=True, error_model="numpy")`` (no ZeroDivisionError branch per float
-    division; a zero divisor gives inf/NaN, which the kernel reports as non-finite). A function
-    recorded after this call is compiled at once. Every
-        module that imported a recorded function by name (``from ... import f``) is rebound
-        too, so a numba function calling ``f`` finds the compiled one.
+    ``jit`` compiles the inlined functions (default ``numba.njit(cache=True,
+    inline="always")``; the first call's choice holds); the ``inline=False`` ones get
+    ``numba.njit(cache=True, error_model="numpy")`` (no ZeroDivisionError branch per float
+    division; a zero divisor gives inf/NaN, which the kernel reports as non-finite). A
+    function recorded after this call is compiled at once. Every module that imported a
+    recorded function by name (``from ... import f``) is rebound too, so a numba function
+    calling ``f`` finds the compiled one.
     """
     import numba
 
