@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import difflib
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import Field, ValidationError, model_validator
 
@@ -70,7 +70,9 @@ class FreeParameter(Strict):
     only: list[str] | None = Field(
         None,
         description="set it only in these experiments (their `config` entries); default all "
-        "(e.g. a noise level that must stay 0 in the noise-free Table 2)",
+        "(e.g. a noise level that must stay 0 in the noise-free Table 2). A key PATH@TAG "
+        "(needs `only`) sets PATH in those experiments instead of the key PATH: one path, "
+        "a value per test series",
     )
 
     @model_validator(mode="after")
@@ -165,6 +167,21 @@ class CalibrationConfig(Strict):
         return self
 
     @model_validator(mode="after")
+    def _tagged_keys_scoped(self) -> CalibrationConfig:
+        seen: dict[str, set[str]] = {}
+        for key, p in self.parameters.items():
+            if "@" not in key:
+                continue
+            if not p.only:
+                raise ValueError(f"parameters.{key}: a key PATH@TAG needs `only:`")
+            path = param_path(key)
+            both = sorted(seen.setdefault(path, set()) & set(p.only))
+            if both:
+                raise ValueError(f"parameters.{key}: {path} has two values in {both}")
+            seen[path] |= set(p.only)
+        return self
+
+    @model_validator(mode="after")
     def _fixed_not_free(self) -> CalibrationConfig:
         both = sorted(set(self.fixed) & set(self.parameters))
         if both:
@@ -179,6 +196,36 @@ class CalibrationConfig(Strict):
                 f"parameters {ints} are integers: use optimiser.method differential_evolution"
             )
         return self
+
+
+def param_path(key: str) -> str:
+    """The config path a parameter key sets: the key without its ``@TAG`` suffix."""
+    return key.split("@", 1)[0]
+
+
+def scoped_values(
+    values: dict[str, Any],
+    only: dict[str, list[str] | None],
+    config: str | None,
+    scope_plain: bool = True,
+) -> dict[str, Any]:
+    """The values that apply to experiment ``config``, keyed by config path.
+
+    A plain key applies where its ``only`` lists ``config`` (or it has no ``only``; with
+    ``scope_plain`` False or ``config`` None, everywhere). A tagged key ``PATH@TAG``
+    applies only where its ``only`` lists ``config``, and then replaces the plain ``PATH``:
+    e.g. a velocity feed-forward mismatch per test series (Tables 4/5 and 8/9 were measured
+    on different days).
+    """
+    plain, tagged = {}, {}
+    for k, v in values.items():
+        scope = only.get(k)
+        if "@" in k:
+            if config is not None and scope and config in scope:
+                tagged[param_path(k)] = v
+        elif config is None or not scope_plain or scope is None or config in scope:
+            plain[k] = v
+    return {**plain, **tagged}
 
 
 def _valid_keys() -> dict[tuple, list[str]]:
@@ -238,7 +285,7 @@ def load_calibration(path: Path) -> tuple[CalibrationConfig, dict]:
     problems = []
     for section, keys in (("parameters", cfg.parameters), ("fixed", cfg.fixed)):
         for key in keys:
-            why = check_path(key)
+            why = check_path(param_path(key) if section == "parameters" else key)
             if why is not None:
                 line = lines.get((section, key))
                 where = f"{path}:{line}" if line is not None else str(path)

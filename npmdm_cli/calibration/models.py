@@ -27,6 +27,7 @@ import numpy as np
 import pandas as pd
 
 from npmdm_cli.calibration.output import overlay_sets, resolve_overlay
+from npmdm_cli.calibration.protocol import APPENDIX_A3, CHAPTER5, NEW_COLUMNS, OLD_COLUMNS
 
 CELL = ["experiment", "table", "row", "controller", "metric"]
 
@@ -102,6 +103,42 @@ def side_by_side(results_root: Path, model_root: Path, model: str) -> tuple[Path
     return comp_path, claims_path
 
 
+#: Groups of the machine's published cells (protocol ``machine``), reported apart: the
+#: baseline (training) columns, the adaptive (hold-out) columns of Tables 4-7 and of
+#: Tables 8/9 (hypothesis H3 was formed after looking at Table 9's DFMRAC cells, so Tables
+#: 8/9 are not a clean test of it), and the appendix Tables 14-19.
+MACHINE_GROUPS: tuple[tuple[str, tuple[int, ...], tuple[str, ...] | None], ...] = (
+    ("baseline columns, Tables 4-9", CHAPTER5, OLD_COLUMNS),
+    ("adaptive columns, Tables 4-7", (4, 5, 6, 7), NEW_COLUMNS),
+    ("adaptive columns, Tables 8/9", (8, 9), NEW_COLUMNS),
+    ("Tables 14-19", APPENDIX_A3, None),
+)
+
+
+def group_errors(wide: pd.DataFrame, ratio_column: str) -> pd.DataFrame:
+    """Per :data:`MACHINE_GROUPS` group: cells, median and worst |log10| of ``ratio_column``.
+
+    ``wide`` is ``models/side_by_side.csv`` (one row per published cell).
+    """
+    table = pd.to_numeric(wide["table"], errors="coerce")
+    rows = []
+    for name, tables, ctrls in MACHINE_GROUPS:
+        sel = table.isin(tables)
+        if ctrls is not None:
+            sel &= wide["controller"].isin(ctrls)
+        r = pd.to_numeric(wide.loc[sel, ratio_column], errors="coerce").to_numpy(dtype=float)
+        a = np.abs(np.log10(r[np.isfinite(r) & (r > 0)]))
+        rows.append(
+            {
+                "group": name,
+                "n": int(sel.sum()),
+                "median_abs_log10": float(np.median(a)) if a.size else float("nan"),
+                "worst_abs_log10": float(np.max(a)) if a.size else float("nan"),
+            }
+        )
+    return pd.DataFrame(rows)
+
+
 def summary_lines(out: Path, model: str) -> list[str]:
     """Per thesis table: median |log10 ratio| nominal and calibrated; claims per model."""
     lines = []
@@ -112,6 +149,14 @@ def summary_lines(out: Path, model: str) -> list[str]:
         for table, g in wide.groupby("table", sort=True):
             a, b = median_abs_log10(g["ratio_nominal"]), median_abs_log10(g[f"ratio_{model}"])
             lines.append(f"  {table!s:>5} {len(g):>5}  {a:>29.3f}  {b:>{len(model)}.3f}")
+        lines.append(f"  {'group':<30} {'cells':>5}  median / worst |log10|: nominal  {model}")
+        nom, mod = group_errors(wide, "ratio_nominal"), group_errors(wide, f"ratio_{model}")
+        for (_, a), (_, b) in zip(nom.iterrows(), mod.iterrows(), strict=True):
+            lines.append(
+                f"  {a['group']:<30} {a['n']:>5}  {a['median_abs_log10']:.3f} / "
+                f"{a['worst_abs_log10']:.3f}  {b['median_abs_log10']:.3f} / "
+                f"{b['worst_abs_log10']:.3f}"
+            )
     if claims_path.is_file():
         claims = pd.read_csv(claims_path)
         for m in ("nominal", model):

@@ -28,7 +28,12 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from npmdm_cli.calibration.config import CalibrationConfig, FitExperiment
+from npmdm_cli.calibration.config import (
+    CalibrationConfig,
+    FitExperiment,
+    param_path,
+    scoped_values,
+)
 from npmdm_cli.calibration.plans import (
     CATALOGUE_DIR,
     Plan,
@@ -117,7 +122,9 @@ class Evaluator:
                 ],
             )
             free = [
-                k for k, p in self.cfg.parameters.items() if p.only is None or spec.config in p.only
+                param_path(k)
+                for k, p in self.cfg.parameters.items()
+                if p.only is None or spec.config in p.only
             ]
             p = plan(resolve_config(spec.config, base), cells, free)
             p.label = spec.config
@@ -149,13 +156,19 @@ class Evaluator:
                         ) from None
 
     def values_for(self, p: Plan, values: dict[str, float]) -> dict[str, float]:
-        """The values that apply to plan ``p`` (``only``; hold-out plans get all), after
-        the config's ``fixed`` settings (which apply to every plan)."""
-        spec = self.cfg.parameters
-        return {**self.cfg.fixed, **{
-            k: v for k, v in values.items()
-            if not p.label or spec[k].only is None or p.label in spec[k].only
-        }}  # fmt: skip
+        """The values that apply to plan ``p``, by config path, after the config's
+        ``fixed`` settings (which apply to every plan).
+
+        Training plans get the keys whose ``only`` names them; hold-out plans (no label)
+        get every plain key, and a tagged key ``PATH@TAG`` where its ``only`` names the
+        hold-out experiment's config stem (:func:`scoped_values`).
+        """
+        only = {k: p_.only for k, p_ in self.cfg.parameters.items()}
+        if p.label:
+            scoped = scoped_values(values, only, p.label)
+        else:
+            scoped = scoped_values(values, only, p.path.stem, scope_plain=False)
+        return {**self.cfg.fixed, **scoped}
 
     def holdout_plans(self, configs_dir: Path | None = None) -> list[Plan]:
         """Plans of the protocol's hold-out experiments, with their hold-out cells only."""
@@ -173,7 +186,9 @@ class Evaluator:
             cells = cells.assign(split=split, weight=0.0)
             cells = cells[cells["split"] == "holdout"]
             if len(cells):
-                plans.append(plan(path, cells, list(self.cfg.parameters), strict=False))
+                plans.append(
+                    plan(path, cells, [param_path(k) for k in self.cfg.parameters], strict=False)
+                )
         return plans
 
     def simulate(self, plans: list[Plan], values: dict[str, float]) -> tuple[pd.DataFrame, int]:

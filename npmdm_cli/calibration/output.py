@@ -74,6 +74,12 @@ def summary(cells: pd.DataFrame, train_tables: tuple) -> dict[str, Any]:
         "holdout": summarise(ho),
         "holdout_columns_of_training_tables": summarise(ho[in_train_tables]),
         "holdout_tables": summarise(ho[~in_train_tables]),
+        # per table and split, e.g. to tell a hypothesis's clean hold-out tables from those
+        # it was formed on (H3 and Tables 8/9)
+        "per_table": {
+            str(t): {sp: summarise(g[g["split"] == sp]) for sp in sorted(set(g["split"]))}
+            for t, g in cells.groupby(cells["table"].astype(str), sort=False)
+        },
     }
 
 
@@ -182,11 +188,12 @@ def overlay_sets(path: Path, config: str | None = None) -> list[str]:
 
     ``config`` is the experiment's config name (its file stem): a key fitted with ``only:``
     applies only to the configs listed there (e.g. the thesis simulation's noise level is
-    not put into the noise-free Table 2). Without ``config`` every key applies.
+    not put into the noise-free Table 2), and a tagged key ``PATH@TAG`` replaces ``PATH``
+    there (:func:`npmdm_cli.calibration.config.scoped_values`). Without ``config`` every
+    plain key applies.
     """
+    from npmdm_cli.calibration.config import scoped_values
+
     ov = read_overlay(path)
-    return [
-        f"{k}={v!r}"
-        for k, v in ov.set.items()
-        if config is None or k not in ov.only or config in ov.only[k]
-    ]
+    values = scoped_values(ov.set, dict(ov.only), config)
+    return [f"{k}={v!r}" for k, v in values.items()]
