@@ -27,6 +27,11 @@
 # Training cells: the PI-SFC and old MRAC columns of Tables 4-9 (protocol "machine", enforced
 # in npmdm_cli/calibration/protocol.py); everything else is held out.
 # Run:   npmdm calibrate configs/calibration/npmdm_fit3.yaml --jobs 2
+#   Run 2026-12-18 12:09-12:45 (load 2-6.7, 1.7-117 s wall per evaluation): interrupted by
+#   Ctrl-C after 86 evaluations inside the first start (objective 0.0281 -> 0.00679, still
+#   falling ~1 % per iteration; history in docs/npmdm_fit3.run1.calibration.json). The second
+#   start never ran. npmdm_fit3_finish.yaml (initial = that best point, budget 1) wrote the
+#   overlay, the Jacobian and the hold-out (docs/npmdm_fit3.calibration.json).
 # Check: npmdm calibrate configs/calibration/npmdm_fit3.yaml --check --jobs 2
 name: npmdm_fit3
 description: npmdm_fit with dv per test series and LuGre F_c, F_s lower bounds relaxed (sigma1 fixed)
