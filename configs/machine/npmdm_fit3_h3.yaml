@@ -1,7 +1,9 @@
 # HYPOTHESIS overlay, not a calibration: npmdm_fit3's fitted values (the third fit) plus the
 # research notes' hypothesis H3 (docs/research/machine/FINDINGS.md section 5b): the new
-# controllers (new_mrac, mrac_un, dfmrac, dfmrac_un) run without the spring feed-forward term of
-# Eq. 26, i.e. dp = -c/g = -42.714 u/m on K~_f[0] (controller_defaults.<preset>.feedforward_offset.0).
+# controllers (new_mrac, mrac_un, dfmrac, dfmrac_un, and their reduced forms new_mrac_reduced,
+# dfmrac_reduced of Figures 42/57: the same implementation without u_ad,1, u_ad,2) run without
+# the spring feed-forward term of Eq. 26, i.e. dp = -c/g = -42.714 u/m on K~_f[0]
+# (controller_defaults.<preset>.feedforward_offset.0).
 # dp is NOT fitted; it is fixed by that structural argument (an input error prop. to r gives a
 # tracking error prop. to r', tau = 42.714 / k_I = 2.1e-5 s). H3 was formed AFTER looking at the
 # DFMRAC columns of Table 9, so the adaptive cells of Tables 8/9 are not a clean test of it;
@@ -30,6 +32,8 @@ set:
   controller_defaults.mrac_un.feedforward_offset.0: -42.714
   controller_defaults.dfmrac.feedforward_offset.0: -42.714
   controller_defaults.dfmrac_un.feedforward_offset.0: -42.714
+  controller_defaults.new_mrac_reduced.feedforward_offset.0: -42.714
+  controller_defaults.dfmrac_reduced.feedforward_offset.0: -42.714
 only:
   controller_defaults.pi_sfc.feedforward_offset.1@t67:
   - table06_07_sine_frequency_100nm
