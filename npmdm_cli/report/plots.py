@@ -280,13 +280,22 @@ def _comparison_bars(ax, sub: pd.DataFrame) -> None:
 
 @dataclass
 class Task:
-    """One rendering job: ``fn(*args)`` writes ``outputs``; ``key`` describes its inputs."""
+    """One rendering job: ``fn(*args)`` writes ``outputs``; ``key`` describes its inputs.
+
+    ``parts``, if given, are ``(fn, args, cost)`` jobs that together do what ``fn(*args)``
+    does and may run in any order in different processes (the figures of one trace
+    scenario): with ``jobs > 1`` they are scheduled one by one, so even a single task keeps
+    every worker busy. ``cost`` (any unit, comparable between tasks) orders the jobs,
+    largest first, so the last job to start is a small one.
+    """
 
     outputs: list[Path]
     key: Any
     fn: Callable[..., Any]
     args: tuple = ()
     sidecar: Path | None = None
+    parts: list[tuple[Callable[..., Any], tuple, float]] = field(default_factory=list)
+    cost: float = 1.0
     digest: str = field(default="", init=False)
 
     def __post_init__(self) -> None:
@@ -319,13 +328,16 @@ def run_tasks(tasks: list[Task], jobs: int = 1) -> int:
     stale = [t for t in tasks if not t.fresh()]
     for t in stale:
         t.sidecar.unlink(missing_ok=True)
-    if jobs > 1 and len(stale) > 1:
+    units = [p for t in stale for p in (t.parts or [(t.fn, t.args, t.cost)])]
+    if jobs > 1 and len(units) > 1:
         import multiprocessing
         from concurrent.futures import ProcessPoolExecutor
 
+        # longest first (LPT): the pool hands out jobs in this order, one at a time
+        units.sort(key=lambda p: -p[2])
         ctx = multiprocessing.get_context("fork")
-        with ProcessPoolExecutor(max_workers=min(jobs, len(stale)), mp_context=ctx) as pool:
-            list(pool.map(_call, [t.fn for t in stale], [t.args for t in stale]))
+        with ProcessPoolExecutor(max_workers=min(jobs, len(units)), mp_context=ctx) as pool:
+            list(pool.map(_call, [p[0] for p in units], [p[1] for p in units]))
     else:
         for t in stale:
             t.fn(*t.args)

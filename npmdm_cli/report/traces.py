@@ -239,54 +239,69 @@ def _context(results_dir: Path) -> dict:
     }
 
 
+FIGURE_COST: dict[str, float] = {
+    "adaptive_terms.png": 1.6,
+    "error.png": 1.0,
+    "weights.png": 0.9,
+    "control.png": 0.8,
+    "uncertainty.png": 0.6,
+}
+"""Relative drawing time of each figure (CPU seconds for three controllers, measured on
+the catalogue); orders the parallel jobs, longest first."""
+
+_LOADED: dict[tuple, list[Trace]] = {}
+
+
+def _traces(results_dir: Path, sc: Scenario, controllers: list[str]) -> list[Trace]:
+    """The scenario's traces, kept for the next figure drawn by this process (one scenario)."""
+    files = [results_dir / "traces" / f"{k}.npz" for k in sc.runs["run_key"]]
+    stats = tuple((f.name, f.stat().st_mtime_ns) for f in files if f.is_file())
+    key = (str(results_dir), sc.slug, stats, tuple(controllers))
+    if key not in _LOADED:
+        _LOADED.clear()
+        _LOADED[key] = _load_traces(results_dir, sc, controllers)
+    return _LOADED[key]
+
+
+def render_figure(results_dir: Path, sc: Scenario, ctx: dict, name: str) -> Path | None:
+    """Draw the figure ``name`` (one of :data:`TRACE_FIGURES`) of one scenario.
+
+    The old file is removed first; a figure about weights is not written when no run of
+    the scenario has features, and none is written without traces. Returns its path or None.
+    """
+    path = results_dir / "plots" / "traces" / sc.slug / name
+    path.unlink(missing_ok=True)
+    traces = _traces(results_dir, sc, ctx["controllers"])
+    if not traces:
+        return None
+    exp, window, events = ctx["experiment"], ctx["window"], ctx["events"]
+    if name == "error.png":
+        title = _title(exp, sc, "tracking error")
+        return error_figure(traces, title, ctx["ylabel"], path, window, events)
+    if name == "control.png":
+        return control_figure(traces, _title(exp, sc, "control signals"), path, window, events)
+    adaptive = [tr for tr in traces if tr.adaptive]
+    if not adaptive:
+        return None
+    if name == "weights.png":
+        return weights_figure(adaptive, _title(exp, sc, "adaptive weights"), path, window)
+    if name == "adaptive_terms.png":
+        title = _title(exp, sc, "adaptive terms W_i \u03c6_i (Eq. 186)")
+        return terms_figure(adaptive, title, path)
+    if name == "uncertainty.png":
+        title = _title(exp, sc, "ideal vs estimated matched uncertainty")
+        return uncertainty_figure(adaptive, title, path, window)
+    raise ValueError(f"unknown trace figure {name!r}")
+
+
 def render_scenario(results_dir: Path, sc: Scenario, ctx: dict) -> list[Path]:
     """Draw the figures of one scenario into ``plots/traces/<slug>/`` (emptied first)."""
     out = results_dir / "plots" / "traces" / sc.slug
     if out.is_dir():
         shutil.rmtree(out)
-    traces = _load_traces(results_dir, sc, ctx["controllers"])
-    if not traces:
-        return []
-    exp, window = ctx["experiment"], ctx["window"]
-    written = [
-        error_figure(
-            traces,
-            _title(exp, sc, "tracking error"),
-            ctx["ylabel"],
-            out / "error.png",
-            window,
-            ctx["events"],
-        )
-    ]
-    adaptive = [tr for tr in traces if tr.adaptive]
-    if adaptive:
-        written.append(
-            weights_figure(
-                adaptive, _title(exp, sc, "adaptive weights"), out / "weights.png", window
-            )
-        )
-    written.append(
-        control_figure(
-            traces, _title(exp, sc, "control signals"), out / "control.png", window, ctx["events"]
-        )
-    )
-    if adaptive:
-        written.append(
-            terms_figure(
-                adaptive,
-                _title(exp, sc, "adaptive terms W_i \u03c6_i (Eq. 186)"),
-                out / "adaptive_terms.png",
-            )
-        )
-        written.append(
-            uncertainty_figure(
-                adaptive,
-                _title(exp, sc, "ideal vs estimated matched uncertainty"),
-                out / "uncertainty.png",
-                window,
-            )
-        )
-    return written
+    drawn = [render_figure(results_dir, sc, ctx, name) for name in TRACE_FIGURES]
+    _LOADED.clear()
+    return [p for p in drawn if p is not None]
 
 
 def trace_tasks(results_dir: Path) -> list[Task]:
@@ -321,6 +336,12 @@ def trace_tasks(results_dir: Path) -> list[Task]:
                 fn=render_scenario,
                 args=(results_dir, sc, ctx),
                 sidecar=results_dir / "plots" / ".hash" / "traces" / f"{sc.slug}.hash",
+                # with jobs > 1 each figure is its own job (most experiments have one
+                # scenario); the cost scales with the runs (lines) drawn
+                parts=[
+                    (render_figure, (results_dir, sc, ctx, name), cost * len(sc.runs))
+                    for name, cost in FIGURE_COST.items()
+                ],
             )
         )
     return tasks

@@ -17,6 +17,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 DPI = 120
+PNG_COMPRESS_LEVEL = 3
+"""zlib level of the PNGs: 6 (PIL's default) takes about twice as long for ~10 % less
+size (measured on error.png and adaptive_terms.png at 120 dpi)."""
 NM = 1e9
 ZOOM_SKIP = 0.10
 """Fraction of the run left out of the zoomed error panel (the start transient)."""
@@ -91,9 +94,21 @@ def trace_label(tr: Trace, with_metrics: bool = False) -> str:
 
 
 def save(fig, path: Path) -> Path:
+    """Write ``fig`` as a PNG of :data:`DPI` and close it.
+
+    The figure's layout engine (constrained) is run once here, then switched off: savefig
+    would otherwise draw the whole figure twice, once without output only to lay it out,
+    which is about a third of the drawing time of these many-axes figures. The pixels are
+    those of a plain ``savefig``.
+    """
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path, dpi=DPI)
+        engine = fig.get_layout_engine()
+        if engine is not None:
+            fig.set_dpi(DPI)  # lay out at the output resolution, as savefig does
+            engine.execute(fig)
+            fig.set_layout_engine("none")
+        fig.savefig(path, dpi=DPI, pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
     finally:
         plt.close(fig)
     return path
