@@ -99,7 +99,9 @@ def execute(run_: Run, trace_dir: Path | None = None) -> dict[str, Any]:
         if trace_dir is not None and out.traces:
             trace_dir.mkdir(parents=True, exist_ok=True)
             tmp = trace_dir / f".{run_.key}.tmp.npz"
-            np.savez_compressed(tmp, **out.traces)
+            # uncompressed: the noisy float signals shrink only ~16 % under zlib, for
+            # ~20x the write time; np.load reads both kinds
+            np.savez(tmp, **out.traces)
             os.replace(tmp, trace_dir / f"{run_.key}.npz")
     except Exception as exc:  # a failing run is reported, never fatal to the sweep
         if interrupted(exc):  # Ctrl-C is not a failed run: nothing is recorded

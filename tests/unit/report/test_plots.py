@@ -251,3 +251,19 @@ def test_envelope_keeps_extremes_in_time_order():
     assert yy.max() == 50.0 and yy.min() == -40.0
     short_t, short_y = envelope(t[:100], y[:100], bins=500)
     assert np.array_equal(short_y, y[:100])
+
+
+def test_figures_drawn_as_parallel_jobs_equal_the_serial_ones(results, tmp_path):
+    from PIL import Image
+
+    serial, parallel = tmp_path / "serial", tmp_path / "parallel"
+    for d, jobs in ((serial, 1), (parallel, 2)):
+        shutil.copytree(results, d)
+        shutil.rmtree(d / "plots")
+        trace_plots(d, jobs=jobs)
+    a = sorted(p.relative_to(serial) for p in (serial / "plots" / "traces").rglob("*.png"))
+    b = sorted(p.relative_to(parallel) for p in (parallel / "plots" / "traces").rglob("*.png"))
+    assert a == b and len(a) == len(SLUGS) * len(TRACE_FIGURES)
+    for rel in a:
+        x, y = (np.asarray(Image.open(d / rel)) for d in (serial, parallel))
+        assert np.array_equal(x, y), rel
