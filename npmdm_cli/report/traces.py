@@ -22,6 +22,8 @@ For every scenario (one combination of the swept values) whose runs kept traces,
 The metric window (``metrics.window_s``) is shaded on every time plot. A scenario's figures
 are redrawn only when its inputs change (its runs' records and trace files, the window, the
 plotting code): the hash of the inputs is kept in ``plots/.hash/traces/<scenario_slug>.hash``.
+With ``jobs > 1`` each figure of a scenario is a job of its own (:func:`render_figure`),
+scheduled longest first (:data:`FIGURE_COST`), so one scenario keeps both cores busy.
 
 The figures about weights are written only if some controller of the scenario has
 features. Long traces are drawn through a min/max envelope (a few thousand points per
@@ -57,9 +59,12 @@ from npmdm_cli.report.figures.common import scenario_events
 from npmdm_cli.report.plots import Task, run_tasks
 
 __all__ = [
+    "FIGURE_COST",
     "MAX_SCENARIOS",
     "TRACE_FIGURES",
     "Scenario",
+    "render_figure",
+    "render_scenario",
     "trace_plots",
     "trace_pngs",
     "trace_scenarios",
