@@ -146,8 +146,21 @@ def test_signal_at_a_random_point_keeps_finished_runs(clean, tmp_path, executor,
     assert len(messages) == 1 and INTERRUPTED_MSG in messages[0], stderr
     assert stopped_s < 30, f"{why}: took {stopped_s:.1f} s to stop"
     assert len(assert_complete_records(out, keys)) >= after, why
-    assert not session_pids(p.pid), f"{why}: processes left behind"
+    # left behind = still there after a grace period: a helper such as multiprocessing's
+    # resource tracker ends on its own once its pipe to the exited parent closes
+    deadline = time.monotonic() + 10
+    while session_pids(p.pid) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    left = session_pids(p.pid)
+    assert not left, f"{why}: processes left behind: {[_cmdline(q) for q in left]}"
     rerun_matches(cfg, out, executor, reference, keys)
+
+
+def _cmdline(pid: int) -> str:
+    try:
+        return Path(f"/proc/{pid}/cmdline").read_text().replace("\0", " ")[:200]
+    except OSError:
+        return f"{pid} (gone)"
 
 
 @pytest.mark.slow

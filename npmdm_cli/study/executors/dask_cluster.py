@@ -127,17 +127,25 @@ def _dask_result(fut, stop: StopFlag) -> Any:
             continue
 
 
-def _kill_children() -> None:
-    """SIGKILL the LocalCluster's workers: every descendant but the resource tracker."""
+def _kill_children(rounds: int = 5, wait_s: float = 1.0) -> None:
+    """SIGKILL the LocalCluster's workers: every descendant but the resource tracker.
+
+    In rounds, each reaped before the next: a nanny may start a new worker between the
+    listing and its own death, and that worker would outlive us (an orphan).
+    """
     from multiprocessing import resource_tracker
 
     import psutil  # a dependency of distributed
 
     tracker = getattr(resource_tracker._resource_tracker, "_pid", None)
-    for child in psutil.Process().children(recursive=True):
-        if child.pid != tracker:
+    for _ in range(rounds):
+        victims = [c for c in psutil.Process().children(recursive=True) if c.pid != tracker]
+        if not victims:
+            return
+        for child in victims:
             with contextlib.suppress(psutil.Error):
                 child.kill()
+        psutil.wait_procs(victims, timeout=wait_s)
 
 
 _DASK_LOGGERS = ("distributed", "tornado", "asyncio")
