@@ -73,7 +73,13 @@ def error_figure(
             rms_all.append(rms[tm >= t_zoom])
     shade((ax_full, ax_zoom, ax_rms), window, t_end, label=True)
     mark_events((ax_full, ax_zoom, ax_rms), list(events), label=True)
-    ax_full.set_title("whole run", fontsize="medium")
+    # traces keep every n-th sample: their peaks can sit below the legend's max, which the
+    # metrics take from every sample (users read the two as a contradiction otherwise)
+    ax_full.set_title(
+        f"whole run (trace: one point per {dt * 1e3:.3g} ms; the legend's max and RMSE use "
+        "every sample of the metric window)",
+        fontsize="medium",
+    )
     what = "over the metric window" if w0 > t_start else f"without the first {ZOOM_SKIP:.0%}"
     ax_zoom.set_title(f"{what} (start transient left out), t ≥ {t_zoom:.3g} s", fontsize="medium")
     ax_rms.set_title(
