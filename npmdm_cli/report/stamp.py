@@ -158,20 +158,7 @@ def _freeze(blocks: list[tuple], base: Path, provenance: str | None) -> list[lis
 
 def _thaw(frozen: list[list], base: Path, provenance: str) -> list[tuple]:
     """The inverse of :func:`_freeze` with the current ``provenance``."""
-
-    def conv(x, top=False):
-        if isinstance(x, dict) and set(x) == {"path"}:
-            return base / x["path"]
-        if isinstance(x, str):
-            return x.replace(_PROVENANCE, provenance)
-        if isinstance(x, list):
-            items = [conv(y) for y in x]
-            return tuple(items) if top else items
-        if isinstance(x, dict):
-            return {k: conv(v) for k, v in x.items()}
-        return x
-
-    return [conv(b, top=True) for b in frozen]
+    return thaw(frozen, base, {_PROVENANCE: provenance})
 
 
 def roundtrip(blocks: list[tuple], base: Path, provenance: str) -> tuple[list[list], list[tuple]]:
