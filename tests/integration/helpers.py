@@ -114,14 +114,7 @@ def assert_complete_records(out: Path, keys: set[str]) -> list[dict[str, Any]]:
 
 def run_in_subprocess(cfg: Path, out: Path, cwd: Path, n_runs: int) -> tuple[bytes, list[str]]:
     """``npmdm run CFG --out OUT`` in a subprocess (exit 0 asserted): runs.csv and run keys."""
-    proc = subprocess.run(
-        cli_cmd("run", cfg, "--out", out),
-        cwd=cwd,
-        env=subprocess_env(),
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
+    proc = run_cli("run", cfg, "--out", out, cwd=cwd)
     assert proc.returncode == 0, proc.stderr
     keys = read_runs(out)["run_key"].tolist()
     assert len(keys) == n_runs
@@ -137,6 +130,18 @@ def subprocess_env() -> dict[str, str]:
 
 def cli_cmd(*args: Any) -> list[str]:
     return [sys.executable, "-m", "npmdm_cli.cli", *[str(a) for a in args]]
+
+
+def run_cli(*args: Any, cwd: Path, timeout: float = 600) -> subprocess.CompletedProcess:
+    """``npmdm ARGS`` in a subprocess (the test environment), output captured as text."""
+    return subprocess.run(
+        cli_cmd(*args),
+        cwd=cwd,
+        env=subprocess_env(),
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
 
 
 @contextlib.contextmanager

@@ -10,12 +10,10 @@ from __future__ import annotations
 
 import contextlib
 import socket
-import subprocess
 
 import pytest
 from helpers import (  # tests/integration/helpers.py
-    cli_cmd,
-    subprocess_env,
+    run_cli,
     tiny_config,
     write_config,
 )
@@ -31,14 +29,8 @@ def test_local_cluster_beside_a_busy_8787_prints_no_warning(tmp_path) -> None:
             sock.listen()
         except OSError:
             pass  # already busy: the situation this test is about
-        p = subprocess.run(
-            cli_cmd("run", cfg, "--out", tmp_path / "out", "--scheduler", "local", "-j", "2"),
-            cwd=tmp_path,
-            env=subprocess_env(),
-            capture_output=True,
-            text=True,
-            timeout=300,
-        )
+        args = ("run", cfg, "--out", tmp_path / "out", "--scheduler", "local", "-j", "2")
+        p = run_cli(*args, cwd=tmp_path, timeout=300)
     assert p.returncode == 0, p.stderr
     assert "already in use" not in p.stderr, p.stderr
     assert "Warning" not in p.stderr, p.stderr

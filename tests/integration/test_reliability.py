@@ -19,7 +19,6 @@ import os
 import random
 import re
 import signal
-import subprocess
 import time
 from pathlib import Path
 from typing import Any
@@ -30,9 +29,9 @@ from helpers import (  # tests/integration/helpers.py
     assert_complete_records,
     cli_cmd,
     record_files,
+    run_cli,
     run_in_subprocess,
     session_process,
-    subprocess_env,
     wait_for_records,
     write_config,
 )
@@ -103,14 +102,7 @@ def session_pids(sid: int) -> list[int]:
 def rerun_matches(cfg: Path, out: Path, executor: str, reference: bytes, keys: set[str]) -> None:
     """Resume with the same executor: only what is missing is computed; same runs.csv."""
     present = len(record_files(out))
-    proc = subprocess.run(
-        cli_cmd("run", cfg, "--out", out, *EXECUTORS[executor]),
-        cwd=out.parent,
-        env=subprocess_env(),
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
+    proc = run_cli("run", cfg, "--out", out, *EXECUTORS[executor], cwd=out.parent)
     assert proc.returncode == 0, proc.stderr
     assert "Traceback" not in proc.stderr, proc.stderr
     assert "warning" not in proc.stderr, proc.stderr  # every kept record verifies

@@ -27,7 +27,6 @@ import math
 import multiprocessing
 import os
 import signal
-import subprocess
 import tempfile
 import time
 from pathlib import Path
@@ -46,10 +45,10 @@ from helpers import (  # noqa: I001  (tests/integration/helpers.py)
     read_manifest,
     read_runs,
     record_files,
+    run_cli,
     run_in_subprocess,
     run_ok,
     session_process,
-    subprocess_env,
     tiny_config,
     wait_for_records,
     write_config,
@@ -124,14 +123,7 @@ def _resume_and_compare(cfg_path: Path, out: Path, reference: bytes, keys: list[
     bogus.update({m: 12345.0 for m in METRIC_COLUMNS})
     (out / "runs" / f".{missing[0]}.json.planted.tmp").write_text(json.dumps(bogus))
 
-    proc = subprocess.run(
-        cli_cmd("run", cfg_path, "--out", out),
-        cwd=out.parent,
-        env=subprocess_env(),
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
+    proc = run_cli("run", cfg_path, "--out", out, cwd=out.parent)
     assert proc.returncode == 0, proc.stderr
     assert "Traceback" not in proc.stderr
     man = read_manifest(out)
@@ -390,14 +382,8 @@ def test_dask_local_cluster_matches_jobs_1(exec_sweep, tmp_path: Path) -> None:
     pytest.importorskip("distributed")
     cfg_path, ref = exec_sweep
     out = tmp_path / "dask"
-    proc = subprocess.run(
-        cli_cmd("run", cfg_path, "--out", out, "--scheduler", "local", "--jobs", "2"),
-        cwd=tmp_path,
-        env=subprocess_env(),
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+    args = ("run", cfg_path, "--out", out, "--scheduler", "local", "--jobs", "2")
+    proc = run_cli(*args, cwd=tmp_path, timeout=300)
     assert proc.returncode == 0, proc.stderr
     assert "Traceback" not in proc.stderr
     assert (out / "runs.csv").read_bytes() == (ref / "runs.csv").read_bytes()
