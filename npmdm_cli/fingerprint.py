@@ -10,8 +10,10 @@ runs at import time.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
+from importlib import metadata
 from pathlib import Path
 
 __all__ = ["PACKAGE_ROOT", "cache_root", "source_hash"]
@@ -67,3 +69,13 @@ def cache_root() -> Path | None:
         return Path(base or Path.home() / ".cache") / "npmdm"
     except RuntimeError:  # Path.home() without HOME or a passwd entry
         return None
+
+
+@functools.cache
+def library_version(name: str) -> str:
+    """The installed version of distribution ``name`` from its metadata, without importing
+    it (``"none"`` if it is not installed); read once per process."""
+    try:
+        return metadata.version(name)
+    except metadata.PackageNotFoundError:
+        return "none"

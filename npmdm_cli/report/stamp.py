@@ -36,10 +36,9 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
-from importlib import metadata
 from pathlib import Path
 
-from npmdm_cli.fingerprint import PACKAGE_ROOT, source_hash
+from npmdm_cli.fingerprint import PACKAGE_ROOT, library_version, source_hash
 
 __all__ = [
     "STAMP",
@@ -87,12 +86,7 @@ _PROVENANCE = "\x00provenance\x00"
 def code_digest(*parts: str) -> str:
     """Source hash of the package files ``parts`` and the versions of numpy, pandas and
     matplotlib (once per process and ``parts``)."""
-    versions = []
-    for lib in _LIBRARIES:
-        try:
-            versions.append(f"{lib}={metadata.version(lib)}")
-        except metadata.PackageNotFoundError:
-            versions.append(f"{lib}=none")
+    versions = [f"{lib}={library_version(lib)}" for lib in _LIBRARIES]
     return source_hash(*parts) + ";" + ";".join(versions)
 
 

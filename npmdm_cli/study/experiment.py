@@ -12,7 +12,6 @@ import sys
 import time
 from collections.abc import Callable
 from datetime import UTC, datetime
-from importlib import metadata
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -28,6 +27,7 @@ from npmdm_cli.config.loader import (
     valid_keys_from_model,
 )
 from npmdm_cli.config.schema import ExperimentConfig
+from npmdm_cli.fingerprint import library_version
 from npmdm_cli.study.matrix import Run, content_hash, expand
 
 if TYPE_CHECKING:
@@ -152,11 +152,9 @@ def versions() -> dict[str, str]:
 def _versions() -> tuple[tuple[str, str], ...]:
     """:func:`versions`, read once per process (reading the metadata is ~5 ms a package)."""
     out = [("npmdm", __version__), ("python", sys.version.split()[0])]
-    for lib in ("numpy", "scipy", "numba", "pandas", "pydantic"):
-        try:
-            out.append((lib, metadata.version(lib)))
-        except metadata.PackageNotFoundError:
-            out.append((lib, "none"))
+    out += [
+        (lib, library_version(lib)) for lib in ("numpy", "scipy", "numba", "pandas", "pydantic")
+    ]
     return tuple(out)
 
 

@@ -26,7 +26,6 @@ import hashlib
 import json
 import os
 import tempfile
-from importlib import metadata
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -34,7 +33,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, StrictFloat, StrictInt, StrictStr, ValidationError
 
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS
-from npmdm_cli.fingerprint import source_hash
+from npmdm_cli.fingerprint import library_version, source_hash
 from npmdm_cli.study.matrix import Run, content_hash
 
 if TYPE_CHECKING:
@@ -211,12 +210,7 @@ def write_frame(frame: pd.DataFrame, path: Path) -> None:
 @functools.cache
 def _frame_code() -> str:
     """This module's source hash and the pandas and numpy versions (what formats runs.csv)."""
-    libs = []
-    for lib in ("pandas", "numpy"):
-        try:
-            libs.append(f"{lib}={metadata.version(lib)}")
-        except metadata.PackageNotFoundError:
-            libs.append(f"{lib}=none")
+    libs = [f"{lib}={library_version(lib)}" for lib in ("pandas", "numpy")]
     return ";".join([source_hash("study/records.py"), *libs])
 
 
