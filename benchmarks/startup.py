@@ -10,10 +10,11 @@ each child runs this checkout's code, ``PYTHONPATH`` set to it):
 
 * ``python -c pass``, ``npmdm --help``, ``npmdm --version`` and
   ``npmdm validate configs/sine_sweep.yaml``, and their margin over ``python -c pass``.
-  validate is measured twice (Section 1.4.4, :mod:`npmdm_cli.study.design_check`): *warm*,
-  the design already recorded as succeeding in the user cache folder (``XDG_CACHE_HOME``,
-  a temporary one), so no solve and no scipy.linalg, and *cold*, an empty cache folder for
-  every repeat, so the design is solved each time;
+  validate is measured twice: *warm*, the user cache folder (``XDG_CACHE_HOME``, a
+  temporary one) left by an earlier validate, and *cold*, an empty cache folder for every
+  repeat (a fresh clone). Since validate decides the design by numpy
+  (:mod:`npmdm_cli.study.design_check`) and keeps nothing in that folder, the two should
+  agree; before that, the warm one skipped a design recorded as succeeding;
 * with ``--baseline``, the same commands for another checkout (``PYTHONPATH`` on it),
   alternating with this one command by command, and this checkout's margin over the
   baseline's;
@@ -75,8 +76,8 @@ def startup(repeat: int, baseline: Path | None = None) -> dict[str, float]:
         "python -c pass": [sys.executable, "-c", "pass"],
         "npmdm --help": [*npmdm, "--help"],
         "npmdm --version": [*npmdm, "--version"],
-        "npmdm validate configs/sine_sweep.yaml": validate,  # warm: the design recorded
-        "npmdm validate configs/sine_sweep.yaml (cold: design solved)": validate,
+        "npmdm validate configs/sine_sweep.yaml": validate,  # warm: the cache of a validate
+        "npmdm validate configs/sine_sweep.yaml (cold: design solved)": validate,  # empty cache
     }
     trees = {"": ROOT} if baseline is None else {"": ROOT, "baseline ": baseline.resolve()}
     tmp = Path(tempfile.mkdtemp(prefix="npmdm-startup-"))
@@ -107,7 +108,7 @@ def startup(repeat: int, baseline: Path | None = None) -> dict[str, float]:
                     if name.startswith("python"):
                         cache = None
                     elif "cold" in name:
-                        cache = tmp / f"cold{len(label)}-{i}"  # empty: the design is solved
+                        cache = tmp / f"cold{len(label)}-{i}"  # empty, as in a fresh clone
                     else:
                         cache = tmp / f"warm{len(label)}"
                     wall, cpu = _run_cpu(cmd, tree, _env(tree, cache))

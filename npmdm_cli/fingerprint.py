@@ -1,11 +1,10 @@
 """The one hash of the package's own source files.
 
-Three things key on the source: a run's key (:data:`npmdm_cli.study.matrix.CODE_FINGERPRINT`,
-so a changed kernel never reuses a stale record), numba's cache folder (numba watches
-only the file of a jitted function, not the njit functions it inlines from other files) and
-the records of designs known to succeed (:mod:`npmdm_cli.study.design_check`). All call
-:func:`source_hash`; the last two live under :func:`cache_root`. Standard library only: it
-runs at import time.
+Two things key on the source: a run's key (:data:`npmdm_cli.study.matrix.CODE_FINGERPRINT`,
+so a changed kernel never reuses a stale record) and numba's cache folder (numba watches
+only the file of a jitted function, not the njit functions it inlines from other files),
+which lives under :func:`cache_root`. Both call :func:`source_hash`. Standard library only:
+it runs at import time.
 """
 
 from __future__ import annotations
@@ -60,8 +59,7 @@ def source_hash(*parts: str, suffixes: tuple[str, ...] = (".py",), length: int =
 def cache_root() -> Path | None:
     """The package's folder in the user's cache: ``$XDG_CACHE_HOME/npmdm`` or ``~/.cache/npmdm``.
 
-    Holds numba's compiled code and the records of designs known to succeed
-    (:mod:`npmdm_cli.study.design_check`). None if there is no home directory to put it in.
+    Holds numba's compiled code. None if there is no home directory to put it in.
     Not created here.
     """
     base = os.environ.get("XDG_CACHE_HOME")

@@ -114,6 +114,43 @@ def check_controllable(at: np.ndarray, bt: np.ndarray) -> None:
         raise DesignError("the integrator-extended system (Eq. 14) is not controllable (Eq. 15)")
 
 
+#: Relative distance from the imaginary axis (to ``max(1, spectral radius)``) that every
+#: eigenvalue of the Hamiltonian matrix must keep for :func:`lqr_solution_certain`: far
+#: above the error of an unstructured eigenvalue solve of a double eigenvalue on the axis
+#: (about ``sqrt(eps)``, 1.5e-8) and 10^6 times the Hurwitz margin of :func:`lqr_gain`.
+HAMILTONIAN_RTOL = 1e-6
+
+
+def lqr_solution_certain(at: np.ndarray, bt: np.ndarray, q: np.ndarray, r_lqr: float) -> bool:
+    """Whether the LQR of Eq. (16-17) certainly has a stabilising solution, by numpy alone.
+
+    For ``(A~, B~)`` controllable (Eq. 15, :func:`check_controllable`), ``R > 0`` and
+    ``Q >= 0`` (:func:`lqr_weights`), the Riccati equation has a stabilising solution
+    ``P_lqr`` (``A_m = A~ - B~ k~^T`` of Eq. 42 Hurwitz) if and only if the Hamiltonian
+    matrix ``H = [[A~, -B~ R^-1 B~^T], [-Q, -A~^T]]`` has no eigenvalue on the imaginary
+    axis (Zhou, Doyle & Glover, *Robust and Optimal Control*, 1996, Thm. 13.7 and
+    Cor. 13.8; Kucera 1972); the poles of ``A_m`` are then the eigenvalues of ``H`` in the
+    left half-plane. True only with a clear margin: every eigenvalue at least
+    :data:`HAMILTONIAN_RTOL` ``* max(1, max |lambda|)`` from the axis. False means
+    "not certain" (on or near the axis, or not computable), never "no solution": the
+    caller then solves (:func:`lqr_gain`), whose verdict and message decide.
+
+    The caller has run :func:`lqr_weights` and :func:`check_controllable` (their
+    :class:`DesignError` comes first, as in :func:`design_controller`).
+    """
+    b2 = np.asarray(bt, dtype=float).reshape(-1, 1)
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        h = np.block([[at, -(b2 @ b2.T) / r_lqr], [-q, -at.T]])
+    if not np.all(np.isfinite(h)):
+        return False
+    try:
+        lam = np.linalg.eigvals(h)
+    except np.linalg.LinAlgError:  # the QR iteration did not converge
+        return False
+    margin = HAMILTONIAN_RTOL * max(1.0, float(np.max(np.abs(lam))))
+    return bool(np.all(np.abs(lam.real) > margin))
+
+
 def lqr_gain(
     at: np.ndarray, bt: np.ndarray, q: np.ndarray, r_lqr: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -122,7 +159,7 @@ def lqr_gain(
     ``P_lqr`` from :func:`scipy.linalg.solve_continuous_are`. Raises :class:`DesignError`
     if the Riccati equation has no stabilising solution or ``A_m`` is not Hurwitz.
     """
-    # on use (~0.25 s): validate skips it for a design known to succeed (study.design_check)
+    # on use (~0.2 s): validate decides by lqr_solution_certain (numpy) where it can
     from scipy import linalg
 
     b2 = bt[:, None]

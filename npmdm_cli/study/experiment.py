@@ -109,7 +109,7 @@ def build_runs(
         from npmdm_cli.study.designs import make_design, observer_design
 
         try:
-            if obs is None:  # skips the solve for a design known to succeed
+            if obs is None:  # no solve (nor scipy) where numpy makes the verdict certain
                 check_design(r.scenario)
             else:
                 observer_design(r.scenario, r.ctrl, make_design(r.scenario))

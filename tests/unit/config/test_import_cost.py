@@ -1,9 +1,9 @@
 """The configuration and ``npmdm validate`` stay free of numba and scipy.signal (issue 10).
 
 Start-up is the cost of the CLI's imports: numba (~1 s) and scipy.signal (~2 s) belong to
-the engine and the report, never to loading or validating a config. scipy.linalg (~0.25 s,
-half of a validate) is imported only to solve a design that is not yet known to succeed
-(:mod:`npmdm_cli.study.design_check`): a second validate of the same config does without it.
+the engine and the report, never to loading or validating a config. scipy.linalg (~0.2 s,
+a third of a validate) neither: validate decides a design by numpy where the verdict is
+certain (:mod:`npmdm_cli.study.design_check`), with an empty user cache (a fresh clone) too.
 Each check runs in a fresh interpreter, since this test session has long imported all of them.
 """
 
@@ -19,7 +19,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[3]
 HEAVY = ("numba", "scipy.signal", "scipy.stats", "pandas", "matplotlib")
-#: Imported by the first validate of a design, never by a config import or a later validate.
+#: Imported only to solve a design whose verdict numpy cannot make certain.
 SOLVER = ("scipy.linalg",)
 
 VALIDATE = """
@@ -66,22 +66,34 @@ def test_config_imports_no_heavy_module(code: str) -> None:
 
 
 @pytest.mark.parametrize("config", ["configs/sine_sweep.yaml", "configs/table02_sine_sim.yaml"])
-def test_validate_code_path_no_heavy_module(config: str) -> None:
-    """``npmdm validate`` (schema, run matrix, every distinct design) loads no heavy module."""
-    loaded = _modules_after(VALIDATE.format(config=str(ROOT / config)))
+def test_validate_code_path_no_heavy_module(config: str, tmp_path: Path) -> None:
+    """``npmdm validate`` (schema, run matrix, every distinct design) loads no heavy module
+    and no scipy.linalg, with an empty user cache folder (nothing recorded anywhere)."""
+    code = VALIDATE.format(config=str(ROOT / config))
+    loaded = _modules_after(code, HEAVY + SOLVER, cache=tmp_path)
     assert not any(loaded.values()), f"validate {config} imports {loaded}"
 
 
-@pytest.mark.parametrize("config", ["configs/sine_sweep.yaml", "configs/table02_sine_sim.yaml"])
-def test_validate_again_does_not_import_scipy_linalg(config: str, tmp_path: Path) -> None:
-    """The first validate solves each distinct design (scipy.linalg) and records that it
-    succeeds; a second validate in a new interpreter needs neither the solve nor scipy.linalg."""
-    code = VALIDATE.format(config=str(ROOT / config))
-    first = _modules_after(code, HEAVY + SOLVER, cache=tmp_path)
-    assert first["scipy.linalg"], "the first validate solves the design"
-    assert any((tmp_path / "npmdm" / "designs").iterdir())
-    again = _modules_after(code, HEAVY + SOLVER, cache=tmp_path)
-    assert not any(again.values()), f"a second validate {config} imports {again}"
+def test_a_design_on_the_axis_is_solved(tmp_path: Path) -> None:
+    """The probe sees the fallback: a zero integrator weight is decided by the solve."""
+    config = tmp_path / "c.yaml"
+    config.write_text(
+        "name: t\nduration_s: 0.05\ncontrollers: [pi_sfc]\n"
+        "reference: {kind: sine, amplitude_m: 1.0e-6, frequency_hz: 5.0}\n"
+        "design: {q_lqr: [1.0e+8, 1.0e+3, 0.0]}\n"
+    )
+    code = f"""
+from pathlib import Path
+from npmdm_cli.config.errors import ConfigError
+from npmdm_cli.study.experiment import build_runs
+try:
+    build_runs(Path({str(config)!r}), None)
+except ConfigError as exc:
+    assert "not Hurwitz" in str(exc), exc
+else:
+    raise AssertionError("accepted")
+"""
+    assert _modules_after(code, SOLVER, cache=tmp_path)["scipy.linalg"]
 
 
 def test_probe_sees_a_heavy_import() -> None:
