@@ -1,7 +1,8 @@
 """Faster, bit-identical versions of the two costly steps of the error metrics.
 
 * :func:`welch`: ``scipy.signal.welch`` (Hann, 50 % overlap, no detrend, density) with one
-  batched FFT over the segments and the window built once per segment length;
+  batched FFT over the segments, the window built once per segment length, and the power
+  and its mean over the segments computed in the FFT's layout (numpy's summation order);
 * :func:`percentiles`: ``numpy.percentile`` (linear method) of a large record at high
   percentiles, selecting among the few largest values instead of partitioning it all;
 * :func:`scratch`: per-thread work arrays, reused from run to run (on this machine a fresh
@@ -75,12 +76,63 @@ def welch(x: np.ndarray, fs: float, nperseg: int) -> tuple[np.ndarray, np.ndarra
     segs = np.lib.stride_tricks.sliding_window_view(x, nperseg)[::hop][:n_seg]
     windowed = np.multiply(segs, win, out=scratch("welch_segments", (n_seg, nperseg)))
     spec = _rfft_rows(windowed)  # (segment, frequency)
-    psd = scratch("welch_psd", (spec.shape[1], n_seg))  # scipy's layout: (frequency, segment)
-    np.square(spec.real.T, out=psd)
-    psd += np.square(spec.imag.T, out=scratch("welch_im2", psd.shape))
-    psd[1 : -1 if nperseg % 2 == 0 else None] *= 2  # one-sided: all but DC and Nyquist
-    mean = psd.mean(axis=-1) if n_seg > 1 else psd[:, 0].copy()
+    # scipy holds (frequency, segment); element-wise the layout changes no bit, and the
+    # mean over segments is numpy's own summation order (_mean_rows), so the FFT's layout
+    # is kept: no transposed (cache-unfriendly) reads of the spectrum
+    psd = np.square(spec.real, out=scratch("welch_psd", spec.shape))
+    im2 = windowed.reshape(-1)[: spec.size].reshape(spec.shape)  # its input is done with
+    psd += np.square(spec.imag, out=im2)
+    psd[:, 1 : -1 if nperseg % 2 == 0 else None] *= 2  # one-sided: all but DC and Nyquist
+    mean = _mean_rows(psd) if n_seg > 1 else psd[0].copy()
     return freq.copy(), mean
+
+
+#: numpy's pairwise summation: blocks of at most this many values are summed with eight
+#: accumulators (``PW_BLOCKSIZE`` of numpy/_core/src/umath/loops_utils.h.src).
+_PW_BLOCKSIZE = 128
+
+
+def _pairwise_rows(a: np.ndarray) -> np.ndarray:
+    """The sum over the rows of ``a`` in the order of numpy's ``pairwise_sum``.
+
+    What ``np.add.reduce`` does along a contiguous axis, row by row instead of element by
+    element: under 8 values one after another; up to 128 eight interleaved partial sums,
+    combined as ``((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))``, then the rest; above,
+    the two halves (the first a multiple of 8) summed so and added.
+    """
+    n = a.shape[0]
+    if n < 8:
+        res = a[0].copy()  # numpy starts from -0.0, and -0.0 + v is v
+        for i in range(1, n):
+            res += a[i]
+        return res
+    if n <= _PW_BLOCKSIZE:
+        r = a[0:8].copy()
+        for i in range(8, n - n % 8, 8):
+            r += a[i : i + 8]
+        res = np.add(r[0], r[1])
+        res += np.add(r[2], r[3], out=r[2])
+        q = np.add(r[4], r[5], out=r[4])
+        q += np.add(r[6], r[7], out=r[6])
+        res += q
+        for j in range(n - n % 8, n):
+            res += a[j]
+        return res
+    half = n // 2
+    half -= half % 8
+    res = _pairwise_rows(a[:half])
+    res += _pairwise_rows(a[half:])
+    return res
+
+
+def _mean_rows(a: np.ndarray) -> np.ndarray:
+    """``a.T.mean(axis=-1)`` for a C-contiguous 2-D ``a`` (the mean over its rows) to the
+    last bit, without transposing: numpy's reduction starts from ``0.0``, adds the
+    pairwise sum (:func:`_pairwise_rows`) and divides by the count."""
+    total = _pairwise_rows(a)
+    total += 0.0  # the reduction's initial value: turns a -0.0 sum into 0.0, as numpy does
+    total /= a.shape[0]
+    return total
 
 
 def _rfft_rows(x: np.ndarray) -> np.ndarray:
@@ -129,7 +181,9 @@ def percentiles(a: np.ndarray, q: Sequence[float]) -> np.ndarray:
     The order statistics it interpolates between are found among the values at or above a
     threshold taken from a sample of ``a``; that is exact whenever fewer values lie below
     the threshold than the lowest rank needed, else (or for short records) numpy's own
-    full partition is used. The interpolation is numpy's ``_lerp``.
+    full partition is used. Each order statistic is one value whatever finds it: they are
+    selected rank after rank, each among the values above the previous one. The
+    interpolation is numpy's ``_lerp``.
     """
     n = a.size
     previous, nxt, gamma = _linear_positions(n, q)
@@ -142,8 +196,10 @@ def percentiles(a: np.ndarray, q: Sequence[float]) -> np.ndarray:
     n_below = n - top.size
     if n_below > lowest:  # the sample misled: not enough values kept
         return np.percentile(a, q)
-    ranks = np.unique(np.concatenate((previous, nxt))) - n_below
-    top.partition(ranks)
+    start = 0  # one rank at a time: partition(kth=[4 ranks]) costs ~7x one rank here
+    for rank in np.unique(np.concatenate((previous, nxt))) - n_below:
+        top[start:].partition(rank - start)  # top[rank] now the rank-th smallest of top
+        start = rank + 1  # what follows is >= top[rank]: the next ranks are among it
     lo, hi = top[previous - n_below], top[nxt - n_below]
     diff = hi - lo
     out = np.add(lo, diff * gamma)

@@ -208,14 +208,16 @@ def error_metrics(e_m: np.ndarray, sample_time_s: float) -> dict[str, float]:
 
     # e * 1e9 and |e * 1e9| in per-thread scratch arrays (fresh large arrays cost page faults)
     e_nm = np.multiply(e, M_TO_NM, out=scratch("e_nm", e.shape))
-    abs_nm = np.abs(e_nm, out=scratch("abs_nm", e.shape))
-    max_nm = float(abs_nm.max())  # NaN if any e is NaN, inf if any is infinite
-    if not math.isfinite(max_nm) and not np.all(np.isfinite(e)):  # no pass of its own
+    mean_nm = float(e_nm.mean())  # NaN if any e is NaN, inf or NaN if any is infinite
+    if not math.isfinite(mean_nm) and not np.all(np.isfinite(e)):  # no pass of its own
         return dict.fromkeys(METRIC_COLUMNS, math.nan)
-    p95, p99 = percentiles(abs_nm, (95.0, 99.0))
+    abs_nm = np.abs(e_nm, out=scratch("abs_nm", e.shape))
+    # the 100th percentile is max |e| exactly (rank n - 1, weight 0), found among the few
+    # largest values the two others are selected from: no pass of its own either
+    p95, p99, max_nm = percentiles(abs_nm, (95.0, 99.0, 100.0))
     out: dict[str, float] = {
-        "max_error_nm": max_nm,
-        "mean_error_nm": float(e_nm.mean()),
+        "max_error_nm": float(max_nm),
+        "mean_error_nm": mean_nm,
         "p95_abs_error_nm": float(p95),
         "p99_abs_error_nm": float(p99),
     }

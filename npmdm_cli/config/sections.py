@@ -60,7 +60,27 @@ class ModelSpec(Strict):
     friction: FrictionOverrides | None = None
 
     def resolved(self) -> PlantParameters:
-        """The named set with the overrides applied."""
+        """The named set with the overrides applied.
+
+        Memoized on the set and the overrides, exactly (``repr`` keeps ``-0.0`` apart from
+        ``0.0``): every run of a sweep resolves the same two specs in several stages
+        (~0.1 ms each), and the result is immutable, so it is shared.
+        """
+        fr = self.friction
+        key = (
+            self.parameters,
+            id(PARAMETER_SETS[self.parameters]),
+            *(repr(getattr(self, name)) for name in _OVERRIDES),
+            None if fr is None else tuple(repr(v) for v in fr.__dict__.values()),
+        )
+        hit = _RESOLVED.get(key)
+        if hit is None:
+            if len(_RESOLVED) >= _RESOLVED_SIZE:
+                _RESOLVED.clear()
+            hit = _RESOLVED[key] = self._resolve()
+        return hit
+
+    def _resolve(self) -> PlantParameters:
         base = PARAMETER_SETS[self.parameters]
         top = {
             k: v
@@ -72,6 +92,18 @@ class ModelSpec(Strict):
             upd = {k: v for k, v in self.friction.model_dump().items() if v is not None}
             fr = StribeckFriction(**{**fr.model_dump(), **upd})
         return PlantParameters(**{**base.model_dump(), **top, "friction": fr})
+
+
+#: The overrides :meth:`ModelSpec.resolved` reads besides the set and the friction.
+_OVERRIDES = (
+    "mass_kg",
+    "stiffness_N_per_m",
+    "damping_N_s_per_m",
+    "motor_constant_N_per_A",
+    "resistance_coefficient",
+)
+_RESOLVED: dict[tuple, PlantParameters] = {}
+_RESOLVED_SIZE = 256
 
 
 class PlantConfig(ModelSpec, PlantExtensions):

@@ -59,8 +59,11 @@ def atomic_write_text(path: Path, text: str, durable: bool = True) -> None:
     ``durable`` flushes it to the disk (fsync) before the rename, against an OS crash; a
     killed process (even ``kill -9``) loses nothing either way, the page cache survives it.
     """
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:  # the folder is there but for the first record: no mkdir call per record
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    except FileNotFoundError:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         os.fchmod(fd, _file_mode())
         with os.fdopen(fd, "w") as fh:
@@ -98,8 +101,30 @@ def check_out_dir(out_dir: Path) -> None:
 
 def scenario_hash(run_: Run) -> str:
     """Content hash of everything a run computes from: its resolved scenario and controller."""
-    scenario = run_.scenario.model_dump(mode="json", exclude=_NOT_COMPUTED_FROM)
+    scenario = _scenario_dump(run_.scenario)
     return content_hash({"scenario": scenario, "controller": run_.ctrl.model_dump(mode="json")})
+
+
+#: The last few scenarios dumped by :func:`_scenario_dump`, by ``id``, each with the
+#: scenario itself (held, so its ``id`` cannot be reused while it is here).
+_DUMPS: dict[int, tuple[Any, dict]] = {}
+
+
+def _scenario_dump(scenario: Any) -> dict:
+    """``scenario.model_dump(mode="json")`` without the fields no number depends on.
+
+    The controllers of a scenario are runs of the same (immutable) scenario object: the
+    dump, ~0.15 ms, is made once for all of them. Read-only for the caller (it is only
+    serialised).
+    """
+    hit = _DUMPS.get(id(scenario))
+    if hit is not None and hit[0] is scenario:
+        return hit[1]
+    dump = scenario.model_dump(mode="json", exclude=_NOT_COMPUTED_FROM)
+    if len(_DUMPS) >= 8:
+        _DUMPS.clear()
+    _DUMPS[id(scenario)] = (scenario, dump)
+    return dump
 
 
 #: Fields a run's numbers do not depend on (the run key leaves them out too).

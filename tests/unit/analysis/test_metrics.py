@@ -197,6 +197,19 @@ def test_error_psd_is_scipy_welch_bit_for_bit(n, ts):
     assert error_psd(e, ts)[0].tobytes() == f0.tobytes()
 
 
+@pytest.mark.parametrize("rows", [*range(1, 41), 63, 64, 127, 128, 129, 136, 255, 256, 257, 1000])
+def test_mean_over_rows_is_numpys_mean_bit_for_bit(rows):
+    """Welch's mean over segments, in the FFT's layout, is numpy's mean over scipy's."""
+    from npmdm_cli.analysis.fast import _mean_rows
+
+    rng = np.random.default_rng(rows)
+    a = rng.lognormal(0.0, 8.0, size=(rows, 33)) * rng.choice([0.0, 1.0, 1e-300], size=(rows, 33))
+    a[:, 0] = -0.0  # a signed zero sums to +0.0, as numpy's reduction gives it
+    want = np.ascontiguousarray(a.T).mean(axis=-1)
+    got = _mean_rows(a.copy())
+    assert got.tobytes() == want.tobytes()
+
+
 @pytest.mark.parametrize("n", [1, 2, 7, 100, 4_095, 4_096, 4_097, 10_007, 139_999, 140_000])
 @pytest.mark.parametrize("kind", ["normal", "transient", "ties", "sine"])
 def test_fast_percentiles_are_numpy_bit_for_bit(n, kind):
