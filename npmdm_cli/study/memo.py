@@ -52,3 +52,28 @@ class Memo(Generic[T]):
         with self._lock:
             self._data.clear()
             self.hits = self.misses = 0
+
+
+#: The JSON of the last few models :func:`json_key` was asked for, by ``id``, each held
+#: with its model (so that its ``id`` is not reused while it is here).
+_JSON: dict[int, tuple[object, str]] = {}
+_JSON_SIZE = 64
+
+
+def json_key(model) -> str:
+    """``model.model_dump_json()`` of an immutable (frozen) pydantic model, as a memo key.
+
+    The keys of this module's memos name a model by its JSON; every run of a sweep asks
+    for the JSON of the same few objects (the resolved plant and design model, shared by
+    :meth:`~npmdm_cli.config.sections.ModelSpec.resolved`; a scenario's reference and
+    estimator, shared by its controllers) several times, ~0.03 ms each. Made once per
+    object.
+    """
+    hit = _JSON.get(id(model))
+    if hit is not None and hit[0] is model:
+        return hit[1]
+    text = model.model_dump_json()
+    if len(_JSON) >= _JSON_SIZE:
+        _JSON.clear()
+    _JSON[id(model)] = (model, text)
+    return text

@@ -28,7 +28,7 @@ from npmdm_cli.models.extended_plant import pack_extensions
 from npmdm_cli.models.friction import sign_code
 from npmdm_cli.models.parameters import PlantParameters
 from npmdm_cli.models.plant import pack, required_substeps, state_space
-from npmdm_cli.study.memo import Memo
+from npmdm_cli.study.memo import Memo, json_key
 from npmdm_cli.study.scenario import scenario_states
 
 __all__ = [
@@ -87,7 +87,7 @@ def substeps_for(cfg: ExperimentConfig, true: PlantParameters | None = None) -> 
         return extended_substeps(cfg.plant, cfg.sample_time_s, cfg.reference)
     true = true if true is not None else cfg.plant.resolved()
     sign, k_atg, ts = sign_code(cfg.plant.sign), cfg.plant.k_atg, cfg.sample_time_s
-    key = (true.model_dump_json(), sign, k_atg, ts)
+    key = (json_key(true), sign, k_atg, ts)
     return _SUBSTEPS.get(key, lambda: required_substeps(true, sign, k_atg, ts))
 
 
@@ -101,7 +101,7 @@ def signals(cfg: ExperimentConfig, noise_seed: int) -> I.Signals:
     """
     ts = cfg.sample_time_s
     n = int(round(cfg.duration_s / ts))
-    ref_key = (cfg.reference.model_dump_json(), ts, n)
+    ref_key = (json_key(cfg.reference), ts, n)
     ref = _REFERENCES.get(ref_key, lambda: _reference_arrays(cfg, ts, n))
     r, rd, rdd = ref
     std = cfg.sensor.noise_std_m
@@ -176,7 +176,7 @@ def filters(cfg: ExperimentConfig, nominal: PlantParameters | None = None) -> I.
     ts = cfg.sample_time_s
     est = cfg.estimator
     p_n = cfg.dob.nominal.resolve(nominal if nominal is not None else cfg.design.resolved())
-    key = (est.model_dump_json(), cfg.dob.kind, cfg.dob.cutoff_rad_s, p_n.model_dump_json(), ts)
+    key = (json_key(est), cfg.dob.kind, cfg.dob.cutoff_rad_s, json_key(p_n), ts)
 
     def compute() -> I.Filters:
         dv = discretise(
@@ -197,7 +197,7 @@ def reference_model(
     if cfg.design.reference_model == "sampled":
         nominal = nominal if nominal is not None else cfg.design.resolved()
         ff = cfg.feedforward
-        key = (nominal.model_dump_json(), ts, ff, design.k_p, design.k_tilde.tobytes(),
+        key = (json_key(nominal), ts, ff, design.k_p, design.k_tilde.tobytes(),
                design.K_f_tilde.tobytes())  # fmt: skip
         am_d, bm_d = (
             np.array(m, copy=True)  # each run its own copy

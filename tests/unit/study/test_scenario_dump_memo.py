@@ -26,3 +26,15 @@ def test_the_hash_is_the_unmemoized_hash() -> None:
     assert hashes == [_unmemoized(r) for r in runs]
     assert len(set(hashes)) == 4
     assert [R.scenario_hash(r) for r in reversed(runs)] == hashes[::-1]
+
+
+def test_json_key_is_the_models_json() -> None:
+    from npmdm_cli.study.memo import json_key
+
+    runs = expand(RAW, "t.yaml")
+    for r in runs:
+        for model in (r.scenario.reference, r.scenario.estimator, r.scenario.plant.resolved()):
+            assert json_key(model) == model.model_dump_json()
+            assert json_key(model) == model.model_dump_json()  # the memo's answer
+    a, b = (r.scenario.reference for r in runs[::2])
+    assert json_key(a) != json_key(b)  # two amplitudes
