@@ -113,7 +113,10 @@ def run_overhead(config: Path = SWEEP, repeat: int = 2, profile: int = 0) -> dic
     (:func:`simulation.run`), ``metrics`` (window, Eq. 35-36, spectrum:
     :func:`rows.finish_row`), ``record`` (the JSON record, :func:`records.write_record`).
     Seconds summed over the sweep, best of ``repeat`` sweeps per stage; ``ratio`` =
-    (prepare + metrics + record) / kernel. ``profile > 0`` adds the ``profile`` costliest
+    (prepare + metrics + record) / kernel. The same in CPU seconds of this thread
+    (``time.thread_time``: the serial executor's stages run on it) under ``cpu``, with
+    ``ratio_cpu``: on a loaded machine the wall time of a short stage grows with every
+    preemption, its CPU time much less. ``profile > 0`` adds the ``profile`` costliest
     functions (cumulative, cProfile over the non-kernel stages of one more sweep).
     """
     import cProfile
@@ -130,40 +133,49 @@ def run_overhead(config: Path = SWEEP, repeat: int = 2, profile: int = 0) -> dic
     run(prepare(runs[0].scenario, runs[0].ctrl, runs[0].noise_seed))  # compile / load cache
     load_before = os.getloadavg()
     best: dict[str, float] = {}
+    best_cpu: dict[str, float] = {}
     prof = cProfile.Profile() if profile else None
     for rep in range(repeat + (1 if profile else 0)):
         profiling = prof is not None and rep == repeat
         tot = dict.fromkeys(("prepare", "kernel", "metrics", "record"), 0.0)
+        tot_cpu = dict.fromkeys(tot, 0.0)
         with tempfile.TemporaryDirectory(prefix="npmdm-overhead-") as tmp:
             for r in runs:
+                c0 = time.thread_time()
                 t0 = time.perf_counter()
                 if profiling:
                     prof.enable()
                 inputs = prepare(r.scenario, r.ctrl, r.noise_seed)
                 if profiling:
                     prof.disable()
-                t1 = time.perf_counter()
+                t1, c1 = time.perf_counter(), time.thread_time()
                 out = run(inputs)
-                t2 = time.perf_counter()
+                t2, c2 = time.perf_counter(), time.thread_time()
                 if profiling:
                     prof.enable()
                 row = rows.finish_row(r, rows.base_row(r), inputs, out)
-                t3 = time.perf_counter()
+                t3, c3 = time.perf_counter(), time.thread_time()
                 write_record(tmp, r.key, row)
                 if profiling:
                     prof.disable()
-                t4 = time.perf_counter()
+                t4, c4 = time.perf_counter(), time.thread_time()
                 for k, dt in zip(tot, (t1 - t0, t2 - t1, t3 - t2, t4 - t3), strict=True):
                     tot[k] += dt
+                for k, dt in zip(tot, (c1 - c0, c2 - c1, c3 - c2, c4 - c3), strict=True):
+                    tot_cpu[k] += dt
         if not profiling:
             best = {k: min(best.get(k, float("inf")), v) for k, v in tot.items()}
+            best_cpu = {k: min(best_cpu.get(k, float("inf")), v) for k, v in tot_cpu.items()}
     outside = best["prepare"] + best["metrics"] + best["record"]
+    outside_cpu = best_cpu["prepare"] + best_cpu["metrics"] + best_cpu["record"]
     result: dict[str, Any] = {
         "config": str(config.name),
         "n_runs": len(runs),
         **best,
         "outside": outside,
         "ratio": outside / best["kernel"],
+        "cpu": {**best_cpu, "outside": outside_cpu},
+        "ratio_cpu": outside_cpu / best_cpu["kernel"],
         "load_before": [round(x, 2) for x in load_before],
         "load_after": [round(x, 2) for x in os.getloadavg()],
     }
