@@ -73,18 +73,31 @@ def welch(x: np.ndarray, fs: float, nperseg: int) -> tuple[np.ndarray, np.ndarra
     freq, win = _psd_window(nperseg, fs)
     hop = nperseg - nperseg // 2
     n_seg = (x.size - nperseg // 2) // hop
+    nf = nperseg // 2 + 1
     segs = np.lib.stride_tricks.sliding_window_view(x, nperseg)[::hop][:n_seg]
-    windowed = np.multiply(segs, win, out=scratch("welch_segments", (n_seg, nperseg)))
-    spec = _rfft_rows(windowed)  # (segment, frequency)
     # scipy holds (frequency, segment); element-wise the layout changes no bit, and the
     # mean over segments is numpy's own summation order (_mean_rows), so the FFT's layout
-    # is kept: no transposed (cache-unfriendly) reads of the spectrum
-    psd = np.square(spec.real, out=scratch("welch_psd", spec.shape))
-    im2 = windowed.reshape(-1)[: spec.size].reshape(spec.shape)  # its input is done with
-    psd += np.square(spec.imag, out=im2)
+    # (segment, frequency) is kept: no transposed (cache-unfriendly) reads of the spectrum
+    psd = scratch("welch_psd", (n_seg, nf))
+    # a few segments at a time, each row's transform the same: the windowed segments and
+    # their spectrum stay in the core's cache (all at once they are 4 MB at 16 x 16384)
+    rows = max(1, min(n_seg, WELCH_CHUNK_VALUES // nperseg))
+    windowed = scratch("welch_segments", (rows, nperseg))
+    im2 = scratch("welch_im2", (rows, nf))
+    for s0 in range(0, n_seg, rows):
+        k = min(rows, n_seg - s0)
+        w = np.multiply(segs[s0 : s0 + k], win, out=windowed[:k])
+        spec = _rfft_rows(w)
+        np.square(spec.real, out=psd[s0 : s0 + k])
+        psd[s0 : s0 + k] += np.square(spec.imag, out=im2[:k])
     psd[:, 1 : -1 if nperseg % 2 == 0 else None] *= 2  # one-sided: all but DC and Nyquist
     mean = _mean_rows(psd) if n_seg > 1 else psd[0].copy()
     return freq.copy(), mean
+
+
+#: Values of the windowed segments transformed at a time by :func:`welch` (4 x 16384:
+#: 0.5 MB, and as much again for their spectrum).
+WELCH_CHUNK_VALUES = 4 * 16384
 
 
 #: numpy's pairwise summation: blocks of at most this many values are summed with eight
@@ -151,10 +164,12 @@ def _rfft_rows(x: np.ndarray) -> np.ndarray:
 
 
 def _complex_scratch(shape: tuple[int, int]) -> np.ndarray:
+    """This thread's complex work array: its first ``shape[0]`` rows (contiguous), kept
+    while the row length stays (welch's last chunk may have fewer rows)."""
     arrays = getattr(_LOCAL, "complex", None)
-    if arrays is None or arrays.shape != shape:
+    if arrays is None or arrays.shape[1] != shape[1] or arrays.shape[0] < shape[0]:
         arrays = _LOCAL.complex = np.empty(shape, dtype=complex)
-    return arrays
+    return arrays[: shape[0]]
 
 
 def _linear_positions(n: int, q: Sequence[float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

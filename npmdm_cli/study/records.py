@@ -34,7 +34,7 @@ from pydantic import BaseModel, ConfigDict, StrictFloat, StrictInt, StrictStr, V
 
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS
 from npmdm_cli.fingerprint import library_version, source_hash
-from npmdm_cli.study.matrix import Run, content_hash
+from npmdm_cli.study.matrix import Run, canonical_json
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -100,31 +100,36 @@ def check_out_dir(out_dir: Path) -> None:
 
 
 def scenario_hash(run_: Run) -> str:
-    """Content hash of everything a run computes from: its resolved scenario and controller."""
-    scenario = _scenario_dump(run_.scenario)
-    return content_hash({"scenario": scenario, "controller": run_.ctrl.model_dump(mode="json")})
+    """Content hash of everything a run computes from: its resolved scenario and controller.
 
-
-#: The last few scenarios dumped by :func:`_scenario_dump`, by ``id``, each with the
-#: scenario itself (held, so its ``id`` cannot be reused while it is here).
-_DUMPS: dict[int, tuple[Any, dict]] = {}
-
-
-def _scenario_dump(scenario: Any) -> dict:
-    """``scenario.model_dump(mode="json")`` without the fields no number depends on.
-
-    The controllers of a scenario are runs of the same (immutable) scenario object: the
-    dump, ~0.15 ms, is made once for all of them. Read-only for the caller (it is only
-    serialised).
+    ``content_hash({"scenario": ..., "controller": ...})``, built from the two parts'
+    canonical JSON (sorted keys, no spaces: the whole is the parts joined), the scenario's
+    made once for all its controllers (:func:`_scenario_json`).
     """
-    hit = _DUMPS.get(id(scenario))
+    ctrl = canonical_json(run_.ctrl.model_dump(mode="json"))
+    text = '{"controller":' + ctrl + ',"scenario":' + _scenario_json(run_.scenario) + "}"
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+#: The last few scenarios' JSON made by :func:`_scenario_json`, by ``id``, each with the
+#: scenario itself (held, so its ``id`` cannot be reused while it is here).
+_SCENARIO_JSON: dict[int, tuple[Any, str]] = {}
+
+
+def _scenario_json(scenario: Any) -> str:
+    """Canonical JSON of the scenario without the fields no number depends on.
+
+    The controllers of a scenario are runs of the same (immutable) scenario object: its
+    dump and JSON, ~0.2 ms, are made once for all of them.
+    """
+    hit = _SCENARIO_JSON.get(id(scenario))
     if hit is not None and hit[0] is scenario:
         return hit[1]
-    dump = scenario.model_dump(mode="json", exclude=_NOT_COMPUTED_FROM)
-    if len(_DUMPS) >= 8:
-        _DUMPS.clear()
-    _DUMPS[id(scenario)] = (scenario, dump)
-    return dump
+    text = canonical_json(scenario.model_dump(mode="json", exclude=_NOT_COMPUTED_FROM))
+    if len(_SCENARIO_JSON) >= 8:
+        _SCENARIO_JSON.clear()
+    _SCENARIO_JSON[id(scenario)] = (scenario, text)
+    return text
 
 
 #: Fields a run's numbers do not depend on (the run key leaves them out too).

@@ -1,4 +1,4 @@
-"""``scenario_hash`` dumps each scenario once for all its controllers, with the same hash."""
+"""``scenario_hash`` serialises each scenario once for all its controllers: the same hash."""
 
 from __future__ import annotations
 
