@@ -3,8 +3,8 @@
 * :func:`welch`: ``scipy.signal.welch`` (Hann, 50 % overlap, no detrend, density) with one
   batched FFT over the segments, the window built once per segment length, and the power
   and its mean over the segments computed in the FFT's layout (numpy's summation order);
-* :func:`percentiles`: ``numpy.percentile`` (linear method) of a large record at high
-  percentiles, selecting among the few largest values instead of partitioning it all;
+* :func:`percentiles`: ``numpy.percentile`` (linear method), selecting one rank at a time
+  (in place where the caller allows, else among the few largest values);
 * :func:`scratch`: per-thread work arrays, reused from run to run (on this machine a fresh
   1 MB array costs about as much in page faults as the arithmetic done on it).
 
@@ -190,28 +190,33 @@ def _linear_positions(n: int, q: Sequence[float]) -> tuple[np.ndarray, np.ndarra
     return previous.astype(np.intp), nxt.astype(np.intp), gamma
 
 
-def percentiles(a: np.ndarray, q: Sequence[float]) -> np.ndarray:
+def percentiles(a: np.ndarray, q: Sequence[float], overwrite_input: bool = False) -> np.ndarray:
     """``numpy.percentile(a, q)`` (linear) of a finite 1-D float64 ``a``, bit for bit.
 
-    The order statistics it interpolates between are found among the values at or above a
+    Each order statistic it interpolates between is one value whatever finds it: they are
+    selected rank after rank, each among the values above the previous one (a partition
+    with several ranks at once costs ~7x one rank here). With ``overwrite_input`` ``a``
+    itself is partitioned (reordered), as numpy's ``overwrite_input`` allows, which is the
+    cheapest. Otherwise the order statistics are found among the values at or above a
     threshold taken from a sample of ``a``; that is exact whenever fewer values lie below
     the threshold than the lowest rank needed, else (or for short records) numpy's own
-    full partition is used. Each order statistic is one value whatever finds it: they are
-    selected rank after rank, each among the values above the previous one. The
-    interpolation is numpy's ``_lerp``.
+    full partition is used. The interpolation is numpy's ``_lerp``.
     """
     n = a.size
     previous, nxt, gamma = _linear_positions(n, q)
-    lowest = int(previous.min())
-    if n < 4096 or lowest < n // 2:
-        return np.percentile(a, q)
-    sample = np.sort(a[:: max(1, n // 4096)])
-    threshold = sample[int(len(sample) * (lowest / n) * 0.97)]  # a little below the rank
-    top = a[a >= threshold]
-    n_below = n - top.size
-    if n_below > lowest:  # the sample misled: not enough values kept
-        return np.percentile(a, q)
-    start = 0  # one rank at a time: partition(kth=[4 ranks]) costs ~7x one rank here
+    if overwrite_input:
+        top, n_below = a, 0
+    else:
+        lowest = int(previous.min())
+        if n < 4096 or lowest < n // 2:
+            return np.percentile(a, q)
+        sample = np.sort(a[:: max(1, n // 4096)])
+        threshold = sample[int(len(sample) * (lowest / n) * 0.97)]  # a little below the rank
+        top = a[a >= threshold]
+        n_below = n - top.size
+        if n_below > lowest:  # the sample misled: not enough values kept
+            return np.percentile(a, q)
+    start = 0
     for rank in np.unique(np.concatenate((previous, nxt))) - n_below:
         top[start:].partition(rank - start)  # top[rank] now the rank-th smallest of top
         start = rank + 1  # what follows is >= top[rank]: the next ranks are among it

@@ -212,9 +212,10 @@ def error_metrics(e_m: np.ndarray, sample_time_s: float) -> dict[str, float]:
     if not math.isfinite(mean_nm) and not np.all(np.isfinite(e)):  # no pass of its own
         return dict.fromkeys(METRIC_COLUMNS, math.nan)
     abs_nm = np.abs(e_nm, out=scratch("abs_nm", e.shape))
-    # the 100th percentile is max |e| exactly (rank n - 1, weight 0), found among the few
-    # largest values the two others are selected from: no pass of its own either
-    p95, p99, max_nm = percentiles(abs_nm, (95.0, 99.0, 100.0))
+    # the 100th percentile is max |e| exactly (rank n - 1, weight 0), found among the
+    # largest values the two others are selected from: no pass of its own either. abs_nm
+    # is this function's scratch (it holds e^2 next), so it may be reordered
+    p95, p99, max_nm = percentiles(abs_nm, (95.0, 99.0, 100.0), overwrite_input=True)
     out: dict[str, float] = {
         "max_error_nm": float(max_nm),
         "mean_error_nm": mean_nm,

@@ -225,7 +225,11 @@ def test_fast_percentiles_are_numpy_bit_for_bit(n, kind):
     }[kind]
     a = np.abs(a) * 1e9
     before = a.copy()
-    for q in [(95.0, 99.0), (50.0,), (0.0, 100.0), (99.9,), (1.0, 99.99)]:
+    for q in [(95.0, 99.0), (50.0,), (0.0, 100.0), (99.9,), (1.0, 99.99), (95.0, 99.0, 100.0)]:
         got, want = percentiles(a, q), np.percentile(a, q)
         assert got.dtype == want.dtype and got.tobytes() == want.tobytes(), q
+        mine = a.copy()
+        got = percentiles(mine, q, overwrite_input=True)  # mine is reordered
+        assert got.dtype == want.dtype and got.tobytes() == want.tobytes(), q
+        assert np.sort(mine).tobytes() == np.sort(a).tobytes()
     assert a.tobytes() == before.tobytes()  # the input is not reordered
