@@ -88,9 +88,9 @@ def welch(x: np.ndarray, fs: float, nperseg: int) -> tuple[np.ndarray, np.ndarra
         k = min(rows, n_seg - s0)
         w = np.multiply(segs[s0 : s0 + k], win, out=windowed[:k])
         spec = _rfft_rows(w)
-        np.square(spec.real, out=psd[s0 : s0 + k])
-        psd[s0 : s0 + k] += np.square(spec.imag, out=im2[:k])
-    psd[:, 1 : -1 if nperseg % 2 == 0 else None] *= 2  # one-sided: all but DC and Nyquist
+        p = np.square(spec.real, out=psd[s0 : s0 + k])
+        p += np.square(spec.imag, out=im2[:k])
+        p[:, 1 : -1 if nperseg % 2 == 0 else None] *= 2  # one-sided: but DC and Nyquist
     mean = _mean_rows(psd) if n_seg > 1 else psd[0].copy()
     return freq.copy(), mean
 
