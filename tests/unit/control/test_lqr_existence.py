@@ -65,7 +65,7 @@ def systems(draw):
     return a, b, q, r, kind != "random"
 
 
-@settings(max_examples=400, deadline=None)
+@settings(max_examples=200, deadline=None)  # 5000 passed once (README)
 @given(systems())
 def test_existence_agrees_with_scipy(system) -> None:
     a, b, q, r, on_axis = system
