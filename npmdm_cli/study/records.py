@@ -34,7 +34,7 @@ from pydantic import BaseModel, ConfigDict, StrictFloat, StrictInt, StrictStr, V
 
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS
 from npmdm_cli.fingerprint import library_version, source_hash
-from npmdm_cli.study.matrix import Run, content_hash
+from npmdm_cli.study.matrix import Run, canonical_json
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -59,8 +59,11 @@ def atomic_write_text(path: Path, text: str, durable: bool = True) -> None:
     ``durable`` flushes it to the disk (fsync) before the rename, against an OS crash; a
     killed process (even ``kill -9``) loses nothing either way, the page cache survives it.
     """
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:  # the folder is there but for the first record: no mkdir call per record
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    except FileNotFoundError:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         os.fchmod(fd, _file_mode())
         with os.fdopen(fd, "w") as fh:
@@ -97,9 +100,36 @@ def check_out_dir(out_dir: Path) -> None:
 
 
 def scenario_hash(run_: Run) -> str:
-    """Content hash of everything a run computes from: its resolved scenario and controller."""
-    scenario = run_.scenario.model_dump(mode="json", exclude=_NOT_COMPUTED_FROM)
-    return content_hash({"scenario": scenario, "controller": run_.ctrl.model_dump(mode="json")})
+    """Content hash of everything a run computes from: its resolved scenario and controller.
+
+    ``content_hash({"scenario": ..., "controller": ...})``, built from the two parts'
+    canonical JSON (sorted keys, no spaces: the whole is the parts joined), the scenario's
+    made once for all its controllers (:func:`_scenario_json`).
+    """
+    ctrl = canonical_json(run_.ctrl.model_dump(mode="json"))
+    text = '{"controller":' + ctrl + ',"scenario":' + _scenario_json(run_.scenario) + "}"
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+#: The last few scenarios' JSON made by :func:`_scenario_json`, by ``id``, each with the
+#: scenario itself (held, so its ``id`` cannot be reused while it is here).
+_SCENARIO_JSON: dict[int, tuple[Any, str]] = {}
+
+
+def _scenario_json(scenario: Any) -> str:
+    """Canonical JSON of the scenario without the fields no number depends on.
+
+    The controllers of a scenario are runs of the same (immutable) scenario object: its
+    dump and JSON, ~0.2 ms, are made once for all of them.
+    """
+    hit = _SCENARIO_JSON.get(id(scenario))
+    if hit is not None and hit[0] is scenario:
+        return hit[1]
+    text = canonical_json(scenario.model_dump(mode="json", exclude=_NOT_COMPUTED_FROM))
+    if len(_SCENARIO_JSON) >= 8:
+        _SCENARIO_JSON.clear()
+    _SCENARIO_JSON[id(scenario)] = (scenario, text)
+    return text
 
 
 #: Fields a run's numbers do not depend on (the run key leaves them out too).
