@@ -2,8 +2,9 @@
 
 Usage (from the repository root):
   PYTHONPATH=. python docs/research/machine/fit4_screen.py OUT.json BASE_OVERLAY [KEY=VALUE ...]
-The KEY=VALUE pairs go into the calibration's `fixed` on top of the overlay (npmdm_fit3's
-pinned seeds and cells, configs/calibration/npmdm_fit3.yaml); nothing is fitted. Prints the
+The KEY=VALUE pairs go into the calibration's `fixed` on top of the overlay (the cells and
+pinned seeds of the calibration config the overlay names, e.g.
+configs/calibration/npmdm_fit3.yaml); nothing is fitted. Prints the
 training objective, the per-group medians and the per-table/controller signed medians.
 """
 
@@ -52,14 +53,16 @@ def groups(cells: pd.DataFrame) -> dict[str, float]:
 
 def main() -> None:
     out, base, *pairs = sys.argv[1:]
-    cfg, _ = load_calibration(CAL)
     ov = read_overlay(Path(base))
+    # the overlay's own calibration config (its parameters, cells and pinned seeds)
+    cal = Path(ov.calibration.split()[0]) if ov.calibration else CAL
+    cfg, _ = load_calibration(cal)
     extra = {k: _value(v) for k, v in (p.split("=", 1) for p in pairs)}
     values = {k: ov.set[k] for k in cfg.parameters}
     fixed = {**cfg.fixed, **{k: v for k, v in ov.set.items() if k not in cfg.parameters}, **extra}
     c = cfg.model_copy(update={"fixed": fixed})
     t0 = time.time()
-    ev = Evaluator(c, CAL, Path(f"results/screen-{Path(out).stem}"), jobs=2)
+    ev = Evaluator(c, cal, Path(f"results/screen-{Path(out).stem}"), jobs=2)
     e, _ = ev.evaluate(values, count=False)
     hold, failed = ev.simulate(ev.holdout_plans(), values)
     cells = pd.concat([e.cells, hold], ignore_index=True)
