@@ -21,6 +21,13 @@
 # Training cells: the PI-SFC and old MRAC columns of Tables 4-9 (protocol "machine", enforced
 # in npmdm_cli/calibration/protocol.py); everything else is held out.
 # Run:   npmdm calibrate configs/calibration/npmdm_fit4.yaml --jobs 2
+#   Run 2026-12-18 15:02:26-15:15:03 (12.6 min wall, 616 s CPU, load 2.4-6.8; 6.2-61 s wall per
+#   evaluation, median 35 s): least_squares returned after its first Jacobian (8 evaluations,
+#   no step taken): `tolerance` is also least_squares' gtol (optimise.py), and the scaled
+#   gradient at the start was already below 1e-2. Objective 0.0062135 at the start (fit3's
+#   values with the Tables 6/7 dv shared: fit3's own point is 0.0067879), best 0.0062018 (a
+#   Jacobian probe, old MRAC dv +8.7). So this is fit3's optimum re-parameterised, stationary to
+#   1e-2, not a new optimum found by moving.
 # Check: npmdm calibrate configs/calibration/npmdm_fit4.yaml --check --jobs 2
 name: npmdm_fit4
 description: npmdm_fit3 with dv of Tables 6/7 shared with Tables 4/5, F_c fixed (7 free parameters)
