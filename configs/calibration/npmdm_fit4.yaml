@@ -12,8 +12,8 @@
 #    0.99 on it); fixing it costs nothing in the objective and an optimiser dimension.
 #    F_s stays free (identified to +-0.18 decades).
 # 3. sigma1 fixed at 393 N s/m as in fit3 (unidentified in npmdm_fit, +-1.7 decades).
-# 4. Start at fit3's values; tolerance 1e-2 (ftol/xtol of least_squares; the --check
-#    tolerance is 1 % too), one start, budget 60: fit3 ran 86 evaluations at 1e-3 and was
+# 4. Start at fit3's values; tolerance 1e-2 (ftol, xtol and gtol of least_squares; the
+#    --check tolerance is 1 % too), one start, budget 60: fit3 ran 86 evaluations at 1e-3 and was
 #    still gaining ~1 % per iteration when stopped by hand after 36 min.
 # Free: dv PI-SFC / old MRAC (Tables 4-7 and every experiment outside Tables 8/9), dv@t89
 # PI-SFC / old MRAC, LuGre sigma0, noise sigma, F_s. dv is NOT physics: the controller-internal
