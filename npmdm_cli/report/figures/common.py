@@ -107,7 +107,9 @@ def save(fig, path: Path) -> Path:
         if engine is not None:
             fig.set_dpi(DPI)  # lay out at the output resolution, as savefig does
             engine.execute(fig)
-            fig.set_layout_engine("none")
+            # None, not "none": "none" leaves a placeholder engine, and with any engine
+            # savefig first draws the whole figure without output (a quarter of the time)
+            fig.set_layout_engine(None)
         fig.savefig(path, dpi=DPI, pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
     finally:
         plt.close(fig)
