@@ -43,6 +43,7 @@ __all__ = [
     "log_axis",
     "render",
     "run_tasks",
+    "save_png",
 ]
 
 DPI = 120
@@ -65,6 +66,25 @@ def _mpl():
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def save_png(fig, path: Path, dpi: int = DPI, compress_level: int | None = None) -> Path:
+    """Write ``fig`` as a PNG, running its layout engine (constrained) only once.
+
+    ``savefig`` on a figure with a layout engine first draws the whole figure without
+    output, only to lay it out; here the engine is run directly and then removed (None,
+    not ``"none"``, which would leave a placeholder engine and keep that extra draw). The
+    pixels are those of a plain ``savefig``. The figure is not closed.
+    """
+    path.parent.mkdir(parents=True, exist_ok=True)
+    engine = fig.get_layout_engine()
+    if engine is not None:
+        fig.set_dpi(dpi)  # lay out at the output resolution, as savefig does
+        engine.execute(fig)
+        fig.set_layout_engine(None)
+    pil = {} if compress_level is None else {"compress_level": compress_level}
+    fig.savefig(path, dpi=dpi, pil_kwargs=pil)
+    return path
 
 
 COINCIDE_RTOL = 1e-3
@@ -112,8 +132,7 @@ def errors_plot(
         else:
             _bar_axes(axes, tables)
         fig.suptitle(title)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path, dpi=DPI)
+        save_png(fig, path)
     finally:
         plt.close(fig)
     return path
@@ -227,8 +246,7 @@ def comparison_plot(frame: pd.DataFrame, row_keys: dict[int, str], path: Path, t
         fig.suptitle(
             f"{title}: simulated (filled, solid) vs thesis Table {tables} (hollow, dashed)"
         )
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path, dpi=DPI)
+        save_png(fig, path)
     finally:
         plt.close(fig)
     return path

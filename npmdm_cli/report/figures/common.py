@@ -16,6 +16,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from npmdm_cli.report.plots import save_png  # noqa: E402
+
 DPI = 120
 PNG_COMPRESS_LEVEL = 3
 """zlib level of the PNGs: 6 (PIL's default) takes about twice as long for ~10 % less
@@ -96,21 +98,12 @@ def trace_label(tr: Trace, with_metrics: bool = False) -> str:
 def save(fig, path: Path) -> Path:
     """Write ``fig`` as a PNG of :data:`DPI` and close it.
 
-    The figure's layout engine (constrained) is run once here, then switched off: savefig
-    would otherwise draw the whole figure twice, once without output only to lay it out,
-    which is about a third of the drawing time of these many-axes figures. The pixels are
-    those of a plain ``savefig``.
+    The layout engine (constrained) runs once (:func:`npmdm_cli.report.plots.save_png`);
+    a plain savefig would also draw the whole figure once without output to lay it out,
+    which is a quarter to a third of the drawing time of these many-axes figures.
     """
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        engine = fig.get_layout_engine()
-        if engine is not None:
-            fig.set_dpi(DPI)  # lay out at the output resolution, as savefig does
-            engine.execute(fig)
-            # None, not "none": "none" leaves a placeholder engine, and with any engine
-            # savefig first draws the whole figure without output (a quarter of the time)
-            fig.set_layout_engine(None)
-        fig.savefig(path, dpi=DPI, pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
+        save_png(fig, path, dpi=DPI, compress_level=PNG_COMPRESS_LEVEL)
     finally:
         plt.close(fig)
     return path
