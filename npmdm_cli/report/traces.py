@@ -13,8 +13,8 @@ For every scenario (one combination of the swept values) whose runs kept traces,
 ``control.png``
     u, u_n, u_ad and u_dob, controllers overlaid (Figures 21, 40-41, 56).
 ``adaptive_terms.png``
-    the adaptive terms W_i phi_i (Eq. 186), one column per adaptive controller, one row
-    per feature (Figures 67-77).
+    the adaptive terms W_i phi_i (Eq. 186), one panel per adaptive controller, one row
+    per feature, each row scaled to its own max |W_i phi_i| (Figures 67-77).
 ``uncertainty.png``
     the ideal matched uncertainty (Eq. 45, 75-77) against the estimate u_ad, one panel per
     adaptive controller (Figures 14, 20, 26).
@@ -245,11 +245,11 @@ def _context(results_dir: Path) -> dict:
 
 
 FIGURE_COST: dict[str, float] = {
-    "adaptive_terms.png": 1.6,
     "error.png": 1.0,
-    "weights.png": 0.9,
-    "control.png": 0.8,
-    "uncertainty.png": 0.6,
+    "weights.png": 0.95,
+    "control.png": 0.9,
+    "adaptive_terms.png": 0.85,
+    "uncertainty.png": 0.65,
 }
 """Relative drawing time of each figure (CPU seconds for three controllers, measured on
 the catalogue); orders the parallel jobs, longest first."""
