@@ -1,11 +1,11 @@
 """``adaptive_terms.png``: the adaptive terms W_i phi_i (Eq. 186), one panel per adaptive
 controller, one row per feature (Figures 67-77).
 
-The terms of one controller differ by up to ten orders of magnitude (W phi of the constant
-feature against that of a state), so each row is scaled to its own max |W_i phi_i|, which
-its label gives, around its own zero line. One panel per controller instead of one axes
-per term: a cell of the former 15-axes grid cost as much matplotlib work (ticks, layout)
-as a whole panel, for a picture that read the same.
+The terms of one controller differ by ten to sixteen orders of magnitude (W phi of the
+constant feature against that of a state), so each row is scaled to its own max
+|W_i phi_i|, which its label gives, around its own zero line. One panel per controller
+instead of one axes per term: each cell of the former grid (15 axes for three
+controllers) cost about as much matplotlib work (ticks, layout) as a whole panel does now.
 """
 
 from __future__ import annotations
