@@ -87,3 +87,23 @@ def test_parts_of_a_task_run_as_separate_jobs(tmp_path):
     assert P.run_tasks([task], jobs=2) == 1
     assert [p.read_text() for p in out] == ["a", "b", "c"]
     assert P.run_tasks([task], jobs=2) == 0  # the sidecar is written after every part
+
+
+def test_save_draws_the_figure_once(tmp_path, monkeypatch):
+    """No output-less layout draw inside savefig: the engine is run, then removed (None)."""
+    from matplotlib.figure import Figure
+
+    draws = []
+    real = Figure.draw
+
+    def counted(self, renderer):
+        draws.append(renderer)
+        return real(self, renderer)
+
+    monkeypatch.setattr(Figure, "draw", counted)
+    fig, axes = plt.subplots(2, 1, layout="constrained")
+    axes[0].plot([0, 1], [1, 0])
+    fig.legend(["a line"], loc="outside lower center")
+    save(fig, tmp_path / "once.png")
+    assert len(draws) == 1
+    assert fig.get_layout_engine() is None
