@@ -15,6 +15,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.text import Text  # noqa: E402
 
 from npmdm_cli.report.plots import save_png  # noqa: E402
 
@@ -98,15 +99,123 @@ def trace_label(tr: Trace, with_metrics: bool = False) -> str:
 def save(fig, path: Path) -> Path:
     """Write ``fig`` as a PNG of :data:`DPI` and close it.
 
-    The layout engine (constrained) runs once (:func:`npmdm_cli.report.plots.save_png`);
-    a plain savefig would also draw the whole figure once without output to lay it out,
-    which is a quarter to a third of the drawing time of these many-axes figures.
+    The figures are laid out by :func:`fixed_layout` (no layout engine), so savefig
+    draws once; with an engine, :func:`npmdm_cli.report.plots.save_png` would run it once.
     """
     try:
         save_png(fig, path, dpi=DPI, compress_level=PNG_COMPRESS_LEVEL)
     finally:
         plt.close(fig)
     return path
+
+
+LAYOUT_PAD_IN = 0.08
+"""Gap (inches) between a figure's edge, its title, its legend and the axes' decorations."""
+
+
+def _text_box(fig, renderer, text: str, **props) -> tuple[float, float]:
+    """(width, height) in pixels of ``text`` drawn with ``props`` (a scratch Text)."""
+    if not text:
+        return 0.0, 0.0
+    box = Text(0, 0, text, **props)
+    box.set_figure(fig)
+    ext = box.get_window_extent(renderer)
+    return ext.width, ext.height
+
+
+def _tick_labels(axis, renderer, which: str) -> tuple[float, float, float]:
+    """Max width and height (pixels) of ``axis``'s major tick labels, and its offset text's
+    height; 0 where labels are off.
+
+    The labels are formatted from the locator without creating the axis's Tick artists:
+    the draw creates them once, and a measurement through them (``get_tightbbox``) costs
+    as much as that draw's tick work again.
+    """
+    params = axis.get_tick_params()
+    if not axis.get_visible() or not params.get(f"label{which}", True):
+        return 0.0, 0.0, 0.0
+    lo, hi = sorted(axis.get_view_interval())
+    span = (hi - lo) * 1e-9
+    locs = [x for x in axis.get_major_locator()() if lo - span <= x <= hi + span]
+    fmt = axis.get_major_formatter()
+    size = matplotlib.rcParams[f"{axis.axis_name}tick.labelsize"]
+    boxes = [_text_box(axis.figure, renderer, s, fontsize=size) for s in fmt.format_ticks(locs)]
+    offset = fmt.get_offset() if hasattr(fmt, "get_offset") else ""
+    _, off_h = _text_box(axis.figure, renderer, offset, fontsize=size)
+    return max((b[0] for b in boxes), default=0.0), max((b[1] for b in boxes), default=0.0), off_h
+
+
+def _decorations(ax, renderer) -> np.ndarray:
+    """Inches taken by ``ax``'s ticks, labels, titles and legend: left, right, below, above.
+
+    Computed from the texts' sizes and the rcParams' tick lengths and pads, not through
+    ``ax.get_tightbbox``, which creates and measures every tick (see :func:`_tick_labels`).
+    """
+    rc = matplotlib.rcParams
+    px = ax.figure.dpi / 72.0  # pixels per point
+    yw, _, y_off = _tick_labels(ax.yaxis, renderer, "left")
+    _, xh, _ = _tick_labels(ax.xaxis, renderer, "bottom")
+    xw = _tick_labels(ax.xaxis, renderer, "bottom")[0] if xh else 0.0
+    left = (rc["ytick.major.size"] + (rc["ytick.major.pad"] if yw else 0.0)) * px + yw
+    below = (rc["xtick.major.size"] + (rc["xtick.major.pad"] if xh else 0.0)) * px + xh
+    if ax.yaxis.label.get_text():
+        left += rc["axes.labelpad"] * px + ax.yaxis.label.get_window_extent(renderer).width
+    if ax.xaxis.label.get_text():
+        below += rc["axes.labelpad"] * px + ax.xaxis.label.get_window_extent(renderer).height
+    titles = [t for t in (ax.title, ax._left_title, ax._right_title) if t.get_text()]
+    above = max([t.get_window_extent(renderer).height for t in titles], default=0.0)
+    above = max(above + rc["axes.titlepad"] * px if titles else 0.0, y_off + 2 * px)
+    right = xw / 2  # the last x tick label reaches past the axes by half its width
+    legend = ax.get_legend()
+    if legend is not None:
+        right = max(right, legend.get_window_extent(renderer).x1 - ax.bbox.x1)
+    return np.array([left, right, below, above]) / ax.figure.dpi
+
+
+def fixed_layout(fig, axes, legend=None) -> None:
+    """Place the grid ``axes`` by measured margins, instead of a layout engine.
+
+    The figure's suptitle is moved to the top pad (centred); the figure ``legend``
+    (placed ``lower center``) gets a strip of its own height at the bottom; every margin
+    and gap between axes is their measured decorations (:func:`_decorations`) plus
+    :data:`LAYOUT_PAD_IN`. Measured twice, at a first guess and at the positions that gave:
+    the tick labels depend on the axes' lengths (more ticks on a taller axis). The
+    measurement creates no tick artists and draws nothing (:func:`_decorations`; the
+    second pass finds the texts' sizes in matplotlib's cache), where a constrained layout
+    measures every axes twice through its ticks.
+    """
+    axes = np.atleast_2d(np.asarray(axes, dtype=object))
+    nr, nc = axes.shape
+    fig.set_dpi(DPI)  # measure at the output resolution
+    w, h = fig.get_size_inches()
+    pad = LAYOUT_PAD_IN
+    renderer = fig.canvas.get_renderer()
+    top0, bottom = h - pad, 0.0
+    if fig._suptitle is not None:
+        fig._suptitle.set_y(1.0 - pad / h)  # va "top": its top line at the pad
+        top0 = fig._suptitle.get_window_extent(renderer).y0 / fig.dpi
+    if legend is not None:
+        bottom = legend.get_window_extent(renderer).y1 / fig.dpi
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=(bottom + 0.5) / h, top=(top0 - 0.4) / h)
+    for _ in range(2):
+        deco = np.array([[_decorations(ax, renderer) for ax in row] for row in axes])
+        left = pad + deco[:, 0, 0].max()
+        right = w - pad - deco[:, -1, 1].max()
+        top = top0 - pad - deco[0, :, 3].max()
+        low = bottom + pad + deco[-1, :, 2].max()
+        hgap = max([(deco[i, :, 2] + deco[i + 1, :, 3]).max() + pad for i in range(nr - 1)] or [0])
+        wgap = max([(deco[:, j, 1] + deco[:, j + 1, 0]).max() + pad for j in range(nc - 1)] or [0])
+        # subplots_adjust's spaces are fractions of the mean axes height / width
+        cell_h = (top - low - (nr - 1) * hgap) / nr
+        cell_w = (right - left - (nc - 1) * wgap) / nc
+        fig.subplots_adjust(
+            left=left / w,
+            right=right / w,
+            bottom=low / h,
+            top=top / h,
+            hspace=hgap / cell_h,
+            wspace=wgap / cell_w,
+        )
 
 
 def grid_axes(axes) -> None:

@@ -9,6 +9,7 @@ import numpy as np
 from npmdm_cli.report.figures.common import (
     U_UNIT,
     Trace,
+    fixed_layout,
     grid_axes,
     mark_events,
     plot_line,
@@ -39,7 +40,6 @@ def control_figure(traces: list[Trace], title: str, path: Path, window=None, eve
         1,
         figsize=(11, 0.9 + 2.1 * len(rows)),
         sharex=True,
-        layout="constrained",
         squeeze=False,
     )
     for ax, (key, lbl) in zip(axes[:, 0], rows, strict=True):
@@ -53,7 +53,8 @@ def control_figure(traces: list[Trace], title: str, path: Path, window=None, eve
     shade(axes[:, 0], window, max(float(tr.data["t"][-1]) for tr in traces), label=True)
     mark_events(axes[:, 0], list(events), label=True)
     grid_axes(axes)
-    fig.legend(loc="outside lower center", ncols=min(6, len(traces)), fontsize="small")
+    legend = fig.legend(loc="lower center", ncols=min(6, len(traces)), fontsize="small")
     note = f"  ({', '.join(absent)} \u2261 0 for every controller: not drawn)" if absent else ""
     fig.suptitle(title + note)
+    fixed_layout(fig, axes, legend)
     return save(fig, path)

@@ -14,6 +14,7 @@ from npmdm_cli.report.figures.common import (
     NM,
     ZOOM_SKIP,
     Trace,
+    fixed_layout,
     grid_axes,
     log_floor,
     mark_events,
@@ -47,7 +48,6 @@ def error_figure(
         3,
         1,
         figsize=(11, 8.6),
-        layout="constrained",
         gridspec_kw={"height_ratios": [1.0, 1.0, 0.75]},
     )
     t_end = max(float(tr.data["t"][-1]) for tr in traces)
@@ -101,6 +101,7 @@ def error_figure(
             ax_rms.set_ylim(floor, top * 3)
             decade_ticks(ax_rms.yaxis, floor, top * 3)
     grid_axes((ax_full, ax_zoom, ax_rms))
-    fig.legend(loc="outside lower center", ncols=n if n <= 3 else 2, fontsize="small")
+    legend = fig.legend(loc="lower center", ncols=n if n <= 3 else 2, fontsize="small")
     fig.suptitle(title)
+    fixed_layout(fig, [[ax_full], [ax_zoom], [ax_rms]], legend)
     return save(fig, path)

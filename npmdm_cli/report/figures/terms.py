@@ -14,7 +14,15 @@ from pathlib import Path
 
 import numpy as np
 
-from npmdm_cli.report.figures.common import Trace, grid_axes, plot_line, plt, save, trace_label
+from npmdm_cli.report.figures.common import (
+    Trace,
+    fixed_layout,
+    grid_axes,
+    plot_line,
+    plt,
+    save,
+    trace_label,
+)
 
 ROW_HALF = 0.36
 """Half-height of a row's trace, in rows: its peak reaches this far from its zero line."""
@@ -37,7 +45,6 @@ def terms_figure(traces: list[Trace], title: str, path: Path) -> Path:
         figsize=(1.6 + 3.4 * nc, 1.5 + 1.15 * nr),
         sharex=True,
         sharey=True,
-        layout="constrained",
         squeeze=False,
     )
     for ax, tr in zip(axes[0], traces, strict=True):
@@ -76,4 +83,5 @@ def terms_figure(traces: list[Trace], title: str, path: Path) -> Path:
     for ax in axes[0]:
         ax.grid(False, axis="y")  # the rows' zero lines stand for it
     fig.suptitle(f"{title}\nW_i \u03c6_i / max |W_i \u03c6_i| per row (u is unitless)")
+    fixed_layout(fig, axes)
     return save(fig, path)

@@ -11,6 +11,7 @@ import numpy as np
 from npmdm_cli.report.figures.common import (
     U_UNIT,
     Trace,
+    fixed_layout,
     grid_axes,
     plot_line,
     plt,
@@ -27,9 +28,7 @@ def rms(a: np.ndarray) -> float:
 
 def uncertainty_figure(traces: list[Trace], title: str, path: Path, window=None) -> Path:
     n = len(traces)
-    fig, axes = plt.subplots(
-        n, 1, figsize=(11, 0.6 + 2.5 * n), sharex=True, layout="constrained", squeeze=False
-    )
+    fig, axes = plt.subplots(n, 1, figsize=(11, 0.6 + 2.5 * n), sharex=True, squeeze=False)
     for ax, tr in zip(axes[:, 0], traces, strict=True):
         t, ideal, est = tr.data["t"], tr.data["delta_ideal"], tr.data["u_ad"]
         plot_line(ax, t, ideal, color="k", lw=1.0, label=f"ideal \u0394 (RMS {rms(ideal):.3g})")
@@ -49,4 +48,5 @@ def uncertainty_figure(traces: list[Trace], title: str, path: Path, window=None)
     shade(axes[:, 0], window, max(float(tr.data["t"][-1]) for tr in traces))
     grid_axes(axes)
     fig.suptitle(title)
+    fixed_layout(fig, axes)
     return save(fig, path)

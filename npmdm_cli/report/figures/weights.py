@@ -10,6 +10,7 @@ import numpy as np
 
 from npmdm_cli.report.figures.common import (
     Trace,
+    fixed_layout,
     grid_axes,
     log_floor,
     plot_line,
@@ -23,9 +24,7 @@ from npmdm_cli.report.plots import decade_ticks
 
 def weights_figure(traces: list[Trace], title: str, path: Path, window=None) -> Path:
     n = len(traces)
-    fig, axes = plt.subplots(
-        n, 1, figsize=(11, 0.6 + 2.6 * n), sharex=True, layout="constrained", squeeze=False
-    )
+    fig, axes = plt.subplots(n, 1, figsize=(11, 0.6 + 2.6 * n), sharex=True, squeeze=False)
     for ax, tr in zip(axes[:, 0], traces, strict=True):
         t, w = tr.data["t"], np.abs(tr.data["W"])
         skip = max(1, len(t) // 100)  # weights start at zero: ignore the first 1 % for limits
@@ -54,4 +53,5 @@ def weights_figure(traces: list[Trace], title: str, path: Path, window=None) -> 
     shade(axes[:, 0], window, max(float(tr.data["t"][-1]) for tr in traces))
     grid_axes(axes)
     fig.suptitle(title)
+    fixed_layout(fig, axes)
     return save(fig, path)
