@@ -26,7 +26,11 @@ size (measured on error.png and adaptive_terms.png at 120 dpi)."""
 NM = 1e9
 ZOOM_SKIP = 0.10
 """Fraction of the run left out of the zoomed error panel (the start transient)."""
-ENVELOPE_BINS = 2000
+ENVELOPE_BINS = 1200
+"""Bins of a line's min/max envelope: about one per pixel column of the widest axes (9.5 in
+at :data:`DPI` 120, 1140 px), so the drawn band is the same as with more. The Agg path
+drawing grows with the points of a noisy line: 2000 bins took about 2 CPU-s more over the
+catalogue's 55 figures."""
 U_UNIT = "(-)"
 """u is the dSPACE output, unitless (the coil current is k_r u; see plant.py)."""
 
