@@ -247,9 +247,9 @@ def _context(results_dir: Path) -> dict:
 FIGURE_COST: dict[str, float] = {
     "error.png": 1.0,
     "weights.png": 0.95,
-    "control.png": 0.9,
+    "control.png": 0.8,
     "adaptive_terms.png": 0.85,
-    "uncertainty.png": 0.65,
+    "uncertainty.png": 0.7,
 }
 """Relative drawing time of each figure (CPU seconds for three controllers, measured on
 the catalogue); orders the parallel jobs, longest first."""
