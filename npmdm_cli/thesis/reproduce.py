@@ -232,43 +232,60 @@ def _run_catalogue(
 
     ``loaded`` holds configs already parsed by :func:`select`. The git provenance is read
     once for the whole catalogue, and the design of a run with a record on disk is not
-    checked again (:func:`npmdm_cli.study.experiment.build_runs`).
+    checked again (:func:`npmdm_cli.study.experiment.build_runs`). With ``jobs > 1`` each
+    experiment is reported in a child process while the next one runs
+    (:class:`npmdm_cli.report.background.BackgroundReports`), so both stages share the
+    cores; every report is done when this returns.
     """
     import contextlib
 
-    from npmdm_cli.report.pages import report_experiment
     from npmdm_cli.study.experiment import build_runs, git_provenance, run_experiment
 
+    if jobs > 1:
+        from npmdm_cli.report.background import BackgroundReports
+
+        # forked before the first run: the child inherits no kernel or executor threads
+        reports = BackgroundReports(jobs)
+        report = reports.submit
+    else:
+        from npmdm_cli.report.pages import report_experiment
+
+        reports = contextlib.nullcontext()
+
+        def report(results_dir: Path) -> None:
+            report_experiment(results_dir, jobs=jobs)
+
     names, failed = [], 0
-    git = git_provenance()
-    for path in paths:
-        parsed = (loaded or {}).pop(path, None)
-        # the experiment's folder is named as load_config names it: "name", else the stem
-        named = parsed[0].get("name") if parsed is not None else None
-        records = results_root / (named if isinstance(named, str) else path.stem) / "runs"
-        raw, base, runs, name = build_runs(path, None, loaded=parsed, records_dir=records)
-        ctx = progress(name, len(runs)) if progress else contextlib.nullcontext()
-        with ctx as advance:
-            _, manifest = run_experiment(
-                path,
-                runs,
-                raw,
-                base,
-                name,
-                results_root / name,
-                jobs=jobs,
-                on_done=advance,
-                frame=False,
-                git=git,
+    with reports:
+        git = git_provenance()
+        for path in paths:
+            parsed = (loaded or {}).pop(path, None)
+            # the experiment's folder is named as load_config names it: "name", else the stem
+            named = parsed[0].get("name") if parsed is not None else None
+            records = results_root / (named if isinstance(named, str) else path.stem) / "runs"
+            raw, base, runs, name = build_runs(path, None, loaded=parsed, records_dir=records)
+            ctx = progress(name, len(runs)) if progress else contextlib.nullcontext()
+            with ctx as advance:
+                _, manifest = run_experiment(
+                    path,
+                    runs,
+                    raw,
+                    base,
+                    name,
+                    results_root / name,
+                    jobs=jobs,
+                    on_done=advance,
+                    frame=False,
+                    git=git,
+                )
+            report(results_root / name)
+            failed += manifest["n_failed"]
+            names.append(name)
+            echo(
+                f"{name}: {len(runs)} run{'s' if len(runs) != 1 else ''} "
+                f"({manifest['n_computed']} computed, {manifest['n_reused']} reused, "
+                f"{manifest['n_failed']} failed) in {manifest['wall_s']:.1f} s"
             )
-        report_experiment(results_root / name, jobs=jobs)
-        failed += manifest["n_failed"]
-        names.append(name)
-        echo(
-            f"{name}: {len(runs)} run{'s' if len(runs) != 1 else ''} "
-            f"({manifest['n_computed']} computed, {manifest['n_reused']} reused, "
-            f"{manifest['n_failed']} failed) in {manifest['wall_s']:.1f} s"
-        )
     return names, failed
 
 

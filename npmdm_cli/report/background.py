@@ -1,0 +1,126 @@
+"""Report experiments in a child process while the next experiment runs (``reproduce``).
+
+``npmdm reproduce`` runs the catalogue's experiments one after the other and reports each
+when its runs are done. Reporting in the same process leaves a core idle whenever either
+stage cannot use both: the tail of a run matrix (three runs on two cores), the parent's
+tables and pages, the last figure of a pool. :class:`BackgroundReports` hands each
+finished experiment to one long-lived child process that calls
+:func:`npmdm_cli.report.pages.report_experiment` on it (drawing its figures in its own
+worker pool, as before), while the parent goes on with the next experiment's runs.
+
+The child is forked before the first run, so it inherits no kernel or executor threads,
+and leads its own process group: on an error or an interrupt of the parent the group
+(the child and its figure workers) is killed, so nothing outlives the command. A report
+that fails raises its exception in the parent, at the next hand-over or at the end.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import pickle
+import signal
+from pathlib import Path
+
+__all__ = ["BackgroundReports"]
+
+
+def _serve(conn, jobs: int) -> None:
+    """The child: report each folder received until None (or the parent is gone)."""
+    with contextlib.suppress(OSError):
+        os.setpgid(0, 0)
+    # the parent decides about interrupts (it kills this process group)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    from npmdm_cli.report.pages import report_experiment
+
+    while True:
+        try:
+            item = conn.recv()
+        except EOFError:  # the parent died: nothing more to do
+            return
+        if item is None:
+            conn.send(("closed", None))
+            return
+        try:
+            report_experiment(Path(item), jobs=jobs)
+        except Exception as exc:  # noqa: BLE001 - handed to the parent, which raises it
+            try:
+                pickle.dumps(exc)
+            except Exception:  # noqa: BLE001
+                exc = RuntimeError(f"{type(exc).__name__}: {exc}")
+            conn.send(("error", exc))
+        else:
+            conn.send(("done", item))
+
+
+class BackgroundReports:
+    """Report experiments in one child process, in the order they are submitted.
+
+    Use as a context manager: a normal exit waits for every report (and raises the first
+    failure); an exception kills the child's process group.
+
+    Parameters
+    ----------
+    jobs : int
+        Worker processes the child uses for each experiment's figures.
+    """
+
+    def __init__(self, jobs: int) -> None:
+        import multiprocessing
+
+        ctx = multiprocessing.get_context("fork")
+        self._conn, child = ctx.Pipe()
+        self._proc = ctx.Process(target=_serve, args=(child, jobs), name="npmdm-report")
+        self._proc.start()
+        child.close()
+        with contextlib.suppress(OSError):  # also here: no kill may precede the child's own
+            os.setpgid(self._proc.pid, self._proc.pid)
+        self._pending = 0
+
+    def submit(self, results_dir: Path) -> None:
+        """Queue ``results_dir`` for reporting; raise a failure of an earlier report."""
+        self._collect(block=False)
+        self._conn.send(str(results_dir))
+        self._pending += 1
+
+    def _collect(self, block: bool) -> None:
+        while self._pending and (block or self._conn.poll()):
+            try:
+                status, payload = self._conn.recv()
+            except EOFError:
+                raise RuntimeError(
+                    f"the report process ended unexpectedly (exit code {self._proc.exitcode})"
+                ) from None
+            self._pending -= 1
+            if status == "error":
+                raise payload
+
+    def close(self) -> None:
+        """Wait for every queued report, then for the child to exit."""
+        self._collect(block=True)
+        self._conn.send(None)
+        with contextlib.suppress(EOFError):
+            self._conn.recv()
+        self._proc.join()
+        self._conn.close()
+
+    def kill(self) -> None:
+        """Kill the child and its figure workers (its process group), then reap it."""
+        for kill in (lambda: os.killpg(self._proc.pid, signal.SIGKILL), self._proc.kill):
+            with contextlib.suppress(OSError):
+                kill()
+        self._proc.join()
+        self._conn.close()
+
+    def __enter__(self) -> BackgroundReports:
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            try:
+                self.close()
+            except BaseException:
+                self.kill()
+                raise
+        else:
+            self.kill()
