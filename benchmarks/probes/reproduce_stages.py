@@ -1,0 +1,69 @@
+"""Wall and CPU time of a cold ``npmdm reproduce --jobs 2`` per stage, in one process.
+
+Usage: ``python benchmarks/probes/reproduce_stages.py RESULTS_DIR`` (an empty folder: every
+run is computed; the numba cache should be warm). Wraps the stage functions (the runs of
+each experiment, its report, the claims and the catalogue page) and prints, per stage, the
+number of calls, the wall time, the CPU of this process and the CPU of its children (the
+figure workers). What is not in a stage (imports, config selection, the reproduction
+table) is the total minus their sum.
+"""
+
+from __future__ import annotations
+
+import resource
+import sys
+import time
+from pathlib import Path
+
+t0 = time.perf_counter()
+c0 = time.process_time()
+
+import npmdm_cli.report.pages as pages  # noqa: E402
+import npmdm_cli.study.experiment as experiment  # noqa: E402
+import npmdm_cli.thesis.claims as claims  # noqa: E402
+import npmdm_cli.thesis.reproduce as reproduce  # noqa: E402
+
+LOG: list[tuple[str, float, float, float]] = []
+
+
+def _children_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def _wrap(module, name: str, tag: str) -> None:
+    inner = getattr(module, name)
+
+    def timed(*args, **kwargs):
+        w, c, k = time.perf_counter(), time.process_time(), _children_cpu()
+        out = inner(*args, **kwargs)
+        LOG.append((tag, time.perf_counter() - w, time.process_time() - c, _children_cpu() - k))
+        return out
+
+    setattr(module, name, timed)
+
+
+def main(results: Path) -> None:
+    _wrap(experiment, "run_experiment", "runs")
+    _wrap(pages, "report_experiment", "report")
+    _wrap(claims, "write_claims", "claims")
+    _wrap(pages, "report_catalogue", "catalogue")
+    reproduce.reproduce(None, results, jobs=2, echo=lambda line: None)
+    total_wall, total_cpu = time.perf_counter() - t0, time.process_time() - c0
+    staged = 0.0
+    for tag in ("runs", "report", "claims", "catalogue"):
+        rows = [r for r in LOG if r[0] == tag]
+        wall = sum(r[1] for r in rows)
+        staged += wall
+        print(
+            f"{tag:9s} n={len(rows):2d}  wall {wall:6.2f} s  CPU {sum(r[2] for r in rows):6.2f} s"
+            f"  children {sum(r[3] for r in rows):6.2f} s"
+        )
+    print(
+        f"total     wall {total_wall:6.2f} s  CPU {total_cpu + _children_cpu():6.2f} s  "
+        f"outside the stages {total_wall - staged:5.2f} s wall"
+    )
+
+
+if __name__ == "__main__":
+    main(Path(sys.argv[1]))
