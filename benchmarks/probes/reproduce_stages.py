@@ -5,7 +5,10 @@ run is computed; the numba cache should be warm). Wraps the stage functions (the
 each experiment, its report, the claims and the catalogue page) and prints, per stage, the
 number of calls, the wall time, the CPU of this process and the CPU of its children (the
 figure workers). What is not in a stage (imports, config selection, the reproduction
-table) is the total minus their sum.
+table) is the total minus their sum. The reports are drawn in this process, one
+experiment after its runs (``reproduce`` itself overlaps them with the next experiment's
+runs in a child process, :mod:`npmdm_cli.report.background`, which this probe replaces by
+the serial order so that each stage can be timed).
 """
 
 from __future__ import annotations
@@ -18,6 +21,7 @@ from pathlib import Path
 t0 = time.perf_counter()
 c0 = time.process_time()
 
+import npmdm_cli.report.background as background  # noqa: E402
 import npmdm_cli.report.pages as pages  # noqa: E402
 import npmdm_cli.study.experiment as experiment  # noqa: E402
 import npmdm_cli.thesis.claims as claims  # noqa: E402
@@ -43,7 +47,24 @@ def _wrap(module, name: str, tag: str) -> None:
     setattr(module, name, timed)
 
 
+class _Serial:
+    """Stand-in for :class:`~npmdm_cli.report.background.BackgroundReports`: report inline."""
+
+    def __init__(self, jobs: int) -> None:
+        self.jobs = jobs
+
+    def submit(self, results_dir: Path) -> None:
+        pages.report_experiment(results_dir, jobs=self.jobs)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        return None
+
+
 def main(results: Path) -> None:
+    background.BackgroundReports = _Serial
     _wrap(experiment, "run_experiment", "runs")
     _wrap(pages, "report_experiment", "report")
     _wrap(claims, "write_claims", "claims")
