@@ -27,6 +27,7 @@ from npmdm_cli.models.parameters import (
     StribeckFriction,
     Strict,
 )
+from npmdm_cli.study.memo import Memo
 
 ParameterSetName = Literal["table1", "table10"]
 DobKind = Literal[tuple(DOB_KINDS)]  # type: ignore[valid-type]
@@ -73,12 +74,7 @@ class ModelSpec(Strict):
             *(repr(getattr(self, name)) for name in _OVERRIDES),
             None if fr is None else tuple(repr(v) for v in fr.__dict__.values()),
         )
-        hit = _RESOLVED.get(key)
-        if hit is None:
-            if len(_RESOLVED) >= _RESOLVED_SIZE:
-                _RESOLVED.clear()
-            hit = _RESOLVED[key] = self._resolve()
-        return hit
+        return _RESOLVED.get(key, self._resolve)
 
     def _resolve(self) -> PlantParameters:
         base = PARAMETER_SETS[self.parameters]
@@ -102,8 +98,7 @@ _OVERRIDES = (
     "motor_constant_N_per_A",
     "resistance_coefficient",
 )
-_RESOLVED: dict[tuple, PlantParameters] = {}
-_RESOLVED_SIZE = 256
+_RESOLVED: Memo[PlantParameters] = Memo(256)
 
 
 class PlantConfig(ModelSpec, PlantExtensions):

@@ -54,10 +54,17 @@ class Memo(Generic[T]):
             self.hits = self.misses = 0
 
 
-#: The JSON of the last few models :func:`json_key` was asked for, by ``id``, each held
-#: with its model (so that its ``id`` is not reused while it is here).
-_JSON: dict[int, tuple[object, str]] = {}
-_JSON_SIZE = 64
+def per_object(memo: Memo, obj: object, make: Callable[[object], T]) -> T:
+    """``make(obj)``, computed once per object while ``memo`` holds it, keyed by ``id``.
+
+    The entry holds ``obj`` itself, so no other object can take its ``id`` while the entry
+    is there: an ``id`` found in ``memo`` is ``obj``'s. For immutable objects only.
+    """
+    return memo.get(id(obj), lambda: (obj, make(obj)))[1]
+
+
+#: The JSON of the last few models :func:`json_key` was asked for (:func:`per_object`).
+_JSON: Memo[tuple[object, str]] = Memo(64)
 
 
 def json_key(model) -> str:
@@ -69,11 +76,4 @@ def json_key(model) -> str:
     estimator, shared by its controllers) several times, ~0.03 ms each. Made once per
     object.
     """
-    hit = _JSON.get(id(model))
-    if hit is not None and hit[0] is model:
-        return hit[1]
-    text = model.model_dump_json()
-    if len(_JSON) >= _JSON_SIZE:
-        _JSON.clear()
-    _JSON[id(model)] = (model, text)
-    return text
+    return per_object(_JSON, model, lambda m: m.model_dump_json())

@@ -35,6 +35,7 @@ from pydantic import BaseModel, ConfigDict, StrictFloat, StrictInt, StrictStr, V
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS
 from npmdm_cli.fingerprint import library_version, source_hash
 from npmdm_cli.study.matrix import Run, canonical_json
+from npmdm_cli.study.memo import Memo, per_object
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -111,9 +112,8 @@ def scenario_hash(run_: Run) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-#: The last few scenarios' JSON made by :func:`_scenario_json`, by ``id``, each with the
-#: scenario itself (held, so its ``id`` cannot be reused while it is here).
-_SCENARIO_JSON: dict[int, tuple[Any, str]] = {}
+#: The last few scenarios' JSON made by :func:`_scenario_json` (:func:`per_object`).
+_SCENARIO_JSON: Memo[tuple[Any, str]] = Memo(8)
 
 
 def _scenario_json(scenario: Any) -> str:
@@ -122,14 +122,11 @@ def _scenario_json(scenario: Any) -> str:
     The controllers of a scenario are runs of the same (immutable) scenario object: its
     dump and JSON, ~0.2 ms, are made once for all of them.
     """
-    hit = _SCENARIO_JSON.get(id(scenario))
-    if hit is not None and hit[0] is scenario:
-        return hit[1]
-    text = canonical_json(scenario.model_dump(mode="json", exclude=_NOT_COMPUTED_FROM))
-    if len(_SCENARIO_JSON) >= 8:
-        _SCENARIO_JSON.clear()
-    _SCENARIO_JSON[id(scenario)] = (scenario, text)
-    return text
+    return per_object(
+        _SCENARIO_JSON,
+        scenario,
+        lambda s: canonical_json(s.model_dump(mode="json", exclude=_NOT_COMPUTED_FROM)),
+    )
 
 
 #: Fields a run's numbers do not depend on (the run key leaves them out too).
