@@ -4,7 +4,7 @@
   batched FFT over the segments, the window built once per segment length, and the power
   and its mean over the segments computed in the FFT's layout (numpy's summation order);
 * :func:`percentiles`: ``numpy.percentile`` (linear method), selecting one rank at a time
-  (in place where the caller allows, else among the few largest values);
+  (in place where the caller allows, else in a copy);
 * :func:`scratch`: per-thread work arrays, reused from run to run (on this machine a fresh
   1 MB array costs about as much in page faults as the arithmetic done on it).
 
@@ -197,30 +197,15 @@ def percentiles(a: np.ndarray, q: Sequence[float], overwrite_input: bool = False
     selected rank after rank, each among the values above the previous one (a partition
     with several ranks at once costs ~7x one rank here). With ``overwrite_input`` ``a``
     itself is partitioned (reordered), as numpy's ``overwrite_input`` allows, which is the
-    cheapest. Otherwise the order statistics are found among the values at or above a
-    threshold taken from a sample of ``a``; that is exact whenever fewer values lie below
-    the threshold than the lowest rank needed, else (or for short records) numpy's own
-    full partition is used. The interpolation is numpy's ``_lerp``.
+    cheapest; otherwise a copy is. The interpolation is numpy's ``_lerp``.
     """
-    n = a.size
-    previous, nxt, gamma = _linear_positions(n, q)
-    if overwrite_input:
-        top, n_below = a, 0
-    else:
-        lowest = int(previous.min())
-        if n < 4096 or lowest < n // 2:
-            return np.percentile(a, q)
-        sample = np.sort(a[:: max(1, n // 4096)])
-        threshold = sample[int(len(sample) * (lowest / n) * 0.97)]  # a little below the rank
-        top = a[a >= threshold]
-        n_below = n - top.size
-        if n_below > lowest:  # the sample misled: not enough values kept
-            return np.percentile(a, q)
+    previous, nxt, gamma = _linear_positions(a.size, q)
+    top = a if overwrite_input else a.copy()
     start = 0
-    for rank in np.unique(np.concatenate((previous, nxt))) - n_below:
+    for rank in np.unique(np.concatenate((previous, nxt))):
         top[start:].partition(rank - start)  # top[rank] now the rank-th smallest of top
         start = rank + 1  # what follows is >= top[rank]: the next ranks are among it
-    lo, hi = top[previous - n_below], top[nxt - n_below]
+    lo, hi = top[previous], top[nxt]
     diff = hi - lo
     out = np.add(lo, diff * gamma)
     np.subtract(hi, diff * (1 - gamma), out=out, where=gamma >= 0.5)
