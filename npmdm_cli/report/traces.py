@@ -344,8 +344,8 @@ def trace_tasks(results_dir: Path) -> list[Task]:
                 # with jobs > 1 each figure is its own job (most experiments have one
                 # scenario); the cost scales with the runs (lines) drawn
                 parts=[
-                    (render_figure, (results_dir, sc, ctx, name), cost * len(sc.runs))
-                    for name, cost in FIGURE_COST.items()
+                    (render_figure, (results_dir, sc, ctx, name), FIGURE_COST[name] * len(sc.runs))
+                    for name in TRACE_FIGURES
                 ],
             )
         )

@@ -158,8 +158,7 @@ def _decorations(ax, renderer) -> np.ndarray:
     rc = matplotlib.rcParams
     px = ax.figure.dpi / 72.0  # pixels per point
     yw, _, y_off = _tick_labels(ax.yaxis, renderer, "left")
-    _, xh, _ = _tick_labels(ax.xaxis, renderer, "bottom")
-    xw = _tick_labels(ax.xaxis, renderer, "bottom")[0] if xh else 0.0
+    xw, xh, _ = _tick_labels(ax.xaxis, renderer, "bottom")
     left = (rc["ytick.major.size"] + (rc["ytick.major.pad"] if yw else 0.0)) * px + yw
     below = (rc["xtick.major.size"] + (rc["xtick.major.pad"] if xh else 0.0)) * px + xh
     if ax.yaxis.label.get_text():
