@@ -1,6 +1,6 @@
 """Wall and CPU time of a cold ``npmdm reproduce --jobs 2`` per stage, in one process.
 
-Usage: ``python benchmarks/probes/reproduce_stages.py RESULTS_DIR`` (an empty folder: every
+Usage: ``python benchmarks/probes/reproduce_stages.py RESULTS_DIR [-v]`` (an empty folder: every
 run is computed; the numba cache should be warm). Wraps the stage functions (the runs of
 each experiment, its report, the claims and the catalogue page) and prints, per stage, the
 number of calls, the wall time, the CPU of this process and the CPU of its children (the
@@ -27,7 +27,7 @@ import npmdm_cli.study.experiment as experiment  # noqa: E402
 import npmdm_cli.thesis.claims as claims  # noqa: E402
 import npmdm_cli.thesis.reproduce as reproduce  # noqa: E402
 
-LOG: list[tuple[str, float, float, float]] = []
+LOG: list[tuple[str, float, float, float, str]] = []
 
 
 def _children_cpu() -> float:
@@ -41,7 +41,10 @@ def _wrap(module, name: str, tag: str) -> None:
     def timed(*args, **kwargs):
         w, c, k = time.perf_counter(), time.process_time(), _children_cpu()
         out = inner(*args, **kwargs)
-        LOG.append((tag, time.perf_counter() - w, time.process_time() - c, _children_cpu() - k))
+        what = Path(str(args[0])).stem if args else ""
+        LOG.append(
+            (tag, time.perf_counter() - w, time.process_time() - c, _children_cpu() - k, what)
+        )
         return out
 
     setattr(module, name, timed)
@@ -80,6 +83,9 @@ def main(results: Path) -> None:
             f"{tag:9s} n={len(rows):2d}  wall {wall:6.2f} s  CPU {sum(r[2] for r in rows):6.2f} s"
             f"  children {sum(r[3] for r in rows):6.2f} s"
         )
+    if "-v" in sys.argv:
+        for tag, wall, cpu, kids, what in LOG:
+            print(f"  {tag:9s} {what:34s} wall {wall:6.2f} s  CPU {cpu:6.2f} + {kids:6.2f} s")
     print(
         f"total     wall {total_wall:6.2f} s  CPU {total_cpu + _children_cpu():6.2f} s  "
         f"outside the stages {total_wall - staged:5.2f} s wall"
@@ -87,4 +93,4 @@ def main(results: Path) -> None:
 
 
 if __name__ == "__main__":
-    main(Path(sys.argv[1]))
+    main(Path(sys.argv[1]))  # -v after it: one line per stage call
