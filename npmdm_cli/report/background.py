@@ -9,7 +9,8 @@ finished experiment to one long-lived child process that calls
 worker pool, as before), while the parent goes on with the next experiment's runs.
 
 The child is forked before the first run, so it inherits no kernel or executor threads,
-and leads its own process group: on an error or an interrupt of the parent the group
+imports the report's modules while the parent starts its first runs (:func:`_warm`), and
+leads its own process group: on an error or an interrupt of the parent the group
 (the child and its figure workers) is killed, so nothing outlives the command. A report
 that fails raises its exception in the parent, at the next hand-over or at the end.
 """
@@ -25,12 +26,26 @@ from pathlib import Path
 __all__ = ["BackgroundReports"]
 
 
+def _warm() -> None:
+    """Import what every report needs (pandas, matplotlib, the figure and table modules).
+
+    Done as soon as the child starts: the parent is then busy with its own imports and the
+    first experiment's runs, one core's worth of work, so these imports use the other core
+    instead of delaying the first report; the figure workers forked later inherit them.
+    """
+    from npmdm_cli.report import experiment_page, plots, tables, traces  # noqa: F401
+    from npmdm_cli.thesis import compare  # noqa: F401
+
+    plots._mpl()
+
+
 def _serve(conn, jobs: int) -> None:
     """The child: report each folder received until None (or the parent is gone)."""
     with contextlib.suppress(OSError):
         os.setpgid(0, 0)
     # the parent decides about interrupts (it kills this process group)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _warm()
     from npmdm_cli.report.pages import report_experiment
 
     while True:

@@ -19,7 +19,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -227,6 +227,7 @@ def _run_catalogue(
     echo: Callable[[str], None],
     progress: Callable | None,
     loaded: dict[Path, tuple[dict, dict]] | None = None,
+    after_runs: Callable[[], Any] | None = None,
 ) -> tuple[list[str], int]:
     """Run (or reuse) and report each catalogue config; the experiment names and failures.
 
@@ -235,7 +236,9 @@ def _run_catalogue(
     checked again (:func:`npmdm_cli.study.experiment.build_runs`). With ``jobs > 1`` each
     experiment is reported in a child process while the next one runs
     (:class:`npmdm_cli.report.background.BackgroundReports`), so both stages share the
-    cores; every report is done when this returns.
+    cores; every report is done when this returns. ``after_runs`` is called once the last
+    experiment's runs are done, while its report may still be drawn in the child (the
+    claims, which read only ``runs.csv`` and traces).
     """
     import contextlib
 
@@ -286,6 +289,8 @@ def _run_catalogue(
                 f"({manifest['n_computed']} computed, {manifest['n_reused']} reused, "
                 f"{manifest['n_failed']} failed) in {manifest['wall_s']:.1f} s"
             )
+        if after_runs is not None:
+            after_runs()
     return names, failed
 
 
@@ -408,8 +413,18 @@ def reproduce(
     loaded: dict[Path, tuple[dict, dict]] = {}
     paths = select(configs_dir, only, loaded)
     results_root.mkdir(parents=True, exist_ok=True)
-    names, failed = _run_catalogue(paths, results_root, jobs, echo, progress, loaded)
-    claims_path = write_claims(results_root)
+    # the claims need only runs.csv and traces: evaluated while the last reports are drawn
+    claims: list[Path] = []
+    names, failed = _run_catalogue(
+        paths,
+        results_root,
+        jobs,
+        echo,
+        progress,
+        loaded,
+        after_runs=lambda: claims.append(write_claims(results_root)),
+    )
+    claims_path = claims[0]
     reproduced, lines = _reproduction(results_root, names, claims_path, do_check or update_expected)
     html = report_catalogue(results_root, names)
     for line in lines["rows" if (bool(only) if show_rows is None else show_rows) else "summary"]:

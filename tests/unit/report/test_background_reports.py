@@ -72,3 +72,33 @@ def test_an_error_in_the_parent_kills_the_child_at_once(tmp_path):
     assert not child.is_alive() and child.exitcode is not None
     with pytest.raises(ProcessLookupError):
         os.killpg(child.pid, 0)  # no process of its group is left
+
+
+def test_the_child_imports_the_report_modules_before_its_first_report(tmp_path):
+    # a fresh interpreter: in this test process matplotlib may be imported already
+    import subprocess
+    import sys
+
+    script = f"""
+import sys
+from pathlib import Path
+import npmdm_cli.report.pages as pages
+from npmdm_cli.report.background import BackgroundReports
+assert "matplotlib.pyplot" not in sys.modules and "pandas" not in sys.modules
+
+def report(results_dir, jobs=1):
+    (results_dir / "seen.txt").write_text(
+        " ".join(m for m in ("matplotlib.pyplot", "pandas", "npmdm_cli.report.traces")
+                 if m in sys.modules))
+
+pages.report_experiment = report
+d = Path({str(tmp_path)!r})
+with BackgroundReports(jobs=1) as reports:
+    reports.submit(d)
+"""
+    subprocess.run([sys.executable, "-c", script], check=True, timeout=120)
+    assert (tmp_path / "seen.txt").read_text().split() == [
+        "matplotlib.pyplot",
+        "pandas",
+        "npmdm_cli.report.traces",
+    ]

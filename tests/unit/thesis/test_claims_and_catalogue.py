@@ -95,3 +95,46 @@ def test_git_provenance_comes_from_the_working_directory(tmp_path, monkeypatch):
     if (root / ".git").exists():
         monkeypatch.chdir(root)
         assert isinstance(git_provenance()["git_revision"], str)
+
+
+def test_claims_are_evaluated_after_the_last_runs_before_the_reports_are_waited_for(
+    tmp_path, monkeypatch
+):
+    # the claims read only runs.csv and traces, so reproduce evaluates them while the
+    # report child may still draw the last experiment (issue 10, cold reproduce)
+    import npmdm_cli.report.background as background
+    import npmdm_cli.study.experiment as experiment
+    from npmdm_cli.thesis import reproduce as R
+
+    events: list[str] = []
+
+    class Reports:
+        def __init__(self, jobs):
+            pass
+
+        def submit(self, d):
+            events.append(f"report {d.name}")
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            events.append("reports done")
+
+    def build_runs(path, sets, loaded=None, records_dir=None):
+        return {}, {}, [object()], path.stem
+
+    def run_experiment(path, runs, raw, base, name, out, **kw):
+        events.append(f"run {name}")
+        return None, {"n_failed": 0, "n_computed": 1, "n_reused": 0, "wall_s": 0.0}
+
+    monkeypatch.setattr(background, "BackgroundReports", Reports)
+    monkeypatch.setattr(experiment, "build_runs", build_runs)
+    monkeypatch.setattr(experiment, "run_experiment", run_experiment)
+    monkeypatch.setattr(experiment, "git_provenance", lambda: {})
+    paths = [tmp_path / "a.yaml", tmp_path / "b.yaml"]
+    names, failed = R._run_catalogue(
+        paths, tmp_path, 2, lambda line: None, None, after_runs=lambda: events.append("claims")
+    )
+    assert names == ["a", "b"] and failed == 0
+    assert events == ["run a", "report a", "run b", "report b", "claims", "reports done"]
