@@ -39,13 +39,14 @@ def _warm() -> None:
     plots._mpl()
 
 
-def _serve(conn, jobs: int) -> None:
+def _serve(conn, jobs: int, warm: bool) -> None:
     """The child: report each folder received until None (or the parent is gone)."""
     with contextlib.suppress(OSError):
         os.setpgid(0, 0)
     # the parent decides about interrupts (it kills this process group)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    _warm()
+    if warm:
+        _warm()
     from npmdm_cli.report.pages import report_experiment
 
     while True:
@@ -78,14 +79,18 @@ class BackgroundReports:
     ----------
     jobs : int
         Worker processes the child uses for each experiment's figures.
+    warm : bool, optional
+        Import the report's modules at once (:func:`_warm`). Worth it when figures will be
+        drawn; when every report is likely reused from its stamp, those imports are not
+        needed at all (a reused report imports neither pandas nor matplotlib).
     """
 
-    def __init__(self, jobs: int) -> None:
+    def __init__(self, jobs: int, warm: bool = True) -> None:
         import multiprocessing
 
         ctx = multiprocessing.get_context("fork")
         self._conn, child = ctx.Pipe()
-        self._proc = ctx.Process(target=_serve, args=(child, jobs), name="npmdm-report")
+        self._proc = ctx.Process(target=_serve, args=(child, jobs, warm), name="npmdm-report")
         self._proc.start()
         child.close()
         with contextlib.suppress(OSError):  # also here: no kill may precede the child's own

@@ -220,6 +220,14 @@ def claim_rows(claims: pd.DataFrame) -> list[str]:
     return lines
 
 
+def _folder(path: Path, loaded: dict[Path, tuple[dict, dict]] | None) -> str:
+    """The experiment folder of a catalogue config, as load_config names it: "name", else
+    the file's stem."""
+    parsed = (loaded or {}).get(path)
+    named = parsed[0].get("name") if parsed is not None and isinstance(parsed[0], dict) else None
+    return named if isinstance(named, str) else path.stem
+
+
 def _run_catalogue(
     paths: list[Path],
     results_root: Path,
@@ -246,9 +254,13 @@ def _run_catalogue(
 
     if jobs > 1:
         from npmdm_cli.report.background import BackgroundReports
+        from npmdm_cli.report.stamp import STAMP
 
+        # an experiment never reported: figures will be drawn, so the child imports
+        # matplotlib at once, beside the parent's first runs
+        warm = any(not (results_root / _folder(p, loaded) / STAMP).is_file() for p in paths)
         # forked before the first run: the child inherits no kernel or executor threads
-        reports = BackgroundReports(jobs)
+        reports = BackgroundReports(jobs, warm=warm)
         report = reports.submit
     else:
         from npmdm_cli.report.pages import report_experiment
@@ -262,10 +274,8 @@ def _run_catalogue(
     with reports:
         git = git_provenance()
         for path in paths:
+            records = results_root / _folder(path, loaded) / "runs"
             parsed = (loaded or {}).pop(path, None)
-            # the experiment's folder is named as load_config names it: "name", else the stem
-            named = parsed[0].get("name") if parsed is not None else None
-            records = results_root / (named if isinstance(named, str) else path.stem) / "runs"
             raw, base, runs, name = build_runs(path, None, loaded=parsed, records_dir=records)
             ctx = progress(name, len(runs)) if progress else contextlib.nullcontext()
             with ctx as advance:

@@ -109,8 +109,8 @@ def test_claims_are_evaluated_after_the_last_runs_before_the_reports_are_waited_
     events: list[str] = []
 
     class Reports:
-        def __init__(self, jobs):
-            pass
+        def __init__(self, jobs, warm):
+            events.append(f"warm {warm}")
 
         def submit(self, d):
             events.append(f"report {d.name}")
@@ -137,4 +137,11 @@ def test_claims_are_evaluated_after_the_last_runs_before_the_reports_are_waited_
         paths, tmp_path, 2, lambda line: None, None, after_runs=lambda: events.append("claims")
     )
     assert names == ["a", "b"] and failed == 0
-    assert events == ["run a", "report a", "run b", "report b", "claims", "reports done"]
+    runs = ["run a", "report a", "run b", "report b", "claims", "reports done"]
+    assert events == ["warm True", *runs]  # nothing reported yet: the child warms up
+    for name in ("a", "b"):  # every experiment has a report stamp: likely all reused
+        (tmp_path / name).mkdir()
+        (tmp_path / name / ".report-stamp.json").write_text("{}")
+    events.clear()
+    R._run_catalogue(paths, tmp_path, 2, lambda line: None, None, after_runs=lambda: None)
+    assert events[0] == "warm False"
