@@ -11,8 +11,13 @@ Conventions: legends outside the data; a controller whose values equal another's
 labelled "= new_mrac", so no curve hides another unannounced; log axes carry plain decade
 ticks (0.1, 1, 10, ...) and no "9×10⁰" minor labels.
 
+Both are laid out by :func:`npmdm_cli.report.figures.common.fixed_layout` (margins measured
+from the texts, no layout engine: a constrained layout measures every axes through its
+ticks) and written as the trace figures are (:func:`npmdm_cli.report.figures.common.save`).
+
 Every figure is rendered through :func:`render`: a figure whose inputs (data, title, and the
-source of this module, :mod:`npmdm_cli.report.axes` and :mod:`npmdm_cli.report.traces`) hash to the value in its
+source of this module, :mod:`npmdm_cli.report.axes`, :mod:`npmdm_cli.report.traces` and
+:mod:`npmdm_cli.report.figures.common`) hash to the value in its
 sidecar ``plots/.hash/<name>.png.hash`` is kept; :func:`run_tasks` renders the others, in parallel
 worker processes with ``jobs > 1``.
 """
@@ -54,7 +59,7 @@ _MARKERS = "osd^v<>p*h"
 def _code_hash() -> str:
     here = Path(__file__).resolve().parent
     h = hashlib.sha256()
-    for name in ("plots.py", "axes.py", "traces.py"):
+    for name in ("plots.py", "axes.py", "traces.py", "figures/common.py"):
         h.update((here / name).read_bytes())
     return h.hexdigest()
 
@@ -123,19 +128,22 @@ def errors_plot(
     tables: dict[str, pd.DataFrame], sweep_keys: list[str], title: str, path: Path
 ) -> Path:
     """Max error and RMSE against the first swept key (or bars per controller)."""
+    from npmdm_cli.report.figures.common import fixed_layout, save  # imports this module
+
     plt = _mpl()
     ncols = 2 if sweep_keys else 1
-    fig, axes = plt.subplots(1, ncols, figsize=(5.0 * ncols + 2.4, 4.2), layout="constrained")
+    fig, axes = plt.subplots(1, ncols, figsize=(5.0 * ncols + 2.4, 4.2), squeeze=False)
     try:
         if sweep_keys:
-            _sweep_axes(np.atleast_1d(axes), tables, sweep_keys)
+            legend = _sweep_axes(axes[0], tables, sweep_keys)
         else:
-            _bar_axes(axes, tables)
+            legend = _bar_axes(axes[0, 0], tables)
         fig.suptitle(title)
-        save_png(fig, path)
-    finally:
+        fixed_layout(fig, axes, legend)
+    except BaseException:
         plt.close(fig)
-    return path
+        raise
+    return save(fig, path)
 
 
 def _style(i: int, j: int, same: str | None) -> dict[str, Any]:
@@ -145,7 +153,7 @@ def _style(i: int, j: int, same: str | None) -> dict[str, Any]:
     return dict(color=f"C{i % 10}", marker=marker, ls=(0, (4, 3)), lw=1.6, ms=9, mfc="none")
 
 
-def _sweep_axes(axes, tables: dict[str, pd.DataFrame], sweep_keys: list[str]) -> None:
+def _sweep_axes(axes, tables: dict[str, pd.DataFrame], sweep_keys: list[str]):
     first, rest = sweep_keys[0], sweep_keys[1:]
     index = tables["max_error_nm"].index.to_frame(index=False)
     # keys swept together with the first (a zip sweep) label no groups of their own
@@ -189,14 +197,13 @@ def _sweep_axes(axes, tables: dict[str, pd.DataFrame], sweep_keys: list[str]) ->
     handles, labels = axes[0].get_legend_handles_labels()
     fig = axes[0].figure
     if len(labels) <= 10:
-        fig.legend(handles, labels, loc="outside right upper", fontsize="small")
-    else:
-        fig.legend(handles, labels, loc="outside lower center", ncols=3, fontsize="small")
-        width, height = fig.get_size_inches()
-        fig.set_size_inches(width, height + 0.2 * -(-len(labels) // 3))
+        return fig.legend(handles, labels, loc="outside right upper", fontsize="small")
+    width, height = fig.get_size_inches()
+    fig.set_size_inches(width, height + 0.2 * -(-len(labels) // 3))
+    return fig.legend(handles, labels, loc="outside lower center", ncols=3, fontsize="small")
 
 
-def _bar_axes(ax, tables: dict[str, pd.DataFrame]) -> None:
+def _bar_axes(ax, tables: dict[str, pd.DataFrame]):
     controllers = [str(c) for c in tables["max_error_nm"].columns]
     x = np.arange(len(controllers))
     width = 0.8 / len(_PLOT_METRICS)
@@ -207,7 +214,7 @@ def _bar_axes(ax, tables: dict[str, pd.DataFrame]) -> None:
     ax.set_xlabel("controller")
     ax.set_ylabel("error (nm)")
     ax.grid(True, axis="y", alpha=0.3)
-    ax.figure.legend(loc="outside right upper", fontsize="small")
+    return ax.figure.legend(loc="outside right upper", fontsize="small")
 
 
 # ----- published.png -----------------------------------------------------------------------
@@ -220,15 +227,13 @@ def comparison_plot(frame: pd.DataFrame, row_keys: dict[int, str], path: Path, t
     Figures 37-39, 43-47, 55), its name and unit on the x axis (``row_keys``: table ->
     key); rows that are controllers (Tables 2, 3, 13) as paired bars.
     """
+    from npmdm_cli.report.figures.common import fixed_layout, save  # imports this module
+
     plt = _mpl()
     frame = frame[frame["simulated"].notna()]
     metrics = [m for m, _ in _PLOT_METRICS if m in set(frame["metric"])]
     fig, axes = plt.subplots(
-        1,
-        len(metrics),
-        figsize=(5.2 * len(metrics) + 2.6, 4.4),
-        squeeze=False,
-        layout="constrained",
+        1, len(metrics), figsize=(5.2 * len(metrics) + 2.6, 4.4), squeeze=False
     )
     try:
         for ax, metric in zip(axes[0], metrics, strict=True):
@@ -241,15 +246,16 @@ def comparison_plot(frame: pd.DataFrame, row_keys: dict[int, str], path: Path, t
             ax.set_ylabel(dict(_PLOT_METRICS)[metric])
             ax.grid(True, which="major", alpha=0.35)
         handles, labels = axes[0, 0].get_legend_handles_labels()
-        fig.legend(handles, labels, loc="outside right upper", fontsize="small")
+        legend = fig.legend(handles, labels, loc="outside right upper", fontsize="small")
         tables = ", ".join(str(t) for t in sorted(set(frame["table"])))
         fig.suptitle(
             f"{title}: simulated (filled, solid) vs thesis Table {tables} (hollow, dashed)"
         )
-        save_png(fig, path)
-    finally:
+        fixed_layout(fig, axes, legend)
+    except BaseException:
         plt.close(fig)
-    return path
+        raise
+    return save(fig, path)
 
 
 def _comparison_lines(ax, sub: pd.DataFrame, key: str) -> None:

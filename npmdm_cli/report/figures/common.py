@@ -117,14 +117,70 @@ LAYOUT_PAD_IN = 0.08
 """Gap (inches) between a figure's edge, its title, its legend and the axes' decorations."""
 
 
+def _text_extent(fig, renderer, text: str, x: float = 0.0, y: float = 0.0, **props):
+    """Pixel extent (a Bbox) of ``text`` drawn at pixel (``x``, ``y``) with ``props``
+    (a scratch Text, never added to the figure)."""
+    box = Text(x, y, text, **props)
+    box.set_figure(fig)
+    return box.get_window_extent(renderer)
+
+
 def _text_box(fig, renderer, text: str, **props) -> tuple[float, float]:
     """(width, height) in pixels of ``text`` drawn with ``props`` (a scratch Text)."""
     if not text:
         return 0.0, 0.0
-    box = Text(0, 0, text, **props)
-    box.set_figure(fig)
-    ext = box.get_window_extent(renderer)
+    ext = _text_extent(fig, renderer, text, **props)
     return ext.width, ext.height
+
+
+def _tick_texts(axis, which: str) -> list[tuple[float, str]] | None:
+    """``(location, label)`` of ``axis``'s major ticks in its view; None where labels are off."""
+    params = axis.get_tick_params()
+    if not axis.get_visible() or not params.get(f"label{which}", True):
+        return None
+    lo, hi = sorted(axis.get_view_interval())
+    span = (hi - lo) * 1e-9
+    locs = [x for x in axis.get_major_locator()() if lo - span <= x <= hi + span]
+    return list(zip(locs, axis.get_major_formatter().format_ticks(locs), strict=True))
+
+
+def _slanted_xticks(ax, renderer) -> tuple[float, float, float] | None:
+    """Pixels the x tick labels reach left and right of ``ax`` and below its tick marks,
+    when they are rotated or not centred on their ticks (the controller names of a bar
+    chart, ``set_xticks(..., rotation=20, ha="right")``); None for plain labels.
+
+    Such a label can reach past the axes' left edge by most of its length, where a centred
+    one reaches past by half its width at most, so each is measured at its tick's position
+    (the axes' current one: :func:`fixed_layout` measures twice). Its props are those of the
+    first tick's label, which ``set_ticklabels`` gives every tick.
+    """
+    label = ax.xaxis.majorTicks[0].label1
+    rotation, ha = label.get_rotation(), label.get_horizontalalignment()
+    if rotation % 360 == 0 and ha == "center":
+        return None
+    labels = _tick_texts(ax.xaxis, "bottom")
+    if not labels:
+        return 0.0, 0.0, 0.0
+    rc = matplotlib.rcParams
+    y = ax.bbox.y0 - (rc["xtick.major.size"] + rc["xtick.major.pad"]) * ax.figure.dpi / 72.0
+    props = dict(
+        fontsize=rc["xtick.labelsize"],
+        rotation=rotation,
+        ha=ha,
+        va=label.get_verticalalignment(),
+        rotation_mode=label.get_rotation_mode(),
+    )
+    xs = ax.get_xaxis_transform().transform([(loc, 0.0) for loc, _ in labels])[:, 0]
+    boxes = [
+        _text_extent(ax.figure, renderer, s, x, y, **props)
+        for x, (_, s) in zip(xs, labels, strict=True)
+        if s
+    ]
+    if not boxes:
+        return 0.0, 0.0, 0.0
+    left = max(0.0, ax.bbox.x0 - min(b.x0 for b in boxes))
+    right = max(0.0, max(b.x1 for b in boxes) - ax.bbox.x1)
+    return left, right, max(b.height for b in boxes)
 
 
 def _tick_labels(axis, renderer, which: str) -> tuple[float, float, float]:
@@ -135,15 +191,12 @@ def _tick_labels(axis, renderer, which: str) -> tuple[float, float, float]:
     the draw creates them once, and a measurement through them (``get_tightbbox``) costs
     as much as that draw's tick work again.
     """
-    params = axis.get_tick_params()
-    if not axis.get_visible() or not params.get(f"label{which}", True):
+    labels = _tick_texts(axis, which)
+    if labels is None:
         return 0.0, 0.0, 0.0
-    lo, hi = sorted(axis.get_view_interval())
-    span = (hi - lo) * 1e-9
-    locs = [x for x in axis.get_major_locator()() if lo - span <= x <= hi + span]
     fmt = axis.get_major_formatter()
     size = matplotlib.rcParams[f"{axis.axis_name}tick.labelsize"]
-    boxes = [_text_box(axis.figure, renderer, s, fontsize=size) for s in fmt.format_ticks(locs)]
+    boxes = [_text_box(axis.figure, renderer, s, fontsize=size) for _, s in labels]
     offset = fmt.get_offset() if hasattr(fmt, "get_offset") else ""
     _, off_h = _text_box(axis.figure, renderer, offset, fontsize=size)
     return max((b[0] for b in boxes), default=0.0), max((b[1] for b in boxes), default=0.0), off_h
@@ -169,18 +222,45 @@ def _decorations(ax, renderer) -> np.ndarray:
     above = max([t.get_window_extent(renderer).height for t in titles], default=0.0)
     above = max(above + rc["axes.titlepad"] * px if titles else 0.0, y_off + 2 * px)
     right = xw / 2  # the last x tick label reaches past the axes by half its width
+    slanted = _slanted_xticks(ax, renderer)
+    if slanted is not None:
+        over_left, right, slanted_h = slanted
+        left = max(left, over_left)
+        below += slanted_h - xh
     legend = ax.get_legend()
     if legend is not None:
         right = max(right, legend.get_window_extent(renderer).x1 - ax.bbox.x1)
     return np.array([left, right, below, above]) / ax.figure.dpi
 
 
+_RIGHT_LOCS = {1: "upper right", 4: "lower right", 5: "right", 7: "center right"}
+"""Legend location codes that put a figure legend at the figure's right edge."""
+
+
+def _legend_side(legend) -> str:
+    """``"bottom"`` for a figure legend at the lower centre, ``"right"`` at the right edge.
+
+    ``loc="outside right upper"`` (what a constrained layout makes room for) counts as
+    ``"right"``, ``"outside lower center"`` as ``"bottom"``; other places are refused, as
+    :func:`fixed_layout` would leave them over the axes.
+    """
+    outside = getattr(legend, "_outside_loc", None)
+    if outside == "lower" or (outside is None and legend._loc == 8):
+        return "bottom"
+    if outside == "right" or (outside is None and legend._loc in _RIGHT_LOCS):
+        return "right"
+    raise ValueError(f"fixed_layout: a figure legend at loc {legend._loc} is not supported")
+
+
 def fixed_layout(fig, axes, legend=None) -> None:
     """Place the grid ``axes`` by measured margins, instead of a layout engine.
 
-    The figure's suptitle is moved to the top pad (centred); the figure ``legend``
-    (placed ``lower center``) gets a strip of its own height at the bottom; every margin
-    and gap between axes is their measured decorations (:func:`_decorations`) plus
+    The figure's suptitle is moved to the top pad (centred). The figure ``legend`` gets a
+    strip of its own: placed ``lower center``, one of its height at the bottom; placed at
+    the right edge (``upper right``, ``outside right upper``, ``center right``...), one of its
+    width at the right, and it is anchored to the axes' span there (its top level with the
+    top axes' top for ``upper``), so it stays clear of a long suptitle. Every margin and gap
+    between axes is their measured decorations (:func:`_decorations`) plus
     :data:`LAYOUT_PAD_IN`. Measured twice, at a first guess and at the positions that gave:
     the tick labels depend on the axes' lengths (more ticks on a taller axis). The
     measurement creates no tick artists and draws nothing (:func:`_decorations`; the
@@ -193,17 +273,21 @@ def fixed_layout(fig, axes, legend=None) -> None:
     w, h = fig.get_size_inches()
     pad = LAYOUT_PAD_IN
     renderer = fig.canvas.get_renderer()
-    top0, bottom = h - pad, 0.0
+    top0, bottom, edge = h - pad, 0.0, w
     if fig._suptitle is not None:
         fig._suptitle.set_y(1.0 - pad / h)  # va "top": its top line at the pad
         top0 = fig._suptitle.get_window_extent(renderer).y0 / fig.dpi
-    if legend is not None:
+    side = None if legend is None else _legend_side(legend)
+    if side == "bottom":
         bottom = legend.get_window_extent(renderer).y1 / fig.dpi
+    elif side == "right":
+        legend.borderaxespad = 0.0  # the pad is LAYOUT_PAD_IN, as for every other strip
+        edge = w - pad - legend.get_window_extent(renderer).width / fig.dpi
     fig.subplots_adjust(left=0.1, right=0.97, bottom=(bottom + 0.5) / h, top=(top0 - 0.4) / h)
     for _ in range(2):
         deco = np.array([[_decorations(ax, renderer) for ax in row] for row in axes])
         left = pad + deco[:, 0, 0].max()
-        right = w - pad - deco[:, -1, 1].max()
+        right = edge - pad - deco[:, -1, 1].max()
         top = top0 - pad - deco[0, :, 3].max()
         low = bottom + pad + deco[-1, :, 2].max()
         hgap = max([(deco[i, :, 2] + deco[i + 1, :, 3]).max() + pad for i in range(nr - 1)] or [0])
@@ -218,6 +302,10 @@ def fixed_layout(fig, axes, legend=None) -> None:
             top=top / h,
             hspace=hgap / cell_h,
             wspace=wgap / cell_w,
+        )
+    if side == "right":
+        legend.set_bbox_to_anchor(
+            (edge / w, low / h, (w - pad - edge) / w, (top - low) / h), fig.transFigure
         )
 
 
