@@ -7,6 +7,7 @@ labels its decades plainly. Re-exported by :mod:`npmdm_cli.report.plots`.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 
@@ -71,11 +72,44 @@ def _power(v: float) -> str:
     return f"10{sup}" if abs(mant - 1) < 1e-9 else f"{mant:g}·10{sup}"
 
 
+_VIEW_RTOL = 1e-6
+"""Relative slack at the view's ends: wider than the one matplotlib draws a tick within."""
+
+
+@functools.cache
+def _in_view_log_locator_class():
+    from matplotlib.ticker import LogLocator  # matplotlib only when a figure is drawn
+
+    class InViewLogLocator(LogLocator):
+        """A LogLocator returning only the locations inside its axis's view."""
+
+        def __call__(self):
+            locs = np.asarray(super().__call__())
+            if self.axis is None:
+                return locs
+            lo, hi = sorted(self.axis.get_view_interval())
+            return locs[(locs >= lo * (1 - _VIEW_RTOL)) & (locs <= hi * (1 + _VIEW_RTOL))]
+
+    return InViewLogLocator
+
+
+def _in_view_log_locator(base: float, subs):
+    """A ``LogLocator(base, subs)`` returning only the locations inside its axis's view.
+
+    An Axis creates a Tick (two marker lines, a grid line, two texts) for every location
+    its locators return and then draws only those in view; a LogLocator returns the whole
+    decades around the view, so about a third of the log axes' ticks of errors.png and
+    published.png were created and never drawn. The drawn ticks are the same.
+    """
+    return _in_view_log_locator_class()(base, subs)
+
+
 def decade_ticks(axis, lo: float, hi: float) -> None:
     """Decade ticks labelled plainly (0.1, 1, 10) or, on axes reaching below 10⁻³ or above
     10⁴, all as powers of ten (10⁻⁶, 10⁻⁴); at 1, 2 and 5 when the data span under two
-    decades; no minor labels ("9×10⁰")."""
-    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+    decades; no minor labels ("9×10⁰"). The locators give only the ticks in view
+    (:func:`_in_view_log_locator`); the minor ones are the log scale's default ("auto")."""
+    from matplotlib.ticker import FuncFormatter, NullFormatter
 
     few = hi / lo < 100 if lo > 0 and np.isfinite(hi / lo) else False
     powers = lo > 0 and (lo < 1e-3 or hi > 1e4)
@@ -85,6 +119,7 @@ def decade_ticks(axis, lo: float, hi: float) -> None:
             return ""
         return _power(v) if powers else f"{v:.10g}"
 
-    axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0) if few else (1.0,)))
+    axis.set_major_locator(_in_view_log_locator(10, (1.0, 2.0, 5.0) if few else (1.0,)))
     axis.set_major_formatter(FuncFormatter(label))
+    axis.set_minor_locator(_in_view_log_locator(10, "auto"))
     axis.set_minor_formatter(NullFormatter())
