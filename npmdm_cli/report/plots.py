@@ -248,9 +248,9 @@ def comparison_plot(frame: pd.DataFrame, row_keys: dict[int, str], path: Path, t
         handles, labels = axes[0, 0].get_legend_handles_labels()
         legend = fig.legend(handles, labels, loc="outside right upper", fontsize="small")
         tables = ", ".join(str(t) for t in sorted(set(frame["table"])))
-        fig.suptitle(
-            f"{title}: simulated (filled, solid) vs thesis Table {tables} (hollow, dashed)"
-        )
+        lines = frame["row_value"].notna().any()
+        how = ("(filled, solid)", "(hollow, dashed)") if lines else ("(blue)", "(grey)")
+        fig.suptitle(f"{title}: simulated {how[0]} vs thesis Table {tables} {how[1]}")
         fixed_layout(fig, axes, legend)
     except BaseException:
         plt.close(fig)

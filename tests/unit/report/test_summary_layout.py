@@ -119,14 +119,26 @@ def _comparison(rows: list, row_value) -> pd.DataFrame:
 
 
 @pytest.mark.parametrize("kind", ["lines", "bars"])
-def test_published_against_simulated(tmp_path, checked, kind):
+def test_published_against_simulated(tmp_path, checked, kind, monkeypatch):
     if kind == "lines":
         frame = _comparison([5e-8, 1e-6, 1e-4, 5e-3], lambda r: r)
     else:
         frame = _comparison(["old MRAC"], lambda r: np.nan)
         frame["controller"] = frame["controller"] + "_with_a_long_name"
+    seen, save = [], C.save
+
+    def titled(fig, path):
+        seen.append(fig._suptitle.get_text())
+        return save(fig, path)
+
+    monkeypatch.setattr(C, "save", titled)
     P.comparison_plot(frame, {4: "reference.amplitude_m"}, tmp_path / "p.png", "an experiment")
     assert checked == [[]]
+    # the title says how each is drawn: only the lines have hollow, dashed thesis markers
+    how = "(filled, solid) vs thesis Table 4 (hollow, dashed)"
+    if kind == "bars":
+        how = "(blue) vs thesis Table 4 (grey)"
+    assert seen == [f"an experiment: simulated {how}"]
 
 
 def test_a_figure_legend_elsewhere_is_refused():
