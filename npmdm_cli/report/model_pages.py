@@ -44,12 +44,13 @@ def _span(r: pd.Series) -> str:
 def overlay_plot(wide: pd.DataFrame, models: list[str], row_key: str, path: Path, title: str):
     """Published, nominal and calibrated per metric; rows against ``row_key``'s value, or
     grouped bars when the rows are controllers (Tables 2, 3, 13)."""
+    from npmdm_cli.report.figures.common import fixed_layout, save
+
     plt = P._mpl()
     metrics = [m for m in METRIC_LABELS if m in set(wide["metric"])]
     fig, axes = plt.subplots(
-        1, len(metrics), figsize=(5.2 * len(metrics) + 2.8, 4.4), squeeze=False,
-        layout="constrained",
-    )  # fmt: skip
+        1, len(metrics), figsize=(5.2 * len(metrics) + 2.8, 4.4), squeeze=False
+    )
     styles = {
         models[0]: dict(ls=":", marker="x", ms=6, lw=1.0),
         models[-1]: dict(ls="-", marker="o", ms=5, lw=1.6),
@@ -66,18 +67,19 @@ def overlay_plot(wide: pd.DataFrame, models: list[str], row_key: str, path: Path
             ax.set_ylabel(METRIC_LABELS[metric])
             ax.grid(True, which="major", alpha=0.35)
         handles, labels = axes[0, 0].get_legend_handles_labels()
-        fig.legend(handles, labels, loc="outside right upper", fontsize="small")
+        legend = fig.legend(handles, labels, loc="outside right upper", fontsize="small")
         key = (
             f"thesis (hollow, dashed), {models[0]} (dotted, x), {models[-1]} (solid)"
             if as_lines
             else f"thesis (grey), {', '.join(models)} (coloured bars)"
         )  # the line styles only where rows are drawn as lines
         fig.suptitle(f"{title}: {key}")
+        fixed_layout(fig, axes, legend)  # as published.png: no layout engine, one draw
         path.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path, dpi=P.DPI)
-    finally:
+    except BaseException:
         plt.close(fig)
-    return path
+        raise
+    return save(fig, path)
 
 
 def _lines(ax, sub: pd.DataFrame, models: list[str], styles: dict, key: str) -> None:

@@ -148,3 +148,20 @@ def test_a_figure_legend_elsewhere_is_refused():
     with pytest.raises(ValueError, match="not supported"):
         C.fixed_layout(fig, axes, legend)
     C.plt.close(fig)
+
+
+@pytest.mark.parametrize("kind", ["lines", "bars"])
+def test_nominal_and_calibrated_overlay(tmp_path, checked, kind):
+    # reproduce --model's figure (report.model_pages): published, nominal and a model
+    from npmdm_cli.report.model_pages import overlay_plot
+
+    if kind == "lines":
+        frame = _comparison([5e-8, 1e-6, 1e-4, 5e-3], lambda r: r)
+    else:
+        frame = _comparison(["old MRAC"], lambda r: np.nan)
+    wide = frame.rename(columns={"simulated": "simulated_nominal"})
+    wide["simulated_npmdm_fit4"] = wide["simulated_nominal"] * 3.0
+    key = "reference.amplitude_m" if kind == "lines" else ""
+    overlay_plot(wide, ["nominal", "npmdm_fit4"], key, tmp_path / "o.png", "an experiment")
+    assert checked == [[]]
+    assert (tmp_path / "o.png").stat().st_size
