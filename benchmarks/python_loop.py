@@ -134,6 +134,34 @@ def rk4_hold_ext(s, u, pp, pe, dt, substeps):
     return s
 
 
+def bristle_exponential(v, z, tau, sigma0, coulomb, static, v_s, delta):
+    if v == 0.0:
+        return z
+    g = stribeck_level(v, coulomb, static, v_s, delta)
+    z_ss = math.copysign(g, v) / sigma0
+    return z - (z_ss - z) * math.expm1(-sigma0 * abs(v) * tau / g)
+
+
+def strang_hold_ext(s, u, pp, pe, dt, substeps):
+    """plant.lugre.integrator: exponential: exact z half steps around RK4 at a frozen z."""
+    h = dt / substeps
+    hh = 0.5 * h
+    s0, fc, fs, vs, dl = pe[E_S0], pp[P_FC], pp[P_FS], pp[P_VS], pp[P_DELTA]
+    s = list(s)
+    for _ in range(substeps):
+        s[2] = bristle_exponential(s[1], s[2], hh, s0, fc, fs, vs, dl)
+        a = ext_rates(*s, u, pp, pe)
+        b = ext_rates(*[s[i] + hh * a[i] if i != 2 else s[2] for i in range(6)], u, pp, pe)
+        c = ext_rates(*[s[i] + hh * b[i] if i != 2 else s[2] for i in range(6)], u, pp, pe)
+        d = ext_rates(*[s[i] + h * c[i] if i != 2 else s[2] for i in range(6)], u, pp, pe)
+        s = [
+            s[i] + h / 6.0 * (a[i] + 2.0 * b[i] + 2.0 * c[i] + d[i]) if i != 2 else s[2]
+            for i in range(6)
+        ]
+        s[2] = bristle_exponential(s[1], s[2], hh, s0, fc, fs, vs, dl)
+    return s
+
+
 def periodic_error(x, amplitude, period, phase):
     return amplitude * math.sin(2.0 * math.pi * x / period + phase)
 
@@ -463,7 +491,10 @@ def simulate(inputs, trace_every=0):
         else:
             u_act = u
         if ext:
-            xs = rk4_hold_ext(xs, u_act, pp, pe, ts, substeps)
+            if pe[E_LUGRE] > 1.5:  # plant.lugre.integrator: exponential
+                xs = strang_hold_ext(xs, u_act, pp, pe, ts, substeps)
+            else:
+                xs = rk4_hold_ext(xs, u_act, pp, pe, ts, substeps)
             x1, x2 = xs[im], xs[im + 1]
             finite = math.isfinite(xs[0]) and math.isfinite(xs[1]) and math.isfinite(x1)
         else:

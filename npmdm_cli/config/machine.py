@@ -11,7 +11,7 @@ Keys (all optional)::
 
     plant:
       friction_model: stribeck | lugre        # lugre: Canudas de Wit et al. 1995 on Eq. (3)
-      lugre: {sigma0_N_per_m, sigma1_N_s_per_m, sigma2_N_s_per_m}
+      lugre: {sigma0_N_per_m, sigma1_N_s_per_m, sigma2_N_s_per_m, integrator: rk4 | exponential}
       actuator: {time_constant_s, gain_scale}  # the delay is plant.input_delay_samples
       position_force_N_per_m_k: [a0, a1, ...] # F_x = sum a_k x^k on the stage
       two_mass: {measured_mass_kg, stiffness_N_per_m, damping_N_s_per_m}
@@ -59,12 +59,23 @@ class LugreConfig(Strict):
     FINDINGS §4 (d), ``a7_fit100nm.py``), sigma1 = 1e3 N s/m (damping ratio ~0.25 of the
     172 Hz bristle mode on 1.7 kg), sigma2 = the plant's viscous term (Table 10: 1 N s/m),
     so that the steady state is Eq. (3).
+
+    ``integrator``: ``rk4`` (default) integrates ``z`` with the plant's RK4, whose substeps
+    then follow the sliding bristle rate ``sigma0 |v| / g(v)`` (~100 per 0.1 ms sample at
+    25 mm/s with sigma0 = 2.9e6 N/m); ``exponential`` advances ``z`` exactly at a frozen
+    velocity and the mechanical states by RK4 in a Strang splitting
+    (:func:`npmdm_cli.models.extended_plant.strang_hold_ext`), so that rate sets no
+    substep. Like the other keys of this block it is ignored unless
+    ``plant.friction_model`` is ``lugre`` (so a sweep over the friction model can keep it).
     """
 
     sigma0_N_per_m: float = Field(2.0e6, gt=0, le=1e9, description="bristle stiffness")
     sigma1_N_s_per_m: float = Field(1.0e3, ge=0, le=1e6, description="bristle damping")
     sigma2_N_s_per_m: NonNegative | None = Field(
         None, description="viscous term; default the plant's friction.viscous_N_s_per_m"
+    )
+    integrator: Literal["rk4", "exponential"] = Field(
+        "rk4", description="rk4: z in the plant's RK4; exponential: exact z step, Strang split"
     )
 
     def values(self, plant: PlantParameters) -> tuple[float, float, float]:
@@ -133,6 +144,7 @@ class PlantExtensions(Strict):
         """Keyword arguments of :func:`npmdm_cli.models.extended_plant.pack_extensions`."""
         return {
             "lugre": self.lugre.values(plant) if self.friction_model == "lugre" else None,
+            "lugre_integrator": self.lugre.integrator,
             "actuator_tau_s": self.actuator.time_constant_s,
             "actuator_gain": self.actuator.gain_scale,
             "two_mass": self.two_mass.values() if self.two_mass is not None else None,

@@ -18,8 +18,9 @@ Per sample ``k`` (time ``t_k = k Ts``) it
    discretisation of Eq. 41/66);
 8. integrates the plant over ``[t_k, t_k + Ts]`` with ``u`` held (RK4 substeps): Eq. (1)-(3)
    (``plant.rk4_hold``), or, with ``run.plant_ext``, the plant with the machine extensions
-   (``extended_plant.rk4_hold_ext``: LuGre, actuator lag, F_x(x), a second mass whose
-   position the sensor then reads), plus an interferometer periodic error in step 1.
+   (``extended_plant.hold_ext``: LuGre, actuator lag, F_x(x), a second mass whose
+   position the sensor then reads; RK4, or with ``plant.lugre.integrator: exponential`` a
+   Strang splitting with an exact bristle update), plus an interferometer periodic error in step 1.
 
 The inputs are the NamedTuples and the record of :mod:`npmdm_cli.engine.inputs`; no Python
 object enters the loop. The laws' and features' steps are the ``@kernel_function``\\ s of
@@ -66,7 +67,7 @@ from npmdm_cli.models.extended_plant import (  # noqa: E402
     E_TWO_MASS,
     N_EXT_STATE,
     X_POS2,
-    rk4_hold_ext,
+    hold_ext,
 )
 from npmdm_cli.models.friction import SIGN_ATAN, SIGN_EXACT  # noqa: E402
 from npmdm_cli.models.plant import P_SIGN, rk4_hold  # noqa: E402
@@ -404,7 +405,7 @@ def simulate(inp, out, trace_every):
         else:
             u_act = u
         if ext:
-            rk4_hold_ext(x, u_act, pp, pe, ts, substeps)
+            hold_ext(x, u_act, pp, pe, ts, substeps)
         else:
             rk4_hold(x, u_act, pp, ts, substeps)
         if not (math.isfinite(x[0]) and math.isfinite(x[1]) and math.isfinite(x[im])):

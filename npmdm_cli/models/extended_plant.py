@@ -15,7 +15,10 @@ the LuGre bristle deflection ``z`` (:mod:`npmdm_cli.models.lugre`), the amplifie
 The input ``u`` is held over each sample (ZOH) and the state is integrated with classic RK4
 in ``substeps`` equal steps, the same scheme as :func:`npmdm_cli.models.plant.rk4_hold`.
 With every extension off the kernel keeps calling ``plant.rk4_hold`` (bit-identical
-results); this module is only used when one is on.
+results); this module is only used when one is on. :func:`hold_ext` is the kernel's step:
+:func:`rk4_hold_ext`, or with ``plant.lugre.integrator: exponential``
+:func:`strang_hold_ext`, a Strang splitting that takes the LuGre bristle's stiff
+relaxation out of RK4 (its docstring gives the scheme, its order and the reasons).
 
 The extension parameters travel in a float vector (layout ``E_*``) next to the plant's
 ``pp`` (layout ``plant.P_*``).
@@ -31,7 +34,12 @@ from numba import njit
 from npmdm_cli.control.kernel import compile_kernel_functions
 from npmdm_cli.models.actuator import amplifier_output, amplifier_rate, lag_rate
 from npmdm_cli.models.friction import friction_slope_at_zero, stribeck_force
-from npmdm_cli.models.lugre import bristle_rate, lugre_force, stiffness_rate
+from npmdm_cli.models.lugre import (
+    bristle_exponential,
+    bristle_rate,
+    lugre_force,
+    stiffness_rate,
+)
 from npmdm_cli.models.parameters import PlantParameters
 from npmdm_cli.models.plant import (
     P_DAMP,
@@ -60,7 +68,7 @@ N_EXT_STATE = 6
 
 #: Layout of the extension parameter vector ``pe``.
 (
-    E_LUGRE,  # 1.0: LuGre friction, 0.0: Eq. (3)
+    E_LUGRE,  # LUGRE_RK4 / LUGRE_EXPONENTIAL: LuGre friction, 0.0: Eq. (3)
     E_S0,  # sigma0 (N/m)
     E_S1,  # sigma1 (N s/m)
     E_S2,  # sigma2 (N s/m)
@@ -76,11 +84,19 @@ N_EXT_STATE = 6
 ) = range(13)
 N_EXT_PARAMS = E_POLY0 + MAX_DEGREE + 1
 
+#: ``pe[E_LUGRE]``: LuGre with every state in RK4, or with the exponential bristle update
+#: (:func:`strang_hold_ext`). Both are > 0.5, the test for "LuGre friction" in :func:`rates`.
+LUGRE_RK4 = 1.0
+LUGRE_EXPONENTIAL = 2.0
+#: The integrators of ``plant.lugre.integrator`` and their codes.
+LUGRE_INTEGRATORS = {"rk4": LUGRE_RK4, "exponential": LUGRE_EXPONENTIAL}
+
 
 def pack_extensions(
     plant: PlantParameters,
     *,
     lugre: tuple[float, float, float] | None = None,
+    lugre_integrator: str = "rk4",
     actuator_tau_s: float = 0.0,
     actuator_gain: float = 1.0,
     two_mass: tuple[float, float, float] | None = None,
@@ -88,14 +104,18 @@ def pack_extensions(
 ) -> np.ndarray:
     """The extension vector ``pe`` (layout ``E_*``).
 
-    ``lugre = (sigma0, sigma1, sigma2)``; ``two_mass = (m2, k12, d12)`` with
-    ``m1 = plant.mass_kg - m2``; ``position_coeffs = (a_0, a_1, ...)`` in N/m^k.
+    ``lugre = (sigma0, sigma1, sigma2)``; ``lugre_integrator``: ``"rk4"`` or
+    ``"exponential"`` (:data:`LUGRE_INTEGRATORS`; ignored without ``lugre``);
+    ``two_mass = (m2, k12, d12)`` with ``m1 = plant.mass_kg - m2``;
+    ``position_coeffs = (a_0, a_1, ...)`` in N/m^k.
     """
     if len(position_coeffs) > MAX_DEGREE + 1:
         raise ValueError(f"position force: at most {MAX_DEGREE + 1} coefficients")
+    if lugre_integrator not in LUGRE_INTEGRATORS:
+        raise ValueError(f"lugre integrator {lugre_integrator!r}: one of {list(LUGRE_INTEGRATORS)}")
     pe = np.zeros(N_EXT_PARAMS)
     if lugre is not None:
-        pe[E_LUGRE] = 1.0
+        pe[E_LUGRE] = LUGRE_INTEGRATORS[lugre_integrator]
         pe[E_S0], pe[E_S1], pe[E_S2] = lugre
     pe[E_ACT_TAU] = actuator_tau_s
     pe[E_ACT_GAIN] = actuator_gain
@@ -189,6 +209,83 @@ def rk4_hold_ext(s, u, pp, pe, dt, substeps):
 
 
 @njit(cache=True)
+def strang_hold_ext(s, u, pp, pe, dt, substeps):
+    """Advance ``s`` (6,) in place over ``dt`` with ``u`` held: exponential ``z``, RK4 for the rest.
+
+    The rates of the module docstring are split into ``f = f_A + f_B``: ``f_A`` is the
+    bristle equation alone (``z' = v1 - sigma0 |v1| z / g(v1)``, every other rate 0) and
+    ``f_B`` everything else at a frozen ``z`` (``x1', v1', i', x2', v2'`` with the LuGre
+    force ``sigma0 z + sigma1 z'(v1, z) + sigma2 v1``, ``z' = 0``). Each substep ``h`` is
+    Strang's symmetric composition (Strang 1968; Hairer, Lubich and Wanner, *Geometric
+    Numerical Integration*, 2nd ed., Springer 2006, §II.5, Eq. 5.6)::
+
+        phi_A(h/2) o Psi_B(h) o phi_A(h/2)
+
+    * ``phi_A`` is the *exact* flow of ``f_A``: ``v1`` does not move under it, so ``z`` obeys
+      a linear ODE with constant coefficients, solved by
+      :func:`npmdm_cli.models.lugre.bristle_exponential`. Its rate ``sigma0 |v| / g(v)`` (the
+      stiffness, Canudas de Wit et al. 1995; ``g`` the Stribeck curve of Eq. 3) therefore
+      sets no step: the update is exact and contractive for any ``h``.
+    * ``Psi_B`` is classic RK4 on ``f_B`` (the same stages as :func:`rk4_hold_ext`, with
+      ``z`` held). The ``sigma1 dz/dt`` term is ``f_B``'s own: the bristle rate at the
+      stage's velocity and the held ``z``, the same expression :func:`rates` uses, so the
+      two sub-flows add up to exactly the RK4 scheme's vector field. Under ``f_B`` that term
+      is not stiff: its ``dv`` derivative is at most ``(2 sigma1 + sigma2) / m``
+      (:func:`npmdm_cli.models.lugre.stiffness_rate`).
+
+    Order: Strang's composition of two flows approximated to orders >= 2 is second order
+    (the local error is ``O(h^3)`` with the commutator ``[f_A, f_B]`` in the constant), so
+    the scheme is second order where the vector field is smooth; at a velocity reversal
+    ``|v1|`` has a kink and, as for RK4, the order drops there. When the bristle is stiff
+    (``a h >> 1``, sliding) ``phi_A`` puts ``z`` on its steady value ``z_ss(v1)`` and the
+    friction of ``Psi_B`` is Eq. (3) at the velocity of the substep's start (plus ``sigma1
+    z'``, which is then ~0): the commutator's ``a`` does not enter the error, the
+    slow-manifold error is ``O(h g'(v) dv/dt)``, small above the Stribeck velocity.
+    Pre-sliding (``a`` small): ``z' ~ v1`` and the pair (``phi_A``, ``Psi_B``) is
+    position-Verlet on the spring ``sigma0``, stable for ``h sqrt(sigma0/m) < 2``, which the
+    substep rule (``h lambda <= 1.39``) keeps.
+
+    The two half steps ``phi_A(h/2)`` of consecutive substeps are not merged into one
+    ``phi_A(h)`` (exact in exact arithmetic): the state after each sample is a full
+    Strang step, and the plain-Python twin (``benchmarks/python_loop.py``) repeats it.
+    """
+    h = dt / substeps
+    hh = 0.5 * h
+    sig0, fc, fs = pe[E_S0], pp[P_FC], pp[P_FS]
+    vs, dl = pp[P_VS], pp[P_DELTA]
+    s0, s1, s2, s3, s4, s5 = s[0], s[1], s[2], s[3], s[4], s[5]
+    for _ in range(substeps):
+        s2 = bristle_exponential(s1, s2, hh, sig0, fc, fs, vs, dl)
+        a0, a1, _, a3, a4, a5 = rates(s0, s1, s2, s3, s4, s5, u, pp, pe)
+        b0, b1, _, b3, b4, b5 = rates(
+            s0 + hh * a0, s1 + hh * a1, s2, s3 + hh * a3, s4 + hh * a4, s5 + hh * a5, u, pp, pe
+        )
+        c0, c1, _, c3, c4, c5 = rates(
+            s0 + hh * b0, s1 + hh * b1, s2, s3 + hh * b3, s4 + hh * b4, s5 + hh * b5, u, pp, pe
+        )
+        d0, d1, _, d3, d4, d5 = rates(
+            s0 + h * c0, s1 + h * c1, s2, s3 + h * c3, s4 + h * c4, s5 + h * c5, u, pp, pe
+        )
+        s0 += h / 6.0 * (a0 + 2.0 * b0 + 2.0 * c0 + d0)
+        s1 += h / 6.0 * (a1 + 2.0 * b1 + 2.0 * c1 + d1)
+        s3 += h / 6.0 * (a3 + 2.0 * b3 + 2.0 * c3 + d3)
+        s4 += h / 6.0 * (a4 + 2.0 * b4 + 2.0 * c4 + d4)
+        s5 += h / 6.0 * (a5 + 2.0 * b5 + 2.0 * c5 + d5)
+        s2 = bristle_exponential(s1, s2, hh, sig0, fc, fs, vs, dl)
+    s[0], s[1], s[2], s[3], s[4], s[5] = s0, s1, s2, s3, s4, s5
+
+
+@njit(cache=True)
+def hold_ext(s, u, pp, pe, dt, substeps):
+    """The kernel's extended plant step: :func:`strang_hold_ext` for LuGre with the
+    exponential bristle update, else :func:`rk4_hold_ext` (unchanged, bit for bit)."""
+    if pe[E_LUGRE] > 1.5:
+        strang_hold_ext(s, u, pp, pe, dt, substeps)
+    else:
+        rk4_hold_ext(s, u, pp, pe, dt, substeps)
+
+
+@njit(cache=True)
 def simulate_open_loop_ext(s0, u, pp, pe, dt, substeps):
     """Extended states at every sample for a held input sequence ``u`` (open loop, checks)."""
     n = u.shape[0]
@@ -196,7 +293,7 @@ def simulate_open_loop_ext(s0, u, pp, pe, dt, substeps):
     s = s0.copy()
     out[0] = s
     for k in range(n):
-        rk4_hold_ext(s, u[k], pp, pe, dt, substeps)
+        hold_ext(s, u[k], pp, pe, dt, substeps)
         out[k + 1] = s
     return out
 
@@ -247,12 +344,27 @@ def linear_jacobian(pp: np.ndarray, pe: np.ndarray) -> np.ndarray:
 
 def stiffness_eigenvalue_ext(pp: np.ndarray, pe: np.ndarray, v_max_m_s: float) -> float:
     """Largest rate (1/s) of the extended plant: ``|eig|`` of the rest Jacobian, and LuGre's
-    sliding bristle rate ``sigma0 v_max / min(F_c, F_s)`` (:func:`lugre.stiffness_rate`)."""
+    sliding bristle rate ``sigma0 v_max / min(F_c, F_s)`` (:func:`lugre.stiffness_rate`).
+
+    With the exponential bristle update (:func:`strang_hold_ext`) the sliding rate is left
+    out (``z`` is advanced exactly); the pre-sliding spring ``sqrt(sigma0 / m)``, the
+    damping ``(2 sigma1 + sigma2) / m`` of the frozen-``z`` step and the rest of the plant
+    (the rest Jacobian) remain.
+    """
     lam = float(np.max(np.abs(np.linalg.eigvals(linear_jacobian(pp, pe)))))
     if pe[E_LUGRE] > 0.5:
         lam = max(
             lam,
-            stiffness_rate(pe[E_S0], pe[E_S1], pe[E_S2], pe[E_M1], pp[P_FC], pp[P_FS], v_max_m_s),
+            stiffness_rate(
+                pe[E_S0],
+                pe[E_S1],
+                pe[E_S2],
+                pe[E_M1],
+                pp[P_FC],
+                pp[P_FS],
+                v_max_m_s,
+                exponential=bool(pe[E_LUGRE] > 1.5),
+            ),
         )
     return lam
 
@@ -274,9 +386,13 @@ __all__ = [
     "E_ACT_GAIN",
     "E_ACT_TAU",
     "E_LUGRE",
+    "LUGRE_EXPONENTIAL",
+    "LUGRE_INTEGRATORS",
+    "LUGRE_RK4",
     "E_TWO_MASS",
     "N_EXT_PARAMS",
     "N_EXT_STATE",
+    "hold_ext",
     "linear_jacobian",
     "pack_extensions",
     "rates",
@@ -285,4 +401,5 @@ __all__ = [
     "rk4_hold_ext",
     "simulate_open_loop_ext",
     "stiffness_eigenvalue_ext",
+    "strang_hold_ext",
 ]

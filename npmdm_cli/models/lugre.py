@@ -42,6 +42,21 @@ State stiffness: ``dz/dt`` has the eigenvalue ``-sigma0 |v| / g(v)`` while slidi
 pre-sliding spring adds ``sqrt(sigma0 / m)`` (2e6 N/m on 1.7 kg: 172 Hz);
 :func:`stiffness_rate` bounds both for the RK4 substep rule.
 
+**Exponential bristle update** (``plant.lugre.integrator: exponential``). At a frozen ``v``
+the bristle equation is linear in ``z``: ``dz/dt = -a (z - z_ss)`` with the relaxation rate
+``a = sigma0 |v| / g(v)`` and the steady deflection ``z_ss = g(v) sign(v) / sigma0``, so
+:func:`bristle_exponential` advances it exactly over ``tau``::
+
+    z+ = z_ss + (z - z_ss) exp(-a tau) = z + (z_ss - z) (1 - exp(-a tau))
+
+written with ``expm1`` (no cancellation when ``a tau`` is small; ``v = 0``: ``dz/dt = 0``,
+``z`` is frozen). ``z+`` is a convex combination of ``z`` and ``z_ss``, so the bound
+``|z| <= F_s / sigma0`` of Canudas de Wit et al. (1995, Property 1) holds exactly for any
+``tau``: the sliding rate ``a`` (10^6 1/s at 25 mm/s with sigma0 = 2.9e6 N/m) no longer
+limits the step. :func:`npmdm_cli.models.extended_plant.strang_hold_ext` composes it with
+RK4 for the mechanical states (Strang splitting); :func:`stiffness_rate` then leaves ``a``
+out.
+
 References
 ----------
 C. Canudas de Wit, H. Olsson, K. J. Åström, P. Lischinsky, "A new model for control of
@@ -75,6 +90,29 @@ def bristle_rate(
 
 
 @njit(cache=True, inline="always")
+def bristle_exponential(
+    v: float,
+    z: float,
+    tau: float,
+    sigma0: float,
+    coulomb: float,
+    static: float,
+    v_s: float,
+    delta: float,
+) -> float:
+    """``z`` after ``tau`` seconds of :func:`bristle_rate` at the frozen velocity ``v`` (exact).
+
+    ``z + (z_ss - z) (1 - exp(-a tau))`` with ``a = sigma0 |v| / g(v)`` and ``z_ss = g(v)
+    sign(v) / sigma0`` (module docstring); ``v = 0`` leaves ``z`` unchanged.
+    """
+    if v == 0.0:
+        return z
+    g = stribeck_level(v, coulomb, static, v_s, delta)
+    z_ss = math.copysign(g, v) / sigma0
+    return z - (z_ss - z) * math.expm1(-sigma0 * abs(v) * tau / g)
+
+
+@njit(cache=True, inline="always")
 def lugre_force(
     v: float, z: float, zdot: float, sigma0: float, sigma1: float, sigma2: float
 ) -> float:
@@ -99,21 +137,33 @@ def stiffness_rate(
     coulomb: float,
     static: float,
     v_max: float,
+    exponential: bool = False,
 ) -> float:
     """Largest rate (1/s) the LuGre terms add to the plant: bounds the RK4 step.
 
     The larger of the sliding bristle eigenvalue ``sigma0 v_max / min(F_c, F_s)``, the
     pre-sliding spring-damper's ``|lambda|`` of ``m s^2 + (sigma1 + sigma2) s + sigma0``,
     i.e. ``(sigma1 + sigma2) / m`` or ``sqrt(sigma0 / m)``, whichever is larger.
+
+    ``exponential``: ``z`` is advanced by :func:`bristle_exponential`, so the sliding
+    eigenvalue drops out. What RK4 still sees is the mechanical step at a frozen ``z``,
+    whose damping ``d(sigma1 dz/dt + sigma2 v)/dv = sigma1 (1 - sigma0 z sign(v) / g (1 -
+    v g'/g)) + sigma2`` is bounded by ``(2 sigma1 + sigma2) / m`` for ``|sigma0 z| <= g``
+    (up to ``v g'/g``, a few tenths at most), and the spring ``sqrt(sigma0 / m)``, which
+    the splitting treats like the Stormer-Verlet scheme (stable for ``h omega < 2``, inside
+    the RK4 rule's ``h lambda <= 1.39``).
     """
+    spring = math.sqrt(sigma0 / mass_kg)
+    if exponential:
+        return max((2.0 * sigma1 + sigma2) / mass_kg, spring)
     g_min = min(coulomb, static)
     sliding = sigma0 * abs(v_max) / g_min
     damp = (sigma1 + sigma2) / mass_kg
-    spring = math.sqrt(sigma0 / mass_kg)
     return max(sliding, damp, spring)
 
 
 __all__ = [
+    "bristle_exponential",
     "bristle_rate",
     "lugre_force",
     "steady_state_force",
