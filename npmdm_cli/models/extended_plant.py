@@ -235,15 +235,19 @@ def strang_hold_ext(s, u, pp, pe, dt, substeps):
 
     Order: Strang's composition of two flows approximated to orders >= 2 is second order
     (the local error is ``O(h^3)`` with the commutator ``[f_A, f_B]`` in the constant), so
-    the scheme is second order where the vector field is smooth; at a velocity reversal
-    ``|v1|`` has a kink and, as for RK4, the order drops there. When the bristle is stiff
-    (``a h >> 1``, sliding) ``phi_A`` puts ``z`` on its steady value ``z_ss(v1)`` and the
-    friction of ``Psi_B`` is Eq. (3) at the velocity of the substep's start (plus ``sigma1
-    z'``, which is then ~0): the commutator's ``a`` does not enter the error, the
-    slow-manifold error is ``O(h g'(v) dv/dt)``, small above the Stribeck velocity.
+    the scheme is second order where the vector field is smooth and not stiff.
     Pre-sliding (``a`` small): ``z' ~ v1`` and the pair (``phi_A``, ``Psi_B``) is
     position-Verlet on the spring ``sigma0``, stable for ``h sqrt(sigma0/m) < 2``, which the
-    substep rule (``h lambda <= 1.39``) keeps.
+    substep rule (``h lambda <= 1.39``) keeps; measured against ``solve_ivp`` the error
+    falls 4x per halving of ``h`` (``tests/unit/models/test_lugre_exponential.py``). In
+    steady sliding (``a h >> 1``) ``phi_A`` puts ``z`` on its steady value ``z_ss(v1)`` and
+    the friction of ``Psi_B`` is Eq. (3) at the substep's starting velocity (``sigma1 z'``
+    is then ~0): accurate, the error ``O(h g'(v) dv/dt)``. Between the two, at break-away
+    and at every velocity reversal, ``z`` swings by ``2 g / sigma0`` (~40 nm) within a few
+    samples while ``a h`` passes through 1; there the commutator carries ``a`` (order
+    reduction), and ``|v1|`` has its kink: the error is first order and sits in ``z`` and
+    the force (measured 4 % of the peak LuGre force at 25 mm/s with one 0.1 ms substep,
+    0.1 % at 16; the position 1e-4 of its range). A finer ``plant.substeps`` reduces it.
 
     The two half steps ``phi_A(h/2)`` of consecutive substeps are not merged into one
     ``phi_A(h)`` (exact in exact arithmetic): the state after each sample is a full
