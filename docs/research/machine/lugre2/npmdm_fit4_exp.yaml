@@ -5,6 +5,12 @@
 #   python -m npmdm_cli.cli calibrate docs/research/machine/lugre2/npmdm_fit4_exp.yaml --check --jobs 2 --results /tmp/lugre2_res
 # The overlay npmdm_fit4_exp.overlay.yaml is configs/machine/npmdm_fit4.yaml's committed values
 # plus the integrator key, so --check evaluates fit4's parameters with the exponential update.
+# Measured 2026-12-18 17:56-18:10 UTC (load 0.9-3.7, 2 shared cores), alternating with RK4:
+#   --check: objective 0.00623564 vs RK4's 0.00620178 (+0.55 %); evaluation 2.5 s wall (RK4
+#   21.9-29.8 s), whole --check 7.0-7.5 s CPU (RK4 45.6-45.9 s). With plant.substeps: 2 added
+#   to fixed: 0.00621068 (+0.14 %), 6.9 s wall. --budget 1 --no-holdout (8 evaluations with the
+#   identifiability Jacobian): 0.0062493 vs RK4 0.0062135 (+0.58 %), 29.3-30.5 s CPU vs
+#   270.9-271.2 s. Substeps for the 1 mm, 2 Hz sine: 1 (RK4: 115).
 # ---- npmdm_fit4.yaml as committed:
 # Issue 9, the fourth machine fit npmdm_fit4: npmdm_fit3 with fewer, identified parameters, so
 # that it converges inside the 30-minute budget, and with the Tables 6/7 series sharing the
