@@ -53,7 +53,7 @@ def _wrap(module, name: str, tag: str) -> None:
 class _Serial:
     """Stand-in for :class:`~npmdm_cli.report.background.BackgroundReports`: report inline."""
 
-    def __init__(self, jobs: int) -> None:
+    def __init__(self, jobs: int, warm: bool = True) -> None:
         self.jobs = jobs
 
     def submit(self, results_dir: Path) -> None:
