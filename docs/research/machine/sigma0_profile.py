@@ -9,6 +9,8 @@ seeds and bounds) from two starts, fit5's optimum and the local optimum of its f
 alone (docs/research/machine/fit5_single/), and the better training objective is kept: a
 profile, not a slice. Only then are the hold-out cells simulated at that point, for the
 record; they choose nothing. Prints one line per sigma0 and writes OUT.json.
+  PYTHONPATH=. python docs/research/machine/sigma0_profile.py --plot OUT.json FIGURE.png
+draws the profile (training objective; hold-out medians beside it) from OUT.json.
 """
 
 import json
@@ -42,7 +44,37 @@ def groups(cells) -> dict[str, float]:
     }
 
 
+def plot(rows: list[dict], path: Path) -> None:
+    """Training objective and hold-out medians against sigma0 (log axes), two panels."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    s0 = [r["sigma0"] for r in rows]
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
+    a.plot(s0, [r["objective"] for r in rows], "o-", color="C0")
+    a.set(xscale="log", yscale="log", xlabel="LuGre sigma0 (N/m)",
+          ylabel="training objective (the other six re-fitted)")  # fmt: skip
+    a.set_title("what the 108 training cells say", fontsize="medium")
+    for key, lab, c in (("holdout_adaptive_4_9", "adaptive columns, Tables 4-9", "C1"),
+                        ("holdout_14_19", "Tables 14-19", "C2"),
+                        ("train_median", "training cells", "C0")):  # fmt: skip
+        b.plot(s0, [r[key] for r in rows], "o-", color=c, label=lab)
+    b.axhline(0.176, color="C1", ls=":", lw=1, label="adaptive target 0.176")
+    b.set(xscale="log", xlabel="LuGre sigma0 (N/m)", ylabel="median |log10(sim / published)|")
+    b.set_title("what they predict (hold-out: recorded, never fitted)", fontsize="medium")
+    b.legend(fontsize="small", loc="center left")  # the empty band between the curves
+    for ax in (a, b):
+        ax.grid(True, which="major", alpha=0.3)
+    fig.suptitle("npmdm_fit5: profile along sigma0")
+    fig.savefig(path, dpi=110)
+
+
 def main() -> None:
+    if sys.argv[1] == "--plot":
+        plot(json.loads(Path(sys.argv[2]).read_text()), Path(sys.argv[3]))
+        return
     out = Path(sys.argv[1])
     grid = [float(x) for x in sys.argv[2:]] or list(GRID)
     cfg, _ = load_calibration(CAL)
