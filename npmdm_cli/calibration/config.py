@@ -135,6 +135,13 @@ class IdentifiabilityConfig(Strict):
 
     jacobian: bool = Field(True, description="singular values of the scaled Jacobian")
     profile_points: int = Field(0, ge=0, description="points of each 1-D objective profile")
+    profile_refit: bool = Field(
+        False,
+        description="at each profile point re-fit the other parameters (a profile, not a slice)",
+    )
+    profile_budget: int = Field(
+        30, ge=1, description="least_squares evaluations per re-fitted profile point"
+    )
 
 
 class CalibrationConfig(Strict):

@@ -149,6 +149,7 @@ def identifiability(ev: Evaluator, values: dict[str, float]) -> dict:
     k = cfg.identifiability.profile_points
     if k:
         z = to_unit(cfg, values)
+        refit = cfg.identifiability.profile_refit and len(names) > 1
         profiles = {}
         for j, name in enumerate(names):
             pts = []
@@ -156,7 +157,44 @@ def identifiability(ev: Evaluator, values: dict[str, float]) -> dict:
                 zj = z.copy()
                 zj[j] = t
                 vals = to_values(cfg, zj)
-                pts.append([vals[name], ev.evaluate(vals, count=False)[0].objective])
+                e, r = ev.evaluate(vals, count=False)
+                pts.append([vals[name], e.objective, *([_refit(ev, zj, j, r)] if refit else [])])
             profiles[name] = pts
         out["profiles"] = profiles
+        out["profile_columns"] = ["value", "objective (others at the optimum)"] + (
+            ["objective (others re-fitted)"] if refit else []
+        )
     return out
+
+
+def _refit(ev: Evaluator, z: np.ndarray, j: int, r0: np.ndarray) -> float:
+    """The objective with coordinate ``j`` held at ``z[j]`` and the others re-fitted.
+
+    ``least_squares`` (trust-region reflective) from ``z``, the slice point, with the
+    optimiser's step and tolerance and at most ``identifiability.profile_budget``
+    evaluations, none of which enter the history. Its accepted steps only lower the cost,
+    so the result is at most the slice's objective ``r0 @ r0``: a profile (Venzon and
+    Moolgavkar 1988; Raue et al. 2009), which shows an identifiable parameter even where
+    the others compensate it along a slice, and the reverse.
+    """
+    cfg = ev.cfg
+    opt = cfg.optimiser
+    others = np.delete(np.arange(z.size), j)
+
+    def residuals(zo: np.ndarray) -> np.ndarray:
+        zz = z.copy()
+        zz[others] = zo
+        return ev.evaluate(to_values(cfg, zz), count=False)[1]
+
+    sol = least_squares(
+        residuals,
+        z[others],
+        bounds=(0.0, 1.0),
+        method="trf",
+        diff_step=opt.fd_step,
+        ftol=opt.tolerance,
+        xtol=opt.tolerance,
+        gtol=opt.tolerance,
+        max_nfev=cfg.identifiability.profile_budget,
+    )
+    return min(float(r0 @ r0), float(sol.fun @ sol.fun))
