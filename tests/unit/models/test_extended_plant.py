@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
+from ivp_reference import zoh_solve_ivp  # noqa: I001  (tests/unit/models/ivp_reference.py)
 
 from npmdm_cli.models import extended_plant as X
 from npmdm_cli.models.friction import SIGN_ATAN
@@ -51,20 +51,9 @@ def _reference_rhs(s, u, tau, gain, two_mass, coeffs):
 
 
 def _solve_ivp_held(u, s0, **opt):
-    s = np.array(s0, dtype=float)
-    out = [s.copy()]
-    for uk in u:
-        sol = solve_ivp(
-            lambda t, y, uk=uk: _reference_rhs(y, uk, **opt),
-            (0.0, TS),
-            s,
-            method="DOP853",
-            rtol=1e-12,
-            atol=1e-18,
-        )
-        s = sol.y[:, -1]
-        out.append(s.copy())
-    return np.array(out)
+    return zoh_solve_ivp(
+        lambda y, uk: _reference_rhs(y, uk, **opt), u, s0, TS, "DOP853", 1e-12, 1e-18
+    )
 
 
 CASES = {

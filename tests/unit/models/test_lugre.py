@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 import pytest
+from ivp_reference import zoh_solve_ivp  # noqa: I001  (tests/unit/models/ivp_reference.py)
 from scipy.integrate import solve_ivp
 
 from npmdm_cli.models import extended_plant as X
@@ -151,20 +152,15 @@ def test_lugre_plant_matches_solve_ivp():
 
 def _solve_ivp_reference(u, pp, pe, dt=1e-4):
     """Integrate :func:`extended_plant.rates_py` sample by sample with ``u`` held (ZOH)."""
-    s = np.zeros(X.N_EXT_STATE)
-    out = [s.copy()]
-    for uk in u:
-        sol = solve_ivp(
-            lambda t, y, uk=uk: X.rates_py(y, uk, pp, pe),
-            (0.0, dt),
-            s,
-            method="Radau",
-            rtol=1e-11,
-            atol=1e-16,
-        )
-        s = sol.y[:, -1]
-        out.append(s.copy())
-    return np.array(out)
+    return zoh_solve_ivp(
+        lambda y, uk: X.rates_py(y, uk, pp, pe),
+        u,
+        np.zeros(X.N_EXT_STATE),
+        dt,
+        "Radau",
+        1e-11,
+        1e-16,
+    )
 
 
 def test_stiffness_rate_bounds_sliding_and_presliding():

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from ivp_reference import zoh_solve_ivp  # noqa: I001  (tests/unit/models/ivp_reference.py)
 from pydantic import ValidationError
 from scipy.integrate import solve_ivp
 
@@ -106,20 +107,15 @@ def test_steady_state_is_eq3(v):
 
 def _reference(u, pe):
     """solve_ivp (Radau, rtol 1e-10, atol 1e-15) of :func:`extended_plant.rates_py`, ZOH."""
-    s = np.zeros(X.N_EXT_STATE)
-    out = [s.copy()]
-    for uk in u:
-        sol = solve_ivp(
-            lambda t, y, uk=uk: X.rates_py(y, uk, PP, pe),
-            (0.0, TS),
-            s,
-            method="Radau",
-            rtol=1e-10,
-            atol=1e-15,
-        )
-        s = sol.y[:, -1]
-        out.append(s.copy())
-    return np.array(out)
+    return zoh_solve_ivp(
+        lambda y, uk: X.rates_py(y, uk, PP, pe),
+        u,
+        np.zeros(X.N_EXT_STATE),
+        TS,
+        "Radau",
+        1e-10,
+        1e-15,
+    )
 
 
 def _force(states):
