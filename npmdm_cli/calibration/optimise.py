@@ -41,6 +41,24 @@ def starts(ev: Evaluator) -> np.ndarray:
     return np.vstack([first, lhs])
 
 
+def _least_squares(fun, z0: np.ndarray, opt, max_nfev: int | None = None):
+    """``least_squares`` in unit coordinates with the optimiser's step and tolerance.
+
+    ``tolerance`` is its ftol, xtol and gtol alike; ``max_nfev`` None: scipy's default.
+    """
+    return least_squares(
+        fun,
+        z0,
+        bounds=(0.0, 1.0),
+        method="trf",
+        diff_step=opt.fd_step,
+        ftol=opt.tolerance,
+        xtol=opt.tolerance,
+        gtol=opt.tolerance,
+        max_nfev=max_nfev,
+    )
+
+
 def run_least_squares(ev: Evaluator) -> None:
     """Multi-start ``least_squares`` on the residual vector within the budget."""
     opt = ev.cfg.optimiser
@@ -52,16 +70,7 @@ def run_least_squares(ev: Evaluator) -> None:
             break
         ev.budget = ev.n_evals + max(1, left // (len(z0s) - i))
         try:
-            least_squares(
-                ev.residuals,
-                z0,
-                bounds=(0.0, 1.0),
-                method="trf",
-                diff_step=opt.fd_step,
-                ftol=opt.tolerance,
-                xtol=opt.tolerance,
-                gtol=opt.tolerance,
-            )
+            _least_squares(ev.residuals, z0, opt)
         except BudgetExhausted:
             continue
     ev.budget = total
@@ -178,7 +187,6 @@ def _refit(ev: Evaluator, z: np.ndarray, j: int, r0: np.ndarray) -> float:
     the others compensate it along a slice, and the reverse.
     """
     cfg = ev.cfg
-    opt = cfg.optimiser
     others = np.delete(np.arange(z.size), j)
 
     def residuals(zo: np.ndarray) -> np.ndarray:
@@ -186,15 +194,5 @@ def _refit(ev: Evaluator, z: np.ndarray, j: int, r0: np.ndarray) -> float:
         zz[others] = zo
         return ev.evaluate(to_values(cfg, zz), count=False)[1]
 
-    sol = least_squares(
-        residuals,
-        z[others],
-        bounds=(0.0, 1.0),
-        method="trf",
-        diff_step=opt.fd_step,
-        ftol=opt.tolerance,
-        xtol=opt.tolerance,
-        gtol=opt.tolerance,
-        max_nfev=cfg.identifiability.profile_budget,
-    )
+    sol = _least_squares(residuals, z[others], cfg.optimiser, cfg.identifiability.profile_budget)
     return min(float(r0 @ r0), float(sol.fun @ sol.fun))
