@@ -152,6 +152,20 @@ MACHINE = {
 }
 
 
+#: npmdm_fit4's LuGre and friction values with the exponential bristle update, which the
+#: twin repeats step for step (extended_plant.strang_hold_ext)
+LUGRE_EXPONENTIAL = {
+    "friction_model": "lugre",
+    "friction": {"coulomb_N": 0.0462227339632268, "static_N": 0.062116235578938014},
+    "lugre": {
+        "sigma0_N_per_m": 2941307.328413924,
+        "sigma1_N_s_per_m": 393.0923651751264,
+        "integrator": "exponential",
+    },
+}
+SINE_2HZ = {"kind": "sine", "amplitude_m": 1e-3, "frequency_hz": 2.0}
+
+
 @pytest.mark.parametrize(
     "extra",
     [
@@ -162,8 +176,17 @@ MACHINE = {
             "estimator": {"velocity": "true"},
         },
         {"plant": {"actuator": {"time_constant_s": 5e-6}}},  # 15 RK4 substeps
+        {"plant": LUGRE_EXPONENTIAL, "reference": SINE_2HZ},  # 1 substep
+        {"plant": {**LUGRE_EXPONENTIAL, "substeps": 3}, "reference": SINE_2HZ},
     ],
-    ids=["all_extensions", "lugre_true_position", "two_mass_true_velocity", "stiff_lag"],
+    ids=[
+        "all_extensions",
+        "lugre_true_position",
+        "two_mass_true_velocity",
+        "stiff_lag",
+        "lugre_exponential_one_substep",
+        "lugre_exponential_three_substeps",
+    ],
 )
 def test_python_loop_agrees_with_the_machine_extensions(extra):
     """Issue 9's extensions on: the twin stays bit-identical to the kernel (1 mm, 1 Hz)."""

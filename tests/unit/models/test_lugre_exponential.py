@@ -3,13 +3,13 @@
 The exact bristle step (:func:`lugre.bristle_exponential`) against the closed form and
 Eq. (3); the Strang-split plant against ``scipy.integrate.solve_ivp`` (Radau, rtol 1e-10)
 in pre-sliding and in sliding at 25 mm/s with npmdm_fit4's parameters, next to RK4 at its
-required substeps; the substep rule; the config key; the pure-Python twin bit for bit.
+required substeps; the substep rule; the config key. The pure-Python twin with the option
+on is checked in tests/benchmarks/test_bench.py, beside the other machine extensions.
 """
 
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,9 +17,7 @@ from ivp_reference import zoh_solve_ivp  # noqa: I001  (tests/unit/models/ivp_re
 from pydantic import ValidationError
 from scipy.integrate import solve_ivp
 
-from npmdm_cli.bench import load_suite
 from npmdm_cli.config.schema import ExperimentConfig
-from npmdm_cli.engine import codes as K
 from npmdm_cli.models import extended_plant as X
 from npmdm_cli.models.friction import SIGN_ATAN, SIGN_EXACT, stribeck_force
 from npmdm_cli.models.lugre import (
@@ -198,7 +196,7 @@ def test_sliding_at_25_mm_s_matches_solve_ivp():
     assert np.all(e16 < e1 / 8.0), e16
 
 
-# ---- substeps, config, twin ----------------------------------------------------------------
+# ---- substeps, config ----------------------------------------------------------------
 
 
 def test_substeps_leave_the_bristle_rate_out():
@@ -256,25 +254,3 @@ def test_rk4_code_path_is_the_old_step():
     for k, uk in enumerate(u):
         X.rk4_hold_ext(s, uk, PP, PE_RK4, TS, 7)
         assert np.array_equal(s, got[k + 1])
-
-
-PL, _ = load_suite(Path(__file__).resolve().parents[3] / "benchmarks").load_baselines()
-
-
-@pytest.mark.parametrize("substeps", ["auto", 3], ids=["one_substep", "three_substeps"])
-def test_python_twin_is_bit_identical_with_the_exponential_update(substeps):
-    """benchmarks/python_loop.py repeats strang_hold_ext: traces, e and w equal the kernel's."""
-    cfg = _cfg({"integrator": "exponential"})
-    cfg = cfg.model_copy(update={"plant": cfg.plant.model_copy(update={"substeps": substeps})})
-    for ctrl in cfg.controllers:
-        inputs = prepare(cfg, ctrl, 5)
-        assert bool(inputs.kernel.run["plant_ext"])
-        out = run(inputs, trace_every=1)
-        status, done, w, e, trace = PL.run(inputs, trace_every=1)
-        assert (status, done) == (out.status, out.samples_done) == (K.STATUS_OK, 200)
-        table = np.column_stack(
-            [*[out.traces[n] for n in K.TRACE_COLUMNS], out.traces["W"], out.traces["phi"]]
-        )
-        assert np.array_equal(np.array(trace), table), ctrl.label
-        assert np.array_equal(np.array(e), out.e), ctrl.label
-        assert np.array_equal(np.array(w), out.w_final), ctrl.label
