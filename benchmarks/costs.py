@@ -1,4 +1,4 @@
-"""Costs outside the steady kernel, each measured in fresh processes (``probes/*.py``).
+"""Costs outside the steady kernel, each measured in fresh processes (``fresh/*.py``).
 
 * :func:`compile_times`: the JIT compile time of ``simulate`` and ``simulate_batch``,
   cold (empty ``NUMBA_CACHE_DIR``) and warm (that cache);
@@ -24,7 +24,7 @@ from typing import Any
 
 import npmdm_cli
 
-PROBES = Path(__file__).resolve().parent / "probes"
+PROBES = Path(__file__).resolve().parent / "fresh"
 LARGEST_PRESET = "dfmrac_un"
 
 
@@ -38,7 +38,7 @@ def _python_env(extra: dict[str, str]) -> dict[str, str]:
 
 
 def run_probe(name: str, args: Sequence[str], extra_env: dict[str, str] | None = None) -> Any:
-    """Run ``probes/<name>.py ARGS`` in a fresh interpreter; its last stdout line as JSON."""
+    """Run ``fresh/<name>.py ARGS`` in a fresh interpreter; its last stdout line as JSON."""
     proc = subprocess.run(
         [sys.executable, str(PROBES / f"{name}.py"), *args],
         env=_python_env(extra_env or {}),

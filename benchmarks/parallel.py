@@ -1,7 +1,7 @@
 """Many runs on the machine's cores: numba threads vs processes vs serial.
 
 :func:`batch_speedup` times ``n_runs`` kernel runs each way in one process;
-:func:`batch_when_free` repeats it in fresh processes (``probes/batch_speedup.py``) until
+:func:`batch_when_free` repeats it in fresh processes (``fresh/batch_speedup.py``) until
 the shared machine offers enough parallelism for the figure to mean something.
 """
 

@@ -10,7 +10,7 @@ time cold and warm, peak memory, 8 runs on 2 workers (numba threads vs processes
 serial), the friction's cost per call, and candidate kernel speed-ups (patched copies of
 the package, see ``kernel_variants.py``). The sections live in ``speed.py`` (per preset),
 ``costs.py`` (compile time, memory, prepare), ``parallel.py`` (batch speed-up) and
-``report.py`` (targets, Markdown); ``probes/`` holds the scripts run in fresh processes. The machine is shared: every number is a best of
+``report.py`` (targets, Markdown); ``fresh/`` holds the scripts run in fresh processes. The machine is shared: every number is a best of
 several repetitions, and the load average is printed with it.
 """
 

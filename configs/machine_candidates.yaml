@@ -3,7 +3,7 @@
 # Set-up of table06_07_sine_frequency_100nm.yaml and table08_09_sine_frequency_1mm.yaml
 # (Table-10 plant, 1 nm noise, classical DOB, 12 s, metrics from 1 s), at 100 nm and 1 mm.
 # The zip rows are the candidates; `description` labels them in runs.csv. Values are the
-# research notes' (docs/research/machine/FINDINGS.md §4, §7). Signatures to look for:
+# research notes' (research/machine/FINDINGS.md §4, §7). Signatures to look for:
 # (a) PI-SFC RMSE ~ c rms(r_ddot) with c ~ 1.4e-4 s^2 (machine: 236 nm at 1 mm, 0.25 Hz;
 # 14.6 um at 2 Hz), (b) the omega^2 law, (c) the adaptive columns ~10-60x below PI-SFC,
 # (d) Table 7's 2-3x excess at 100 nm, 1-2 Hz. Only `feedforward_offset` (not physics: an

@@ -8,7 +8,7 @@
 #      1000 rad/s, metrics from t = 1 s.
 # Plant Table 10, design Table 1, PI-SFC + feed-forward (Eq. 31). The velocity-estimate
 # noise RMS(v_hat - x2), the true tracking error r - x1 and the control RMS come from the
-# traces: python benchmarks/probes/observer_compare.py results/of_dfmrac_compare
+# traces: python research/probes/observer_compare.py results/of_dfmrac_compare
 name: of_dfmrac_compare
 description: Output-feedback DFMRAC/MRAC (Riccati observer) vs DFMRAC/new MRAC on Eq. (4), 1 nm noise
 duration_s: 4.0

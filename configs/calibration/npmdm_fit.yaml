@@ -1,5 +1,5 @@
 # Issue 9, the machine fit npmdm_fit (second version; the first is npmdm_fit_v1.yaml):
-# docs/research/machine/FINDINGS.md §3, §7, with the LuGre friction levels F_c, F_s and the
+# research/machine/FINDINGS.md §3, §7, with the LuGre friction levels F_c, F_s and the
 # bristle damping sigma1 free as well.
 # Why: in npmdm_fit four training cells (the 5 mm row of Tables 4/5) stick: LuGre holds the
 # stage until the applied force exceeds g(0) = F_s, and at the top of the 5 mm sine the
@@ -7,7 +7,7 @@
 # saturation's downward force -0.4 k_m k_r = -3.6 N. Those four cells (|log10| 3.4-3.5) made
 # 0.45 of npmdm_fit_v1's objective 0.48, so the optimiser saw little else.
 # Fitted 2026-12-16 as npmdm_fit2 (this file under another name): 24 evaluations, converged
-# (least_squares ftol), objective 0.0281; committed as npmdm_fit (docs/npmdm_fit.calibration.json).
+# (least_squares ftol), objective 0.0281; committed as npmdm_fit (research/calibrations/npmdm_fit.calibration.json).
 # Plausible bounds (written here, issue 9 item 6):
 # * F_c in [0.5, 2.5] N, F_s in [1, 3] N: Table 10 gives 2.5 / 5 N, but for the thesis's
 #   atan sign (Section 1.4.2, k_atg = 100 s/m) the force at the machine's velocities

@@ -1,5 +1,5 @@
 # Issue 9, the third machine fit npmdm_fit3 (npmdm_fit.yaml is the second; it stays as CI's check).
-# What is new against npmdm_fit (docs/research/machine/FINDINGS.md §3, §7):
+# What is new against npmdm_fit (research/machine/FINDINGS.md §3, §7):
 # 1. A velocity feed-forward mismatch dv per TEST SERIES and per baseline controller. Tables 4/5
 #    (c = 1.45-1.51e-4 s^2) and Tables 8/9 (c = 1.30-1.35e-4 s^2) were measured on different
 #    days, Tables 6/7 on a third series. dv is NOT physics: the controller-internal velocity-
@@ -23,15 +23,15 @@
 # 3. sigma1 FIXED at npmdm_fit's 393 N s/m: it was not identified there (+-1.7 decades,
 #    Jacobian singular value 0.006 of 1.14); freeing it again would only cost evaluations.
 # Other bounds as npmdm_fit: sigma0 in [1e5, 1e7] N/m, noise sigma in [0.1, 1] nm, dv [0, 1000].
-# Start: npmdm_fit's values (docs/npmdm_fit.calibration.json).
+# Start: npmdm_fit's values (research/calibrations/npmdm_fit.calibration.json).
 # Training cells: the PI-SFC and old MRAC columns of Tables 4-9 (protocol "machine", enforced
 # in npmdm_cli/calibration/protocol.py); everything else is held out.
 # Run:   npmdm calibrate configs/calibration/npmdm_fit3.yaml --jobs 2
 #   Run 2026-12-18 12:09-12:45 (load 2-6.7, 1.7-117 s wall per evaluation): interrupted by
 #   Ctrl-C after 86 evaluations inside the first start (objective 0.0281 -> 0.00679, still
-#   falling ~1 % per iteration; history in docs/npmdm_fit3.run1.calibration.json). The second
+#   falling ~1 % per iteration; history in research/calibrations/npmdm_fit3.run1.calibration.json). The second
 #   start never ran. npmdm_fit3_finish.yaml (initial = that best point, budget 1) wrote the
-#   overlay, the Jacobian and the hold-out (docs/npmdm_fit3.calibration.json).
+#   overlay, the Jacobian and the hold-out (research/calibrations/npmdm_fit3.calibration.json).
 # Check: npmdm calibrate configs/calibration/npmdm_fit3.yaml --check --jobs 2
 name: npmdm_fit3
 description: npmdm_fit with dv per test series and LuGre F_c, F_s lower bounds relaxed (sigma1 fixed)

@@ -1,7 +1,7 @@
 # Finishing step of npmdm_fit3 (configs/calibration/npmdm_fit3.yaml, the fit as it was run).
 # Run 1 (npmdm_fit3.yaml: start = npmdm_fit's values, least_squares, 2 starts configured, budget
 # 240) was interrupted (Ctrl-C) during its first start after 86 evaluations, best objective
-# 0.00678787 (history: docs/npmdm_fit3.run1.calibration.json): at 25-117 s wall per
+# 0.00678787 (history: research/calibrations/npmdm_fit3.run1.calibration.json): at 25-117 s wall per
 # full evaluation on the shared machine (load 5-6.7) the second start did not fit the time.
 # An interrupted run keeps the best point but writes no overlay, Jacobian or hold-out, so this
 # file (the same parameters, bounds, cells and fixed values; initial = run 1's best; budget 1)

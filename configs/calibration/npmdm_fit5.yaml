@@ -6,9 +6,9 @@
 # 2. plant.lugre.integrator: exponential (README "LuGre: exponential bristle update"): the
 #    bristle state is advanced exactly at a frozen velocity, so its sliding rate no longer
 #    sets ~100 RK4 substeps per sample at 1 mm, 2 Hz; one evaluation 2.5 s instead of 22 s.
-#    At fit4's values it moves the objective by +0.55 % (docs/research/machine/lugre2/).
+#    At fit4's values it moves the objective by +0.55 % (research/machine/lugre2/).
 # 3. F_s >= F_c (lower bound = the fixed F_c): the Stribeck ordering of Eq. 3. A cold start of
-#    fit4 with the RK4 (docs/research/machine/fit4_cold/) went to F_s = 0.024 N < F_c, which
+#    fit4 with the RK4 (research/machine/fit4_cold/) went to F_s = 0.024 N < F_c, which
 #    the bounds allowed; at F_s = F_c its objective and hold-out are the same to 3 digits.
 # Tolerance 1e-3 (ftol, xtol and gtol of least_squares; fit4 used 1e-2, which stopped at its
 # start). Eight starts (the centre, then 7 from a seeded Latin hypercube over the bounds), the

@@ -1,7 +1,7 @@
 # SUPERSEDED by npmdm_fit (F_c, F_s, sigma1 free; objective 0.0281). Kept as the first fit
 # (12 evaluations, objective 0.482) that the README's honest outcome compares against.
 # Issue 9: the machine protocol with the model extensions of the research notes
-# (docs/research/machine/FINDINGS.md §3, §7): a velocity feed-forward mismatch dv (NOT
+# (research/machine/FINDINGS.md §3, §7): a velocity feed-forward mismatch dv (NOT
 # physics: an implementation-mismatch hypothesis, added to K~_f[1] of Eq. 31, not to B_mf),
 # fitted separately for the PI-SFC and the old MRAC so that one can see whether both
 # implementations agree; LuGre pre-sliding friction (Canudas de Wit et al., IEEE TAC 1995)

@@ -1,5 +1,5 @@
 # HYPOTHESIS overlay, not a calibration: npmdm_fit3's fitted values (the third fit) plus the
-# research notes' hypothesis H3 (docs/research/machine/FINDINGS.md section 5b): the new
+# research notes' hypothesis H3 (research/machine/FINDINGS.md section 5b): the new
 # controllers (new_mrac, mrac_un, dfmrac, dfmrac_un, and their reduced forms new_mrac_reduced,
 # dfmrac_reduced of Figures 42/57: the same implementation without u_ad,1, u_ad,2) run without
 # the spring feed-forward term of Eq. 26, i.e. dp = -c/g = -42.714 u/m on K~_f[0]

@@ -1,6 +1,6 @@
 # HYPOTHESIS overlay, not a calibration: npmdm_fit5's fitted values plus hypothesis H3 exactly as
 # in npmdm_fit3_h3.yaml (README "Which candidate produces the machine's signatures"; research
-# notes docs/research/machine/FINDINGS.md section 5b): the new controllers and their reduced
+# notes research/machine/FINDINGS.md section 5b): the new controllers and their reduced
 # forms run without the spring feed-forward term of Eq. 26, dp = -c/g = -42.714 u/m on
 # K~_f[0]. dp is NOT fitted. H3 was formed AFTER looking at the DFMRAC columns of Table 9, so the
 # adaptive cells of Tables 8/9 are not a clean test of it; Tables 4-7 and 14-19 are. dp touches

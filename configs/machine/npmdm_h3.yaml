@@ -1,5 +1,5 @@
 # HYPOTHESIS overlay, not a calibration: npmdm_fit_v1's fitted values (the first fit) plus the research notes'
-# hypothesis H3 (docs/research/machine/FINDINGS.md section 5b): the new controllers (new_mrac,
+# hypothesis H3 (research/machine/FINDINGS.md section 5b): the new controllers (new_mrac,
 # mrac_un, dfmrac, dfmrac_un) run without the spring feed-forward term of Eq. 26, i.e.
 # dp = -c/g = -42.714 u/m on K~_f[0] (controller_defaults.<preset>.feedforward_offset.0).
 # dp is NOT fitted; it is fixed by that structural argument. But H3 was formed AFTER looking at

@@ -5,7 +5,7 @@ Mixins and sub-models that :mod:`npmdm_cli.config.schema` adds to ``PlantConfig`
 option at its default the simulation is the thesis's model, bit for bit. The physics and
 the reasons each candidate can or cannot produce the machine's Chapter-5 signatures are in
 the docstrings of :mod:`npmdm_cli.models.lugre`, ``actuator``, ``position_force``,
-``structure`` and ``sensor`` (numbers from ``docs/research/machine/FINDINGS.md`` §4).
+``structure`` and ``sensor`` (the signatures of the thesis's Tables 4-9, Chapter 5).
 
 Keys (all optional)::
 

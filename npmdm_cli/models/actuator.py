@@ -15,8 +15,8 @@ and ``lambda_a`` the gain scale (1 = no error). The coil's electrical time const
 Performance Mechatronics*, 2nd ed., IOS Press 2014, the chapters on electromagnetic
 actuators and power amplifiers).
 
-Why it could or could not produce the machine's signatures (``docs/research/machine/
-FINDINGS.md`` §4 row 2, script ``a2_variants.py``): a 1 ms lag or a delay of 1-5 samples
+Why it could or could not produce the machine's signatures (the errors of the thesis's
+Tables 4-9, Chapter 5): a 1 ms lag or a delay of 1-5 samples
 leaves the coefficient c of ``e ~ c r_ddot`` unchanged to 4 digits (2.59e-8 ... 2.06e-7 s^2
 against the machine's 1.4e-4), because the DOB and the integrator absorb them; a gain error
 acts like a force ``(lambda_a - 1) k_m k_r u``, which §2 bounds (1260 N would be needed under

@@ -17,9 +17,8 @@ The bristle model of Canudas de Wit, Olsson, Åström and Lischinsky (1995)::
   sigma2) v``, a spring and a damper. The bristles slide once the deflection reaches
   ``g / sigma0`` (F_c = 2.5 N, sigma0 = 2e6 N/m: 1.25 µm), so the force saturates near F_s.
 
-Why it could or could not produce the machine's signatures (research notes
-``docs/research/machine/FINDINGS.md`` §2, §4 row 1, scripts ``a1_force_sens.py``,
-``a7_fit100nm.py``, ``lugre.py``): it is a force on the stage. Under the classical DOB the
+Why it could or could not produce the machine's signatures (the errors of the thesis's
+Tables 4-9, Chapter 5): it is a force on the stage. Under the classical DOB the
 PI-SFC error of Tables 5/9 at 1 mm would need a disturbance of ~1260 N, 190x the actuator
 range of [-3.6, 6.75] N, and sliding friction is bounded by F_s = 5 N independent of the
 amplitude while the measured error is linear in the amplitude to 3 % from 10 µm to 5 mm; so

@@ -5,8 +5,8 @@ on the actuated body in the +x direction (like ``plant.external_force_N``): a ca
 flexure of stiffness ``k_c`` is ``a_1 = -k_c``; a weight-compensation spring that is not
 linear over the stroke gives ``a_2, a_3``. Evaluated by Horner's rule.
 
-Why it could or could not produce the machine's signatures (``docs/research/machine/
-FINDINGS.md`` §4 row 3, script ``a2_variants.py``): a linear term k_x x has the right shape
+Why it could or could not produce the machine's signatures (the errors of the thesis's
+Tables 4-9, Chapter 5): a linear term k_x x has the right shape
 (signature b, ``e ~ omega^2`` under the DOB) but k_x = 3000 N/m gives c = 3.3-4.0e-7 s^2,
 400x short of the machine's 1.4e-4; matching c would need k_x ~ 1e6 N/m (the model already
 has a 350 N/m spring), which only the pre-sliding bristle spring of LuGre

@@ -21,8 +21,8 @@ departures of a laser interferometer are modelled:
   interferometers", Applied Optics 20(19):3382-3384, 1981; N. Bobroff, "Recent advances in
   displacement measuring interferometry", Meas. Sci. Technol. 4:907-926, 1993.
 
-Why they could or could not produce the machine's signatures (``docs/research/machine/
-FINDINGS.md`` §4 row 5, script ``t0.py``): the loop tracks the measured ``y`` and the
+Why they could or could not produce the machine's signatures (the errors of the thesis's
+Tables 4-9, Chapter 5): the loop tracks the measured ``y`` and the
 metric (``metrics.position: measured``) uses the same ``y``, so a sensor error does not show
 in ``r - y`` except as the noise floor: no to (a)-(d). The noise level sets the floor
 (e RMSE = 1.05 sigma; the machine's 0.43-0.6 nm at <= 1 µm needs sigma ~ 0.45 nm), and the

@@ -17,8 +17,8 @@ e.g. R. Munnig Schmidt, G. Schitter, A. Rankers, J. van Eijk, *The Design of Hig
 Performance Mechatronics*, 2nd ed., IOS Press 2014 (two-body dynamics, non-collocated
 control).
 
-Why it could or could not produce the machine's signatures (``docs/research/machine/
-FINDINGS.md`` §4 row 4, script ``a8_twomass.py``): c of ``e ~ c r_ddot`` is identical to 4
+Why it could or could not produce the machine's signatures (the errors of the thesis's
+Tables 4-9, Chapter 5): c of ``e ~ c r_ddot`` is identical to 4
 digits for modes of 85 Hz - 5 kHz, and non-collocated modes below ~600 Hz make the DOB loop
 unstable (spectral radius 1.02-1.05). The measured error is a low-frequency property, so:
 no to (a)-(e).

@@ -1,8 +1,8 @@
 # Record only (not a catalogue config): configs/calibration/npmdm_fit4.yaml with the LuGre
 # bristle advanced by the exponential update (plant.lugre.integrator: exponential, branch
 # lugre2), to time one evaluation and compare the objective with RK4's. Run (from the repo root):
-#   python -m npmdm_cli.cli calibrate docs/research/machine/lugre2/npmdm_fit4_exp.yaml --budget 1 --no-holdout --jobs 2 --results /tmp/lugre2_res
-#   python -m npmdm_cli.cli calibrate docs/research/machine/lugre2/npmdm_fit4_exp.yaml --check --jobs 2 --results /tmp/lugre2_res
+#   python -m npmdm_cli.cli calibrate research/machine/lugre2/npmdm_fit4_exp.yaml --budget 1 --no-holdout --jobs 2 --results /tmp/lugre2_res
+#   python -m npmdm_cli.cli calibrate research/machine/lugre2/npmdm_fit4_exp.yaml --check --jobs 2 --results /tmp/lugre2_res
 # The overlay npmdm_fit4_exp.overlay.yaml is configs/machine/npmdm_fit4.yaml's committed values
 # plus the integrator key, so --check evaluates fit4's parameters with the exponential update.
 # Measured 2026-12-18 17:56-18:10 UTC (load 0.9-3.7, 2 shared cores), alternating with RK4:

@@ -1,6 +1,6 @@
 # Record only (not a catalogue config): npmdm_fit4.yaml with tolerance 1e-3, run with
 #   npmdm calibrate THIS --jobs 2 --budget 24 --no-holdout  (15:33-15:46 UTC, 13.0 min wall, 1073 s CPU, load 2.5-3.6)
-# budget-capped after 24 evaluations, not converged; hold-out by docs/research/machine/fit4_screen.py.
+# budget-capped after 24 evaluations, not converged; hold-out by research/machine/fit4_screen.py.
 # Issue 9, the fourth machine fit npmdm_fit4: npmdm_fit3 with fewer, identified parameters, so
 # that it converges inside the 30-minute budget, and with the Tables 6/7 series sharing the
 # velocity feed-forward mismatch of Tables 4/5 (tested against the LuGre spring).

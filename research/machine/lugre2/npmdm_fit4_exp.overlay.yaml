@@ -2,7 +2,7 @@
 # Fitted by `npmdm calibrate configs/calibration/npmdm_fit4.yaml` (2026-12-18T15:15:01.791057+00:00).
 # Use: npmdm reproduce --model npmdm_fit4; --check compares `objective` (1 %).
 name: npmdm_fit4_exp
-calibration: docs/research/machine/lugre2/npmdm_fit4_exp.yaml
+calibration: research/machine/lugre2/npmdm_fit4_exp.yaml
 protocol: machine
 objective: 0.006201779642136409
 summary:

@@ -2,7 +2,7 @@
 # and optimiser, but every free parameter starts at the centre of its bounds (linear: the mean,
 # log: the geometric mean), nothing from an earlier fit, and the tolerance is 1e-3 (a real
 # convergence test, not fit4's 1e-2 that stopped at its start). Budget 200 evaluations.
-# Run:   npmdm calibrate docs/research/machine/fit4_cold/npmdm_fit4_cold.yaml --jobs 2 --no-holdout
+# Run:   npmdm calibrate research/machine/fit4_cold/npmdm_fit4_cold.yaml --jobs 2 --no-holdout
 #   2026-12-18 17:30:53-17:55:04 UTC (24.2 min wall, 1857 s user CPU, 128 % of one core, load
 #   0.9-3.6 with other jobs): converged (tolerance 1e-3) after 40 evaluations, 5-75 s wall each
 #   (median 28 s; the RK4 substeps grow with sigma0), objective 0.0055120 (fit4 0.0062018).

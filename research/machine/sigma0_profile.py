@@ -1,15 +1,15 @@
 """Profile of the training objective along the LuGre bristle stiffness sigma0 (npmdm_fit5).
 
 Usage (from the repository root):
-  PYTHONPATH=. python docs/research/machine/sigma0_profile.py OUT.json [SIGMA0 ...]
+  PYTHONPATH=. python research/machine/sigma0_profile.py OUT.json [SIGMA0 ...]
 
 At each sigma0 (N/m) the other six free parameters of configs/calibration/npmdm_fit5.yaml
 are re-fitted to the 108 training cells (least_squares, tolerance 1e-3, the config's cells,
 seeds and bounds) from two starts, fit5's optimum and the local optimum of its first start
-alone (docs/research/machine/fit5_single/), and the better training objective is kept: a
+alone (research/machine/fit5_single/), and the better training objective is kept: a
 profile, not a slice. Only then are the hold-out cells simulated at that point, for the
 record; they choose nothing. Prints one line per sigma0 and writes OUT.json.
-  PYTHONPATH=. python docs/research/machine/sigma0_profile.py --plot OUT.json FIGURE.png
+  PYTHONPATH=. python research/machine/sigma0_profile.py --plot OUT.json FIGURE.png
 draws the profile (training objective; hold-out medians beside it) from OUT.json.
 """
 
@@ -26,8 +26,8 @@ from npmdm_cli.calibration.config import load_calibration
 from npmdm_cli.calibration.objective import Evaluator, to_unit
 
 CAL = Path("configs/calibration/npmdm_fit5.yaml")
-SINGLE = Path("docs/research/machine/fit5_single/npmdm_fit5_single_start.calibration.json")
-FIT = Path("docs/npmdm_fit5.calibration.json")
+SINGLE = Path("research/machine/fit5_single/npmdm_fit5_single_start.calibration.json")
+FIT = Path("research/calibrations/npmdm_fit5.calibration.json")
 S0 = "plant.lugre.sigma0_N_per_m"
 GRID = (1.0e5, 2.0e5, 5.0e5, 1.0e6, 2.0e6, 2.83e6, 5.0e6, 1.0e7)
 

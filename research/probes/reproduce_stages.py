@@ -1,6 +1,6 @@
 """Wall and CPU time of a cold ``npmdm reproduce --jobs 2`` per stage, in one process.
 
-Usage: ``python benchmarks/probes/reproduce_stages.py RESULTS_DIR [-v]`` (an empty folder: every
+Usage: ``python research/probes/reproduce_stages.py RESULTS_DIR [-v]`` (an empty folder: every
 run is computed; the numba cache should be warm). Wraps the stage functions (the runs of
 each experiment, its report, the claims and the catalogue page) and prints, per stage, the
 number of calls, the wall time, the CPU of this process and the CPU of its children (the

@@ -1,7 +1,7 @@
 """Train and hold-out cells of model overlays (npmdm_fit3, npmdm_fit3_h3) with npmdm_fit3's pinned seeds.
 
 Usage (from the repository root):
-  PYTHONPATH=. python docs/research/machine/fit3_h3_holdout.py docs/npmdm_fit3_h3.holdout.json npmdm_fit3_h3
+  PYTHONPATH=. python research/machine/fit3_h3_holdout.py research/calibrations/npmdm_fit3_h3.holdout.json npmdm_fit3_h3
 H3's dp keys go into the calibration's `fixed` (they touch only the new controllers, so the
 training objective must come out unchanged: printed as a check).
 """

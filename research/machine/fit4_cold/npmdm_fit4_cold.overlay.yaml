@@ -1,7 +1,7 @@
-# Fitted by `npmdm calibrate docs/research/machine/fit4_cold/npmdm_fit4_cold.yaml` (2026-12-18T17:55:02.472169+00:00).
+# Fitted by `npmdm calibrate research/machine/fit4_cold/npmdm_fit4_cold.yaml` (2026-12-18T17:55:02.472169+00:00).
 # Use: npmdm reproduce --model npmdm_fit4_cold; --check compares `objective` (1 %).
 name: npmdm_fit4_cold
-calibration: docs/research/machine/fit4_cold/npmdm_fit4_cold.yaml
+calibration: research/machine/fit4_cold/npmdm_fit4_cold.yaml
 protocol: machine
 objective: 0.005512044709201301
 summary:

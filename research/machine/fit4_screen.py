@@ -1,7 +1,7 @@
 """Screen a candidate mechanism on top of a model overlay: train and hold-out cells, one pass.
 
 Usage (from the repository root):
-  PYTHONPATH=. python docs/research/machine/fit4_screen.py OUT.json BASE_OVERLAY [KEY=VALUE ...]
+  PYTHONPATH=. python research/machine/fit4_screen.py OUT.json BASE_OVERLAY [KEY=VALUE ...]
 The KEY=VALUE pairs go into the calibration's `fixed` on top of the overlay (the cells and
 pinned seeds of the calibration config the overlay names, e.g.
 configs/calibration/npmdm_fit3.yaml); nothing is fitted. Prints the

@@ -1,6 +1,6 @@
 """The table of configs/of_dfmrac_compare.yaml: tracking, velocity-estimate noise, control RMS.
 
-Usage: ``python benchmarks/probes/observer_compare.py RESULTS_DIR`` after
+Usage: ``python research/probes/observer_compare.py RESULTS_DIR`` after
 ``npmdm run configs/of_dfmrac_compare.yaml --save-traces``. Reads ``runs.csv`` (RMSE and
 maximum of the measured error ``r - y``, Eq. 35-36, over the config's window) and each run's
 traces (kept every 10th sample; the RMS of white-noise-dominated signals is unchanged by the
