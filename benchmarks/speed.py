@@ -10,9 +10,9 @@ controller preset at a time. For each preset :func:`bench` measures
   controller's own cost per sample is ``kernel - plant-only``: sensor, differentiator,
   PI-SFC + feed-forward, DOB, adaptive law, reference model, error output and the
   per-sample divergence checks. ``adaptive`` is ``kernel(preset) - kernel(pi_sfc)``;
-* the pure-Python twin of the kernel (``python_loop.py`` beside this file, same arithmetic);
+* the pure-Python twin of the kernel (``tests/reference/python_loop.py``, same arithmetic);
 * ``scipy.integrate.solve_ivp`` (RK45, rtol 1e-8, max_step Ts) on the continuous-time
-  closed loop (``solve_ivp_loop.py``); its speed is counted in controller-sample
+  closed loop (``tests/reference/solve_ivp_loop.py``); its speed is counted in controller-sample
   equivalents of simulated time.
 
 The baselines are slow, so they run on shorter simulated times and are scaled per sample.
@@ -34,14 +34,15 @@ from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.study.simulation import KernelInputs, prepare, run
 
 HERE = Path(__file__).resolve().parent
+REFERENCE = HERE.parent / "tests" / "reference"  # the tests' twin and solve_ivp loop
 LARGEST_PRESET = "dfmrac_un"
 
 
 def load_baselines() -> tuple[ModuleType, ModuleType]:
-    """``(python_loop, solve_ivp_loop)``, the modules beside this file."""
+    """``(python_loop, solve_ivp_loop)`` of the checkout's ``tests/reference/``."""
     return (
-        load_module(HERE / "python_loop.py", "npmdm_bench_python_loop"),
-        load_module(HERE / "solve_ivp_loop.py", "npmdm_bench_solve_ivp_loop"),
+        load_module(REFERENCE / "python_loop.py", "npmdm_reference_python_loop"),
+        load_module(REFERENCE / "solve_ivp_loop.py", "npmdm_reference_solve_ivp_loop"),
     )
 
 

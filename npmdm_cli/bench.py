@@ -5,10 +5,12 @@ noise std 1 nm), the Table-10 plant with the atan sign, the classical DOB, PI-SF
 feed-forward, Ts = 0.1 ms, one controller preset at a time. :func:`kernel_rows` times the
 kernel (``simulation.prepare`` once, then ``simulation.run``, best of ``repeat``).
 
-The baselines (the pure-Python twin of the kernel, ``scipy.integrate.solve_ivp``), the
-plant-only cost, JIT compile time, memory and batch speed-up are the benchmark suite in
-the repository's ``benchmarks/`` folder (``benchmarks/run_all.py``); :func:`find_benchmarks`
-locates it so that ``npmdm bench --full`` can delegate to ``benchmarks/speed.py``.
+The baselines need a source checkout, which the installed package does not ship: the
+pure-Python twin of the kernel and the ``scipy.integrate.solve_ivp`` loop are the tests'
+references (``tests/reference/``); the plant-only cost, JIT compile time, memory and batch
+speed-up are the benchmark suite (``benchmarks/``, ``benchmarks/run_all.py``).
+:func:`find_benchmarks` locates the suite so that ``npmdm bench --full`` can delegate to
+``benchmarks/speed.py``.
 """
 
 from __future__ import annotations
@@ -35,9 +37,13 @@ WORKLOAD = (
     "PI-SFC + feed-forward, Ts = 0.1 ms"
 )
 NO_SUITE = (
-    "baselines (pure-Python loop, solve_ivp) need the repository's benchmarks/ folder: "
-    "run from a checkout or pass --benchmarks DIR"
+    "baselines (pure-Python twin, solve_ivp) need a source checkout of npmdm "
+    "(benchmarks/ and tests/reference/): run from its root or pass --benchmarks DIR"
 )
+#: The suite's entry point in ``benchmarks/`` and the references it times, relative to
+#: the checkout's root.
+SUITE_FILE = "speed.py"
+REFERENCE_FILES = ("tests/reference/python_loop.py", "tests/reference/solve_ivp_loop.py")
 
 
 def bench_config(duration_s: float = 2.0) -> ExperimentConfig:
@@ -113,20 +119,28 @@ def kernel_table(rows: Sequence[dict[str, Any]]) -> str:
     return "\n".join("  ".join(cell(i, c) for i, c in enumerate(cells)) for cells in [head, *body])
 
 
+def _is_suite(folder: Path) -> bool:
+    """``folder`` is a checkout's ``benchmarks/``: the suite, and the references beside it."""
+    root = folder.parent
+    return (folder / SUITE_FILE).is_file() and all((root / f).is_file() for f in REFERENCE_FILES)
+
+
 def find_benchmarks(directory: str | Path | None = None) -> Path | None:
-    """The ``benchmarks/`` folder of a checkout (holding ``speed.py``), or None.
+    """The ``benchmarks/`` folder of a source checkout, or None.
 
     Looked for in ``directory``, ``$NPMDM_BENCHMARKS_DIR``, next to the package (an
-    editable install) and in the current directory. A ``directory`` without the suite is a
-    user's error (:class:`FileNotFoundError`).
+    editable install) and in the current directory. A folder counts when it holds
+    :data:`SUITE_FILE` and its parent the :data:`REFERENCE_FILES`. A ``directory`` that
+    does not is a user's error (:class:`FileNotFoundError`).
     """
     here = Path(__file__).resolve().parent.parent / "benchmarks"
     found = (os.environ.get("NPMDM_BENCHMARKS_DIR"), here, Path.cwd() / "benchmarks")
     for c in [directory] if directory is not None else found:
-        if c and (Path(c) / "speed.py").is_file() and (Path(c) / "python_loop.py").is_file():
+        if c and _is_suite(Path(c)):
             return Path(c).resolve()
     if directory is not None:
-        raise FileNotFoundError(f"{directory}: no speed.py and python_loop.py (benchmarks/ folder)")
+        need = ", ".join([f"benchmarks/{SUITE_FILE}", *REFERENCE_FILES])
+        raise FileNotFoundError(f"{directory}: not a checkout's benchmarks/ folder (needs {need})")
     return None
 
 

@@ -1,9 +1,9 @@
 """The benchmark's baselines cross-check the kernel; ``npmdm bench`` keeps its fields.
 
-* ``benchmarks/python_loop.py`` repeats the kernel's arithmetic in plain Python: on 200
+* ``tests/reference/python_loop.py`` repeats the kernel's arithmetic in plain Python: on 200
   samples of the benchmark workload it must agree with ``kernel.simulate`` to 1e-9 relative
   in every traced signal, weight and regressor (it agrees bit for bit today).
-* ``benchmarks/solve_ivp_loop.py`` is the continuous-time original of the same loop: its
+* ``tests/reference/solve_ivp_loop.py`` is the continuous-time original of the same loop: its
   noise-free tracking error follows the sampled one.
 * ``kernel.simulate_batch`` (numba threads) gives the serial kernel's results.
 """
@@ -15,26 +15,33 @@ import os
 import re
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from npmdm_cli.bench import bench_config, find_benchmarks, load_suite, truncate
+from npmdm_cli.bench import bench_config, find_benchmarks, load_module, truncate
 from npmdm_cli.cli import app
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control import dob as D
 from npmdm_cli.control import features as F
-from npmdm_cli.control.laws import LAWS
+from npmdm_cli.control.features import FEATURES
+from npmdm_cli.control.laws import LAWS, MODULES
+from npmdm_cli.control.observer import OBSERVER_KINDS
 from npmdm_cli.engine import codes as K
 from npmdm_cli.engine.batch import simulate_batch
 from npmdm_cli.models import extended_plant as XP
 from npmdm_cli.models import plant as P
 from npmdm_cli.study.simulation import batch_args, prepare, run
 
-BENCH_DIR = Path(__file__).resolve().parents[2] / "benchmarks"
-PL, IV = load_suite(BENCH_DIR).load_baselines()
+ROOT = Path(__file__).resolve().parents[2]
+BENCH_DIR = ROOT / "benchmarks"
+REFERENCE = ROOT / "tests" / "reference"
+# the module names benchmarks/speed.py gives them: one copy when both load them
+PL = load_module(REFERENCE / "python_loop.py", "npmdm_reference_python_loop")
+IV = load_module(REFERENCE / "solve_ivp_loop.py", "npmdm_reference_solve_ivp_loop")
 
 
 def _kernel_table(out) -> np.ndarray:
@@ -56,6 +63,93 @@ def test_python_loop_codes_match_the_kernel():
         assert getattr(PL, n) == getattr(P, n), n
     for n in [n for n in dir(XP) if n.startswith(("E_", "X_POS2", "N_EXT_PARAMS"))]:
         assert getattr(PL, n) == getattr(XP, n), n
+
+
+def _twin_codes(prefix: str) -> dict[str, int]:
+    """The twin's copy of a registry: ``{name: code}`` of its ``PREFIX_NAME`` constants."""
+    return {n[len(prefix) :].lower(): getattr(PL, n) for n in dir(PL) if n.startswith(prefix)}
+
+
+@pytest.mark.parametrize(
+    "prefix,registry",
+    [("LAW_", LAWS), ("DOB_", D.DOB_KINDS), ("OBSERVER_", None)],
+    ids=["laws", "dob_kinds", "observer_kinds"],
+)
+def test_the_twin_knows_every_registered_code_and_no_other(prefix, registry):
+    """A law, DOB kind or observer mode registered in the package but not in the twin (or
+    left in the twin after it left the registry) fails here; the agreement tests below
+    run every registered one through both loops."""
+    twin = _twin_codes(prefix)
+    if registry is None:  # the observer modes are named by their feedback in configs
+        assert sorted(twin.values()) == sorted(OBSERVER_KINDS.values())
+        assert twin["none"] == OBSERVER_KINDS["none"]
+    else:
+        assert twin == registry
+    assert sorted(_twin_codes("F_").values()) == sorted(FEATURES.values())
+
+
+#: Workload of the registry-driven agreement tests: 200 samples, sensor noise, the
+#: classical DOB, a 1 mm 1 Hz sine (every regressor entry moves).
+REGISTRY_BASE = {
+    "duration_s": 0.02,
+    "sensor": {"noise_std_m": 1e-9},
+    "dob": {"kind": "classical"},
+    "reference": {"kind": "sine", "amplitude_m": 1e-3, "frequency_hz": 1.0},
+}
+#: Law parameters that put the law's own branch to work in that workload (the defaults
+#: do elsewhere): the delayed weights of the derivative-free law, an active projection
+#: bound and dead zone.
+LAW_EXERCISE: dict[str, dict] = {
+    "derivative_free": {"omega": [0.8] * 5, "delay_samples": 2},
+    "projection": {"w_max": 1e-9},
+    "dead_zone": {"e0": 1e-12},
+}
+
+
+def _agree(controller: dict | str, **extra) -> tuple:
+    """Run ``controller`` in the kernel and the twin; assert bit-identical results."""
+    cfg = ExperimentConfig(**{**REGISTRY_BASE, **extra, "controllers": [controller]})
+    ctrl = cfg.controllers[0]
+    inputs = prepare(cfg, ctrl, 5)
+    out = run(inputs, trace_every=1)
+    status, done, w, e, trace = PL.run(inputs, trace_every=1)
+    assert (status, done) == (out.status, out.samples_done) == (K.STATUS_OK, 200), ctrl.label
+    assert np.array_equal(np.array(trace), _kernel_table(out)), ctrl.label
+    assert np.array_equal(np.array(e), out.e), ctrl.label
+    assert np.array_equal(np.array(w), out.w_final), ctrl.label
+    return inputs, out
+
+
+@pytest.mark.parametrize("module", MODULES, ids=[m.NAME for m in MODULES])
+def test_python_loop_agrees_on_every_registered_law(module):
+    """Every law of ``control.laws.MODULES``, at work (its weights move), bit for bit."""
+    law = module.NAME
+    inputs, out = _agree({"preset": "new_mrac", "law": law, **LAW_EXERCISE.get(law, {})})
+    assert int(inputs.kernel.run["law"]) == LAWS[law]
+    moved = np.abs(out.traces["W"][-1] - out.traces["W"][0]).max()
+    assert (moved > 0.0) == (law != "none"), law
+
+
+@pytest.mark.parametrize("feature", list(FEATURES))
+def test_python_loop_agrees_on_every_registered_feature(feature):
+    """Every regressor entry of ``control.features.FEATURES`` alone, integral law."""
+    inputs, out = _agree({"preset": "new_mrac", "features": [feature], "gains": [1e2]})
+    assert list(inputs.kernel.law.features) == [FEATURES[feature]]
+    assert np.abs(out.traces["phi"]).max() > 0.0, feature
+
+
+@pytest.mark.parametrize("kind", list(D.DOB_KINDS))
+def test_python_loop_agrees_on_every_registered_dob_kind(kind):
+    inputs, _ = _agree("dfmrac", dob={"kind": kind})
+    assert int(inputs.kernel.run["dob"]) == D.DOB_KINDS[kind]
+
+
+@pytest.mark.parametrize("kind", list(OBSERVER_KINDS))
+def test_python_loop_agrees_on_every_registered_observer_mode(kind):
+    """``none``: the differentiator; the others: the observer with that feedback."""
+    ctrl = "dfmrac" if kind == "none" else {"preset": "dfmrac", "observer": {"feedback": kind}}
+    inputs, _ = _agree(ctrl)
+    assert int(inputs.kernel.run["observer"]) == OBSERVER_KINDS[kind]
 
 
 @pytest.mark.parametrize("preset", ["pi_sfc", "new_mrac", "dfmrac"])
@@ -267,6 +361,53 @@ def test_solve_ivp_loop_follows_a_payload_step():
     assert abs(np.sqrt(np.mean(step_i**2)) / np.sqrt(np.mean(step_k**2)) - 1.0) < 0.2
 
 
+def _ivp_inputs(law: str):
+    cfg = ExperimentConfig(
+        duration_s=0.002,
+        sensor={"noise_std_m": 0.0},
+        dob={"kind": "classical"},
+        controllers=[{"preset": "new_mrac", "law": law, **LAW_EXERCISE.get(law, {})}],
+        reference={"kind": "sine", "amplitude_m": 1e-7, "frequency_hz": 0.5},
+    )
+    return cfg, prepare(cfg, cfg.controllers[0], 1)
+
+
+@pytest.mark.parametrize("module", MODULES, ids=[m.NAME for m in MODULES])
+def test_solve_ivp_loop_states_what_it_models_of_every_registered_law(module):
+    """An ODE law's weights are states; the others run as PI-SFC and the model says so. A
+    newly registered law fails here until the loop models it or names it PI-SFC only."""
+    cfg, inputs = _ivp_inputs(module.NAME)
+    _, x0, model = IV.build_rhs(cfg, inputs, noise="none")
+    if module.CODE in IV.ODE_LAWS:
+        assert f"{IV.ODE_LAWS[module.CODE]} law as ODE" in model and x0.size == 10 + 5
+    else:
+        assert model.startswith("PI-SFC+FF+DOB only") and x0.size == 7, model
+
+
+def test_solve_ivp_loop_refuses_a_law_it_does_not_model(monkeypatch):
+    """Not silently PI-SFC: an unknown code, or a registered law without its branch."""
+    from npmdm_cli.engine.inputs import run_record
+
+    cfg, inputs = _ivp_inputs("sigma")
+    unknown = inputs.kernel._replace(run=run_record(inputs.kernel.run, law=len(LAWS)))
+    with pytest.raises(ValueError, match=f"law {len(LAWS)} is not modelled"):
+        IV.build_rhs(cfg, replace(inputs, kernel=unknown))
+    monkeypatch.delitem(IV.ODE_LAWS, LAWS["sigma"])
+    with pytest.raises(ValueError, match="law 'sigma' is not modelled"):
+        IV.simulate(cfg, inputs, 0.002, noise="none")
+
+
+def test_solve_ivp_loop_refuses_the_machine_extensions():
+    cfg = ExperimentConfig(
+        duration_s=0.002,
+        plant={"friction_model": "lugre"},
+        controllers=["pi_sfc"],
+        reference={"kind": "sine", "amplitude_m": 1e-7, "frequency_hz": 0.5},
+    )
+    with pytest.raises(ValueError, match="no machine extension"):
+        IV.build_rhs(cfg, prepare(cfg, cfg.controllers[0], 1))
+
+
 def test_solve_ivp_loop_follows_the_sampled_loop():
     """Noise-free: the continuous loop's error tracks the kernel's (corr > 0.95, RMS +-20 %)."""
     cfg = ExperimentConfig(
@@ -351,7 +492,7 @@ def test_thin_bench_runs_the_kernel_without_a_checkout(tmp_path, monkeypatch):
     assert lines[1].split()[0] == "dfmrac" and len(lines) == 3
     assert lines[-1] == B.NO_SUITE
     full = CliRunner().invoke(app, [*argv, "--full"])
-    assert full.exit_code == 2 and "benchmarks/ folder" in full.output
+    assert full.exit_code == 2 and B.NO_SUITE in full.output
     assert "Traceback" not in full.output
 
 
@@ -412,8 +553,6 @@ def test_unknown_observer_code_is_a_bad_code_in_kernel_and_twin():
     ctrl = next(c for c in cfg.controllers if c.label == "of_dfmrac")
     inputs = prepare(cfg, ctrl, 1)
     bad = inputs.kernel._replace(run=run_record(inputs.kernel.run, observer=7))
-    from dataclasses import replace
-
     bad_inputs = replace(inputs, kernel=bad)
     assert run(bad_inputs).status == K.STATUS_BAD_CODE
     assert PL.run(bad_inputs)[0] == K.STATUS_BAD_CODE

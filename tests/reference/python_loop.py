@@ -1,15 +1,17 @@
 """A straightforward pure-Python twin of :func:`npmdm_cli.engine.loop.simulate` (baseline only).
 
 Same per-sample steps, same RK4 plant, same features and laws, same arithmetic in the same
-order, so that it agrees with the compiled kernel to rounding (``tests/test_bench.py``
-checks 200 samples of pi_sfc, new_mrac and dfmrac to 1e-9 relative). It is the baseline of
-``npmdm bench`` ("what would the loop cost without numba") and a cross-check of the kernel.
+order, so that it agrees with the compiled kernel bit for bit
+(``tests/benchmarks/test_bench.py`` runs every registered law, feature, DOB kind and
+observer mode through both). It is the tests' cross-check of the kernel and the baseline
+of ``npmdm bench --full`` ("what would the loop cost without numba").
 
 Written as one would write it without a compiler in mind, but not gratuitously slow: the
 numpy inputs are turned into Python floats and lists once, the loop works on locals, the
 plant and the friction are small functions as in ``plant.py`` and ``friction.py``.
 
-Not part of the package: ``npmdm bench`` loads this file from the checkout.
+Not part of the package: the tests and ``benchmarks/speed.py`` load this file from the
+checkout.
 """
 
 from __future__ import annotations

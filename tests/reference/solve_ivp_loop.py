@@ -25,7 +25,8 @@ puts a jump in the right-hand side every sample; ``"none"`` drops it).
 
 The reference must be a sine (the benchmark's workload); derivatives are analytic.
 
-Not part of the package: ``npmdm bench`` loads this file from the checkout.
+Not part of the package: the tests and ``benchmarks/speed.py`` load this file from the
+checkout.
 """
 
 from __future__ import annotations
@@ -52,7 +53,16 @@ from npmdm_cli.control.features import (
     F_X2SQ,
     F_XI,
 )
-from npmdm_cli.control.laws import dead_zone, derivative_free, e_mod, integral, projection, sigma
+from npmdm_cli.control.laws import (
+    LAWS,
+    dead_zone,
+    derivative_free,
+    e_mod,
+    integral,
+    none,
+    projection,
+    sigma,
+)
 from npmdm_cli.models.estimators import classical_dob_ss, differentiator_ss, tau_from_cutoff_hz
 from npmdm_cli.models.friction import stribeck_force
 from npmdm_cli.models.plant import (
@@ -71,7 +81,29 @@ from npmdm_cli.models.plant import (
     P_VS,
 )
 
-ODE_LAWS = (integral.CODE, sigma.CODE, e_mod.CODE, projection.CODE, dead_zone.CODE)
+#: Laws whose update is an ODE, as the loop's model names them: their weights are states.
+ODE_LAWS: dict[int, str] = {
+    integral.CODE: "integral",
+    sigma.CODE: "sigma",
+    e_mod.CODE: "e-mod",
+    projection.CODE: "projection",
+    dead_zone.CODE: "dead-zone",
+}
+#: Laws run as PI-SFC alone, with what the model then says.
+PI_SFC_LAWS: dict[int, str] = {
+    none.CODE: "",
+    derivative_free.CODE: " (derivative-free law is not an ODE)",
+}
+
+
+def check_law(law: int) -> None:
+    """Refuse a law code this loop does not model (a new law needs its branch here)."""
+    if law not in ODE_LAWS and law not in PI_SFC_LAWS:
+        names = {c: n for n, c in LAWS.items()}
+        raise ValueError(
+            f"solve_ivp baseline: law {names.get(law, law)!r} is not modelled "
+            f"(ODE laws: {sorted(ODE_LAWS.values())}; PI-SFC only: none, derivative_free)"
+        )
 
 
 @dataclass
@@ -141,6 +173,8 @@ def build_rhs(cfg, inputs, noise: str = "linear"):
         raise ValueError("solve_ivp baseline: classical DOB or none")
     if cfg.sensor.quantisation_m > 0 or cfg.sensor.delay_samples or cfg.plant.input_delay_samples:
         raise ValueError("solve_ivp baseline: no quantisation and no sample delays")
+    if cfg.plant.extended:
+        raise ValueError("solve_ivp baseline: the plant of Eq. (1)-(3) only, no machine extension")
     k_in = inputs.kernel
     run = k_in.run
     ts = float(run["ts"])
@@ -166,6 +200,7 @@ def build_rhs(cfg, inputs, noise: str = "linear"):
     nv = [float(v) for v in k_in.signals.noise]
     nn = len(nv)
     law = int(run["law"])
+    check_law(law)
     adaptive = law in ODE_LAWS
     obs_d = inputs.observer if int(run["observer"]) else None  # -- observer
     if obs_d is not None:
@@ -320,24 +355,12 @@ def build_rhs(cfg, inputs, noise: str = "linear"):
         x0 += [float(p0[0]), 0.0, 0.0]  # x_m, or the observer's x^ (same start)
     if adaptive:
         x0 += [float(v) for v in k_in.law.w0]
-        model = f"PI-SFC+FF+DOB, {_law_name(law)} law as ODE ({nf} weights)"
+        model = f"PI-SFC+FF+DOB, {ODE_LAWS[law]} law as ODE ({nf} weights)"
     else:
-        model = "PI-SFC+FF+DOB only" + (
-            " (derivative-free law is not an ODE)" if law == derivative_free.CODE else ""
-        )
+        model = "PI-SFC+FF+DOB only" + PI_SFC_LAWS[law]
     if obs_d is not None:
         model += ", Riccati observer for x_m and [y, v, x_I]"
     return rhs, np.array(x0), model
-
-
-def _law_name(law: int) -> str:
-    return {
-        integral.CODE: "integral",
-        sigma.CODE: "sigma",
-        e_mod.CODE: "e-mod",
-        projection.CODE: "projection",
-        dead_zone.CODE: "dead-zone",
-    }[law]
 
 
 def _projection(w, y, gamma, wmax, eps):
