@@ -7,24 +7,9 @@ names them and holds the gains of Table 12.
 
 Laws
 ----
-``integral``
-    ``W_dot = Gamma phi s`` (Eq. 62, 86), discretised with forward Euler:
-    ``W[k+1] = W[k] + Ts Gamma phi[k] s[k]``, and ``u_ad[k] = W[k]^T phi[k]``.
-``derivative_free``
-    ``W(t) = Omega_1 W(t - tau) + K phi s`` (Eq. 102-104, 136-141, 181-182), evaluated at
-    each sample with ``tau`` a whole number of samples (default one); ``K`` has no ``Ts``.
-``sigma``
-    sigma-modification (Ioannou & Kokotovic 1983): ``W_dot = Gamma (phi s - sigma W)``.
-``e_mod``
-    e-modification (Narendra & Annaswamy 1987): ``W_dot = Gamma (phi s - mu |s| W)``.
-    For both, the leakage is discretised implicitly,
-    ``W[k+1] = (W[k] + Ts Gamma phi s) / (1 + Ts Gamma leak)``, which is stable for any gain
-    (explicit Euler diverges once ``Ts Gamma leak > 2``, e.g. Gamma = 1e6, sigma = 0.1).
-``projection``
-    ``W_dot = Proj(W, Gamma phi s)`` with the convex function
-    ``f(W) = ((1 + eps) |W|^2 - W_max^2) / (eps W_max^2)`` (Lavretsky & Wise 2013, Ch. 11).
-``dead_zone``
-    ``W_dot = Gamma phi s`` only while ``|s| > e0`` (Narendra & Annaswamy 1989).
+The update laws are the registry :data:`npmdm_cli.control.laws.MODULES`, one module each
+with its equations, discretisation and references; its package docstring tables them
+(name, code, update). A preset names one of them by its ``NAME``.
 
 Output feedback
 ---------------
@@ -33,8 +18,9 @@ Table-12 gains) on the observer-based reference model of :mod:`npmdm_cli.control
 (Lavretsky 2012; Lavretsky & Wise 2013, Ch. 14): ``x^`` replaces the differentiator of
 Eq. (4) and ``x_m``, and ``s`` comes from the output error (the thesis's outlook, Ch. 6).
 
-Each law has its module in :mod:`npmdm_cli.control.laws` (schema, kernel step, references);
-the features are :mod:`npmdm_cli.control.features`.
+The features are :data:`npmdm_cli.control.features.FEATURES`. This module is the one list
+of presets: the config schema, ``npmdm bench``, the README's preset list and the
+twin-vs-kernel tests are built from or checked against :data:`PRESETS`.
 """
 
 from __future__ import annotations

@@ -12,11 +12,18 @@ projection         5     ``W_dot = Proj(W, Gamma phi s)``                    ``p
 dead_zone          6     ``W_dot = Gamma phi s`` only while ``|s| > e0``      ``dead_zone``
 =================  ====  ==================================================  ==============
 
-Adding a law touches three places: its module (``NAME``, ``CODE``, the ``Config`` schema
-with only its parameters in ``KERNEL_PARAMS``, the ``@kernel_function`` step, the
-docstring with equations and references), its line in :data:`MODULES` below, and its branch
-in :func:`npmdm_cli.engine.loop.simulate`. ``tests/unit/control/test_law_registry.py``
-fails when a registered law has no kernel branch or a parameter that changes nothing.
+:data:`MODULES` is the one list of laws: the config union, :data:`LAWS`, the run record's
+law fields, the table above (checked by a test) and the tests' references are built from it
+or checked against it.
+
+Adding a law touches three places in the package: its module (``NAME``, ``CODE``, the
+``Config`` schema with only its parameters in ``KERNEL_PARAMS``, the ``@kernel_function``
+step, the docstring with equations and references), its line in :data:`MODULES` below, and
+its branch in :func:`npmdm_cli.engine.loop.simulate`; and its branch in the tests'
+references, the pure-Python twin and the ``solve_ivp`` loop.
+``tests/unit/control/test_law_registry.py`` fails when a registered law has no kernel
+branch or a parameter that changes nothing, ``tests/benchmarks/test_bench.py`` when the
+twin does not follow it bit for bit or the ``solve_ivp`` loop does not say what it models.
 """
 
 from __future__ import annotations

@@ -2,14 +2,17 @@
 
 Iterates the registries (``control.laws.MODULES``, ``control.features.FEATURES``,
 ``control.dob.DOB_KINDS``): each runs a tiny simulation with status ok, each law parameter
-changes the result, and a code without a kernel branch ends in ``STATUS_BAD_CODE``.
+changes the result, and a code without a kernel branch ends in ``STATUS_BAD_CODE``. The
+law table of ``control.laws`` and the README's preset and law lists are the registries'.
 """
 
 from __future__ import annotations
 
 import math
+import re
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,8 +20,10 @@ from pydantic import ValidationError
 
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control import dob as D
+from npmdm_cli.control import laws as L
 from npmdm_cli.control.features import FEATURES
 from npmdm_cli.control.laws import LAW_PARAM_FIELDS, LAWS, MODULES
+from npmdm_cli.control.presets import PRESETS
 from npmdm_cli.engine import codes as K
 from npmdm_cli.engine.inputs import RUN_DTYPE, run_record
 from npmdm_cli.study import simulation as S
@@ -191,3 +196,43 @@ def test_run_record_copies_its_base():
     rec = S.prepare(cfg, cfg.controllers[0], 0).kernel.run
     new = run_record(rec, n_steps=3)
     assert new["n_steps"] == 3 and rec["n_steps"] != 3
+
+
+README = Path(__file__).resolve().parents[3] / "README.md"
+
+
+def _law_table_rows(doc: str) -> list[tuple[str, int, str]]:
+    """``(law, code, module)`` of each row of the RST table in ``control.laws``'s docstring."""
+    rule = re.compile(r"^=+(  =+)+$")
+    lines = doc.splitlines()
+    edges = [i for i, line in enumerate(lines) if rule.match(line)]
+    assert len(edges) == 3, "the law table: a header rule, a header and closing rule"
+    rows = []
+    for line in lines[edges[1] + 1 : edges[2]]:
+        name, code, *_, module = line.split()
+        rows.append((name, int(code), module.strip("`")))
+    return rows
+
+
+def test_the_law_table_of_the_laws_package_is_the_registry():
+    assert _law_table_rows(L.__doc__) == [
+        (m.NAME, m.CODE, m.__name__.rsplit(".", 1)[1]) for m in MODULES
+    ]
+
+
+def test_the_readme_lists_every_preset_and_law_of_the_registry():
+    """The README's preset list and its package map's law list, in registry order."""
+    text = README.read_text()
+    listed = re.search(r"Controllers are presets \(`([^`]*)`", text)
+    assert listed, "README: 'Controllers are presets (`...`' not found"
+    assert re.split(r",\s*", listed.group(1).strip()) == list(PRESETS)
+    laws = re.search(r"`laws/` \(one module per law: ([^;]*);", text)
+    assert laws, "README: the package map's `laws/` entry not found"
+    assert re.findall(r"`(\w+)`", laws.group(1)) == [m.NAME for m in MODULES]
+
+
+def test_every_preset_names_a_registered_law_and_features():
+    for name, (law, features, gains, omega) in PRESETS.items():
+        assert law in LAWS, name
+        assert set(features) <= set(FEATURES) and len(gains) == len(features), name
+        assert (omega is not None) == (law == "derivative_free"), name
