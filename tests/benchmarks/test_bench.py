@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from npmdm_cli.bench import bench_config, find_benchmarks, load_module, truncate
+from npmdm_cli.bench import NO_SUITE, bench_config, find_benchmarks, load_module, truncate
 from npmdm_cli.cli import app
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control import dob as D
@@ -506,6 +506,33 @@ def test_thin_bench_json_in_a_subprocess(tmp_path):
         assert r["samples"] == 200 and r["ns_per_step"] == pytest.approx(1e9 / r["steps_per_s"])
         assert r["real_time_factor"] == pytest.approx(r["steps_per_s"] * 1e-4)
         assert "ratio_vs_python" not in r
+
+
+def test_bench_full_from_an_installed_package_says_how_to_get_the_baselines(tmp_path):
+    """The package alone (as pip installs it: no benchmarks/, no tests/), a real process:
+    ``--full`` is one line naming what it needs and how to point at it, exit 2."""
+    import shutil
+
+    import npmdm_cli
+
+    site = tmp_path / "site"
+    src = Path(npmdm_cli.__file__).resolve().parent
+    shutil.copytree(src, site / "npmdm_cli", ignore=shutil.ignore_patterns("__pycache__"))
+    work = tmp_path / "work"
+    work.mkdir()
+    env = {k: v for k, v in os.environ.items() if k != "NPMDM_BENCHMARKS_DIR"}
+    env["PYTHONPATH"] = str(site)
+    code = "import npmdm_cli, sys; from npmdm_cli.cli import main; print(npmdm_cli.__file__, file=sys.stderr); main()"
+    argv = ["bench", "--full", "--duration", "0.02", "--repeat", "1", "--preset", "pi_sfc"]
+    res = subprocess.run(
+        [sys.executable, "-c", code, *argv],
+        cwd=work, env=env, capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    loaded, *message = res.stderr.strip().splitlines()
+    assert Path(loaded).resolve().is_relative_to(site), loaded  # the copy, not the checkout
+    assert res.returncode == 2 and res.stdout == ""
+    assert len(message) == 1 and message[0].endswith(f"--full: {NO_SUITE}"), message
+    assert "tests/reference/" in message[0] and "--benchmarks DIR" in message[0]
 
 
 def test_bench_rejects_bad_benchmarks_folder(tmp_path):
