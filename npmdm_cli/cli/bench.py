@@ -28,7 +28,8 @@ def bench_cmd(
         bool,
         typer.Option(
             "--full",
-            help="also the plant alone, the pure-Python loop and solve_ivp (needs benchmarks/)",
+            help="also the plant alone, the pure-Python twin and solve_ivp (needs a source "
+            "checkout: benchmarks/ and tests/reference/)",
         ),
     ] = False,
     benchmarks: Annotated[
@@ -42,7 +43,7 @@ def bench_cmd(
         float, typer.Option("--ivp-duration", min=0.001, help="simulated s, solve_ivp")
     ] = 0.01,
 ) -> None:
-    """Compiled kernel speed per preset; --full adds the baselines of benchmarks/ (Figure 58).
+    """Compiled kernel speed per preset; --full adds a checkout's baselines (Figure 58).
 
     The whole suite (compile time, memory, batch speed-up) is ``python benchmarks/run_all.py``
     in a checkout.

@@ -30,6 +30,7 @@ from npmdm_cli.control import features as F
 from npmdm_cli.control.features import FEATURES
 from npmdm_cli.control.laws import LAWS, MODULES
 from npmdm_cli.control.observer import OBSERVER_KINDS
+from npmdm_cli.control.presets import PRESETS
 from npmdm_cli.engine import codes as K
 from npmdm_cli.engine.batch import simulate_batch
 from npmdm_cli.models import extended_plant as XP
@@ -152,9 +153,10 @@ def test_python_loop_agrees_on_every_registered_observer_mode(kind):
     assert int(inputs.kernel.run["observer"]) == OBSERVER_KINDS[kind]
 
 
-@pytest.mark.parametrize("preset", ["pi_sfc", "new_mrac", "dfmrac"])
+@pytest.mark.parametrize("preset", list(PRESETS))
 def test_python_loop_agrees_with_kernel(preset):
-    """200 samples of the benchmark workload: every signal to 1e-9 of its own scale."""
+    """Every preset of the registry, 200 samples of the benchmark workload: every signal to
+    1e-9 of its own scale (bit for bit today)."""
     cfg = bench_config(0.02)
     ctrl = next(c for c in cfg.controllers if c.label == preset)
     inputs = prepare(cfg, ctrl, 1)
@@ -169,8 +171,10 @@ def test_python_loop_agrees_with_kernel(preset):
     assert np.all(np.abs(py - ker) <= 1e-9 * scale)
     np.testing.assert_allclose(np.array(e), out.e, rtol=1e-9, atol=1e-9 * np.abs(out.e).max())
     np.testing.assert_allclose(np.array(w), out.w_final, rtol=1e-9, atol=1e-300)
-    if preset != "pi_sfc":
-        assert np.abs(out.traces["u_ad"]).max() > 0  # the adaptive path was exercised
+    # the adaptive path was exercised (the dead zone's default e0 holds W at 0 here, by
+    # design; its branch at work is test_python_loop_agrees_on_every_registered_law's)
+    if PRESETS[preset][0] not in ("none", "dead_zone"):
+        assert np.abs(out.traces["u_ad"]).max() > 0
 
 
 def test_python_loop_agrees_on_robust_laws_and_options():
