@@ -55,8 +55,8 @@ class LugreConfig(Strict):
 
     ``dz/dt = v - sigma0 |v| z / g(v)``, ``F_r = sigma0 z + sigma1 dz/dt + sigma2 v`` with
     ``g`` the Stribeck curve of Eq. (3) from the plant's friction parameters. Defaults:
-    sigma0 = 2e6 N/m (the pre-sliding spring that fits Table 7's 100 nm excess,
-    FINDINGS §4 (d), ``a7_fit100nm.py``), sigma1 = 1e3 N s/m (damping ratio ~0.25 of the
+    sigma0 = 2e6 N/m (the pre-sliding spring that fits Table 7's 100 nm excess),
+    sigma1 = 1e3 N s/m (damping ratio ~0.25 of the
     172 Hz bristle mode on 1.7 kg), sigma2 = the plant's viscous term (Table 10: 1 N s/m),
     so that the steady state is Eq. (3).
 
@@ -233,7 +233,7 @@ class DobNominalConfig(Strict):
 
     ``parameters`` (default: the design model) picks the set; the scales multiply its mass,
     damping, stiffness and input gain ``k_m k_r``. All defaults: P_n is the design model
-    (today's behaviour). FINDINGS §4 rows 6b-6d: a gain or stiffness mismatch gives a
+    (today's behaviour). Against Tables 4-9: a gain or stiffness mismatch gives a
     position-channel error bounded by the machine's pure omega^2 law; a mass mismatch an
     omega^3 law (c = 1.9e-7 s^2 for Table 1 vs Table 10); only a damping mismatch of
     ~1960 N s/m against 10.34 (190x) reaches the machine's c = 1.4e-4 s^2.
@@ -293,12 +293,11 @@ class ControllerExtensions(Strict):
     ``feedforward_offset = [dp, dv, da]`` is added to K~_f of Eq. (31) in the control law
     only, **not** to the reference model's B_mf, so the controller's feed-forward and its
     reference model disagree. This is not physics: it is the implementation-mismatch
-    hypothesis of FINDINGS §3/§5b. A velocity offset dv leaves the integrator to supply
+    hypothesis for the errors of Tables 5 and 9 (Chapter 5). A velocity offset dv leaves the integrator to supply
     ``dv r_dot``, so ``e ~ (dv / k_I) r_ddot``: dv = 280 u s/m gives the PI-SFC's
-    c = 1.4e-4 s^2 of Tables 5/9 within 3-7 % with |u| <= 0.18 (``n1_nonlinear_dv.py``); a
+    c = 1.4e-4 s^2 of Tables 5/9 within 3-7 % with |u| <= 0.18; a
     position offset dp = -c/g = -42.7 u/m (the spring term of Eq. 26 left out) gives
-    DFMRAC's ``e ~ 2e-5 s r_dot`` of Table 9 within 4 % (``n2_nonlinear_dp.py``,
-    ``a10_fit_dp.py``). Without feed-forward (``feedforward: false``, Eq. 12) it has no
+    DFMRAC's ``e ~ 2e-5 s r_dot`` of Table 9 within 4 %. Without feed-forward (``feedforward: false``, Eq. 12) it has no
     effect. Default: none.
     """
 
