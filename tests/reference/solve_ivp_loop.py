@@ -9,15 +9,21 @@ continuous-time original of the kernel's sampled one:
 * the integral state ``x_I' = r - y``;
 * the classical DOB, Eq. (32)-(34), inputs ``[y, u]`` (states ``zd1, zd2``);
 * PI-SFC with feed-forward, Eq. (31), ``u = sat(u_n - u_ad - u_dob)``;
-* for the integral law and its robust variants (sigma, e-modification, projection) the
+* for the integral law and its robust variants (:data:`ODE_LAWS`) the
   reference model ``x_m' = A_m x_m + B [r, r', r'']`` and ``W' = Gamma (phi s - leak)``
   as ODE states. With the controller's observer on (``control.observer``), the continuous
   observer ``x^' = A~ x^ + B~ u_n + R~ r + L_v ([y, x_I] - C x^)`` takes the reference
   model's states and ``v``'s place (``[y, v, x_I]``'s with ``feedback: estimate``, where it
   is the observer-based reference model ``A_m x^ + B_ref r_vec + ...``) in the control law
-  and the features, and ``s = (y - x^_1) (P B~)_1 + (x_I - x^_3) (P B~)_3``. The derivative-free law ``W(t) = Omega W(t - tau) + K phi s`` is a delay
-  (difference) equation, not an ODE: for those presets the continuous loop is PI-SFC only,
-  and the result says so (``model``).
+  and the features, and ``s = (y - x^_1) (P B~)_1 + (x_I - x^_3) (P B~)_3``. The
+  derivative-free law ``W(t) = Omega W(t - tau) + K phi s`` is a delay (difference)
+  equation, not an ODE: for those presets the continuous loop is PI-SFC only
+  (:data:`PI_SFC_LAWS`), and the result says so (``model``).
+
+What it does not model it refuses with a :class:`ValueError` instead of running something
+else: a law in neither table (a newly registered one until it gets its branch here), the
+SNR DOB, the machine extensions of the plant, quantisation and sample delays, a reference
+other than a sine.
 
 The sensor noise is the same sample sequence as the kernel's, made a continuous signal by
 linear interpolation between samples (``noise="linear"``, default; ``"zoh"`` holds it, which
