@@ -35,6 +35,7 @@ from npmdm_cli.engine import codes as K
 from npmdm_cli.engine.batch import simulate_batch
 from npmdm_cli.models import extended_plant as XP
 from npmdm_cli.models import plant as P
+from npmdm_cli.models.friction import sign_code
 from npmdm_cli.study.simulation import batch_args, prepare, run
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -363,6 +364,25 @@ def test_solve_ivp_loop_follows_a_payload_step():
     assert np.abs(step_k).max() > 0.05 * np.abs(e_nom).max()  # the step shows
     assert np.corrcoef(step_k, step_i)[0, 1] > 0.95
     assert abs(np.sqrt(np.mean(step_i**2)) / np.sqrt(np.mean(step_k**2)) - 1.0) < 0.2
+
+
+def _sign_modes() -> list[str]:
+    """The ``sign`` names the controller schema accepts (``Literal[...] | None``)."""
+    from typing import get_args
+
+    from npmdm_cli.control.laws.base import LawConfig
+
+    literal = next(a for a in get_args(LawConfig.model_fields["sign"].annotation) if get_args(a))
+    return list(get_args(literal))
+
+
+@pytest.mark.parametrize("sign", _sign_modes())
+def test_python_loop_agrees_on_every_sign_mode(sign):
+    """The plant's and the friction features' sign (exact or atan, Section 1.4.2)."""
+    inputs, _ = _agree({"preset": "new_mrac", "sign": sign}, plant={"sign": sign})
+    assert (
+        int(inputs.kernel.run["sign"]) == int(inputs.kernel.plant.pp[P.P_SIGN]) == sign_code(sign)
+    )
 
 
 def _ivp_inputs(law: str):
