@@ -1,4 +1,4 @@
-"""The thesis's conclusions as checkable statements with numbers (``claims.csv``).
+"""The thesis's conclusions as checkable statements with numbers (:data:`CLAIMS`).
 
 Each claim computes one statistic twice: from the published tables (``published``) and from
 the simulated runs (``simulated``), with the same formula, and says whether the simulated
@@ -7,16 +7,13 @@ criterion is fixed before looking at the simulation: a claimed reduction of ``X 
 the simulated reduction is at least ``X - 20`` percentage points, a claim of "no
 significant difference" holds if the relative difference stays below the stated bound.
 
-``claims.csv`` depends only on the ``runs.csv`` of the experiments the claims need, the
-weight-drift traces, the published data and this code: :func:`write_claims` keeps their
-SHA-256 in a stamp (``.claims-stamp.json``, :func:`npmdm_cli.report.stamp.load`) and does
-not evaluate again while it matches and the files it wrote are unchanged.
+:func:`npmdm_cli.published.evaluation.evaluate` computes them from a results folder;
+:func:`npmdm_cli.report.claims.write_claims` writes ``claims.csv``.
 """
 
 from __future__ import annotations
 
 import functools
-import json
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,14 +21,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from npmdm_cli.thesis.published import DATA_PATH, load_published
+from npmdm_cli.published.tables import load_published
 
 if TYPE_CHECKING:
     import pandas as pd
 
 NEW = ("new_mrac", "mrac_un", "dfmrac", "dfmrac_un")
 OLD = ("pi_sfc", "old_mrac_machine")
-COLUMNS = ["claim", "source", "published", "simulated", "criterion", "holds", "note"]
 
 
 @dataclass(frozen=True)
@@ -373,94 +369,3 @@ CLAIMS: tuple[Claim, ...] = (
         ("snr_dob_fig60",),
     ),
 )
-
-
-NOT_RUN = "not run"
-"""The note of a claim whose experiments are not under the results root."""
-
-
-def missing_experiments(claim: Claim, results_root: Path) -> list[str]:
-    """The experiments ``claim`` needs that have no ``runs.csv`` under ``results_root``."""
-    return [e for e in claim.needs if not (Path(results_root) / e / "runs.csv").is_file()]
-
-
-def verdict(holds: object) -> str:
-    """``True`` -> "holds", ``False`` -> "does not hold", anything else -> "not run"."""
-    if holds is None or (isinstance(holds, float) and np.isnan(holds)):
-        return NOT_RUN
-    text = str(holds).strip().lower()
-    if text in ("true", "1"):
-        return "holds"
-    if text in ("false", "0"):
-        return "does not hold"
-    return NOT_RUN
-
-
-def evaluate(results_root: Path) -> pd.DataFrame:
-    """Evaluate the claims whose experiments are under ``results_root``.
-
-    A claim lacking one of its experiments (:attr:`Claim.needs`) is not computed: its
-    ``holds`` is empty and its note says "not run: needs ...". A claim whose data is
-    present but incomplete (failed runs, missing traces) is reported in its note.
-    """
-    import pandas as pd
-
-    rows = []
-    empty = {"published": "", "simulated": "", "criterion": "", "holds": None}
-    for c in CLAIMS:
-        missing = missing_experiments(c, results_root)
-        if missing:
-            out, note = empty, f"{NOT_RUN}: needs {', '.join(missing)}"
-        else:
-            try:
-                out, note = c.compute(Path(results_root)), ""
-            except (FileNotFoundError, KeyError, ValueError) as exc:
-                out, note = empty, f"not evaluated: {type(exc).__name__}: {exc}"
-        rows.append({"claim": c.text, "source": c.source, **out, "note": note})
-    return pd.DataFrame(rows, columns=COLUMNS)
-
-
-STAMP = ".claims-stamp.json"
-"""The claims' stamp in a results folder."""
-
-
-def inputs_digest(results_root: Path) -> str:
-    """SHA-256 of everything :func:`evaluate` reads under ``results_root``.
-
-    The ``runs.csv`` of every experiment a claim needs (or its absence), the name, size and
-    modification time of the weight-drift traces, the published data, the source of this
-    module and of :mod:`npmdm_cli.thesis.published`, the library versions, and the folder's
-    name (the notes of claims not evaluated quote paths).
-    """
-    from npmdm_cli.report import stamp
-
-    root = Path(results_root)
-    needs = sorted({e for c in CLAIMS for e in c.needs})
-    parts = {
-        "root": str(root),
-        "runs": {e: stamp.file_sha(root / e / "runs.csv") for e in needs},
-        "traces": stamp.trace_files(root / "weight_drift" / "traces"),
-        "published": stamp.file_sha(Path(str(DATA_PATH))),
-        "code": stamp.code_digest("thesis/claims.py", "thesis/published.py"),
-    }
-    return stamp.digest_of(parts)
-
-
-def write_claims(results_root: Path) -> Path:
-    """Evaluate the claims into ``claims.csv`` and ``claims.json``; returns the csv's path.
-
-    Nothing is evaluated when the stamp matches :func:`inputs_digest` and both files are
-    unchanged since they were written.
-    """
-    from npmdm_cli.report import stamp
-
-    root = Path(results_root)
-    path, as_json = root / "claims.csv", root / "claims.json"
-    digest = inputs_digest(root)
-    if stamp.load(root / STAMP, digest) is not None:
-        return path
-    frame = evaluate(root)
-    frame.to_csv(path, index=False)
-    as_json.write_text(json.dumps(frame.to_dict("records"), indent=2, default=str))
-    stamp.save(root / STAMP, digest, [path, as_json], {})
-    return path

@@ -1,7 +1,7 @@
 """Simulated against published: one row per published cell an experiment reproduces.
 
 An experiment names the thesis tables it reproduces in its config (``table: "4, 5"``).
-Each published cell (``npmdm_cli/thesis/data/published.csv``) is matched to the runs of the same
+Each published cell (``npmdm_cli/published/data/published.csv``) is matched to the runs of the same
 controller preset and, where the table's rows vary a config key (``row_key``), to the runs
 whose swept value of that key equals the row's value. Other swept keys (a sensitivity
 study, say) are kept as extra columns, so one published cell may meet several runs.
@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from npmdm_cli.thesis.published import load_published
+from npmdm_cli.published.tables import load_published
 
 if TYPE_CHECKING:
     import pandas as pd

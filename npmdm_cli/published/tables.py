@@ -1,6 +1,6 @@
 """Published results of the thesis: every cell of Tables 2-9 and 13-19.
 
-The cells are shipped in ``npmdm_cli/thesis/data/published.csv``, one row per printed
+The cells are shipped in ``npmdm_cli/published/data/published.csv``, one row per printed
 cell, with these columns:
 
 ``table``
@@ -79,7 +79,7 @@ if TYPE_CHECKING:
 __all__ = ["CONTROLLERS", "DATA_PATH", "METRICS", "TABLES", "load_published", "table"]
 
 #: Location of the CSV inside the installed package (a :class:`importlib.resources` traversable).
-DATA_PATH = resources.files("npmdm_cli.thesis") / "data" / "published.csv"
+DATA_PATH = resources.files("npmdm_cli.published") / "data" / "published.csv"
 
 #: Controller names that may appear in the ``controller`` column.
 CONTROLLERS = (

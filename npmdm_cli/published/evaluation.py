@@ -1,0 +1,71 @@
+"""The claims of :mod:`npmdm_cli.published.claims` evaluated on a results folder, and verdicts.
+
+A claim is computed only when every experiment it needs (:attr:`Claim.needs`) has a
+``runs.csv`` under the results folder; otherwise its verdict is "not run".
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from npmdm_cli.published.claims import CLAIMS, Claim
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+COLUMNS = ["claim", "source", "published", "simulated", "criterion", "holds", "note"]
+"""The columns of ``claims.csv``."""
+
+NOT_RUN = "not run"
+"""The note of a claim whose experiments are not under the results root."""
+
+
+def missing_experiments(claim: Claim, results_root: Path) -> list[str]:
+    """The experiments ``claim`` needs that have no ``runs.csv`` under ``results_root``."""
+    return [e for e in claim.needs if not (Path(results_root) / e / "runs.csv").is_file()]
+
+
+def verdict(holds: object) -> str:
+    """``True`` -> "holds", ``False`` -> "does not hold", anything else -> "not run"."""
+    if holds is None or (isinstance(holds, float) and np.isnan(holds)):
+        return NOT_RUN
+    text = str(holds).strip().lower()
+    if text in ("true", "1"):
+        return "holds"
+    if text in ("false", "0"):
+        return "does not hold"
+    return NOT_RUN
+
+
+def evaluate(results_root: Path) -> pd.DataFrame:
+    """Evaluate the claims whose experiments are under ``results_root``.
+
+    A claim lacking one of its experiments (:attr:`Claim.needs`) is not computed: its
+    ``holds`` is empty and its note says "not run: needs ...". A claim whose data is
+    present but incomplete (failed runs, missing traces) is reported in its note.
+    """
+    import pandas as pd
+
+    rows = []
+    empty = {"published": "", "simulated": "", "criterion": "", "holds": None}
+    for c in CLAIMS:
+        missing = missing_experiments(c, results_root)
+        if missing:
+            out, note = empty, f"{NOT_RUN}: needs {', '.join(missing)}"
+        else:
+            try:
+                out, note = c.compute(Path(results_root)), ""
+            except (FileNotFoundError, KeyError, ValueError) as exc:
+                out, note = empty, f"not evaluated: {type(exc).__name__}: {exc}"
+        rows.append({"claim": c.text, "source": c.source, **out, "note": note})
+    return pd.DataFrame(rows, columns=COLUMNS)
+
+
+def claims_held(claims: pd.DataFrame, column: str = "holds") -> tuple[int, int]:
+    """(claims that hold, claims evaluated) of a ``holds`` column (NaN: not run)."""
+    h = claims[column]
+    run = h.notna()
+    return int(h[run].astype(str).str.lower().isin(["true", "1", "1.0"]).sum()), int(run.sum())

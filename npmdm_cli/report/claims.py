@@ -1,0 +1,61 @@
+"""``claims.csv`` of a results folder, evaluated again only when its inputs change.
+
+``claims.csv`` depends only on the ``runs.csv`` of the experiments the claims need, the
+weight-drift traces, the published data and the claims' code: :func:`write_claims` keeps
+their SHA-256 in a stamp (:data:`STAMP`, :func:`npmdm_cli.report.stamp.load`) and does not
+evaluate again while it matches and the files it wrote are unchanged.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from npmdm_cli.published.claims import CLAIMS
+from npmdm_cli.published.evaluation import evaluate
+from npmdm_cli.published.tables import DATA_PATH
+from npmdm_cli.report import stamp
+
+STAMP = ".claims-stamp.json"
+"""The claims' stamp in a results folder."""
+
+
+def inputs_digest(results_root: Path) -> str:
+    """SHA-256 of everything :func:`~npmdm_cli.published.evaluation.evaluate` reads under
+    ``results_root``.
+
+    The ``runs.csv`` of every experiment a claim needs (or its absence), the name, size and
+    modification time of the weight-drift traces, the published data, the source of
+    :mod:`npmdm_cli.published`, the library versions, and the folder's name (the notes of
+    claims not evaluated quote paths).
+    """
+
+    root = Path(results_root)
+    needs = sorted({e for c in CLAIMS for e in c.needs})
+    parts = {
+        "root": str(root),
+        "runs": {e: stamp.file_sha(root / e / "runs.csv") for e in needs},
+        "traces": stamp.trace_files(root / "weight_drift" / "traces"),
+        "published": stamp.file_sha(Path(str(DATA_PATH))),
+        "code": stamp.code_digest("published/claims.py", "published/evaluation.py", "published/tables.py"),
+    }
+    return stamp.digest_of(parts)
+
+
+def write_claims(results_root: Path) -> Path:
+    """Evaluate the claims into ``claims.csv`` and ``claims.json``; returns the csv's path.
+
+    Nothing is evaluated when the stamp matches :func:`inputs_digest` and both files are
+    unchanged since they were written.
+    """
+
+    root = Path(results_root)
+    path, as_json = root / "claims.csv", root / "claims.json"
+    digest = inputs_digest(root)
+    if stamp.load(root / STAMP, digest) is not None:
+        return path
+    frame = evaluate(root)
+    frame.to_csv(path, index=False)
+    as_json.write_text(json.dumps(frame.to_dict("records"), indent=2, default=str))
+    stamp.save(root / STAMP, digest, [path, as_json], {})
+    return path
