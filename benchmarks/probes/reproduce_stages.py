@@ -21,11 +21,9 @@ from pathlib import Path
 t0 = time.perf_counter()
 c0 = time.process_time()
 
-import npmdm_cli.report.background as background  # noqa: E402
 import npmdm_cli.report.pages as pages  # noqa: E402
-import npmdm_cli.study.experiment as experiment  # noqa: E402
-import npmdm_cli.thesis.claims as claims  # noqa: E402
 import npmdm_cli.thesis.reproduce as reproduce  # noqa: E402
+import npmdm_cli.thesis.runs as runs  # noqa: E402
 
 LOG: list[tuple[str, float, float, float, str]] = []
 
@@ -67,11 +65,11 @@ class _Serial:
 
 
 def main(results: Path) -> None:
-    background.BackgroundReports = _Serial
-    _wrap(experiment, "run_experiment", "runs")
+    runs.BackgroundReports = _Serial
+    _wrap(runs, "run_experiment", "runs")
     _wrap(pages, "report_experiment", "report")
-    _wrap(claims, "write_claims", "claims")
-    _wrap(pages, "report_catalogue", "catalogue")
+    _wrap(reproduce, "write_claims", "claims")
+    _wrap(reproduce, "report_catalogue", "catalogue")
     reproduce.reproduce(None, results, jobs=2, echo=lambda line: None)
     total_wall, total_cpu = time.perf_counter() - t0, time.process_time() - c0
     staged = 0.0

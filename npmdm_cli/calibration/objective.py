@@ -55,8 +55,8 @@ from npmdm_cli.calibration.protocol import (
     select_cells,
 )
 from npmdm_cli.config.loader import ConfigError, load_yaml
+from npmdm_cli.published.compare import parse_tables
 from npmdm_cli.study.runner import run_matrix
-from npmdm_cli.thesis.compare import parse_tables
 
 CELL_COLUMNS = [
     "table",

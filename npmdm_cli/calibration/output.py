@@ -19,6 +19,7 @@ import pandas as pd
 import yaml
 from pydantic import ValidationError
 
+from npmdm_cli.calibration.config import scoped_values
 from npmdm_cli.config.loader import ConfigError, format_validation_error, load_yaml
 from npmdm_cli.models.parameters import Strict
 from npmdm_cli.study.runner import atomic_write_text
@@ -112,7 +113,7 @@ def write_json(path: Path, doc: dict[str, Any]) -> None:
 def plot_fit(cells: pd.DataFrame, path: Path, title: str) -> None:
     """Simulated vs published, log-log, training filled and hold-out hollow, with the
     x1.25 and x2 bands around the diagonal."""
-    import matplotlib
+    import matplotlib  # late: only when a fit is plotted
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -192,8 +193,6 @@ def overlay_sets(path: Path, config: str | None = None) -> list[str]:
     there (:func:`npmdm_cli.calibration.config.scoped_values`). Without ``config`` every
     plain key applies.
     """
-    from npmdm_cli.calibration.config import scoped_values
-
     ov = read_overlay(path)
     values = scoped_values(ov.set, dict(ov.only), config)
     return [f"{k}={v!r}" for k, v in values.items()]

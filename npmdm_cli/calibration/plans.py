@@ -22,8 +22,8 @@ import pandas as pd
 from npmdm_cli.calibration.config import CalibrationConfig
 from npmdm_cli.config.loader import ConfigError, load_yaml
 from npmdm_cli.config.overrides import set_path
+from npmdm_cli.published.compare import compare
 from npmdm_cli.study.matrix import Run, expand
-from npmdm_cli.thesis.compare import compare
 
 CATALOGUE_DIR = Path(__file__).resolve().parents[1] / "thesis" / "catalogue"
 
@@ -69,7 +69,7 @@ def _key(c: pd.Series) -> tuple:
 def locate(runs: list[Run], tables: list) -> dict[tuple, int]:
     """Which run produces each published cell of ``tables``: ``{cell key: run position}``.
 
-    :func:`npmdm_cli.thesis.compare.compare` does the matching (controller preset, and the
+    :func:`npmdm_cli.published.compare.compare` does the matching (controller preset, and the
     row's swept key and value), on a frame of the runs whose metric columns hold each run's
     position, so the "simulated" value it returns is the run's position. Figure 60's cells
     match the ``dfmrac`` runs by their swept ``dob.kind``.

@@ -28,7 +28,7 @@ from functools import lru_cache
 import pandas as pd
 
 from npmdm_cli.config.loader import ConfigError
-from npmdm_cli.thesis.published import load_published
+from npmdm_cli.published.tables import load_published
 
 NEW_COLUMNS = ("new_mrac", "mrac_un", "dfmrac", "dfmrac_un")
 OLD_COLUMNS = ("pi_sfc", "old_mrac_machine")

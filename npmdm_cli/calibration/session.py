@@ -34,6 +34,7 @@ from npmdm_cli.calibration.output import (
     write_overlay,
 )
 from npmdm_cli.config.loader import ConfigError
+from npmdm_cli.study.experiment import git_provenance, versions
 from npmdm_cli.study.runner import interrupted
 
 #: ``--check``: the objective at the committed values may differ by this relative amount.
@@ -55,7 +56,7 @@ class Progress:
 
     def __enter__(self) -> Progress:
         if self.tty:
-            from rich.console import Console
+            from rich.console import Console  # late: rich only for a live line on a terminal
             from rich.live import Live
 
             self.live = Live("", console=Console(file=self.stream), transient=True)
@@ -79,8 +80,6 @@ class Progress:
 
 
 def _document(cfg: CalibrationConfig, source: Path, ev: Evaluator, status: str) -> dict[str, Any]:
-    from npmdm_cli.study.experiment import git_provenance, versions
-
     best = ev.best
     walls = [h["wall_s"] for h in ev.history]
     return {

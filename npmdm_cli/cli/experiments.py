@@ -127,7 +127,8 @@ def reproduce_cmd(
     ] = None,
 ) -> None:
     """Run the catalogue of published experiments, report, and check the thesis's claims."""
-    from npmdm_cli.thesis.reproduce import CatalogueError, reproduce
+    from npmdm_cli.thesis.reproduce import reproduce
+    from npmdm_cli.thesis.runs import CatalogueError
 
     if do_check and update_expected:
         raise UsageError("--check with --update-expected would check a run against itself")

@@ -18,10 +18,13 @@ that fails raises its exception in the parent, at the next hand-over or at the e
 from __future__ import annotations
 
 import contextlib
+import multiprocessing
 import os
 import pickle
 import signal
 from pathlib import Path
+
+from npmdm_cli.report.pages import report_experiment
 
 __all__ = ["BackgroundReports"]
 
@@ -33,8 +36,8 @@ def _warm() -> None:
     first experiment's runs, one core's worth of work, so these imports use the other core
     instead of delaying the first report; the figure workers forked later inherit them.
     """
-    from npmdm_cli.report import experiment_page, plots, tables, traces  # noqa: F401
-    from npmdm_cli.thesis import compare  # noqa: F401
+    # late on purpose: these pull pandas and matplotlib, imported here to use the idle core
+    from npmdm_cli.report import plots, traces  # noqa: F401
 
     plots._mpl()
 
@@ -47,8 +50,6 @@ def _serve(conn, jobs: int, warm: bool) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     if warm:
         _warm()
-    from npmdm_cli.report.pages import report_experiment
-
     while True:
         try:
             item = conn.recv()
@@ -86,7 +87,6 @@ class BackgroundReports:
     """
 
     def __init__(self, jobs: int, warm: bool = True) -> None:
-        import multiprocessing
 
         ctx = multiprocessing.get_context("fork")
         self._conn, child = ctx.Pipe()

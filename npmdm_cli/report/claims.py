@@ -37,7 +37,9 @@ def inputs_digest(results_root: Path) -> str:
         "runs": {e: stamp.file_sha(root / e / "runs.csv") for e in needs},
         "traces": stamp.trace_files(root / "weight_drift" / "traces"),
         "published": stamp.file_sha(Path(str(DATA_PATH))),
-        "code": stamp.code_digest("published/claims.py", "published/evaluation.py", "published/tables.py"),
+        "code": stamp.code_digest(
+            "published/claims.py", "published/evaluation.py", "published/tables.py"
+        ),
     }
     return stamp.digest_of(parts)
 

@@ -14,10 +14,10 @@ import numpy as np
 
 from npmdm_cli.analysis.metrics import METRIC_TITLES
 from npmdm_cli.analysis.recovery import RECOVERY_TITLES
+from npmdm_cli.published.compare import COLUMNS as COMPARISON_COLUMNS
+from npmdm_cli.published.compare import markdown as comparison_markdown
 from npmdm_cli.report.render import parse_md_table
 from npmdm_cli.report.tables import fmt_key, frame_table, window_text
-from npmdm_cli.thesis.compare import COLUMNS as COMPARISON_COLUMNS
-from npmdm_cli.thesis.compare import markdown as comparison_markdown
 
 if TYPE_CHECKING:
     import pandas as pd

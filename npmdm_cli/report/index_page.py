@@ -11,6 +11,8 @@ import json
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from npmdm_cli.published.compare import COLUMNS as COMPARISON_COLUMNS
+from npmdm_cli.published.evaluation import verdict
 from npmdm_cli.report import stamp
 from npmdm_cli.report.experiment_page import (
     comparison_table,
@@ -22,7 +24,6 @@ from npmdm_cli.report.experiment_page import (
     thesis_tables,
 )
 from npmdm_cli.report.tables import window_text
-from npmdm_cli.thesis.compare import COLUMNS as COMPARISON_COLUMNS
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -65,8 +66,6 @@ def _reproduction_blocks(frames: dict[str, pd.DataFrame]) -> list[tuple]:
 
 def _claims_blocks(claims: pd.DataFrame) -> list[tuple]:
     """The claims table with each verdict and the count evaluated and holding."""
-    from npmdm_cli.thesis.claims import verdict
-
     header = ["claim", "source", "published", "simulated", "criterion", "verdict", "note"]
     rows = []
     claims = claims.astype(object).where(claims.notna(), "")

@@ -1,6 +1,6 @@
 """The "nominal and calibrated" section of the catalogue report (``reproduce --model``).
 
-:func:`npmdm_cli.calibration.models.reproduce_model` writes ``<results>/models/`` with
+:func:`npmdm_cli.thesis.calibrated.reproduce_model` writes ``<results>/models/`` with
 ``side_by_side.csv`` (each published cell: published, then simulated and ratio per model)
 and ``claims_side_by_side.csv`` (each claim: published, then simulated and verdict per
 model). This module turns them into report blocks (:mod:`npmdm_cli.report.render`):
@@ -22,6 +22,7 @@ import numpy as np
 import pandas as pd
 
 from npmdm_cli.analysis.metrics import METRIC_LABELS
+from npmdm_cli.published.evaluation import claims_held, verdict
 from npmdm_cli.report import plots as P
 
 _BANDS = (1.25, 2.0)
@@ -44,7 +45,7 @@ def _span(r: pd.Series) -> str:
 def overlay_plot(wide: pd.DataFrame, models: list[str], row_key: str, path: Path, title: str):
     """Published, nominal and calibrated per metric; rows against ``row_key``'s value, or
     grouped bars when the rows are controllers (Tables 2, 3, 13)."""
-    from npmdm_cli.report.figures.common import fixed_layout, save
+    from npmdm_cli.report.figures.common import fixed_layout, save  # late: matplotlib
 
     plt = P._mpl()
     metrics = [m for m in METRIC_LABELS if m in set(wide["metric"])]
@@ -135,8 +136,6 @@ def overlay_tasks(models_dir: Path, models: list[str], row_keys: dict[int, str])
 
 def model_blocks(results_root: Path, model: str, row_keys: dict[int, str]) -> list[tuple]:
     """Report blocks of the nominal-vs-``model`` section (draws its figures first)."""
-    from npmdm_cli.calibration.models import claims_held
-
     d = Path(results_root) / "models"
     models = ["nominal", model]
     wide_path, claims_path = d / "side_by_side.csv", d / "claims_side_by_side.csv"
@@ -177,6 +176,4 @@ def model_blocks(results_root: Path, model: str, row_keys: dict[int, str]) -> li
 
 
 def _verdict(holds) -> str:
-    from npmdm_cli.thesis.claims import verdict
-
     return verdict(holds if holds != "" else None)

@@ -30,36 +30,27 @@ claims with their verdicts, then one section per experiment: its thesis-layout t
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
+from npmdm_cli.published.compare import row_keys, write_comparison
+from npmdm_cli.published.evaluation import evaluate
 from npmdm_cli.report import stamp
-from npmdm_cli.report.render import REPORT_PAGES, write_pages
+from npmdm_cli.report.claims import inputs_digest
+from npmdm_cli.report.experiment_page import experiment_page, provenance
+from npmdm_cli.report.index_page import index_blocks, index_page, provenances
+from npmdm_cli.report.render import write_pages
+from npmdm_cli.report.tables import load_results, write_tables
 
-if TYPE_CHECKING:
-    from npmdm_cli.report.tables import TABLE_METRICS
-
-__all__ = ["REPORT_PAGES", "TABLE_METRICS", "report_all", "report_catalogue", "report_experiment"]
+__all__ = ["experiment_dirs", "report_all", "report_catalogue", "report_experiment"]
 
 INDEX_STAMP = ".index-stamp.json"
 """The stamp of a results folder's index page (``npmdm report``, ``npmdm reproduce``)."""
 
 
-def __getattr__(name: str) -> Any:
-    if name == "TABLE_METRICS":  # report.tables imports pandas: only when asked for
-        from npmdm_cli.report.tables import TABLE_METRICS
-
-        return TABLE_METRICS
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-# ----- building one experiment -------------------------------------------------------------
-
-
 def _fresh(results_dir: Path) -> tuple[str, dict, tuple | None]:
     """The input digest, the manifest and, if the stamp matches, ``(written, page)``."""
-    from npmdm_cli.report.experiment_page import provenance
-
     manifest_path = results_dir / "manifest.json"
     if not manifest_path.is_file() or not (results_dir / "runs.csv").is_file():
         return "", {}, None  # the full path raises the FileNotFoundError
@@ -77,10 +68,8 @@ def _prepare(results_dir: Path) -> tuple[list, dict]:
     if cached is not None:
         return [], dict(dir=results_dir, cached=cached)
     stamp.clear(results_dir)
-
+    # late: plots imports pandas, which a report reused from its stamp never needs
     from npmdm_cli.report import plots as P
-    from npmdm_cli.report.tables import load_results, write_tables
-    from npmdm_cli.thesis.compare import row_keys, write_comparison
 
     runs, manifest = load_results(results_dir)
     sweep_keys = list(manifest.get("sweep_keys", []))
@@ -106,12 +95,10 @@ def _prepare(results_dir: Path) -> tuple[list, dict]:
         published.unlink(missing_ok=True)
     has_traces = (results_dir / "traces").is_dir()
     if has_traces:
-        from npmdm_cli.report.traces import trace_tasks
+        from npmdm_cli.report.traces import trace_tasks  # late: pandas and matplotlib
 
         tasks += trace_tasks(results_dir)
     elif (plots_dir / "traces").is_dir():
-        import shutil
-
         shutil.rmtree(plots_dir / "traces")
     state = dict(dir=results_dir, runs=runs, manifest=manifest, tables=tables, written=written)
     state["digest"] = digest
@@ -125,11 +112,9 @@ def _finish(state: dict) -> list[Path]:
         written, page = state["cached"]
         write_pages(d, page)
         return written
-    from npmdm_cli.report.experiment_page import experiment_page, provenance
-
     pngs, scenarios = [], []
     if (d / "traces").is_dir():
-        from npmdm_cli.report.traces import trace_pngs, trace_scenarios
+        from npmdm_cli.report.traces import trace_pngs, trace_scenarios  # late: pandas, matplotlib
 
         pngs = trace_pngs(d)
         scenarios = [(sc.slug, sc.label) for sc in trace_scenarios(d)]
@@ -144,7 +129,7 @@ def _finish(state: dict) -> list[Path]:
 
 def _run_tasks(tasks: list, jobs: int) -> None:
     if tasks:
-        from npmdm_cli.report.plots import run_tasks
+        from npmdm_cli.report.plots import run_tasks  # late: pandas
 
         run_tasks(tasks, jobs=jobs)
 
@@ -235,7 +220,7 @@ def _index_digest(
         "root": str(results_root),
         "title": title,
         "claims": claims,
-        "code": stamp.code_digest(*stamp.CODE_PARTS, "thesis/claims.py"),
+        "code": stamp.code_digest(*stamp.CODE_PARTS, "published"),
         "dirs": [],
     }
     for d in dirs:
@@ -253,13 +238,9 @@ def _write_index(
 
     ``claims()`` gives the claims frame, called only when the page is rendered.
     """
-    from npmdm_cli.report.index_page import provenances
-
     digest = _index_digest(results_root, dirs, title, claims_digest)
     cached = stamp.load(results_root / INDEX_STAMP, digest)
     if cached is None:
-        from npmdm_cli.report.index_page import index_blocks
-
         title, blocks = index_blocks(results_root, dirs, claims(), title)
         cached = [title, stamp.freeze(blocks, results_root)]
         stamp.save(results_root / INDEX_STAMP, digest, [], cached)
@@ -290,8 +271,6 @@ def report_all(results_root: Path, jobs: int = 1) -> list[Path]:
     FileNotFoundError
         If no folder below ``results_root`` contains a ``runs.csv``.
     """
-    from npmdm_cli.thesis import claims
-
     results_root = Path(results_root)
     dirs = experiment_dirs(results_root)
     if not dirs:
@@ -302,8 +281,8 @@ def report_all(results_root: Path, jobs: int = 1) -> list[Path]:
     prepared = [_prepare(d) for d in dirs]
     _run_tasks([t for tasks, _ in prepared for t in tasks], jobs)
     written = [p for _, state in prepared for p in _finish(state)]
-    digest = claims.inputs_digest(results_root)
-    _write_index(results_root, dirs, "npmdm results", digest, lambda: claims.evaluate(results_root))
+    digest = inputs_digest(results_root)
+    _write_index(results_root, dirs, "npmdm results", digest, lambda: evaluate(results_root))
     return written
 
 
@@ -320,16 +299,14 @@ def report_catalogue(results_root: Path, names: list[str], model: str | None = N
     title = "npmdm reproduce: the thesis's tables and claims"
 
     def claims():
-        import pandas as pd
+        import pandas as pd  # late: only when the page is rendered
 
         return pd.read_csv(claims_csv)
 
     if model is None:
         _write_index(results_root, dirs, title, stamp.file_sha(claims_csv), claims)
         return results_root / "report.html"
-    from npmdm_cli.report.index_page import index_page
-    from npmdm_cli.report.model_pages import model_blocks
-    from npmdm_cli.thesis.compare import row_keys
+    from npmdm_cli.report.model_pages import model_blocks  # late: pandas and matplotlib
 
     title, blocks = index_page(results_root, dirs, claims(), title)
     at = next(i for i, b in enumerate(blocks) if b[:3] == ("h", 2, "Experiments"))

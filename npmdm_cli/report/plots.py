@@ -48,10 +48,8 @@ __all__ = [
     "log_axis",
     "render",
     "run_tasks",
-    "save_png",
 ]
 
-DPI = 120
 _PLOT_METRICS = tuple(METRIC_LABELS.items())
 _MARKERS = "osd^v<>p*h"
 
@@ -71,25 +69,6 @@ def _mpl():
     import matplotlib.pyplot as plt
 
     return plt
-
-
-def save_png(fig, path: Path, dpi: int = DPI, compress_level: int | None = None) -> Path:
-    """Write ``fig`` as a PNG, running its layout engine (constrained) only once.
-
-    ``savefig`` on a figure with a layout engine first draws the whole figure without
-    output, only to lay it out; here the engine is run directly and then removed (None,
-    not ``"none"``, which would leave a placeholder engine and keep that extra draw). The
-    pixels are those of a plain ``savefig``. The figure is not closed.
-    """
-    path.parent.mkdir(parents=True, exist_ok=True)
-    engine = fig.get_layout_engine()
-    if engine is not None:
-        fig.set_dpi(dpi)  # lay out at the output resolution, as savefig does
-        engine.execute(fig)
-        fig.set_layout_engine(None)
-    pil = {} if compress_level is None else {"compress_level": compress_level}
-    fig.savefig(path, dpi=dpi, pil_kwargs=pil)
-    return path
 
 
 COINCIDE_RTOL = 1e-3
@@ -128,7 +107,7 @@ def errors_plot(
     tables: dict[str, pd.DataFrame], sweep_keys: list[str], title: str, path: Path
 ) -> Path:
     """Max error and RMSE against the first swept key (or bars per controller)."""
-    from npmdm_cli.report.figures.common import fixed_layout, save  # imports this module
+    from npmdm_cli.report.figures.common import fixed_layout, save  # late: matplotlib
 
     plt = _mpl()
     ncols = 2 if sweep_keys else 1
@@ -227,7 +206,7 @@ def comparison_plot(frame: pd.DataFrame, row_keys: dict[int, str], path: Path, t
     Figures 37-39, 43-47, 55), its name and unit on the x axis (``row_keys``: table ->
     key); rows that are controllers (Tables 2, 3, 13) as paired bars.
     """
-    from npmdm_cli.report.figures.common import fixed_layout, save  # imports this module
+    from npmdm_cli.report.figures.common import fixed_layout, save  # late: matplotlib
 
     plt = _mpl()
     frame = frame[frame["simulated"].notna()]

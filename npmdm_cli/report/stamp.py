@@ -7,9 +7,9 @@ experiment's page depend only on
 * the bytes of ``runs.csv``;
 * ``manifest.json`` without the fields that change at every call (:data:`VOLATILE`:
   times, counts of reused runs, git revision), which only the provenance line shows;
-* the bytes of the published data (``thesis/data/published.csv``);
+* the bytes of the published data (``published/data/published.csv``);
 * the rendering code (:func:`npmdm_cli.fingerprint.source_hash` of ``report/``,
-  ``analysis/`` and the thesis comparison modules) and the versions of numpy, pandas and
+  ``analysis/`` and the comparison with the published tables) and the versions of numpy, pandas and
   matplotlib;
 * the name, size and modification time of each trace file (as the trace figures' own
   cache keys them, :func:`npmdm_cli.report.traces.trace_tasks`).
@@ -24,9 +24,9 @@ uncached one. Standard library only, so a reused experiment needs neither pandas
 matplotlib.
 
 The same pattern keys the pages and files of a whole results folder
-(:func:`load` / :func:`save`): the claims (``claims.csv``, :mod:`npmdm_cli.thesis.claims`),
+(:func:`load` / :func:`save`): the claims (``claims.csv``, :mod:`npmdm_cli.report.claims`),
 the reproduction table and the lines ``npmdm reproduce`` prints
-(:mod:`npmdm_cli.thesis.reproduce`) and the index page (:mod:`npmdm_cli.report.pages`),
+(:mod:`npmdm_cli.thesis.reproduction`) and the index page (:mod:`npmdm_cli.report.pages`),
 whose provenance lines are placeholders filled in at each call (:func:`freeze`,
 :func:`thaw`).
 """
@@ -76,7 +76,13 @@ VOLATILE: frozenset[str] = frozenset(
     }
 )
 """Manifest fields that change at each call and appear only in the provenance line."""
-CODE_PARTS = ("report", "analysis", "thesis/compare.py", "thesis/published.py", "fingerprint.py")
+CODE_PARTS = (
+    "report",
+    "analysis",
+    "published/compare.py",
+    "published/tables.py",
+    "fingerprint.py",
+)
 """The package files whose source the rendered artefacts depend on (with the libraries)."""
 _LIBRARIES = ("numpy", "pandas", "matplotlib")
 _PROVENANCE = "\x00provenance\x00"
@@ -125,7 +131,7 @@ def input_digest(results_dir: Path, manifest: dict) -> str:
     parts = {
         "runs": _sha(results_dir / "runs.csv"),
         "manifest": stable,
-        "published": _sha(PACKAGE_ROOT / "thesis" / "data" / "published.csv"),
+        "published": _sha(PACKAGE_ROOT / "published" / "data" / "published.csv"),
         "code": _code_digest(),
         "traces": trace_files(results_dir / "traces"),
     }
@@ -213,9 +219,6 @@ def scenarios(results_dir: Path, manifest: dict) -> list[tuple[str, str]] | None
 def clear(results_dir: Path) -> None:
     """Remove the stamp (the next report renders everything)."""
     (Path(results_dir) / STAMP).unlink(missing_ok=True)
-
-
-# ----- stamps of a results folder: claims, reproduction, index page ------------------------
 
 
 def freeze(blocks: list[tuple], base: Path) -> list[list]:

@@ -42,7 +42,7 @@ def _no_full_render(monkeypatch) -> None:
     def fail(*_a, **_k):
         raise AssertionError("rendered although the stamp is fresh")
 
-    monkeypatch.setattr("npmdm_cli.report.tables.write_tables", fail)
+    monkeypatch.setattr("npmdm_cli.report.pages.write_tables", fail)
 
 
 def test_reused_render_is_byte_identical_to_a_full_one(reproduced, tmp_path, monkeypatch):

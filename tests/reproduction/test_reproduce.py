@@ -9,7 +9,7 @@ import pandas as pd
 from typer.testing import CliRunner
 
 from npmdm_cli.cli import app
-from npmdm_cli.thesis.reproduce import CATALOGUE
+from npmdm_cli.thesis.runs import CATALOGUE
 
 ROOT = Path(__file__).resolve().parents[2]
 runner = CliRunner()

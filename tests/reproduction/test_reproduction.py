@@ -15,9 +15,9 @@ import pandas as pd
 import pytest
 
 from npmdm_cli.config.loader import load_yaml
+from npmdm_cli.published.compare import compare
 from npmdm_cli.study.matrix import expand
 from npmdm_cli.study.runner import build_frame, execute
-from npmdm_cli.thesis.compare import compare
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 

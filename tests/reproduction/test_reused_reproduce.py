@@ -74,10 +74,11 @@ def _nothing_recomputed(m: pytest.MonkeyPatch) -> None:
         raise AssertionError("recomputed although its stamp is fresh")
 
     for target in (
-        "npmdm_cli.report.tables.write_tables",
-        "npmdm_cli.report.index_page.index_blocks",
-        "npmdm_cli.thesis.claims.evaluate",
-        "npmdm_cli.thesis.reproduce.gather",
+        "npmdm_cli.report.pages.write_tables",
+        "npmdm_cli.report.pages.index_blocks",
+        "npmdm_cli.report.pages.evaluate",
+        "npmdm_cli.report.claims.evaluate",
+        "npmdm_cli.thesis.reproduction.gather",
         "npmdm_cli.study.records.build_frame",
         "npmdm_cli.study.designs.make_design",
     ):

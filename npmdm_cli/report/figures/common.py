@@ -17,8 +17,6 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.text import Text  # noqa: E402
 
-from npmdm_cli.report.plots import save_png  # noqa: E402
-
 DPI = 120
 PNG_COMPRESS_LEVEL = 3
 """zlib level of the PNGs: 6 (PIL's default) takes about twice as long for ~10 % less
@@ -104,12 +102,31 @@ def save(fig, path: Path) -> Path:
     """Write ``fig`` as a PNG of :data:`DPI` and close it.
 
     The figures are laid out by :func:`fixed_layout` (no layout engine), so savefig
-    draws once; with an engine, :func:`npmdm_cli.report.plots.save_png` would run it once.
+    draws once; with an engine, :func:`save_png` would run it once.
     """
     try:
         save_png(fig, path, dpi=DPI, compress_level=PNG_COMPRESS_LEVEL)
     finally:
         plt.close(fig)
+    return path
+
+
+def save_png(fig, path: Path, dpi: int = DPI, compress_level: int | None = None) -> Path:
+    """Write ``fig`` as a PNG, running its layout engine (constrained) only once.
+
+    ``savefig`` on a figure with a layout engine first draws the whole figure without
+    output, only to lay it out; here the engine is run directly and then removed (None,
+    not ``"none"``, which would leave a placeholder engine and keep that extra draw). The
+    pixels are those of a plain ``savefig``. The figure is not closed.
+    """
+    path.parent.mkdir(parents=True, exist_ok=True)
+    engine = fig.get_layout_engine()
+    if engine is not None:
+        fig.set_dpi(dpi)  # lay out at the output resolution, as savefig does
+        engine.execute(fig)
+        fig.set_layout_engine(None)
+    pil = {} if compress_level is None else {"compress_level": compress_level}
+    fig.savefig(path, dpi=dpi, pil_kwargs=pil)
     return path
 
 

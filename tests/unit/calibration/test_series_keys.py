@@ -98,7 +98,7 @@ def test_fit3_overlays_load(model):
 
 
 def test_group_errors_split_the_holdout_by_table_group():
-    from npmdm_cli.calibration.models import group_errors
+    from npmdm_cli.thesis.calibrated import group_errors
 
     wide = pd.DataFrame(
         {

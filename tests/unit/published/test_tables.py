@@ -5,7 +5,7 @@ import math
 import pandas as pd
 import pytest
 
-from npmdm_cli.thesis.published import (
+from npmdm_cli.published.tables import (
     CONTROLLERS,
     DATA_PATH,
     METRICS,

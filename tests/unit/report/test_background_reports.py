@@ -27,7 +27,7 @@ def _fake_report(results_dir: Path, jobs: int = 1) -> list[Path]:
 @pytest.fixture(autouse=True)
 def fake_report(monkeypatch):
     # the child is forked: it sees the patched function
-    monkeypatch.setattr("npmdm_cli.report.pages.report_experiment", _fake_report)
+    monkeypatch.setattr("npmdm_cli.report.background.report_experiment", _fake_report)
 
 
 def _dirs(tmp_path: Path, *names: str) -> list[Path]:

@@ -10,7 +10,8 @@ import pandas as pd
 import pytest
 
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS
-from npmdm_cli.report.pages import TABLE_METRICS, report_all, report_experiment
+from npmdm_cli.report.pages import report_all, report_experiment
+from npmdm_cli.report.tables import TABLE_METRICS
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 CONTROLLERS = ["pi_sfc", "dfmrac"]  # manifest order, deliberately not alphabetical

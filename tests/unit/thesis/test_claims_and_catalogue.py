@@ -9,29 +9,25 @@ import pandas as pd
 import pytest
 
 from npmdm_cli.progress import LineProgress, plural
-from npmdm_cli.thesis import claims as C
-from npmdm_cli.thesis.reproduce import (
-    CATALOGUE,
-    CatalogueError,
-    catalogue_dir,
-    claim_rows,
-    select,
-)
+from npmdm_cli.published.claims import CLAIMS
+from npmdm_cli.published.evaluation import evaluate, verdict
+from npmdm_cli.thesis.reproduction import claim_rows
+from npmdm_cli.thesis.runs import CATALOGUE, CatalogueError, catalogue_dir, select
 
 
 def test_every_claim_names_catalogue_experiments():
-    for claim in C.CLAIMS:
+    for claim in CLAIMS:
         assert claim.needs, claim.text
         assert set(claim.needs) <= set(CATALOGUE), claim.text
 
 
 def test_claims_without_their_data_are_not_run(tmp_path):
-    frame = C.evaluate(tmp_path)
-    assert len(frame) == len(C.CLAIMS)
+    frame = evaluate(tmp_path)
+    assert len(frame) == len(CLAIMS)
     assert frame["holds"].isna().all()
     assert frame["note"].str.startswith("not run: needs ").all()
     assert not frame["note"].str.contains("Error").any()
-    assert {C.verdict(v) for v in frame["holds"]} == {"not run"}
+    assert {verdict(v) for v in frame["holds"]} == {"not run"}
     lines = claim_rows(frame)
     assert all(line.strip().startswith("not run") for line in lines)
 
@@ -40,7 +36,7 @@ def test_claims_without_their_data_are_not_run(tmp_path):
     "value,text", [(True, "holds"), ("False", "does not hold"), (None, "not run")]
 )
 def test_verdict_words(value, text):
-    assert C.verdict(value) == text
+    assert verdict(value) == text
 
 
 def test_catalogue_is_shipped_with_the_package():
@@ -102,9 +98,7 @@ def test_claims_are_evaluated_after_the_last_runs_before_the_reports_are_waited_
 ):
     # the claims read only runs.csv and traces, so reproduce evaluates them while the
     # report child may still draw the last experiment (issue 10, cold reproduce)
-    import npmdm_cli.report.background as background
-    import npmdm_cli.study.experiment as experiment
-    from npmdm_cli.thesis import reproduce as R
+    from npmdm_cli.thesis import runs as R
 
     events: list[str] = []
 
@@ -128,12 +122,12 @@ def test_claims_are_evaluated_after_the_last_runs_before_the_reports_are_waited_
         events.append(f"run {name}")
         return None, {"n_failed": 0, "n_computed": 1, "n_reused": 0, "wall_s": 0.0}
 
-    monkeypatch.setattr(background, "BackgroundReports", Reports)
-    monkeypatch.setattr(experiment, "build_runs", build_runs)
-    monkeypatch.setattr(experiment, "run_experiment", run_experiment)
-    monkeypatch.setattr(experiment, "git_provenance", lambda: {})
+    monkeypatch.setattr(R, "BackgroundReports", Reports)
+    monkeypatch.setattr(R, "build_runs", build_runs)
+    monkeypatch.setattr(R, "run_experiment", run_experiment)
+    monkeypatch.setattr(R, "git_provenance", lambda: {})
     paths = [tmp_path / "a.yaml", tmp_path / "b.yaml"]
-    names, failed = R._run_catalogue(
+    names, failed = R.run_catalogue(
         paths, tmp_path, 2, lambda line: None, None, after_runs=lambda: events.append("claims")
     )
     assert names == ["a", "b"] and failed == 0
@@ -143,5 +137,5 @@ def test_claims_are_evaluated_after_the_last_runs_before_the_reports_are_waited_
         (tmp_path / name).mkdir()
         (tmp_path / name / ".report-stamp.json").write_text("{}")
     events.clear()
-    R._run_catalogue(paths, tmp_path, 2, lambda line: None, None, after_runs=lambda: None)
+    R.run_catalogue(paths, tmp_path, 2, lambda line: None, None, after_runs=lambda: None)
     assert events[0] == "warm False"

@@ -28,6 +28,11 @@ import pandas as pd
 
 from npmdm_cli.calibration.output import overlay_sets, resolve_overlay
 from npmdm_cli.calibration.protocol import APPENDIX_A3, CHAPTER5, NEW_COLUMNS, OLD_COLUMNS
+from npmdm_cli.published.evaluation import claims_held
+from npmdm_cli.report.claims import write_claims
+from npmdm_cli.report.pages import report_experiment
+from npmdm_cli.study.experiment import build_runs, run_experiment
+from npmdm_cli.thesis.reproduction import gather
 
 CELL = ["experiment", "table", "row", "controller", "metric"]
 
@@ -60,13 +65,6 @@ def wide_claims(long: pd.DataFrame, models: list[str]) -> pd.DataFrame:
             how="left",
         )
     return out
-
-
-def claims_held(claims: pd.DataFrame, column: str = "holds") -> tuple[int, int]:
-    """(claims that hold, claims evaluated) of a ``holds`` column (NaN: not run)."""
-    h = claims[column]
-    run = h.notna()
-    return int(h[run].astype(str).str.lower().isin(["true", "1", "1.0"]).sum()), int(run.sum())
 
 
 def median_abs_log10(ratio: pd.Series) -> float:
@@ -175,10 +173,6 @@ def reproduce_model(
     echo: Callable[[str], None] = print,
 ) -> int:
     """Run ``paths`` with the model's overlay; returns the number of failed runs."""
-    from npmdm_cli.report.pages import report_experiment
-    from npmdm_cli.study.experiment import build_runs, run_experiment
-    from npmdm_cli.thesis.claims import write_claims
-    from npmdm_cli.thesis.reproduce import gather
 
     overlay = resolve_overlay(model, configs_dir)
     root = Path(results_root) / "models" / overlay.stem

@@ -98,12 +98,8 @@ def test_wide_forms_and_counts_without_simulation():
     counts only evaluated claims, median_abs_log10 skips non-finite ratios."""
     import numpy as np
 
-    from npmdm_cli.calibration.models import (
-        claims_held,
-        median_abs_log10,
-        wide_claims,
-        wide_comparison,
-    )
+    from npmdm_cli.published.evaluation import claims_held
+    from npmdm_cli.thesis.calibrated import median_abs_log10, wide_claims, wide_comparison
 
     cell = {"experiment": "e", "table": 9, "row": "1", "controller": "pi_sfc", "metric": "rmse_nm"}
     long = pd.DataFrame(

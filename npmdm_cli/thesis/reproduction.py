@@ -1,0 +1,120 @@
+"""``reproduction.csv`` and the lines ``npmdm reproduce`` prints.
+
+:func:`gather` puts the experiments' ``comparison.csv`` in one frame;
+:func:`write_reproduction` writes it and the printed lines, or reuses both from a stamp.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from npmdm_cli.published.evaluation import verdict
+from npmdm_cli.report import stamp
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+
+def gather(results_root: Path, names: list[str]) -> pd.DataFrame:
+    """The ``comparison.csv`` of each experiment in ``names``, one frame with "experiment"."""
+    import pandas as pd  # late: a stamped reproduction needs no pandas
+
+    frames = []
+    for name in names:
+        path = results_root / name / "comparison.csv"
+        if path.exists() and path.stat().st_size:
+            f = pd.read_csv(path, dtype={"row": str})
+            if len(f):
+                f.insert(0, "experiment", name)
+                frames.append(f)
+    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+
+
+def summary_rows(reproduced: pd.DataFrame) -> list[str]:
+    """Per table and metric: cells reproduced and the ratio simulated / published."""
+
+    lines = []
+    if reproduced.empty:
+        return lines
+    for (table, metric), g in reproduced.groupby(["table", "metric"], sort=True):
+        r = g["ratio"].to_numpy(dtype=float)
+        r = r[np.isfinite(r)]
+        span = f"median {np.median(r):.3g}, {r.min():.3g}-{r.max():.3g}" if r.size else "-"
+        lines.append(f"  Table {table:>2} {metric:<13} {len(g):>3} cells  ratio {span}")
+    return lines
+
+
+def comparison_rows(reproduced: pd.DataFrame) -> list[str]:
+    """Every published-vs-simulated row as a fixed-width line (header first)."""
+    if reproduced.empty:
+        return []
+    lines = [
+        f"  {'table':>5}  {'row':<12} {'controller':<17} {'metric':<13} "
+        f"{'published':>10} {'simulated':>10} {'ratio':>6}"
+    ]
+    for r in reproduced.itertuples(index=False):
+        lines.append(
+            f"  {r.table:>5}  {str(r.row):<12} {str(r.controller):<17} {r.metric:<13} "
+            f"{r.published:>10.4g} {r.simulated:>10.4g} {r.ratio:>6.2f}"
+        )
+    return lines
+
+
+def claim_rows(claims: pd.DataFrame) -> list[str]:
+    """One line per claim: verdict, then the claim (and why it was not run)."""
+
+    lines = []
+    for r in claims.itertuples(index=False):
+        v = verdict(r.holds)
+        note = f" ({r.note})" if v == "not run" and r.note else ""
+        lines.append(f"  {v:<13} {r.claim}{note}")
+    return lines
+
+
+def echo_lines(reproduced: pd.DataFrame, claims: pd.DataFrame) -> dict[str, list[str]]:
+    """What is printed: the published-vs-simulated rows (``"rows"``) or the per-table
+    summary (``"summary"``), each followed by the claims."""
+    head = ["published vs simulated (ratio = simulated / published):"]
+    tail = ["claims:", *claim_rows(claims)]
+    return {
+        "rows": [*head, *comparison_rows(reproduced), *tail],
+        "summary": [*head, *summary_rows(reproduced), *tail],
+    }
+
+
+STAMP = ".reproduce-stamp.json"
+"""The stamp of ``reproduction.csv`` and the printed lines in the results folder."""
+
+
+def write_reproduction(
+    results_root: Path, names: list[str], claims_path: Path, need_frame: bool
+) -> tuple[pd.DataFrame | None, dict[str, list[str]]]:
+    """Write ``reproduction.csv``; return the reproduction (None if not needed) and the
+    lines to print (:func:`echo_lines`).
+
+    Both follow from the experiments' ``comparison.csv``, ``claims.csv`` and this code:
+    while the stamp (:data:`STAMP`) matches them and ``reproduction.csv`` is unchanged,
+    nothing is read or written (and pandas is not imported) unless ``need_frame``.
+    """
+
+    parts = {
+        "names": names,
+        "comparisons": [stamp.file_sha(results_root / n / "comparison.csv") for n in names],
+        "claims": stamp.file_sha(claims_path),
+        "code": stamp.code_digest("thesis/reproduction.py", "published/evaluation.py"),
+    }
+    digest = stamp.digest_of(parts)
+    out = results_root / "reproduction.csv"
+    lines = stamp.load(results_root / STAMP, digest)
+    if lines is not None and not need_frame:
+        return None, lines
+    import pandas as pd  # late: only when the stamp is stale or the frame is needed
+
+    reproduced = gather(results_root, names)
+    reproduced.to_csv(out, index=False, float_format="%.6g")
+    lines = echo_lines(reproduced, pd.read_csv(claims_path))
+    stamp.save(results_root / STAMP, digest, [out], lines)
+    return reproduced, lines
