@@ -82,7 +82,7 @@ def test_the_child_imports_the_report_modules_before_its_first_report(tmp_path):
     script = f"""
 import sys
 from pathlib import Path
-import npmdm_cli.report.pages as pages
+import npmdm_cli.report.background as background
 from npmdm_cli.report.background import BackgroundReports
 assert "matplotlib.pyplot" not in sys.modules and "pandas" not in sys.modules
 
@@ -91,7 +91,7 @@ def report(results_dir, jobs=1):
         " ".join(m for m in ("matplotlib.pyplot", "pandas", "npmdm_cli.report.traces")
                  if m in sys.modules))
 
-pages.report_experiment = report
+background.report_experiment = report
 d = Path({str(tmp_path)!r})
 with BackgroundReports(jobs=1) as reports:
     reports.submit(d)
