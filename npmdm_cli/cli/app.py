@@ -8,6 +8,7 @@ Exit codes: 0 success; 1 some run failed (the others still finish and are writte
 from __future__ import annotations
 
 import contextlib
+import functools
 import traceback
 from dataclasses import dataclass
 from typing import Annotated
@@ -60,11 +61,10 @@ INTERRUPTED = "npmdm: interrupted; finished runs are kept under runs/ (rerun to 
 
 def guarded(fn):
     """Turn user errors into one line + exit 2, and unexpected ones into one line + exit 3."""
-    import functools
 
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
-        from npmdm_cli.config.loader import ConfigError
+        from npmdm_cli.config.loader import ConfigError  # late: pydantic, not for `--help`
 
         try:
             return fn(*args, **kwargs)

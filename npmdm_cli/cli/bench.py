@@ -47,6 +47,7 @@ def bench_cmd(
     The whole suite (compile time, memory, batch speed-up) is ``python benchmarks/run_all.py``
     in a checkout.
     """
+    # late: the command's machinery stays out of `npmdm --help`
     from npmdm_cli import bench as B
     from npmdm_cli.control.presets import PRESETS
 

@@ -30,6 +30,7 @@ def calibrate_cmd(
     results: Annotated[Path, typer.Option("--results", help="results root")] = Path("results"),
 ) -> None:
     """Fit free config parameters to published cells (train / hold-out protocol)."""
+    # late: the command's machinery stays out of `npmdm --help`
     from npmdm_cli.calibration import session
 
     if do_check:

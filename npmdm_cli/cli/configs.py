@@ -19,6 +19,7 @@ def validate_cmd(
     sets: Annotated[list[str] | None, typer.Option("--set", help="KEY=VALUE override")] = None,
 ) -> None:
     """Validate config files (and their whole run matrix)."""
+    # late: the command's machinery stays out of `npmdm --help`
     from npmdm_cli.config.loader import ConfigError
     from npmdm_cli.study.experiment import build_runs
 
@@ -41,6 +42,7 @@ def design_cmd(
     sets: Annotated[list[str] | None, typer.Option("--set", help="KEY=VALUE override")] = None,
 ) -> None:
     """Print the PI-SFC, feed-forward and reference-model design (Section 1.4.4, Appendix A.1)."""
+    # late: the command's machinery stays out of `npmdm --help`
     from npmdm_cli.config.loader import ConfigError
     from npmdm_cli.control.design import DesignError
     from npmdm_cli.study.designs import make_design
@@ -56,7 +58,7 @@ def design_cmd(
     if as_json:
         typer.echo(json.dumps(d.to_dict(), indent=2))
         return
-    import numpy as np
+    import numpy as np  # late: only to print the design
 
     np.set_printoptions(precision=6, suppress=False, linewidth=100)
     typer.echo(

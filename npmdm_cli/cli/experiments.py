@@ -49,10 +49,11 @@ def run_cmd(
     ] = None,
 ) -> None:
     """Run every experiment of CONFIG's run matrix and write runs.csv and manifest.json."""
+    # late: the command's machinery stays out of `npmdm --help`
     from npmdm_cli.study.experiment import build_runs, run_experiment
 
     if model is not None:  # the overlay's settings first, so an explicit --set wins
-        from npmdm_cli.calibration.output import overlay_sets, resolve_overlay
+        from npmdm_cli.calibration.output import overlay_sets, resolve_overlay  # pandas: --model
 
         sets = overlay_sets(resolve_overlay(model), Path(config).stem) + (sets or [])
     raw, base, runs, name = build_runs(config, sets)
@@ -127,6 +128,7 @@ def reproduce_cmd(
     ] = None,
 ) -> None:
     """Run the catalogue of published experiments, report, and check the thesis's claims."""
+    # late: the command's machinery stays out of `npmdm --help`
     from npmdm_cli.thesis.reproduce import reproduce
     from npmdm_cli.thesis.runs import CatalogueError
 

@@ -9,7 +9,6 @@ import typer
 
 from npmdm_cli.cli.app import app, guarded
 
-# ----- measured logs and friction identification (npmdm_cli.logs, npmdm_cli.identification)
 _MapOpt = Annotated[
     list[str] | None,
     typer.Option("--map", help="canonical=column, e.g. 'y=ypos,t=time' (repeatable)"),
@@ -35,6 +34,7 @@ def metrics_cmd(
     label: Annotated[str | None, typer.Option("--label", help="controller label")] = None,
 ) -> None:
     """Metrics, tables and plots of a measured trace, as for a simulated run."""
+    # late: the command's machinery stays out of `npmdm --help`
     from npmdm_cli.logs.commands import metrics_command
 
     for line in metrics_command(log, out, maps, unit, resample, start, end, label):
@@ -64,6 +64,7 @@ def identify_friction_cmd(
     trim: Annotated[float, typer.Option("--trim", help="fraction cut at each window end")] = 0.2,
 ) -> None:
     """Fit the Stribeck friction (Eq. 3) with 95 % CIs to a constant-velocity log."""
+    # late: the command's machinery stays out of `npmdm --help`
     from npmdm_cli.logs.commands import identify_friction_command
 
     lines = identify_friction_command(
@@ -82,6 +83,7 @@ def export_trace_cmd(
     unit: _UnitOpt = "m",
 ) -> None:
     """Write a simulated run's trace as a CSV log (the input of metrics / identify)."""
+    # late: the command's machinery stays out of `npmdm --help`
     from npmdm_cli.logs.commands import export_trace_command
 
     for line in export_trace_command(trace, out, unit):

@@ -27,6 +27,7 @@ def report_cmd(
 
     Plots whose inputs have not changed since the last report are kept (content hash).
     """
+    # late: the command's machinery stays out of `npmdm --help`
     from npmdm_cli.report.pages import report_all, report_experiment
 
     root = Path("results") if results_dir is None else results_dir

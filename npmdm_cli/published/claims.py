@@ -24,7 +24,7 @@ import numpy as np
 from npmdm_cli.published.tables import load_published
 
 if TYPE_CHECKING:
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
 NEW = ("new_mrac", "mrac_un", "dfmrac", "dfmrac_un")
 OLD = ("pi_sfc", "old_mrac_machine")
@@ -46,7 +46,7 @@ class Claim:
 
 def _sim_table(root: Path, experiment: str, metric: str, row_key: str | None) -> pd.DataFrame:
     """Simulated metric: rows the swept ``row_key`` value (or one row), columns presets."""
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     path = root / experiment / "runs.csv"
     if not path.exists():
@@ -169,7 +169,7 @@ def unknown_input_claim(bound: float) -> Callable[[Path], dict]:
 
 def drift_claim(root: Path) -> dict:
     """Growth of max |W_1|, |W_2| from the first to the last 10 % of the weight-drift run."""
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     exp = root / "weight_drift"
     runs = pd.read_csv(exp / "runs.csv")
@@ -211,7 +211,7 @@ def reduced_claim(bound: float) -> Callable[[Path], dict]:
 
 
 def snr_dob_claim(root: Path) -> dict:
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     exp = root / "snr_dob_fig60"
     runs = pd.read_csv(exp / "runs.csv")

@@ -18,7 +18,7 @@ import numpy as np
 from npmdm_cli.published.tables import load_published
 
 if TYPE_CHECKING:
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
 COLUMNS = ["table", "row", "controller", "metric", "published", "simulated", "ratio"]
 
@@ -66,7 +66,7 @@ def compare(runs: pd.DataFrame, tables: list[int], sweep_keys: list[str]) -> pd.
     :data:`COLUMNS`: ``row_value`` (the row's value of its key, NaN when rows are
     controllers), then the swept keys other than the row's key, with the matched run's value.
     """
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     pub = load_published()
     pub = pub[pub["table"].isin(tables)]
@@ -140,7 +140,7 @@ def write_thesis_tables(tables_dir: Path, frame: pd.DataFrame) -> list[Path]:
     labelled as printed (rows in the printed order), cells simulated; a twin
     ``..._published.csv`` holds the printed values for a side-by-side read.
     """
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     pub = load_published()
     written: list[Path] = []

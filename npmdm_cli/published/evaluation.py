@@ -14,7 +14,7 @@ import numpy as np
 from npmdm_cli.published.claims import CLAIMS, Claim
 
 if TYPE_CHECKING:
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
 COLUMNS = ["claim", "source", "published", "simulated", "criterion", "holds", "note"]
 """The columns of ``claims.csv``."""
@@ -47,7 +47,7 @@ def evaluate(results_root: Path) -> pd.DataFrame:
     ``holds`` is empty and its note says "not run: needs ...". A claim whose data is
     present but incomplete (failed runs, missing traces) is reported in its note.
     """
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     rows = []
     empty = {"published": "", "simulated": "", "criterion": "", "holds": None}

@@ -73,7 +73,7 @@ from importlib import resources
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
 
 __all__ = ["CONTROLLERS", "DATA_PATH", "METRICS", "TABLES", "load_published", "table"]
@@ -131,7 +131,7 @@ def load_published() -> pd.DataFrame:
         ``value`` are ``float64`` (``row_value`` is NaN where the row has no
         numeric value); the text columns are ``str`` with ``""`` for empty.
     """
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     with DATA_PATH.open("r", encoding="utf-8") as fh:
         df = pd.read_csv(

@@ -109,7 +109,7 @@ def decade_ticks(axis, lo: float, hi: float) -> None:
     10⁴, all as powers of ten (10⁻⁶, 10⁻⁴); at 1, 2 and 5 when the data span under two
     decades; no minor labels ("9×10⁰"). The locators give only the ticks in view
     (:func:`_in_view_log_locator`); the minor ones are the log scale's default ("auto")."""
-    from matplotlib.ticker import FuncFormatter, NullFormatter
+    from matplotlib.ticker import FuncFormatter, NullFormatter  # late: only when a figure is drawn
 
     few = hi / lo < 100 if lo > 0 and np.isfinite(hi / lo) else False
     powers = lo > 0 and (lo < 1e-3 or hi > 1e4)

@@ -20,7 +20,7 @@ from npmdm_cli.report.render import parse_md_table
 from npmdm_cli.report.tables import fmt_key, frame_table, window_text
 
 if TYPE_CHECKING:
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
 __all__ = ["config_info", "experiment_page", "headline", "provenance", "read_comparison"]
 
@@ -56,7 +56,7 @@ def provenance(manifest: dict) -> str:
 
 def read_comparison(results_dir: Path) -> pd.DataFrame | None:
     """``comparison.csv`` of an experiment, None if absent or empty."""
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     path = results_dir / "comparison.csv"
     if not path.is_file():
@@ -83,7 +83,7 @@ def comparison_table(frame: pd.DataFrame) -> tuple[list[str], list[list[str]]]:
 
 def ratio_span(r: pd.Series) -> str:
     """Ratios as "median (min–max, n=count)", the one value, or "–" if none is finite."""
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     r = pd.to_numeric(r, errors="coerce")
     r = r[np.isfinite(r)]
@@ -111,7 +111,7 @@ def headline(frame: pd.DataFrame) -> tuple[list[str], list[list[str]]]:
 
 def thesis_tables(results_dir: Path, caption: str) -> list[tuple]:
     """The simulated thesis-layout tables (``tables/tableNN_*.csv``), captioned."""
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     blocks: list[tuple] = []
     for path in sorted((results_dir / "tables").glob("table[0-9][0-9]_*.csv")):
@@ -131,7 +131,7 @@ def _trace_blocks(results_dir: Path, trace_pngs: list[Path]) -> list[tuple]:
     if not trace_pngs:
         blocks.append(("p", "No traces saved (rerun with `npmdm run --save-traces`)."))
     else:
-        from npmdm_cli.report.traces import trace_scenarios
+        from npmdm_cli.report.traces import trace_scenarios  # late: pandas, matplotlib
 
         labels = {sc.slug: sc.label for sc in trace_scenarios(results_dir)}
         by_slug: dict[str, list[Path]] = {}

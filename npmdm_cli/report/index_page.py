@@ -26,14 +26,14 @@ from npmdm_cli.report.experiment_page import (
 from npmdm_cli.report.tables import window_text
 
 if TYPE_CHECKING:
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
 __all__ = ["index_blocks", "index_page", "provenance_mark", "provenances"]
 
 
 def _reproduction_blocks(frames: dict[str, pd.DataFrame]) -> list[tuple]:
     """The reproduction table (per thesis table and metric), then every cell per table."""
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     if not frames:
         return [("p", "No experiment here names a thesis table (config key `table`).")]
@@ -105,7 +105,7 @@ def index_blocks(
 ) -> tuple[str, list[tuple]]:
     """:func:`index_page` with each experiment's provenance line a placeholder
     (:func:`provenance_mark`): the only text of the page that changes at every call."""
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     summary_rows, sections, frames = [], [], {}
     for i, d in enumerate(dirs):
@@ -165,6 +165,6 @@ def _trace_scenarios(d: Path, manifest: dict) -> list[tuple[str, str]]:
     cached = stamp.scenarios(d, manifest)
     if cached is not None:
         return cached
-    from npmdm_cli.report.traces import trace_scenarios
+    from npmdm_cli.report.traces import trace_scenarios  # late: pandas, matplotlib
 
     return [(sc.slug, sc.label) for sc in trace_scenarios(d)]

@@ -26,7 +26,9 @@ from __future__ import annotations
 
 import hashlib
 import json
+import multiprocessing
 from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -63,7 +65,7 @@ def _code_hash() -> str:
 
 
 def _mpl():
-    import matplotlib
+    import matplotlib  # late: only when a figure is drawn
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -333,9 +335,6 @@ def run_tasks(tasks: list[Task], jobs: int = 1) -> int:
         t.sidecar.unlink(missing_ok=True)
     units = [p for t in stale for p in (t.parts or [(t.fn, t.args, t.cost)])]
     if jobs > 1 and len(units) > 1:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
-
         # longest first (LPT): the pool hands out jobs in this order, one at a time
         units.sort(key=lambda p: -p[2])
         ctx = multiprocessing.get_context("fork")

@@ -18,7 +18,7 @@ import numpy as np
 from npmdm_cli.analysis.recovery import RECOVERY_COLUMNS
 
 if TYPE_CHECKING:
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
 __all__ = [
     "TABLE_METRICS",
@@ -54,7 +54,7 @@ def load_results(results_dir: Path) -> tuple[pd.DataFrame, dict]:
         If ``runs.csv`` lacks a required, swept or table-metric column, or two runs share
         the same swept values and controller.
     """
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     runs_path, manifest_path = results_dir / "runs.csv", results_dir / "manifest.json"
     for path in (runs_path, manifest_path):
@@ -82,7 +82,7 @@ def metric_table(
     runs: pd.DataFrame, metric: str, sweep_keys: list[str], controllers: list[str]
 ) -> pd.DataFrame:
     """One metric: rows the swept values (ascending), columns the controllers."""
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     df = runs.assign(_value=runs[metric].where(runs["status"] == "ok"))
     if not sweep_keys:
