@@ -35,15 +35,12 @@ from npmdm_cli.calibration.config import (
     scoped_values,
 )
 from npmdm_cli.calibration.plans import (
-    CATALOGUE_DIR,
     Plan,
     _key,
     initial_values,
-    locate,
     plan,
     resolve_config,
     runs_for,
-    to_unit,
     to_values,
 )
 from npmdm_cli.calibration.protocol import (
@@ -280,19 +277,4 @@ class Evaluator:
         return self.evaluate(to_values(self.cfg, z))[0].objective
 
 
-# moved to calibration/plans.py; importable from here as before
-__all__ = [
-    "BudgetExhausted",
-    "CATALOGUE_DIR",
-    "CELL_COLUMNS",
-    "Evaluation",
-    "Evaluator",
-    "Plan",
-    "initial_values",
-    "locate",
-    "plan",
-    "resolve_config",
-    "runs_for",
-    "to_unit",
-    "to_values",
-]
+__all__ = ["BudgetExhausted", "CELL_COLUMNS", "Evaluation", "Evaluator"]

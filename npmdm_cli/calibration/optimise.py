@@ -1,7 +1,7 @@
 """Optimisers (scipy.optimize) and identifiability at the optimum.
 
 Both optimisers work in unit coordinates ``z`` in [0, 1]^n (each parameter mapped linearly
-or log-linearly between its bounds, :func:`~npmdm_cli.calibration.objective.to_values`), so
+or log-linearly between its bounds, :func:`~npmdm_cli.calibration.plans.to_values`), so
 that a finite-difference step and a singular value mean the same for every parameter.
 
 * ``least_squares`` (trust-region reflective, Branch et al. 1999, as in
@@ -21,13 +21,8 @@ import numpy as np
 from scipy.optimize import differential_evolution, least_squares
 from scipy.stats import qmc
 
-from npmdm_cli.calibration.objective import (
-    BudgetExhausted,
-    Evaluator,
-    initial_values,
-    to_unit,
-    to_values,
-)
+from npmdm_cli.calibration.objective import BudgetExhausted, Evaluator
+from npmdm_cli.calibration.plans import initial_values, to_unit, to_values
 
 
 def starts(ev: Evaluator) -> np.ndarray:

@@ -5,7 +5,7 @@ published cells need, with its noise seeds pinned (common random numbers) and ea
 located in its run matrix (:func:`locate`, :func:`plan`); :func:`runs_for` sets a
 parameter vector on it. :func:`to_values` and :func:`to_unit` map the optimiser's unit
 cube to parameter values (log or linear in the bounds). Used by
-:class:`npmdm_cli.calibration.objective.Evaluator`, which re-exports every name here.
+:class:`npmdm_cli.calibration.objective.Evaluator`.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Train / hold-out protocols: which published cells may enter an objective.
 
-Two protocols (issue 9):
+Two protocols:
 
 ``machine``
     Training: the PI-SFC and ``old_mrac_machine`` columns of Tables 4-9 (Sections 5.1.1 and

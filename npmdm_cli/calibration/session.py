@@ -22,7 +22,7 @@ import numpy as np
 import pandas as pd
 
 from npmdm_cli.calibration.config import CalibrationConfig, load_calibration, overlay_path
-from npmdm_cli.calibration.objective import Evaluation, Evaluator, initial_values
+from npmdm_cli.calibration.objective import Evaluation, Evaluator
 from npmdm_cli.calibration.optimise import identifiability, optimise
 from npmdm_cli.calibration.output import (
     Overlay,
@@ -33,6 +33,7 @@ from npmdm_cli.calibration.output import (
     write_json,
     write_overlay,
 )
+from npmdm_cli.calibration.plans import initial_values
 from npmdm_cli.config.loader import ConfigError
 from npmdm_cli.study.experiment import git_provenance, versions
 from npmdm_cli.study.runner import interrupted

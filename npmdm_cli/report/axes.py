@@ -2,7 +2,7 @@
 
 :func:`axis_quantity` names a swept key's axis and its display unit, :func:`log_axis`
 decides a log scale (values spanning more than :data:`LOG_SPAN`) and :func:`decade_ticks`
-labels its decades plainly. Re-exported by :mod:`npmdm_cli.report.plots`.
+labels its decades plainly.
 """
 
 from __future__ import annotations

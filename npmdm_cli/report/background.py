@@ -6,7 +6,7 @@ stage cannot use both: the tail of a run matrix (three runs on two cores), the p
 tables and pages, the last figure of a pool. :class:`BackgroundReports` hands each
 finished experiment to one long-lived child process that calls
 :func:`npmdm_cli.report.pages.report_experiment` on it (drawing its figures in its own
-worker pool, as before), while the parent goes on with the next experiment's runs.
+worker pool), while the parent goes on with the next experiment's runs.
 
 The child is forked before the first run, so it inherits no kernel or executor threads,
 imports the report's modules while the parent starts its first runs (:func:`_warm`), and

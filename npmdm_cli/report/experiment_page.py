@@ -194,7 +194,7 @@ def experiment_page(
     for metric, title in _METRIC_TITLES:
         blocks.append(("h", 2, title))
         blocks.append(("table", *frame_table(tables[metric]), {"caption": f"{title}; {window}"}))
-    for metric, title in RECOVERY_TITLES.items():  # issue 12: robustness scenarios only
+    for metric, title in RECOVERY_TITLES.items():  # robustness scenarios only
         if metric in tables:
             note = "from the first scenario event (analysis.recovery)"
             blocks.append(("h", 2, title))

@@ -6,7 +6,7 @@ and ``claims_side_by_side.csv`` (each claim: published, then simulated and verdi
 model). This module turns them into report blocks (:mod:`npmdm_cli.report.render`):
 
 * per thesis table and metric: median and worst |log10(simulated / published)| of each
-  model, and how many cells are within x1.25 and x2 (issue 9's target bands);
+  model, and how many cells are within x1.25 and x2 (the calibration's target bands);
 * the claims, one column pair per model, with the count that hold;
 * per experiment, ``models/plots/<experiment>.png``: the published values (grey, hollow,
   dashed), the nominal simulation (thin, dotted, crosses) and the calibrated one (solid,
@@ -24,6 +24,7 @@ import pandas as pd
 from npmdm_cli.analysis.metrics import METRIC_LABELS
 from npmdm_cli.published.evaluation import claims_held, verdict
 from npmdm_cli.report import plots as P
+from npmdm_cli.report.axes import LOG_SPAN, axis_quantity, decade_ticks, log_axis
 
 _BANDS = (1.25, 2.0)
 
@@ -84,7 +85,7 @@ def overlay_plot(wide: pd.DataFrame, models: list[str], row_key: str, path: Path
 
 
 def _lines(ax, sub: pd.DataFrame, models: list[str], styles: dict, key: str) -> None:
-    xlabel, scale = P.axis_quantity(key, list(sub["row_value"]))
+    xlabel, scale = axis_quantity(key, list(sub["row_value"]))
     for i, (ctrl, g) in enumerate(sub.groupby("controller", sort=False)):
         g = g.sort_values("row_value")
         x = g["row_value"].to_numpy(dtype=float) * scale
@@ -92,14 +93,14 @@ def _lines(ax, sub: pd.DataFrame, models: list[str], styles: dict, key: str) -> 
         for m in models:
             ax.plot(x, g[f"simulated_{m}"], color=f"C{i}", label=f"{ctrl} {m}", **styles[m])
     x = sub["row_value"].to_numpy(dtype=float) * scale
-    if P.log_axis(x):
+    if log_axis(x):
         ax.set_xscale("log")
-        P.decade_ticks(ax.xaxis, x.min(), x.max())
+        decade_ticks(ax.xaxis, x.min(), x.max())
     y = sub[["published", *(f"simulated_{m}" for m in models)]].to_numpy(dtype=float)
     y = y[np.isfinite(y) & (y > 0)]
     if y.size:
         ax.set_yscale("log")
-        P.decade_ticks(ax.yaxis, y.min(), y.max())
+        decade_ticks(ax.yaxis, y.min(), y.max())
     ax.set_xlabel(xlabel)
 
 
@@ -116,7 +117,7 @@ def _bars(ax, sub: pd.DataFrame, models: list[str]) -> None:
     ax.set_xlabel("controller")
     y = first[["published", *(f"simulated_{m}" for m in models)]].to_numpy(dtype=float)
     y = y[np.isfinite(y) & (y > 0)]
-    if y.size and y.max() > P.LOG_SPAN * y.min():
+    if y.size and y.max() > LOG_SPAN * y.min():
         ax.set_yscale("log")
 
 

@@ -152,7 +152,7 @@ def report_experiment(results_dir: Path, jobs: int = 1) -> list[Path]:
         any run is not "ok" (a stale one is removed otherwise), ``plots/errors.png``, then
         ``comparison.csv``, the thesis-layout tables and ``plots/published.png`` if the
         experiment names thesis tables, and the trace figures. The pages
-        :data:`REPORT_PAGES` are always written too, but not listed.
+        :data:`~npmdm_cli.report.render.REPORT_PAGES` are always written too, but not listed.
 
     Raises
     ------

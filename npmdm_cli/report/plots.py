@@ -39,18 +39,7 @@ import pandas as pd
 from npmdm_cli.analysis.metrics import METRIC_LABELS
 from npmdm_cli.report.axes import LOG_SPAN, _scaled, axis_quantity, decade_ticks, log_axis
 
-__all__ = [
-    "LOG_SPAN",
-    "Task",
-    "axis_quantity",
-    "comparison_plot",
-    "decade_ticks",
-    "errors_plot",
-    "identical_to",
-    "log_axis",
-    "render",
-    "run_tasks",
-]
+__all__ = ["Task", "comparison_plot", "errors_plot", "identical_to", "render", "run_tasks"]
 
 _PLOT_METRICS = tuple(METRIC_LABELS.items())
 _MARKERS = "osd^v<>p*h"

@@ -116,7 +116,7 @@ def write_tables(
     tables_dir = results_dir / "tables"
     tables_dir.mkdir(exist_ok=True)
     written: list[Path] = []
-    recovery = [m for m in RECOVERY_COLUMNS if m in runs]  # issue 12: scenario runs only
+    recovery = [m for m in RECOVERY_COLUMNS if m in runs]  # scenario runs only
     tables = {
         m: metric_table(runs, m, sweep_keys, controllers) for m in (*TABLE_METRICS, *recovery)
     }

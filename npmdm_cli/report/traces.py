@@ -46,16 +46,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from npmdm_cli.report.figures import (
-    Trace,
-    control_figure,
-    error_figure,
-    source_hash,
-    terms_figure,
-    uncertainty_figure,
-    weights_figure,
-)
-from npmdm_cli.report.figures.common import scenario_events
+from npmdm_cli.report.figures import source_hash
+from npmdm_cli.report.figures.common import Trace, scenario_events
+from npmdm_cli.report.figures.control import control_figure
+from npmdm_cli.report.figures.error import error_figure
+from npmdm_cli.report.figures.terms import terms_figure
+from npmdm_cli.report.figures.uncertainty import uncertainty_figure
+from npmdm_cli.report.figures.weights import weights_figure
 from npmdm_cli.report.plots import Task, run_tasks
 
 __all__ = [

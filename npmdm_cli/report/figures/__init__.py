@@ -8,12 +8,6 @@ redraws it (the plot cache of :mod:`npmdm_cli.report.plots` hashes only its own 
 from __future__ import annotations
 
 from npmdm_cli.fingerprint import source_hash as fingerprint_hash
-from npmdm_cli.report.figures.common import Trace, envelope
-from npmdm_cli.report.figures.control import control_figure
-from npmdm_cli.report.figures.error import error_figure
-from npmdm_cli.report.figures.terms import terms_figure
-from npmdm_cli.report.figures.uncertainty import uncertainty_figure
-from npmdm_cli.report.figures.weights import weights_figure
 
 
 def source_hash() -> str:
@@ -21,13 +15,4 @@ def source_hash() -> str:
     return fingerprint_hash("report/figures")
 
 
-__all__ = [
-    "Trace",
-    "control_figure",
-    "envelope",
-    "error_figure",
-    "terms_figure",
-    "uncertainty_figure",
-    "weights_figure",
-    "source_hash",
-]
+__all__ = ["source_hash"]

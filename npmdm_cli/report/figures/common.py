@@ -357,7 +357,7 @@ def scenario_events(resolved_config: dict) -> list[tuple[float, str]]:
     """``(t, label)`` of a scenario's events (``scenario.events`` of the resolved config).
 
     A plant change is labelled by its parameter, an outlier burst and a dropout by their
-    kind; the list is empty without a scenario (issue 12 robustness configs).
+    kind; the list is empty without a scenario (the robustness configs).
     """
     events = ((resolved_config or {}).get("scenario") or {}).get("events") or []
     out = []

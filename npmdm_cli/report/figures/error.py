@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from npmdm_cli.report.axes import decade_ticks
 from npmdm_cli.report.figures.common import (
     NM,
     ZOOM_SKIP,
@@ -24,7 +25,6 @@ from npmdm_cli.report.figures.common import (
     shade,
     trace_label,
 )
-from npmdm_cli.report.plots import decade_ticks
 
 
 def moving_rms(t: np.ndarray, e: np.ndarray, width: int) -> tuple[np.ndarray, np.ndarray]:

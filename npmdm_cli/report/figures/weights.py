@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from npmdm_cli.report.axes import decade_ticks
 from npmdm_cli.report.figures.common import (
     Trace,
     fixed_layout,
@@ -19,7 +20,6 @@ from npmdm_cli.report.figures.common import (
     shade,
     trace_label,
 )
-from npmdm_cli.report.plots import decade_ticks
 
 
 def weights_figure(traces: list[Trace], title: str, path: Path, window=None) -> Path:

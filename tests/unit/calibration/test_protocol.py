@@ -1,4 +1,4 @@
-"""The train / hold-out split of issue 9, enforced in code."""
+"""The train / hold-out split of the calibration, enforced in code."""
 
 from __future__ import annotations
 

@@ -10,6 +10,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import pytest  # noqa: E402
 
+from npmdm_cli.report import axes as A  # noqa: E402
 from npmdm_cli.report import plots as P  # noqa: E402
 
 
@@ -24,14 +25,14 @@ from npmdm_cli.report import plots as P  # noqa: E402
     ],
 )
 def test_axis_quantity_names_the_swept_quantity_and_unit(key, values, label, scale):
-    assert P.axis_quantity(key, values) == (label, scale)
+    assert A.axis_quantity(key, values) == (label, scale)
 
 
 def _labels(lo, hi):
     fig, ax = plt.subplots()
     ax.set_yscale("log")
     ax.set_ylim(lo, hi)
-    P.decade_ticks(ax.yaxis, lo, hi)
+    A.decade_ticks(ax.yaxis, lo, hi)
     fig.canvas.draw()
     out = [
         t.get_text()

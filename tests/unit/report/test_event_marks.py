@@ -1,4 +1,4 @@
-"""Scenario events are marked on the time plots (issue 12: robustness scenarios)."""
+"""Scenario events are marked on the time plots (robustness scenarios)."""
 
 from __future__ import annotations
 

@@ -97,7 +97,7 @@ def test_claims_are_evaluated_after_the_last_runs_before_the_reports_are_waited_
     tmp_path, monkeypatch
 ):
     # the claims read only runs.csv and traces, so reproduce evaluates them while the
-    # report child may still draw the last experiment (issue 10, cold reproduce)
+    # report child may still draw the last experiment (a cold reproduce)
     from npmdm_cli.thesis import runs as R
 
     events: list[str] = []
