@@ -9,6 +9,7 @@ import pytest
 from conftest import TRUE_SIGMA
 
 from npmdm_cli.calibration import objective, session
+from npmdm_cli.calibration.plans import runs_for
 from npmdm_cli.calibration.protocol import PROTOCOLS, ProtocolViolation
 
 
@@ -149,7 +150,7 @@ def test_fixed_settings_reach_every_run_and_the_overlay(workdir, synthetic_publi
     plans = ev.train + ev.holdout_plans()
     assert len(plans) > len(ev.train)
     for p in plans:
-        runs = plans.runs_for(p, ev.values_for(p, {"sensor.noise_std_m": 1e-9}))
+        runs = runs_for(p, ev.values_for(p, {"sensor.noise_std_m": 1e-9}))
         assert {r.scenario.plant.k_atg for r in runs} == {250.0}, p.name
     doc = session.calibrate(
         workdir / "tiny.yaml", results_root=workdir / "results", holdout=False,
