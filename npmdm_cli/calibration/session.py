@@ -22,7 +22,7 @@ import numpy as np
 import pandas as pd
 
 from npmdm_cli.calibration.config import CalibrationConfig, load_calibration, overlay_path
-from npmdm_cli.calibration.objective import Evaluation, Evaluator, initial_values
+from npmdm_cli.calibration.objective import Evaluation, Evaluator
 from npmdm_cli.calibration.optimise import identifiability, optimise
 from npmdm_cli.calibration.output import (
     Overlay,
@@ -33,7 +33,9 @@ from npmdm_cli.calibration.output import (
     write_json,
     write_overlay,
 )
+from npmdm_cli.calibration.plans import initial_values
 from npmdm_cli.config.loader import ConfigError
+from npmdm_cli.study.experiment import git_provenance, versions
 from npmdm_cli.study.runner import interrupted
 
 #: ``--check``: the objective at the committed values may differ by this relative amount.
@@ -55,7 +57,7 @@ class Progress:
 
     def __enter__(self) -> Progress:
         if self.tty:
-            from rich.console import Console
+            from rich.console import Console  # late: rich only for a live line on a terminal
             from rich.live import Live
 
             self.live = Live("", console=Console(file=self.stream), transient=True)
@@ -79,8 +81,6 @@ class Progress:
 
 
 def _document(cfg: CalibrationConfig, source: Path, ev: Evaluator, status: str) -> dict[str, Any]:
-    from npmdm_cli.study.experiment import git_provenance, versions
-
     best = ev.best
     walls = [h["wall_s"] for h in ev.history]
     return {

@@ -2,7 +2,7 @@
 
 :func:`axis_quantity` names a swept key's axis and its display unit, :func:`log_axis`
 decides a log scale (values spanning more than :data:`LOG_SPAN`) and :func:`decade_ticks`
-labels its decades plainly. Re-exported by :mod:`npmdm_cli.report.plots`.
+labels its decades plainly.
 """
 
 from __future__ import annotations
@@ -109,7 +109,7 @@ def decade_ticks(axis, lo: float, hi: float) -> None:
     10⁴, all as powers of ten (10⁻⁶, 10⁻⁴); at 1, 2 and 5 when the data span under two
     decades; no minor labels ("9×10⁰"). The locators give only the ticks in view
     (:func:`_in_view_log_locator`); the minor ones are the log scale's default ("auto")."""
-    from matplotlib.ticker import FuncFormatter, NullFormatter
+    from matplotlib.ticker import FuncFormatter, NullFormatter  # late: only when a figure is drawn
 
     few = hi / lo < 100 if lo > 0 and np.isfinite(hi / lo) else False
     powers = lo > 0 and (lo < 1e-3 or hi > 1e4)

@@ -11,6 +11,8 @@ import json
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from npmdm_cli.published.compare import COLUMNS as COMPARISON_COLUMNS
+from npmdm_cli.published.evaluation import verdict
 from npmdm_cli.report import stamp
 from npmdm_cli.report.experiment_page import (
     comparison_table,
@@ -22,17 +24,16 @@ from npmdm_cli.report.experiment_page import (
     thesis_tables,
 )
 from npmdm_cli.report.tables import window_text
-from npmdm_cli.thesis.compare import COLUMNS as COMPARISON_COLUMNS
 
 if TYPE_CHECKING:
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
 __all__ = ["index_blocks", "index_page", "provenance_mark", "provenances"]
 
 
 def _reproduction_blocks(frames: dict[str, pd.DataFrame]) -> list[tuple]:
     """The reproduction table (per thesis table and metric), then every cell per table."""
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     if not frames:
         return [("p", "No experiment here names a thesis table (config key `table`).")]
@@ -65,8 +66,6 @@ def _reproduction_blocks(frames: dict[str, pd.DataFrame]) -> list[tuple]:
 
 def _claims_blocks(claims: pd.DataFrame) -> list[tuple]:
     """The claims table with each verdict and the count evaluated and holding."""
-    from npmdm_cli.thesis.claims import verdict
-
     header = ["claim", "source", "published", "simulated", "criterion", "verdict", "note"]
     rows = []
     claims = claims.astype(object).where(claims.notna(), "")
@@ -106,7 +105,7 @@ def index_blocks(
 ) -> tuple[str, list[tuple]]:
     """:func:`index_page` with each experiment's provenance line a placeholder
     (:func:`provenance_mark`): the only text of the page that changes at every call."""
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     summary_rows, sections, frames = [], [], {}
     for i, d in enumerate(dirs):
@@ -166,6 +165,6 @@ def _trace_scenarios(d: Path, manifest: dict) -> list[tuple[str, str]]:
     cached = stamp.scenarios(d, manifest)
     if cached is not None:
         return cached
-    from npmdm_cli.report.traces import trace_scenarios
+    from npmdm_cli.report.traces import trace_scenarios  # late: pandas, matplotlib
 
     return [(sc.slug, sc.label) for sc in trace_scenarios(d)]

@@ -26,7 +26,9 @@ from __future__ import annotations
 
 import hashlib
 import json
+import multiprocessing
 from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -37,21 +39,8 @@ import pandas as pd
 from npmdm_cli.analysis.metrics import METRIC_LABELS
 from npmdm_cli.report.axes import LOG_SPAN, _scaled, axis_quantity, decade_ticks, log_axis
 
-__all__ = [
-    "LOG_SPAN",
-    "Task",
-    "axis_quantity",
-    "comparison_plot",
-    "decade_ticks",
-    "errors_plot",
-    "identical_to",
-    "log_axis",
-    "render",
-    "run_tasks",
-    "save_png",
-]
+__all__ = ["Task", "comparison_plot", "errors_plot", "identical_to", "render", "run_tasks"]
 
-DPI = 120
 _PLOT_METRICS = tuple(METRIC_LABELS.items())
 _MARKERS = "osd^v<>p*h"
 
@@ -65,31 +54,12 @@ def _code_hash() -> str:
 
 
 def _mpl():
-    import matplotlib
+    import matplotlib  # late: only when a figure is drawn
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     return plt
-
-
-def save_png(fig, path: Path, dpi: int = DPI, compress_level: int | None = None) -> Path:
-    """Write ``fig`` as a PNG, running its layout engine (constrained) only once.
-
-    ``savefig`` on a figure with a layout engine first draws the whole figure without
-    output, only to lay it out; here the engine is run directly and then removed (None,
-    not ``"none"``, which would leave a placeholder engine and keep that extra draw). The
-    pixels are those of a plain ``savefig``. The figure is not closed.
-    """
-    path.parent.mkdir(parents=True, exist_ok=True)
-    engine = fig.get_layout_engine()
-    if engine is not None:
-        fig.set_dpi(dpi)  # lay out at the output resolution, as savefig does
-        engine.execute(fig)
-        fig.set_layout_engine(None)
-    pil = {} if compress_level is None else {"compress_level": compress_level}
-    fig.savefig(path, dpi=dpi, pil_kwargs=pil)
-    return path
 
 
 COINCIDE_RTOL = 1e-3
@@ -128,7 +98,7 @@ def errors_plot(
     tables: dict[str, pd.DataFrame], sweep_keys: list[str], title: str, path: Path
 ) -> Path:
     """Max error and RMSE against the first swept key (or bars per controller)."""
-    from npmdm_cli.report.figures.common import fixed_layout, save  # imports this module
+    from npmdm_cli.report.figures.common import fixed_layout, save  # late: matplotlib
 
     plt = _mpl()
     ncols = 2 if sweep_keys else 1
@@ -227,7 +197,7 @@ def comparison_plot(frame: pd.DataFrame, row_keys: dict[int, str], path: Path, t
     Figures 37-39, 43-47, 55), its name and unit on the x axis (``row_keys``: table ->
     key); rows that are controllers (Tables 2, 3, 13) as paired bars.
     """
-    from npmdm_cli.report.figures.common import fixed_layout, save  # imports this module
+    from npmdm_cli.report.figures.common import fixed_layout, save  # late: matplotlib
 
     plt = _mpl()
     frame = frame[frame["simulated"].notna()]
@@ -354,9 +324,6 @@ def run_tasks(tasks: list[Task], jobs: int = 1) -> int:
         t.sidecar.unlink(missing_ok=True)
     units = [p for t in stale for p in (t.parts or [(t.fn, t.args, t.cost)])]
     if jobs > 1 and len(units) > 1:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
-
         # longest first (LPT): the pool hands out jobs in this order, one at a time
         units.sort(key=lambda p: -p[2])
         ctx = multiprocessing.get_context("fork")

@@ -1,6 +1,6 @@
 """Published results of the thesis: every cell of Tables 2-9 and 13-19.
 
-The cells are shipped in ``npmdm_cli/thesis/data/published.csv``, one row per printed
+The cells are shipped in ``npmdm_cli/published/data/published.csv``, one row per printed
 cell, with these columns:
 
 ``table``
@@ -73,13 +73,13 @@ from importlib import resources
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
 
 __all__ = ["CONTROLLERS", "DATA_PATH", "METRICS", "TABLES", "load_published", "table"]
 
 #: Location of the CSV inside the installed package (a :class:`importlib.resources` traversable).
-DATA_PATH = resources.files("npmdm_cli.thesis") / "data" / "published.csv"
+DATA_PATH = resources.files("npmdm_cli.published") / "data" / "published.csv"
 
 #: Controller names that may appear in the ``controller`` column.
 CONTROLLERS = (
@@ -131,7 +131,7 @@ def load_published() -> pd.DataFrame:
         ``value`` are ``float64`` (``row_value`` is NaN where the row has no
         numeric value); the text columns are ``str`` with ``""`` for empty.
     """
-    import pandas as pd
+    import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     with DATA_PATH.open("r", encoding="utf-8") as fh:
         df = pd.read_csv(
