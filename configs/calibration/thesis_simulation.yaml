@@ -1,4 +1,4 @@
-# The thesis's own simulation (issue 9, item 4): fit the Simulink model's unknowns to the
+# The thesis's own simulation: fit the Simulink model's unknowns to the
 # simulated results of Chapter 4 (Tables 2, 3), Appendix A.2 (Table 13) and Figure 60
 # (DFMRAC with the classical DOB 40.24 / 7.33 nm, with the SNR-DOB 27.22 / 5.83 nm).
 # Hold-out: every machine cell (Tables 4-9, 14-19): does that model explain Chapter 5?
@@ -32,3 +32,4 @@ experiments:
   - {config: snr_dob_fig60, tables: [fig60], controllers: [dfmrac]}
 optimiser: {method: least_squares, starts: 2, max_evaluations: 40, seed: 0, fd_step: 0.05}
 identifiability: {jacobian: true, profile_points: 0}
+overlay: ../machine/thesis_simulation.yaml

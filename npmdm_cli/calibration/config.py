@@ -11,7 +11,7 @@ Example
 -------
 .. code-block:: yaml
 
-    name: machine_today
+    name: machine
     protocol: machine
     parameters:
       sensor.noise_std_m: {bounds: [1.0e-10, 1.0e-9], scale: log, initial: 5.0e-10}
@@ -161,7 +161,9 @@ class CalibrationConfig(Strict):
     optimiser: OptimiserConfig = OptimiserConfig()
     identifiability: IdentifiabilityConfig = IdentifiabilityConfig()
     overlay: str | None = Field(
-        None, description="where the fitted overlay goes (default ../machine/<name>.yaml)"
+        None,
+        description="where the fitted overlay goes, relative to this file (default: "
+        "RESULTS/<name>/<name>.yaml beside calibration.json)",
     )
 
     @model_validator(mode="after")
@@ -302,9 +304,11 @@ def load_calibration(path: Path) -> tuple[CalibrationConfig, dict]:
     return cfg, lines
 
 
-def overlay_path(cfg: CalibrationConfig, source: Path) -> Path:
-    """Where the calibration's overlay lives: ``overlay`` or ``../machine/<name>.yaml``."""
+def overlay_path(cfg: CalibrationConfig, source: Path, results_root: Path) -> Path:
+    """Where the calibration's overlay lives: ``overlay`` (relative to the calibration
+    config) or, by default, ``RESULTS/<name>/<name>.yaml`` beside calibration.json: never
+    beside an arbitrary config."""
     if cfg.overlay:
         p = Path(cfg.overlay)
         return p if p.is_absolute() else Path(source).parent / p
-    return Path(source).resolve().parent.parent / "machine" / f"{cfg.name}.yaml"
+    return Path(results_root) / cfg.name / f"{cfg.name}.yaml"

@@ -1,6 +1,6 @@
 """``npmdm reproduce --model NAME``: the catalogue on a calibrated model, beside the nominal.
 
-The model's overlay (``configs/machine/NAME.yaml``) is applied to every catalogue config as
+The model's overlay (a shipped model, :mod:`npmdm_cli.calibration.registry`) is applied to every catalogue config as
 ``--set`` overrides. Its runs go to ``results/models/NAME/<experiment>/`` (own
 ``reproduction.csv``, ``claims.csv``); ``results/models/comparison.csv`` holds every
 published cell with one row per model (``model`` = ``nominal`` or ``NAME``) and
@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from npmdm_cli.calibration.output import overlay_sets, resolve_overlay
+from npmdm_cli.calibration.output import overlay_sets
 from npmdm_cli.calibration.protocol import APPENDIX_A3, CHAPTER5, NEW_COLUMNS, OLD_COLUMNS
 
 CELL = ["experiment", "table", "row", "controller", "metric"]
@@ -175,18 +175,24 @@ def reproduce_model(
     echo: Callable[[str], None] = print,
 ) -> int:
     """Run ``paths`` with the model's overlay; returns the number of failed runs."""
+    from npmdm_cli.calibration import registry
     from npmdm_cli.report.pages import report_experiment
     from npmdm_cli.study.experiment import build_runs, run_experiment
     from npmdm_cli.thesis.claims import write_claims
     from npmdm_cli.thesis.reproduce import gather
 
-    overlay = resolve_overlay(model, configs_dir)
+    overlay, ov = registry.load(model, configs_dir)
+    record = registry.model_record(overlay, ov)
     root = Path(results_root) / "models" / overlay.stem
     names, failed = [], 0
     for path in paths:
         sets = overlay_sets(overlay, Path(path).stem)  # keys fitted with `only:` stay scoped
         raw, base, runs, name = build_runs(path, sets)
-        _, manifest = run_experiment(path, runs, raw, base, name, root / name, jobs=jobs, sets=sets)
+        for line in registry.setup_warnings(ov, Path(path).stem, registry.setup_of(base, raw)):
+            echo(line)
+        _, manifest = run_experiment(
+            path, runs, raw, base, name, root / name, jobs=jobs, sets=sets, model=record
+        )
         report_experiment(root / name)
         failed += manifest["n_failed"]
         names.append(name)

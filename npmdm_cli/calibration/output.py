@@ -1,23 +1,24 @@
 """What a calibration writes: ``calibration.json``, the fitted-vs-published plot, the overlay.
 
-The overlay (``configs/machine/<name>.yaml``) is the committed result: the fitted values as
-dotted keys under ``set``, with the objective they gave. Any experiment uses it as a list
-of ``--set`` overrides (:func:`overlay_sets`): ``npmdm reproduce --model NAME`` resolves
-``NAME`` under ``configs/machine/`` (:func:`resolve_overlay`).
+The overlay is the machine model: the fitted values as dotted keys in two parts, ``plant:``
+(physics) and ``implementation:`` (how the machine's controller was built), with its status,
+what it was fitted on, its scores and the set-up it was fitted under (:class:`Overlay`).
+Any experiment uses it as a list of ``--set`` overrides (:func:`overlay_sets`); the models
+that ship with the package live in ``npmdm_cli/calibration/overlays/``
+(:mod:`npmdm_cli.calibration.registry`).
 """
 
 from __future__ import annotations
 
-import difflib
 import json
 import math
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import pandas as pd
 import yaml
-from pydantic import ValidationError
+from pydantic import Field, ValidationError, model_validator
 
 from npmdm_cli.config.loader import ConfigError, format_validation_error, load_yaml
 from npmdm_cli.models.parameters import Strict
@@ -27,18 +28,79 @@ from npmdm_cli.study.runner import atomic_write_text
 BANDS = (1.25, 2.0)
 
 
-class Overlay(Strict):
-    """A fitted model: dotted config keys and values, with where they came from."""
+#: Top-level config sections of the ``implementation:`` part: how the machine's controller
+#: was built (feed-forward offsets, presets, the differentiator of Eq. 4, the DOB of
+#: Eq. 33), not physics. Every other section (plant, sensor, ...) is ``plant:``.
+IMPLEMENTATION_SECTIONS = (
+    "controller_defaults",
+    "controllers",
+    "design",
+    "feedforward",
+    "estimator",
+    "dob",
+)
+#: The set-up a model's training experiments share (:func:`fitted_under`), checked against
+#: every config it is applied to.
+SETUP_KEYS = ("dob.kind", "sensor.noise_std_m", "sample_time_s", "plant.parameters")
+Value = float | int | str
 
-    name: str
+
+def part_of(key: str) -> str:
+    """``"implementation"`` or ``"plant"``: the overlay part a dotted config key belongs to."""
+    return "implementation" if key.split(".", 1)[0] in IMPLEMENTATION_SECTIONS else "plant"
+
+
+class FittedOn(Strict):
+    """What a model was fitted on: calibration config, protocol, training cells."""
+
     calibration: str = ""
     protocol: str = ""
+    training: list[str] = []
+
+
+class Overlay(Strict):
+    """A machine model: dotted config keys in two parts, with where they came from.
+
+    ``plant`` holds physics (friction, sensor, structure ...); ``implementation`` holds
+    hypotheses on how the machine's controller was implemented (:func:`part_of`).
+    """
+
+    name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+    status: Literal["adopted", "hypothesis", "thesis_simulation"] = "hypothesis"
+    description: str = ""
+    fitted_on: FittedOn = FittedOn()
     objective: float | None = None
-    summary: dict[str, Any] = {}
-    set: dict[str, float | int | str]
+    scores: dict[str, Any] = {}
+    plant: dict[str, Value] = {}
+    implementation: dict[str, Value] = {}
     only: dict[str, list[str]] = {}
     """Keys fitted in some experiments only (the calibration's ``parameters.KEY.only``):
     key -> the catalogue config names (file stems) it applies to; other keys apply to all."""
+    fitted_under: dict[str, list[Value]] = {}
+    """Set-up of the training experiments (:data:`SETUP_KEYS` -> the values they used)."""
+
+    @model_validator(mode="after")
+    def _parts(self) -> Overlay:
+        for part in ("plant", "implementation"):
+            wrong = [k for k in getattr(self, part) if part_of(k) != part]
+            if wrong:
+                raise ValueError(f"{part}: {', '.join(wrong)} belong under {part_of(wrong[0])}:")
+        stray = sorted(set(self.only) - set(self.values))
+        if stray:
+            raise ValueError(f"only: {', '.join(stray)} are in neither plant: nor implementation:")
+        return self
+
+    @property
+    def values(self) -> dict[str, Value]:
+        """Both parts as one mapping of dotted keys (plant first)."""
+        return {**self.plant, **self.implementation}
+
+
+def split_parts(values: dict[str, Value]) -> tuple[dict[str, Value], dict[str, Value]]:
+    """``(plant, implementation)`` of a flat mapping of dotted keys, order kept."""
+    plant = {k: v for k, v in values.items() if part_of(k) == "plant"}
+    impl = {k: v for k, v in values.items() if part_of(k) == "implementation"}
+    return plant, impl
 
 
 def abs_log10(cells: pd.DataFrame) -> np.ndarray:
@@ -155,32 +217,39 @@ def write_overlay(path: Path, overlay: Overlay, header: str) -> None:
     """The overlay YAML, with a comment header saying how it was made."""
     body = yaml.safe_dump(overlay.model_dump(mode="json"), sort_keys=False, width=100)
     text = "".join(f"# {line}\n" for line in header.splitlines()) + body
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
     atomic_write_text(path, text)
 
 
 def read_overlay(path: Path) -> Overlay:
-    """Load and validate an overlay; problems are one-line ConfigErrors."""
+    """Load and validate an overlay; every problem is one line of a ConfigError.
+
+    A top-level key the schema does not know (e.g. a model value outside ``plant:`` and
+    ``implementation:``, or the old flat ``set:``) is refused before validation.
+    """
     raw, lines = load_yaml(path)
+    if not isinstance(raw, dict):
+        raise ConfigError([f"{path}: an overlay is a mapping (name, status, plant, ...)"])
+    stray = [k for k in raw if k not in Overlay.model_fields]
+    if stray:
+        where = f"{path}:{lines[(stray[0],)]}" if (stray[0],) in lines else str(path)
+        raise ConfigError(
+            [f"{where}: {', '.join(map(str, stray))}: not an overlay key; a model's values go "
+             "under plant: (physics) or implementation: (how the controller was built)"]
+        )  # fmt: skip
     try:
         return Overlay.model_validate(raw)
     except ValidationError as exc:
-        raise ConfigError(format_validation_error(exc, str(path), lines, data=raw)) from None
+        problems = format_validation_error(exc, str(path), lines, data=raw)
+        raise ConfigError(["; ".join(problems)]) from None
 
 
-def resolve_overlay(model: str, configs_dir: Path = Path("configs")) -> Path:
-    """``--model NAME``: ``configs/machine/NAME.yaml``, or a path to an overlay file."""
-    p = Path(model)
-    if p.suffix in (".yaml", ".yml") and p.is_file():
-        return p
-    cand = Path(configs_dir) / "machine" / f"{model}.yaml"
-    if cand.is_file():
-        return cand
-    have = sorted(x.stem for x in (Path(configs_dir) / "machine").glob("*.yaml"))
-    near = difflib.get_close_matches(model, have, n=1)
-    hint = f"; did you mean {near[0]!r}?" if near else ""
-    raise ConfigError(
-        [f"--model {model}: no overlay {cand} (models: {', '.join(have) or 'none'}){hint}"]
-    )
+def resolve_overlay(model: str, configs_dir: Path | None = None) -> Path:
+    """``--model NAME``: a shipped model, ``CONFIGS/machine/NAME.yaml``, or an overlay file
+    (:func:`npmdm_cli.calibration.registry.resolve`)."""
+    from npmdm_cli.calibration.registry import resolve
+
+    return resolve(model, configs_dir)
 
 
 def overlay_sets(path: Path, config: str | None = None) -> list[str]:
@@ -195,5 +264,5 @@ def overlay_sets(path: Path, config: str | None = None) -> list[str]:
     from npmdm_cli.calibration.config import scoped_values
 
     ov = read_overlay(path)
-    values = scoped_values(ov.set, dict(ov.only), config)
+    values = scoped_values(ov.values, dict(ov.only), config)
     return [f"{k}={v!r}" for k, v in values.items()]

@@ -3,8 +3,11 @@
 A fit writes ``results/<name>/calibration.json`` atomically on every improvement of the
 objective (so Ctrl-C keeps the best point), then at the end adds the identifiability, the
 hold-out cells and the train / hold-out summary, draws ``fit.png`` and writes the overlay
-(``configs/machine/<name>.yaml`` by default). ``--check`` evaluates the overlay's values once
-and compares the objective with the committed one (:data:`CHECK_RTOL`).
+(where the config's ``overlay`` names it, else ``results/<name>/<name>.yaml``), its values
+split into ``plant:`` and ``implementation:`` (:func:`npmdm_cli.calibration.output.part_of`)
+with the set-up of the training experiments (``fitted_under``). ``--check`` evaluates the
+overlay's values once and compares the objective with the committed one
+(:data:`CHECK_RTOL`).
 """
 
 from __future__ import annotations
@@ -25,10 +28,12 @@ from npmdm_cli.calibration.config import CalibrationConfig, load_calibration, ov
 from npmdm_cli.calibration.objective import Evaluation, Evaluator, initial_values
 from npmdm_cli.calibration.optimise import identifiability, optimise
 from npmdm_cli.calibration.output import (
+    FittedOn,
     Overlay,
     cell_records,
     plot_fit,
     read_overlay,
+    split_parts,
     summary,
     write_json,
     write_overlay,
@@ -193,7 +198,7 @@ def _finish(
         out_dir / "fit.png",
         f"{cfg.name} ({cfg.protocol}): objective {ev.best.objective:.4g}",
     )
-    ov_path = _write_fitted_overlay(cfg, config, ev, doc)
+    ov_path = _write_fitted_overlay(cfg, config, ev, doc, out_dir.parent)
     for line in report_lines(doc):
         echo(line)
     echo(f"-> {json_path}, {out_dir / 'fit.png'}, {ov_path}")
@@ -201,22 +206,36 @@ def _finish(
 
 
 def _write_fitted_overlay(
-    cfg: CalibrationConfig, config: Path, ev: Evaluator, doc: dict[str, Any]
+    cfg: CalibrationConfig, config: Path, ev: Evaluator, doc: dict[str, Any], results_root: Path
 ) -> Path:
-    """The fitted values as a model overlay for ``npmdm reproduce --model``; its path."""
-    ov_path = overlay_path(cfg, config)
+    """The fitted values as a machine model for ``--model``; its path."""
+    from npmdm_cli.calibration.registry import fitted_under
+
+    ov_path = overlay_path(cfg, config, results_root)
+    plant, implementation = split_parts({**cfg.fixed, **ev.best.values})
     ov = Overlay(
         name=cfg.name,
-        calibration=str(config),
-        protocol=cfg.protocol,
+        status="thesis_simulation" if cfg.protocol == "thesis_simulation" else "hypothesis",
+        description=cfg.description,
+        fitted_on=FittedOn(
+            calibration=str(config),
+            protocol=cfg.protocol,
+            training=[
+                f"{e.config}: Tables {', '.join(map(str, e.tables))} ({', '.join(e.controllers)})"
+                for e in cfg.experiments
+            ],
+        ),
         objective=ev.best.objective,
-        summary={k: v for k, v in doc["summary"].items()},
-        set={**cfg.fixed, **ev.best.values},
+        scores=dict(doc["summary"]),
+        plant=plant,
+        implementation=implementation,
         only={k: list(p.only) for k, p in cfg.parameters.items() if p.only},
+        fitted_under=fitted_under(cfg, config),
     )
     write_overlay(
         ov_path, ov, f"Fitted by `npmdm calibrate {config}` ({doc['updated']}).\n"
-        f"Use: npmdm reproduce --model {cfg.name}; --check compares `objective` (1 %)."
+        f"Use: npmdm run CONFIG --model {ov_path}; --check compares `objective` (1 %).\n"
+        "status: set `adopted` by hand once the model is reviewed."
     )  # fmt: skip
     return ov_path
 
@@ -247,15 +266,16 @@ def check(
     :data:`CHECK_RTOL` of the committed one, 1 on drift."""
     config = Path(config)
     cfg, _ = load_calibration(config)
-    path = overlay_path(cfg, config)
+    path = overlay_path(cfg, config, results_root)
     if not path.is_file():
         raise ConfigError([f"{config}: no committed overlay {path} (run npmdm calibrate first)"])
     ov = read_overlay(path)
+    values = ov.values
     keys = set(cfg.parameters) | set(cfg.fixed)
-    stale = [k for k, v in cfg.fixed.items() if ov.set.get(k) != v]
-    if set(ov.set) != keys or stale or ov.objective is None:
+    stale = [k for k, v in cfg.fixed.items() if values.get(k) != v]
+    if set(values) != keys or stale or ov.objective is None:
         raise ConfigError(
-            [f"{path}: set: keys {sorted(ov.set)} differ from {config}'s parameters and "
+            [f"{path}: plant/implementation: keys {sorted(values)} differ from {config}'s parameters and "
              f"fixed {sorted(keys)}, a fixed value differs {stale}, or no objective "
              "(recalibrate)"]
         )  # fmt: skip
@@ -263,7 +283,7 @@ def check(
         cfg, config, Path(results_root) / cfg.name / "scratch-check", jobs=jobs, scheduler=scheduler
     )
     try:
-        e, _ = ev.evaluate({k: ov.set[k] for k in cfg.parameters}, count=False)
+        e, _ = ev.evaluate({k: values[k] for k in cfg.parameters}, count=False)
     finally:
         shutil.rmtree(ev.scratch, ignore_errors=True)
     rel = abs(e.objective - ov.objective) / abs(ov.objective) if ov.objective else abs(e.objective)

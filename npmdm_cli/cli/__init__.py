@@ -23,6 +23,7 @@ from npmdm_cli.cli.app import STATE, UsageError, app, guarded, say
 from npmdm_cli.cli.configs import design_cmd, validate_cmd
 from npmdm_cli.cli.experiments import reproduce_cmd, run_cmd
 from npmdm_cli.cli.calibrate import calibrate_cmd
+from npmdm_cli.cli.models import models_cmd
 from npmdm_cli.cli.report import report_cmd
 from npmdm_cli.cli.bench import bench_cmd
 from npmdm_cli.cli.logs import export_trace_cmd, identify_friction_cmd, metrics_cmd
@@ -52,6 +53,7 @@ __all__ = [
     "identify_friction_cmd",
     "main",
     "metrics_cmd",
+    "models_cmd",
     "report_cmd",
     "reproduce_cmd",
     "run_cmd",

@@ -24,7 +24,11 @@ JobsOption = Annotated[
 def run_cmd(
     config: Annotated[Path, typer.Argument(help="config file")],
     out: Annotated[
-        str | None, typer.Option("--out", help="results dir (default results/<name>)")
+        str | None,
+        typer.Option(
+            "--out",
+            help="results dir (default results/<name>, with --model results/<name>@<model>)",
+        ),
     ] = None,
     jobs: JobsOption = 1,
     sets: Annotated[list[str] | None, typer.Option("--set", help="KEY=VALUE override")] = None,
@@ -44,18 +48,29 @@ def run_cmd(
     model: Annotated[
         str | None,
         typer.Option(
-            "--model", help="apply a calibrated overlay: configs/machine/NAME.yaml or a path"
+            "--model", help="apply a machine model: a name (npmdm models) or an overlay file"
         ),
     ] = None,
 ) -> None:
     """Run every experiment of CONFIG's run matrix and write runs.csv and manifest.json."""
     from npmdm_cli.study.experiment import build_runs, run_experiment
 
+    record = None
     if model is not None:  # the overlay's settings first, so an explicit --set wins
-        from npmdm_cli.calibration.output import overlay_sets, resolve_overlay
+        from npmdm_cli.calibration import registry
+        from npmdm_cli.calibration.output import overlay_sets
 
-        sets = overlay_sets(resolve_overlay(model), Path(config).stem) + (sets or [])
+        ov_path, ov = registry.load(model, Path("configs"))
+        before = registry.resolved_dump(config, sets)
+        sets = overlay_sets(ov_path, Path(config).stem) + (sets or [])
+        record = registry.model_record(ov_path, ov)
     raw, base, runs, name = build_runs(config, sets)
+    if model is not None:
+        say(registry.header_line(ov_path, ov))
+        for line in registry.change_lines(ov, Path(config).stem, before):
+            say(line)
+        for line in registry.setup_warnings(ov, Path(config).stem, registry.setup_of(base, raw)):
+            typer.echo(line, err=True)
     if dry_run:
         keys = list(runs[0].swept) if runs else []
         typer.echo("run_key           controller        " + "  ".join(keys))
@@ -70,7 +85,8 @@ def run_cmd(
         return
     if out == "":
         raise UsageError("--out: empty path (give a folder)")
-    out_dir = Path(out) if out is not None else Path("results") / name
+    default = name if record is None else f"{name}@{record['name']}"  # a model's own folder
+    out_dir = Path(out) if out is not None else Path("results") / default
     if out_dir.exists() and not out_dir.is_dir():
         raise UsageError(f"--out {out_dir}: exists and is not a directory")
     with run_progress(name, len(runs)) as advance:
@@ -87,6 +103,7 @@ def run_cmd(
             sets=sets,
             on_done=advance,
             scheduler=scheduler,
+            model=record,
         )
     n_failed = manifest["n_failed"]
     typer.echo(
@@ -123,7 +140,9 @@ def reproduce_cmd(
     ] = Path("results/reproduction"),
     model: Annotated[
         str | None,
-        typer.Option("--model", help="also run on a calibrated model (configs/machine/NAME.yaml)"),
+        typer.Option(
+            "--model", help="also run on a machine model: a name (npmdm models) or an overlay file"
+        ),
     ] = None,
 ) -> None:
     """Run the catalogue of published experiments, report, and check the thesis's claims."""
@@ -137,6 +156,13 @@ def reproduce_cmd(
             tables = [int(x) for x in only.replace(" ", "").split(",") if x]
         except ValueError:
             raise UsageError(f"--only {only!r}: expected table numbers like '2,3,13'") from None
+    if model is not None:  # what the model changes, before any run (an unknown one fails here)
+        from npmdm_cli.calibration import registry
+
+        ov_path, ov = registry.load(model, Path("configs") if configs is None else configs)
+        say(registry.header_line(ov_path, ov))
+        for line in registry.change_lines(ov, None):
+            say(line)
     try:
         code = reproduce(
             configs,

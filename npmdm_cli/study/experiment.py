@@ -158,6 +158,21 @@ def _versions() -> tuple[tuple[str, str], ...]:
     return tuple(out)
 
 
+def check_model_folder(out_dir: Path, model: str) -> None:
+    """Refuse a results folder whose manifest.json names another model than ``model``
+    (``nominal`` without ``--model``): one model's runs never overwrite another's."""
+    try:
+        recorded = json.loads((Path(out_dir) / "manifest.json").read_text()).get("model")
+    except (OSError, ValueError, AttributeError):
+        return  # no (readable) manifest: nothing to overwrite
+    name = recorded.get("name", "nominal") if isinstance(recorded, dict) else "nominal"
+    if name != model:
+        raise ConfigError(
+            [f"npmdm: {out_dir}: holds the results of model {name!r}; runs with {model!r} "
+             "would overwrite them (give another --out)"]
+        )  # fmt: skip
+
+
 def run_experiment(
     config: Path,
     runs: list[Run],
@@ -174,17 +189,22 @@ def run_experiment(
     scheduler: str | None = None,
     frame: bool = True,
     git: dict[str, Any] | None = None,
+    model: dict[str, Any] | None = None,
 ) -> tuple[pd.DataFrame | None, dict[str, Any]]:
     """Run a matrix into ``out_dir``; write runs.csv and manifest.json; return both.
 
     ``frame`` False returns None instead of the runs.csv frame when runs.csv was already
     up to date (:func:`records.write_runs_csv`: pandas is then not needed). ``git`` is
     :func:`git_provenance` if the caller has it (one call for many experiments).
+    ``model`` is the machine model's record (:func:`npmdm_cli.calibration.registry.model_record`;
+    None: nominal), kept in manifest.json and named in runs.csv's ``model`` column.
 
     Raises
     ------
     records.OutputDirError
         If ``out_dir`` cannot be created or written (checked before any run).
+    ConfigError
+        If ``out_dir`` holds the results of another model (or of the nominal, for a model).
     """
     from npmdm_cli.study.records import (
         atomic_write_text,
@@ -195,6 +215,8 @@ def run_experiment(
     )
     from npmdm_cli.study.runner import run_records
 
+    model_name = (model or {}).get("name", "nominal")
+    check_model_folder(out_dir, model_name)
     check_out_dir(out_dir)
     save_traces = save_traces or base.traces.save
     manifest: dict[str, Any] = {
@@ -207,6 +229,7 @@ def run_experiment(
         "sweep_keys": list(runs[0].swept) if runs else [],
         "controllers": [c.label for c in base.controllers],
         "n_runs": len(runs),
+        "model": model or {"name": "nominal"},
         "started": datetime.now(UTC).isoformat(),
         **versions(),
         **(git_provenance() if git is None else git),
@@ -221,9 +244,9 @@ def run_experiment(
         on_done=on_done,
         scheduler=scheduler,
     )
-    table = write_runs_csv(out_dir / "runs.csv", runs, rows)
+    table = write_runs_csv(out_dir / "runs.csv", runs, rows, model_name)
     if table is None and frame:
-        table = build_frame(runs, rows)
+        table = build_frame(runs, rows, model_name)
     manifest.update(
         finished=datetime.now(UTC).isoformat(),
         wall_s=round(time.perf_counter() - t0, 3),

@@ -213,8 +213,11 @@ def frame_keys(runs: list[Run], rows: dict[str, dict[str, Any]]) -> list[str]:
     return list(dict.fromkeys(r.key for r in runs if r.key in rows))
 
 
-def build_frame(runs: list[Run], rows: dict[str, dict[str, Any]]) -> pd.DataFrame:
-    """runs.csv in matrix order: keys and status, swept keys, metrics, bookkeeping.
+def build_frame(
+    runs: list[Run], rows: dict[str, dict[str, Any]], model: str = "nominal"
+) -> pd.DataFrame:
+    """runs.csv in matrix order: keys and status, swept keys, metrics, bookkeeping, and
+    last the ``model`` the runs used (``nominal`` without ``--model``).
 
     A key listed twice in ``runs`` gives one row (at its first position).
     """
@@ -227,7 +230,8 @@ def build_frame(runs: list[Run], rows: dict[str, dict[str, Any]]) -> pd.DataFram
     for c in cols:
         if c not in frame.columns:
             frame[c] = np.nan
-    return frame[cols + rest]
+    frame = frame[cols + [c for c in rest if c != "model"]]
+    return frame.assign(model=model)
 
 
 def write_frame(frame: pd.DataFrame, path: Path) -> None:
@@ -241,7 +245,9 @@ def _frame_code() -> str:
     return ";".join([source_hash("study/records.py"), *libs])
 
 
-def _rows_digest(runs: list[Run], rows: dict[str, dict[str, Any]]) -> str | None:
+def _rows_digest(
+    runs: list[Run], rows: dict[str, dict[str, Any]], model: str = "nominal"
+) -> str | None:
     """SHA-256 of what runs.csv is built from; None if a row holds a non-JSON value.
 
     Plain JSON values only (no ``default``): a numpy integer or bool of a freshly computed
@@ -249,7 +255,7 @@ def _rows_digest(runs: list[Run], rows: dict[str, dict[str, Any]]) -> str | None
     it differently, so such rows get no digest and the next call rebuilds runs.csv.
     """
     swept = list(runs[0].swept) if runs else []
-    data = {"code": _frame_code(), "swept": swept}
+    data = {"code": _frame_code(), "swept": swept, "model": model}
     data["rows"] = [rows[k] for k in frame_keys(runs, rows)]
     try:
         text = json.dumps(data)
@@ -263,7 +269,7 @@ def _stamp_path(path: Path) -> Path:
 
 
 def write_runs_csv(
-    path: Path, runs: list[Run], rows: dict[str, dict[str, Any]]
+    path: Path, runs: list[Run], rows: dict[str, dict[str, Any]], model: str = "nominal"
 ) -> pd.DataFrame | None:
     """Write runs.csv of ``runs`` from ``rows`` (:func:`build_frame`, :func:`write_frame`).
 
@@ -276,7 +282,7 @@ def write_runs_csv(
         The frame written, or None when the file on disk was already up to date.
     """
     path = Path(path)
-    digest = _rows_digest(runs, rows)
+    digest = _rows_digest(runs, rows, model)
     try:
         stamp = json.loads(_stamp_path(path).read_text())
         if (
@@ -287,7 +293,7 @@ def write_runs_csv(
             return None
     except (OSError, ValueError, KeyError, TypeError):
         pass
-    frame = build_frame(runs, rows)
+    frame = build_frame(runs, rows, model)
     _stamp_path(path).unlink(missing_ok=True)  # never a stamp beside another file
     write_frame(frame, path)
     if digest is not None:

@@ -157,7 +157,7 @@ def test_fixed_settings_reach_every_run_and_the_overlay(workdir, synthetic_publi
     )  # fmt: skip
     assert doc["fixed"] == {"plant.k_atg": 250.0}
     ov = workdir / "machine" / "tiny.yaml"
-    assert session.read_overlay(ov).set["plant.k_atg"] == 250.0
+    assert session.read_overlay(ov).plant["plant.k_atg"] == 250.0
     monkeypatch.setattr(objective, "published_cells", lambda: synthetic_published)
     assert session.check(workdir / "tiny.yaml", results_root=workdir / "r", echo=print) == 0
     ov.write_text(ov.read_text().replace("plant.k_atg: 250.0", "plant.k_atg: 300.0"))

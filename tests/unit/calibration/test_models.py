@@ -17,7 +17,7 @@ def test_overlay_sets_round_trip_exactly(tmp_path):
         "sensor.delay_samples": 2,
     }
     path = tmp_path / "m.yaml"
-    write_overlay(path, Overlay(name="m", objective=0.5, set=values), "header")
+    write_overlay(path, Overlay(name="m", objective=0.5, plant=values), "header")
     raw: dict = {}
     for item in overlay_sets(path):
         apply_override(raw, *parse_set_option(item))
@@ -42,7 +42,7 @@ def test_reproduce_with_model_side_by_side(tmp_path):
         EXPERIMENT.replace("tiny_noise", "table03_noise_sim")
     )
     write_overlay(configs / "machine" / "quiet.yaml",
-                  Overlay(name="quiet", set={"sensor.noise_std_m": 2.0e-10}), "test")  # fmt: skip
+                  Overlay(name="quiet", plant={"sensor.noise_std_m": 2.0e-10}), "test")  # fmt: skip
     code = reproduce(configs, tmp_path / "results", jobs=1, model="quiet", echo=lambda s: None)
     assert code == 0
     comp = pd.read_csv(tmp_path / "results" / "models" / "comparison.csv")

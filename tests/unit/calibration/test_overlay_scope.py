@@ -22,10 +22,10 @@ def test_scoped_keys_only_reach_their_configs():
     assert {"sensor.noise_std_m", "dob.cutoff_rad_s", "plant.k_atg"} <= fig60
     # unscoped keys reach every config, and without a config name everything applies
     assert "plant.k_atg" in _keys(overlay_sets(THESIS_SIM, "table02_sine_sim"))
-    assert _keys(overlay_sets(THESIS_SIM)) == set(read_overlay(THESIS_SIM).set)
+    assert _keys(overlay_sets(THESIS_SIM)) == set(read_overlay(THESIS_SIM).values)
 
 
 def test_overlay_without_only_applies_everywhere(tmp_path):
     p = tmp_path / "m.yaml"
-    p.write_text("name: m\nset:\n  sensor.noise_std_m: 5.0e-10\n")
+    p.write_text("name: m\nplant:\n  sensor.noise_std_m: 5.0e-10\n")
     assert overlay_sets(p, "table02_sine_sim") == ["sensor.noise_std_m=5e-10"]

@@ -1,4 +1,4 @@
-"""A value per test series: tagged keys ``PATH@TAG`` (npmdm_fit3), and the hold-out split
+"""A value per test series: tagged keys ``PATH@TAG`` (the machine model), and the hold-out split
 by table group (``reproduce --model``'s summary, the calibration's ``per_table``)."""
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from npmdm_cli.calibration.output import Overlay, overlay_sets, summary, write_o
 from npmdm_cli.config.loader import ConfigError
 
 ROOT = Path(__file__).resolve().parents[3]
-FIT3 = ROOT / "configs" / "calibration" / "npmdm_fit3.yaml"
+MACHINE = ROOT / "configs" / "calibration" / "machine.yaml"
 DV = "controller_defaults.pi_sfc.feedforward_offset.1"
 DV_OLD = "controller_defaults.old_mrac_machine.feedforward_offset.1"
 T67, T89 = "table06_07_sine_frequency_100nm", "table08_09_sine_frequency_1mm"
@@ -32,23 +32,25 @@ def test_scoped_values_tagged_key_replaces_the_plain_one_in_its_configs():
     assert scoped_values(values, only, None) == {"a.b": 1.0, "n": 3.0, "m": 4.0}
 
 
-def test_fit3_config_gives_each_series_its_own_dv():
+def test_machine_config_gives_the_t89_series_its_own_dv():
     from npmdm_cli.calibration.objective import Evaluator
 
-    cfg, _ = load_calibration(FIT3)
+    cfg, _ = load_calibration(MACHINE)
     assert cfg.fixed["plant.lugre.sigma1_N_s_per_m"] == pytest.approx(393.09, rel=1e-4)
-    assert cfg.parameters["plant.friction.coulomb_N"].bounds == (0.01, 2.5)
-    ev = Evaluator(cfg, FIT3, Path("/nonexistent-scratch"))
+    assert (
+        cfg.parameters["plant.friction.static_N"].bounds[0] == cfg.fixed["plant.friction.coulomb_N"]
+    )
+    ev = Evaluator(cfg, MACHINE, Path("/nonexistent-scratch"))
     values = {k: float(i) for i, k in enumerate(cfg.parameters)}
     got = {p.label: ev.values_for(p, values) for p in ev.train}
     assert [got[s][DV] for s in ("sine_sweep", T67, T89)] == [
         values[DV],
-        values[DV + "@t67"],
+        values[DV],
         values[DV + "@t89"],
     ]
     assert got[T89][DV_OLD] == values[DV_OLD + "@t89"]
     assert all("@" not in k for v in got.values() for k in v)
-    # the training cells are npmdm_fit's (protocol machine)
+    # the training cells of protocol machine
     assert sum(len(p.cells) for p in ev.train) == 108
     ho = {p.path.stem: ev.values_for(p, values) for p in ev.holdout_plans()}
     assert ho[T89][DV] == values[DV + "@t89"]
@@ -77,24 +79,26 @@ def test_bad_tagged_keys_are_one_line(tmp_path, params, message):
 
 def test_overlay_with_tagged_key_sets_the_series_value(tmp_path):
     path = tmp_path / "m.yaml"
-    ov = Overlay(name="m", set={DV: 200.0, DV + "@t89": 250.0}, only={DV + "@t89": [T89]})
+    ov = Overlay(
+        name="m", implementation={DV: 200.0, DV + "@t89": 250.0}, only={DV + "@t89": [T89]}
+    )
     write_overlay(path, ov, "test")
     assert overlay_sets(path, T89) == [f"{DV}=250.0"]
     assert overlay_sets(path, "sine_sweep") == [f"{DV}=200.0"]
     assert overlay_sets(path) == [f"{DV}=200.0"]
 
 
-@pytest.mark.parametrize("model", ["npmdm_fit3", "npmdm_fit3_h3"])
-def test_fit3_overlays_load(model):
-    path = ROOT / "configs" / "machine" / f"{model}.yaml"
-    if not path.is_file():
-        pytest.skip(f"{path} not written yet")
+@pytest.mark.parametrize("model", ["machine", "machine_h3"])
+def test_machine_overlays_load(model):
+    from npmdm_cli.calibration.registry import resolve
+
+    path = resolve(model)
     t89 = dict(i.split("=", 1) for i in overlay_sets(path, T89))
     t18 = dict(i.split("=", 1) for i in overlay_sets(path, "table18_19_velocity_sweep"))
     assert t89[DV] != t18[DV]  # a value per series
     assert t89["plant.friction_model"] == "'lugre'"
     h3 = "controller_defaults.dfmrac.feedforward_offset.0"
-    assert (h3 in t18) == (model == "npmdm_fit3_h3")
+    assert (h3 in t18) == (model == "machine_h3")
 
 
 def test_group_errors_split_the_holdout_by_table_group():

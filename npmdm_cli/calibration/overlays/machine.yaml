@@ -1,10 +1,21 @@
-# Fitted by `npmdm calibrate configs/calibration/npmdm_fit5.yaml` (2026-12-18T18:29:54.346581+00:00).
-# Use: npmdm reproduce --model npmdm_fit5; --check compares `objective` (1 %).
-name: npmdm_fit5
-calibration: configs/calibration/npmdm_fit5.yaml
-protocol: machine
+# The adopted machine model, fitted by `npmdm calibrate configs/calibration/machine.yaml`
+# (2026-12-18T18:29:54+00:00, as npmdm_fit5). plant: physics; implementation: how the
+# machine's controllers were built (feed-forward offset dv, not physics).
+# Use: npmdm run CONFIG --model machine; npmdm reproduce --model machine.
+# --check compares `objective` (1 %).
+name: machine
+status: adopted
+description: LuGre friction (exponential bristle update), sensor noise and a feed-forward offset of the
+  baseline controllers, fitted to Tables 4-9's baseline columns
+fitted_on:
+  calibration: configs/calibration/machine.yaml
+  protocol: machine
+  training:
+  - 'sine_sweep: Tables 4, 5 (pi_sfc, old_mrac_machine)'
+  - 'table06_07_sine_frequency_100nm: Tables 6, 7 (pi_sfc, old_mrac_machine)'
+  - 'table08_09_sine_frequency_1mm: Tables 8, 9 (pi_sfc, old_mrac_machine)'
 objective: 0.005778102105454764
-summary:
+scores:
   train:
     n: 108
     n_missing: 0
@@ -216,20 +227,28 @@ summary:
         worst_factor: 34.208408820013716
         within_x1.25: 3
         within_x2: 9
-set:
+plant:
   plant.friction_model: lugre
   plant.lugre.integrator: exponential
   plant.lugre.sigma1_N_s_per_m: 393.0923651751264
   plant.friction.coulomb_N: 0.0462227339632268
+  plant.lugre.sigma0_N_per_m: 2830626.6020763544
+  sensor.noise_std_m: 5.999307381854678e-10
+  plant.friction.static_N: 0.047755985890951744
+implementation:
   controller_defaults.pi_sfc.feedforward_offset.1: 302.78813264304455
   controller_defaults.old_mrac_machine.feedforward_offset.1: 311.27615099367955
   controller_defaults.pi_sfc.feedforward_offset.1@t89: 266.42721694406066
   controller_defaults.old_mrac_machine.feedforward_offset.1@t89: 267.70003427793864
-  plant.lugre.sigma0_N_per_m: 2830626.6020763544
-  sensor.noise_std_m: 5.999307381854678e-10
-  plant.friction.static_N: 0.047755985890951744
 only:
   controller_defaults.pi_sfc.feedforward_offset.1@t89:
   - table08_09_sine_frequency_1mm
   controller_defaults.old_mrac_machine.feedforward_offset.1@t89:
   - table08_09_sine_frequency_1mm
+fitted_under:
+  dob.kind:
+  - classical
+  sample_time_s:
+  - 0.0001
+  plant.parameters:
+  - table10

@@ -1,4 +1,4 @@
-# Issue 9, the fifth machine fit npmdm_fit5: npmdm_fit4's 7 free parameters, cells, fixed values
+# The adopted machine model `machine` (fitted as npmdm_fit5, the fifth machine fit): npmdm_fit4's 7 free parameters, cells, fixed values
 # and protocol, with three changes, none taken from a hold-out cell:
 # 1. A cold start: every free parameter at the centre of its bounds (linear: the mean; log:
 #    the geometric mean), nothing from an earlier fit. (F_c and sigma1 stay fixed at fit3's
@@ -16,9 +16,10 @@
 # 32 evaluations (1.9 min) to a local optimum (objective 0.0119: sigma0 = 1.3e5 N/m, F_s =
 # 0.64 N unidentified), twice fit4's objective; the best start is kept, by the training
 # objective alone.
-# Run:   npmdm calibrate configs/calibration/npmdm_fit5.yaml --jobs 2
-# Check: npmdm calibrate configs/calibration/npmdm_fit5.yaml --check --jobs 2
-name: npmdm_fit5
+# The earlier fits (npmdm_fit ... npmdm_fit4) are in git history: docs/calibration.md.
+# Run:   npmdm calibrate configs/calibration/machine.yaml --jobs 2
+# Check: npmdm calibrate configs/calibration/machine.yaml --check --jobs 2
+name: machine
 description: npmdm_fit4 from a cold start with the exponential bristle update, F_s >= F_c, tolerance 1e-3
 protocol: machine
 parameters:
@@ -58,3 +59,4 @@ optimiser:
 identifiability:
   jacobian: true
   profile_points: 0
+overlay: ../machine/machine.yaml
