@@ -53,7 +53,7 @@ def run_cmd(
     ] = None,
 ) -> None:
     """Run every experiment of CONFIG's run matrix and write runs.csv and manifest.json."""
-    from npmdm_cli.study.experiment import build_runs, run_experiment
+    from npmdm_cli.study.experiment import build_runs, check_model_folder, run_experiment
 
     record = None
     if model is not None:  # the overlay's settings first, so an explicit --set wins
@@ -65,13 +65,19 @@ def run_cmd(
         sets = overlay_sets(ov_path, Path(config).stem) + (sets or [])
         record = registry.model_record(ov_path, ov)
     raw, base, runs, name = build_runs(config, sets)
-    if model is not None:
+
+    def describe_model() -> None:
+        """What the model changes (stdout) and where the set-up differs (stderr)."""
+        if model is None:
+            return
         say(registry.header_line(ov_path, ov))
         for line in registry.change_lines(ov, Path(config).stem, before):
             say(line)
         for line in registry.setup_warnings(ov, Path(config).stem, registry.setup_of(base, raw)):
             typer.echo(line, err=True)
+
     if dry_run:
+        describe_model()
         keys = list(runs[0].swept) if runs else []
         typer.echo("run_key           controller        " + "  ".join(keys))
         for r in runs:
@@ -89,6 +95,8 @@ def run_cmd(
     out_dir = Path(out) if out is not None else Path("results") / default
     if out_dir.exists() and not out_dir.is_dir():
         raise UsageError(f"--out {out_dir}: exists and is not a directory")
+    check_model_folder(out_dir, "nominal" if record is None else record["name"])
+    describe_model()
     with run_progress(name, len(runs)) as advance:
         frame, manifest = run_experiment(
             config,

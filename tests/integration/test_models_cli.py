@@ -1,0 +1,144 @@
+"""``--model`` and ``npmdm models`` through real subprocesses, from outside the checkout.
+
+The working directory is a temporary folder, so the shipped models must be found as
+package data, never through ./configs.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+
+import pytest
+from helpers import read_runs, run_cli, tiny_config, write_config
+
+from npmdm_cli.calibration.registry import OVERLAYS_DIR
+
+CHECKOUT = Path(__file__).resolve().parents[2]
+H3 = "controller_defaults.dfmrac.feedforward_offset.0"
+
+
+@pytest.fixture(scope="module")
+def work(tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("models")
+    assert CHECKOUT not in d.parents
+    cfg = tiny_config(name="tiny", duration_s=0.005, controllers=["dfmrac"])
+    write_config(d / "tiny.yaml", cfg)
+    return d
+
+
+def _one_line_exit_2(proc) -> str:
+    assert proc.returncode == 2, (proc.returncode, proc.stdout, proc.stderr)
+    assert "Traceback" not in proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    return lines[0]
+
+
+@pytest.fixture(scope="module")
+def h3_run(work):
+    """``npmdm run tiny.yaml --model machine_h3`` (the hypothesis's implementation keys)."""
+    proc = run_cli("run", "tiny.yaml", "--model", "machine_h3", cwd=work)
+    assert proc.returncode == 0, proc.stderr
+    return proc
+
+
+def test_run_with_model_prints_the_changed_keys_by_part(h3_run):
+    out = h3_run.stdout.splitlines()
+    assert out[0].startswith("model machine_h3 (hypothesis; ")
+    plant, impl = (
+        out.index("  plant (physics):"),
+        out.index("  implementation (controller, not physics):"),
+    )
+    assert plant < impl
+    assert "    plant.friction_model = 'lugre' (replaces 'stribeck')" in out[plant:impl]
+    assert "    sensor.noise_std_m = 5.99931e-10 (replaces 1e-09)" in out[plant:impl]
+    assert f"    {H3} = -42.714" in out[impl:]
+    assert not any(line.startswith("    controller_defaults") for line in out[plant:impl])
+
+
+def test_run_with_model_warns_where_the_setup_differs(h3_run):
+    warnings = [x for x in h3_run.stderr.splitlines() if x.startswith("warning:")]
+    # fitted with the classical DOB at 10 kHz on table10; tiny.yaml has no DOB
+    assert warnings == [
+        "warning: tiny: dob.kind 'none', but model machine_h3 was fitted under 'classical'"
+    ]
+
+
+def test_run_with_model_has_its_own_folder_manifest_and_column(work, h3_run):
+    out = work / "results" / "tiny@machine_h3"
+    manifest = json.loads((out / "manifest.json").read_text())
+    model = manifest["model"]
+    path = OVERLAYS_DIR / "machine_h3.yaml"
+    assert model["name"] == "machine_h3"
+    assert model["sha256"] == hashlib.sha256(path.read_bytes()).hexdigest()
+    assert model["implementation"][H3] == -42.714
+    assert model["plant"]["plant.friction_model"] == "lugre"
+    # the implementation key reached the controller
+    assert (
+        manifest["resolved_config"]["controller_defaults"]["dfmrac"]["feedforward_offset"][0]
+        == -42.714
+    )
+    assert set(read_runs(out)["model"]) == {"machine_h3"}
+
+
+def test_nominal_run_is_kept_apart_and_another_model_is_refused(work, h3_run):
+    proc = run_cli("run", "tiny.yaml", cwd=work)
+    assert proc.returncode == 0, proc.stderr
+    nominal = work / "results" / "tiny"
+    assert set(read_runs(nominal)["model"]) == {"nominal"}
+    assert json.loads((nominal / "manifest.json").read_text())["model"] == {"name": "nominal"}
+    before = (work / "results" / "tiny@machine_h3" / "runs.csv").read_bytes()
+    line = _one_line_exit_2(
+        run_cli(
+            "run", "tiny.yaml", "--model", "machine", "--out", "results/tiny@machine_h3", cwd=work
+        )
+    )
+    assert "holds the results of model 'machine_h3'" in line
+    line = _one_line_exit_2(
+        run_cli("run", "tiny.yaml", "--out", "results/tiny@machine_h3", cwd=work)
+    )
+    assert "holds the results of model 'machine_h3'" in line
+    assert (work / "results" / "tiny@machine_h3" / "runs.csv").read_bytes() == before
+
+
+def test_models_lists_each_shipped_model(work):
+    proc = run_cli("models", cwd=work)
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.strip().splitlines()
+    assert [x.split()[0] for x in lines] == ["machine", "machine_h3", "thesis_simulation"]
+    assert [x.split()[1] for x in lines] == ["adopted", "hypothesis", "thesis_simulation"]
+    assert "train median x1.08, 108/108 cells within x2, holdout median x2.34" in lines[0]
+    assert "fitted on Tables 4, 5, 6, 7, 8, 9 (pi_sfc, old_mrac_machine)" in lines[0]
+
+
+def test_unknown_model_lists_the_available_ones(work):
+    line = _one_line_exit_2(run_cli("run", "tiny.yaml", "--model", "machin", cwd=work))
+    assert "unknown model (available: machine, machine_h3, thesis_simulation)" in line
+    assert "did you mean 'machine'?" in line
+    line = _one_line_exit_2(run_cli("reproduce", "--only", "2", "--model", "thesis_sim", cwd=work))
+    assert "did you mean 'thesis_simulation'?" in line
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("name: bad\nset:\n  plant.k_atg: 90.0\n", "set: not an overlay key"),
+        (f"name: bad\nplant:\n  {H3}: 1.0\n", "belong under implementation:"),
+        ("name: bad\nplant: {plant.k_atg: 90.0\n", "bad.yaml"),
+    ],
+    ids=["outside the parts", "wrong part", "unparsable"],
+)
+def test_bad_overlay_file_is_one_line(work, text, message):
+    (work / "bad.yaml").write_text(text)
+    line = _one_line_exit_2(run_cli("run", "tiny.yaml", "--model", "bad.yaml", cwd=work))
+    assert message in line
+    assert not (work / "results" / "tiny@bad").exists()
+
+
+def test_a_path_to_an_overlay_file_still_works(work):
+    (work / "mine.yaml").write_text("name: mine\nstatus: hypothesis\nplant: {plant.k_atg: 90.0}\n")
+    proc = run_cli("run", "tiny.yaml", "--model", "mine.yaml", "--dry-run", cwd=work)
+    assert proc.returncode == 0, proc.stderr
+    assert "    plant.k_atg = 90 (replaces " in proc.stdout
