@@ -11,7 +11,7 @@ import json
 from pathlib import Path
 
 import pytest
-from helpers import read_runs, run_cli, tiny_config, write_config
+from helpers import cli_cmd, read_runs, run_cli, subprocess_env, tiny_config, write_config
 
 from npmdm_cli.calibration.registry import OVERLAYS_DIR
 
@@ -142,3 +142,35 @@ def test_a_path_to_an_overlay_file_still_works(work):
     proc = run_cli("run", "tiny.yaml", "--model", "mine.yaml", "--dry-run", cwd=work)
     assert proc.returncode == 0, proc.stderr
     assert "    plant.k_atg = 90 (replaces " in proc.stdout
+
+
+def test_models_ship_as_package_data(tmp_path):
+    """What setuptools installs (pyproject's package-data) carries the models: `npmdm models`
+    and `run --model` from a copy built with build_py, outside the checkout."""
+    import shutil
+    import subprocess
+    import sys
+
+    pytest.importorskip("setuptools")
+    src = tmp_path / "src"
+    shutil.copytree(
+        CHECKOUT / "npmdm_cli", src / "npmdm_cli", ignore=shutil.ignore_patterns("__pycache__")
+    )
+    shutil.copy(CHECKOUT / "pyproject.toml", src / "pyproject.toml")
+    shutil.copy(CHECKOUT / "README.md", src / "README.md")
+    lib = tmp_path / "lib"
+    build = [sys.executable, "-c", "from setuptools import setup; setup()", "-q", "build_py"]
+    done = subprocess.run([*build, "--build-lib", lib], cwd=src, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert sorted(p.name for p in (lib / "npmdm_cli" / "calibration" / "overlays").iterdir()) == [
+        "machine.yaml",
+        "machine_h3.yaml",
+        "thesis_simulation.yaml",
+    ]
+    cwd = tmp_path / "elsewhere"
+    write_config(cwd / "tiny.yaml", tiny_config(name="tiny", duration_s=0.005))
+    env = {**subprocess_env(), "PYTHONPATH": str(lib)}
+    for args in (["models"], ["run", "tiny.yaml", "--model", "machine", "--dry-run"]):
+        proc = subprocess.run(cli_cmd(*args), cwd=cwd, env=env, capture_output=True, text=True)
+        assert proc.returncode == 0, proc.stderr
+        assert "machine" in proc.stdout and str(CHECKOUT) not in proc.stdout

@@ -160,3 +160,17 @@ def test_listing_has_one_line_per_model():
     machine = next(x for x in lines if x.startswith("machine "))
     assert "adopted" in machine and "train median x1.08" in machine and "holdout" in machine
     assert "Tables 4, 5, 6, 7, 8, 9" in machine
+
+
+def test_the_overlay_goes_under_the_results_folder_unless_the_config_names_a_place(tmp_path):
+    from npmdm_cli.calibration.config import load_calibration, overlay_path
+
+    cfg, _ = load_calibration(ROOT / "configs" / "calibration" / "machine.yaml")
+    source = tmp_path / "elsewhere" / "fit.yaml"
+    named = overlay_path(cfg, source, tmp_path / "results")
+    assert named == source.parent / "../machine/machine.yaml"  # where the config names it
+    default = overlay_path(cfg.model_copy(update={"overlay": None}), source, tmp_path / "r")
+    assert default == tmp_path / "r" / "machine" / "machine.yaml"  # never beside the config
+    # the committed config names the shipped file
+    shipped = overlay_path(cfg, ROOT / "configs" / "calibration" / "machine.yaml", tmp_path)
+    assert shipped.resolve() == registry.OVERLAYS_DIR / "machine.yaml"
