@@ -174,3 +174,40 @@ def test_models_ship_as_package_data(tmp_path):
         proc = subprocess.run(cli_cmd(*args), cwd=cwd, env=env, capture_output=True, text=True)
         assert proc.returncode == 0, proc.stderr
         assert "machine" in proc.stdout and str(CHECKOUT) not in proc.stdout
+
+
+def test_reproduce_with_model_prints_warns_and_records(tmp_path):
+    """``reproduce --model machine_h3`` on a one-config catalogue (Table 3's set-up,
+    shortened): the changed keys before any run, the DOB warning, the model's own folder."""
+    configs = tmp_path / "catalogue"
+    cfg = {
+        "name": "table03_noise_sim",
+        "table": "3",
+        "duration_s": 0.05,
+        "dob": {"kind": "none"},
+        "sensor": {"noise_std_m": 1e-9},
+        "controllers": ["old_mrac", "dfmrac"],
+        "reference": {"kind": "sine", "amplitude_m": 1e-7, "frequency_hz": 0.7957747154594768},
+    }
+    write_config(configs / "table03_noise_sim.yaml", cfg)
+    results = tmp_path / "results"
+    proc = run_cli(
+        "reproduce", "--configs", configs, "--only", "3", "--results", results,
+        "--model", "machine_h3", cwd=tmp_path,
+    )  # fmt: skip
+    assert proc.returncode in (0, 1), proc.stderr  # 1: a claim's experiment is missing
+    assert "Traceback" not in proc.stderr
+    out = proc.stdout.splitlines()
+    assert out[0].startswith("model machine_h3 (hypothesis; ")
+    assert out.index("  plant (physics):") < out.index(
+        "  implementation (controller, not physics):"
+    )
+    assert f"    {H3} = -42.714" in out
+    warning = "warning: table03_noise_sim: dob.kind 'none', but model machine_h3 was fitted under 'classical'"
+    assert warning in proc.stdout + proc.stderr
+    own = results / "models" / "machine_h3" / "table03_noise_sim"
+    manifest = json.loads((own / "manifest.json").read_text())
+    assert manifest["model"]["name"] == "machine_h3"
+    assert manifest["model"]["implementation"][H3] == -42.714
+    assert set(read_runs(own)["model"]) == {"machine_h3"}
+    assert set(read_runs(results / "table03_noise_sim")["model"]) == {"nominal"}
