@@ -20,7 +20,7 @@
 # Run:   npmdm calibrate configs/calibration/machine.yaml --jobs 2
 # Check: npmdm calibrate configs/calibration/machine.yaml --check --jobs 2
 name: machine
-description: npmdm_fit4 from a cold start with the exponential bristle update, F_s >= F_c, tolerance 1e-3
+description: LuGre friction (exponential bristle update), sensor noise and a feed-forward offset of the baseline controllers, fitted to Tables 4-9's baseline columns
 protocol: machine
 parameters:
   controller_defaults.pi_sfc.feedforward_offset.1: {bounds: [0.0, 1000.0], scale: linear, initial: 500.0}

@@ -10,7 +10,7 @@
 # evaluations, objective 0.0178: 3.74 nm, 115, 462 rad/s) gave the initial values below.
 # Run:   npmdm calibrate configs/calibration/thesis_simulation.yaml --jobs 2
 name: thesis_simulation
-description: Noise level, k_atg and DOB cutoff of the thesis's Simulink model
+description: The thesis's Simulink model; noise level, k_atg, differentiator and DOB cutoffs fitted to Tables 2, 3, 13 and Figure 60
 protocol: thesis_simulation
 parameters:
   sensor.noise_std_m:

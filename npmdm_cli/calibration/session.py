@@ -213,9 +213,15 @@ def _write_fitted_overlay(
 
     ov_path = overlay_path(cfg, config, results_root)
     plant, implementation = split_parts({**cfg.fixed, **ev.best.values})
+    status = "thesis_simulation" if cfg.protocol == "thesis_simulation" else "hypothesis"
+    try:  # a re-fit keeps the status given to the model (adopting one is a review's call)
+        old = read_overlay(ov_path) if ov_path.is_file() else None
+        status = old.status if old is not None and old.name == cfg.name else status
+    except ConfigError:
+        pass
     ov = Overlay(
         name=cfg.name,
-        status="thesis_simulation" if cfg.protocol == "thesis_simulation" else "hypothesis",
+        status=status,
         description=cfg.description,
         fitted_on=FittedOn(
             calibration=str(config),
@@ -235,7 +241,7 @@ def _write_fitted_overlay(
     write_overlay(
         ov_path, ov, f"Fitted by `npmdm calibrate {config}` ({doc['updated']}).\n"
         f"Use: npmdm run CONFIG --model {ov_path}; --check compares `objective` (1 %).\n"
-        "status: set `adopted` by hand once the model is reviewed."
+        "status: a new model is a hypothesis until it is reviewed and set `adopted` by hand."
     )  # fmt: skip
     return ov_path
 

@@ -27,10 +27,11 @@ def test_overlay_sets_round_trip_exactly(tmp_path):
 
 def test_unknown_model_is_one_line(tmp_path):
     (tmp_path / "machine").mkdir()
-    (tmp_path / "machine" / "npmdm_fit.yaml").write_text("name: x\nset: {}\n")
+    (tmp_path / "machine" / "my_fit.yaml").write_text("name: my_fit\nplant: {}\n")
+    assert resolve_overlay("my_fit", tmp_path) == tmp_path / "machine" / "my_fit.yaml"
     with pytest.raises(ConfigError) as exc:
-        resolve_overlay("npmdm_fti", tmp_path)
-    assert len(exc.value.problems) == 1 and "did you mean 'npmdm_fit'" in exc.value.problems[0]
+        resolve_overlay("my_fti", tmp_path)
+    assert len(exc.value.problems) == 1 and "did you mean 'my_fit'" in exc.value.problems[0]
 
 
 def test_reproduce_with_model_side_by_side(tmp_path):
