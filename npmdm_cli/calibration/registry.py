@@ -114,11 +114,17 @@ def _short(v: Any) -> str:
     return f"{v:.6g}" if isinstance(v, float) else repr(v) if isinstance(v, str) else str(v)
 
 
-def change_lines(ov: Overlay, config: str | None, before: dict | None = None) -> list[str]:
+def change_lines(
+    ov: Overlay,
+    config: str | None,
+    before: dict | None = None,
+    overridden: set[str] = frozenset(),
+) -> list[str]:
     """One line per key the model sets in ``config``, grouped by part.
 
     ``before`` is the config's resolved dump without the model; where it holds the key,
-    the line names the value replaced.
+    the line names the value replaced. A key in ``overridden`` (an explicit ``--set``,
+    which wins over the model) is marked so.
     """
     values = applied(ov, config)
     lines = []
@@ -130,6 +136,8 @@ def change_lines(ov: Overlay, config: str | None, before: dict | None = None) ->
         for k in keys:
             known, old = _lookup(before, k) if before is not None else (False, None)
             was = f" (replaces {_short(old)})" if known else ""
+            if k in overridden:
+                was += " (overridden by --set)"
             lines.append(f"    {k} = {_short(values[k])}{was}")
     return lines
 

@@ -62,6 +62,7 @@ def run_cmd(
 
         ov_path, ov = registry.load(model, Path("configs"))
         before = registry.resolved_dump(config, sets)
+        mine = {item.partition("=")[0].strip() for item in sets or []}
         sets = overlay_sets(ov_path, Path(config).stem) + (sets or [])
         record = registry.model_record(ov_path, ov)
     raw, base, runs, name = build_runs(config, sets)
@@ -71,7 +72,7 @@ def run_cmd(
         if model is None:
             return
         say(registry.header_line(ov_path, ov))
-        for line in registry.change_lines(ov, Path(config).stem, before):
+        for line in registry.change_lines(ov, Path(config).stem, before, mine):
             say(line)
         for line in registry.setup_warnings(ov, Path(config).stem, registry.setup_of(base, raw)):
             typer.echo(line, err=True)

@@ -94,6 +94,8 @@ def test_change_lines_group_by_part_and_name_the_replaced_value():
         f"    {DV} = 250",
     ]
     assert "    sensor.noise_std_m = 1e-09 (replaces 0)" in registry.change_lines(ov, "s1", before)
+    marked = registry.change_lines(ov, "s1", before, {"plant.k_atg"})
+    assert "    plant.k_atg = 90 (replaces 100) (overridden by --set)" in marked
 
 
 def _setup(**kw) -> dict:
