@@ -1,4 +1,4 @@
-# The thesis's own simulation (issue 9, item 4): fit the Simulink model's unknowns to the
+# The thesis's own simulation: fit the Simulink model's unknowns to the
 # simulated results of Chapter 4 (Tables 2, 3), Appendix A.2 (Table 13) and Figure 60
 # (DFMRAC with the classical DOB 40.24 / 7.33 nm, with the SNR-DOB 27.22 / 5.83 nm).
 # Hold-out: every machine cell (Tables 4-9, 14-19): does that model explain Chapter 5?
@@ -10,7 +10,7 @@
 # evaluations, objective 0.0178: 3.74 nm, 115, 462 rad/s) gave the initial values below.
 # Run:   npmdm calibrate configs/calibration/thesis_simulation.yaml --jobs 2
 name: thesis_simulation
-description: Noise level, k_atg and DOB cutoff of the thesis's Simulink model
+description: The thesis's Simulink model; noise level, k_atg, differentiator and DOB cutoffs fitted to Tables 2, 3, 13 and Figure 60
 protocol: thesis_simulation
 parameters:
   sensor.noise_std_m:
@@ -32,3 +32,4 @@ experiments:
   - {config: snr_dob_fig60, tables: [fig60], controllers: [dfmrac]}
 optimiser: {method: least_squares, starts: 2, max_evaluations: 40, seed: 0, fd_step: 0.05}
 identifiability: {jacobian: true, profile_points: 0}
+overlay: ../machine/thesis_simulation.yaml
