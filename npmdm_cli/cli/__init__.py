@@ -2,7 +2,7 @@
 
 One module per command group, each registering its commands on :data:`app`
 (:mod:`npmdm_cli.cli.app`, which also holds the options and the error guard):
-:mod:`~npmdm_cli.cli.configs` (validate, design), :mod:`~npmdm_cli.cli.experiments` (run,
+:mod:`~npmdm_cli.cli.configs` (validate, design), :mod:`~npmdm_cli.cli.presets`, :mod:`~npmdm_cli.cli.experiments` (run,
 reproduce), :mod:`~npmdm_cli.cli.calibrate`, :mod:`~npmdm_cli.cli.report`,
 :mod:`~npmdm_cli.cli.bench` and :mod:`~npmdm_cli.cli.logs` (metrics, identify, export-trace).
 The console script is ``npmdm_cli.cli:main``; ``python -m npmdm_cli.cli`` runs the same.
@@ -21,6 +21,7 @@ from npmdm_cli.cli.app import STATE, UsageError, app, guarded, say
 # Import order = registration order = the order of `npmdm --help`.
 # isort: off
 from npmdm_cli.cli.configs import design_cmd, validate_cmd
+from npmdm_cli.cli.presets import presets_cmd
 from npmdm_cli.cli.experiments import reproduce_cmd, run_cmd
 from npmdm_cli.cli.calibrate import calibrate_cmd
 from npmdm_cli.cli.report import report_cmd
@@ -52,6 +53,7 @@ __all__ = [
     "identify_friction_cmd",
     "main",
     "metrics_cmd",
+    "presets_cmd",
     "report_cmd",
     "reproduce_cmd",
     "run_cmd",

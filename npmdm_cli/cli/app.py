@@ -15,12 +15,15 @@ from typing import Annotated
 import typer
 
 from npmdm_cli import __version__
+from npmdm_cli.cli.conventions import CONTEXT_SETTINGS, NpmdmGroup
 from npmdm_cli.progress import progress
 
 # Start-up is kept short (`npmdm --help` imports typer and nothing heavy): numpy, scipy,
 # pandas, numba and matplotlib are imported inside the commands that need them.
 
 app = typer.Typer(
+    cls=NpmdmGroup,
+    context_settings=CONTEXT_SETTINGS,
     add_completion=True,
     # plain click help: no rich/markdown-it import (~0.3 s at start-up), no markup to escape
     rich_markup_mode=None,

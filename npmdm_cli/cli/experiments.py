@@ -14,7 +14,11 @@ from npmdm_cli.progress import plural
 JobsOption = Annotated[
     int,
     typer.Option(
-        "--jobs", "-j", min=1, help="parallel workers (numba threads; processes with traces)"
+        "--jobs",
+        "-j",
+        min=1,
+        help="parallel workers: numba threads, or Python threads for runs that keep traces "
+        "(capped at the runs and CPUs; results identical to --jobs 1)",
     ),
 ]
 

@@ -8,6 +8,7 @@ from typing import Annotated
 import typer
 
 from npmdm_cli.cli.app import app, guarded
+from npmdm_cli.cli.conventions import NpmdmGroup
 
 # ----- measured logs and friction identification (npmdm_cli.logs, npmdm_cli.identification)
 _MapOpt = Annotated[
@@ -18,7 +19,9 @@ _UnitOpt = Annotated[str, typer.Option("--unit", help="unit of position columns:
 _ResampleOpt = Annotated[
     bool, typer.Option("--resample", help="interpolate a non-uniform log onto a uniform grid")
 ]
-identify_app = typer.Typer(no_args_is_help=True, help="Identify plant parameters from a log.")
+identify_app = typer.Typer(
+    cls=NpmdmGroup, no_args_is_help=True, help="Identify plant parameters from a log."
+)
 app.add_typer(identify_app, name="identify")
 
 
