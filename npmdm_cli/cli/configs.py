@@ -1,4 +1,8 @@
-"""``npmdm validate`` and ``npmdm design``: check a config, print its design (Section 1.4.4)."""
+"""``npmdm validate`` and ``npmdm design``: check a config, print its design (Section 1.4.4).
+
+``validate --resolved`` prints the config as the runs see it, every default filled in, the
+controllers' features, gains and ``omega`` included (from their preset, Table 12).
+"""
 
 from __future__ import annotations
 
@@ -12,11 +16,38 @@ from npmdm_cli.cli.app import _fail, app, guarded
 from npmdm_cli.progress import plural
 
 
+def resolved_config(cfg) -> dict:
+    """``cfg`` (an :class:`~npmdm_cli.config.schema.ExperimentConfig`) as a plain dict.
+
+    Every default is filled in; a controller's ``features``, ``gains`` and (for the
+    derivative-free law, Eq. 103) ``omega`` are its preset's when the config gives none.
+    """
+    data = cfg.model_dump(mode="json")
+    for entry, ctrl in zip(data["controllers"], cfg.controllers, strict=True):
+        _, features, gains, omega = ctrl.law_features_gains()
+        entry["features"] = list(features)
+        entry["gains"] = list(gains)
+        if "omega" in entry:
+            entry["omega"] = list(omega)
+    return data
+
+
+def resolved_yaml(cfg) -> str:
+    """:func:`resolved_config` as YAML (block style, short lists on one line)."""
+    import yaml
+
+    return yaml.safe_dump(resolved_config(cfg), sort_keys=False, default_flow_style=None)
+
+
 @app.command("validate")
 @guarded
 def validate_cmd(
     configs: Annotated[list[Path], typer.Argument(help="config files")],
     sets: Annotated[list[str] | None, typer.Option("--set", help="KEY=VALUE override")] = None,
+    resolved: Annotated[
+        bool,
+        typer.Option("--resolved", help="print each config as YAML with every default filled in"),
+    ] = False,
 ) -> None:
     """Validate config files (and their whole run matrix)."""
     from npmdm_cli.config.loader import ConfigError
@@ -25,10 +56,17 @@ def validate_cmd(
     problems: list[str] = []
     for path in configs:
         try:
-            _, _, runs, _ = build_runs(path, sets)
-            typer.echo(f"{path}: ok ({plural(len(runs), 'run')})")
+            _, base, runs, _ = build_runs(path, sets)
         except ConfigError as exc:
             problems.extend(exc.problems)
+            continue
+        if resolved:  # the status line as a YAML comment: the output stays one document each
+            typer.echo(f"# {path}: ok ({plural(len(runs), 'run')})")
+            typer.echo(resolved_yaml(base), nl=False)
+            if len(configs) > 1:
+                typer.echo("---")
+        else:
+            typer.echo(f"{path}: ok ({plural(len(runs), 'run')})")
     if problems:
         _fail(problems)
 

@@ -23,6 +23,38 @@ JobsOption = Annotated[
 ]
 
 
+#: What a config that leaves a key out runs with: ``(dotted key, description)``. A minimal
+#: config is the nominal simulation (Section 4.1): Table 10 plant, Table 1 design model, no
+#: sensor noise (Section 4.2 adds it) and no DOB (Chapter 5 adds it).
+DEFAULTS_NAMED = (
+    ("plant.parameters", "plant table10"),
+    ("design.parameters", "design model table1"),
+    ("sensor.noise_std_m", "no sensor noise"),
+    ("dob.kind", "no DOB"),
+    ("sample_time_s", "sample time 1e-4 s"),
+    ("metrics.window_s", "metric window min(1 s, duration/2) to the end"),
+)
+
+
+def _has(raw: dict, dotted: str) -> bool:
+    """Whether the config gives ``dotted`` itself or sweeps it."""
+    sweep = raw.get("sweep") if isinstance(raw.get("sweep"), dict) else {}
+    for part in ("product", "zip"):
+        if isinstance(sweep.get(part), dict) and dotted in sweep[part]:
+            return True
+    node: object = raw
+    for key in dotted.split("."):
+        if not isinstance(node, dict) or key not in node:
+            return False
+        node = node[key]
+    return True
+
+
+def relied_defaults(raw: dict) -> list[str]:
+    """The :data:`DEFAULTS_NAMED` that the config (after ``--set``) leaves to their default."""
+    return [text for key, text in DEFAULTS_NAMED if not _has(raw, key)]
+
+
 @app.command("run")
 @guarded
 def run_cmd(
@@ -52,7 +84,11 @@ def run_cmd(
         ),
     ] = None,
 ) -> None:
-    """Run every experiment of CONFIG's run matrix and write runs.csv and manifest.json."""
+    """Run every experiment of CONFIG's run matrix and write runs.csv and manifest.json.
+
+    A config that leaves the plant, design model, sensor noise, DOB, sample time or metric
+    window out says so in one line first (validate --resolved shows every default).
+    """
     from npmdm_cli.study.experiment import build_runs, run_experiment
 
     if model is not None:  # the overlay's settings first, so an explicit --set wins
@@ -77,6 +113,9 @@ def run_cmd(
     out_dir = Path(out) if out is not None else Path("results") / name
     if out_dir.exists() and not out_dir.is_dir():
         raise UsageError(f"--out {out_dir}: exists and is not a directory")
+    relied = relied_defaults(raw)
+    if relied:
+        say(f"{name}: defaults: {', '.join(relied)} (npmdm validate {config} --resolved)")
     with run_progress(name, len(runs)) as advance:
         frame, manifest = run_experiment(
             config,
