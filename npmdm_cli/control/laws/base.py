@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import ClassVar, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from npmdm_cli.config.machine import ControllerExtensions
 from npmdm_cli.config.observer import ControllerObserver
@@ -32,7 +32,10 @@ class LawConfig(ControllerExtensions, ControllerObserver):
     preset: PresetName
     name: str | None = Field(None, description="label in runs.csv; default the preset name")
     features: list[FeatureName] | None = None
-    gains: list[Positive] | None = Field(None, description="Gamma or K diagonal, per feature")
+    gains: list[Positive] | None = Field(
+        None,
+        description="Gamma or K diagonal, one per feature; the preset's: npmdm presets NAME",
+    )
     initial_weights: list[float] | None = None
     sign: Literal["atan", "exact"] | None = Field(None, description="default: the plant's")
     k_atg: Positive | None = None
@@ -65,13 +68,29 @@ class LawConfig(ControllerExtensions, ControllerObserver):
         """The law's own parameters by record field name (``KERNEL_PARAMS``)."""
         return {name: getattr(self, name) for name, _ in self.KERNEL_PARAMS}
 
+    @field_validator("gains", mode="before")
+    @classmethod
+    def _gains_list(cls, value: object, info: ValidationInfo) -> object:
+        """A single number is a likely slip: name the list the preset expects."""
+        if isinstance(value, int | float) and not isinstance(value, bool):
+            preset = info.data.get("preset")
+            features = list(PRESETS[preset][1]) if preset in PRESETS else []
+            raise ValueError(
+                f"expected a list of {len(features)} gains, one per feature {features}; "
+                f"the preset's: npmdm presets {preset}"
+            )
+        return value
+
     @model_validator(mode="after")
     def _shapes(self) -> LawConfig:
         law, feats, gains, _ = self.law_features_gains()
         if law != "none" and not feats:
             raise ValueError(f"law {law!r} needs at least one feature")
         if law != "none" and len(gains) != len(feats):
-            raise ValueError(f"gains: {len(gains)} values for {len(feats)} features {list(feats)}")
+            raise ValueError(
+                f"gains: {len(gains)} values for {len(feats)} features {list(feats)} "
+                f"(npmdm presets {self.preset})"
+            )
         if self.initial_weights is not None and len(self.initial_weights) != len(feats):
             raise ValueError(
                 f"initial_weights: {len(self.initial_weights)} values for {len(feats)} features"
