@@ -3,6 +3,15 @@
 Reproduces, in simulation, the master thesis "Application of Derivative-Free Adaptive
 Control to a Nanopositioning Machine" (equation, table and figure numbers in docstrings
 are the thesis's).
+
+As a library (:mod:`npmdm_cli.api`, loaded on first use so ``import npmdm_cli`` stays cheap)::
+
+    import npmdm_cli as npmdm
+
+    runs = npmdm.run("configs/sine_sweep.yaml", overrides={"duration_s": 2})
+    npmdm.load("results/sine_sweep"), npmdm.presets(), npmdm.reproduce(tables=[2])
+
+Invalid input raises :class:`npmdm_cli.api.NpmdmError` with the command line's message.
 """
 
 import os as _os
@@ -42,3 +51,19 @@ def _numba_cache_dir() -> None:
 _numba_cache_dir()
 
 __version__ = "0.1.0"
+
+#: The API (:mod:`npmdm_cli.api`), imported on first attribute access.
+_API = ("NpmdmError", "load", "presets", "reproduce", "run")
+__all__ = [*_API, "__version__"]
+
+
+def __getattr__(name: str):
+    if name in _API:
+        from npmdm_cli import api
+
+        return getattr(api, name)
+    raise AttributeError(f"module 'npmdm_cli' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_API})

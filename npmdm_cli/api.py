@@ -1,0 +1,250 @@
+"""The Python API: what the ``npmdm`` command does, for notebooks and scripts.
+
+::
+
+    import npmdm_cli as npmdm
+
+    runs = npmdm.run("configs/sine_sweep.yaml", overrides={"duration_s": 2})
+    runs = npmdm.run({"duration_s": 2, "controllers": ["dfmrac"], "reference": {...}})
+    again = npmdm.load("results/sine_sweep")
+    table = npmdm.presets()
+    rows = npmdm.reproduce(tables=[2])
+
+Each function validates its input as the command line does and raises one exception type,
+:class:`NpmdmError`, whose message is the line(s) the command would print before exiting
+with code 2. Every import happens inside the functions, so ``import npmdm_cli`` stays cheap.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+from collections.abc import Iterator, Mapping, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+__all__ = ["NpmdmError", "load", "presets", "reproduce", "run"]
+
+
+class NpmdmError(Exception):
+    """A usage or configuration problem: the CLI's exit-code-2 message.
+
+    Attributes
+    ----------
+    problems : list of str
+        One line per problem, as ``npmdm`` prints them; ``str(error)`` joins them.
+    """
+
+    def __init__(self, problems: Sequence[str]):
+        self.problems = list(problems)
+        super().__init__("\n".join(self.problems))
+
+
+def user_problems(exc: BaseException) -> list[str] | None:
+    """The lines ``npmdm`` prints for ``exc`` before exiting with code 2, else None.
+
+    The same mapping as :func:`npmdm_cli.cli.app.guarded`: a config error prints its
+    problems, the other user errors one ``npmdm: ...`` line.
+    """
+    from npmdm_cli.config.errors import ConfigError
+
+    if isinstance(exc, NpmdmError):
+        return exc.problems
+    if isinstance(exc, ConfigError):
+        return list(exc.problems)
+    from npmdm_cli.cli.app import UsageError
+    from npmdm_cli.study.executors import SchedulerError
+    from npmdm_cli.study.records import OutputDirError
+    from npmdm_cli.thesis.reproduce import CatalogueError
+
+    if isinstance(exc, (UsageError, OutputDirError, SchedulerError, CatalogueError)):
+        return [f"npmdm: {exc}"]
+    return None
+
+
+@contextlib.contextmanager
+def _as_npmdm_errors() -> Iterator[None]:
+    try:
+        yield
+    except NpmdmError:
+        raise
+    except Exception as exc:
+        problems = user_problems(exc)
+        if problems is None:
+            raise
+        raise NpmdmError(problems) from None
+
+
+def _set_options(overrides: Mapping[str, Any] | Sequence[str] | None) -> list[str]:
+    """``{"a.b": 1}`` or ``["a.b=1"]`` as ``--set`` arguments (values as YAML flow)."""
+    if overrides is None:
+        return []
+    if isinstance(overrides, Mapping):
+        return [f"{key}={json.dumps(value)}" for key, value in overrides.items()]
+    if isinstance(overrides, str):
+        return [overrides]
+    return [str(item) for item in overrides]
+
+
+def run(
+    config: str | Path | Mapping[str, Any],
+    overrides: Mapping[str, Any] | Sequence[str] | None = None,
+    *,
+    model: str | None = None,
+    out: str | Path | None = None,
+    jobs: int = 1,
+    force: bool = False,
+    save_traces: bool = False,
+) -> pd.DataFrame:
+    """Run a config's whole run matrix, as ``npmdm run``; return its ``runs.csv`` frame.
+
+    Parameters
+    ----------
+    config : str, pathlib.Path or mapping
+        A YAML config file, or the config itself as a dict (problems then name ``<dict>``).
+    overrides : mapping or sequence of str, optional
+        ``{"reference.frequency_hz": 5}`` or ``["reference.frequency_hz=5"]``, as ``--set``.
+    model : str, optional
+        A calibrated overlay (``configs/machine/NAME.yaml`` or a path), as ``--model``;
+        explicit ``overrides`` win over it.
+    out : str or pathlib.Path, optional
+        Results folder (default ``results/<name>``), as ``--out``.
+    jobs, force, save_traces
+        As ``--jobs``, ``--force`` and ``--save-traces``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per run (``run_key, controller, status``, swept keys, metrics);
+        ``frame.attrs["manifest"]`` holds ``manifest.json`` and ``frame.attrs["out"]`` the
+        results folder. Failed runs are rows with ``status`` other than ``"ok"``.
+
+    Raises
+    ------
+    NpmdmError
+        On an invalid config, override, overlay or results folder.
+    """
+    with _as_npmdm_errors():
+        from npmdm_cli.cli.app import UsageError
+        from npmdm_cli.study.experiment import build_runs, run_experiment
+
+        sets = _set_options(overrides)
+        if isinstance(config, Mapping):
+            import copy
+
+            raw_in = copy.deepcopy(dict(config))
+            path = Path("<dict>")
+            loaded: tuple[dict, dict] | None = (raw_in, {})
+            stem = raw_in.get("name") if isinstance(raw_in.get("name"), str) else "experiment"
+        else:
+            path, loaded = Path(config), None
+            stem = path.stem
+        if model is not None:
+            from npmdm_cli.calibration.output import overlay_sets, resolve_overlay
+
+            sets = overlay_sets(resolve_overlay(model), stem) + sets
+        raw, base, runs, name = build_runs(path, sets, loaded=loaded)
+        if loaded is not None:
+            name = stem
+        if out is not None and str(out) == "":
+            raise UsageError("--out: empty path (give a folder)")
+        out_dir = Path(out) if out is not None else Path("results") / name
+        if out_dir.exists() and not out_dir.is_dir():
+            raise UsageError(f"--out {out_dir}: exists and is not a directory")
+        frame, manifest = run_experiment(
+            path, runs, raw, base, name, out_dir, jobs=jobs, force=force,
+            save_traces=save_traces, sets=sets,
+        )  # fmt: skip
+    frame.attrs["manifest"] = manifest
+    frame.attrs["out"] = str(out_dir)
+    return frame
+
+
+def load(results_dir: str | Path) -> pd.DataFrame:
+    """An experiment's results (``npmdm run --out``): ``runs.csv`` as a frame.
+
+    ``frame.attrs["manifest"]`` holds ``manifest.json`` (resolved config, metric window,
+    provenance).
+
+    Raises
+    ------
+    NpmdmError
+        If the folder holds no ``runs.csv`` and ``manifest.json``.
+    """
+    import pandas as pd
+
+    root = Path(results_dir)
+    runs, manifest = root / "runs.csv", root / "manifest.json"
+    if not runs.is_file() or not manifest.is_file():
+        raise NpmdmError(
+            [f"npmdm: {root}: no runs.csv and manifest.json (the --out folder of npmdm run)"]
+        )
+    frame = pd.read_csv(runs, dtype={"status": str, "reason": str})
+    frame.attrs["manifest"] = json.loads(manifest.read_text())
+    frame.attrs["out"] = str(root)
+    return frame
+
+
+def presets() -> pd.DataFrame:
+    """The controller presets, as ``npmdm presets``: one row each, indexed by name.
+
+    Columns ``law, features, gains, omega, parameters, observer`` (gains of Table 12;
+    ``parameters`` the law's own, with their defaults).
+    """
+    import pandas as pd
+
+    from npmdm_cli.cli.presets import preset_rows
+
+    return pd.DataFrame(preset_rows()).set_index("preset")
+
+
+def reproduce(
+    tables: Sequence[int] | None = None,
+    *,
+    results: str | Path = "results/reproduction",
+    jobs: int = 1,
+    check: bool = False,
+    model: str | None = None,
+    configs: str | Path | None = None,
+) -> pd.DataFrame:
+    """Run the catalogue of published experiments, as ``npmdm reproduce``.
+
+    Parameters
+    ----------
+    tables : sequence of int, optional
+        Thesis tables to reproduce (``--only``); default all.
+    results, jobs, model, configs
+        As ``--results``, ``--jobs``, ``--model`` and ``--configs``.
+    check : bool
+        Compare against the committed expectation (``--check``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``<results>/reproduction.csv``: published against simulated, one row per cell;
+        ``frame.attrs["exit_code"]`` is the command's (1: a regression with ``check``).
+
+    Raises
+    ------
+    NpmdmError
+        On an unknown table or an unreadable catalogue.
+    """
+    import pandas as pd
+
+    with _as_npmdm_errors():
+        from npmdm_cli.thesis.reproduce import reproduce as _reproduce
+
+        root = Path(results)
+        only = [int(t) for t in tables] if tables is not None else None
+        code = _reproduce(
+            Path(configs) if configs is not None else None, root, only=only, jobs=jobs,
+            do_check=check, echo=lambda _line: None, show_rows=False, model=model,
+        )  # fmt: skip
+    path = root / "reproduction.csv"
+    frame = pd.read_csv(path) if path.is_file() else pd.DataFrame()
+    frame.attrs["exit_code"] = code
+    frame.attrs["out"] = str(root)
+    return frame
