@@ -33,8 +33,17 @@ def metrics_cmd(
     maps: _MapOpt = None,
     unit: _UnitOpt = "m",
     resample: _ResampleOpt = False,
-    start: Annotated[float | None, typer.Option("--start", help="window start (s)")] = None,
-    end: Annotated[float | None, typer.Option("--end", help="window end (s)")] = None,
+    start: Annotated[
+        float | None,
+        typer.Option(
+            "--start",
+            help="metric window start in s (default as npmdm run: min(1 s, duration/2) "
+            "after the first sample)",
+        ),
+    ] = None,
+    end: Annotated[
+        float | None, typer.Option("--end", help="metric window end in s (default: the end)")
+    ] = None,
     label: Annotated[str | None, typer.Option("--label", help="controller label")] = None,
 ) -> None:
     """Metrics, tables and plots of a measured trace, as for a simulated run."""

@@ -24,13 +24,32 @@ __all__ = ["export_trace_command", "identify_friction_command", "metrics_command
 RUN_KEY = "log"
 
 
+def default_window_start(t: np.ndarray) -> float:
+    """Where ``npmdm run`` would start the metrics of a log this long.
+
+    :data:`~npmdm_cli.config.schema.DEFAULT_WINDOW_START_S` after the log's first sample,
+    or half the log if that is shorter: ``min(1 s, duration / 2)``, as a config that
+    states no ``metrics.window_s`` (the start transient left out).
+    """
+    from npmdm_cli.config.schema import DEFAULT_WINDOW_START_S
+
+    return float(t[0]) + min(DEFAULT_WINDOW_START_S, float(t[-1] - t[0]) / 2)
+
+
 def _window(t: np.ndarray, start: float | None, end: float | None, path: Path) -> slice:
-    t0 = t[0] if start is None else start
+    t0 = default_window_start(t) if start is None else start
     t1 = t[-1] if end is None else end
     keep = np.flatnonzero((t >= t0) & (t <= t1))
     if keep.size < 2:
         raise LogError(f"{path}: window {t0:g}..{t1:g} s holds fewer than 2 samples")
     return slice(int(keep[0]), int(keep[-1]) + 1)
+
+
+def window_line(t0: float, t1: float | None, defaulted: bool) -> str:
+    """The printed metric window; says where a default came from."""
+    end = "the end" if t1 is None else f"{t1:g} s"
+    why = " (default, as npmdm run: min(1 s, duration/2) to the end; --start/--end)"
+    return f"metric window: t from {t0:g} s to {end}" + (why if defaulted else "")
 
 
 def metrics_command(
@@ -46,7 +65,8 @@ def metrics_command(
     """Metrics, tables and plots of a measured log; returns the lines to print.
 
     The error is ``e = r - y`` (Eq. 35-36 on the measured position, as the machine sees
-    it); the window ``[start, end]`` is in the log's own time.
+    it); the window ``[start, end]`` is in the log's own time, by default that of
+    ``npmdm run`` (:func:`default_window_start` to the end), and is printed and recorded.
     """
     log = read_log(log_path, ("r", "y"), ("u", "u_ad", "u_dob"), parse_map(maps), unit, resample)
     out_dir = Path(out_dir) if out_dir is not None else Path("results") / f"log_{log.path.stem}"
@@ -60,6 +80,9 @@ def metrics_command(
     row = {"run_key": RUN_KEY, "controller": label, "status": "ok", "reason": "", **metrics,
            "samples": int(win.stop - win.start), "sample_time_s": log.sample_time_s}  # fmt: skip
     pd.DataFrame([row]).to_csv(out_dir / "runs.csv", index=False)
+    # the window as a config states it: the end open unless --end gives one
+    window = [float(log.t[win.start]) if start is None else float(start),
+              None if end is None else float(end)]  # fmt: skip
     manifest = {
         "experiment": log.path.stem,
         "sweep_keys": [],
@@ -70,13 +93,14 @@ def metrics_command(
         "resampled": log.resampled,
         "window_s": [float(log.t[win.start]), float(log.t[win.stop - 1])],
         "resolved_config": {"description": f"measured log {log.path}",
-                            "metrics": {"position": "measured"}},
+                            "metrics": {"position": "measured", "window_s": window}},
     }  # fmt: skip
     (out_dir / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n")
     from npmdm_cli.report.pages import report_experiment
 
     written = report_experiment(out_dir)
-    lines = [f"{key} = {metrics[key]:.6g}" for key in METRIC_COLUMNS]
+    lines = [window_line(window[0], window[1], start is None and end is None)]
+    lines += [f"{key} = {metrics[key]:.6g}" for key in METRIC_COLUMNS]
     note = " (resampled onto a uniform grid)" if log.resampled else ""
     lines.append(f"{log.path}: {row['samples']} samples at {log.sample_time_s:.6g} s{note}")
     lines += [str(p) for p in (out_dir / "runs.csv", *written)]

@@ -175,9 +175,11 @@ def write_thesis_tables(tables_dir: Path, frame: pd.DataFrame) -> list[Path]:
             ).reindex(index=rows, columns=cols)
         short = "max_error" if metric == "max_error_nm" else "rmse"
         stem = f"table{int(table):02d}_{short}"
+        from npmdm_cli.report.labels import row_header
+
         for suffix, t in (("", sim_t), ("_published", pub_t)):
             path = tables_dir / f"{stem}{suffix}.csv"
-            t.index.name = "row"
+            t.index.name = row_header(str(cells["row_key"].iloc[0]))
             t.to_csv(path, float_format="%.6g")
             written.append(path)
     return written
