@@ -74,24 +74,26 @@ def hoist_global_flags(args: list[str], value_options: set[str]) -> list[str]:
     Returns
     -------
     list of str
-        ``args`` with the global flags first; nothing after ``--`` moves.
+        ``args`` with those flags just before the subcommand; nothing after ``--`` moves.
     """
-    front: list[str] = []
+    hoisted: list[str] = []
     rest: list[str] = []
-    seen_command = False
+    command_at: int | None = None
     takes_value = False
     for index, token in enumerate(args):
         if token == "--":
             rest.extend(args[index:])
             break
-        if seen_command and not takes_value and token in GLOBAL_FLAGS:
-            front.append(token)
+        if command_at is not None and not takes_value and token in GLOBAL_FLAGS:
+            hoisted.append(token)
             continue
-        if not token.startswith("-"):
-            seen_command = True
+        if command_at is None and not token.startswith("-"):
+            command_at = len(rest)
         takes_value = not takes_value and token in value_options
         rest.append(token)
-    return front + rest
+    if command_at is None:
+        return rest
+    return rest[:command_at] + hoisted + rest[command_at:]
 
 
 def _first_paragraph(text: str) -> str:
