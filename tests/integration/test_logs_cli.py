@@ -31,9 +31,8 @@ SHORT_IDENT = {
     "reference": {"kind": "velocity_segments", "v_min_m_s": 2e-4, "v_max_m_s": 2e-3,
                   "n_levels": 4, "dwell_s": 0.5, "rest_s": 0.1, "start_s": 0.3},
     "traces": {"save": True},
-    # the whole run, as `npmdm metrics` measures a whole log by default (the config default
-    # would leave out the first min(1 s, duration / 2))
-    "metrics": {"window_s": [0.0, None]},
+    # no metrics.window_s: the run's default window, min(1 s, duration / 2) to the end, is
+    # the one `npmdm metrics` takes on the exported log (test_metrics_of_a_simulated_log...)
 }  # fmt: skip
 
 
@@ -74,9 +73,14 @@ def simulated(tmp_path_factory) -> dict[str, Path]:
 
 
 def test_metrics_of_a_simulated_log_equal_the_runs(simulated) -> None:
+    """Same default window as run: the metrics agree, and the window is printed and kept."""
     root = simulated["root"]
-    ok(npmdm("metrics", simulated["m"], "--out", root / "metrics_m", cwd=root))
+    printed = ok(npmdm("metrics", simulated["m"], "--out", root / "metrics_m", cwd=root))
     ok(npmdm("metrics", simulated["um"], "--unit", "um", "--out", root / "metrics_um", cwd=root))
+    assert printed.splitlines()[0].startswith("metric window: t from 1 s to the end (default")
+    manifest = json.loads((root / "metrics_m" / "manifest.json").read_text())
+    assert manifest["resolved_config"]["metrics"]["window_s"] == [1.0, None]
+    assert "not recorded" not in (root / "metrics_m" / "report.html").read_text()
     run = pd.read_csv(root / "run" / "runs.csv").iloc[0]
     for name in ("metrics_m", "metrics_um"):
         got = pd.read_csv(root / name / "runs.csv").iloc[0]
@@ -85,6 +89,14 @@ def test_metrics_of_a_simulated_log_equal_the_runs(simulated) -> None:
         for f in ("tables/rmse_nm.csv", "plots/errors.png", "report.html",
                   "plots/traces/all/error.png", "plots/traces/all/control.png"):  # fmt: skip
             assert (root / name / f).is_file(), f
+
+
+def test_metrics_window_options_override_the_default(simulated) -> None:
+    root = simulated["root"]
+    whole = ok(npmdm("metrics", simulated["m"], "--start", 0, "--out", root / "whole", cwd=root))
+    assert whole.splitlines()[0] == "metric window: t from 0 s to the end"
+    got = pd.read_csv(root / "whole" / "runs.csv").iloc[0]
+    assert got["samples"] == len(pd.read_csv(simulated["m"]))
 
 
 def test_identify_a_simulated_log(simulated) -> None:

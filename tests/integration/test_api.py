@@ -1,0 +1,102 @@
+"""The Python API (``import npmdm_cli as npmdm``) against the command line it mirrors.
+
+Same results as ``npmdm run`` / ``npmdm presets``, the same one-line messages for bad
+input (raised as :class:`npmdm_cli.NpmdmError`), and an ``import npmdm_cli`` that loads
+neither numpy nor pandas.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from helpers import cli, read_runs, tiny_config, write_config  # noqa: I001
+
+import npmdm_cli as npmdm
+from npmdm_cli.control.presets import PRESETS
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def test_import_is_lazy_and_exports_the_api():
+    code = (
+        "import sys, npmdm_cli as npmdm; "
+        "assert callable(npmdm.run) and issubclass(npmdm.NpmdmError, Exception); "
+        "print(sorted(m for m in ('numpy', 'pandas', 'numba', 'pydantic') if m in sys.modules))"
+    )
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    proc = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True
+    )
+    assert proc.stdout.strip() == "[]"
+    assert {"run", "load", "presets", "reproduce", "NpmdmError"} <= set(dir(npmdm))
+    with pytest.raises(AttributeError):
+        npmdm.no_such_thing  # noqa: B018
+
+
+def test_run_returns_the_runs_csv_frame_and_load_reads_it_back(tmp_path):
+    cfg = write_config(tmp_path / "tiny.yaml", tiny_config())
+    frame = npmdm.run(cfg, overrides={"reference.frequency_hz": 10.0}, out=tmp_path / "api")
+    assert isinstance(frame, pd.DataFrame)
+    assert list(frame["controller"]) == ["pi_sfc", "dfmrac"]
+    assert (frame["status"] == "ok").all()
+    assert frame.attrs["manifest"]["resolved_config"]["reference"]["frequency_hz"] == 10.0
+    via_cli = cli("run", cfg, "--out", tmp_path / "cli", "--set", "reference.frequency_hz=10.0")
+    assert via_cli.exit_code == 0, via_cli.output
+    expected = read_runs(tmp_path / "cli")
+    pd.testing.assert_series_equal(frame["rmse_nm"], expected["rmse_nm"], rtol=1e-12)
+    loaded = npmdm.load(tmp_path / "api")
+    pd.testing.assert_series_equal(loaded["rmse_nm"], frame["rmse_nm"])
+    assert loaded.attrs["manifest"]["experiment"] == frame.attrs["manifest"]["experiment"]
+
+
+def test_run_takes_a_dict_config(tmp_path):
+    frame = npmdm.run({**tiny_config(), "name": "from_dict"}, out=tmp_path / "d")
+    assert frame.attrs["manifest"]["experiment"] == "from_dict"
+    assert (frame["status"] == "ok").all()
+
+
+@pytest.mark.parametrize(
+    ("cfg", "sets"),
+    [
+        (tiny_config(controllers=[{"preset": "dfmrac", "gains": 2.0}]), []),
+        (tiny_config(controllers=["dfmrak"]), []),
+        (tiny_config(), ["duration_s=-1"]),
+        (tiny_config(), ["no_such_key=1"]),
+    ],
+)
+def test_run_raises_the_cli_message(tmp_path, cfg, sets):
+    path = write_config(tmp_path / "bad.yaml", cfg)
+    args = [a for s in sets for a in ("--set", s)]
+    result = cli("validate", path, *args)
+    assert result.exit_code == 2
+    with pytest.raises(npmdm.NpmdmError) as info:
+        npmdm.run(path, overrides=sets, out=tmp_path / "never")
+    assert info.value.problems == result.stderr.strip().splitlines()
+    assert str(info.value) == result.stderr.strip()
+    assert not (tmp_path / "never").exists()
+
+
+def test_load_of_a_folder_without_results_is_an_npmdm_error(tmp_path):
+    with pytest.raises(npmdm.NpmdmError, match="no runs.csv"):
+        npmdm.load(tmp_path)
+
+
+def test_presets_frame_matches_table_12():
+    frame = npmdm.presets()
+    assert list(frame.index) == list(PRESETS)
+    assert frame.loc["dfmrac", "gains"] == list(PRESETS["dfmrac"][2])
+    assert frame.loc["e_mrac", "parameters"] == {"mu": 1.0e6}
+    assert frame.loc["of_mrac", "observer"] and not frame.loc["new_mrac", "observer"]
+
+
+def test_reproduce_unknown_table_is_the_cli_message(tmp_path):
+    result = cli("reproduce", "--only", "99", "--results", tmp_path / "r")
+    assert result.exit_code == 2
+    with pytest.raises(npmdm.NpmdmError) as info:
+        npmdm.reproduce(tables=[99], results=tmp_path / "r")
+    assert str(info.value) == result.stderr.strip()
