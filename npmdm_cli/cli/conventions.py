@@ -178,7 +178,8 @@ class NpmdmGroup(TyperGroup):
         return command
 
     def parse_args(self, ctx, args):
-        if ctx.parent is None:
+        # walking the commands' options costs ~15 ms: only when a global flag may need moving
+        if ctx.parent is None and GLOBAL_FLAGS.intersection(args[1:]):
             args = hoist_global_flags(list(args), value_options(self, ctx))
         return super().parse_args(ctx, args)
 
