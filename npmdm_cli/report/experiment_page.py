@@ -14,6 +14,7 @@ import numpy as np
 
 from npmdm_cli.analysis.metrics import METRIC_TITLES
 from npmdm_cli.analysis.recovery import RECOVERY_TITLES
+from npmdm_cli.report.labels import key_label
 from npmdm_cli.report.render import parse_md_table
 from npmdm_cli.report.tables import fmt_key, frame_table, window_text
 from npmdm_cli.thesis.compare import COLUMNS as COMPARISON_COLUMNS
@@ -178,7 +179,9 @@ def experiment_page(
     )
     sweep_keys = list(manifest.get("sweep_keys", []))
     facts.append(
-        "Swept: " + ", ".join(f"`{k}`" for k in sweep_keys) if sweep_keys else "Swept: nothing"
+        "Swept: " + ", ".join(f"{key_label(k)} (`{k}`)" for k in sweep_keys)
+        if sweep_keys
+        else "Swept: nothing"
     )
     facts.append(window[0].upper() + window[1:])
     blocks.append(("ul", facts))
@@ -204,8 +207,8 @@ def experiment_page(
         blocks.append(("h", 2, "Simulated against published"))
         blocks.extend(thesis_tables(results_dir, window))
         blocks.append(("p", "Ratio simulated / published per controller (`comparison.csv`):"))
-        blocks.append(("table", *headline(comparison)))
-        blocks.append(("table", *comparison_table(comparison)))
+        blocks.append(("table", *headline(comparison), {"caption": window}))
+        blocks.append(("table", *comparison_table(comparison), {"caption": window}))
         if (results_dir / "plots" / "published.png").is_file():
             blocks.append(("img", results_dir / "plots" / "published.png", f"{name}: vs thesis"))
     blocks.append(("h", 2, "Error metrics"))

@@ -54,7 +54,16 @@ def _reproduction_blocks(frames: dict[str, pd.DataFrame]) -> list[tuple]:
     header = ["table", "metric", "experiment", "cells", "published (median, nm)"]
     header += ["simulated (median, nm)", "ratio simulated / published: median (range, n)"]
     blocks: list[tuple] = [
-        ("table", header, rows, {"id": "reproduction", "caption": "Reproduction per table"})
+        (
+            "table",
+            header,
+            rows,
+            {
+                "id": "reproduction",
+                "caption": "Reproduction per table; each experiment over its own metric "
+                "window (its page states it; default t from min(1 s, duration/2) to the end)",
+            },
+        )
     ]
     for table, g in every.groupby("table", sort=True):
         blocks.append(("open", f"Table {table}: every cell ({len(g)})", False))
