@@ -144,8 +144,10 @@ def test_column_mapping_and_units(tmp_path) -> None:
     ok(npmdm("metrics", "desk.csv", "--map", "t=time,r=ref_um", "--map", "y=ypos_um",
              "--unit", "um", "--out", out, cwd=tmp_path))  # fmt: skip
     got = pd.read_csv(out / "runs.csv").iloc[0]
-    want = error_metrics(r - y, 1e-3)
+    keep = t >= t[0] + min(1.0, (t[-1] - t[0]) / 2)  # run's default window: the second half
+    want = error_metrics((r - y)[keep], 1e-3)
     assert got["rmse_nm"] == pytest.approx(want["rmse_nm"], rel=1e-9)
+    assert got["samples"] == keep.sum()
 
 
 def test_non_uniform_time_is_refused_or_resampled(tmp_path) -> None:
