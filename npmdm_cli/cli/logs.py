@@ -8,6 +8,7 @@ from typing import Annotated
 import typer
 
 from npmdm_cli.cli.app import app, guarded
+from npmdm_cli.cli.conventions import NpmdmGroup
 
 _MapOpt = Annotated[
     list[str] | None,
@@ -17,7 +18,9 @@ _UnitOpt = Annotated[str, typer.Option("--unit", help="unit of position columns:
 _ResampleOpt = Annotated[
     bool, typer.Option("--resample", help="interpolate a non-uniform log onto a uniform grid")
 ]
-identify_app = typer.Typer(no_args_is_help=True, help="Identify plant parameters from a log.")
+identify_app = typer.Typer(
+    cls=NpmdmGroup, no_args_is_help=True, help="Identify plant parameters from a log."
+)
 app.add_typer(identify_app, name="identify")
 
 
@@ -29,8 +32,17 @@ def metrics_cmd(
     maps: _MapOpt = None,
     unit: _UnitOpt = "m",
     resample: _ResampleOpt = False,
-    start: Annotated[float | None, typer.Option("--start", help="window start (s)")] = None,
-    end: Annotated[float | None, typer.Option("--end", help="window end (s)")] = None,
+    start: Annotated[
+        float | None,
+        typer.Option(
+            "--start",
+            help="metric window start in s (default as npmdm run: min(1 s, duration/2) "
+            "after the first sample)",
+        ),
+    ] = None,
+    end: Annotated[
+        float | None, typer.Option("--end", help="metric window end in s (default: the end)")
+    ] = None,
     label: Annotated[str | None, typer.Option("--label", help="controller label")] = None,
 ) -> None:
     """Metrics, tables and plots of a measured trace, as for a simulated run."""
