@@ -2,7 +2,7 @@
 
 Copies ``npmdm_cli`` into a temporary folder, rewrites every numba decorator of the copy
 (``njit(cache=True, ...)`` in ``engine/``, ``models/`` and the ``kernel_function``
-compiler of ``control/kernel.py``), and times the benchmark workload in a fresh process
+compiler of ``util/jit.py``), and times the benchmark workload in a fresh process
 per variant (own ``NUMBA_CACHE_DIR``), best of ``--repeat``. Every variant's error signals
 are compared with the unpatched copy's: ``identical`` means bit for bit.
 

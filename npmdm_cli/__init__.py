@@ -13,6 +13,9 @@ import os as _os
 for _var in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     _os.environ.setdefault(_var, "1")
 
+from npmdm_cli.fingerprint import cache_root as _cache_root  # noqa: E402 (standard library only)
+from npmdm_cli.fingerprint import source_hash as _source_hash  # noqa: E402
+
 
 def _numba_cache_dir() -> None:
     """Give each version of the compiled sources its own numba cache directory.
@@ -24,11 +27,9 @@ def _numba_cache_dir() -> None:
     """
     if "NUMBA_CACHE_DIR" in _os.environ:
         return
-    from npmdm_cli.fingerprint import cache_root, source_hash
-
-    # every file that holds or inlines jitted code: the models, the control laws, the engine
-    digest = source_hash("models", "control", "engine", length=12)
-    base = cache_root()
+    # every file that holds, inlines or compiles jitted code: util.jit, models, control, engine
+    digest = _source_hash("util", "models", "control", "engine", length=12)
+    base = _cache_root()
     if base is None:
         return
     target = base / f"numba-{digest}"

@@ -27,7 +27,7 @@ from npmdm_cli.models.parameters import (
     StribeckFriction,
     Strict,
 )
-from npmdm_cli.study.memo import Memo
+from npmdm_cli.util.memo import Memo
 
 ParameterSetName = Literal["table1", "table10"]
 DobKind = Literal[tuple(DOB_KINDS)]  # type: ignore[valid-type]

@@ -30,8 +30,8 @@ from __future__ import annotations
 
 import math
 
-from npmdm_cli.control.kernel import kernel_function
 from npmdm_cli.models.friction import sign_approx, stribeck_shape
+from npmdm_cli.util.jit import kernel_function
 
 #: Feature names as written in configs -> kernel code (the table above).
 FEATURES: dict[str, int] = {

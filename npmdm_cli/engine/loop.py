@@ -35,7 +35,7 @@ import math
 import numpy as np
 from numba import njit
 
-from npmdm_cli.control.kernel import compile_kernel_functions
+from npmdm_cli.util.jit import compile_kernel_functions
 
 compile_kernel_functions(
     njit(cache=True, error_model="numpy", inline="always")

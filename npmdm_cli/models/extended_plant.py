@@ -31,7 +31,6 @@ import math
 import numpy as np
 from numba import njit
 
-from npmdm_cli.control.kernel import compile_kernel_functions
 from npmdm_cli.models.actuator import amplifier_output, amplifier_rate, lag_rate
 from npmdm_cli.models.friction import friction_slope_at_zero, stribeck_force
 from npmdm_cli.models.lugre import (
@@ -59,6 +58,7 @@ from npmdm_cli.models.plant import (
 )
 from npmdm_cli.models.position_force import MAX_DEGREE, polynomial_force
 from npmdm_cli.models.structure import coupling_force
+from npmdm_cli.util.jit import compile_kernel_functions
 
 compile_kernel_functions()  # the friction of Eq. (3) is made of kernel functions
 

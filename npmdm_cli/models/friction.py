@@ -1,6 +1,6 @@
 """Stribeck friction (Eq. 3) and its regressor features (Eq. 46-47).
 
-The functions are ``@kernel_function``\\ s (:mod:`npmdm_cli.control.kernel`): plain
+The functions are ``@kernel_function``\\ s (:mod:`npmdm_cli.util.jit`): plain
 functions of floats until a numba module (the engine, :mod:`npmdm_cli.models.plant`)
 compiles them, so that the configuration, which needs :func:`sign_code`, never imports
 numba. The kernel calls the compiled versions in its hot loop; from Python they work either
@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from npmdm_cli.control.kernel import kernel_function
+from npmdm_cli.util.jit import kernel_function
 
 #: ``sign_mode`` codes shared by the plant and the controllers' features.
 SIGN_EXACT = 0

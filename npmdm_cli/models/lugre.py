@@ -69,8 +69,8 @@ import math
 
 from numba import njit
 
-from npmdm_cli.control.kernel import compile_kernel_functions
 from npmdm_cli.models.friction import stribeck_shape
+from npmdm_cli.util.jit import compile_kernel_functions
 
 compile_kernel_functions()  # stribeck_shape (Eq. 3) is a kernel function: compile it first
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from npmdm_cli.control.kernel import compile_kernel_functions
 from npmdm_cli.models.friction import SIGN_EXACT, stribeck_force
 from npmdm_cli.models.plant_setup import (
     N_PLANT_PARAMS,
@@ -37,6 +36,7 @@ from npmdm_cli.models.plant_setup import (
     state_space,
     stiffness_eigenvalue,
 )
+from npmdm_cli.util.jit import compile_kernel_functions
 
 compile_kernel_functions()  # stribeck_force (Eq. 3) is a kernel function: compile it first
 

@@ -39,7 +39,16 @@ MAX_RUNS = 1_000_000
 #: does. With the version alone, a development change (same version, new kernel) would
 #: silently reuse stale records; with the source hash it never does. The report, thesis
 #: comparison, calibration and CLI code only read records, so editing them keeps records.
-NUMERICAL_SOURCES = ("__init__.py", "config", "models", "control", "engine", "analysis", "study")
+NUMERICAL_SOURCES = (
+    "__init__.py",
+    "util",
+    "config",
+    "models",
+    "control",
+    "engine",
+    "analysis",
+    "study",
+)
 CODE_FINGERPRINT = source_hash(*NUMERICAL_SOURCES)
 
 

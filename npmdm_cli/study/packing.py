@@ -28,8 +28,8 @@ from npmdm_cli.models.extended_plant import pack_extensions
 from npmdm_cli.models.friction import sign_code
 from npmdm_cli.models.parameters import PlantParameters
 from npmdm_cli.models.plant import pack, required_substeps, state_space
-from npmdm_cli.study.memo import Memo, json_key
 from npmdm_cli.study.scenario import scenario_states
+from npmdm_cli.util.memo import Memo, json_key
 
 __all__ = [
     "filters",
@@ -96,7 +96,7 @@ def signals(cfg: ExperimentConfig, noise_seed: int) -> I.Signals:
 
     The noise is white (Section 4.2), or first-order Gauss-Markov from the same draws with
     ``sensor.correlation_time_s > 0`` (:func:`npmdm_cli.models.sensor.gauss_markov_noise`).
-    Both are memoized (:mod:`npmdm_cli.study.memo`) and shared by the runs that need the
+    Both are memoized (:mod:`npmdm_cli.util.memo`) and shared by the runs that need the
     same (not copied: 1 MB each); the kernel only reads them (``tests/unit/study/test_memo``).
     """
     ts = cfg.sample_time_s

@@ -35,7 +35,7 @@ from pydantic import BaseModel, ConfigDict, StrictFloat, StrictInt, StrictStr, V
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS
 from npmdm_cli.fingerprint import library_version, source_hash
 from npmdm_cli.study.matrix import Run, canonical_json
-from npmdm_cli.study.memo import Memo, per_object
+from npmdm_cli.util.memo import Memo, per_object
 
 if TYPE_CHECKING:
     import pandas as pd

@@ -27,8 +27,8 @@ from typing import Literal
 
 from pydantic import Field
 
-from npmdm_cli.control.kernel import kernel_function
 from npmdm_cli.control.laws.base import LawConfig, Positive
+from npmdm_cli.util.jit import kernel_function
 
 NAME = "dead_zone"
 CODE = 6

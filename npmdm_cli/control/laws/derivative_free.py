@@ -16,8 +16,8 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from npmdm_cli.control.kernel import kernel_function
 from npmdm_cli.control.laws.base import LawConfig
+from npmdm_cli.util.jit import kernel_function
 
 NAME = "derivative_free"
 CODE = 2

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 from typing import Literal
 
-from npmdm_cli.control.kernel import kernel_function
 from npmdm_cli.control.laws.base import LawConfig
+from npmdm_cli.util.jit import kernel_function
 
 NAME = "integral"
 CODE = 1

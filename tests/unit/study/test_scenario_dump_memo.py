@@ -29,7 +29,7 @@ def test_the_hash_is_the_unmemoized_hash() -> None:
 
 
 def test_json_key_is_the_models_json() -> None:
-    from npmdm_cli.study.memo import json_key
+    from npmdm_cli.util.memo import json_key
 
     runs = expand(RAW, "t.yaml")
     for r in runs:

@@ -1,12 +1,12 @@
-"""Bounded memo of what many runs of a sweep compute alike (reference, noise, filters).
+"""Bounded, thread-safe memo of values that many runs compute alike.
 
 Every controller of a scenario follows the same reference, and every run of a sweep over
 anything but the sensor and the sample time gets the same noise (common random numbers,
 :func:`npmdm_cli.study.matrix.noise_seed`), the same discretised filters, RK4 substeps and
-reference model; a sweep over a sine's amplitude shares its sin and cos.
-:class:`Memo` computes each once per process, keyed on the numbers that determine it
-(:mod:`npmdm_cli.study.packing`). The signals (1 MB per array) are shared by the runs that
-use them, which the kernel only reads; the small matrices are copied for each run.
+reference model. :class:`Memo` computes each once per process, keyed on the numbers that
+determine it (the callers: :mod:`npmdm_cli.study.packing`, :mod:`npmdm_cli.study.records`,
+:mod:`npmdm_cli.config.sections`). Standard library only, so that the configuration can
+use it too.
 """
 
 from __future__ import annotations

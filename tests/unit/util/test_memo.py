@@ -10,7 +10,7 @@ import pytest
 from npmdm_cli.study import packing as P
 from npmdm_cli.study import simulation as S
 from npmdm_cli.study.experiment import build_runs
-from npmdm_cli.study.memo import Memo
+from npmdm_cli.util.memo import Memo
 
 CONFIG = Path(__file__).resolve().parents[3] / "configs" / "sine_sweep.yaml"
 
