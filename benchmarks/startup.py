@@ -137,8 +137,9 @@ def startup(repeat: int, baseline: Path | None = None) -> dict[str, float]:
 def stages(repeat: int) -> dict[str, float]:
     """Seconds per stage summed over the runs of sine_sweep (best of ``repeat`` sweeps)."""
     from npmdm_cli.study import records, rows
+    from npmdm_cli.study.designs import make_design
     from npmdm_cli.study.experiment import build_runs
-    from npmdm_cli.study.simulation import make_design, prepare, run
+    from npmdm_cli.study.simulation import prepare, run
 
     _, _, runs, _ = build_runs(CONFIG, None)
     run(prepare(runs[0].scenario, runs[0].ctrl, runs[0].noise_seed))  # compile / load cache

@@ -14,8 +14,8 @@ from npmdm_cli.analysis.metrics import METRIC_COLUMNS, error_metrics
 from npmdm_cli.engine import codes as K  # not loop: numba and scipy.signal load on use
 from npmdm_cli.study.matrix import Run
 from npmdm_cli.study.records import scenario_hash
-from npmdm_cli.study.scenario import nominal_error, scenario_recovery
-from npmdm_cli.study.simulation import RunOutput, prepare, run
+from npmdm_cli.study.scenario import scenario_recovery
+from npmdm_cli.study.simulation import RunOutput, nominal_error, prepare, run
 
 
 def window_slice(n: int, ts: float, window: tuple[float, float | None]) -> slice:
@@ -53,7 +53,7 @@ def finish_row(run_: Run, row: dict[str, Any], inputs, out: RunOutput) -> dict[s
         reason = f"{reason} at t={out.samples_done * cfg.sample_time_s:.4g} s"
     row.update(status=status, reason=reason)
     row.update({m: metrics.get(m, float("nan")) for m in METRIC_COLUMNS})
-    if cfg.scenario is not None:  # issue 12: peak error and recovery after the first event
+    if cfg.scenario is not None:  # peak error and recovery after each event
         row.update(scenario_recovery(cfg, out.e, nominal_error(cfg, run_.ctrl, run_.noise_seed)))
     row.update(
         substeps=out.substeps,

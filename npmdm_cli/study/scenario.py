@@ -17,8 +17,9 @@ from collections.abc import Iterator
 
 import numpy as np
 
+from npmdm_cli.analysis.recovery import excess_metrics, recovery_metrics
 from npmdm_cli.config.scenario import DropoutEvent, OutlierBurst, ParameterEvent, nominal_value
-from npmdm_cli.config.schema import ExperimentConfig
+from npmdm_cli.config.schema import ExperimentConfig, FrictionOverrides
 from npmdm_cli.engine import inputs as I
 from npmdm_cli.models import extended_plant as X
 from npmdm_cli.models import plant as P
@@ -138,8 +139,6 @@ def _plant_update(plant, name: str, value: float):
         key = name.split(".", 1)[1]
         fr = plant.friction.model_copy(update={key: value}) if plant.friction else None
         if fr is None:
-            from npmdm_cli.config.schema import FrictionOverrides
-
             fr = FrictionOverrides(**{key: value})
         return plant.model_copy(update={"friction": fr})
     if name.startswith("lugre."):
@@ -158,13 +157,6 @@ def scenario_states(cfg: ExperimentConfig) -> Iterator[ExperimentConfig]:
         yield base.model_copy(update={"plant": plant})
 
 
-def nominal_error(cfg: ExperimentConfig, ctrl, noise_seed: int) -> np.ndarray:
-    """The error of the run's nominal twin: same controller and noise, no scenario."""
-    from npmdm_cli.study.simulation import prepare, run
-
-    return run(prepare(cfg.model_copy(update={"scenario": None}), ctrl, noise_seed)).e
-
-
 def scenario_recovery(
     cfg: ExperimentConfig, e: np.ndarray, e_nominal: np.ndarray | None = None
 ) -> dict[str, float]:
@@ -173,10 +165,8 @@ def scenario_recovery(
     Events that start together form one episode; the first episode's metrics are the
     plain :data:`~npmdm_cli.analysis.recovery.RECOVERY_COLUMNS`, a later one's carry the
     prefix ``event<j>_`` (j = 2, 3, ...). Each episode's window ends where the next begins.
-    With ``e_nominal`` (:func:`nominal_error`) the excess over the nominal twin too.
+    With ``e_nominal`` (:func:`~npmdm_cli.study.simulation.nominal_error`) the excess over the nominal twin too.
     """
-    from npmdm_cli.analysis.recovery import excess_metrics, recovery_metrics
-
     sc = cfg.scenario
     band = sc.recovery
     ts = cfg.sample_time_s

@@ -24,6 +24,7 @@ from npmdm_cli.models.parameters import PlantParameters
 from npmdm_cli.models.plant import (
     P_DELTA,
     P_FC,
+    P_FORCE,
     P_FS,
     P_KATG,
     P_SIGMA,
@@ -38,28 +39,20 @@ from npmdm_cli.study.packing import (
     observer_inputs,
     plant_inputs,
     reference_model,
-    reference_signals,
     run_record,
-    sampled_reference_model,
     signals,
-    substeps_for,
 )
 from npmdm_cli.study.scenario import scenario_inputs, with_outliers
 
-# reference_signals, sampled_reference_model, signals and substeps_for moved to
-# study/packing.py and stay importable from here.
 __all__ = [
-    "STATUS_REASONS",
     "KernelInputs",
     "RunOutput",
-    "make_design",
+    "batch_args",
+    "ideal_matched_uncertainty",
+    "nominal_error",
     "prepare",
-    "reference_signals",
     "run",
     "run_batch",
-    "sampled_reference_model",
-    "signals",
-    "substeps_for",
 ]
 
 
@@ -72,7 +65,7 @@ class KernelInputs:
     true_plant: PlantParameters
     nominal: PlantParameters
     feature_names: tuple[str, ...] = ()
-    observer: ObserverDesign | None = None  # -- observer (control.observer), None when off
+    observer: ObserverDesign | None = None  # None when the run has no observer
 
     @property
     def n_steps(self) -> int:
@@ -96,8 +89,8 @@ def prepare(
     """The kernel's inputs for ``cfg`` with controller ``ctrl`` and the noise of ``noise_seed``."""
     design = design if design is not None else make_design(cfg)
     true, nominal = cfg.plant.resolved(), cfg.design.resolved()  # once: each is ~0.1 ms
-    sig = with_outliers(signals(cfg, noise_seed), cfg, noise_seed)  # outliers: issue 12
-    od = observer_design(cfg, ctrl, design)  # -- observer
+    sig = with_outliers(signals(cfg, noise_seed), cfg, noise_seed)
+    od = observer_design(cfg, ctrl, design)
     kernel = I.Inputs(
         run=run_record(cfg, ctrl, design, sig.r.shape[0], nominal, true),
         plant=plant_inputs(cfg, true),
@@ -106,8 +99,8 @@ def prepare(
         nominal=nominal_inputs(cfg, ctrl, design),
         model=reference_model(cfg, design, nominal),
         law=law_inputs(ctrl),
-        observer=observer_inputs(od),  # -- observer
-        scenario=scenario_inputs(cfg, sig.r.shape[0]),  # issue 12
+        observer=observer_inputs(od),
+        scenario=scenario_inputs(cfg, sig.r.shape[0]),
     )
     return KernelInputs(
         kernel=kernel,
@@ -115,7 +108,7 @@ def prepare(
         true_plant=true,
         nominal=nominal,
         feature_names=tuple(ctrl.law_features_gains()[1]),
-        observer=od,  # -- observer
+        observer=od,
     )
 
 
@@ -134,8 +127,6 @@ def ideal_matched_uncertainty(
     ``W^T beta~ = (1 - 1/lambda) u_n + W_s^T beta_s / lambda`` (Eq. 75-77); for a known input
     matrix (lambda = 1) it is Eq. (45). Evaluated on the true states ``x1, x2``.
     """
-    from npmdm_cli.models.plant import P_FORCE
-
     fr = stribeck_force_array(
         np.ascontiguousarray(x2),
         pp[P_FC],
@@ -205,6 +196,11 @@ def run(inputs: KernelInputs, trace_every: int = 0) -> RunOutput:
         substeps=inputs.substeps,
         traces=traces,
     )
+
+
+def nominal_error(cfg: ExperimentConfig, ctrl: ControllerConfig, noise_seed: int) -> np.ndarray:
+    """The error of the run's nominal twin: same controller and noise, no scenario."""
+    return run(prepare(cfg.model_copy(update={"scenario": None}), ctrl, noise_seed)).e
 
 
 def batch_args(inputs: list[KernelInputs]) -> tuple[I.Inputs, np.ndarray, np.ndarray]:

@@ -18,6 +18,7 @@ from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control import observer as O
 from npmdm_cli.control.design import DesignError
 from npmdm_cli.study import simulation as S
+from npmdm_cli.study.designs import make_design
 
 TS = 1e-4
 TABLE2 = {
@@ -34,7 +35,7 @@ TABLE2 = {
 
 @pytest.fixture(scope="module")
 def design():
-    return S.make_design(ExperimentConfig(**TABLE2))
+    return make_design(ExperimentConfig(**TABLE2))
 
 
 def _riccati_residual(a, b, c, v, q0, r0, p):

@@ -311,7 +311,7 @@ def test_tiny_position_bound_reports_bound_status():
     ki = S.prepare(cfg, cfg.controllers[0], noise_seed=0)
     out = S.run(ki, trace_every=1)
     assert out.status == K.STATUS_BOUND
-    assert out.reason == S.STATUS_REASONS[K.STATUS_BOUND] != ""
+    assert out.reason == K.STATUS_REASONS[K.STATUS_BOUND] != ""
     assert 0 < out.samples_done < ki.n_steps
     assert np.all(np.isnan(out.e[out.samples_done :]))
     assert np.all(np.isfinite(out.e[: out.samples_done]))
@@ -330,7 +330,7 @@ def test_nan_noise_sample_reports_nonfinite_status():
     ki.kernel = ki.kernel._replace(signals=ki.kernel.signals._replace(noise=noise))
     out = S.run(ki, trace_every=1)
     assert out.status == K.STATUS_NONFINITE
-    assert out.reason == S.STATUS_REASONS[K.STATUS_NONFINITE]
+    assert out.reason == K.STATUS_REASONS[K.STATUS_NONFINITE]
     assert out.samples_done == 101
     assert np.all(np.isfinite(out.e[:100]))
     assert np.all(np.isnan(out.e[100:]))

@@ -22,6 +22,7 @@ from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.models import extended_plant as XP
 from npmdm_cli.models.sensor import gauss_markov_noise
 from npmdm_cli.study import simulation as S
+from npmdm_cli.study.designs import make_design
 
 NO_FRICTION = {"friction": {"coulomb_N": 0.0, "static_N": 0.0}}
 
@@ -72,7 +73,7 @@ def test_controller_defaults_by_preset_and_dotted_path():
     set_path(raw, "controller_defaults.pi_sfc.feedforward_offset.1", 280.0)
     c = ExperimentConfig(**raw)
     kf = {x.label: S.prepare(c, x, 0).kernel.nominal.kf_tilde for x in c.controllers}
-    design = S.make_design(c).K_f_tilde
+    design = make_design(c).K_f_tilde
     np.testing.assert_array_equal(kf["pi_sfc"], design + [0.0, 280.0, 0.0])
     np.testing.assert_array_equal(kf["dfmrac"], design)
     np.testing.assert_array_equal(kf["own"], design + [0.0, 1.0, 0.0])

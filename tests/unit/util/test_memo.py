@@ -9,6 +9,7 @@ import pytest
 
 from npmdm_cli.study import packing as P
 from npmdm_cli.study import simulation as S
+from npmdm_cli.study.designs import make_design
 from npmdm_cli.study.experiment import build_runs
 from npmdm_cli.util.memo import Memo
 
@@ -98,7 +99,7 @@ def test_memoized_sine_substeps_and_reference_model_equal_direct_computations():
         assert k.run["substeps"] == P.required_substeps(
             true, P.sign_code(cfg.plant.sign), cfg.plant.k_atg, ts
         )
-        design = S.make_design(cfg)
+        design = make_design(cfg)
         am, bm = P.sampled_reference_model(design, cfg.design.resolved(), ts, cfg.feedforward)
         assert k.model.am_d.tobytes() == am.tobytes() and k.model.bm_d.tobytes() == bm.tobytes()
     assert P._UNIT_SINES.misses == 1 and P._UNIT_SINES.hits == len(seen) - 1
