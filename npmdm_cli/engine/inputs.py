@@ -14,6 +14,7 @@ from typing import NamedTuple
 import numpy as np
 
 from npmdm_cli.control.laws import LAW_PARAM_FIELDS
+from npmdm_cli.engine.codes import N_TRACE
 
 #: Per-run scalars: fixed fields, then every law's own parameters (``KERNEL_PARAMS``).
 _RUN_FIELDS: tuple[tuple[str, str], ...] = (
@@ -188,8 +189,6 @@ def run_record(base: np.void | None = None, **fields: float | int | bool) -> np.
 
 def outputs(n: int, nf: int, trace_every: int = 0) -> Outputs:
     """Output arrays for ``n`` samples: ``e`` NaN, traces for every ``trace_every``-th."""
-    from npmdm_cli.engine.codes import N_TRACE
-
     n_rec = (n + trace_every - 1) // trace_every if trace_every > 0 else 0
     return Outputs(
         e=np.full(n, np.nan),

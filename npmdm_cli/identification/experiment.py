@@ -15,6 +15,7 @@ from npmdm_cli.config.reach import actuator_range_N, holding_force_N
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.identification.segments import SegmentOptions, SteadyForces, steady_forces
 from npmdm_cli.identification.stribeck import FrictionFit, fit_stribeck
+from npmdm_cli.study.simulation import prepare, run
 
 __all__ = ["force_headroom", "identify_config", "simulate_log"]
 
@@ -58,8 +59,6 @@ def simulate_log(cfg: ExperimentConfig, controller: int = 0, noise_seed: int = 0
     dict
         ``t, r, y, x1, u`` as numpy arrays (SI units), every sample.
     """
-    from npmdm_cli.study.simulation import prepare, run
-
     out = run(prepare(cfg, cfg.controllers[controller], noise_seed), trace_every=1)
     if out.status != 0:
         raise RuntimeError(f"identification run failed: {out.reason}")

@@ -17,7 +17,9 @@ import numpy as np
 import pandas as pd
 
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS, error_metrics
+from npmdm_cli.logs.export import export_trace
 from npmdm_cli.logs.reader import LogError, parse_map, read_log
+from npmdm_cli.models.parameters import PARAMETER_SETS
 
 __all__ = ["export_trace_command", "identify_friction_command", "metrics_command"]
 
@@ -106,7 +108,6 @@ def identify_friction_command(
     from npmdm_cli.identification.report import summary_lines, write_identification
     from npmdm_cli.identification.segments import SegmentOptions, steady_forces
     from npmdm_cli.identification.stribeck import fit_stribeck
-    from npmdm_cli.models.parameters import PARAMETER_SETS
 
     if parameters not in PARAMETER_SETS:
         raise LogError(f"--parameters {parameters!r}: choose one of {', '.join(PARAMETER_SETS)}")
@@ -144,7 +145,5 @@ def identify_friction_command(
 
 def export_trace_command(trace: Path, out: Path | None = None, unit: str = "m") -> list[str]:
     """Export a trace ``.npz`` as CSV (default: beside it, ``<key>.csv``)."""
-    from npmdm_cli.logs.export import export_trace
-
     target = Path(out) if out is not None else Path(trace).with_suffix(".csv")
     return [str(export_trace(trace, target, unit))]

@@ -27,7 +27,9 @@ from npmdm_cli.config.loader import (
     valid_keys_from_model,
 )
 from npmdm_cli.config.schema import ExperimentConfig
+from npmdm_cli.control.design import DesignError
 from npmdm_cli.fingerprint import library_version
+from npmdm_cli.study import design_check, designs, records, runner  # by module: tests patch them
 from npmdm_cli.study.matrix import Run, content_hash, expand
 
 if TYPE_CHECKING:
@@ -99,20 +101,16 @@ def build_runs(
         if records_dir is not None and (records_dir / f"{r.key}.json").is_file():
             continue
         h = content_hash(r.scenario.design.model_dump(mode="json"))
-        obs = r.ctrl.observer_settings()  # -- observer: its Riccati design is checked, too
+        obs = r.ctrl.observer_settings()  # the observer's Riccati design is checked, too
         ho = content_hash([h, r.scenario.sample_time_s, r.scenario.feedforward, r.ctrl.label])
         if h in seen and (obs is None or ho in seen):
             continue
         seen.update((h, ho))
-        from npmdm_cli.control.design import DesignError
-        from npmdm_cli.study.design_check import check_design
-        from npmdm_cli.study.designs import make_design, observer_design
-
         try:
             if obs is None:  # no solve (nor scipy) where numpy makes the verdict certain
-                check_design(r.scenario)
+                design_check.check_design(r.scenario)
             else:
-                observer_design(r.scenario, r.ctrl, make_design(r.scenario))
+                designs.observer_design(r.scenario, r.ctrl, designs.make_design(r.scenario))
         except DesignError as exc:
             raise ConfigError([f"{path}: design: {exc}"]) from None
     return raw, base, runs, name
@@ -186,16 +184,7 @@ def run_experiment(
     records.OutputDirError
         If ``out_dir`` cannot be created or written (checked before any run).
     """
-    from npmdm_cli.study.records import (
-        atomic_write_text,
-        build_frame,
-        check_out_dir,
-        frame_keys,
-        write_runs_csv,
-    )
-    from npmdm_cli.study.runner import run_records
-
-    check_out_dir(out_dir)
+    records.check_out_dir(out_dir)
     save_traces = save_traces or base.traces.save
     manifest: dict[str, Any] = {
         "experiment": name,
@@ -212,7 +201,7 @@ def run_experiment(
         **(git_provenance() if git is None else git),
     }
     t0 = time.perf_counter()
-    rows, computed = run_records(
+    rows, computed = runner.run_records(
         runs,
         out_dir,
         jobs=jobs,
@@ -221,17 +210,19 @@ def run_experiment(
         on_done=on_done,
         scheduler=scheduler,
     )
-    table = write_runs_csv(out_dir / "runs.csv", runs, rows)
+    table = records.write_runs_csv(out_dir / "runs.csv", runs, rows)
     if table is None and frame:
-        table = build_frame(runs, rows)
+        table = records.build_frame(runs, rows)
     manifest.update(
         finished=datetime.now(UTC).isoformat(),
         wall_s=round(time.perf_counter() - t0, 3),
         n_computed=computed,
         n_reused=len(runs) - computed,
-        n_failed=sum(rows[k]["status"] != "ok" for k in frame_keys(runs, rows)),
+        n_failed=sum(rows[k]["status"] != "ok" for k in records.frame_keys(runs, rows)),
         jobs=jobs,
         scheduler=scheduler,
     )
-    atomic_write_text(out_dir / "manifest.json", json.dumps(manifest, indent=2, default=str))
+    records.atomic_write_text(
+        out_dir / "manifest.json", json.dumps(manifest, indent=2, default=str)
+    )
     return table, manifest

@@ -10,6 +10,7 @@ import contextlib
 import logging
 import signal
 import threading
+from multiprocessing import resource_tracker
 from pathlib import Path
 from typing import Any
 
@@ -133,9 +134,7 @@ def _kill_children(rounds: int = 5, wait_s: float = 1.0) -> None:
     In rounds, each reaped before the next: a nanny may start a new worker between the
     listing and its own death, and that worker would outlive us (an orphan).
     """
-    from multiprocessing import resource_tracker
-
-    import psutil  # a dependency of distributed
+    import psutil  # installed with the optional distributed
 
     tracker = getattr(resource_tracker._resource_tracker, "_pid", None)
     for _ in range(rounds):

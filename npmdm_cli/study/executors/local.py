@@ -3,12 +3,17 @@
 from __future__ import annotations
 
 import signal
+import time
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from pathlib import Path
 from typing import Any
 
-from npmdm_cli.study.executors.base import Interrupted, Sink, StopFlag, worker_count
+import numba
+
+from npmdm_cli.study.executors.base import POLL_S, Interrupted, Sink, StopFlag, worker_count
 from npmdm_cli.study.matrix import Run
 from npmdm_cli.study.rows import base_row, execute, failed_row, finish_row
+from npmdm_cli.study.simulation import prepare, run_batch
 
 
 def serial(todo: list[Run], sink: Sink, trace_dir: str | None, stop: StopFlag) -> None:
@@ -46,10 +51,6 @@ def threads(todo: list[Run], jobs: int, sink: Sink, stop: StopFlag) -> None:
     Records are written as each chunk returns, so a kill costs at most one chunk; a signal
     stops after the chunk in flight. No traces (the batch keeps none).
     """
-    import numba
-
-    from npmdm_cli.study.simulation import prepare, run_batch
-
     n = worker_count(jobs, len(todo))
     previous = numba.get_num_threads()
     numba.set_num_threads(max(1, min(n, numba.config.NUMBA_NUM_THREADS)))
@@ -84,8 +85,6 @@ def threads(todo: list[Run], jobs: int, sink: Sink, stop: StopFlag) -> None:
 
 
 def _clock() -> float:
-    import time
-
     return time.perf_counter()
 
 
@@ -99,10 +98,6 @@ def traced_threads(todo: list[Run], jobs: int, sink: Sink, trace_dir: str, stop:
     cancels the runs not started and lets those in flight (at most ``jobs``) finish and
     be recorded.
     """
-    from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
-
-    from npmdm_cli.study.executors.base import POLL_S
-
     workers = worker_count(jobs, len(todo))
     with ThreadPoolExecutor(workers, thread_name_prefix="npmdm-run") as pool:
         futs = {pool.submit(execute, r, Path(trace_dir)): r for r in todo}

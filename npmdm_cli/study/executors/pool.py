@@ -13,13 +13,19 @@ import signal
 import sys
 from collections import deque
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any
 
+import numba
+
+from npmdm_cli.engine import inputs as I
+from npmdm_cli.study import rows as rows_mod  # looked up at each call: tests patch it
 from npmdm_cli.study.executors.base import POLL_S, Sink, StopFlag, worker_count
 from npmdm_cli.study.matrix import Run
 from npmdm_cli.study.records import write_record
 from npmdm_cli.study.rows import base_row, failed_row
+from npmdm_cli.study.simulation import prepare
 
 PR_SET_PDEATHSIG = 1
 
@@ -38,8 +44,6 @@ def _worker_init(parent: int) -> None:
 
 def _work(run_: Run, records_dir: str, trace_dir: str | None) -> dict[str, Any]:
     """In a worker: run, write the record at once, return the row."""
-    from npmdm_cli.study import rows as rows_mod  # looked up here: tests patch it
-
     row = rows_mod.execute(run_, Path(trace_dir) if trace_dir else None)
     write_record(records_dir, run_.key, row)
     return row
@@ -52,11 +56,7 @@ def _load_kernel(r: Run, traces: bool) -> None:
     pool loads it from numba's cache itself (about a second each on a busy machine). Any
     problem is left to the workers, which report it as the run's failure.
     """
-    import numba
-
-    from npmdm_cli.engine import inputs as I
-    from npmdm_cli.engine.loop import simulate
-    from npmdm_cli.study.simulation import prepare
+    from npmdm_cli.engine.loop import simulate  # the compiled kernel: loaded on first use
 
     with contextlib.suppress(Exception):
         inp = prepare(r.scenario, r.ctrl, r.noise_seed)
@@ -96,8 +96,6 @@ def processes(
     crash is charged only to the run that caused it (a broken pool fails every unfinished
     run, not only the one whose worker died).
     """
-    from concurrent.futures.process import BrokenProcessPool
-
     workers = worker_count(jobs, len(todo))
     suspects: list[Run] = []
     _load_kernel(todo[0], trace_dir is not None)
