@@ -55,7 +55,7 @@ from npmdm_cli.control.features import (
 from npmdm_cli.control.laws import dead_zone, derivative_free, e_mod, integral, projection, sigma
 from npmdm_cli.models.estimators import classical_dob_ss, differentiator_ss, tau_from_cutoff_hz
 from npmdm_cli.models.friction import stribeck_force
-from npmdm_cli.models.plant import (
+from npmdm_cli.models.plant_setup import (
     P_DAMP,
     P_DELTA,
     P_FC,

@@ -1,4 +1,4 @@
-"""Recovery after a robustness event (issue 12): the peak error and the recovery time.
+"""Recovery after a robustness event: the peak error and the recovery time.
 
 The thesis judges a controller by the RMSE and the maximum error over a window (Eq. 35-36).
 After a scheduled change of the plant or a sensor fault (:mod:`npmdm_cli.config.scenario`)

@@ -43,8 +43,8 @@ def simulate_batch(batch, e_out, w_out):
     k_tilde, kf_tilde = batch.nominal
     am_d, bm_d, pb = batch.model
     features, gain, omega, w0 = batch.law
-    obs_ad, obs_br, obs_by = batch.observer  # -- observer
-    sc_vec, sc_idx, sc_k0, sc_nr, sc_v0, sc_v1, sc_hold = batch.scenario  # issue 12
+    obs_ad, obs_br, obs_by = batch.observer
+    sc_vec, sc_idx, sc_k0, sc_nr, sc_v0, sc_v1, sc_hold = batch.scenario
     nrun = runs.shape[0]
     status = np.zeros(nrun, dtype=np.int64)
     done = np.zeros(nrun, dtype=np.int64)
@@ -62,7 +62,7 @@ def simulate_batch(batch, e_out, w_out):
             Nominal(k_tilde[j], kf_tilde[j]),
             ReferenceModel(am_d[j], bm_d[j], pb[j]),
             Law(features[j, :nf], gain[j, :nf], omega[j, :nf], w0[j, :nf]),
-            Observer(obs_ad[j], obs_br[j], obs_by[j]),  # -- observer
+            Observer(obs_ad[j], obs_br[j], obs_by[j]),
             Scenario(sc_vec[j], sc_idx[j], sc_k0[j], sc_nr[j], sc_v0[j], sc_v1[j], sc_hold[j, :m]),
         )
         empty_w = np.zeros((0, nf))
@@ -119,14 +119,14 @@ def stack(inputs: list[Inputs]) -> tuple[Inputs, np.ndarray, np.ndarray]:
         nominal=named(Nominal, lambda i: i.nominal),
         model=named(ReferenceModel, lambda i: i.model),
         law=named(Law, lambda i: i.law, nf_max, {"features": np.int64}),
-        observer=named(Observer, lambda i: i.observer),  # -- observer
+        observer=named(Observer, lambda i: i.observer),
         scenario=stack_scenarios([i.scenario for i in inputs], n_max),
     )
     return batch, np.full((len(inputs), n_max), np.nan), np.zeros((len(inputs), nf_max))
 
 
 def stack_scenarios(scs: list[Scenario], n_max: int) -> Scenario:
-    """Scenarios with a run axis (issue 12): events padded with ones that never start.
+    """Scenarios with a run axis: events padded with ones that never start.
 
     A padding event has ``k0`` past every run's end (so it never writes); the dropout masks
     are zero-padded to ``n_max`` if any run has one (a zero mask changes nothing).

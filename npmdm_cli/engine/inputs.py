@@ -41,7 +41,7 @@ _RUN_FIELDS: tuple[tuple[str, str], ...] = (
     ("periodic_amp", "f8"),  # interferometer periodic error amplitude [m], 0 = none
     ("periodic_period", "f8"),  # its period in the true position [m]
     ("periodic_phase", "f8"),  # its phase [rad]
-    ("observer", "i8"),  # -- observer: control.observer.OBSERVER_KINDS code (0 = Eq. 4 + x_m)
+    ("observer", "i8"),  # control.observer.OBSERVER_KINDS code (0 = Eq. 4 + x_m)
 )
 RUN_DTYPE = np.dtype(list(_RUN_FIELDS + LAW_PARAM_FIELDS), align=True)
 
@@ -49,7 +49,7 @@ RUN_DTYPE = np.dtype(list(_RUN_FIELDS + LAW_PARAM_FIELDS), align=True)
 class Plant(NamedTuple):
     """The simulated plant, Eq. (1)-(3)."""
 
-    pp: np.ndarray  # (13,) parameters, layout models.plant.P_*
+    pp: np.ndarray  # (13,) parameters, layout models.plant_setup.P_*
     x0: np.ndarray  # (2,) initial state
     u_lim: np.ndarray  # (2,) saturation (u_min, u_max)
     pe: np.ndarray  # (N_EXT_PARAMS,) machine extensions, layout models.extended_plant.E_*
@@ -108,7 +108,6 @@ class Law(NamedTuple):
     w0: np.ndarray  # initial weights
 
 
-# -- observer
 class Observer(NamedTuple):
     """The observer-based reference model's discrete matrices (:mod:`npmdm_cli.control.observer`).
 
@@ -121,10 +120,11 @@ class Observer(NamedTuple):
     by: np.ndarray  # (3, 2)
 
 
-# -- end observer
-# ---- scenario (issue 12: time-varying plant, sensor dropout; study.scenario builds it) ----
 class Scenario(NamedTuple):
     """Scheduled plant changes, each ``(ne,)``, and the sensor's dropout mask ``(n,)`` or ``(0,)``.
+
+    Built by :func:`npmdm_cli.study.scenario.scenario_inputs`, applied by
+    :mod:`npmdm_cli.engine.scenario`.
 
     Event ``i`` sets ``pp[idx]`` (``vec`` 0) or ``pe[idx]`` (``vec`` 1) from sample ``k0`` on:
     ``v0 + (v1 - v0) (k - k0) / n_ramp`` up to ``k0 + n_ramp``, then ``v1`` (a step for
@@ -146,9 +146,6 @@ def no_scenario() -> Scenario:
     return Scenario(ints, ints, ints, ints, np.zeros(0), np.zeros(0), np.zeros(0, np.uint8))
 
 
-# ---- end scenario ----
-
-
 class Inputs(NamedTuple):
     """Everything one kernel call reads (a run axis in front for the batch)."""
 
@@ -159,9 +156,8 @@ class Inputs(NamedTuple):
     nominal: Nominal
     model: ReferenceModel
     law: Law
-    # -- observer (appended: control.observer)
     observer: Observer
-    scenario: Scenario = no_scenario()  # issue 12 (appended; engine.scenario applies it)
+    scenario: Scenario = no_scenario()
 
 
 class Outputs(NamedTuple):

@@ -39,7 +39,7 @@ from npmdm_cli.util.jit import compile_kernel_functions
 
 compile_kernel_functions(
     njit(cache=True, error_model="numpy", inline="always")
-)  # as the old _feature: no call per sample
+)  # the features and friction inlined: no call per sample
 
 from npmdm_cli.control import dob as D  # noqa: E402  (after the kernel functions compile)
 from npmdm_cli.control import features as F  # noqa: E402
@@ -62,7 +62,7 @@ from npmdm_cli.engine.codes import (  # noqa: E402
     STATUS_OK,
     TRACE_COLUMNS,
 )
-from npmdm_cli.engine.scenario import apply_events  # noqa: E402  (issue 12)
+from npmdm_cli.engine.scenario import apply_events  # noqa: E402
 from npmdm_cli.models.extended_plant import (  # noqa: E402
     E_TWO_MASS,
     N_EXT_STATE,
@@ -70,7 +70,8 @@ from npmdm_cli.models.extended_plant import (  # noqa: E402
     hold_ext,
 )
 from npmdm_cli.models.friction import SIGN_ATAN, SIGN_EXACT  # noqa: E402
-from npmdm_cli.models.plant import P_SIGN, rk4_hold  # noqa: E402
+from npmdm_cli.models.plant import rk4_hold  # noqa: E402
+from npmdm_cli.models.plant_setup import P_SIGN  # noqa: E402
 from npmdm_cli.models.sensor import periodic_error  # noqa: E402
 
 __all__ = ["N_TRACE", "TRACE_COLUMNS", "simulate"]
@@ -120,7 +121,7 @@ def simulate(inp, out, trace_every):
     run, plant, sig, flt, nom, model, lw = (
         inp.run, inp.plant, inp.signals, inp.filters, inp.nominal, inp.model, inp.law
     )  # fmt: skip
-    obs_ad, obs_br, obs_by = inp.observer  # -- observer (control.observer)
+    obs_ad, obs_br, obs_by = inp.observer
     r, rd, rdd, noise = sig
     dv_a, dv_b, dv_c, dv_d = flt.dv
     dob_a, dob_b, dob_c, dob_d = flt.dob
@@ -153,7 +154,7 @@ def simulate(inp, out, trace_every):
     if not _codes_known(run, plant, lw):
         return STATUS_BAD_CODE, 0, w
     law = run.law
-    # -- observer: the observer-based reference model replaces Eq. (4) and x_m (Ch. 6)
+    # the observer-based reference model replaces Eq. (4) and x_m (Ch. 6)
     obs_full = run.observer == O.OBSERVER_RICCATI  # x^ for [x1, x2, x_I], else x^_2 only
     if run.observer == O.OBSERVER_NONE:
         use_obs = False
@@ -161,7 +162,6 @@ def simulate(inp, out, trace_every):
         use_obs = True
     else:
         return STATUS_BAD_CODE, 0, w
-    # -- end observer
     # plant state: [x1, x2] of Eq. (2a), or the extended [x1, v1, z, i, x2, v2]; the sensor
     # reads x[im] (im = 0, or the second mass's X_POS2) and x[im + 1] is its velocity
     x = np.zeros(N_EXT_STATE)
@@ -204,7 +204,7 @@ def simulate(inp, out, trace_every):
     lo = plant.u_lim[0]
     hi = plant.u_lim[1]
     pp = plant.pp.copy()
-    # scenario (issue 12): scheduled plant changes, sensor dropout (engine.scenario)
+    # the scenario: scheduled plant changes, sensor dropout (engine.scenario)
     sc = inp.scenario
     n_ev = sc.idx.shape[0]
     hold = sc.hold
@@ -258,13 +258,13 @@ def simulate(inp, out, trace_every):
             v = x[im + 1]  # ideal velocity sensor (not the thesis's machine)
         else:
             v = dv_c[0, 0] * zv[0] + dv_c[0, 1] * zv[1] + dv_d[0, 0] * y
-        yc = y  # -- observer: v = x^_2 (so v - x_m2 = 0 in s); with code 1 all of x^
+        yc = y  # with the observer v = x^_2 (so v - x_m2 = 0 in s); with code 1 all of x^
         xic = xi
         if use_obs:
             v = xm[1]
             if obs_full:
                 yc = xm[0]
-                xic = xm[2]  # -- end observer
+                xic = xm[2]
         # 3. reference derivatives
         rk = r[k]
         if ff_filter:
@@ -367,7 +367,7 @@ def simulate(inp, out, trace_every):
                 acc += dob_b[i, 0] * ym
                 acc += dob_b[i, 1] * u
                 zd[i] = acc
-        if use_obs:  # -- observer: x^+ = Ad x^ + Br [r, r_dot, r_ddot] + By [y, x_I]
+        if use_obs:  # x^+ = Ad x^ + Br [r, r_dot, r_ddot] + By [y, x_I]
             m0 = xm[0]
             m1 = xm[1]
             m2 = xm[2]
@@ -381,7 +381,7 @@ def simulate(inp, out, trace_every):
                     + obs_br[i, 2] * rddk
                     + obs_by[i, 0] * y
                     + obs_by[i, 1] * xi
-                )  # -- end observer
+                )
         elif law != none.CODE:
             m0 = xm[0]
             m1 = xm[1]

@@ -1,8 +1,8 @@
-"""The kernel side of a robustness scenario (issue 12): scheduled plant-parameter changes.
+"""The kernel side of a robustness scenario: scheduled plant-parameter changes.
 
 :func:`apply_events` runs at the top of every sample of :func:`npmdm_cli.engine.loop.simulate`
 when the run has events (:class:`npmdm_cli.engine.inputs.Scenario`); it writes the kernel's
-own copies of ``pp`` (layout ``models.plant.P_*``) and ``pe`` (``models.extended_plant.E_*``),
+own copies of ``pp`` (layout ``models.plant_setup.P_*``) and ``pe`` (``models.extended_plant.E_*``),
 so the plant integrated over ``[t_k, t_k + Ts]`` (Eq. 1-3, or the extended plant) has the
 parameters scheduled for ``t_k``: piecewise constant per sample, a linear ramp sampled at
 the controller's rate. The controller never reads ``pp``: its design stays nominal.

@@ -21,7 +21,7 @@ results); this module is only used when one is on. :func:`hold_ext` is the kerne
 relaxation out of RK4 (its docstring gives the scheme, its order and the reasons).
 
 The extension parameters travel in a float vector (layout ``E_*``) next to the plant's
-``pp`` (layout ``plant.P_*``).
+``pp`` (layout ``plant_setup.P_*``).
 """
 
 from __future__ import annotations
@@ -40,7 +40,7 @@ from npmdm_cli.models.lugre import (
     stiffness_rate,
 )
 from npmdm_cli.models.parameters import PlantParameters
-from npmdm_cli.models.plant import (
+from npmdm_cli.models.plant_setup import (
     P_DAMP,
     P_DELTA,
     P_FC,

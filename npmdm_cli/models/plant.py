@@ -5,7 +5,7 @@ current is ``k_r u``); it is held constant over each sample (zero-order hold) an
 integrated with classic RK4 in ``substeps`` equal steps per sample.
 
 This module is the compiled integrator; the matrices, the kernel's float-vector layout and
-the substep rule are numba-free in :mod:`npmdm_cli.models.plant_setup` (re-exported here).
+the substep rule are numba-free in :mod:`npmdm_cli.models.plant_setup`.
 """
 
 from __future__ import annotations
@@ -13,9 +13,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from npmdm_cli.models.friction import SIGN_EXACT, stribeck_force
+from npmdm_cli.models.friction import stribeck_force
 from npmdm_cli.models.plant_setup import (
-    N_PLANT_PARAMS,
     P_DAMP,
     P_DELTA,
     P_FC,
@@ -29,12 +28,6 @@ from npmdm_cli.models.plant_setup import (
     P_SIGN,
     P_STIFF,
     P_VS,
-    RK4_STABLE_H_LAMBDA,
-    SUBSTEP_SAFETY,
-    pack,
-    required_substeps,
-    state_space,
-    stiffness_eigenvalue,
 )
 from npmdm_cli.util.jit import compile_kernel_functions
 
@@ -88,29 +81,4 @@ def simulate_open_loop(
     return out
 
 
-__all__ = [
-    "SIGN_EXACT",
-    "acceleration",
-    "rk4_hold",
-    "simulate_open_loop",
-    "P_MASS",
-    "P_STIFF",
-    "P_DAMP",
-    "P_KM",
-    "P_KR",
-    "P_FC",
-    "P_FS",
-    "P_SIGMA",
-    "P_VS",
-    "P_DELTA",
-    "P_KATG",
-    "P_SIGN",
-    "P_FORCE",
-    "N_PLANT_PARAMS",
-    "RK4_STABLE_H_LAMBDA",
-    "SUBSTEP_SAFETY",
-    "pack",
-    "required_substeps",
-    "state_space",
-    "stiffness_eigenvalue",
-]
+__all__ = ["acceleration", "rk4_hold", "simulate_open_loop"]

@@ -2,7 +2,7 @@
 
 The configuration validates the RK4 substeps (:func:`required_substeps`) and the design
 needs the matrices of Eq. (2) (:func:`state_space`); neither may import numba, so they live
-here and :mod:`npmdm_cli.models.plant`, the compiled integrator, re-exports them.
+here, apart from :mod:`npmdm_cli.models.plant`, the compiled integrator.
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 :func:`~npmdm_cli.study.experiment.build_runs` checks every distinct design of a config
 (Section 1.4.4: ``Q``/``R`` of Eq. 18-19, controllability Eq. 15, a stabilising solution of
 the Riccati equation Eq. 16-17 and a Hurwitz ``A_m`` Eq. 42). Solving it needs
-:mod:`scipy.linalg`, whose import is about 0.2 s of CPU, a third of a ``validate`` (issue 10).
+:mod:`scipy.linalg`, whose import is about 0.2 s of CPU, a third of a ``validate``.
 The check needs less than the solve:
 
 * ``Q``, ``R`` and controllability are numpy already

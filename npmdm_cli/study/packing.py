@@ -27,7 +27,7 @@ from npmdm_cli.models.estimators import differentiator_ss, discretise, tau_from_
 from npmdm_cli.models.extended_plant import pack_extensions
 from npmdm_cli.models.friction import sign_code
 from npmdm_cli.models.parameters import PlantParameters
-from npmdm_cli.models.plant import pack, required_substeps, state_space
+from npmdm_cli.models.plant_setup import pack, required_substeps, state_space
 from npmdm_cli.study.scenario import scenario_states
 from npmdm_cli.util.memo import Memo, json_key
 
@@ -81,7 +81,7 @@ def substeps_for(cfg: ExperimentConfig, true: PlantParameters | None = None) -> 
     """
     if cfg.plant.substeps != "auto":
         return int(cfg.plant.substeps)
-    if cfg.scenario is not None:  # issue 12: the stiffest plant the schedule reaches
+    if cfg.scenario is not None:  # the stiffest plant the schedule reaches
         return max(substeps_for(c) for c in scenario_states(cfg))
     if cfg.plant.extended:
         return extended_substeps(cfg.plant, cfg.sample_time_s, cfg.reference)
@@ -266,7 +266,7 @@ def run_record(
         periodic_amp=cfg.sensor.periodic_error.amplitude_m,
         periodic_period=cfg.sensor.periodic_error.period_m,
         periodic_phase=cfg.sensor.periodic_error.phase_rad,
-        observer=observer_code(ctrl),  # -- observer
+        observer=observer_code(ctrl),
         **ctrl.kernel_params(),
     )
 
@@ -287,7 +287,6 @@ def nominal_inputs(cfg: ExperimentConfig, ctrl: ControllerConfig, design: Design
     return I.Nominal(k_tilde=design.k_tilde.astype(np.float64), kf_tilde=kf)
 
 
-# -- observer
 def observer_code(ctrl: ControllerConfig) -> int:
     """The run record's ``observer`` code (``control.observer.OBSERVER_KINDS``)."""
     obs = ctrl.observer_settings()
@@ -299,9 +298,6 @@ def observer_inputs(od: ObserverDesign | None) -> I.Observer:
     if od is None:
         return I.Observer(ad=np.zeros((3, 3)), br=np.zeros((3, 3)), by=np.zeros((3, 2)))
     return I.Observer(ad=od.ad, br=od.br, by=od.by)
-
-
-# -- end observer
 
 
 def sampled_reference_model(

@@ -22,7 +22,7 @@ from npmdm_cli.config.scenario import DropoutEvent, OutlierBurst, ParameterEvent
 from npmdm_cli.config.schema import ExperimentConfig, FrictionOverrides
 from npmdm_cli.engine import inputs as I
 from npmdm_cli.models import extended_plant as X
-from npmdm_cli.models import plant as P
+from npmdm_cli.models import plant_setup as P
 
 __all__ = ["first_sample", "scenario_inputs", "scenario_states", "with_outliers"]
 

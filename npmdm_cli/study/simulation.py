@@ -21,16 +21,7 @@ from npmdm_cli.engine import inputs as I
 from npmdm_cli.engine.codes import STATUS_OK, STATUS_REASONS, TRACE_COLUMNS
 from npmdm_cli.models.friction import stribeck_force_array
 from npmdm_cli.models.parameters import PlantParameters
-from npmdm_cli.models.plant import (
-    P_DELTA,
-    P_FC,
-    P_FORCE,
-    P_FS,
-    P_KATG,
-    P_SIGMA,
-    P_SIGN,
-    P_VS,
-)
+from npmdm_cli.models.plant_setup import P_DELTA, P_FC, P_FORCE, P_FS, P_KATG, P_SIGMA, P_SIGN, P_VS
 from npmdm_cli.study.designs import make_design, observer_design
 from npmdm_cli.study.packing import (
     filters,

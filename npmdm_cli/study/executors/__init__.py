@@ -19,7 +19,8 @@ decides) and die with their parent (``PR_SET_PDEATHSIG``).
 
 The executors live in one module each: :mod:`.base` (the shared flag, worker count and
 sink), :mod:`.local` (serial, numba threads, Python threads for traced runs), :mod:`.pool` (process pool) and
-:mod:`.dask_cluster` (Dask); every name stays importable from here.
+:mod:`.dask_cluster` (Dask); this package is their interface, which
+:func:`npmdm_cli.study.runner.run_records` chooses from.
 """
 
 from __future__ import annotations

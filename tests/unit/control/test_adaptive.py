@@ -34,7 +34,7 @@ from scipy.linalg import expm
 from npmdm_cli.config.observer import OBSERVER_PRESETS
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control import presets as C
-from npmdm_cli.models.plant import P_FORCE, state_space
+from npmdm_cli.models.plant_setup import P_FORCE, state_space
 from npmdm_cli.study import simulation
 
 TS = 1e-4

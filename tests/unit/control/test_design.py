@@ -27,7 +27,7 @@ from hypothesis import strategies as st
 from npmdm_cli.control import design as design_mod
 from npmdm_cli.control.design import DesignError, design_controller, extended_system
 from npmdm_cli.models.parameters import TABLE1, TABLE10, TABLE11_Q_LQR, TABLE11_R_LQR
-from npmdm_cli.models.plant import state_space
+from npmdm_cli.models.plant_setup import state_space
 
 RTOL = 5e-3  # 0.5 %, see the module docstring
 

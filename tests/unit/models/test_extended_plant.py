@@ -18,7 +18,8 @@ from ivp_reference import zoh_solve_ivp  # noqa: I001  (tests/unit/models/ivp_re
 from npmdm_cli.models import extended_plant as X
 from npmdm_cli.models.friction import SIGN_ATAN
 from npmdm_cli.models.parameters import TABLE10, StribeckFriction
-from npmdm_cli.models.plant import pack, simulate_open_loop
+from npmdm_cli.models.plant import simulate_open_loop
+from npmdm_cli.models.plant_setup import pack
 from npmdm_cli.models.position_force import polynomial_force
 from npmdm_cli.models.structure import mode_frequency_hz
 

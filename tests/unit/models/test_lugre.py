@@ -25,7 +25,7 @@ from npmdm_cli.models.lugre import (
     stribeck_level,
 )
 from npmdm_cli.models.parameters import TABLE10
-from npmdm_cli.models.plant import pack
+from npmdm_cli.models.plant_setup import pack
 
 FR = TABLE10.friction
 FC, FS, SIG, VS, DL = (

@@ -28,7 +28,7 @@ from npmdm_cli.models.lugre import (
     stribeck_level,
 )
 from npmdm_cli.models.parameters import TABLE10
-from npmdm_cli.models.plant import pack
+from npmdm_cli.models.plant_setup import pack
 from npmdm_cli.study.packing import substeps_for
 from npmdm_cli.study.simulation import prepare, run
 

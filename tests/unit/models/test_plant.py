@@ -26,12 +26,12 @@ from npmdm_cli.models.friction import (
     stribeck_force,
 )
 from npmdm_cli.models.parameters import TABLE1, TABLE10, StribeckFriction
-from npmdm_cli.models.plant import (
+from npmdm_cli.models.plant import simulate_open_loop
+from npmdm_cli.models.plant_setup import (
     RK4_STABLE_H_LAMBDA,
     SUBSTEP_SAFETY,
     pack,
     required_substeps,
-    simulate_open_loop,
     state_space,
     stiffness_eigenvalue,
 )
