@@ -21,7 +21,7 @@ from pydantic import ValidationError
 
 from npmdm_cli.config.loader import ConfigError, format_validation_error, load_yaml
 from npmdm_cli.models.parameters import Strict
-from npmdm_cli.study.runner import atomic_write_text
+from npmdm_cli.study.records import atomic_write_text
 
 #: Bands drawn on the plot and counted in the summary: x1.25 (|log10| <= 0.097) and x2.
 BANDS = (1.25, 2.0)

@@ -34,7 +34,7 @@ from npmdm_cli.calibration.output import (
     write_overlay,
 )
 from npmdm_cli.config.loader import ConfigError
-from npmdm_cli.study.runner import interrupted
+from npmdm_cli.study.rows import interrupted
 
 #: ``--check``: the objective at the committed values may differ by this relative amount.
 CHECK_RTOL = 0.01

@@ -85,7 +85,7 @@ def guarded(fn):
 
             if isinstance(exc, (OutputDirError, SchedulerError)):
                 _fail([f"npmdm: {exc}"])
-            from npmdm_cli.study.runner import interrupted
+            from npmdm_cli.study.rows import interrupted
 
             if interrupted(exc):  # Ctrl-C inside a numba kernel arrives as SystemError
                 _fail([INTERRUPTED], 130)

@@ -39,9 +39,7 @@ the features are :mod:`npmdm_cli.control.features`.
 
 from __future__ import annotations
 
-from npmdm_cli.control.features import FEATURES
-
-__all__ = ["FEATURES", "PRESETS"]
+__all__ = ["PRESETS"]
 
 BETA_S = ("x1", "x2", "one", "beta4", "beta5")  # Eq. (39)
 X_TILDE = ("x1", "x2", "x_i")  # Eq. (135)

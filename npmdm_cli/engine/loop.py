@@ -54,13 +54,11 @@ from npmdm_cli.control.laws import (  # noqa: E402
     sigma,
 )
 from npmdm_cli.engine.codes import (  # noqa: E402
-    N_TRACE,
     STATUS_BAD_CODE,
     STATUS_BAD_SHAPE,
     STATUS_BOUND,
     STATUS_NONFINITE,
     STATUS_OK,
-    TRACE_COLUMNS,
 )
 from npmdm_cli.engine.scenario import apply_events  # noqa: E402
 from npmdm_cli.models.extended_plant import (  # noqa: E402
@@ -74,7 +72,7 @@ from npmdm_cli.models.plant import rk4_hold  # noqa: E402
 from npmdm_cli.models.plant_setup import P_SIGN  # noqa: E402
 from npmdm_cli.models.sensor import periodic_error  # noqa: E402
 
-__all__ = ["N_TRACE", "TRACE_COLUMNS", "simulate"]
+__all__ = ["simulate"]
 
 
 @njit(cache=True, error_model="numpy")

@@ -3,7 +3,7 @@
 The CSV has the layout :func:`npmdm_cli.logs.reader.read_log` reads, so the simulator's
 output can stand in for a test-bench log: ``t`` and every one-dimensional signal of the
 trace (``r, y, x1, x2, v_hat, u, u_n, u_ad, u_dob, e, ...``, see
-``npmdm_cli.engine.loop.TRACE_COLUMNS``). Position columns (``r``, ``y``, ``x1``, ``e``)
+``npmdm_cli.engine.codes.TRACE_COLUMNS``). Position columns (``r``, ``y``, ``x1``, ``e``)
 can be written in um or nm, as a bench export might be.
 """
 

@@ -14,45 +14,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from npmdm_cli.study.matrix import Run
-from npmdm_cli.study.records import (
-    LEADING,
-    VOLATILE,
-    atomic_write_text,
-    build_frame,
-    record_path,
-    scenario_hash,
-    verify_record,
-    write_frame,
-)
+from npmdm_cli.study.records import build_frame, record_path, scenario_hash, verify_record
 
 if TYPE_CHECKING:
     import pandas as pd
 
-    from npmdm_cli.study.rows import execute, interrupted, window_slice
-
-__all__ = [
-    "LEADING",
-    "VOLATILE",
-    "atomic_write_text",
-    "build_frame",
-    "execute",
-    "interrupted",
-    "run_matrix",
-    "window_slice",
-    "write_frame",
-]
-
-#: Re-exported from :mod:`npmdm_cli.study.rows` on first use: that module imports the
-#: simulation (numba, the kernel's models), which a matrix of reused runs never needs.
-_FROM_ROWS = ("execute", "interrupted", "window_slice")
-
-
-def __getattr__(name: str) -> Any:
-    if name in _FROM_ROWS:
-        from npmdm_cli.study import rows
-
-        return getattr(rows, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__all__ = ["reusable", "run_matrix", "run_records"]
 
 
 def _warn(line: str) -> None:

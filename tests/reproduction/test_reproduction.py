@@ -16,7 +16,8 @@ import pytest
 
 from npmdm_cli.config.loader import load_yaml
 from npmdm_cli.study.matrix import expand
-from npmdm_cli.study.runner import build_frame, execute
+from npmdm_cli.study.records import build_frame
+from npmdm_cli.study.rows import execute
 from npmdm_cli.thesis.compare import compare
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"

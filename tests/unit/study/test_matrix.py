@@ -13,7 +13,7 @@ from npmdm_cli.config import limits
 from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.config.overrides import PathError, apply_override, set_path
 from npmdm_cli.config.yaml import load_yaml
-from npmdm_cli.engine.loop import N_TRACE
+from npmdm_cli.engine.codes import N_TRACE
 from npmdm_cli.study import matrix
 
 BASE = """\
