@@ -29,7 +29,7 @@ from npmdm_cli.config.loader import (
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control.design import DesignError
 from npmdm_cli.fingerprint import library_version
-from npmdm_cli.study import design_check, designs, records, runner  # by module: tests patch them
+from npmdm_cli.study import design_check, designs  # by module: tests patch them
 from npmdm_cli.study.matrix import Run, content_hash, expand
 
 if TYPE_CHECKING:
@@ -184,6 +184,9 @@ def run_experiment(
     records.OutputDirError
         If ``out_dir`` cannot be created or written (checked before any run).
     """
+    # not at the top: validate needs neither (~30 ms); by module: tests patch them
+    from npmdm_cli.study import records, runner
+
     records.check_out_dir(out_dir)
     save_traces = save_traces or base.traces.save
     manifest: dict[str, Any] = {

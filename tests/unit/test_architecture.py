@@ -39,6 +39,7 @@ _NUMBA = "numba (~1 s); the configuration and validate must not load it"
 _SCIPY = "scipy (~0.2-2 s); the configuration and validate must not load it"
 _PANDAS = "pandas (~0.5 s), only to write or read tables"
 _MPL = "matplotlib (~0.5 s), only to draw figures"
+_RUN_ONLY = "the record models and metrics (~30 ms): validate needs neither"
 _ENGINE = "the compiled kernel (numba, its machine code loaded from the cache): only to simulate"
 #: The late imports of the packages being moved on the other branches (report, thesis,
 #: calibration, cli, config): their reasons are written when the list is regenerated there.
@@ -141,6 +142,8 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
         "npmdm_cli.models.sensor",
     ): "models.sensor imports scipy.signal (~2 s), only for coloured noise",
     ("npmdm_cli.study.records", "pandas"): _PANDAS,
+    ("npmdm_cli.study.experiment", "npmdm_cli.study.records"): _RUN_ONLY,
+    ("npmdm_cli.study.experiment", "npmdm_cli.study.runner"): _RUN_ONLY,
     (
         "npmdm_cli.study.runner",
         "npmdm_cli.study.executors",
