@@ -1,5 +1,6 @@
 """Shared helpers below every other layer: the kernel-function registry and the memo.
 
-Standard library only (numba is imported inside :func:`~npmdm_cli.util.jit.compile_kernel_functions`),
-so the models, control laws and configuration can use them without an upward import.
+Standard library only (:func:`~npmdm_cli.util.jit.compile_kernel_functions` imports numba
+when the engine calls it), so that the models, the control laws and the configuration can
+use them without an upward import.
 """

@@ -14,12 +14,13 @@ Ctrl-C (SIGINT) and SIGTERM only set a flag (:func:`deferred_signals`): the comp
 cannot be interrupted, and an exception raised while a numba parallel region returns
 crashes the interpreter (exit 139). The serial and thread executors let the run or chunk in
 flight finish and record it (the traced threads cancel the runs not started); the process
-pool terminates its workers and Dask cancels its tasks at once. Then :class:`Interrupted` is raised. Pool workers ignore SIGINT (the parent
-decides) and die with their parent (``PR_SET_PDEATHSIG``).
+pool terminates its workers and Dask cancels its tasks at once. Then :class:`Interrupted` is
+raised. Pool workers ignore SIGINT (the parent decides) and die with their parent
+(``PR_SET_PDEATHSIG``).
 
 The executors live in one module each: :mod:`.base` (the shared flag, worker count and
-sink), :mod:`.local` (serial, numba threads, Python threads for traced runs), :mod:`.pool` (process pool) and
-:mod:`.dask_cluster` (Dask); this package is their interface, which
+sink), :mod:`.local` (serial, numba threads, Python threads for traced runs), :mod:`.pool`
+(process pool) and :mod:`.dask_cluster` (Dask); this package is their interface, which
 :func:`npmdm_cli.study.runner.run_records` chooses from.
 """
 
