@@ -34,6 +34,7 @@ from scipy.linalg import expm
 from npmdm_cli.config.observer import OBSERVER_PRESETS
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control import presets as C
+from npmdm_cli.control.features import FEATURES
 from npmdm_cli.models.plant_setup import P_FORCE, state_space
 from npmdm_cli.study import simulation
 
@@ -564,7 +565,7 @@ def test_unknown_feature_message_lists_the_valid_ones():
         _validate({"preset": "new_mrac", "features": ["x1", "speed"], "gains": [1.0, 1.0]})
     msg = str(info.value)
     assert "speed" in msg
-    for name in C.FEATURES:
+    for name in FEATURES:
         assert f"'{name}'" in msg, name
 
 
