@@ -41,7 +41,7 @@ from npmdm_cli.calibration.output import (
 from npmdm_cli.calibration.plans import initial_values
 from npmdm_cli.config.loader import ConfigError
 from npmdm_cli.study.experiment import git_provenance, versions
-from npmdm_cli.study.runner import interrupted
+from npmdm_cli.study.rows import interrupted
 
 #: ``--check``: the objective at the committed values may differ by this relative amount.
 CHECK_RTOL = 0.01

@@ -21,7 +21,7 @@ results); this module is only used when one is on. :func:`hold_ext` is the kerne
 relaxation out of RK4 (its docstring gives the scheme, its order and the reasons).
 
 The extension parameters travel in a float vector (layout ``E_*``) next to the plant's
-``pp`` (layout ``plant.P_*``).
+``pp`` (layout ``plant_setup.P_*``).
 """
 
 from __future__ import annotations
@@ -31,7 +31,6 @@ import math
 import numpy as np
 from numba import njit
 
-from npmdm_cli.control.kernel import compile_kernel_functions
 from npmdm_cli.models.actuator import amplifier_output, amplifier_rate, lag_rate
 from npmdm_cli.models.friction import friction_slope_at_zero, stribeck_force
 from npmdm_cli.models.lugre import (
@@ -41,7 +40,7 @@ from npmdm_cli.models.lugre import (
     stiffness_rate,
 )
 from npmdm_cli.models.parameters import PlantParameters
-from npmdm_cli.models.plant import (
+from npmdm_cli.models.plant_setup import (
     P_DAMP,
     P_DELTA,
     P_FC,
@@ -59,6 +58,7 @@ from npmdm_cli.models.plant import (
 )
 from npmdm_cli.models.position_force import MAX_DEGREE, polynomial_force
 from npmdm_cli.models.structure import coupling_force
+from npmdm_cli.util.jit import compile_kernel_functions
 
 compile_kernel_functions()  # the friction of Eq. (3) is made of kernel functions
 
