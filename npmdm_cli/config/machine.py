@@ -1,7 +1,8 @@
 """Config options of the machine extensions (issue 9): each off by default.
 
-Mixins and sub-models that :mod:`npmdm_cli.config.schema` adds to ``PlantConfig``,
-``SensorConfig``, ``DobConfig``, ``ControllerConfig`` and ``ExperimentConfig``. With every
+Mixins and sub-models that :mod:`npmdm_cli.config.sections` adds to ``PlantConfig``,
+``SensorConfig`` and ``DobConfig`` (the per-controller options are
+:mod:`npmdm_cli.control.laws.options`). With every
 option at its default the simulation is the thesis's model, bit for bit. The physics and
 the reasons each candidate can or cannot produce the machine's Chapter-5 signatures are in
 the docstrings of :mod:`npmdm_cli.models.lugre`, ``actuator``, ``position_force``,
@@ -20,8 +21,6 @@ Keys (all optional)::
       periodic_error: {amplitude_m, period_m, phase_rad}
     dob:
       nominal: {parameters, mass_scale, damping_scale, stiffness_scale, gain_scale}
-    controllers: [{preset: ..., feedforward_offset: [dp, dv, da]}]
-    controller_defaults: {<preset>: {feedforward_offset: [dp, dv, da]}}
 
 Numba-free: only pydantic and the parameter sets.
 """
@@ -31,7 +30,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
-from pydantic import Field, field_validator
+from pydantic import Field
 
 from npmdm_cli.models.parameters import (
     PARAMETER_SETS,
@@ -267,78 +266,8 @@ class DobExtensions(Strict):
     nominal: DobNominalConfig = DobNominalConfig()
 
 
-# ---- controllers ---------------------------------------------------------------------------
-
-FeedforwardOffset = tuple[float, float, float]
-
-
-def _offset_from_mapping(value: object) -> object:
-    """``{"1": 280}`` (what a dotted path ``...feedforward_offset.1`` builds) -> (0, 280, 0)."""
-    if not isinstance(value, dict):
-        return value
-    out = [0.0, 0.0, 0.0]
-    for key, v in value.items():
-        idx = int(key) if isinstance(key, int) or str(key).isdigit() else -1
-        if not 0 <= idx <= 2:
-            raise ValueError(f"index {key!r}: feedforward_offset has entries 0, 1, 2")
-        if isinstance(v, (bool, str)) or not isinstance(v, (int, float)):
-            raise ValueError(f"entry {key}: expected a number, got {v!r}")
-        out[idx] = float(v)
-    return tuple(out)
-
-
-class ControllerExtensions(Strict):
-    """Per-controller options; mixed into ``ControllerConfig``.
-
-    ``feedforward_offset = [dp, dv, da]`` is added to K~_f of Eq. (31) in the control law
-    only, **not** to the reference model's B_mf, so the controller's feed-forward and its
-    reference model disagree. This is not physics: it is the implementation-mismatch
-    hypothesis of FINDINGS §3/§5b. A velocity offset dv leaves the integrator to supply
-    ``dv r_dot``, so ``e ~ (dv / k_I) r_ddot``: dv = 280 u s/m gives the PI-SFC's
-    c = 1.4e-4 s^2 of Tables 5/9 within 3-7 % with |u| <= 0.18 (``n1_nonlinear_dv.py``); a
-    position offset dp = -c/g = -42.7 u/m (the spring term of Eq. 26 left out) gives
-    DFMRAC's ``e ~ 2e-5 s r_dot`` of Table 9 within 4 % (``n2_nonlinear_dp.py``,
-    ``a10_fit_dp.py``). Without feed-forward (``feedforward: false``, Eq. 12) it has no
-    effect. Default: none.
-    """
-
-    feedforward_offset: FeedforwardOffset | None = Field(
-        None, description="[dp, dv, da] added to K~_f (Eq. 31), not to B_mf; not physics"
-    )
-
-    @field_validator("feedforward_offset", mode="before")
-    @classmethod
-    def _indexed(cls, v: object) -> object:
-        return _offset_from_mapping(v)
-
-
-class ControllerDefaults(Strict):
-    """Defaults for every controller of one preset (``controller_defaults.<preset>``)."""
-
-    feedforward_offset: FeedforwardOffset | None = None
-
-    @field_validator("feedforward_offset", mode="before")
-    @classmethod
-    def _indexed(cls, v: object) -> object:
-        return _offset_from_mapping(v)
-
-
-def resolved_feedforward_offset(
-    preset: str,
-    own: FeedforwardOffset | None,
-    defaults: dict[str, ControllerDefaults],
-) -> FeedforwardOffset | None:
-    """The controller's own offset, else its preset's ``controller_defaults`` entry."""
-    if own is not None:
-        return own
-    entry = defaults.get(preset)
-    return entry.feedforward_offset if entry is not None else None
-
-
 __all__ = [
     "ActuatorConfig",
-    "ControllerDefaults",
-    "ControllerExtensions",
     "DobExtensions",
     "DobNominalConfig",
     "LugreConfig",
@@ -346,5 +275,4 @@ __all__ = [
     "PlantExtensions",
     "SensorExtensions",
     "TwoMassConfig",
-    "resolved_feedforward_offset",
 ]

@@ -20,7 +20,7 @@ from typing import Literal
 from pydantic import Field, field_validator, model_validator
 
 from npmdm_cli.config import limits
-from npmdm_cli.config.machine import ControllerDefaults, extended_substeps
+from npmdm_cli.config.machine import extended_substeps
 from npmdm_cli.config.reach import reference_problem
 from npmdm_cli.config.references import (
     ConstantReference,
@@ -46,6 +46,7 @@ from npmdm_cli.config.sections import (
 )
 from npmdm_cli.control.laws import ControllerConfig
 from npmdm_cli.control.laws.base import PresetName
+from npmdm_cli.control.laws.options import ControllerDefaults
 from npmdm_cli.models.friction import sign_code
 from npmdm_cli.models.parameters import NonNegative, Positive, Strict
 from npmdm_cli.models.plant_setup import required_substeps
@@ -150,7 +151,7 @@ class ExperimentConfig(Strict):
     controller_defaults: dict[PresetName, ControllerDefaults] = Field(
         default_factory=dict,
         description="per preset: options for every controller of that preset "
-        "(feedforward_offset; config.machine)",
+        "(feedforward_offset; control.laws.options)",
     )
     reference: Reference
     metrics: MetricsConfig = MetricsConfig()

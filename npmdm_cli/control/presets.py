@@ -87,7 +87,7 @@ PRESETS: dict[str, tuple[str, tuple[str, ...], tuple[float, ...], tuple[float, .
     "proj_mrac": ("projection", BETA_S, GAMMA, None),
     "deadzone_mrac": ("dead_zone", BETA_S, GAMMA, None),
     # output feedback (Ch. 6 outlook, control.observer): the DFMRAC / new MRAC laws and
-    # gains on the observer-based reference model (config.observer.OBSERVER_PRESETS)
+    # gains on the observer-based reference model (control.laws.options.OBSERVER_PRESETS)
     "of_dfmrac": ("derivative_free", BETA_S, K2, OMEGA1),
     "of_mrac": ("integral", BETA_S, GAMMA, None),
 }

@@ -14,12 +14,13 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import expm
 
-from npmdm_cli.config.machine import extended_substeps, resolved_feedforward_offset
+from npmdm_cli.config.machine import extended_substeps
 from npmdm_cli.config.schema import ControllerConfig, ExperimentConfig
 from npmdm_cli.control.design import Design
 from npmdm_cli.control.dob import DOB_KINDS, dob_filter
 from npmdm_cli.control.features import FEATURES
 from npmdm_cli.control.laws import LAWS
+from npmdm_cli.control.laws.options import resolved_feedforward_offset
 from npmdm_cli.control.observer import OBSERVER_KINDS, ObserverDesign
 from npmdm_cli.engine import inputs as I
 from npmdm_cli.models import references as refs
@@ -276,7 +277,7 @@ def nominal_inputs(cfg: ExperimentConfig, ctrl: ControllerConfig, design: Design
 
     A ``feedforward_offset`` (the controller's own, else ``controller_defaults`` of its
     preset) is added to ``K~_f`` here only; the reference model keeps the design's ``B_mf``
-    (the implementation-mismatch hypothesis of ``config.machine.ControllerExtensions``).
+    (the implementation-mismatch hypothesis of ``control.laws.options.ControllerExtensions``).
     """
     kf = design.K_f_tilde.astype(np.float64)
     offset = resolved_feedforward_offset(

@@ -13,9 +13,8 @@ from typing import ClassVar, Literal
 
 from pydantic import Field, model_validator
 
-from npmdm_cli.config.machine import ControllerExtensions
-from npmdm_cli.config.observer import ControllerObserver
 from npmdm_cli.control.features import FEATURES
+from npmdm_cli.control.laws.options import ControllerExtensions, ControllerObserver
 from npmdm_cli.control.presets import PRESETS
 from npmdm_cli.models.parameters import Positive
 

@@ -14,6 +14,7 @@ import pytest
 from pydantic import ValidationError
 
 from npmdm_cli.config import machine as M
+from npmdm_cli.control.laws import options as O
 from npmdm_cli.models.parameters import TABLE1, TABLE10
 
 
@@ -24,7 +25,7 @@ def test_defaults_are_off():
     assert M.SensorExtensions().correlation_time_s == 0.0
     assert M.SensorExtensions().periodic_error.amplitude_m == 0.0
     assert M.DobNominalConfig().resolve(TABLE1) is TABLE1
-    assert M.resolved_feedforward_offset("pi_sfc", None, {}) is None
+    assert O.resolved_feedforward_offset("pi_sfc", None, {}) is None
 
 
 @pytest.mark.parametrize(
@@ -67,10 +68,10 @@ def test_lugre_sigma2_defaults_to_the_viscous_term():
         (M.SensorExtensions, {"correlation_time_s": -1.0}, "correlation_time_s"),
         (M.DobNominalConfig, {"mass_scale": 0.0}, "mass_scale"),
         (M.DobNominalConfig, {"parameters": "table2"}, "parameters"),
-        (M.ControllerExtensions, {"feedforward_offset": [1.0, 2.0]}, "feedforward_offset"),
-        (M.ControllerExtensions, {"feedforward_offset": {"3": 1.0}}, "feedforward_offset"),
-        (M.ControllerExtensions, {"feedforward_offset": {"1": "280"}}, "feedforward_offset"),
-        (M.ControllerExtensions, {"feedforward_offset": [0, True, 0]}, "feedforward_offset"),
+        (O.ControllerExtensions, {"feedforward_offset": [1.0, 2.0]}, "feedforward_offset"),
+        (O.ControllerExtensions, {"feedforward_offset": {"3": 1.0}}, "feedforward_offset"),
+        (O.ControllerExtensions, {"feedforward_offset": {"1": "280"}}, "feedforward_offset"),
+        (O.ControllerExtensions, {"feedforward_offset": [0, True, 0]}, "feedforward_offset"),
     ],
 )
 def test_bad_values_name_their_key(model, data, key):
@@ -95,21 +96,21 @@ def test_dob_nominal_scales_and_parameter_set():
 
 def test_feedforward_offset_from_a_dotted_path():
     """``controller_defaults.pi_sfc.feedforward_offset.1=280`` builds {"1": 280}."""
-    d = M.ControllerDefaults(feedforward_offset={"1": 280})
+    d = O.ControllerDefaults(feedforward_offset={"1": 280})
     assert d.feedforward_offset == (0.0, 280.0, 0.0)
-    assert M.ControllerDefaults(feedforward_offset={0: -42.7, "2": 1}).feedforward_offset == (
+    assert O.ControllerDefaults(feedforward_offset={0: -42.7, "2": 1}).feedforward_offset == (
         -42.7,
         0.0,
         1.0,
     )
-    assert M.ControllerExtensions(feedforward_offset=[1, 2, 3]).feedforward_offset == (1, 2, 3)
+    assert O.ControllerExtensions(feedforward_offset=[1, 2, 3]).feedforward_offset == (1, 2, 3)
 
 
 def test_own_offset_wins_over_the_preset_default():
-    defaults = {"pi_sfc": M.ControllerDefaults(feedforward_offset=(0.0, 280.0, 0.0))}
-    assert M.resolved_feedforward_offset("pi_sfc", None, defaults) == (0.0, 280.0, 0.0)
-    assert M.resolved_feedforward_offset("pi_sfc", (1.0, 0, 0), defaults) == (1.0, 0, 0)
-    assert M.resolved_feedforward_offset("dfmrac", None, defaults) is None
+    defaults = {"pi_sfc": O.ControllerDefaults(feedforward_offset=(0.0, 280.0, 0.0))}
+    assert O.resolved_feedforward_offset("pi_sfc", None, defaults) == (0.0, 280.0, 0.0)
+    assert O.resolved_feedforward_offset("pi_sfc", (1.0, 0, 0), defaults) == (1.0, 0, 0)
+    assert O.resolved_feedforward_offset("dfmrac", None, defaults) is None
 
 
 def test_position_force_limit_matches_the_kernel():

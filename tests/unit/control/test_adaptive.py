@@ -31,9 +31,9 @@ import pytest
 from pydantic import ValidationError
 from scipy.linalg import expm
 
-from npmdm_cli.config.observer import OBSERVER_PRESETS
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control import presets as C
+from npmdm_cli.control.laws.options import OBSERVER_PRESETS
 from npmdm_cli.models.plant import P_FORCE, state_space
 from npmdm_cli.study import simulation
 

@@ -13,10 +13,10 @@ from scipy.linalg import expm
 from typer.testing import CliRunner
 
 from npmdm_cli.cli import app
-from npmdm_cli.config import observer as CO
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control import observer as O
 from npmdm_cli.control.design import DesignError
+from npmdm_cli.control.laws import options as CO
 from npmdm_cli.study import simulation as S
 
 TS = 1e-4

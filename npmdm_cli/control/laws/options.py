@@ -1,0 +1,157 @@
+"""Per-controller options every law's config shares: the feed-forward offset and the observer.
+
+Mixins of :class:`npmdm_cli.control.laws.base.LawConfig` (and, for
+``controller_defaults.<preset>``, :class:`ControllerDefaults`), so that the control layer
+defines its own configuration and the config layer only assembles it. Keys (all
+optional)::
+
+    controllers:
+      - preset: dfmrac
+        feedforward_offset: [dp, dv, da]     # added to K~_f of Eq. (31) only
+      - preset: of_dfmrac                    # the observer on by default
+        observer: {v: 0.5, q0: [0, 0, 1.0e-4], r0: [1.0e-10, 1.0e-10]}
+      - {preset: new_mrac, name: new_mrac_obs, observer: {}}
+    controller_defaults: {<preset>: {feedforward_offset: [dp, dv, da]}}
+
+``observer: {kind: none}`` turns the observer off again (the differentiator of Eq. 4 and
+``x_m``). Numba- and scipy-free: only pydantic; the observer design itself runs in
+:mod:`npmdm_cli.control.observer`.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, field_validator
+
+from npmdm_cli.models.parameters import Strict
+
+__all__ = [
+    "OBSERVER_PRESETS",
+    "ControllerDefaults",
+    "ControllerExtensions",
+    "ControllerObserver",
+    "FeedforwardOffset",
+    "ObserverConfig",
+    "resolved_feedforward_offset",
+]
+
+# ---- feed-forward offset -------------------------------------------------------------------
+
+FeedforwardOffset = tuple[float, float, float]
+
+
+def _offset_from_mapping(value: object) -> object:
+    """``{"1": 280}`` (what a dotted path ``...feedforward_offset.1`` builds) -> (0, 280, 0)."""
+    if not isinstance(value, dict):
+        return value
+    out = [0.0, 0.0, 0.0]
+    for key, v in value.items():
+        idx = int(key) if isinstance(key, int) or str(key).isdigit() else -1
+        if not 0 <= idx <= 2:
+            raise ValueError(f"index {key!r}: feedforward_offset has entries 0, 1, 2")
+        if isinstance(v, (bool, str)) or not isinstance(v, (int, float)):
+            raise ValueError(f"entry {key}: expected a number, got {v!r}")
+        out[idx] = float(v)
+    return tuple(out)
+
+
+class ControllerExtensions(Strict):
+    """Per-controller options; mixed into ``LawConfig``.
+
+    ``feedforward_offset = [dp, dv, da]`` is added to K~_f of Eq. (31) in the control law
+    only, **not** to the reference model's B_mf, so the controller's feed-forward and its
+    reference model disagree. This is not physics: it is the implementation-mismatch
+    hypothesis of FINDINGS §3/§5b. A velocity offset dv leaves the integrator to supply
+    ``dv r_dot``, so ``e ~ (dv / k_I) r_ddot``: dv = 280 u s/m gives the PI-SFC's
+    c = 1.4e-4 s^2 of Tables 5/9 within 3-7 % with |u| <= 0.18 (``n1_nonlinear_dv.py``); a
+    position offset dp = -c/g = -42.7 u/m (the spring term of Eq. 26 left out) gives
+    DFMRAC's ``e ~ 2e-5 s r_dot`` of Table 9 within 4 % (``n2_nonlinear_dp.py``,
+    ``a10_fit_dp.py``). Without feed-forward (``feedforward: false``, Eq. 12) it has no
+    effect. Default: none.
+    """
+
+    feedforward_offset: FeedforwardOffset | None = Field(
+        None, description="[dp, dv, da] added to K~_f (Eq. 31), not to B_mf; not physics"
+    )
+
+    @field_validator("feedforward_offset", mode="before")
+    @classmethod
+    def _indexed(cls, v: object) -> object:
+        return _offset_from_mapping(v)
+
+
+class ControllerDefaults(Strict):
+    """Defaults for every controller of one preset (``controller_defaults.<preset>``)."""
+
+    feedforward_offset: FeedforwardOffset | None = None
+
+    @field_validator("feedforward_offset", mode="before")
+    @classmethod
+    def _indexed(cls, v: object) -> object:
+        return _offset_from_mapping(v)
+
+
+def resolved_feedforward_offset(
+    preset: str,
+    own: FeedforwardOffset | None,
+    defaults: dict[str, ControllerDefaults],
+) -> FeedforwardOffset | None:
+    """The controller's own offset, else its preset's ``controller_defaults`` entry."""
+    if own is not None:
+        return own
+    entry = defaults.get(preset)
+    return entry.feedforward_offset if entry is not None else None
+
+
+# ---- observer (output feedback) -----------------------------------------------------------
+
+NonNegative = Annotated[float, Field(ge=0, le=1e12)]
+Positive = Annotated[float, Field(gt=0, le=1e12)]
+
+#: Presets whose controllers run with the observer unless ``observer.kind`` says ``none``.
+OBSERVER_PRESETS = frozenset({"of_dfmrac", "of_mrac"})
+
+# Defaults (control.observer documents and tests them; kept here so the config stays
+# scipy-free; tests/unit/control/test_observer.py checks they agree).
+DEFAULT_V = 0.5
+DEFAULT_Q0 = (0.0, 0.0, 1.0e-4)
+DEFAULT_R0 = (1.0e-10, 1.0e-10)
+DEFAULT_FEEDBACK = "measured"
+
+
+class ObserverConfig(Strict):
+    """Riccati parameters of the observer (Lavretsky 2012; Lavretsky & Wise 2013, Ch. 14)."""
+
+    kind: Literal["riccati", "none"] = Field(
+        "riccati", description="riccati: the observer-based reference model; none: Eq. (4)"
+    )
+    feedback: Literal["estimate", "measured"] = Field(
+        DEFAULT_FEEDBACK,
+        description="the nominal control on x^ (estimate, Lavretsky) or on [y, x^_2, x_I] "
+        "(measured: the observer replaces only the velocity of Eq. 4)",
+    )
+    v: Positive = Field(
+        DEFAULT_V, description="LTR parameter v > 0 of Q_v = Q_0 + (v+1)/v B B^T, R_v"
+    )
+    q0: list[NonNegative] = Field(
+        list(DEFAULT_Q0), min_length=3, max_length=3, description="Q_0 diagonal (x1, x2, x_I)"
+    )
+    r0: list[Positive] = Field(
+        list(DEFAULT_R0), min_length=2, max_length=2, description="R_0 diagonal (y, x_I)"
+    )
+
+
+class ControllerObserver(Strict):
+    """Mixin of a controller's config: the optional ``observer`` key."""
+
+    observer: ObserverConfig | None = Field(
+        None, description="output feedback: observer-based reference model (control.observer)"
+    )
+
+    def observer_settings(self) -> ObserverConfig | None:
+        """The observer this controller runs with, or None (Eq. 4 and ``x_m``)."""
+        obs = self.observer
+        if obs is None and getattr(self, "preset", None) in OBSERVER_PRESETS:
+            obs = ObserverConfig()
+        return obs if obs is not None and obs.kind != "none" else None
