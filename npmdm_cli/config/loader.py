@@ -13,11 +13,10 @@ The work is done in four small modules, in pipeline order:
 from npmdm_cli.config.errors import ConfigError, format_path
 from npmdm_cli.config.messages import format_validation_error, valid_keys_from_model
 from npmdm_cli.config.overrides import apply_override, parse_scalar, parse_set_option, set_path
-from npmdm_cli.config.yaml import StrictLoader, load_yaml
+from npmdm_cli.config.yaml import load_yaml
 
 __all__ = [
     "ConfigError",
-    "StrictLoader",
     "apply_override",
     "format_path",
     "format_validation_error",

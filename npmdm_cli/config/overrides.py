@@ -18,7 +18,7 @@ from __future__ import annotations
 import re
 from typing import Any
 
-from yaml.nodes import MappingNode, SequenceNode
+from ruamel.yaml.nodes import MappingNode, SequenceNode
 
 from npmdm_cli.config import limits
 from npmdm_cli.config.errors import ConfigError, clip, format_path, short_repr

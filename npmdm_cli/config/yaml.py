@@ -1,95 +1,254 @@
-"""Strict YAML loading: predictable scalars, key lines, duplicate keys, bounded documents.
+"""Strict YAML: ruamel.yaml's parser, a small set of scalar rules, key lines, bounded documents.
 
-PyYAML's defaults implement YAML 1.1, whose implicit typing is full of traps for a
-configuration file: ``1e-9`` is read as a *string*, ``no``/``off``/``y`` are read as
-booleans, ``1:20`` is a base-60 integer, ``2024-01-01`` is a date and duplicate keys
-are silently merged (the last one wins). This module provides a loader with a small,
-predictable set of scalar rules (close to the YAML 1.2 core schema) that records the
-line number of every key, reports duplicate keys as errors, and formats pydantic
-validation errors as ``FILE:LINE: dotted.key: message`` lines.
+ruamel.yaml (pure Python, YAML 1.2 syntax) scans, parses and composes the document into
+nodes with line marks, within :data:`~npmdm_cli.config.limits.MAX_DEPTH` (its own
+``max_depth``). The nodes are then built here, in one walk that records the line of every
+key and list item, reports every duplicate key, expands ``<<`` merges and refuses control
+characters that escapes produced. Plain (unquoted) scalars follow these rules; quoted
+scalars are always strings, and explicit tags (``!!float 3``) use the same rules:
 
-Scalar resolution rules, merge keys and the loader itself:
-:mod:`npmdm_cli.config.strict_loader` (:class:`StrictLoader`, re-exported here).
+==============================================  ==========================================
+Spelling                                        Result
+==============================================  ==========================================
+``true``, ``False``, ``TRUE`` (any case)        :class:`bool`
+``yes``, ``no``, ``on``, ``off``, ``y``, ``n``  :class:`str` (never booleans, any case)
+``null``, ``Null``, ``NULL``, ``~``, empty      ``None``
+``42``, ``-7``, ``+3``, ``1_000``               :class:`int`
+``010``, ``007``                                :class:`int`, **decimal** (10, 7): no octal
+``0x1F``, ``0o17``, ``0b101``                   :class:`str` (no hex/octal/binary ints)
+``1.5``, ``1.``, ``.5``, ``1e-9``, ``1E-9``,    :class:`float`
+``5e-4``, ``-2.5E+3``, ``1e3``, ``1_000.5``
+``.inf``, ``-.inf``, ``.nan`` (YAML spelling)   :class:`float`
+``inf``, ``nan``, ``Infinity``                  :class:`str`
+``1:20``, ``2024-01-01``, ``12:30:00``          :class:`str` (no sexagesimal, no dates)
+==============================================  ==========================================
 
-Hostile documents end in one config error within a second (the limits are in
-:mod:`npmdm_cli.config.limits`): a file over ``MAX_DOCUMENT_BYTES``, a control character
-anywhere (comments too), nesting deeper than ``MAX_DEPTH``, more than ``MAX_ALIASES``
-aliases, an alias that contains itself, more than ``MAX_EXPANDED_NODES`` nodes once
-aliases and merges are expanded ("billion laughs"), and integers of more than
+A key given explicitly next to a merge overrides the merged one without being a duplicate.
+Hostile documents end in one config error within a second (limits in
+:mod:`npmdm_cli.config.limits`): a file over ``MAX_DOCUMENT_BYTES``, a raw control
+character anywhere (comments too), an escape (``"\\e"``, ``"\\r"``, ``"\\0"``) that makes
+one in a string, nesting deeper than ``MAX_DEPTH`` (also through aliases), more than
+``MAX_ALIASES`` aliases, an alias that contains itself, more than ``MAX_EXPANDED_NODES``
+nodes once aliases and merges are expanded ("billion laughs"), and integers of more than
 ``MAX_INT_DIGITS`` digits.
 """
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Any
 
-import yaml
-from yaml.constructor import ConstructorError
-from yaml.nodes import MappingNode, Node, SequenceNode
+from ruamel.yaml import YAML
+from ruamel.yaml.composer import Composer, ComposerError, MaxDepthExceededError
+from ruamel.yaml.error import MarkedYAMLError, YAMLError
+from ruamel.yaml.events import AliasEvent
+from ruamel.yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+from ruamel.yaml.reader import ReaderError
+from ruamel.yaml.resolver import BaseResolver
 
 from npmdm_cli.config import limits
 from npmdm_cli.config.errors import ConfigError, problem, short_repr
-from npmdm_cli.config.guards import check_expansion, check_text
-from npmdm_cli.config.strict_loader import StrictLoader
 
-__all__ = ["StrictLoader", "compose_and_construct", "load_yaml"]
+__all__ = ["compose_and_construct", "load_yaml"]
+
+_TAG = "tag:yaml.org,2002:"
+_DIGITS = r"[0-9]+(?:_[0-9]+)*"
+_EXPONENT = r"[eE][-+]?[0-9]+"
+_BOOL_RE = re.compile(r"^(?:[Tt][Rr][Uu][Ee]|[Ff][Aa][Ll][Ss][Ee])$")
+_INT_RE = re.compile(rf"^[-+]?{_DIGITS}$")
+_FLOAT_RE = re.compile(
+    rf"""^(?:
+        [-+]?(?:{_DIGITS}\.(?:{_DIGITS})?|\.{_DIGITS})(?:{_EXPONENT})?   # 1.5  1.  .5  1.5e3
+      | [-+]?{_DIGITS}{_EXPONENT}                                       # 1e-9  5E+3
+      | [-+]?\.(?:inf|Inf|INF)                                          # .inf  -.Inf
+      | \.(?:nan|NaN|NAN)                                               # .nan
+    )$""",
+    re.VERBOSE,
+)
+_NULL_RE = re.compile(r"^(?:~|null|Null|NULL|)$")
+#: What an escape may not produce in a string: C0 controls except TAB and LF, DEL, C1.
+_ESCAPED_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
+_FLOW_TOKENS = re.compile(r"""[\[\]{}'"#\n\\]""")
 
 
-class _Walker:
-    """Turn a loader's per-node records into key-path line numbers and problems."""
+class _Resolver(BaseResolver):
+    """Implicit tags of plain scalars by the rules of the module docstring only."""
 
-    def __init__(self, loader: StrictLoader, source: str):
-        self.records = loader._records
+    yaml_implicit_resolvers: dict = {}
+    processing_version = (1, 2)  # the parser's YAML 1.2 syntax rules
+
+    def __init__(self, version: object = None, loader: object = None) -> None:
+        super().__init__(loadumper=loader)
+
+
+for _name, _regexp, _first in (
+    ("bool", _BOOL_RE, "tTfF"),
+    ("int", _INT_RE, "-+0123456789"),
+    ("float", _FLOAT_RE, "-+.0123456789"),
+    ("null", _NULL_RE, ["~", "n", "N", ""]),
+    ("merge", re.compile(r"^<<$"), "<"),
+):
+    _Resolver.add_implicit_resolver_base(_TAG + _name, _regexp, list(_first))
+
+
+class _Composer(Composer):
+    """ruamel's composer, counting aliases against the limit and quiet about reused anchors."""
+
+    def __init__(self, loader: Any = None) -> None:
+        super().__init__(loader)
+        self.warn_double_anchors = False
+        self.aliases = 0
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        if self.parser.check_event(AliasEvent):
+            self.aliases += 1
+            if self.aliases > limits.MAX_ALIASES:
+                mark = self.parser.peek_event().start_mark
+                raise ComposerError(
+                    None, None, f"more than {limits.MAX_ALIASES} aliases (*name)", mark
+                )
+        return super().compose_node(parent, index)
+
+
+class _Invalid(Exception):
+    """A value the rules refuse, at a node (formatted by :func:`compose_and_construct`)."""
+
+    def __init__(self, node: Node, message: str, path: tuple | None = None):
+        self.node, self.message, self.path = node, message, path
+
+
+def _number(text: str, node: Node) -> int:
+    """``int(text)`` for at most :data:`~npmdm_cli.config.limits.MAX_INT_DIGITS` digits."""
+    digits = sum(ch.isdigit() for ch in text)
+    if digits > limits.MAX_INT_DIGITS:
+        raise _Invalid(node, f"an integer of {digits} digits (at most {limits.MAX_INT_DIGITS})")
+    return int(text.replace("_", ""))
+
+
+def _scalar(node: ScalarNode, path: tuple) -> Any:
+    """The value of a scalar node by its (resolved or explicit) tag."""
+    tag, text = str(node.tag), node.value
+    if tag == _TAG + "str":
+        found = _ESCAPED_CONTROL.search(text)
+        if found is not None:
+            code = f"U+{ord(found.group()):04X}"
+            raise _Invalid(node, f"control character {code} in a string (remove it)", path)
+        return text
+    if tag == _TAG + "null":
+        if not _NULL_RE.match(text):
+            raise _Invalid(node, f"{short_repr(text)} is not null (use null or ~)")
+        return None
+    if tag == _TAG + "bool":
+        if not _BOOL_RE.match(text):
+            raise _Invalid(node, f"{short_repr(text)} is not a boolean (use true or false)")
+        return text.lower() == "true"
+    if tag == _TAG + "int":
+        if not _INT_RE.match(text):
+            raise _Invalid(node, f"{short_repr(text)} is not a decimal integer")
+        return _number(text, node)
+    if tag == _TAG + "float":
+        if _INT_RE.match(text):
+            return float(_number(text, node))
+        if not _FLOAT_RE.match(text):
+            raise _Invalid(node, f"{short_repr(text)} is not a number")
+        text = text.replace("_", "").lower()
+        if text.endswith(".inf"):
+            return float("-inf") if text.startswith("-") else float("inf")
+        return float("nan") if text == ".nan" else float(text)
+    raise _Invalid(node, f"could not determine a constructor for the tag {short_repr(tag)}")
+
+
+_COLLECTION_TAGS = {SequenceNode: _TAG + "seq", MappingNode: _TAG + "map"}
+
+
+class _Builder:
+    """Build Python data from composed nodes, recording key lines and duplicate keys.
+
+    A node reached again through an alias is the same object and is described once, at its
+    first path: this keeps "billion laughs" documents (bounded before by
+    :func:`_check_expansion`) cheap, and an error under a later alias still gets the line of
+    the aliasing key through the longest-prefix lookup of
+    :func:`~npmdm_cli.config.messages.line_for`.
+    """
+
+    def __init__(self, source: str):
         self.source = source
         self.lines: dict[tuple, int] = {}
         self.problems: list[tuple[int, str]] = []
-        self._visited: set[int] = set()
-        self._dups_reported: set[int] = set()
+        self._built: dict[int, Any] = {}
+        self._entries: dict[int, dict[Any, tuple[int, Node]]] = {}
 
-    def report_duplicates(self, node: Node, path: tuple) -> None:
-        if isinstance(node, SequenceNode):  # ``<<: [*a, *b]``
-            for item in node.value:
-                self.report_duplicates(item, path)
-            return
-        if not isinstance(node, MappingNode) or id(node) in self._dups_reported:
-            return
-        self._dups_reported.add(id(node))
-        record = self.records.get(id(node))
-        if record is None:
-            return
-        for key, first, again in record.duplicates:
-            message = f"duplicate key {short_repr(key)}: defined at line {first} and again at line {again}"
-            self.problems.append((again, problem(self.source, again, path + (key,), message)))
-        for merged in record.merges:
-            self.report_duplicates(merged, path)
-
-    def walk(self, node: Node, path: tuple) -> None:
-        if isinstance(node, MappingNode):
-            self.report_duplicates(node, path)
-        # An aliased node is described once, at its first path: this keeps cycles and
-        # "billion laughs" documents cheap. Errors under a later alias still get the
-        # line of the aliasing key through the longest-prefix lookup.
-        if id(node) in self._visited:
-            return
-        self._visited.add(id(node))
-        if isinstance(node, MappingNode):
-            record = self.records.get(id(node))
-            for key, (line, value_node) in ((record.entries or {}) if record else {}).items():
-                self.lines[path + (key,)] = line
-                self.walk(value_node, path + (key,))
+    def build(self, node: Node, path: tuple) -> Any:
+        if id(node) in self._built:
+            return self._built[id(node)]
+        kind = _COLLECTION_TAGS.get(type(node))
+        if kind is not None and str(node.tag) != kind:
+            tag = short_repr(str(node.tag))
+            raise _Invalid(node, f"could not determine a constructor for the tag {tag}")
+        if isinstance(node, ScalarNode):
+            value = _scalar(node, path)
         elif isinstance(node, SequenceNode):
+            value = []
+            self._built[id(node)] = value
             for index, item in enumerate(node.value):
                 self.lines[path + (index,)] = item.start_mark.line + 1
-                self.walk(item, path + (index,))
+                value.append(self.build(item, path + (index,)))
+        elif isinstance(node, MappingNode):
+            value = {}
+            self._built[id(node)] = value
+            self._mapping(node, path, value)
+        else:  # pragma: no cover - the composer makes only these three
+            raise _Invalid(node, f"unexpected node {node.id}")
+        self._built[id(node)] = value
+        return value
+
+    def _key(self, node: Node, path: tuple) -> Any:
+        key = self.build(node, path)
+        try:
+            hash(key)
+        except TypeError:
+            raise _Invalid(node, f"found unhashable key {short_repr(key)}") from None
+        return key
+
+    def _mapping(self, node: MappingNode, path: tuple, value: dict) -> None:
+        entries: dict[Any, tuple[int, Node]] = {}
+        merged: dict[Any, tuple[int, Node]] = {}
+        seen: dict[Any, int] = {}
+        for key_node, value_node in node.value:
+            if str(key_node.tag) == _TAG + "merge":
+                sources = value_node.value if isinstance(value_node, SequenceNode) else [value_node]
+                for source in sources:
+                    if not isinstance(source, MappingNode):
+                        message = "expected a mapping or a list of mappings for merging"
+                        raise _Invalid(source, message)
+                    self.build(source, path)
+                    for key, entry in self._entries[id(source)].items():
+                        merged.setdefault(key, entry)  # the first merged mapping wins
+                continue
+            key = self._key(key_node, path)
+            line = key_node.start_mark.line + 1
+            if key in seen:
+                message = f"duplicate key {short_repr(key)}: defined at line {seen[key]} and again at line {line}"
+                self.problems.append((line, problem(self.source, line, path + (key,), message)))
+            else:
+                seen[key] = line
+            entries[key] = (line, value_node)
+        entries = {**{k: v for k, v in merged.items() if k not in entries}, **entries}
+        self._entries[id(node)] = entries
+        for key, (line, value_node) in entries.items():
+            self.lines[path + (key,)] = line
+            value[key] = self.build(value_node, path + (key,))
 
 
-def _yaml_error_problem(source: str, exc: yaml.YAMLError) -> str:
-    """Format a PyYAML exception as one problem line."""
-    if isinstance(exc, yaml.MarkedYAMLError):
+def _yaml_error_problem(source: str, exc: YAMLError) -> str:
+    """Format a ruamel.yaml exception as one problem line."""
+    if isinstance(exc, MaxDepthExceededError):
+        line = exc.problem_mark.line + 1 if exc.problem_mark is not None else None
+        return problem(source, line, None, f"nested deeper than {limits.MAX_DEPTH} levels")
+    if isinstance(exc, MarkedYAMLError):
         mark = exc.problem_mark or exc.context_mark
-        kind = "invalid value" if isinstance(exc, ConstructorError) else "YAML syntax error"
-        message = f"{kind}: "
+        message = "YAML syntax error: "
         if exc.context:
             message += exc.context
             if exc.context_mark is not None and exc.context_mark is not mark:
@@ -99,15 +258,92 @@ def _yaml_error_problem(source: str, exc: yaml.YAMLError) -> str:
         if mark is not None:
             message += f" (column {mark.column + 1})"
         return problem(source, mark.line + 1 if mark is not None else None, None, message)
-    if isinstance(exc, yaml.reader.ReaderError):
-        return problem(
-            source, None, None, f"YAML syntax error: {exc.reason} (byte offset {exc.position})"
-        )
+    if isinstance(exc, ReaderError):
+        message = f"YAML syntax error: {exc.reason} (byte offset {exc.position})"
+        return problem(source, None, None, message)
     return problem(source, None, None, f"YAML error: {exc}")
 
 
-def compose_and_construct(text: str, source: str) -> tuple[Node | None, Any, StrictLoader]:
-    """Parse ``text`` into one node and construct it within the limits.
+def _flow_depth_exceeded(text: str) -> int | None:
+    """The line where ``[``/``{`` nesting passes the depth limit, found without parsing.
+
+    The scanner costs time quadratic in the flow nesting depth (seconds for thousands of
+    levels), so deep flow nesting is refused before parsing. Quoted scalars and comments are
+    skipped; an unbalanced bracket in a plain scalar can only make the count high by one per
+    bracket. The composer checks the true depth anyway.
+    """
+    depth, quote, escaped, comment, line = 0, "", False, False, 1
+    for match in _FLOW_TOKENS.finditer(text):
+        char = match.group()
+        if char == "\n":
+            line, comment = line + 1, False
+        elif comment:
+            continue
+        elif quote:
+            if quote == '"' and char == "\\":
+                escaped = not escaped
+                continue
+            if char == quote and not escaped:
+                quote = ""
+            escaped = False
+        elif char in "'\"":
+            quote = char
+        elif char == "#":
+            comment = match.start() == 0 or text[match.start() - 1] in " \t\n"
+        elif char in "[{":
+            depth += 1
+            if depth > limits.MAX_DEPTH:
+                return line
+        elif char in "]}":
+            depth = max(0, depth - 1)
+    return None
+
+
+def _children(node: Node) -> list[Node]:
+    if isinstance(node, MappingNode):
+        return [n for pair in node.value for n in pair]
+    return list(node.value) if isinstance(node, SequenceNode) else []
+
+
+def _check_expansion(root: Node, source: str) -> None:
+    """Refuse a self-containing alias, and a document too large or deep once expanded.
+
+    Each node is sized once (memoised with its height), so the count costs time linear in
+    the document even when it stands for 10^9 nodes; the count stops past the limit.
+    """
+    memo: dict[int, tuple[int, int]] = {}  # id -> (expanded size, height)
+    active: set[int] = set()
+    cap = limits.MAX_EXPANDED_NODES + 1
+
+    def visit(node: Node, depth: int) -> tuple[int, int]:
+        if id(node) in active:
+            line = node.start_mark.line + 1
+            message = "an alias refers to a node that contains it"
+            raise ConfigError([problem(source, line, None, message)])
+        if id(node) not in memo:
+            active.add(id(node))
+            total, height = 1, 1
+            for child in _children(node):
+                size, tall = visit(child, depth + 1)
+                total, height = min(cap, total + size), max(height, tall + 1)
+            active.discard(id(node))
+            memo[id(node)] = (total, height)
+        if depth + memo[id(node)][1] - 1 > limits.MAX_DEPTH:
+            line = node.start_mark.line + 1
+            message = f"nested deeper than {limits.MAX_DEPTH} levels once aliases are expanded"
+            raise ConfigError([problem(source, line, None, message)])
+        return memo[id(node)]
+
+    if visit(root, 1)[0] > limits.MAX_EXPANDED_NODES:
+        message = (
+            f"the document expands to more than {limits.MAX_EXPANDED_NODES:,} nodes "
+            "through its aliases and merges"
+        )
+        raise ConfigError([problem(source, None, None, message)])
+
+
+def compose_and_construct(text: str, source: str) -> tuple[Node | None, Any, dict[tuple, int]]:
+    """Parse ``text`` into one node and build it within the limits.
 
     Parameters
     ----------
@@ -118,34 +354,50 @@ def compose_and_construct(text: str, source: str) -> tuple[Node | None, Any, Str
 
     Returns
     -------
-    node : yaml.nodes.Node or None
+    node : ruamel.yaml.nodes.Node or None
         The composed root node (``None`` for an empty document).
     data : object
-        The constructed document.
-    loader : StrictLoader
-        The loader, holding the per-mapping records of :class:`_Walker`.
+        The built document.
+    lines : dict of tuple to int
+        The 1-based line of every key and list item by key path (see :func:`load_yaml`).
 
     Raises
     ------
     ConfigError
-        A control character, a YAML error, or a limit of
-        :mod:`npmdm_cli.config.limits` exceeded.
+        A control character, a YAML error, a value the rules refuse, duplicate keys, or a
+        limit of :mod:`npmdm_cli.config.limits` exceeded.
     """
-    check_text(text, source)
+    found = limits.control_character(text)
+    if found is not None:
+        line, column, code = found
+        message = f"control character {code} at column {column} (remove it)"
+        raise ConfigError([problem(source, line, None, message)])
+    deep = _flow_depth_exceeded(text)
+    if deep is not None:
+        raise ConfigError(
+            [problem(source, deep, None, f"nested deeper than {limits.MAX_DEPTH} levels")]
+        )
+    yaml = YAML(typ="safe", pure=True)
+    yaml.Resolver, yaml.Composer, yaml.max_depth = _Resolver, _Composer, limits.MAX_DEPTH
     try:
-        loader = StrictLoader(text)
-    except yaml.YAMLError as exc:  # the reader checks the characters up front
+        node = yaml.compose(text)
+    except YAMLError as exc:
         raise ConfigError([_yaml_error_problem(source, exc)]) from None
+    if node is None:
+        return None, None, {}
+    _check_expansion(node, source)
+    builder = _Builder(source)
     try:
-        node = loader.get_single_node()
-        if node is not None:
-            check_expansion(node, source)
-        data = loader.construct_document(node) if node is not None else None
-    except yaml.YAMLError as exc:
-        raise ConfigError([_yaml_error_problem(source, exc)]) from None
-    finally:
-        loader.dispose()
-    return node, data, loader
+        data = builder.build(node, ())
+    except _Invalid as bad:
+        line, column = bad.node.start_mark.line + 1, bad.node.start_mark.column + 1
+        if bad.path is not None:
+            raise ConfigError([problem(source, line, bad.path, bad.message)]) from None
+        message = f"invalid value: {bad.message} (column {column})"
+        raise ConfigError([problem(source, line, None, message)]) from None
+    if builder.problems:
+        raise ConfigError([text for _, text in sorted(builder.problems, key=lambda p: p[0])])
+    return node, data, builder.lines
 
 
 def _read(path: str | Path, source: str) -> str:
@@ -183,7 +435,7 @@ def load_yaml(path: str | Path) -> tuple[dict, dict[tuple, int]]:
         ``("reference", "amplitude_m")`` or
         ``("sweep", "product", "reference.amplitude_m", 0)``. The root itself is not
         included. Content reached a second time through a YAML alias is described only
-        at its first location.
+        at its first location; a merged key has the line where its value is written.
 
     Raises
     ------
@@ -207,23 +459,12 @@ def load_yaml(path: str | Path) -> tuple[dict, dict[tuple, int]]:
     2
     """
     source = str(path)
-    text = _read(path, source)
-    node, data, loader = compose_and_construct(text, source)
+    node, data, lines = compose_and_construct(_read(path, source), source)
     if node is None or data is None:
-        raise ConfigError(
-            [problem(source, None, (), "the config is empty; expected a mapping of keys")]
-        )
+        message = "the config is empty; expected a mapping of keys"
+        raise ConfigError([problem(source, None, (), message)])
     if not isinstance(node, MappingNode):
-        if isinstance(node, SequenceNode):
-            got = "a list"
-        else:
-            got = f"the scalar {short_repr(data)}"
+        got = "a list" if isinstance(node, SequenceNode) else f"the scalar {short_repr(data)}"
         message = f"expected a mapping of keys at the top level, got {got}"
         raise ConfigError([problem(source, node.start_mark.line + 1, (), message)])
-
-    walker = _Walker(loader, source)
-    walker.walk(node, ())
-    if walker.problems:
-        walker.problems.sort(key=lambda item: item[0])
-        raise ConfigError([problem for _, problem in walker.problems])
-    return data, walker.lines
+    return data, lines
