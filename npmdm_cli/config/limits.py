@@ -102,9 +102,27 @@ def run_memory_bytes(
     return 8.0 * (n * ARRAYS_PER_SAMPLE + kept * (TRACE_COLUMNS + 2 * n_features))
 
 
+#: A name that becomes a file or folder name (the experiment's results folder, a controller's
+#: label): no path separator, no leading dot, nothing a shell or a CSV reads specially.
+NAME_RE = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")
+
+
 def name_problem(name: str) -> str | None:
-    """Why ``name`` cannot be a file name, or ``None``: too long in UTF-8 bytes."""
+    """Why ``name`` cannot be a file name, or ``None``.
+
+    Examples
+    --------
+    >>> name_problem("table02_sine_sim") is None
+    True
+    >>> name_problem("..")
+    "'..' is not a name: letters, digits, _ . - only, starting with a letter or digit"
+    """
     size = len(name.encode("utf-8", "surrogatepass"))
     if size > NAME_MAX_BYTES:
         return f"is {size} bytes long; a file name holds at most {NAME_MAX_BYTES}"
+    if NAME_RE.fullmatch(name) is None:
+        shown = repr(name if len(name) <= REPR_LIMIT else name[: REPR_LIMIT - 3] + "...")
+        return (
+            f"{shown} is not a name: letters, digits, _ . - only, starting with a letter or digit"
+        )
     return None

@@ -15,11 +15,13 @@ sections are :mod:`npmdm_cli.config.sections` (both re-exported here).
 from __future__ import annotations
 
 import json
+from pathlib import Path
 from typing import Literal
 
 from pydantic import Field, field_validator, model_validator
 
 from npmdm_cli.config import limits
+from npmdm_cli.config.errors import ConfigError, problem
 from npmdm_cli.config.machine import extended_substeps
 from npmdm_cli.config.reach import reference_problem
 from npmdm_cli.config.references import (
@@ -133,9 +135,7 @@ class ExperimentConfig(Strict):
     """One experiment: what a YAML file in ``configs/`` declares."""
 
     name: str | None = Field(
-        None,
-        pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$",
-        description="experiment name, also the results folder (letters, digits, _ . -)",
+        None, description="experiment name, also the results folder (letters, digits, _ . -)"
     )
     description: str = ""
     table: str | None = Field(None, description="thesis table(s) this experiment reproduces")
@@ -159,6 +159,13 @@ class ExperimentConfig(Strict):
     traces: TraceConfig = TraceConfig()
     seed: int = Field(0, ge=0, description="mixed into every run's content-derived seed")
     scenario: ScenarioField = None  # robustness events (config.scenario), after duration/plant
+
+    @field_validator("name")
+    @classmethod
+    def _file_name(cls, v: str | None) -> str | None:
+        if v is not None and (why := limits.name_problem(v)):
+            raise ValueError(why)
+        return v
 
     @model_validator(mode="before")
     @classmethod
@@ -243,8 +250,6 @@ class ExperimentConfig(Strict):
 
     @model_validator(mode="after")
     def _fits_files_and_memory(self) -> ExperimentConfig:
-        if self.name is not None and (why := limits.name_problem(self.name)):
-            raise ValueError(f"name: {why}")
         for index, ctrl in enumerate(self.controllers):
             if why := limits.name_problem(ctrl.label):
                 raise ValueError(f"controllers.{index}.name: {why}")
@@ -268,6 +273,28 @@ class ExperimentConfig(Strict):
         return self
 
 
+def experiment_name(raw: dict, path: str | Path) -> str:
+    """The experiment's name: its ``name:`` (checked by the schema), else the file stem.
+
+    The stem is held to the same rule as a written name (:func:`limits.name_problem`): it
+    becomes the results folder, and a stem such as ``..`` would name ``results/`` itself.
+
+    Raises
+    ------
+    ConfigError
+        ``"FILE: name: no 'name:' given and the file stem ..."`` for a stem that is no name.
+    """
+    name = raw.get("name")
+    if isinstance(name, str):
+        return name
+    stem = Path(path).stem
+    why = limits.name_problem(stem)
+    if why is not None:
+        message = f"no 'name:' given and the file stem {why} (give the config a name)"
+        raise ConfigError([problem(str(path), None, ("name",), message)])
+    return stem
+
+
 __all__ = [
     "ConstantReference",
     "DEFAULT_K_ATG",
@@ -277,6 +304,7 @@ __all__ = [
     "DoubleStepReference",
     "EstimatorConfig",
     "ExperimentConfig",
+    "experiment_name",
     "FrictionOverrides",
     "MAX_SUBSTEPS",
     "ModelSpec",

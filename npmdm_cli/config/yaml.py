@@ -204,7 +204,11 @@ class _Builder:
         return value
 
     def _key(self, node: Node, path: tuple) -> Any:
-        key = self.build(node, path)
+        try:
+            key = self.build(node, path)
+        except _Invalid as bad:
+            bad.message = bad.message.replace(" in a string ", " in a key ")
+            raise
         try:
             hash(key)
         except TypeError:
@@ -391,8 +395,8 @@ def compose_and_construct(text: str, source: str) -> tuple[Node | None, Any, dic
         data = builder.build(node, ())
     except _Invalid as bad:
         line, column = bad.node.start_mark.line + 1, bad.node.start_mark.column + 1
-        if bad.path is not None:
-            raise ConfigError([problem(source, line, bad.path, bad.message)]) from None
+        if bad.path is not None:  # a string's problem: named by its key, if any
+            raise ConfigError([problem(source, line, bad.path or None, bad.message)]) from None
         message = f"invalid value: {bad.message} (column {column})"
         raise ConfigError([problem(source, line, None, message)]) from None
     if builder.problems:

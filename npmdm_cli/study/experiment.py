@@ -26,7 +26,7 @@ from npmdm_cli.config.loader import (
     parse_set_option,
     valid_keys_from_model,
 )
-from npmdm_cli.config.schema import ExperimentConfig
+from npmdm_cli.config.schema import ExperimentConfig, experiment_name
 from npmdm_cli.fingerprint import library_version
 from npmdm_cli.study.matrix import Run, content_hash, expand
 
@@ -46,7 +46,7 @@ def load_config(
     for item in sets or []:
         key, value = parse_set_option(item)
         apply_override(raw, key, value, lines)  # a problem there names the --set argument
-    name = raw.get("name") if isinstance(raw.get("name"), str) else Path(path).stem
+    name = experiment_name(raw, path)
     return raw, lines, name
 
 

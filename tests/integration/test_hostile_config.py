@@ -97,3 +97,29 @@ def test_hostile_config_is_one_line_exit_2(tmp_path, baseline_s, case):
 def test_readme_override_example_on_a_shipped_config():
     done, _ = npmdm("validate", str(SHIPPED), "--set", "controllers.1.gains=[1,1,1,1,1]")
     assert done.returncode == 0, done.stderr
+
+
+ESCAPES_AND_NAMES = {
+    "escape_esc": ("c.yaml", VALID + 'description: "\\e[31mred"\n', [], "U+001B in a string"),
+    "escape_cr": ("c.yaml", VALID + 'table: "a\\rb"\n', [], "U+000D in a string"),
+    "escape_nul": ("c.yaml", VALID + 'description: "a\\0b"\n', [], "U+0000 in a string"),
+    "escape_in_set": ("c.yaml", VALID, ['description="\\e[2J"'], "U+001B in a string"),
+    "dots_stem": ("....yaml", VALID.replace("name: t\n", ""), [], "the file stem '...'"),
+    "set_name": ("c.yaml", VALID, ["name=../up"], "'../up' is not a name"),
+    "controller_name": ("c.yaml", VALID, ["controllers.0.name=a/b"], "'a/b' is not a name"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(ESCAPES_AND_NAMES))
+def test_escapes_and_names_are_one_line_exit_2(tmp_path, case):
+    file_name, text, sets, fragment = ESCAPES_AND_NAMES[case]
+    path = tmp_path / file_name
+    path.write_text(text, encoding="utf-8")
+    args = ["run", str(path), "--dry-run"]
+    for item in sets:
+        args += ["--set", item]
+    done, _ = npmdm(*args)
+    assert done.returncode == 2, done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and fragment in lines[0], done.stderr
+    assert "\x1b" not in done.stderr and "\r" not in done.stderr
