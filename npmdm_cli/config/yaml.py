@@ -5,7 +5,8 @@ nodes with line marks, within :data:`~npmdm_cli.config.limits.MAX_DEPTH` (its ow
 ``max_depth``). The nodes are then built here, in one walk that records the line of every
 key and list item, reports every duplicate key, expands ``<<`` merges and refuses control
 characters that escapes produced. Plain (unquoted) scalars follow these rules; quoted
-scalars are always strings, and explicit tags (``!!float 3``) use the same rules:
+scalars are always strings, and explicit tags (``!!float 3``) use the same rules (tags
+other than ``str``, ``int``, ``float``, ``bool``, ``null``, ``seq`` and ``map`` are refused):
 
 ==============================================  ==========================================
 Spelling                                        Result
@@ -93,7 +94,7 @@ for _name, _regexp, _first in (
 
 
 class _Composer(Composer):
-    """ruamel's composer, counting aliases against the limit and quiet about reused anchors."""
+    """ruamel's composer, counting aliases against the limit and refusing a reused anchor."""
 
     def __init__(self, loader: Any = None) -> None:
         super().__init__(loader)
@@ -107,6 +108,16 @@ class _Composer(Composer):
                 mark = self.parser.peek_event().start_mark
                 raise ComposerError(
                     None, None, f"more than {limits.MAX_ALIASES} aliases (*name)", mark
+                )
+        else:
+            event = self.parser.peek_event()
+            if event.anchor is not None and event.anchor in self.anchors:
+                first = self.anchors[event.anchor].start_mark
+                raise ComposerError(
+                    f"found duplicate anchor {event.anchor!r}; first occurrence",
+                    first,
+                    "second occurrence",
+                    event.start_mark,
                 )
         return super().compose_node(parent, index)
 
@@ -216,19 +227,20 @@ class _Builder:
         return key
 
     def _mapping(self, node: MappingNode, path: tuple, value: dict) -> None:
-        entries: dict[Any, tuple[int, Node]] = {}
-        merged: dict[Any, tuple[int, Node]] = {}
+        # Merged entries first and explicit ones after, each overriding in place, as PyYAML
+        # orders them; of a list of merged mappings the first wins.
+        merged: list[tuple[Any, tuple[int, Node]]] = []
+        explicit: list[tuple[Any, tuple[int, Node]]] = []
         seen: dict[Any, int] = {}
         for key_node, value_node in node.value:
             if str(key_node.tag) == _TAG + "merge":
-                sources = value_node.value if isinstance(value_node, SequenceNode) else [value_node]
-                for source in sources:
+                many = isinstance(value_node, SequenceNode)
+                for source in reversed(value_node.value) if many else [value_node]:
                     if not isinstance(source, MappingNode):
                         message = "expected a mapping or a list of mappings for merging"
                         raise _Invalid(source, message)
                     self.build(source, path)
-                    for key, entry in self._entries[id(source)].items():
-                        merged.setdefault(key, entry)  # the first merged mapping wins
+                    merged.extend(self._entries[id(source)].items())
                 continue
             key = self._key(key_node, path)
             line = key_node.start_mark.line + 1
@@ -237,8 +249,8 @@ class _Builder:
                 self.problems.append((line, problem(self.source, line, path + (key,), message)))
             else:
                 seen[key] = line
-            entries[key] = (line, value_node)
-        entries = {**{k: v for k, v in merged.items() if k not in entries}, **entries}
+            explicit.append((key, (line, value_node)))
+        entries = dict(merged + explicit)
         self._entries[id(node)] = entries
         for key, (line, value_node) in entries.items():
             self.lines[path + (key,)] = line
