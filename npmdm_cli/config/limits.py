@@ -11,7 +11,8 @@ from __future__ import annotations
 import re
 
 #: Largest config file read, in bytes (checked before parsing): 25 times the largest
-#: shipped config, and small enough for PyYAML's pure-Python scanner to finish in ~0.3 s.
+#: shipped config, and small enough for ruamel.yaml's pure-Python scanner to finish in about
+#: half a second on an idle machine.
 MAX_DOCUMENT_BYTES = 64 * 1024
 #: Deepest nesting of mappings and lists (the root mapping is depth 1).
 MAX_DEPTH = 32
