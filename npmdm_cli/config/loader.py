@@ -1,13 +1,10 @@
 """Reading a config: the public entry points of the config layer in one import.
 
-The work is done in four small modules, in pipeline order:
-
-* :mod:`npmdm_cli.config.yaml`: strict YAML (predictable scalars, key lines, duplicate
-  keys, bounded documents);
-* :mod:`npmdm_cli.config.overrides`: ``--set KEY=VALUE`` and the one dotted-path setter;
-* :mod:`npmdm_cli.config.messages`: pydantic errors as ``WHERE: key: message`` lines;
-* :mod:`npmdm_cli.config.limits`: the stated limits (document size, depth, aliases,
-  names, memory per run).
+In pipeline order: :mod:`npmdm_cli.config.yaml` (ruamel.yaml's parser with the strict
+scalar rules, key lines, duplicate keys and the hostile-input limits),
+:mod:`npmdm_cli.config.overrides` (``--set KEY=VALUE`` and the one dotted-path setter) and
+:mod:`npmdm_cli.config.messages` (pydantic errors as ``WHERE: key: message`` lines); the
+limits themselves are :mod:`npmdm_cli.config.limits`.
 """
 
 from npmdm_cli.config.errors import ConfigError, format_path

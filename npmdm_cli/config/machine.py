@@ -1,4 +1,4 @@
-"""Config options of the machine extensions (issue 9): each off by default.
+"""Config options of the machine extensions: each off by default.
 
 Mixins and sub-models that :mod:`npmdm_cli.config.sections` adds to ``PlantConfig``,
 ``SensorConfig`` and ``DobConfig`` (the per-controller options are

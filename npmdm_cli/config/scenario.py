@@ -1,4 +1,4 @@
-"""Robustness scenarios (issue 12, item 4): time-varying plant parameters and sensor faults.
+"""Robustness scenarios: time-varying plant parameters and sensor faults.
 
 A ``scenario:`` section schedules events on the TRUE plant and the sensor during a run; the
 controller's design, reference model and features stay nominal (Section 6: a precision

@@ -61,13 +61,12 @@ class ControllerExtensions(Strict):
 
     ``feedforward_offset = [dp, dv, da]`` is added to K~_f of Eq. (31) in the control law
     only, **not** to the reference model's B_mf, so the controller's feed-forward and its
-    reference model disagree. This is not physics: it is the implementation-mismatch
-    hypothesis of FINDINGS §3/§5b. A velocity offset dv leaves the integrator to supply
-    ``dv r_dot``, so ``e ~ (dv / k_I) r_ddot``: dv = 280 u s/m gives the PI-SFC's
-    c = 1.4e-4 s^2 of Tables 5/9 within 3-7 % with |u| <= 0.18 (``n1_nonlinear_dv.py``); a
-    position offset dp = -c/g = -42.7 u/m (the spring term of Eq. 26 left out) gives
-    DFMRAC's ``e ~ 2e-5 s r_dot`` of Table 9 within 4 % (``n2_nonlinear_dp.py``,
-    ``a10_fit_dp.py``). Without feed-forward (``feedforward: false``, Eq. 12) it has no
+    reference model disagree. This is not physics: it tests the hypothesis that the
+    machine's implementation differs from Eq. (31). A velocity offset dv leaves the
+    integrator to supply ``dv r_dot``, so ``e ~ (dv / k_I) r_ddot``: dv = 280 u s/m gives
+    the PI-SFC's c = 1.4e-4 s^2 of Tables 5/9 within 3-7 % with |u| <= 0.18; a position
+    offset dp = -c/g = -42.7 u/m (the spring term of Eq. 26 left out) gives DFMRAC's
+    ``e ~ 2e-5 s r_dot`` of Table 9 within 4 %. Without feed-forward (``feedforward: false``, Eq. 12) it has no
     effect. Default: none.
     """
 
