@@ -31,10 +31,10 @@ import pytest
 from pydantic import ValidationError
 from scipy.linalg import expm
 
-from npmdm_cli.config.observer import OBSERVER_PRESETS
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control import presets as C
 from npmdm_cli.control.features import FEATURES
+from npmdm_cli.control.laws.options import OBSERVER_PRESETS
 from npmdm_cli.models.plant_setup import P_FORCE, state_space
 from npmdm_cli.study import simulation
 
