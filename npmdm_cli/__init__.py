@@ -51,7 +51,7 @@ def _numba_cache_dir() -> None:
 
 _numba_cache_dir()
 
-__version__ = "0.1.0"
+from npmdm_cli.fingerprint import __version__  # noqa: E402
 
 #: The API (:mod:`npmdm_cli.api`), imported on first attribute access.
 _API = ("NpmdmError", "load", "presets", "reproduce", "run")

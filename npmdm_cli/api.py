@@ -18,6 +18,7 @@ with code 2. Every import happens inside the functions, so ``import npmdm_cli`` 
 from __future__ import annotations
 
 import contextlib
+import copy
 import json
 from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
@@ -133,8 +134,6 @@ def run(
 
         sets = _set_options(overrides)
         if isinstance(config, Mapping):
-            import copy
-
             raw_in = copy.deepcopy(dict(config))
             path = Path("<dict>")
             loaded: tuple[dict, dict] | None = (raw_in, {})

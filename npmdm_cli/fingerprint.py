@@ -1,4 +1,4 @@
-"""The one hash of the package's own source files.
+"""The package's version and the one hash of its own source files.
 
 Two things key on the source: a run's key (:data:`npmdm_cli.study.matrix.CODE_FINGERPRINT`,
 so a changed kernel never reuses a stale record) and numba's cache folder (numba watches
@@ -14,6 +14,10 @@ import hashlib
 import os
 from importlib import metadata
 from pathlib import Path
+
+#: The package version (``npmdm --version``, manifests); kept here, at the bottom layer,
+#: so that no module has to import the package root (which loads the API on demand).
+__version__ = "0.1.0"
 
 __all__ = ["PACKAGE_ROOT", "cache_root", "source_hash"]
 

@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import typer
 
-from npmdm_cli import __version__
 from npmdm_cli.cli.app import STATE, UsageError, app, guarded, say
+from npmdm_cli.fingerprint import __version__
 
 # Import order = registration order = the order of `npmdm --help`.
 # isort: off

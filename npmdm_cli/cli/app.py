@@ -15,8 +15,8 @@ from typing import Annotated
 
 import typer
 
-from npmdm_cli import __version__
 from npmdm_cli.cli.conventions import CONTEXT_SETTINGS, NpmdmGroup
+from npmdm_cli.fingerprint import __version__
 from npmdm_cli.progress import progress
 
 # Start-up is kept short (`npmdm --help` imports typer and nothing heavy): numpy, scipy,

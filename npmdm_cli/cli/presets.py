@@ -22,8 +22,8 @@ def preset_rows() -> list[dict]:
     is the Omega_1 / Xi diagonal of Eq. (103) (derivative-free presets only, else None);
     ``parameters`` maps each of the law's own parameters to its default.
     """
-    from npmdm_cli.config.observer import OBSERVER_PRESETS
     from npmdm_cli.control.laws import MODULES
+    from npmdm_cli.control.laws.options import OBSERVER_PRESETS
     from npmdm_cli.control.presets import PRESETS
 
     configs = {m.NAME: m.Config for m in MODULES}

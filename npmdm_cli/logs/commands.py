@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS, error_metrics
+from npmdm_cli.config.schema import DEFAULT_WINDOW_START_S
 from npmdm_cli.logs.export import export_trace
 from npmdm_cli.logs.reader import LogError, parse_map, read_log
 from npmdm_cli.models.parameters import PARAMETER_SETS
@@ -33,8 +34,6 @@ def default_window_start(t: np.ndarray) -> float:
     or half the log if that is shorter: ``min(1 s, duration / 2)``, as a config that
     states no ``metrics.window_s`` (the start transient left out).
     """
-    from npmdm_cli.config.schema import DEFAULT_WINDOW_START_S
-
     return float(t[0]) + min(DEFAULT_WINDOW_START_S, float(t[-1] - t[0]) / 2)
 
 

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from npmdm_cli.analysis.labels import row_header
 from npmdm_cli.published.tables import load_published
 
 if TYPE_CHECKING:
@@ -175,8 +176,6 @@ def write_thesis_tables(tables_dir: Path, frame: pd.DataFrame) -> list[Path]:
             ).reindex(index=rows, columns=cols)
         short = "max_error" if metric == "max_error_nm" else "rmse"
         stem = f"table{int(table):02d}_{short}"
-        from npmdm_cli.report.labels import row_header
-
         for suffix, t in (("", sim_t), ("_published", pub_t)):
             path = tables_dir / f"{stem}{suffix}.csv"
             t.index.name = row_header(str(cells["row_key"].iloc[0]))

@@ -12,11 +12,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from npmdm_cli.analysis.labels import key_label
 from npmdm_cli.analysis.metrics import METRIC_TITLES
 from npmdm_cli.analysis.recovery import RECOVERY_TITLES
 from npmdm_cli.published.compare import COLUMNS as COMPARISON_COLUMNS
 from npmdm_cli.published.compare import markdown as comparison_markdown
-from npmdm_cli.report.labels import key_label
 from npmdm_cli.report.render import parse_md_table
 from npmdm_cli.report.tables import fmt_key, frame_table, window_text
 

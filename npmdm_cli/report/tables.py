@@ -3,7 +3,7 @@
 Reads the ``runs.csv`` and ``manifest.json`` that ``npmdm run`` writes and builds one
 table per metric of :data:`TABLE_METRICS`: one row per swept value, ascending (the index
 is named by the swept key; with several swept keys one index column per key; with none a
-single row "-"; pages label the keys with units, :mod:`npmdm_cli.report.labels`), one column per controller in manifest order, cells in nm. Runs that did
+single row "-"; pages label the keys with units, :mod:`npmdm_cli.analysis.labels`), one column per controller in manifest order, cells in nm. Runs that did
 not finish "ok" leave an empty cell.
 """
 
@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from npmdm_cli.analysis.labels import key_label
 from npmdm_cli.analysis.recovery import RECOVERY_COLUMNS
 
 if TYPE_CHECKING:
@@ -163,8 +164,6 @@ def fmt_key(v) -> str:
 
 def frame_table(table: pd.DataFrame) -> tuple[list[str], list[list[str]]]:
     """Header and rows of a metric table (index columns first, swept keys as labels)."""
-    from npmdm_cli.report.labels import key_label
-
     names = [key_label(n) if n is not None else "" for n in table.index.names]
     header = [*names, *[str(c) for c in table.columns]]
     rows = []

@@ -17,7 +17,6 @@ from typing import TYPE_CHECKING, Any
 
 from pydantic import ValidationError
 
-from npmdm_cli import __version__
 from npmdm_cli.config.loader import (
     ConfigError,
     apply_override,
@@ -28,7 +27,7 @@ from npmdm_cli.config.loader import (
 )
 from npmdm_cli.config.schema import ExperimentConfig, experiment_name
 from npmdm_cli.control.design import DesignError
-from npmdm_cli.fingerprint import library_version
+from npmdm_cli.fingerprint import __version__, library_version
 from npmdm_cli.study import design_check, designs  # by module: tests patch them
 from npmdm_cli.study.matrix import Run, content_hash, expand
 

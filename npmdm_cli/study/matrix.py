@@ -24,12 +24,11 @@ from typing import Any
 import numpy as np
 from pydantic import ValidationError
 
-from npmdm_cli import __version__
 from npmdm_cli.config.errors import ConfigError, short_repr, where
 from npmdm_cli.config.messages import format_validation_error, line_for, valid_keys_from_model
 from npmdm_cli.config.overrides import PathError, set_path
 from npmdm_cli.config.schema import ControllerConfig, ExperimentConfig
-from npmdm_cli.fingerprint import source_hash
+from npmdm_cli.fingerprint import __version__, source_hash
 
 #: A sweep larger than this is refused before anything is allocated.
 MAX_RUNS = 1_000_000

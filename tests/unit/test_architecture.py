@@ -41,49 +41,73 @@ _PANDAS = "pandas (~0.5 s), only to write or read tables"
 _MPL = "matplotlib (~0.5 s), only to draw figures"
 _RUN_ONLY = "the record models and metrics (~30 ms): validate needs neither"
 _ENGINE = "the compiled kernel (numba, its machine code loaded from the cache): only to simulate"
-#: The late imports of the packages being moved on the other branches (report, thesis,
-#: calibration, cli, config): their reasons are written when the list is regenerated there.
-_OTHER_BRANCH = "pending: moved on another branch"
+_RICH = "rich (~0.1 s), only to draw a table or a live display"
+_API = "the library API loads the CLI's machinery on first call: `import npmdm_cli` stays cheap"
+_COMMAND = "a command's machinery, imported when the command runs: `npmdm --help` stays light"
+_YAML = "PyYAML, only to print `validate --resolved`"
+_MODEL = "the schema and the study (pydantic, numpy), only when a model or calibration runs"
+_PYDANTIC_ERR = "pydantic's error types, only to format a validation error"
+_CONFIG_MODELS = "the plant models (scipy behind them), only when the option is checked"
 
 #: ``(importing module, imported module) -> why it is imported inside a function``.
 LATE_IMPORTS: dict[tuple[str, str], str] = {
+    ("npmdm_cli", "npmdm_cli.api"): _API,
     ("npmdm_cli.analysis.fast", "scipy.fft"): _SCIPY,
     ("npmdm_cli.analysis.fast", "scipy.fft._pocketfft.pypocketfft"): _SCIPY,
     ("npmdm_cli.analysis.fast", "scipy.signal"): _SCIPY,
-    ("npmdm_cli.calibration.models", "npmdm_cli.report.pages"): _MPL,
-    ("npmdm_cli.calibration.models", "npmdm_cli.study.experiment"): _OTHER_BRANCH,
-    ("npmdm_cli.calibration.models", "npmdm_cli.thesis.claims"): _OTHER_BRANCH,
-    ("npmdm_cli.calibration.models", "npmdm_cli.thesis.reproduce"): _OTHER_BRANCH,
+    ("npmdm_cli.api", "npmdm_cli.calibration.output"): _API,
+    ("npmdm_cli.api", "npmdm_cli.cli.app"): _API,
+    ("npmdm_cli.api", "npmdm_cli.cli.presets"): _API,
+    ("npmdm_cli.api", "npmdm_cli.config.errors"): _API,
+    ("npmdm_cli.api", "npmdm_cli.study.executors"): _API,
+    ("npmdm_cli.api", "npmdm_cli.study.experiment"): _API,
+    ("npmdm_cli.api", "npmdm_cli.study.records"): _API,
+    ("npmdm_cli.api", "npmdm_cli.thesis.reproduce"): _API,
+    ("npmdm_cli.api", "pandas"): _PANDAS,
     ("npmdm_cli.calibration.output", "matplotlib"): _MPL,
     ("npmdm_cli.calibration.output", "matplotlib.pyplot"): _MPL,
-    ("npmdm_cli.calibration.output", "npmdm_cli.calibration.config"): _OTHER_BRANCH,
-    ("npmdm_cli.calibration.session", "npmdm_cli.study.experiment"): _OTHER_BRANCH,
-    ("npmdm_cli.calibration.session", "rich.console"): _OTHER_BRANCH,
-    ("npmdm_cli.calibration.session", "rich.live"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.app", "functools"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.app", "npmdm_cli.config.loader"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.app", "npmdm_cli.study.executors"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.app", "npmdm_cli.study.records"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.app", "npmdm_cli.study.rows"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.bench", "npmdm_cli.bench"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.bench", "npmdm_cli.control.presets"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.calibrate", "npmdm_cli.calibration.session"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.configs", "npmdm_cli.config.loader"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.configs", "npmdm_cli.control.design"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.configs", "npmdm_cli.study.designs"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.configs", "npmdm_cli.study.experiment"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.configs", "npmdm_cli.study.matrix"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.configs", "numpy"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.experiments", "npmdm_cli.calibration.output"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.experiments", "npmdm_cli.study.experiment"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.experiments", "npmdm_cli.thesis.reproduce"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.logs", "npmdm_cli.logs.commands"): _OTHER_BRANCH,
-    ("npmdm_cli.cli.report", "npmdm_cli.report.pages"): _OTHER_BRANCH,
+    ("npmdm_cli.calibration.output", "npmdm_cli.calibration.registry"): _MODEL,
+    ("npmdm_cli.calibration.registry", "npmdm_cli.calibration.config"): _MODEL,
+    ("npmdm_cli.calibration.registry", "npmdm_cli.calibration.plans"): _MODEL,
+    ("npmdm_cli.calibration.registry", "npmdm_cli.config.schema"): _MODEL,
+    ("npmdm_cli.calibration.registry", "npmdm_cli.study.experiment"): _MODEL,
+    ("npmdm_cli.calibration.registry", "pydantic"): _MODEL,
+    ("npmdm_cli.calibration.session", "npmdm_cli.calibration.registry"): _MODEL,
+    ("npmdm_cli.calibration.session", "rich.console"): _RICH,
+    ("npmdm_cli.calibration.session", "rich.live"): _RICH,
+    ("npmdm_cli.cli.app", "npmdm_cli.config.loader"): _COMMAND,
+    ("npmdm_cli.cli.app", "npmdm_cli.study.executors"): _COMMAND,
+    ("npmdm_cli.cli.app", "npmdm_cli.study.records"): _COMMAND,
+    ("npmdm_cli.cli.app", "npmdm_cli.study.rows"): _COMMAND,
+    ("npmdm_cli.cli.bench", "npmdm_cli.bench"): _COMMAND,
+    ("npmdm_cli.cli.bench", "npmdm_cli.control.presets"): _COMMAND,
+    ("npmdm_cli.cli.calibrate", "npmdm_cli.calibration.session"): _COMMAND,
+    ("npmdm_cli.cli.configs", "npmdm_cli.config.loader"): _COMMAND,
+    ("npmdm_cli.cli.configs", "npmdm_cli.control.design"): _COMMAND,
+    ("npmdm_cli.cli.configs", "npmdm_cli.study.designs"): _COMMAND,
+    ("npmdm_cli.cli.configs", "npmdm_cli.study.experiment"): _COMMAND,
+    ("npmdm_cli.cli.configs", "npmdm_cli.study.matrix"): _COMMAND,
+    ("npmdm_cli.cli.configs", "numpy"): _COMMAND,
+    ("npmdm_cli.cli.configs", "yaml"): _YAML,
+    ("npmdm_cli.cli.experiments", "npmdm_cli.calibration.output"): _COMMAND,
+    ("npmdm_cli.cli.experiments", "npmdm_cli.calibration.registry"): _COMMAND,
+    ("npmdm_cli.cli.experiments", "npmdm_cli.study.experiment"): _COMMAND,
+    ("npmdm_cli.cli.experiments", "npmdm_cli.thesis.reproduce"): _COMMAND,
+    ("npmdm_cli.cli.experiments", "npmdm_cli.thesis.runs"): _COMMAND,
+    ("npmdm_cli.cli.logs", "npmdm_cli.logs.commands"): _COMMAND,
+    ("npmdm_cli.cli.models", "npmdm_cli.calibration.registry"): _COMMAND,
+    ("npmdm_cli.cli.presets", "npmdm_cli.control.laws"): _COMMAND,
+    ("npmdm_cli.cli.presets", "npmdm_cli.control.laws.options"): _COMMAND,
+    ("npmdm_cli.cli.presets", "npmdm_cli.control.presets"): _COMMAND,
+    ("npmdm_cli.cli.presets", "rich.box"): _RICH,
+    ("npmdm_cli.cli.presets", "rich.console"): _RICH,
+    ("npmdm_cli.cli.presets", "rich.table"): _RICH,
+    ("npmdm_cli.cli.report", "npmdm_cli.report.pages"): _COMMAND,
     ("npmdm_cli.config.machine", "npmdm_cli.models.extended_plant"): _NUMBA,
-    ("npmdm_cli.config.machine", "npmdm_cli.models.friction"): _OTHER_BRANCH,
-    ("npmdm_cli.config.machine", "npmdm_cli.models.plant_setup"): _OTHER_BRANCH,
-    ("npmdm_cli.config.messages", "pydantic"): _OTHER_BRANCH,
-    ("npmdm_cli.config.references", "npmdm_cli.models.references"): _OTHER_BRANCH,
+    ("npmdm_cli.config.machine", "npmdm_cli.models.friction"): _CONFIG_MODELS,
+    ("npmdm_cli.config.machine", "npmdm_cli.models.plant_setup"): _CONFIG_MODELS,
+    ("npmdm_cli.config.messages", "pydantic"): _PYDANTIC_ERR,
+    ("npmdm_cli.config.references", "npmdm_cli.models.references"): _CONFIG_MODELS,
     ("npmdm_cli.control.design", "scipy.linalg"): _SCIPY,
     ("npmdm_cli.control.observer", "scipy.signal"): _SCIPY,
     ("npmdm_cli.logs.commands", "npmdm_cli.identification.report"): _MPL,
@@ -92,37 +116,25 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.logs.commands", "npmdm_cli.report.pages"): _MPL,
     ("npmdm_cli.models.estimators", "scipy.signal"): _SCIPY,
     ("npmdm_cli.progress", "rich.progress"): "rich.progress (~0.1-0.4 s), only when a bar is shown",
+    ("npmdm_cli.published.claims", "pandas"): _PANDAS,
+    ("npmdm_cli.published.compare", "pandas"): _PANDAS,
+    ("npmdm_cli.published.evaluation", "pandas"): _PANDAS,
+    ("npmdm_cli.published.tables", "pandas"): _PANDAS,
     ("npmdm_cli.report.axes", "matplotlib.ticker"): _MPL,
-    ("npmdm_cli.report.background", "multiprocessing"): _OTHER_BRANCH,
-    ("npmdm_cli.report.background", "npmdm_cli.report.experiment_page"): _OTHER_BRANCH,
-    ("npmdm_cli.report.background", "npmdm_cli.report.pages"): _OTHER_BRANCH,
-    ("npmdm_cli.report.background", "npmdm_cli.report.plots"): _OTHER_BRANCH,
-    ("npmdm_cli.report.background", "npmdm_cli.report.tables"): _OTHER_BRANCH,
-    ("npmdm_cli.report.background", "npmdm_cli.report.traces"): _OTHER_BRANCH,
-    ("npmdm_cli.report.background", "npmdm_cli.thesis.compare"): _OTHER_BRANCH,
-    ("npmdm_cli.report.experiment_page", "npmdm_cli.report.traces"): _OTHER_BRANCH,
+    ("npmdm_cli.report.background", "npmdm_cli.report.plots"): _MPL,
+    ("npmdm_cli.report.background", "npmdm_cli.report.traces"): _MPL,
+    ("npmdm_cli.report.experiment_page", "npmdm_cli.report.traces"): _MPL,
     ("npmdm_cli.report.experiment_page", "pandas"): _PANDAS,
-    ("npmdm_cli.report.index_page", "npmdm_cli.report.traces"): _OTHER_BRANCH,
-    ("npmdm_cli.report.index_page", "npmdm_cli.thesis.claims"): _OTHER_BRANCH,
+    ("npmdm_cli.report.index_page", "npmdm_cli.report.traces"): _MPL,
     ("npmdm_cli.report.index_page", "pandas"): _PANDAS,
-    ("npmdm_cli.report.model_pages", "npmdm_cli.calibration.models"): _OTHER_BRANCH,
-    ("npmdm_cli.report.model_pages", "npmdm_cli.report.figures.common"): _OTHER_BRANCH,
-    ("npmdm_cli.report.model_pages", "npmdm_cli.thesis.claims"): _OTHER_BRANCH,
-    ("npmdm_cli.report.pages", "npmdm_cli.report.experiment_page"): _OTHER_BRANCH,
-    ("npmdm_cli.report.pages", "npmdm_cli.report.index_page"): _OTHER_BRANCH,
-    ("npmdm_cli.report.pages", "npmdm_cli.report.model_pages"): _OTHER_BRANCH,
-    ("npmdm_cli.report.pages", "npmdm_cli.report.plots"): _OTHER_BRANCH,
-    ("npmdm_cli.report.pages", "npmdm_cli.report.tables"): _OTHER_BRANCH,
-    ("npmdm_cli.report.pages", "npmdm_cli.report.traces"): _OTHER_BRANCH,
-    ("npmdm_cli.report.pages", "npmdm_cli.thesis.claims"): _OTHER_BRANCH,
-    ("npmdm_cli.report.pages", "npmdm_cli.thesis.compare"): _OTHER_BRANCH,
+    ("npmdm_cli.report.model_pages", "npmdm_cli.report.figures.common"): _MPL,
+    ("npmdm_cli.report.pages", "npmdm_cli.report.model_pages"): _MPL,
+    ("npmdm_cli.report.pages", "npmdm_cli.report.plots"): _MPL,
+    ("npmdm_cli.report.pages", "npmdm_cli.report.traces"): _MPL,
     ("npmdm_cli.report.pages", "pandas"): _PANDAS,
-    ("npmdm_cli.report.pages", "shutil"): _OTHER_BRANCH,
-    ("npmdm_cli.report.plots", "concurrent.futures"): _OTHER_BRANCH,
     ("npmdm_cli.report.plots", "matplotlib"): _MPL,
     ("npmdm_cli.report.plots", "matplotlib.pyplot"): _MPL,
-    ("npmdm_cli.report.plots", "multiprocessing"): _OTHER_BRANCH,
-    ("npmdm_cli.report.plots", "npmdm_cli.report.figures.common"): _OTHER_BRANCH,
+    ("npmdm_cli.report.plots", "npmdm_cli.report.figures.common"): _MPL,
     ("npmdm_cli.report.tables", "pandas"): _PANDAS,
     (
         "npmdm_cli.study.designs",
@@ -137,35 +149,23 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
         "psutil",
     ): "installed with the optional dask[distributed], only when a LocalCluster stops",
     ("npmdm_cli.study.executors.pool", "npmdm_cli.engine.loop"): _ENGINE,
+    ("npmdm_cli.study.experiment", "npmdm_cli.study.records"): _RUN_ONLY,
+    ("npmdm_cli.study.experiment", "npmdm_cli.study.runner"): _RUN_ONLY,
     (
         "npmdm_cli.study.packing",
         "npmdm_cli.models.sensor",
     ): "models.sensor imports scipy.signal (~2 s), only for coloured noise",
     ("npmdm_cli.study.records", "pandas"): _PANDAS,
-    ("npmdm_cli.study.experiment", "npmdm_cli.study.records"): _RUN_ONLY,
-    ("npmdm_cli.study.experiment", "npmdm_cli.study.runner"): _RUN_ONLY,
     (
         "npmdm_cli.study.runner",
         "npmdm_cli.study.executors",
     ): "the executors import the engine's numba code; validate and reused runs need none",
     ("npmdm_cli.study.simulation", "npmdm_cli.engine.batch"): _ENGINE,
     ("npmdm_cli.study.simulation", "npmdm_cli.engine.loop"): _ENGINE,
-    ("npmdm_cli.thesis.claims", "npmdm_cli.report.stamp"): _OTHER_BRANCH,
-    ("npmdm_cli.thesis.claims", "pandas"): _PANDAS,
-    ("npmdm_cli.thesis.compare", "pandas"): _PANDAS,
-    ("npmdm_cli.thesis.published", "pandas"): _PANDAS,
-    ("npmdm_cli.thesis.reproduce", "contextlib"): _OTHER_BRANCH,
-    ("npmdm_cli.thesis.reproduce", "npmdm_cli.calibration.models"): _OTHER_BRANCH,
-    ("npmdm_cli.thesis.reproduce", "npmdm_cli.calibration.output"): _OTHER_BRANCH,
-    ("npmdm_cli.thesis.reproduce", "npmdm_cli.config.loader"): _OTHER_BRANCH,
-    ("npmdm_cli.thesis.reproduce", "npmdm_cli.report.background"): _OTHER_BRANCH,
-    ("npmdm_cli.thesis.reproduce", "npmdm_cli.report.pages"): _OTHER_BRANCH,
-    ("npmdm_cli.thesis.reproduce", "npmdm_cli.report.stamp"): _OTHER_BRANCH,
-    ("npmdm_cli.thesis.reproduce", "npmdm_cli.study.experiment"): _OTHER_BRANCH,
-    ("npmdm_cli.thesis.reproduce", "npmdm_cli.thesis.claims"): _OTHER_BRANCH,
-    ("npmdm_cli.thesis.reproduce", "npmdm_cli.thesis.compare"): _OTHER_BRANCH,
-    ("npmdm_cli.thesis.reproduce", "numpy"): _OTHER_BRANCH,
-    ("npmdm_cli.thesis.reproduce", "pandas"): _PANDAS,
+    ("npmdm_cli.thesis.reproduce", "npmdm_cli.calibration.output"): _PANDAS,
+    ("npmdm_cli.thesis.reproduce", "npmdm_cli.thesis.calibrated"): _PANDAS,
+    ("npmdm_cli.thesis.reproduce", "npmdm_cli.thesis.check"): _PANDAS,
+    ("npmdm_cli.thesis.reproduction", "pandas"): _PANDAS,
     (
         "npmdm_cli.util.jit",
         "numba",
@@ -263,15 +263,10 @@ def test_imports_inside_functions_are_the_listed_ones(imports) -> None:
     assert not gone, "LATE_IMPORTS entries no longer inside a function:\n" + "\n".join(gone)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the late imports of report, thesis, calibration, cli and config get their reasons "
-    "when their moves are merged (then remove this mark)",
-)
 def test_every_late_import_has_a_reason() -> None:
     missing = [
         f"{m} -> {t}" for (m, t), why in sorted(LATE_IMPORTS.items())
-        if why in (MISSING, _OTHER_BRANCH)
+        if why == MISSING
     ]  # fmt: skip
     assert not missing, "LATE_IMPORTS without a reason:\n" + "\n".join(missing)
 
@@ -327,26 +322,8 @@ def _layers() -> list[tuple[set[str], bool]]:
     return out
 
 
-#: Direct imports against the layers, between packages, that the other branches remove
-#: (report and calibration no longer import thesis, nor report calibration; control's law
-#: config mixins move out of config). After the merge this set is empty.
-PENDING_LAYER_BREAKS = {
-    ("npmdm_cli.calibration.models", "npmdm_cli.thesis.claims"),
-    ("npmdm_cli.calibration.models", "npmdm_cli.thesis.reproduce"),
-    ("npmdm_cli.calibration.objective", "npmdm_cli.thesis.compare"),
-    ("npmdm_cli.calibration.plans", "npmdm_cli.thesis.compare"),
-    ("npmdm_cli.calibration.protocol", "npmdm_cli.thesis.published"),
-    ("npmdm_cli.control.laws.base", "npmdm_cli.config.machine"),
-    ("npmdm_cli.control.laws.base", "npmdm_cli.config.observer"),
-    ("npmdm_cli.report.background", "npmdm_cli.thesis.compare"),
-    ("npmdm_cli.report.experiment_page", "npmdm_cli.thesis.compare"),
-    ("npmdm_cli.report.index_page", "npmdm_cli.thesis.claims"),
-    ("npmdm_cli.report.index_page", "npmdm_cli.thesis.compare"),
-    ("npmdm_cli.report.model_pages", "npmdm_cli.calibration.models"),
-    ("npmdm_cli.report.model_pages", "npmdm_cli.thesis.claims"),
-    ("npmdm_cli.report.pages", "npmdm_cli.thesis.claims"),
-    ("npmdm_cli.report.pages", "npmdm_cli.thesis.compare"),
-}
+#: Direct imports against the layers that are known and waiting to be moved (none).
+PENDING_LAYER_BREAKS: set[tuple[str, str]] = set()
 
 
 def test_no_direct_import_runs_up_the_layers(graph) -> None:
@@ -395,11 +372,6 @@ def test_import_linter_checks_every_contract(lint) -> None:
     assert sum(map(int, counts.groups())) == len(LINT["contracts"]), report
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the layers break only where report, thesis, calibration and control/laws/base.py "
-    "are being moved on other branches (PENDING_LAYER_BREAKS); remove this mark after the merge",
-)
 def test_import_linter_contracts_hold(lint) -> None:
     ok, report = lint
     assert ok, report

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pandas as pd
 import pytest
 
-from npmdm_cli.report.labels import key_label, row_header
+from npmdm_cli.analysis.labels import key_label, row_header
 from npmdm_cli.report.tables import frame_table
 
 
