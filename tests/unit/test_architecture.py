@@ -63,6 +63,7 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.api", "npmdm_cli.study.experiment"): _API,
     ("npmdm_cli.api", "npmdm_cli.study.records"): _API,
     ("npmdm_cli.api", "npmdm_cli.thesis.reproduce"): _API,
+    ("npmdm_cli.api", "npmdm_cli.thesis.runs"): _API,
     ("npmdm_cli.api", "pandas"): _PANDAS,
     ("npmdm_cli.calibration.output", "matplotlib"): _MPL,
     ("npmdm_cli.calibration.output", "matplotlib.pyplot"): _MPL,
