@@ -397,12 +397,17 @@ def pi_sfc_error() -> np.ndarray:
 
 @pytest.mark.parametrize("preset", list(C.PRESETS))
 def test_every_preset_runs(preset):
+    """Every preset tracks the 100 nm sine: after the first 50 ms the error stays below 5 % of
+    the amplitude (measured 3.2-3.4 nm for all presets, mostly the 1 nm sensor noise), where a
+    stage at rest would leave ``|r|`` itself, up to 84 nm."""
     inputs, out = run(short_cfg(preset), every=10)
     assert out.status == 0, out.reason
     assert out.samples_done == inputs.n_steps == 2000
     assert np.isfinite(out.e).all() and np.isfinite(out.w_final).all()
     assert out.w_final.shape == (len(C.PRESETS[preset][1]),)
-    assert np.abs(out.e).max() < 1e-7  # a 100 nm sine, tracked
+    amplitude = 1e-7  # short_cfg's reference
+    settled = out.e[int(0.05 / TS) :]
+    assert np.abs(settled).max() < 0.05 * amplitude, np.abs(settled).max()
 
 
 @pytest.mark.parametrize(

@@ -160,6 +160,7 @@ def test_zoh_velocity_output_has_the_exact_zoh_gain_bias():
 
 @pytest.mark.xfail(
     strict=True,
+    raises=AssertionError,
     reason="BUG (fidelity): the ZOH-discretised acceleration output (biproper, D = 1/tau^2) adds "
     "~D Ts/2 * s to s^2: at 0.1 Hz it is 3790x the true second derivative. A property of ZOH, "
     "not fixable: the default is now 'bilinear' and config rejects derivatives='filter' with 'zoh'",

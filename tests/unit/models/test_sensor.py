@@ -43,10 +43,17 @@ def test_stationary_variance_and_correlation():
     sigma, tau = 1e-9, 10 * TS
     n = gauss_markov_noise(w, sigma, TS, tau)
     assert np.std(n) == pytest.approx(sigma, rel=0.03)
-    a = ar1_coefficient(TS, tau)
+    a = math.exp(-TS / tau)  # the closed form, not the code under test
     for lag in (1, 5, 20):
         corr = np.corrcoef(n[:-lag], n[lag:])[0, 1]
         assert corr == pytest.approx(a**lag, abs=0.02)
+
+
+def test_ar1_coefficient_is_the_closed_form():
+    """a = exp(-Ts / tau_c) (Brown & Hwang), written out for three correlation times."""
+    for tau in (1e-3, 3e-3, 10 * TS):
+        assert ar1_coefficient(TS, tau) == pytest.approx(math.exp(-TS / tau), rel=1e-15)
+    assert ar1_coefficient(TS, 0.0) == 0.0
 
 
 def test_periodic_error():
