@@ -318,9 +318,15 @@ def test_mrac_weights_drift_dfmrac_weights_stay_bounded():
     DFMRAC: max over the second half / max over the first 10 % = 0.87-1.50 for all five
     weights (the max of a stationary signal grows slowly with the window). Threshold: <= 2.
     The drift is there without noise too (W1: 1.5e-15 at 120 s): the mean of phi s is not zero.
+
+    The direction is the law's, Eq. (62): the drift of W2, W4, W5 over the run equals
+    ``Ts Gamma sum(phi s)`` estimated from the traced samples (every 100th, so times 100);
+    measured ratio 0.983-0.986, tolerance 0.8-1.25 (a flipped sign gives -1). DFMRAC's W
+    follows ``K phi s`` of Eq. (102): their correlation is 0.60-0.62 for every weight
+    (threshold 0.3; a flipped sign makes it negative).
     """
-    _, mrac = run(drift_cfg("new_mrac", 120.0), seed=0, every=100)
-    _, df = run(drift_cfg("dfmrac", 120.0), seed=0, every=100)
+    in_m, mrac = run(drift_cfg("new_mrac", 120.0), seed=0, every=100)
+    in_d, df = run(drift_cfg("dfmrac", 120.0), seed=0, every=100)
     assert mrac.status == 0 and df.status == 0
     w = mrac.traces["W"]
     drifting = [0, 1, 3, 4]  # W1, W2, W4, W5
@@ -331,7 +337,14 @@ def test_mrac_weights_drift_dfmrac_weights_stay_bounded():
     # a positive trend: |W1| and |W2| grow monotonically from one 30 s quarter to the next
     quarters = np.array([_max_abs(w, q / 4, (q + 1) / 4) for q in range(4)])
     assert (np.diff(quarters[:, :2], axis=0) > 0).all(), quarters
+    tr = mrac.traces
+    predicted = TS * in_m.kernel.law.gain * 100 * np.sum(tr["phi"] * tr["s"][:, None], axis=0)
+    along = (w[-1] - w[0])[[1, 3, 4]] / predicted[[1, 3, 4]]
+    assert ((along > 0.8) & (along < 1.25)).all(), along
     wd = df.traces["W"]
+    kps = in_d.kernel.law.gain * df.traces["phi"] * df.traces["s"][:, None]
+    corr = np.array([np.corrcoef(wd[:, i], kps[:, i])[0, 1] for i in range(wd.shape[1])])
+    assert (corr > 0.3).all(), corr
     df_ratio = _max_abs(wd, 0.5, 1.0) / _max_abs(wd, 0.0, 0.1)
     assert (df_ratio <= 2.0).all(), df_ratio
     # the tracking is the same: the drift is in the weights, not (yet) in the error
