@@ -59,13 +59,14 @@ window.addEventListener("load", function () {
   var rep = body("reproduction"), cl = body("claims");
   var out = document.createElement("pre");
   out.id = "browser-check";
-  out.textContent = "BROWSER-CHECK" + JSON.stringify({
+  // the markers are split so that this script's own text does not match CHECK
+  out.textContent = "BROWSER-" + "CHECK" + JSON.stringify({
     images: imgs.length, broken: broken.length,
     reproduction_rows: rep === null ? -1 : rep.length,
     claims_rows: cl === null ? -1 : cl.length,
     verdicts: column("claims", "verdict"),
     cells: cells
-  }) + "END-CHECK";
+  }) + "END-" + "CHECK";
   document.body.appendChild(out);
 });
 </script>
