@@ -67,6 +67,7 @@ MUTANTS: tuple[Mutant, ...] = (
         "un += kf_tilde[0] * rk + kf_tilde[2] * rddk",
         (f"{ADAPTIVE}::test_weights_converge_to_eq39", f"{TWIN}[new_mrac]"),
         jit=True,
+        full=True,
     ),
     Mutant(
         "S_SIGN",
@@ -98,6 +99,7 @@ MUTANTS: tuple[Mutant, ...] = (
         "w[i] += 2.0 * ts * gain[i] * phi[i] * s",
         (f"{ADAPTIVE}::test_integral_law_is_forward_euler[new_mrac]",),
         jit=True,
+        full=True,
     ),
     Mutant(
         "DF_SIGN",
@@ -134,6 +136,7 @@ MUTANTS: tuple[Mutant, ...] = (
         "leak = 0.0 * mu * abs(s)",
         (f"{ADAPTIVE}::test_leakage_laws_are_implicit_euler[e_mod]",),
         jit=True,
+        full=True,
     ),
     Mutant(
         "PROJ_SIGN",
@@ -183,6 +186,7 @@ MUTANTS: tuple[Mutant, ...] = (
         "return y * y",
         (f"{FEATURES}::test_feature_value_is_its_formula[x1_x2]",),
         jit=True,
+        full=True,
     ),
     Mutant(
         "F_RDD",
@@ -192,6 +196,7 @@ MUTANTS: tuple[Mutant, ...] = (
         "if code == F_RDD:\n        return rd",
         (f"{FEATURES}::test_feature_value_is_its_formula[r_ddot]",),
         jit=True,
+        full=True,
     ),
     # -- friction (models/friction.py, Eq. 3) and the plant (Eq. 1-2)
     Mutant(

@@ -25,6 +25,7 @@ import os
 import queue
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -38,6 +39,7 @@ from tests.mutation.mutants import DEFERRED, MUTANTS, Mutant
 ROOT = Path(__file__).resolve().parents[2]
 COPIED = ("npmdm_cli", "tests", "benchmarks", "configs", "pyproject.toml")
 TIMEOUT_S = 900
+RUNNING: set[subprocess.Popen] = set()  # the pytest children, ended with the check
 
 
 @dataclass
@@ -89,6 +91,7 @@ def pytest(tree: Path, tests: tuple[str, ...], numba_cache: Path) -> tuple[int, 
     cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-rf", "-p", "no:cacheprovider", *tests]
     with tempfile.TemporaryFile("w+") as log:
         proc = subprocess.Popen(cmd, cwd=tree, env=env, stdout=log, stderr=subprocess.STDOUT)
+        RUNNING.add(proc)
         timer = threading.Timer(TIMEOUT_S, proc.kill)
         timer.start()
         # os.wait4 rather than proc.wait: it also returns the child's resource usage, and the
@@ -97,6 +100,7 @@ def pytest(tree: Path, tests: tuple[str, ...], numba_cache: Path) -> tuple[int, 
         proc.returncode = os.waitstatus_to_exitcode(status)
         timed_out = not timer.is_alive()
         timer.cancel()
+        RUNNING.discard(proc)
         log.seek(0)
         out = log.read()
     rc = -1 if timed_out else proc.returncode
@@ -203,6 +207,12 @@ def main(argv: list[str] | None = None) -> int:
             print(f"error: {p}", file=sys.stderr)
         return 2
 
+    def stop(signum, _frame):  # end the children and remove the copies (finally below)
+        for proc in list(RUNNING):
+            proc.kill()
+        raise SystemExit(128 + signum)
+
+    signal.signal(signal.SIGTERM, stop)
     t_start = time.perf_counter()
     scratch = Path(tempfile.mkdtemp(prefix="npmdm-mutation-"))
     try:
