@@ -198,7 +198,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"error: unknown mutant(s) {sorted(unknown)}", file=sys.stderr)
             return 2
         mutants = [m for m in MUTANTS if m.name in wanted]
-    skipped = [m.name for m in MUTANTS if m.full and m not in mutants]
+    skipped = [m.name for m in MUTANTS if m.full and m not in mutants and not args.only]
     if skipped:
         print(f"not run (need --full, minutes each): {', '.join(skipped)}")
     problems = check_snippets(mutants)
