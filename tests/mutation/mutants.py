@@ -130,7 +130,7 @@ MUTANTS: tuple[Mutant, ...] = (
     ),
     Mutant(
         "EMOD_LEAK",
-        "e-modification leakage mu |s| dropped",
+        "e-modification leakage mu abs(s) dropped",
         "control/laws/e_mod.py",
         "leak = mu * abs(s)",
         "leak = 0.0 * mu * abs(s)",
