@@ -1,14 +1,9 @@
-"""Config options of the machine extensions: each off by default.
+"""Config options of the machine extensions, each off by default (then the thesis's model).
 
-Mixins and sub-models that :mod:`npmdm_cli.config.sections` adds to ``PlantConfig``,
-``SensorConfig`` and ``DobConfig`` (the per-controller options are
-:mod:`npmdm_cli.control.laws.options`). With every
-option at its default the simulation is the thesis's model, bit for bit. The physics and
-the reasons each candidate can or cannot produce the machine's Chapter-5 signatures are in
-the docstrings of :mod:`npmdm_cli.models.lugre`, ``actuator``, ``position_force``,
-``structure`` and ``sensor`` (the signatures of the thesis's Tables 4-9, Chapter 5).
-
-Keys (all optional)::
+Mixed into ``PlantConfig``, ``SensorConfig`` and ``DobConfig`` by
+:mod:`npmdm_cli.config.sections`; the physics, and why each candidate can or cannot give
+the Chapter-5 signatures of Tables 4-9, are in :mod:`npmdm_cli.models.lugre`, ``actuator``,
+``position_force``, ``structure`` and ``sensor``. Keys (all optional)::
 
     plant:
       friction_model: stribeck | lugre        # lugre: Canudas de Wit et al. 1995 on Eq. (3)
@@ -21,13 +16,10 @@ Keys (all optional)::
       periodic_error: {amplitude_m, period_m, phase_rad}
     dob:
       nominal: {parameters, mass_scale, damping_scale, stiffness_scale, gain_scale}
-
-Numba-free: only pydantic and the parameter sets.
 """
 
 from __future__ import annotations
 
-import math
 from typing import Annotated, Literal
 
 from pydantic import Field
@@ -53,19 +45,13 @@ class LugreConfig(Strict):
     """LuGre bristle parameters (Canudas de Wit et al., IEEE TAC 40(3):419-425, 1995).
 
     ``dz/dt = v - sigma0 |v| z / g(v)``, ``F_r = sigma0 z + sigma1 dz/dt + sigma2 v`` with
-    ``g`` the Stribeck curve of Eq. (3) from the plant's friction parameters. Defaults:
-    sigma0 = 2e6 N/m (the pre-sliding spring that fits Table 7's 100 nm excess),
-    sigma1 = 1e3 N s/m (damping ratio ~0.25 of the
-    172 Hz bristle mode on 1.7 kg), sigma2 = the plant's viscous term (Table 10: 1 N s/m),
-    so that the steady state is Eq. (3).
-
-    ``integrator``: ``rk4`` (default) integrates ``z`` with the plant's RK4, whose substeps
-    then follow the sliding bristle rate ``sigma0 |v| / g(v)`` (~100 per 0.1 ms sample at
-    25 mm/s with sigma0 = 2.9e6 N/m); ``exponential`` advances ``z`` exactly at a frozen
-    velocity and the mechanical states by RK4 in a Strang splitting
-    (:func:`npmdm_cli.models.extended_plant.strang_hold_ext`), so that rate sets no
-    substep. Like the other keys of this block it is ignored unless
-    ``plant.friction_model`` is ``lugre`` (so a sweep over the friction model can keep it).
+    ``g`` the Stribeck curve of Eq. (3). Defaults: sigma0 = 2e6 N/m (fits Table 7's 100 nm
+    excess), sigma1 = 1e3 N s/m (damping ratio ~0.25 of the 172 Hz bristle mode on
+    1.7 kg), sigma2 = the plant's viscous term, so that the steady state is Eq. (3).
+    ``integrator: exponential`` steps ``z`` exactly in a Strang splitting
+    (:func:`npmdm_cli.models.extended_plant.strang_hold_ext`), so that the bristle rate
+    sets no RK4 substep. Ignored unless ``plant.friction_model`` is ``lugre`` (a sweep over
+    the friction model can keep it).
     """
 
     sigma0_N_per_m: float = Field(2.0e6, gt=0, le=1e9, description="bristle stiffness")
@@ -85,11 +71,7 @@ class LugreConfig(Strict):
 
 
 class ActuatorConfig(Strict):
-    """Amplifier/coil lag ``tau_a di/dt = u - i`` and force ``gain_scale k_m k_r i``.
-
-    ``time_constant_s = 0`` (default) is no lag, ``gain_scale = 1`` no gain error; the
-    transport delay is ``plant.input_delay_samples``. See :mod:`npmdm_cli.models.actuator`.
-    """
+    """Amplifier/coil lag ``tau_a di/dt = u - i`` and force ``gain_scale k_m k_r i``."""
 
     time_constant_s: float = Field(0.0, ge=0, le=1.0, description="tau_a; 0 = no lag")
     gain_scale: float = Field(1.0, gt=0, le=10.0, description="actual / nominal k_m k_r")
@@ -100,11 +82,7 @@ class ActuatorConfig(Strict):
 
 
 class TwoMassConfig(Strict):
-    """A structural mode: the measured body ``m_2`` hangs on the actuated one by k12, d12.
-
-    ``m_1 = mass_kg - m_2``; friction, spring, damper and the position force act on body 1
-    and the interferometer reads body 2. See :mod:`npmdm_cli.models.structure`.
-    """
+    """A structural mode: the measured body ``m_2`` hangs on the actuated one by k12, d12."""
 
     measured_mass_kg: Positive = Field(description="m_2 (kg), less than the plant's mass")
     stiffness_N_per_m: float = Field(gt=0, le=1e12, description="k12")
@@ -166,39 +144,6 @@ class PlantExtensions(Strict):
         return None
 
 
-def reference_speed(reference: object) -> float:
-    """Largest |r_dot| of a reference config (m/s): ``2 pi f A`` for a sine, ``v_max`` of a
-    step profile, 0 for a constant."""
-    kind = getattr(reference, "kind", "constant")
-    if kind == "sine":
-        return 2.0 * math.pi * reference.frequency_hz * reference.amplitude_m  # type: ignore[attr-defined]
-    if kind in ("multi_step", "double_step"):
-        return float(reference.v_max_m_s)  # type: ignore[attr-defined]
-    return 0.0
-
-
-#: Margin on the reference's speed for LuGre's sliding bristle rate, and the floor (m/s).
-SPEED_MARGIN = 2.0
-SPEED_FLOOR_M_S = 1e-3
-
-
-def extended_substeps(plant_cfg: object, sample_time_s: float, reference: object) -> int:
-    """RK4 substeps per sample of the extended plant (:func:`extended_plant.required_substeps_ext`).
-
-    The speed that sets LuGre's bristle rate is ``max(2 |r_dot|_max, 1 mm/s)``. Imports the
-    compiled plant lazily so that this module stays numba-free.
-    """
-    from npmdm_cli.models.extended_plant import pack_extensions, required_substeps_ext
-    from npmdm_cli.models.friction import sign_code
-    from npmdm_cli.models.plant_setup import pack
-
-    true = plant_cfg.resolved()  # type: ignore[attr-defined]
-    pp = pack(true, sign_code(plant_cfg.sign), plant_cfg.k_atg)  # type: ignore[attr-defined]
-    pe = pack_extensions(true, **plant_cfg.extension_kwargs(true))  # type: ignore[attr-defined]
-    v_max = max(SPEED_MARGIN * reference_speed(reference), SPEED_FLOOR_M_S)
-    return required_substeps_ext(pp, pe, sample_time_s, v_max)
-
-
 # ---- sensor --------------------------------------------------------------------------------
 
 
@@ -228,15 +173,8 @@ class SensorExtensions(Strict):
 
 
 class DobNominalConfig(Strict):
-    """The DOB's nominal model P_n of Eq. (32): a parameter set and scale factors.
-
-    ``parameters`` (default: the design model) picks the set; the scales multiply its mass,
-    damping, stiffness and input gain ``k_m k_r``. All defaults: P_n is the design model
-    (today's behaviour). Against Tables 4-9: a gain or stiffness mismatch gives a
-    position-channel error bounded by the machine's pure omega^2 law; a mass mismatch an
-    omega^3 law (c = 1.9e-7 s^2 for Table 1 vs Table 10); only a damping mismatch of
-    ~1960 N s/m against 10.34 (190x) reaches the machine's c = 1.4e-4 s^2.
-    """
+    """The DOB's nominal model P_n of Eq. (32): a parameter set (default: the design
+    model) whose mass, damping, stiffness and input gain ``k_m k_r`` the scales multiply."""
 
     parameters: Literal["table1", "table10"] | None = None
     mass_scale: Scale = 1.0

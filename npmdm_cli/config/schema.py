@@ -22,8 +22,6 @@ from pydantic import Field, field_validator, model_validator
 
 from npmdm_cli.config import limits
 from npmdm_cli.config.errors import ConfigError, problem
-from npmdm_cli.config.machine import extended_substeps
-from npmdm_cli.config.reach import reference_problem
 from npmdm_cli.config.references import (
     ConstantReference,
     DoubleStepReference,
@@ -31,6 +29,8 @@ from npmdm_cli.config.references import (
     Reference,
     SineReference,
     VelocitySegmentsReference,
+    reference_problem,
+    reference_speed,
 )
 from npmdm_cli.config.scenario import ScenarioField
 from npmdm_cli.config.sections import (
@@ -234,7 +234,7 @@ class ExperimentConfig(Strict):
                 "sign: exact"
             )
         if self.plant.extended:  # config.machine: the extended plant's own bound
-            need = extended_substeps(self.plant, self.sample_time_s, self.reference)
+            need = self.plant.extended_substeps(self.sample_time_s, reference_speed(self.reference))
             if need > MAX_SUBSTEPS:
                 raise ValueError(
                     f"plant: the machine extensions (lugre, actuator, two_mass) need {need} "

@@ -17,6 +17,7 @@ from pydantic import Field, field_validator, model_validator
 
 from npmdm_cli.config.machine import DobExtensions, PlantExtensions, SensorExtensions
 from npmdm_cli.control.dob import DOB_KINDS
+from npmdm_cli.models.friction import sign_code
 from npmdm_cli.models.parameters import (
     PARAMETER_SETS,
     TABLE11_Q_LQR,
@@ -149,6 +150,14 @@ class PlantConfig(ModelSpec, PlantExtensions):
         if problem is not None:
             raise ValueError(problem)
         return self
+
+    def extended_substeps(self, sample_time_s: float, reference_speed_m_s: float) -> int:
+        """RK4 substeps per sample of the extended plant (``models.extended_plant``)."""
+        from npmdm_cli.models.extended_plant import extended_substeps
+
+        true = self.resolved()
+        sign, ext = sign_code(self.sign), self.extension_kwargs(true)
+        return extended_substeps(true, sign, self.k_atg, ext, sample_time_s, reference_speed_m_s)
 
 
 class DesignConfig(ModelSpec):

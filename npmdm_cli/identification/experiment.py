@@ -11,10 +11,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from npmdm_cli.config.reach import actuator_range_N, holding_force_N
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.identification.segments import SegmentOptions, SteadyForces, steady_forces
 from npmdm_cli.identification.stribeck import FrictionFit, fit_stribeck
+from npmdm_cli.models.reach import actuator_range_N, holding_force_N
 from npmdm_cli.study.simulation import prepare, run
 
 __all__ = ["force_headroom", "identify_config", "simulate_log"]
@@ -27,9 +27,9 @@ def force_headroom(cfg: ExperimentConfig) -> float:
     ``k_m k_r u``; at position ``z`` holding the stage takes ``c z - F_ext`` of it (Eq. 1).
     Moving up needs ``k_m k_r u_max - (c z - F_ext) >= F_r``, moving down
     ``(c z - F_ext) - k_m k_r u_min >= F_r``; the headroom is the smaller of the two at the
-    worse end of the stroke. The force budget is the one :mod:`npmdm_cli.config.reach`
-    checks at validation (:func:`~npmdm_cli.config.reach.actuator_range_N`,
-    :func:`~npmdm_cli.config.reach.holding_force_N`).
+    worse end of the stroke. The force budget is the one :mod:`npmdm_cli.models.reach`
+    computes and the config checks at validation
+    (:func:`~npmdm_cli.config.references.reference_problem`).
 
     Parameters
     ----------
@@ -44,10 +44,11 @@ def force_headroom(cfg: ExperimentConfig) -> float:
     ref = cfg.reference
     if ref.kind != "velocity_segments":
         raise ValueError(f"reference.kind is {ref.kind!r}, not 'velocity_segments'")
-    low, high = actuator_range_N(cfg.plant)
+    p, f_ext = cfg.plant.resolved(), cfg.plant.external_force_N
+    low, high = actuator_range_N(p, cfg.plant.saturation)
     lo, hi = ref.stroke_m
-    up = high - holding_force_N(cfg.plant, hi)
-    down = holding_force_N(cfg.plant, lo) - low
+    up = high - holding_force_N(p, f_ext, hi)
+    down = holding_force_N(p, f_ext, lo) - low
     return float(min(up, down))
 
 

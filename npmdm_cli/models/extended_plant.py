@@ -55,6 +55,7 @@ from npmdm_cli.models.plant_setup import (
     P_VS,
     RK4_STABLE_H_LAMBDA,
     SUBSTEP_SAFETY,
+    pack,
 )
 from npmdm_cli.models.position_force import MAX_DEGREE, polynomial_force
 from npmdm_cli.models.structure import coupling_force
@@ -386,6 +387,31 @@ def required_substeps_ext(
     return max(1, math.ceil(sample_time_s * lam / (SUBSTEP_SAFETY * RK4_STABLE_H_LAMBDA)))
 
 
+#: Margin on the reference's speed for LuGre's sliding bristle rate, and the floor (m/s).
+SPEED_MARGIN = 2.0
+SPEED_FLOOR_M_S = 1e-3
+
+
+def extended_substeps(
+    plant: PlantParameters,
+    sign: int,
+    k_atg: float,
+    extensions: dict[str, object],
+    sample_time_s: float,
+    reference_speed_m_s: float,
+) -> int:
+    """RK4 substeps per sample of the extended plant (:func:`required_substeps_ext`).
+
+    ``sign`` is :func:`~npmdm_cli.models.friction.sign_code`'s, ``extensions`` the keywords
+    of :func:`pack_extensions`. The speed that sets LuGre's bristle rate is
+    ``max(2 |r_dot|_max, 1 mm/s)``.
+    """
+    pp = pack(plant, sign, k_atg)
+    pe = pack_extensions(plant, **extensions)  # type: ignore[arg-type]
+    v_max = max(SPEED_MARGIN * reference_speed_m_s, SPEED_FLOOR_M_S)
+    return required_substeps_ext(pp, pe, sample_time_s, v_max)
+
+
 __all__ = [
     "E_ACT_GAIN",
     "E_ACT_TAU",
@@ -395,6 +421,9 @@ __all__ = [
     "LUGRE_RK4",
     "E_TWO_MASS",
     "N_EXT_PARAMS",
+    "SPEED_FLOOR_M_S",
+    "SPEED_MARGIN",
+    "extended_substeps",
     "N_EXT_STATE",
     "hold_ext",
     "linear_jacobian",

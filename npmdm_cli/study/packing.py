@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import expm
 
-from npmdm_cli.config.machine import extended_substeps
+from npmdm_cli.config.references import reference_speed
 from npmdm_cli.config.schema import ControllerConfig, ExperimentConfig
 from npmdm_cli.control.design import Design
 from npmdm_cli.control.dob import DOB_KINDS, dob_filter
@@ -77,7 +77,7 @@ def substeps_for(cfg: ExperimentConfig, true: PlantParameters | None = None) -> 
     """RK4 substeps per sample: the config's, or the stability bound for ``auto``.
 
     With a machine extension on, the bound of the extended plant
-    (:func:`npmdm_cli.config.machine.extended_substeps`). ``true``: ``cfg.plant.resolved()``
+    (:func:`npmdm_cli.models.extended_plant.extended_substeps`). ``true``: ``cfg.plant.resolved()``
     if the caller has it already.
     """
     if cfg.plant.substeps != "auto":
@@ -85,7 +85,7 @@ def substeps_for(cfg: ExperimentConfig, true: PlantParameters | None = None) -> 
     if cfg.scenario is not None:  # the stiffest plant the schedule reaches
         return max(substeps_for(c) for c in scenario_states(cfg))
     if cfg.plant.extended:
-        return extended_substeps(cfg.plant, cfg.sample_time_s, cfg.reference)
+        return cfg.plant.extended_substeps(cfg.sample_time_s, reference_speed(cfg.reference))
     true = true if true is not None else cfg.plant.resolved()
     sign, k_atg, ts = sign_code(cfg.plant.sign), cfg.plant.k_atg, cfg.sample_time_s
     key = (json_key(true), sign, k_atg, ts)

@@ -44,7 +44,7 @@ TS = 1e-4
 PP = pack(PLANT, SIGN_ATAN, 100.0)
 PE_RK4 = X.pack_extensions(PLANT, lugre=(S0, S1, S2))
 PE_EXP = X.pack_extensions(PLANT, lugre=(S0, S1, S2), lugre_integrator="exponential")
-#: The substep rule's speed for a 1 mm, 2 Hz sine: max(2 |r_dot|, 1 mm/s) (config.machine)
+#: The substep rule's speed for a 1 mm, 2 Hz sine: max(2 |r_dot|, 1 mm/s) (models.extended_plant)
 V_MAX_2HZ = 2.0 * 2.0 * math.pi * 2.0 * 1e-3
 
 

@@ -183,7 +183,7 @@ reference: {kind: velocity_segments, stroke_m: [3.75e-3, 5.25e-3]}
 
 
 def test_velocity_segments_are_checked_against_the_bound_and_the_reach(tmp_path):
-    """The identification reference's stroke ends are its rest positions (config.reach)."""
+    """The identification reference's stroke ends are its rest positions (config.references)."""
     assert expand_text(tmp_path, VELOCITY_SEGMENTS)  # the shipped stroke is reachable
     (line,) = problems(tmp_path, VELOCITY_SEGMENTS, ["reference.stroke_m=[0.2,0.3]"])
     assert "reference.stroke_m: reaches 0.3 m, beyond plant.position_bound_m" in line
