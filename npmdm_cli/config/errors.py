@@ -25,21 +25,10 @@ _REPR.maxstring = _REPR.maxother = _REPR.maxlong = 4 * REPR_LIMIT  # then clippe
 
 
 class ConfigError(Exception):
-    """A user's configuration problem: never shown with a traceback.
+    """A user's configuration problem, never shown with a traceback.
 
-    Parameters
-    ----------
-    problems : list of str or str
-        One already formatted line per problem (typically
-        ``"FILE:LINE: KEY.PATH: message"``). A single string is accepted as a
-        one-problem list. Embedded newlines are folded into spaces so that every
-        problem stays on one line. Past 20 problems, the rest are counted in one
-        last line.
-
-    Attributes
-    ----------
-    problems : list of str
-        The formatted problem lines.
+    ``problems`` holds one formatted line per problem (a str is one problem); newlines are
+    folded into spaces, and past :data:`MAX_PROBLEMS` the rest are counted in one line.
 
     Examples
     --------
@@ -64,19 +53,7 @@ class ConfigError(Exception):
 
 
 def format_path(path: tuple) -> str:
-    """Format a key path tuple as a dotted key.
-
-    Parameters
-    ----------
-    path : tuple
-        Mapping keys and list indices, outermost first.
-
-    Returns
-    -------
-    str
-        The components joined with ``"."`` (list indices as plain numbers, the same
-        spelling ``--set`` accepts; a component longer than 60 characters is
-        truncated with ``...``), or ``"<root>"`` for the empty path.
+    """A key path as the dotted key ``--set`` accepts (each part clipped), or ``<root>``.
 
     Examples
     --------
@@ -96,10 +73,7 @@ def clip(text: str, limit: int = REPR_LIMIT) -> str:
 
 
 def short_repr(value: object, limit: int = REPR_LIMIT) -> str:
-    """A bounded ``repr(value)``: at most ``limit`` characters, built in bounded time.
-
-    :mod:`reprlib` shows at most 6 items per container and 3 levels, so a shared or
-    huge structure costs no more than a small one.
+    """``repr(value)`` in at most ``limit`` characters and bounded time (:mod:`reprlib`).
 
     Examples
     --------

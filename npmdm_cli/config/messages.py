@@ -29,12 +29,9 @@ _QUOTED = re.compile(r"'((?:[^'\\]|\\.)*)'")
 def _display_loc(loc: tuple, etype: str, lines: dict[tuple, int | str], data: object) -> tuple:
     """Drop pydantic's union/validator tags from ``loc``, keeping the user's key path.
 
-    With ``data`` (the validated input) the loc is walked through the actual
-    containers: a component that is not a key/index of the current container is a
-    pydantic tag, except the final component of a ``missing`` error. Without
-    ``data``, components are tags when they look generated (``list[float]``), when
-    skipping them makes the next component a key known from ``lines``, or when they
-    would be a child of a scalar (``amplitude.float``).
+    With ``data``, a component that is not a key or index of the container reached is a
+    tag (but the last of a ``missing`` error). Without, a component is a tag when it looks
+    generated (``list[float]``), when the next one is a known key, or under a scalar.
     """
     out: list = []
     node = data
@@ -201,40 +198,23 @@ def format_validation_error(
     *,
     data: object = _MISSING,
 ) -> list[str]:
-    """Format a pydantic validation error as one ``SOURCE:LINE: dotted.loc: message`` line per error.
+    """One ``SOURCE:LINE: dotted.loc: message`` line per distinct error, by line number.
 
     Parameters
     ----------
     err : pydantic.ValidationError
-        The error raised by ``Model.model_validate(data)``.
+        The error of ``Model.model_validate(data)``.
     source : str
-        Name of the configuration (usually the file path) to start each line with.
+        The name each line starts with (usually the file path).
     lines : dict of tuple to int or str
-        Key-path line numbers from :func:`~npmdm_cli.config.yaml.load_yaml`, or the
-        ``--set KEY=VALUE`` text for a key set on the command line
-        (:func:`~npmdm_cli.config.overrides.apply_override`). The place of an error is
-        that of the longest prefix of its location found here; ``":LINE"`` is omitted
-        when no prefix is known (e.g. a required top-level key).
+        Key-path lines of :func:`~npmdm_cli.config.yaml.load_yaml`, or the ``--set`` text
+        of a key set there; an error is placed at the longest prefix of its path found.
     valid_keys : dict of tuple to list of str, optional
-        Valid keys per parent key path, used to suggest the closest valid key for an
-        unknown one (:func:`difflib.get_close_matches`). ``"*"`` in a path matches any
-        list index or mapping key; :func:`valid_keys_from_model` builds this mapping
-        from a model. Required keys reported missing in the same mapping are always
-        candidates too.
+        Valid keys per parent path (``"*"``: any index or key; see
+        :func:`valid_keys_from_model`), the candidates of "did you mean".
     data : object, optional
-        The input that was validated. When given, pydantic's union-member and
-        validator tags in locations (``controllers.0.dfmrac.gains``,
-        ``amplitude.list[float]``) are removed exactly by walking the data; without
-        it, a heuristic based on ``lines`` is used.
-
-    Returns
-    -------
-    list of str
-        One line per distinct error, ordered by line number (errors without a line
-        last). Messages are: ``unknown key`` (with a suggestion when possible),
-        ``required key missing``, or pydantic's message followed by the offending
-        input, ``(got <repr truncated to 60 chars>)``; model names and documentation
-        URLs are dropped.
+        The validated input: pydantic's union and validator tags are then dropped from
+        the paths by walking it, else guessed from ``lines``.
 
     Examples
     --------
@@ -272,20 +252,10 @@ def format_validation_error(
 
 
 def valid_keys_from_model(model: type) -> dict[tuple, list[str]]:
-    """Collect the valid keys of a pydantic model and its nested models.
+    """The valid keys (aliases, else names) of a pydantic model and its nested models.
 
-    Parameters
-    ----------
-    model : type
-        A :class:`pydantic.BaseModel` subclass.
-
-    Returns
-    -------
-    dict of tuple to list of str
-        Valid keys (field aliases when set, else names) per parent path, with ``"*"``
-        standing for any list index or mapping key; suitable as ``valid_keys`` for
-        :func:`format_validation_error`. Members of a union at the same path have
-        their keys merged.
+    Per parent path, ``"*"`` standing for any list index or mapping key, the keys of a
+    union's members merged: the ``valid_keys`` of :func:`format_validation_error`.
 
     Examples
     --------

@@ -38,26 +38,11 @@ class PathError(ValueError):
 
 
 def parse_scalar(text: str) -> object:
-    """Parse one ``--set`` value with the same rules as config files.
+    """One ``--set`` value by the rules of config files: a scalar or a flow list/dict.
 
-    Parameters
-    ----------
-    text : str
-        The value as typed, e.g. ``"1e-9"``, ``"[1, 2]"``, ``"{kp: 1}"``, ``"off"``.
-
-    Returns
-    -------
-    object
-        A scalar (``str``, ``int``, ``float``, ``bool`` or ``None``; an empty value is
-        ``None``) or a flow-style list/dict. Quote a value to force a string:
-        ``'"1e-9"'``.
-
-    Raises
-    ------
-    ConfigError
-        ``"cannot parse value ...: ..."`` when the text is not valid YAML (e.g. an
-        unclosed ``[``), is a block collection such as ``a: b`` (which is almost
-        always an unquoted string by mistake), or is only a comment (``#3``).
+    An empty value is ``None``; quote a value to force a string (``'"1e-9"'``). Invalid
+    YAML, a block collection (``a: b``, almost always an unquoted string) or a lone
+    comment (``#3``) is a :class:`ConfigError` ``"cannot parse value ...: ..."``.
 
     Examples
     --------
@@ -86,26 +71,10 @@ def parse_scalar(text: str) -> object:
 
 
 def parse_set_option(item: str) -> tuple[str, str]:
-    """Split a ``--set KEY=VALUE`` option at the first ``=``.
+    """``(key, value)`` of a ``--set KEY=VALUE`` option, split at the first ``=``.
 
-    Parameters
-    ----------
-    item : str
-        The option argument.
-
-    Returns
-    -------
-    key : str
-        The dotted key, stripped of surrounding whitespace.
-    value : str
-        The raw value text (everything after the first ``=``, possibly empty).
-
-    Raises
-    ------
-    ConfigError
-        ``"--set ITEM: expected KEY=VALUE"`` when there is no ``=`` or no key; a
-        control character (NUL, BEL, ESC, ...) or more than
-        :data:`~npmdm_cli.config.limits.MAX_SET_CHARS` characters.
+    A :class:`ConfigError` for no ``=`` or no key, a control character, or more than
+    :data:`~npmdm_cli.config.limits.MAX_SET_CHARS` characters.
 
     Examples
     --------
@@ -159,28 +128,10 @@ def _step(container: Any, part: str, where: tuple) -> Any:
 
 
 def set_path(data: dict, dotted_key: str, value: Any) -> tuple:
-    """Set ``value`` at ``dotted_key`` in ``data`` (in place); the one dotted setter.
+    """Set ``value`` (not copied) at ``dotted_key`` in the raw mapping ``data``, in place.
 
-    Parameters
-    ----------
-    data : dict
-        A raw (not yet validated) config mapping.
-    dotted_key : str
-        ``"reference.amplitude_m"``, ``"controllers.0.gains"``, ... (module docstring).
-    value : object
-        The value to store (not copied).
-
-    Returns
-    -------
-    tuple
-        The key path that was set, list indices as non-negative ints, e.g.
-        ``("controllers", 1, "gains")``.
-
-    Raises
-    ------
-    PathError
-        An empty key or component, a component that crosses a scalar, a list index that
-        is not an integer or is out of range.
+    Returns the key path set, list indices as non-negative ints. A :class:`PathError` for
+    an empty key or component, a path through a scalar, or a bad or out-of-range index.
 
     Examples
     --------
@@ -223,31 +174,12 @@ def set_path(data: dict, dotted_key: str, value: Any) -> tuple:
 def apply_override(
     data: dict, dotted_key: str, raw_value: str, lines: dict[tuple, int | str] | None = None
 ) -> tuple:
-    """Apply one ``--set KEY=VALUE`` override in place.
+    """Apply one ``--set KEY=VALUE`` override to ``data`` in place; the key path set.
 
-    Parameters
-    ----------
-    data : dict
-        The loaded configuration, modified in place.
-    dotted_key : str
-        The key path (see :func:`set_path`).
-    raw_value : str
-        The value text, parsed with :func:`parse_scalar`.
-    lines : dict, optional
-        The key-path lines of :func:`~npmdm_cli.config.yaml.load_yaml`. The entries at
-        and below the key are replaced by the ``--set KEY=VALUE`` text, so that a problem
-        with the value names the ``--set`` argument, not a line of the file.
-
-    Returns
-    -------
-    tuple
-        The key path that was set.
-
-    Raises
-    ------
-    ConfigError
-        ``"--set KEY: message"`` for a path :func:`set_path` refuses or a value that
-        cannot be parsed.
+    ``raw_value`` is parsed by :func:`parse_scalar` and set by :func:`set_path`; their
+    problems become ``"--set KEY: message"``. The ``lines`` of
+    :func:`~npmdm_cli.config.yaml.load_yaml` at and below the key are replaced by the
+    ``--set`` text, so that a problem with the value names the argument.
 
     Examples
     --------

@@ -1,9 +1,7 @@
-"""The ``reference`` section of a config: a union of the reference kinds on their ``kind`` key.
+"""The ``reference`` section: a union of the kinds on ``kind``, and whether the plant can follow it.
 
 Each kind's signal is a function of :mod:`npmdm_cli.models.references` (sine, constant, the
-jerk-limited steps of Section 5.2 and the velocity segments of the friction identification);
-these models hold and validate its parameters. :data:`Reference` is re-exported by
-:mod:`npmdm_cli.config.schema`.
+jerk-limited steps of Section 5.2, the velocity segments of the friction identification).
 """
 
 from __future__ import annotations
@@ -75,11 +73,7 @@ class DoubleStepReference(Strict):
 
 
 class VelocitySegmentsReference(Strict):
-    """Constant-velocity segments both ways over log-spaced speeds (friction identification).
-
-    See :func:`npmdm_cli.models.references.velocity_segments`; the estimator is
-    :mod:`npmdm_cli.identification`.
-    """
+    """Constant-velocity segments both ways over log-spaced speeds (friction identification)."""
 
     kind: Literal["velocity_segments"]
     v_min_m_s: Positive = Field(5.0e-5, description="lowest cruise speed")

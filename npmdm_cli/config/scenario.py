@@ -15,20 +15,12 @@ does). Keys::
         - {kind: dropout, at_s: 3.0, samples: 10}
       recovery: {factor: 3.0, floor_m: 1.0e-9}     # the band of analysis.recovery
 
-``kind: plant`` events change ``parameter``, a dotted key of the ``plant:`` section (:data:`PARAMETERS`); ``factor``
-multiplies the true plant's value at t = 0, ``value`` sets it. The change is a step at the
-first sample at or after ``at_s``, or a linear ramp from ``at_s`` to ``at_s + ramp_s`` (a slow
-thermal drift is a long ramp). Events on one parameter must not overlap; each starts from
-the value the previous one left. ``outliers`` adds ``+-amplitude_m`` (sign ``random``,
-``positive`` or ``alternating``) to the sensor noise on every sample of the burst;
-``dropout`` holds the sensor's last reading for ``samples`` samples.
-
-With the LuGre plant (``plant.friction_model: lugre``) F_c, F_s, v_s and delta reach the
-bristle model's Stribeck curve g(v); its viscous term is ``lugre.sigma2_N_s_per_m`` (so
-``friction.viscous_N_s_per_m`` is refused there). A mass event is refused with the two-mass
-plant (which body carries the payload is not defined).
-
-Numba-free: pydantic only. The kernel arrays are built by :mod:`npmdm_cli.study.scenario`.
+``factor`` multiplies the true plant's value at t = 0 of ``parameter`` (:data:`PARAMETERS`),
+``value`` sets it; events on one parameter must not overlap, each starting from the value
+the previous one left. With the LuGre plant the viscous term is ``lugre.sigma2_N_s_per_m``
+(``friction.viscous_N_s_per_m`` is refused); a mass event is refused with the two-mass
+plant (which body carries the payload is not defined). The kernel arrays are built by
+:mod:`npmdm_cli.study.scenario`.
 """
 
 from __future__ import annotations
@@ -130,11 +122,8 @@ Event = Annotated[ParameterEvent | OutlierBurst | DropoutEvent, Field(discrimina
 
 
 class RecoveryBand(Strict):
-    """The band of :func:`npmdm_cli.analysis.recovery.recovery_metrics`.
-
-    ``band = max(factor * RMS(e before the first event), floor_m)``; the recovery time is
-    the time after the first event until ``|e|`` stays within the band to the run's end.
-    """
+    """``max(factor * RMS(e before the first event), floor_m)``: the band |e| must stay in
+    (:func:`npmdm_cli.analysis.recovery.recovery_metrics`)."""
 
     factor: Positive = 3.0
     floor_m: Positive = 1.0e-9

@@ -1,15 +1,8 @@
-"""Experiment configuration: pydantic v2 models of the YAML files in ``configs/``.
+"""Experiment configuration: strict, immutable pydantic models of the YAML files in ``configs/``.
 
-Every model forbids unknown keys and is immutable; physical bounds are field constraints
-and cross-field rules are ``model_validator(mode="after")``. A config declares the true
-plant and the design model (each a named parameter set with overrides), the nominal loop,
-the controllers, the reference, the sensor, the metrics and a sweep over any dotted key.
-
-A controller is :data:`npmdm_cli.control.laws.ControllerConfig`: a union discriminated by
-the law's kind (its ``law`` key, else its preset's law), whose members live in the law
-modules and accept only their own law's parameters. The reference union is
-:mod:`npmdm_cli.config.references` and the plant, design, sensor, estimator and DOB
-sections are :mod:`npmdm_cli.config.sections` (both re-exported here).
+A controller is :data:`npmdm_cli.control.laws.ControllerConfig`, a union on the law whose
+members live in the law modules; the reference union is :mod:`npmdm_cli.config.references`,
+the loop's sections :mod:`npmdm_cli.config.sections` (both re-exported here).
 """
 
 from __future__ import annotations
@@ -53,18 +46,13 @@ from npmdm_cli.models.friction import sign_code
 from npmdm_cli.models.parameters import NonNegative, Positive, Strict
 from npmdm_cli.models.plant_setup import required_substeps
 
+#: Without ``metrics.window_s`` the metrics start at ``min(1 s, duration_s / 2)``: the start
+#: transient (the integrator and the adaptive weights settling from rest) is left out.
 DEFAULT_WINDOW_START_S = 1.0
-"""A config that states no ``metrics.window_s`` is evaluated from ``min(1 s, duration_s / 2)``
-to the end: the start transient (the integrator and the adaptive weights settling from rest)
-is left out of the metrics."""
 
 
 class MetricsConfig(Strict):
-    """Evaluation window and which position enters ``e = r - x1`` (Eq. 35-36).
-
-    Without ``window_s`` the window is ``[min(DEFAULT_WINDOW_START_S, duration_s / 2), end]``
-    (filled in by :class:`ExperimentConfig`).
-    """
+    """Evaluation window and which position enters ``e = r - x1`` (Eq. 35-36)."""
 
     window_s: tuple[NonNegative, NonNegative | None] = (0.0, None)
     position: Literal["measured", "true"] = Field(
@@ -274,16 +262,8 @@ class ExperimentConfig(Strict):
 
 
 def experiment_name(raw: dict, path: str | Path) -> str:
-    """The experiment's name: its ``name:`` (checked by the schema), else the file stem.
-
-    The stem is held to the same rule as a written name (:func:`limits.name_problem`): it
-    becomes the results folder, and a stem such as ``..`` would name ``results/`` itself.
-
-    Raises
-    ------
-    ConfigError
-        ``"FILE: name: no 'name:' given and the file stem ..."`` for a stem that is no name.
-    """
+    """The experiment's ``name:``, else the file stem, held to the same rule
+    (:func:`limits.name_problem`: a stem ``..`` would name ``results/`` itself)."""
     name = raw.get("name")
     if isinstance(name, str):
         return name

@@ -1,12 +1,7 @@
-"""The loop's component sections of an experiment config: plant, design model, sensor,
-estimator and disturbance observer.
+"""The loop's sections of an experiment config (re-exported by :mod:`npmdm_cli.config.schema`).
 
-Pydantic v2 models, strict and immutable like the rest of :mod:`npmdm_cli.config.schema`
-(which re-exports every name here): the true plant of Eq. (1)-(3) (:class:`PlantConfig`),
-the design model and weights of Eq. (16)-(19) and (44) (:class:`DesignConfig`), both named
-parameter sets with overrides (:class:`ModelSpec`), the interferometer
-(:class:`SensorConfig`), the differentiator of Eq. (4) (:class:`EstimatorConfig`) and the
-DOB of Section 1.4.7 (:class:`DobConfig`).
+The true plant of Eq. (1)-(3), the design model and weights of Eq. (16)-(19) and (44), the
+interferometer, the differentiator of Eq. (4) and the DOB of Section 1.4.7.
 """
 
 from __future__ import annotations
@@ -62,12 +57,8 @@ class ModelSpec(Strict):
     friction: FrictionOverrides | None = None
 
     def resolved(self) -> PlantParameters:
-        """The named set with the overrides applied.
-
-        Memoized on the set and the overrides, exactly (``repr`` keeps ``-0.0`` apart from
-        ``0.0``): every run of a sweep resolves the same two specs in several stages
-        (~0.1 ms each), and the result is immutable, so it is shared.
-        """
+        """The named set with the overrides applied, memoized (``repr`` keeps ``-0.0``
+        apart from ``0.0``): a sweep resolves the same specs in every stage of every run."""
         fr = self.friction
         key = (
             self.parameters,

@@ -1,12 +1,10 @@
 """Strict YAML: ruamel.yaml's parser, a small set of scalar rules, key lines, bounded documents.
 
-ruamel.yaml (pure Python, YAML 1.2 syntax) scans, parses and composes the document into
-nodes with line marks, within :data:`~npmdm_cli.config.limits.MAX_DEPTH` (its own
-``max_depth``). The nodes are then built here, in one walk that records the line of every
-key and list item, reports every duplicate key, expands ``<<`` merges and refuses control
-characters that escapes produced. Plain (unquoted) scalars follow these rules; quoted
-scalars are always strings, and explicit tags (``!!float 3``) use the same rules (tags
-other than ``str``, ``int``, ``float``, ``bool``, ``null``, ``seq`` and ``map`` are refused):
+ruamel.yaml (pure Python, YAML 1.2 syntax) composes the document into nodes with line
+marks; one walk here builds them, recording the line of every key and list item, reporting
+every duplicate key and expanding ``<<`` merges (an explicit key overrides a merged one).
+Quoted scalars are strings; plain ones, and explicit tags (only ``str``, ``int``, ``float``,
+``bool``, ``null``, ``seq``, ``map``), follow these rules:
 
 ==============================================  ==========================================
 Spelling                                        Result
@@ -24,14 +22,11 @@ Spelling                                        Result
 ``1:20``, ``2024-01-01``, ``12:30:00``          :class:`str` (no sexagesimal, no dates)
 ==============================================  ==========================================
 
-A key given explicitly next to a merge overrides the merged one without being a duplicate.
-Hostile documents end in one config error within a second (limits in
-:mod:`npmdm_cli.config.limits`): a file over ``MAX_DOCUMENT_BYTES``, a raw control
-character anywhere (comments too), an escape (``"\\e"``, ``"\\r"``, ``"\\0"``) that makes
-one in a string, nesting deeper than ``MAX_DEPTH`` (also through aliases), more than
-``MAX_ALIASES`` aliases, an alias that contains itself, more than ``MAX_EXPANDED_NODES``
-nodes once aliases and merges are expanded ("billion laughs"), and integers of more than
-``MAX_INT_DIGITS`` digits.
+Hostile documents end in one config error within a second (the limits of
+:mod:`npmdm_cli.config.limits`): too many bytes, a control character anywhere (comments
+too, or made by an escape such as ``"\\e"``), too deep (also through aliases), too many
+aliases, an alias that contains itself, too many nodes once expanded ("billion laughs"),
+an integer of too many digits.
 """
 
 from __future__ import annotations
@@ -176,11 +171,9 @@ _COLLECTION_TAGS = {SequenceNode: _TAG + "seq", MappingNode: _TAG + "map"}
 class _Builder:
     """Build Python data from composed nodes, recording key lines and duplicate keys.
 
-    A node reached again through an alias is the same object and is described once, at its
-    first path: this keeps "billion laughs" documents (bounded before by
-    :func:`_check_expansion`) cheap, and an error under a later alias still gets the line of
-    the aliasing key through the longest-prefix lookup of
-    :func:`~npmdm_cli.config.messages.line_for`.
+    A node reached again through an alias is the same object, described once at its first
+    path: "billion laughs" stays cheap, and an error under a later alias gets the aliasing
+    key's line through :func:`~npmdm_cli.config.messages.line_for`.
     """
 
     def __init__(self, source: str):
@@ -283,10 +276,9 @@ def _yaml_error_problem(source: str, exc: YAMLError) -> str:
 def _flow_depth_exceeded(text: str) -> int | None:
     """The line where ``[``/``{`` nesting passes the depth limit, found without parsing.
 
-    The scanner costs time quadratic in the flow nesting depth (seconds for thousands of
-    levels), so deep flow nesting is refused before parsing. Quoted scalars and comments are
-    skipped; an unbalanced bracket in a plain scalar can only make the count high by one per
-    bracket. The composer checks the true depth anyway.
+    The scanner's time is quadratic in the flow depth, so deep nesting is refused before
+    it. Quotes and comments are skipped; a bracket in a plain scalar can only count one
+    too many, and the composer checks the true depth anyway.
     """
     depth, quote, escaped, comment, line = 0, "", False, False, 1
     for match in _FLOW_TOKENS.finditer(text):
@@ -324,8 +316,8 @@ def _children(node: Node) -> list[Node]:
 def _check_expansion(root: Node, source: str) -> None:
     """Refuse a self-containing alias, and a document too large or deep once expanded.
 
-    Each node is sized once (memoised with its height), so the count costs time linear in
-    the document even when it stands for 10^9 nodes; the count stops past the limit.
+    Each node is sized once (with its height), so the count is linear in the document even
+    when it stands for 10^9 nodes.
     """
     memo: dict[int, tuple[int, int]] = {}  # id -> (expanded size, height)
     active: set[int] = set()
@@ -359,29 +351,10 @@ def _check_expansion(root: Node, source: str) -> None:
 
 
 def compose_and_construct(text: str, source: str) -> tuple[Node | None, Any, dict[tuple, int]]:
-    """Parse ``text`` into one node and build it within the limits.
+    """``(root node or None, data, lines)`` of a YAML document, built within the limits.
 
-    Parameters
-    ----------
-    text : str
-        A YAML document (a file's text or a ``--set`` value).
-    source : str
-        The name problems start with.
-
-    Returns
-    -------
-    node : ruamel.yaml.nodes.Node or None
-        The composed root node (``None`` for an empty document).
-    data : object
-        The built document.
-    lines : dict of tuple to int
-        The 1-based line of every key and list item by key path (see :func:`load_yaml`).
-
-    Raises
-    ------
-    ConfigError
-        A control character, a YAML error, a value the rules refuse, duplicate keys, or a
-        limit of :mod:`npmdm_cli.config.limits` exceeded.
+    ``text`` is a file's text or a ``--set`` value and ``source`` the name problems start
+    with; ``lines`` is that of :func:`load_yaml`. Any problem is a :class:`ConfigError`.
     """
     found = limits.control_character(text)
     if found is not None:
@@ -435,33 +408,14 @@ def _read(path: str | Path, source: str) -> str:
 
 
 def load_yaml(path: str | Path) -> tuple[dict, dict[tuple, int]]:
-    """Read a YAML mapping document strictly.
+    """``(data, lines)`` of a YAML mapping file (UTF-8, named in messages as given).
 
-    Parameters
-    ----------
-    path : str or pathlib.Path
-        The configuration file (UTF-8). It is named in messages as given.
-
-    Returns
-    -------
-    data : dict
-        The document, with scalars resolved by the rules in the module docstring.
-    lines : dict of tuple to int
-        The 1-based line of every key and list item, keyed by its key path, e.g.
-        ``("reference", "amplitude_m")`` or
-        ``("sweep", "product", "reference.amplitude_m", 0)``. The root itself is not
-        included. Content reached a second time through a YAML alias is described only
-        at its first location; a merged key has the line where its value is written.
-
-    Raises
-    ------
-    ConfigError
-        One line per problem, ``"FILE:LINE: KEY.PATH: message"``: the file cannot be
-        read (``"FILE: cannot read config: No such file or directory"``), a YAML syntax
-        error (``"FILE:LINE: YAML syntax error: ..."``, no key path), a value that
-        contradicts an explicit tag, a document that is empty or not a mapping
-        (``"FILE:LINE: <root>: ..."``), and every duplicate key at any depth, naming
-        the key and both lines.
+    ``lines`` holds the 1-based line of every key and list item by key path, e.g.
+    ``("sweep", "product", "reference.amplitude_m", 0)``; content reached again through an
+    alias is described at its first place only, a merged key where its value is written.
+    Every problem (unreadable file, YAML syntax, a refused value, an empty or non-mapping
+    document, each duplicate key) is a line ``FILE:LINE: KEY.PATH: message`` of one
+    :class:`ConfigError`.
 
     Examples
     --------
