@@ -2,7 +2,7 @@
 
 A controller is :data:`npmdm_cli.control.laws.ControllerConfig`, a union on the law whose
 members live in the law modules; the reference union is :mod:`npmdm_cli.config.references`,
-the loop's sections :mod:`npmdm_cli.config.sections` (both re-exported here).
+the loop's sections :mod:`npmdm_cli.config.sections`.
 """
 
 from __future__ import annotations
@@ -15,27 +15,13 @@ from pydantic import Field, field_validator, model_validator
 
 from npmdm_cli.config import limits
 from npmdm_cli.config.errors import ConfigError, problem
-from npmdm_cli.config.references import (
-    ConstantReference,
-    DoubleStepReference,
-    MultiStepReference,
-    Reference,
-    SineReference,
-    VelocitySegmentsReference,
-    reference_problem,
-    reference_speed,
-)
+from npmdm_cli.config.references import Reference, reference_problem, reference_speed
 from npmdm_cli.config.scenario import ScenarioField
 from npmdm_cli.config.sections import (
-    DEFAULT_K_ATG,
     MAX_SUBSTEPS,
     DesignConfig,
     DobConfig,
-    DobKind,
     EstimatorConfig,
-    FrictionOverrides,
-    ModelSpec,
-    ParameterSetName,
     PlantConfig,
     SensorConfig,
 )
@@ -276,23 +262,12 @@ def experiment_name(raw: dict, path: str | Path) -> str:
 
 
 __all__ = [
-    "ConstantReference",
-    "DEFAULT_K_ATG",
-    "DesignConfig",
-    "DobConfig",
-    "DobKind",
-    "DoubleStepReference",
-    "EstimatorConfig",
+    "ControllerConfig",
+    "DEFAULT_WINDOW_START_S",
     "ExperimentConfig",
+    "MetricsConfig",
+    "SweepConfig",
+    "TraceConfig",
+    "canonical",
     "experiment_name",
-    "FrictionOverrides",
-    "MAX_SUBSTEPS",
-    "ModelSpec",
-    "MultiStepReference",
-    "ParameterSetName",
-    "PlantConfig",
-    "Reference",
-    "SensorConfig",
-    "SineReference",
-    "VelocitySegmentsReference",
 ]

@@ -1,4 +1,4 @@
-"""The loop's sections of an experiment config (re-exported by :mod:`npmdm_cli.config.schema`).
+"""The loop's sections of an experiment config (:class:`~npmdm_cli.config.schema.ExperimentConfig`).
 
 The true plant of Eq. (1)-(3), the design model and weights of Eq. (16)-(19) and (44), the
 interferometer, the differentiator of Eq. (4) and the DOB of Section 1.4.7.

@@ -19,7 +19,8 @@ import numpy as np
 
 from npmdm_cli.analysis.recovery import excess_metrics, recovery_metrics
 from npmdm_cli.config.scenario import DropoutEvent, OutlierBurst, ParameterEvent, nominal_value
-from npmdm_cli.config.schema import ExperimentConfig, FrictionOverrides
+from npmdm_cli.config.schema import ExperimentConfig
+from npmdm_cli.config.sections import FrictionOverrides
 from npmdm_cli.engine import inputs as I
 from npmdm_cli.models import extended_plant as X
 from npmdm_cli.models import plant_setup as P
