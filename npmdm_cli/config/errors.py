@@ -12,7 +12,16 @@ import reprlib
 
 from npmdm_cli.config.limits import REPR_LIMIT
 
-__all__ = ["ROOT", "ConfigError", "clip", "format_path", "problem", "short_repr", "where"]
+__all__ = [
+    "ROOT",
+    "ConfigError",
+    "clip",
+    "format_path",
+    "matches",
+    "problem",
+    "short_repr",
+    "where",
+]
 
 ROOT = "<root>"
 #: Problems listed at most; the rest are counted in one last line.
@@ -65,6 +74,13 @@ def format_path(path: tuple) -> str:
     if not path:
         return ROOT
     return ".".join(clip(str(part)) for part in path)
+
+
+def matches(pattern: tuple, path: tuple) -> bool:
+    """Whether key ``path`` matches ``pattern``, where ``"*"`` stands for any one component."""
+    return len(pattern) == len(path) and all(
+        p in ("*", q) for p, q in zip(pattern, path, strict=True)
+    )
 
 
 def clip(text: str, limit: int = REPR_LIMIT) -> str:

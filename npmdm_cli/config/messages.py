@@ -14,7 +14,7 @@ import types
 import typing
 from typing import TYPE_CHECKING, Any
 
-from npmdm_cli.config.errors import problem, short_repr
+from npmdm_cli.config.errors import matches, problem, short_repr
 
 if TYPE_CHECKING:  # pragma: no cover
     import pydantic
@@ -84,9 +84,7 @@ def _lookup_valid_keys(parent: tuple, valid_keys: dict[tuple, list[str]] | None)
         return list(valid_keys[parent])
     found: list[str] = []
     for pattern, keys in valid_keys.items():
-        if len(pattern) == len(parent) and all(
-            p == "*" or p == q for p, q in zip(pattern, parent, strict=True)
-        ):
+        if matches(pattern, parent):
             found.extend(k for k in keys if k not in found)
     return found
 

@@ -21,7 +21,7 @@ from typing import Any
 from ruamel.yaml.nodes import MappingNode, SequenceNode
 
 from npmdm_cli.config import limits
-from npmdm_cli.config.errors import ConfigError, clip, format_path, short_repr
+from npmdm_cli.config.errors import ConfigError, clip, format_path, matches, short_repr
 from npmdm_cli.config.yaml import compose_and_construct
 
 __all__ = ["PathError", "apply_override", "parse_scalar", "parse_set_option", "set_path"]
@@ -103,12 +103,7 @@ def _describe(value: object) -> str:
 
 
 def _shorthand(path: tuple) -> str | None:
-    for pattern, key in SHORTHANDS.items():
-        if len(pattern) == len(path) and all(
-            p == "*" or p == q for p, q in zip(pattern, path, strict=True)
-        ):
-            return key
-    return None
+    return next((key for pattern, key in SHORTHANDS.items() if matches(pattern, path)), None)
 
 
 def _step(container: Any, part: str, where: tuple) -> Any:

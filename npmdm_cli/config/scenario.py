@@ -30,7 +30,7 @@ from typing import Annotated, Any, Literal
 from pydantic import Field, ValidationInfo, WrapValidator, model_validator
 
 from npmdm_cli.config.messages import suggest
-from npmdm_cli.models.parameters import Strict
+from npmdm_cli.models.parameters import NonNegative, Positive, Strict
 
 __all__ = [
     "PARAMETERS",
@@ -42,9 +42,6 @@ __all__ = [
     "ScenarioField",
     "nominal_value",
 ]
-
-Positive = Annotated[float, Field(gt=0)]
-NonNegative = Annotated[float, Field(ge=0)]
 
 #: Schedulable plant parameters (dotted keys of ``plant:``) and whether they must stay > 0
 #: (True), >= 0 (False) or may take any sign (None).
