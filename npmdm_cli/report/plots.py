@@ -191,11 +191,16 @@ def _bar_axes(ax, tables: dict[str, pd.DataFrame]):
 
 
 def comparison_plot(frame: pd.DataFrame, row_keys: dict[int, str], path: Path, title: str) -> Path:
-    """Published values as hollow markers (dashed) beside the simulated ones, per metric.
+    """Published values beside the simulated ones, per metric, over the ratio of the two.
 
-    Rows that vary a key are drawn against its value (log axes as in the thesis's
-    Figures 37-39, 43-47, 55), its name and unit on the x axis (``row_keys``: table ->
-    key); rows that are controllers (Tables 2, 3, 13) as paired bars.
+    Top row, one axes per metric (max error and RMSE never share one): rows that vary a key
+    are drawn against its value (log axes as in the thesis's Figures 37-39, 43-47, 55), its
+    name and unit on the x axis (``row_keys``: table -> key), simulated filled and solid,
+    thesis hollow and dashed; rows that are controllers (Tables 2, 3, 13) as paired bars.
+    Bottom row: every cell's ratio simulated / published on a log axis over the shaded
+    band within x1.5 (:data:`npmdm_cli.thesis.verdicts.BARS`' bar for "reproduced"), with
+    dotted lines at x2; the controllers' markers are offset a little along x so that no
+    marker hides another, and the axes' title counts the cells inside the band.
     """
     from npmdm_cli.report.figures.common import fixed_layout, save  # late: matplotlib
 
@@ -203,20 +208,30 @@ def comparison_plot(frame: pd.DataFrame, row_keys: dict[int, str], path: Path, t
     frame = frame[frame["simulated"].notna()]
     metrics = [m for m, _ in _PLOT_METRICS if m in set(frame["metric"])]
     fig, axes = plt.subplots(
-        1, len(metrics), figsize=(5.2 * len(metrics) + 2.6, 4.4), squeeze=False
+        2,
+        len(metrics),
+        figsize=(5.2 * len(metrics) + 2.6, 6.6),
+        squeeze=False,
+        gridspec_kw={"height_ratios": [3.0, 1.5]},
     )
     try:
-        for ax, metric in zip(axes[0], metrics, strict=True):
+        for top, low, metric in zip(axes[0], axes[1], metrics, strict=True):
             sub = frame[frame["metric"] == metric]
             if sub["row_value"].notna().any():
                 key = next((row_keys[t] for t in sub["table"].unique() if t in row_keys), "")
-                _comparison_lines(ax, sub[sub["row_value"].notna()], key)
+                lined = sub[sub["row_value"].notna()]
+                _comparison_lines(top, lined, key)
+                _ratio_strip(low, lined, key)
             else:
-                _comparison_bars(ax, sub)
-            ax.set_ylabel(dict(_PLOT_METRICS)[metric])
-            ax.grid(True, which="major", alpha=0.35)
+                _comparison_bars(top, sub)
+                _ratio_strip(low, sub, None)
+            top.set_ylabel(dict(_PLOT_METRICS)[metric])
+            top.grid(True, which="major", alpha=0.35)
         handles, labels = axes[0, 0].get_legend_handles_labels()
-        legend = fig.legend(handles, labels, loc="outside right upper", fontsize="small")
+        band_h, band_l = axes[1, 0].get_legend_handles_labels()
+        legend = fig.legend(
+            handles + band_h, labels + band_l, loc="outside right upper", fontsize="small"
+        )
         tables = ", ".join(str(t) for t in sorted(set(frame["table"])))
         lines = frame["row_value"].notna().any()
         how = ("(filled, solid)", "(hollow, dashed)") if lines else ("(blue)", "(grey)")
@@ -226,6 +241,64 @@ def comparison_plot(frame: pd.DataFrame, row_keys: dict[int, str], path: Path, t
         plt.close(fig)
         raise
     return save(fig, path)
+
+
+RATIO_BAND = 1.5
+"""The band drawn on every published-vs-simulated figure (the bar of "reproduced")."""
+
+
+def _ratio_strip(ax, sub: pd.DataFrame, key: str | None) -> None:
+    """Ratio simulated / published per cell over the shaded band within x1.5.
+
+    ``key`` is the rows' swept key (x: its value, as the axes above), or None when the rows
+    are controllers (x: the controller, as the bars above).
+    """
+    pub = sub["published"].to_numpy(dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        sub = sub.assign(
+            ratio=np.where(pub > 0, sub["simulated"].to_numpy(dtype=float) / pub, np.nan)
+        )
+    sub = sub[np.isfinite(sub["ratio"].to_numpy(dtype=float)) & (sub["ratio"] > 0)]
+    ratio = sub["ratio"].to_numpy(dtype=float)
+    ax.axhspan(1 / RATIO_BAND, RATIO_BAND, color="C2", alpha=0.18, lw=0, label="within x1.5")
+    ax.axhline(1.0, color="0.35", lw=0.8)
+    for f in (2.0, 0.5):
+        ax.axhline(f, color="0.45", lw=0.8, ls=":")
+    ctrls = list(dict.fromkeys(sub["controller"]))
+    n = max(len(ctrls), 1)
+    if key is None:
+        xs = {c: i for i, c in enumerate(ctrls)}
+        for c in ctrls:
+            g = sub[sub["controller"] == c]
+            ax.plot([xs[c]] * len(g), g["ratio"], "D", color="C0", ms=6, ls="none", zorder=3)
+        ax.set_xticks(range(len(ctrls)), ctrls, rotation=20, ha="right")
+        ax.set_xlim(-0.6, len(ctrls) - 0.4)
+        ax.set_xlabel("controller")
+    else:
+        xlabel, scale = axis_quantity(key, list(sub["row_value"])) if key else ("row value", 1.0)
+        x_all = sub["row_value"].to_numpy(dtype=float) * scale
+        log_x = log_axis(x_all)
+        for i, c in enumerate(ctrls):
+            g = sub[sub["controller"] == c].sort_values("row_value")
+            x = g["row_value"].to_numpy(dtype=float) * scale
+            # a small dodge per controller (1.5 % of a decade on a log axis)
+            off = (i - (n - 1) / 2) * 0.015
+            x = x * 10**off if log_x else x + off * (np.ptp(x_all) or 1.0)
+            marker = _MARKERS[i % len(_MARKERS)]
+            ax.plot(x, g["ratio"], marker, color=f"C{i}", ms=4.5, ls="none", zorder=3)
+        if log_x:
+            ax.set_xscale("log")
+            decade_ticks(ax.xaxis, x_all.min(), x_all.max())
+        ax.set_xlabel(xlabel)
+    ax.set_yscale("log")
+    lo = min(float(ratio.min()) if ratio.size else 1.0, 1 / 3)
+    hi = max(float(ratio.max()) if ratio.size else 1.0, 3.0)
+    ax.set_ylim(lo / 1.3, hi * 1.3)
+    decade_ticks(ax.yaxis, lo, hi)
+    ax.set_ylabel("simulated / thesis")
+    inside = int((np.abs(np.log(ratio)) <= np.log(RATIO_BAND) * (1 + 1e-12)).sum())
+    ax.set_title(f"{inside} of {ratio.size} cells within x1.5", fontsize="small")
+    ax.grid(True, which="major", alpha=0.25)
 
 
 def _comparison_lines(ax, sub: pd.DataFrame, key: str) -> None:
@@ -266,6 +339,7 @@ def _comparison_bars(ax, sub: pd.DataFrame) -> None:
     ax.bar(xs - 0.2, first.loc[ctrls, "published"], 0.4, label="thesis", color="0.7")
     ax.bar(xs + 0.2, first.loc[ctrls, "simulated"], 0.4, label="simulated", color="C0")
     ax.set_xticks(xs, ctrls, rotation=20, ha="right")
+    ax.set_xlim(-0.6, len(ctrls) - 0.4)
     ax.set_xlabel("controller")
 
 

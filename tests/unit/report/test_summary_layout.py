@@ -127,8 +127,11 @@ def test_published_against_simulated(tmp_path, checked, kind, monkeypatch):
         frame["controller"] = frame["controller"] + "_with_a_long_name"
     seen, save = [], C.save
 
+    strips = []
+
     def titled(fig, path):
         seen.append(fig._suptitle.get_text())
+        strips.extend(ax.get_title() for ax in fig.axes if ax.get_ylabel() == "simulated / thesis")
         return save(fig, path)
 
     monkeypatch.setattr(C, "save", titled)
@@ -139,6 +142,9 @@ def test_published_against_simulated(tmp_path, checked, kind, monkeypatch):
     if kind == "bars":
         how = "(blue) vs thesis Table 4 (grey)"
     assert seen == [f"an experiment: simulated {how}"]
+    # the ratio strips: every cell is x1.5 or x(j + 1.5)/(j + 1) <= 1.5 from the thesis
+    cells = 16 if kind == "lines" else 4
+    assert strips == [f"{cells} of {cells} cells within x1.5"] * 2
 
 
 def test_a_figure_legend_elsewhere_is_refused():
