@@ -198,7 +198,7 @@ def comparison_plot(frame: pd.DataFrame, row_keys: dict[int, str], path: Path, t
     name and unit on the x axis (``row_keys``: table -> key), simulated filled and solid,
     thesis hollow and dashed; rows that are controllers (Tables 2, 3, 13) as paired bars.
     Bottom row: every cell's ratio simulated / published on a log axis over the shaded
-    band within x1.5 (:data:`npmdm_cli.thesis.verdicts.BARS`' bar for "reproduced"), with
+    band within x1.5 (:data:`npmdm_cli.published.verdicts.BARS`' bar for "reproduced"), with
     dotted lines at x2; the controllers' markers are offset a little along x so that no
     marker hides another, and the axes' title counts the cells inside the band.
     """

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from npmdm_cli.thesis import verdicts as V
+from npmdm_cli.published import verdicts as V
 
 
 def test_median_one_with_few_cells_inside_reads_not_reproduced():
