@@ -3,9 +3,15 @@
 Each claim computes one statistic twice: from the published tables (``published``) and from
 the simulated runs (``simulated``), with the same formula, and says whether the simulated
 value meets a stated criterion (``holds``). Nothing here is tuned to make a claim hold; the
-criterion is fixed before looking at the simulation: a claimed reduction of ``X %`` holds if
-the simulated reduction is at least ``X - 20`` percentage points, a claim of "no
+criterion is fixed before looking at the simulation and is two-sided: a claimed reduction
+holds if the simulated reduction is within :data:`TOLERANCE_POINTS` (20) percentage points
+of the reduction computed from the published tables, above or below; a claim of "no
 significant difference" holds if the relative difference stays below the stated bound.
+
+``at_least`` keeps the earlier one-sided criterion beside it, so that the change can be
+seen: a claimed reduction of ``~X %`` (the thesis's text) held if the simulated reduction
+was at least ``X - 20`` points, so a simulated 97.6 % "held" a published 70.4 %. For the
+claims that are not reductions both columns are the same criterion.
 
 :func:`npmdm_cli.published.evaluation.evaluate` computes them from a results folder;
 :func:`npmdm_cli.report.claims.write_claims` writes ``claims.csv``.
@@ -25,6 +31,9 @@ from npmdm_cli.published.tables import load_published
 
 if TYPE_CHECKING:
     import pandas as pd  # late: what is reused from a stamp needs no pandas
+
+#: Half-width of a reduction claim's two-sided band, in percentage points.
+TOLERANCE_POINTS = 20.0
 
 NEW = ("new_mrac", "mrac_un", "dfmrac", "dfmrac_un")
 OLD = ("pi_sfc", "old_mrac_machine")
@@ -95,11 +104,14 @@ def reduction_claim(
         )
         if not np.isfinite(sim):
             raise ValueError(f"{experiment}: simulated table has missing cells (failed runs)")
+        tol = TOLERANCE_POINTS
         return {
             "published": round(pub, 1),
             "simulated": round(sim, 1),
-            "criterion": f"simulated reduction >= {claimed - 20:.0f} % (claimed ~{claimed:.0f} %)",
-            "holds": bool(sim >= claimed - 20),
+            "criterion": f"simulated reduction within +-{tol:.0f} points of the published "
+            f"{pub:.1f} % ({pub - tol:.1f} to {pub + tol:.1f} %); text claims ~{claimed:.0f} %",
+            "holds": bool(abs(sim - pub) <= tol),
+            "at_least": bool(sim >= claimed - tol),
         }
 
     return compute

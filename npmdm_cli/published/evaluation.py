@@ -16,8 +16,9 @@ from npmdm_cli.published.claims import CLAIMS, Claim
 if TYPE_CHECKING:
     import pandas as pd  # late: what is reused from a stamp needs no pandas
 
-COLUMNS = ["claim", "source", "published", "simulated", "criterion", "holds", "note"]
-"""The columns of ``claims.csv``."""
+COLUMNS = ["claim", "source", "published", "simulated", "criterion", "holds", "at_least", "note"]
+"""The columns of ``claims.csv``: ``holds`` is the two-sided verdict, ``at_least`` the
+earlier one-sided one (:mod:`npmdm_cli.published.claims`)."""
 
 NOT_RUN = "not run"
 """The note of a claim whose experiments are not under the results root."""
@@ -50,7 +51,7 @@ def evaluate(results_root: Path) -> pd.DataFrame:
     import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     rows = []
-    empty = {"published": "", "simulated": "", "criterion": "", "holds": None}
+    empty = {"published": "", "simulated": "", "criterion": "", "holds": None, "at_least": None}
     for c in CLAIMS:
         missing = missing_experiments(c, results_root)
         if missing:
@@ -58,6 +59,7 @@ def evaluate(results_root: Path) -> pd.DataFrame:
         else:
             try:
                 out, note = c.compute(Path(results_root)), ""
+                out.setdefault("at_least", out["holds"])  # the same criterion both ways
             except (FileNotFoundError, KeyError, ValueError) as exc:
                 out, note = empty, f"not evaluated: {type(exc).__name__}: {exc}"
         rows.append({"claim": c.text, "source": c.source, **out, "note": note})

@@ -17,6 +17,7 @@ from npmdm_cli.analysis.metrics import METRIC_TITLES
 from npmdm_cli.analysis.recovery import RECOVERY_TITLES
 from npmdm_cli.published.compare import COLUMNS as COMPARISON_COLUMNS
 from npmdm_cli.published.compare import markdown as comparison_markdown
+from npmdm_cli.published.verdicts import within
 from npmdm_cli.report.render import parse_md_table
 from npmdm_cli.report.tables import fmt_key, frame_table, window_text
 
@@ -83,16 +84,21 @@ def comparison_table(frame: pd.DataFrame) -> tuple[list[str], list[list[str]]]:
 
 
 def ratio_span(r: pd.Series) -> str:
-    """Ratios as "median (min–max, n=count)", the one value, or "–" if none is finite."""
+    """Ratios as "median (min–max, n=count; k within x1.5)", the one value, or "–".
+
+    A median is never shown without the share of cells within x1.5 beside it
+    (:mod:`npmdm_cli.published.verdicts`).
+    """
     import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     r = pd.to_numeric(r, errors="coerce")
     r = r[np.isfinite(r)]
     if r.empty:
         return "–"
+    inside = int(within(r.to_numpy(dtype=float), 1.5).sum())
     if len(r) == 1:
-        return f"{r.iloc[0]:.3g}"
-    return f"{r.median():.3g} ({r.min():.3g}–{r.max():.3g}, n={len(r)})"
+        return f"{r.iloc[0]:.3g} ({'within' if inside else 'outside'} x1.5)"
+    return f"{r.median():.3g} ({r.min():.3g}–{r.max():.3g}, n={len(r)}; {inside} within x1.5)"
 
 
 def headline(frame: pd.DataFrame) -> tuple[list[str], list[list[str]]]:

@@ -11,6 +11,9 @@ import json
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import numpy as np
+
+from npmdm_cli.published import verdicts as V
 from npmdm_cli.published.compare import COLUMNS as COMPARISON_COLUMNS
 from npmdm_cli.published.evaluation import verdict
 from npmdm_cli.report import stamp
@@ -29,6 +32,61 @@ if TYPE_CHECKING:
     import pandas as pd  # late: what is reused from a stamp needs no pandas
 
 __all__ = ["index_blocks", "index_page", "provenance_mark", "provenances"]
+
+
+def _tables_text(tables: list[int]) -> str:
+    return ", ".join(str(t) for t in tables) if tables else "none"
+
+
+def verdict_blocks(nominal: pd.DataFrame, model: tuple[str, pd.DataFrame] | None = None) -> list:
+    """The first screen: which tables reproduce, under the nominal simulation and a model.
+
+    ``nominal`` is the comparison of every experiment (``table, metric, ratio`` ...);
+    ``model`` the name and comparison of a machine model's runs (``reproduce --model``).
+    One row per table and metric with the fractions within x1.25 / x1.5 / x2 beside the
+    median, the verdict and its bar (:mod:`npmdm_cli.published.verdicts`), then one
+    sentence per verdict naming the tables.
+    """
+    nom = V.table_verdicts(nominal)
+    runs = [("nominal", nom)]
+    if model is not None:
+        runs.append((model[0], V.table_verdicts(model[1])))
+    levels = {name: V.table_level(t) for name, t in runs}
+    lines = []
+    for name, level in levels.items():
+        for verdict_word in (V.REPRODUCED, V.PARTLY, V.NOT_REPRODUCED):
+            tables = [t for t, v in level.items() if v == verdict_word]
+            lines.append(f"{name}: {verdict_word}: Tables {_tables_text(tables)}")
+    blocks: list[tuple] = [
+        ("h", 2, "Verdict: which published tables this simulation reproduces"),
+        ("p", f"Bars, fixed before any result was looked at: {V.bars_text()}."),
+    ]
+    if model is not None:
+        ov = V.overview(levels["nominal"], levels[model[0]])
+        lines += [
+            f"reproduced under the nominal simulation: Tables {_tables_text(ov['nominal'])}",
+            f"reproduced under {model[0]}: Tables {_tables_text(ov['model'])}",
+            f"reproduced under neither: Tables {_tables_text(ov['partly'] + ov['neither'])}",
+        ]
+    blocks.append(("ul", lines))
+    header = ["table", "metric", "cells"]
+    for name, _ in runs:
+        header += [f"{name}: median ratio", f"{name}: within x1.25 / x1.5 / x2", f"{name}: verdict"]
+    by = {name: t.set_index(["table", "metric"]) for name, t in runs}
+    rows = []
+    for key in nom.set_index(["table", "metric"]).index:
+        row = [str(key[0]), key[1], str(int(by["nominal"].loc[key, "cells"]))]
+        for name, _ in runs:
+            if key not in by[name].index:
+                row += ["–", "–", V.NOT_RUN]
+                continue
+            r = by[name].loc[key]
+            fr = " / ".join(V.percent(r[f"within_x{f:g}"]) for f in V.FACTORS)
+            med = "–" if not np.isfinite(r["median_ratio"]) else f"{r['median_ratio']:.3g}"
+            row += [med, fr, r["verdict"]]
+        rows.append(row)
+    blocks.append(("table", header, rows, {"id": "verdicts", "caption": "Verdict per table"}))
+    return blocks
 
 
 def _reproduction_blocks(frames: dict[str, pd.DataFrame]) -> list[tuple]:
@@ -50,10 +108,12 @@ def _reproduction_blocks(frames: dict[str, pd.DataFrame]) -> list[tuple]:
                 f"{pub.median():.4g}",
                 f"{sim.median():.4g}" if sim.notna().any() else "–",
                 ratio_span(g["ratio"]),
+                V.judge(g["ratio"].to_numpy(dtype=float))["verdict"],
             ]
         )
     header = ["table", "metric", "experiment", "cells", "published (median, nm)"]
     header += ["simulated (median, nm)", "ratio simulated / published: median (range, n)"]
+    header += ["verdict"]
     blocks: list[tuple] = [
         (
             "table",
@@ -74,13 +134,19 @@ def _reproduction_blocks(frames: dict[str, pd.DataFrame]) -> list[tuple]:
 
 
 def _claims_blocks(claims: pd.DataFrame) -> list[tuple]:
-    """The claims table with each verdict and the count evaluated and holding."""
-    header = ["claim", "source", "published", "simulated", "criterion", "verdict", "note"]
+    """The claims table with each verdict (two-sided) beside the earlier one-sided one, and
+    the count evaluated and holding."""
+    header = ["claim", "source", "published", "simulated", "criterion", "verdict"]
+    header += ["one-sided 'at least'", "note"]
     rows = []
     claims = claims.astype(object).where(claims.notna(), "")
     for r in claims.itertuples(index=False):
         v = verdict(r.holds if r.holds != "" else None)
-        rows.append([r.claim, r.source, str(r.published), str(r.simulated), r.criterion, v, r.note])
+        old = getattr(r, "at_least", r.holds)
+        old = verdict(old if old != "" else None)
+        rows.append(
+            [r.claim, r.source, str(r.published), str(r.simulated), r.criterion, v, old, r.note]
+        )
     n_run = sum(row[5] != "not run" for row in rows)
     n_hold = sum(row[5] == "holds" for row in rows)
     caption = f"{n_run} of {len(rows)} claims evaluated, {n_hold} hold"
@@ -101,16 +167,25 @@ def provenances(dirs: list[Path]) -> dict[str, str]:
 
 
 def index_page(
-    results_root: Path, dirs: list[Path], claims: pd.DataFrame, title: str
+    results_root: Path,
+    dirs: list[Path],
+    claims: pd.DataFrame,
+    title: str,
+    model: tuple[str, pd.DataFrame] | None = None,
 ) -> tuple[str, list[tuple]]:
-    """The index page ``(title, blocks)``: reproduction, claims, then each of ``dirs``."""
-    title, blocks = index_blocks(results_root, dirs, claims, title)
+    """The index page ``(title, blocks)``: verdicts, reproduction, claims, then each of
+    ``dirs``; ``model`` (a name and its comparison) adds its verdicts beside the nominal."""
+    title, blocks = index_blocks(results_root, dirs, claims, title, model)
     frozen = stamp.freeze(blocks, results_root)
     return title, stamp.thaw(frozen, results_root, provenances(dirs))
 
 
 def index_blocks(
-    results_root: Path, dirs: list[Path], claims: pd.DataFrame, title: str
+    results_root: Path,
+    dirs: list[Path],
+    claims: pd.DataFrame,
+    title: str,
+    model: tuple[str, pd.DataFrame] | None = None,
 ) -> tuple[str, list[tuple]]:
     """:func:`index_page` with each experiment's provenance line a placeholder
     (:func:`provenance_mark`): the only text of the page that changes at every call."""
@@ -155,6 +230,11 @@ def index_blocks(
     blocks: list[tuple] = [
         ("h", 1, "npmdm results" if title == "npmdm results" else title),
         ("p", f"{len(dirs)} experiment{'' if len(dirs) == 1 else 's'} under `{results_root}`."),
+        *(
+            verdict_blocks(pd.concat(list(frames.values()), ignore_index=True), model)
+            if frames
+            else []
+        ),
         ("h", 2, "Reproduction: simulated against published"),
         *_reproduction_blocks(frames),
         ("h", 2, "The thesis's claims"),

@@ -51,7 +51,11 @@ def overlay_plot(wide: pd.DataFrame, models: list[str], row_key: str, path: Path
     plt = P._mpl()
     metrics = [m for m in METRIC_LABELS if m in set(wide["metric"])]
     fig, axes = plt.subplots(
-        1, len(metrics), figsize=(5.2 * len(metrics) + 2.8, 4.4), squeeze=False
+        2,
+        len(metrics),
+        figsize=(5.2 * len(metrics) + 2.8, 6.6),
+        squeeze=False,
+        gridspec_kw={"height_ratios": [3.0, 1.5]},
     )
     styles = {
         models[0]: dict(ls=":", marker="x", ms=6, lw=1.0),
@@ -59,16 +63,29 @@ def overlay_plot(wide: pd.DataFrame, models: list[str], row_key: str, path: Path
     }
     as_lines = False
     try:
-        for ax, metric in zip(axes[0], metrics, strict=True):
+        for ax, low, metric in zip(axes[0], axes[1], metrics, strict=True):
             sub = wide[wide["metric"] == metric]
-            if row_key and sub["row_value"].notna().any():
-                _lines(ax, sub[sub["row_value"].notna()], models, styles, row_key)
+            lined = bool(row_key) and sub["row_value"].notna().any()
+            if lined:
+                sub = sub[sub["row_value"].notna()]
+                _lines(ax, sub, models, styles, row_key)
                 as_lines = True
             else:
                 _bars(ax, sub, models)
+            # the ratio strip: the model's cells over the x1.5 band, the others grey, hollow
+            for m in [*models[1:], models[0]]:
+                P._ratio_strip(
+                    low,
+                    sub.assign(simulated=sub[f"simulated_{m}"]),
+                    row_key if lined else None,
+                    tag=m,
+                    faint=m != models[-1],
+                )
             ax.set_ylabel(METRIC_LABELS[metric])
             ax.grid(True, which="major", alpha=0.35)
         handles, labels = axes[0, 0].get_legend_handles_labels()
+        band_h, band_l = axes[1, 0].get_legend_handles_labels()
+        handles, labels = handles + band_h, labels + band_l
         legend = fig.legend(handles, labels, loc="outside right upper", fontsize="small")
         key = (
             f"thesis (hollow, dashed), {models[0]} (dotted, x), {models[-1]} (solid)"

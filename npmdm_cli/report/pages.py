@@ -306,9 +306,15 @@ def report_catalogue(results_root: Path, names: list[str], model: str | None = N
     if model is None:
         _write_index(results_root, dirs, title, stamp.file_sha(claims_csv), claims)
         return results_root / "report.html"
+    import pandas as pd  # late: only when the page is rendered
+
     from npmdm_cli.report.model_pages import model_blocks  # late: pandas and matplotlib
 
-    title, blocks = index_page(results_root, dirs, claims(), title)
+    model_csv = results_root / "models" / model / "reproduction.csv"
+    model_frame = None
+    if model_csv.is_file() and model_csv.stat().st_size:
+        model_frame = (model, pd.read_csv(model_csv, dtype={"row": str}))
+    title, blocks = index_page(results_root, dirs, claims(), title, model_frame)
     at = next(i for i, b in enumerate(blocks) if b[:3] == ("h", 2, "Experiments"))
     blocks[at:at] = model_blocks(results_root, model, row_keys())
     stamp.save(results_root / INDEX_STAMP, None, [], None)  # the nominal page is not this one

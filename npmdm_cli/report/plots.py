@@ -247,11 +247,14 @@ RATIO_BAND = 1.5
 """The band drawn on every published-vs-simulated figure (the bar of "reproduced")."""
 
 
-def _ratio_strip(ax, sub: pd.DataFrame, key: str | None) -> None:
+def _ratio_strip(ax, sub: pd.DataFrame, key: str | None, tag: str = "", faint: bool = False) -> str:
     """Ratio simulated / published per cell over the shaded band within x1.5.
 
     ``key`` is the rows' swept key (x: its value, as the axes above), or None when the rows
-    are controllers (x: the controller, as the bars above).
+    are controllers (x: the controller, as the bars above). ``faint`` draws grey hollow
+    markers and no band (a second series on the same strip, e.g. the nominal simulation
+    under a calibrated model's); ``tag`` names the series in the count, which is set as the
+    axes' title and returned.
     """
     pub = sub["published"].to_numpy(dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -260,10 +263,12 @@ def _ratio_strip(ax, sub: pd.DataFrame, key: str | None) -> None:
         )
     sub = sub[np.isfinite(sub["ratio"].to_numpy(dtype=float)) & (sub["ratio"] > 0)]
     ratio = sub["ratio"].to_numpy(dtype=float)
-    ax.axhspan(1 / RATIO_BAND, RATIO_BAND, color="C2", alpha=0.18, lw=0, label="within x1.5")
-    ax.axhline(1.0, color="0.35", lw=0.8)
-    for f in (2.0, 0.5):
-        ax.axhline(f, color="0.45", lw=0.8, ls=":")
+    if not faint:
+        ax.axhspan(1 / RATIO_BAND, RATIO_BAND, color="C2", alpha=0.18, lw=0, label="within x1.5")
+        ax.axhline(1.0, color="0.35", lw=0.8)
+        for f in (2.0, 0.5):
+            ax.axhline(f, color="0.45", lw=0.8, ls=":")
+    grey = dict(color="0.55", mfc="none", zorder=2) if faint else {}
     ctrls = list(dict.fromkeys(sub["controller"]))
     n = max(len(ctrls), 1)
     if key is None:
@@ -285,7 +290,8 @@ def _ratio_strip(ax, sub: pd.DataFrame, key: str | None) -> None:
             off = (i - (n - 1) / 2) * 0.015
             x = x * 10**off if log_x else x + off * (np.ptp(x_all) or 1.0)
             marker = _MARKERS[i % len(_MARKERS)]
-            ax.plot(x, g["ratio"], marker, color=f"C{i}", ms=4.5, ls="none", zorder=3)
+            style = {"color": f"C{i}", "zorder": 3, **grey}
+            ax.plot(x, g["ratio"], marker, ms=4.5, ls="none", **style)
         if log_x:
             ax.set_xscale("log")
             decade_ticks(ax.xaxis, x_all.min(), x_all.max())
@@ -293,12 +299,17 @@ def _ratio_strip(ax, sub: pd.DataFrame, key: str | None) -> None:
     ax.set_yscale("log")
     lo = min(float(ratio.min()) if ratio.size else 1.0, 1 / 3)
     hi = max(float(ratio.max()) if ratio.size else 1.0, 3.0)
+    y0, y1 = ax.get_ylim() if faint or ax.get_title() else (lo, hi)
+    lo, hi = min(lo, y0 * 1.3), max(hi, y1 / 1.3)
     ax.set_ylim(lo / 1.3, hi * 1.3)
     decade_ticks(ax.yaxis, lo, hi)
     ax.set_ylabel("simulated / thesis")
     inside = int((np.abs(np.log(ratio)) <= np.log(RATIO_BAND) * (1 + 1e-12)).sum())
-    ax.set_title(f"{inside} of {ratio.size} cells within x1.5", fontsize="small")
+    count = f"{inside} of {ratio.size} cells within x1.5" + (f" ({tag})" if tag else "")
+    title = ax.get_title()
+    ax.set_title(f"{title}; {count}" if title else count, fontsize="small")
     ax.grid(True, which="major", alpha=0.25)
+    return count
 
 
 def _comparison_lines(ax, sub: pd.DataFrame, key: str) -> None:

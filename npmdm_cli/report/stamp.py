@@ -81,6 +81,7 @@ CODE_PARTS = (
     "analysis",
     "published/compare.py",
     "published/tables.py",
+    "published/verdicts.py",
     "fingerprint.py",
 )
 """The package files whose source the rendered artefacts depend on (with the libraries)."""

@@ -29,6 +29,7 @@ import pandas as pd
 from npmdm_cli.calibration import registry
 from npmdm_cli.calibration.output import overlay_sets
 from npmdm_cli.calibration.protocol import APPENDIX_A3, CHAPTER5, NEW_COLUMNS, OLD_COLUMNS
+from npmdm_cli.published import verdicts as V
 from npmdm_cli.published.evaluation import claims_held
 from npmdm_cli.report.claims import write_claims
 from npmdm_cli.report.pages import report_experiment
@@ -59,9 +60,16 @@ def wide_claims(long: pd.DataFrame, models: list[str]) -> pd.DataFrame:
     first = long[long["model"] == models[0]]
     out = first[["claim", "source", "published", "criterion"]].reset_index(drop=True)
     for m in models:
-        sub = long[long["model"] == m][["claim", "simulated", "holds"]]
+        cols = ["claim", "simulated", "holds", *(["at_least"] if "at_least" in long else [])]
+        sub = long[long["model"] == m][cols]
         out = out.merge(
-            sub.rename(columns={"simulated": f"simulated_{m}", "holds": f"holds_{m}"}),
+            sub.rename(
+                columns={
+                    "simulated": f"simulated_{m}",
+                    "holds": f"holds_{m}",
+                    "at_least": f"at_least_{m}",
+                }
+            ),
             on="claim",
             how="left",
         )
@@ -115,7 +123,8 @@ MACHINE_GROUPS: tuple[tuple[str, tuple[int, ...], tuple[str, ...] | None], ...] 
 
 
 def group_errors(wide: pd.DataFrame, ratio_column: str) -> pd.DataFrame:
-    """Per :data:`MACHINE_GROUPS` group: cells, median and worst |log10| of ``ratio_column``.
+    """Per :data:`MACHINE_GROUPS` group: cells, median and worst |log10| of ``ratio_column``,
+    and the share of the cells within x1.5.
 
     ``wide`` is ``models/side_by_side.csv`` (one row per published cell).
     """
@@ -133,35 +142,55 @@ def group_errors(wide: pd.DataFrame, ratio_column: str) -> pd.DataFrame:
                 "n": int(sel.sum()),
                 "median_abs_log10": float(np.median(a)) if a.size else float("nan"),
                 "worst_abs_log10": float(np.max(a)) if a.size else float("nan"),
+                "within_x1.5": float(V.within(r, 1.5).sum() / a.size) if a.size else float("nan"),
             }
         )
     return pd.DataFrame(rows)
 
 
 def summary_lines(out: Path, model: str) -> list[str]:
-    """Per thesis table: median |log10 ratio| nominal and calibrated; claims per model."""
+    """Per thesis table the verdict of each model (fractions beside the median), the tables
+    reproduced under each and under neither, the groups of cells, and the claims."""
     lines = []
     wide_path, claims_path = out / "side_by_side.csv", out / "claims_side_by_side.csv"
     if wide_path.is_file():
         wide = pd.read_csv(wide_path, dtype={"row": str})
-        lines.append(f"  {'table':>5} {'cells':>5}  median |log10 ratio|: nominal  {model}")
-        for table, g in wide.groupby("table", sort=True):
-            a, b = median_abs_log10(g["ratio_nominal"]), median_abs_log10(g[f"ratio_{model}"])
-            lines.append(f"  {table!s:>5} {len(g):>5}  {a:>29.3f}  {b:>{len(model)}.3f}")
+        lines.append(f"  verdict bars: {V.bars_text()}")
+        for m in ("nominal", model):
+            lines.append(f"  {m}:")
+            long = wide.assign(ratio=wide[f"ratio_{m}"])
+            lines += [f"  {line}" for line in V.summary_lines(long)]
+        ov = V.overview(
+            V.table_level(V.table_verdicts(wide.assign(ratio=wide["ratio_nominal"]))),
+            V.table_level(V.table_verdicts(wide.assign(ratio=wide[f"ratio_{model}"]))),
+        )
+        names = {"nominal": "the nominal simulation", "model": model}
+        for k in ("nominal", "model"):
+            lines.append(f"  reproduced under {names[k]}: Tables {_tables(ov[k])}")
+        lines.append(f"  reproduced under neither: Tables {_tables(ov['partly'] + ov['neither'])}")
         lines.append(f"  {'group':<30} {'cells':>5}  median / worst |log10|: nominal  {model}")
         nom, mod = group_errors(wide, "ratio_nominal"), group_errors(wide, f"ratio_{model}")
         for (_, a), (_, b) in zip(nom.iterrows(), mod.iterrows(), strict=True):
             lines.append(
                 f"  {a['group']:<30} {a['n']:>5}  {a['median_abs_log10']:.3f} / "
-                f"{a['worst_abs_log10']:.3f}  {b['median_abs_log10']:.3f} / "
-                f"{b['worst_abs_log10']:.3f}"
+                f"{a['worst_abs_log10']:.3f} ({V.percent(a['within_x1.5'])} within x1.5)  "
+                f"{b['median_abs_log10']:.3f} / {b['worst_abs_log10']:.3f} "
+                f"({V.percent(b['within_x1.5'])} within x1.5)"
             )
     if claims_path.is_file():
         claims = pd.read_csv(claims_path)
         for m in ("nominal", model):
             held, run = claims_held(claims, f"holds_{m}")
-            lines.append(f"  claims holding, {m}: {held} of {run} evaluated")
+            line = f"  claims holding (two-sided), {m}: {held} of {run} evaluated"
+            if f"at_least_{m}" in claims.columns:
+                old, _ = claims_held(claims, f"at_least_{m}")
+                line += f" (one-sided 'at least': {old})"
+            lines.append(line)
     return lines
+
+
+def _tables(tables: list[int]) -> str:
+    return ", ".join(str(t) for t in tables) if tables else "none"
 
 
 def reproduce_model(

@@ -9,8 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-import numpy as np
-
+from npmdm_cli.published import verdicts as V
 from npmdm_cli.published.evaluation import verdict
 from npmdm_cli.report import stamp
 
@@ -34,17 +33,14 @@ def gather(results_root: Path, names: list[str]) -> pd.DataFrame:
 
 
 def summary_rows(reproduced: pd.DataFrame) -> list[str]:
-    """Per table and metric: cells reproduced and the ratio simulated / published."""
+    """Per table and metric: cells, median ratio, fractions within x1.25/x1.5/x2, verdict.
 
-    lines = []
+    The verdicts and their bars are :mod:`npmdm_cli.published.verdicts`'; the bars are
+    printed once above the rows and beside each verdict.
+    """
     if reproduced.empty:
-        return lines
-    for (table, metric), g in reproduced.groupby(["table", "metric"], sort=True):
-        r = g["ratio"].to_numpy(dtype=float)
-        r = r[np.isfinite(r)]
-        span = f"median {np.median(r):.3g}, {r.min():.3g}-{r.max():.3g}" if r.size else "-"
-        lines.append(f"  Table {table:>2} {metric:<13} {len(g):>3} cells  ratio {span}")
-    return lines
+        return []
+    return [f"  verdict bars: {V.bars_text()}", *V.summary_lines(reproduced)]
 
 
 def comparison_rows(reproduced: pd.DataFrame) -> list[str]:
@@ -64,13 +60,15 @@ def comparison_rows(reproduced: pd.DataFrame) -> list[str]:
 
 
 def claim_rows(claims: pd.DataFrame) -> list[str]:
-    """One line per claim: verdict, then the claim (and why it was not run)."""
-
+    """One line per claim: the two-sided verdict, the earlier one-sided one ("at least")
+    where it differs, then the claim (and why it was not run)."""
     lines = []
     for r in claims.itertuples(index=False):
         v = verdict(r.holds)
         note = f" ({r.note})" if v == "not run" and r.note else ""
-        lines.append(f"  {v:<13} {r.claim}{note}")
+        old = verdict(getattr(r, "at_least", r.holds))
+        was = f" [one-sided 'at least': {old}]" if old != v and old != "not run" else ""
+        lines.append(f"  {v:<13} {r.claim}{note}{was}")
     return lines
 
 
@@ -104,7 +102,9 @@ def write_reproduction(
         "names": names,
         "comparisons": [stamp.file_sha(results_root / n / "comparison.csv") for n in names],
         "claims": stamp.file_sha(claims_path),
-        "code": stamp.code_digest("thesis/reproduction.py", "published/evaluation.py"),
+        "code": stamp.code_digest(
+            "thesis/reproduction.py", "published/evaluation.py", "published/verdicts.py"
+        ),
     }
     digest = stamp.digest_of(parts)
     out = results_root / "reproduction.csv"
