@@ -105,7 +105,8 @@ def reproduce(
         from npmdm_cli.thesis import check  # late: pandas, needed only to compare or write
 
         if update_expected:
-            check.write_expected(expected_dir, reproduced, claims_path, echo)
+            ran = set(names) if only else None  # a partial run keeps the others' rows
+            check.write_expected(expected_dir, reproduced, claims_path, echo, ran)
         if do_check and not check.check_expected(results_root, expected_dir, reproduced, echo):
             return 1
     return 1 if failed else 0
