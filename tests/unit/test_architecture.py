@@ -121,6 +121,7 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.published.compare", "pandas"): _PANDAS,
     ("npmdm_cli.published.evaluation", "pandas"): _PANDAS,
     ("npmdm_cli.published.tables", "pandas"): _PANDAS,
+    ("npmdm_cli.published.verdicts", "pandas"): _PANDAS,
     ("npmdm_cli.report.axes", "matplotlib.ticker"): _MPL,
     ("npmdm_cli.report.background", "npmdm_cli.report.plots"): _MPL,
     ("npmdm_cli.report.background", "npmdm_cli.report.traces"): _MPL,
