@@ -54,12 +54,21 @@ def verdict_blocks(nominal: pd.DataFrame, model: tuple[str, pd.DataFrame] | None
     levels = {name: V.table_level(t) for name, t in runs}
     lines = []
     for name, level in levels.items():
+        under = "the nominal simulation" if name == "nominal" else f"the model {name}"
         for verdict_word in (V.REPRODUCED, V.PARTLY, V.NOT_REPRODUCED):
             tables = [t for t, v in level.items() if v == verdict_word]
-            lines.append(f"{name}: {verdict_word}: Tables {_tables_text(tables)}")
+            lines.append(
+                f"{verdict_word.capitalize()} under {under}: Tables {_tables_text(tables)}"
+            )
     blocks: list[tuple] = [
         ("h", 2, "Verdict: which published tables this simulation reproduces"),
         ("p", f"Bars, fixed before any result was looked at: {V.bars_text()}."),
+        (
+            "p",
+            "The nominal simulation is the thesis's model as printed (Tables 1, 10-12, no "
+            "machine model); a machine model (`npmdm models`, `npmdm reproduce --model NAME`) "
+            "adds what was fitted to the machine's baseline columns.",
+        ),
     ]
     if model is not None:
         ov = V.overview(levels["nominal"], levels[model[0]])
