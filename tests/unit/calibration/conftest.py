@@ -10,17 +10,8 @@ import pytest
 
 TRUE_SIGMA = 6.0e-10
 
-EXPERIMENT = """\
-name: tiny_noise
-table: "3"
-duration_s: 0.3
-plant: {parameters: table10}
-design: {parameters: table1}
-dob: {kind: none}
-sensor: {noise_std_m: 1.0e-9}
-controllers: [old_mrac, new_mrac, dfmrac]
-reference: {kind: sine, amplitude_m: 1.0e-7, frequency_hz: 0.7957747154594768}
-"""
+#: The tiny experiment (``tests/data/tiny_noise.yaml``, shared with tests/unit/thesis).
+EXPERIMENT = (Path(__file__).resolve().parents[2] / "data" / "tiny_noise.yaml").read_text()
 
 
 def calibration_yaml(**over: str) -> str:

@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pandas as pd
 import pytest
-from conftest import EXPERIMENT
 
 from npmdm_cli.calibration.output import Overlay, overlay_sets, resolve_overlay, write_overlay
 from npmdm_cli.config.loader import ConfigError, apply_override, parse_set_option
+
+#: The tiny experiment shared with the calibration tests.
+EXPERIMENT = (Path(__file__).resolve().parents[2] / "data" / "tiny_noise.yaml").read_text()
 
 
 def test_overlay_sets_round_trip_exactly(tmp_path):
