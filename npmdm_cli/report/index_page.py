@@ -75,7 +75,7 @@ def verdict_blocks(nominal: pd.DataFrame, model: tuple[str, pd.DataFrame] | None
         lines += [
             f"reproduced under the nominal simulation: Tables {_tables_text(ov['nominal'])}",
             f"reproduced under {model[0]}: Tables {_tables_text(ov['model'])}",
-            f"reproduced under neither: Tables {_tables_text(ov['partly'] + ov['neither'])}",
+            f"reproduced under neither: Tables {_tables_text(sorted(ov['partly'] + ov['neither']))}",
         ]
     blocks.append(("ul", lines))
     header = ["table", "metric", "cells"]

@@ -167,7 +167,9 @@ def summary_lines(out: Path, model: str) -> list[str]:
         names = {"nominal": "the nominal simulation", "model": model}
         for k in ("nominal", "model"):
             lines.append(f"  reproduced under {names[k]}: Tables {_tables(ov[k])}")
-        lines.append(f"  reproduced under neither: Tables {_tables(ov['partly'] + ov['neither'])}")
+        lines.append(
+            f"  reproduced under neither: Tables {_tables(sorted(ov['partly'] + ov['neither']))}"
+        )
         lines.append(f"  {'group':<30} {'cells':>5}  median / worst |log10|: nominal  {model}")
         nom, mod = group_errors(wide, "ratio_nominal"), group_errors(wide, f"ratio_{model}")
         for (_, a), (_, b) in zip(nom.iterrows(), mod.iterrows(), strict=True):
