@@ -35,6 +35,12 @@ if TYPE_CHECKING:
 #: Half-width of a reduction claim's two-sided band, in percentage points.
 TOLERANCE_POINTS = 20.0
 
+
+def within_points(simulated: float, published: float, tol: float = TOLERANCE_POINTS) -> bool:
+    """A reduction claim's two-sided criterion: ``|simulated - published| <= tol`` points."""
+    return bool(abs(simulated - published) <= tol + 1e-9)  # 1e-9: the edges inside
+
+
 NEW = ("new_mrac", "mrac_un", "dfmrac", "dfmrac_un")
 OLD = ("pi_sfc", "old_mrac_machine")
 
@@ -110,7 +116,7 @@ def reduction_claim(
             "simulated": round(sim, 1),
             "criterion": f"simulated reduction within +-{tol:.0f} points of the published "
             f"{pub:.1f} % ({pub - tol:.1f} to {pub + tol:.1f} %); text claims ~{claimed:.0f} %",
-            "holds": bool(abs(sim - pub) <= tol),
+            "holds": within_points(sim, pub, tol),
             "at_least": bool(sim >= claimed - tol),
         }
 

@@ -21,7 +21,7 @@ import pytest
 from typer.testing import CliRunner
 
 from npmdm_cli.cli import app
-from npmdm_cli.thesis.claims import CLAIMS
+from npmdm_cli.published.claims import CLAIMS
 
 ROOT = Path(__file__).resolve().parents[2]
 ARTIFACTS = ROOT / "results" / "browser"
@@ -72,7 +72,7 @@ window.addEventListener("load", function () {
 </script>
 """
 CHECK = re.compile(r"BROWSER-CHECK(.*?)END-CHECK", re.DOTALL)
-# the verdict words of npmdm_cli.thesis.claims.verdict, as rendered in the claims table
+# the verdict words of npmdm_cli.published.evaluation.verdict, as rendered in the claims table
 VERDICTS = {"holds", "does not hold", "not run"}
 # Table 2 of the thesis, old MRAC RMSE (nm): a published value the page must show
 KNOWN_VALUE = "0.046"

@@ -279,25 +279,69 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant(
         "M5",
         "claim reductions multiplied by 1.1",
-        "thesis/claims.py",
+        "published/claims.py",
         "return float(100.0 * red.to_numpy().mean())",
         "return float(110.0 * red.to_numpy().mean())",
-        ("tests/unit/thesis/test_claim_figures.py",),
+        ("tests/unit/published/test_claim_figures.py",),
     ),
     Mutant(
         "CLAIM_UN",
         "unknown-input claim compares dfmrac_un with new MRAC",
-        "thesis/claims.py",
+        "published/claims.py",
         'vals.append((1 - t["dfmrac_un"] / t["dfmrac"]).to_numpy())',
         'vals.append((1 - t["dfmrac_un"] / t["new_mrac"]).to_numpy())',
-        ("tests/unit/thesis/test_claim_figures.py",),
+        ("tests/unit/published/test_claim_figures.py",),
+    ),
+    Mutant(
+        "CLAIM_ONE_SIDED",
+        "a reduction claim judged one-sided again (at least published - 20 points)",
+        "published/claims.py",
+        "return bool(abs(simulated - published) <= tol + 1e-9)",
+        "return bool(simulated >= published - tol)",
+        ("tests/unit/published/test_claims_criterion.py",),
+    ),
+    # -- reproduce --check (it must not pass by accident)
+    Mutant(
+        "CHECK_NO_EXPECTATION",
+        "a missing or empty expectation passes (the expected folder removed)",
+        "thesis/check.py",
+        'return [f"no expectation in {exp_path} (missing or empty; see --update-expected)"]',
+        "return []",
+        ("tests/unit/thesis/test_check.py",),
+    ),
+    Mutant(
+        "CHECK_VERDICT_ONLY",
+        "claims compared by their verdict only, not by their figures",
+        "thesis/check.py",
+        "        for col in CLAIM_FIGURES:\n            if not _same_figure(e[col], n[col]):",
+        "        for col in CLAIM_FIGURES:\n            if False:",
+        ("tests/unit/thesis/test_check.py",),
+    ),
+    Mutant(
+        "CHECK_LEFT_MERGE",
+        "cells of the run missing from the expectation are not checked (a left merge)",
+        "thesis/check.py",
+        'reproduced, on=on, how="outer", suffixes=("_exp", ""), indicator=True',
+        'reproduced, on=on, how="left", suffixes=("_exp", ""), indicator=True',
+        ("tests/unit/thesis/test_check.py",),
+    ),
+    Mutant(
+        "CHECK_NAN_PASSES",
+        "a NaN expected value passes anything",
+        "thesis/check.py",
+        "        if not math.isfinite(a):\n",
+        "        if False:\n",
+        ("tests/unit/thesis/test_check.py",),
+    ),
+    Mutant(
+        "VERDICT_BAR",
+        "a table is reproduced with 50 % of its cells within x1.5 (the bar loosened)",
+        "published/verdicts.py",
+        "BARS: tuple[Bar, ...] = (Bar(REPRODUCED, 1.5, 0.8), Bar(PARTLY, 2.0, 0.5))",
+        "BARS: tuple[Bar, ...] = (Bar(REPRODUCED, 1.5, 0.5), Bar(PARTLY, 2.0, 0.5))",
+        ("tests/unit/published/test_verdicts.py",),
     ),
 )
 
-DEFERRED: tuple[tuple[str, str], ...] = (
-    (
-        "EXPECTED_GONE",
-        "the expected folder removed: a mutant of `reproduce --check` itself, to be added "
-        "with the --check changes (it needs the full reproduction, not a unit test)",
-    ),
-)
+#: Mutants that are listed but not run (none: the removed expectation is CHECK_NO_EXPECTATION).
+DEFERRED: tuple[tuple[str, str], ...] = ()

@@ -1,6 +1,6 @@
 """Every claim's published figure recomputed by hand from ``published.csv``.
 
-The claims code (:mod:`npmdm_cli.thesis.claims`) computes each statistic with pandas pivots;
+The claims code (:mod:`npmdm_cli.published.claims`) computes each statistic with pandas pivots;
 here the same statistic is written out from the claim's text with the csv module and plain
 arithmetic. The results root handed to the claims holds the published cells as if they were
 the simulated runs, so the simulated figure must come out equal to the published one too.
@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from npmdm_cli.thesis import claims as C
+from npmdm_cli.published import claims as C
 
 DATA = Path(C.__file__).resolve().parent / "data" / "published.csv"
 NEW = ["new_mrac", "mrac_un", "dfmrac", "dfmrac_un"]
@@ -141,11 +141,14 @@ def test_claim_published_and_simulated_figures_are_the_by_hand_ones(index, publi
 
 
 def test_claimed_percentages_are_in_the_criteria(published_as_runs):
-    """Each reduction claim's criterion tests the percentage its text quotes."""
+    """Each reduction claim's criterion names the published reduction it is judged against
+    (two-sided) and the percentage its text quotes."""
     for index in (0, 1, 3, 4, 5, 6, 7, 8):
         claim = C.CLAIMS[index]
         quoted = re.search(r"~(\d+) %", claim.text).group(1)
-        assert f"claimed ~{quoted} %" in claim.compute(published_as_runs)["criterion"]
+        out = claim.compute(published_as_runs)
+        assert f"text claims ~{quoted} %" in out["criterion"]
+        assert f"within +-20 points of the published {out['published']:.1f} %" in out["criterion"]
 
 
 def test_snr_dob_published_percentages_follow_from_its_nanometres():
