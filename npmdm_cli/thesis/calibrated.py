@@ -173,6 +173,8 @@ def summary_lines(out: Path, model: str) -> list[str]:
         lines.append(f"  {'group':<30} {'cells':>5}  median / worst |log10|: nominal  {model}")
         nom, mod = group_errors(wide, "ratio_nominal"), group_errors(wide, f"ratio_{model}")
         for (_, a), (_, b) in zip(nom.iterrows(), mod.iterrows(), strict=True):
+            if a["n"] == 0:
+                continue  # a group this (partial) reproduction did not run
             lines.append(
                 f"  {a['group']:<30} {a['n']:>5}  {a['median_abs_log10']:.3f} / "
                 f"{a['worst_abs_log10']:.3f} ({V.percent(a['within_x1.5'])} within x1.5)  "
