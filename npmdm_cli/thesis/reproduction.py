@@ -78,7 +78,7 @@ def echo_lines(reproduced: pd.DataFrame, claims: pd.DataFrame) -> dict[str, list
     head = ["published vs simulated (ratio = simulated / published):"]
     tail = ["claims:", *claim_rows(claims)]
     return {
-        "rows": [*head, *comparison_rows(reproduced), *tail],
+        "rows": [*head, *comparison_rows(reproduced), *summary_rows(reproduced), *tail],
         "summary": [*head, *summary_rows(reproduced), *tail],
     }
 
