@@ -169,6 +169,29 @@ class Outputs(NamedTuple):
     phi_trace: np.ndarray  # (n_rec, nf)
 
 
+class State(NamedTuple):
+    """The loop's state between two calls of :func:`npmdm_cli.engine.loop.advance`.
+
+    A long run is simulated in chunks of samples (constant memory); everything the loop
+    carries from one sample to the next is here, so chunk after chunk gives the samples of
+    one call, bit for bit. Built by :func:`npmdm_cli.engine.loop.initial_state`.
+    """
+
+    x: np.ndarray  # (N_EXT_STATE,) plant state [x1, v1, z, i, x2, v2]
+    zv: np.ndarray  # (2,) differentiator of y (Eq. 4)
+    zr: np.ndarray  # (2,) the same filter on r (``ff_filter``)
+    zd: np.ndarray  # (nzd,) DOB states (Eq. 32-34)
+    xm: np.ndarray  # (3,) reference model x_m, or the observer's x^
+    w: np.ndarray  # (nf,) adaptive weights
+    hist: np.ndarray  # (tau, nf) ring buffer W(t - tau) of the derivative-free law
+    ubuf: np.ndarray  # actuator delay line
+    ybuf: np.ndarray  # sensor delay line
+    pp: np.ndarray  # the plant's parameters as the scenario left them
+    pe: np.ndarray  # the extensions' parameters as the scenario left them
+    scalars: np.ndarray  # (3,) float: x_I, the previous u, the sensor's last reading
+    counts: np.ndarray  # (2,) int64: samples done (the next sample's k), trace rows written
+
+
 def run_record(base: np.void | None = None, **fields: float | int | bool) -> np.void:
     """A new :data:`RUN_DTYPE` record: a copy of ``base`` (or zeros) with ``fields`` set.
 

@@ -60,6 +60,7 @@ from npmdm_cli.engine.codes import (  # noqa: E402
     STATUS_NONFINITE,
     STATUS_OK,
 )
+from npmdm_cli.engine.inputs import State  # noqa: E402
 from npmdm_cli.engine.scenario import apply_events  # noqa: E402
 from npmdm_cli.models.extended_plant import (  # noqa: E402
     E_TWO_MASS,
@@ -72,7 +73,7 @@ from npmdm_cli.models.plant import rk4_hold  # noqa: E402
 from npmdm_cli.models.plant_setup import P_SIGN  # noqa: E402
 from npmdm_cli.models.sensor import periodic_error  # noqa: E402
 
-__all__ = ["simulate"]
+__all__ = ["advance", "initial_state", "simulate"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -107,6 +108,58 @@ def _codes_known(run, plant, law):
     return True
 
 
+@njit(cache=True, error_model="numpy")
+def _dob_code_ok(run, dob_c):
+    """True if the run's DOB code has a kernel branch (and the SNR-DOB its second output)."""
+    dob = run.dob
+    return dob == D.DOB_NONE or dob == D.DOB_CLASSICAL or (dob == D.DOB_SNR and dob_c.shape[0] > 1)
+
+
+@njit(cache=True, error_model="numpy")
+def initial_state(inp):
+    """The loop's :class:`~npmdm_cli.engine.inputs.State` at ``t = 0``.
+
+    The stage at rest on ``plant.x0``, the differentiators at rest on ``x0`` and ``r[0]``
+    (``inp.signals`` of the first chunk), the DOB at rest on ``x0`` (else a ``2.7e5 x0`` kick
+    on the first sample), ``x_m = [x0, 0, 0]``, the weights ``w0`` and their history.
+    """
+    run, plant = inp.run, inp.plant
+    r = inp.signals.r
+    dob_a, dob_b, dob_c, dob_d = inp.filters.dob
+    w0 = inp.law.w0
+    nf = inp.law.features.shape[0]
+    x0 = plant.x0
+    x = np.zeros(N_EXT_STATE)
+    x[0] = x0[0]
+    x[1] = x0[1]
+    x[X_POS2] = x0[0]
+    x[X_POS2 + 1] = x0[1]
+    zv = np.zeros(2)
+    zv[0] = x0[0]
+    zr = np.zeros(2)
+    if r.shape[0] > 0:
+        zr[0] = r[0]
+    zd = np.zeros(dob_a.shape[0])
+    if run.dob != D.DOB_NONE and _dob_code_ok(run, dob_c) and x0[0] != 0.0:
+        _dob_at_rest(dob_a, dob_b, dob_c, dob_d, x0[0], zd)
+    xm = np.zeros(3)
+    xm[0] = x0[0]
+    w = w0.copy()
+    nbuf = max(run.delay_samples, 1)
+    hist = np.zeros((nbuf, nf))
+    if w0.shape[0] >= nf:
+        for j in range(nbuf):
+            hist[j] = w0[:nf]
+    ubuf = np.zeros(max(run.u_delay, 1))
+    ybuf = np.full(max(run.y_delay, 1), x0[0])
+    scalars = np.zeros(3)
+    scalars[2] = x0[0]  # the sensor's last reading (scenario dropout)
+    counts = np.zeros(2, dtype=np.int64)
+    return State(
+        x, zv, zr, zd, xm, w, hist, ubuf, ybuf, plant.pp.copy(), plant.pe.copy(), scalars, counts
+    )
+
+
 @njit(cache=True, error_model="numpy", nogil=True)
 def simulate(inp, out, trace_every):
     """Simulate one run (:class:`~npmdm_cli.engine.inputs.Inputs`) into ``out``.
@@ -114,7 +167,23 @@ def simulate(inp, out, trace_every):
     Returns ``(status, samples_done, w_final)``. The error stored in ``out.e`` is
     ``r - x1`` with the true ``x1`` when ``run.e_true`` and with the measured ``y``
     otherwise (Eq. 35-36 are then computed by the caller over its window). Traces are kept
-    every ``trace_every``-th sample (0: none) while ``out.trace`` has rows.
+    every ``trace_every``-th sample (0: none) while ``out.trace`` has rows. One call of
+    :func:`advance` from :func:`initial_state`.
+    """
+    st = initial_state(inp)
+    status, done = advance(inp, out, trace_every, st)
+    return status, done, st.w
+
+
+@njit(cache=True, error_model="numpy", nogil=True)
+def advance(inp, out, trace_every, st):
+    """Simulate the samples of ``inp.signals`` from the state ``st`` on; ``st`` is updated.
+
+    ``inp.signals``, the scenario's ``hold`` and ``out.e`` hold this chunk's samples
+    ``k0 .. k0 + m - 1`` with ``k0 = st.counts[0]`` (the samples done before); everything
+    indexed by time (scenario events, delay lines, the derivative-free history, the traces)
+    uses the run's sample number ``k``, so consecutive chunks give the samples of one call
+    bit for bit. Returns ``(status, samples_done)``, the latter counted from the run's start.
     """
     run, plant, sig, flt, nom, model, lw = (
         inp.run, inp.plant, inp.signals, inp.filters, inp.nominal, inp.model, inp.law
@@ -127,15 +196,18 @@ def simulate(inp, out, trace_every):
     am_d, bm_d, pb = model
     features, gain, omega, w0 = lw
     e_out, trace, w_trace, phi_trace = out
-    x0 = plant.x0
-    n = r.shape[0]
+    k0 = st.counts[0]  # this chunk's first sample
+    m = r.shape[0]
+    n = k0 + m
     nf = features.shape[0]
-    w = w0.copy()
+    w = st.w
     # the loop indexes without bounds checks: every per-sample array must be long enough
-    if min(rd.shape[0], rdd.shape[0], noise.shape[0], e_out.shape[0]) < n:
-        return STATUS_BAD_SHAPE, 0, w
-    if min(gain.shape[0], omega.shape[0], w_trace.shape[1], phi_trace.shape[1]) < nf:
-        return STATUS_BAD_SHAPE, 0, w
+    if min(rd.shape[0], rdd.shape[0], noise.shape[0], e_out.shape[0]) < m:
+        return STATUS_BAD_SHAPE, k0
+    if min(gain.shape[0], omega.shape[0], w_trace.shape[1], phi_trace.shape[1], w.shape[0]) < nf:
+        return STATUS_BAD_SHAPE, k0
+    if st.hist.shape[1] < nf:
+        return STATUS_BAD_SHAPE, k0
     # DOB kind (Eq. 32-34; SNR: the controller gets y_hat); unknown codes end the run here
     dob = run.dob
     if dob == D.DOB_NONE:
@@ -148,9 +220,9 @@ def simulate(inp, out, trace_every):
         use_dob = True
         filter_y = True
     else:
-        return STATUS_BAD_CODE, 0, w
+        return STATUS_BAD_CODE, k0
     if not _codes_known(run, plant, lw):
-        return STATUS_BAD_CODE, 0, w
+        return STATUS_BAD_CODE, k0
     law = run.law
     # the observer-based reference model replaces Eq. (4) and x_m (Ch. 6)
     obs_full = run.observer == O.OBSERVER_RICCATI  # x^ for [x1, x2, x_I], else x^_2 only
@@ -159,33 +231,26 @@ def simulate(inp, out, trace_every):
     elif (obs_full or run.observer == O.OBSERVER_VELOCITY) and obs_ad.shape[0] == 3:
         use_obs = True
     else:
-        return STATUS_BAD_CODE, 0, w
+        return STATUS_BAD_CODE, k0
     # plant state: [x1, x2] of Eq. (2a), or the extended [x1, v1, z, i, x2, v2]; the sensor
     # reads x[im] (im = 0, or the second mass's X_POS2) and x[im + 1] is its velocity
-    x = np.zeros(N_EXT_STATE)
-    x[0] = x0[0]
-    x[1] = x0[1]
-    x[X_POS2] = x0[0]
-    x[X_POS2 + 1] = x0[1]
+    x = st.x
     ext = run.plant_ext
-    pe = plant.pe.copy()  # copies: a scenario writes them (engine.scenario)
-    im = X_POS2 if ext and pe[E_TWO_MASS] > 0.5 else 0
+    pe = st.pe  # copies of the plant's: a scenario writes them (engine.scenario)
+    im = X_POS2 if ext and plant.pe[E_TWO_MASS] > 0.5 else 0
     pe_amp = run.periodic_amp
     pe_period = run.periodic_period
     pe_phase = run.periodic_phase
-    zv = np.zeros(2)
-    zv[0] = x0[0]  # differentiator at rest on the initial position
-    zr = np.zeros(2)
-    zr[0] = r[0]
+    zv = st.zv
+    zr = st.zr
     nzd = dob_a.shape[0]
-    zd = np.zeros(nzd)
+    zd = st.zd
+    if zd.shape[0] < nzd:
+        return STATUS_BAD_SHAPE, k0
     zd_old = np.zeros(nzd)
-    xm = np.zeros(3)
-    xm[0] = x0[0]
-    xi = 0.0
-    u_prev = 0.0
-    if use_dob and x0[0] != 0.0:  # at rest on x0 (else a 2.7e5 * x0 kick on the first sample)
-        _dob_at_rest(dob_a, dob_b, dob_c, dob_d, x0[0], zd)
+    xm = st.xm
+    xi = st.scalars[0]
+    u_prev = st.scalars[1]
     ts = run.ts
     substeps = run.substeps
     kp = run.k_p
@@ -201,30 +266,30 @@ def simulate(inp, out, trace_every):
     v_true = run.v_true
     lo = plant.u_lim[0]
     hi = plant.u_lim[1]
-    pp = plant.pp.copy()
+    pp = st.pp
     # the scenario: scheduled plant changes, sensor dropout (engine.scenario)
     sc = inp.scenario
     n_ev = sc.idx.shape[0]
     hold = sc.hold
     has_hold = hold.shape[0] > 0
-    if has_hold and hold.shape[0] < n:
-        return STATUS_BAD_SHAPE, 0, w
-    y_last = x0[0]
+    if has_hold and hold.shape[0] < m:
+        return STATUS_BAD_SHAPE, k0
+    y_last = st.scalars[2]
     # end scenario
     n_delay = run.u_delay  # samples between the computed u and the actuator
-    ubuf = np.zeros(max(n_delay, 1))
+    ubuf = st.ubuf
     n_ydelay = run.y_delay  # samples between the stage position and its reading
-    ybuf = np.full(max(n_ydelay, 1), x0[0])
+    ybuf = st.ybuf
+    if ubuf.shape[0] < n_delay or ybuf.shape[0] < n_ydelay:
+        return STATUS_BAD_SHAPE, k0
     phi = np.zeros(nf)
     scratch = np.zeros(nf)
-    nbuf = max(run.delay_samples, 1)
-    hist = np.zeros((nbuf, nf))  # ring buffer of W(t - tau) for the derivative-free law
-    for j in range(nbuf):
-        hist[j] = w0
+    hist = st.hist  # ring buffer of W(t - tau) for the derivative-free law
     status = STATUS_OK
-    rec = 0
-    k = 0
+    rec = st.counts[1]
+    k = k0
     while k < n:
+        kc = k - k0  # this chunk's index of sample k
         if n_ev > 0:  # scenario: the plant's parameters for [t_k, t_k + Ts]
             apply_events(pp, pe, sc, k)
         # 1. sensor
@@ -234,13 +299,13 @@ def simulate(inp, out, trace_every):
             ybuf[slot_y] = x[im]
         else:
             xr = x[im]
-        y = xr + noise[k]
+        y = xr + noise[kc]
         if pe_amp > 0.0:
             y += periodic_error(xr, pe_amp, pe_period, pe_phase)
         if q > 0.0:
             y = q * math.floor(y / q + 0.5)
         if has_hold:  # scenario dropout: the sensor repeats its last reading
-            if hold[k] != 0:
+            if hold[kc] != 0:
                 y = y_last
             else:
                 y_last = y
@@ -264,13 +329,13 @@ def simulate(inp, out, trace_every):
                 yc = xm[0]
                 xic = xm[2]
         # 3. reference derivatives
-        rk = r[k]
+        rk = r[kc]
         if ff_filter:
             rdk = dv_c[0, 0] * zr[0] + dv_c[0, 1] * zr[1] + dv_d[0, 0] * rk
             rddk = dv_c[1, 0] * zr[0] + dv_c[1, 1] * zr[1] + dv_d[1, 0] * rk
         else:
-            rdk = rd[k]
-            rddk = rdd[k]
+            rdk = rd[kc]
+            rddk = rdd[kc]
         # 4. nominal control, Eq. (31) or Eq. (12)
         e_k = rk - y
         un = -(k_tilde[0] * yc + k_tilde[1] * v + k_tilde[2] * xic)
@@ -307,7 +372,7 @@ def simulate(inp, out, trace_every):
             u = hi
         udob += d_u * u
         # outputs at t_k
-        e_out[k] = rk - (x[im] if e_true else ym)
+        e_out[kc] = rk - (x[im] if e_true else ym)
         if trace_every > 0 and k % trace_every == 0 and rec < trace.shape[0]:
             trace[rec, 0] = k * ts
             trace[rec, 1] = rk
@@ -319,7 +384,7 @@ def simulate(inp, out, trace_every):
             trace[rec, 7] = un
             trace[rec, 8] = uad
             trace[rec, 9] = udob
-            trace[rec, 10] = e_out[k]
+            trace[rec, 10] = e_out[kc]
             trace[rec, 11] = xm[0]
             trace[rec, 12] = xm[1]
             trace[rec, 13] = xm[2]
@@ -415,4 +480,9 @@ def simulate(inp, out, trace_every):
             k += 1
             break
         k += 1
-    return status, k, w
+    st.scalars[0] = xi
+    st.scalars[1] = u_prev
+    st.scalars[2] = y_last
+    st.counts[0] = k
+    st.counts[1] = rec
+    return status, k
