@@ -61,6 +61,19 @@ def _psd_window(nperseg: int, fs: float) -> tuple[np.ndarray, np.ndarray]:
     return freq, sft.win
 
 
+@functools.lru_cache(maxsize=2)
+def psd_window_and_transform(nperseg: int, fs: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(freq_hz, window, rfft(window))`` of :func:`welch`'s segments; read-only.
+
+    The transform removes a constant from every segment's spectrum after the fact (the
+    streamed PSD of :class:`npmdm_cli.analysis.metrics.StreamingMetrics`).
+    """
+    freq, win = _psd_window(nperseg, fs)
+    w = np.fft.rfft(win)
+    w.setflags(write=False)
+    return freq, win, w
+
+
 def welch(x: np.ndarray, fs: float, nperseg: int) -> tuple[np.ndarray, np.ndarray]:
     """``scipy.signal.welch(x, fs, "hann", nperseg, nperseg // 2, detrend=False)``.
 

@@ -11,6 +11,8 @@ observer (:func:`observer_inputs`). :func:`npmdm_cli.study.simulation.prepare` a
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy.linalg import expm
 
@@ -33,6 +35,7 @@ from npmdm_cli.study.scenario import scenario_states
 from npmdm_cli.util.memo import Memo, json_key
 
 __all__ = [
+    "SignalChunks",
     "filters",
     "law_inputs",
     "nominal_inputs",
@@ -146,6 +149,60 @@ def _noise(seed: int, n: int, std: float, ts: float, tau_c: float) -> np.ndarray
     if std > 0:
         return np.random.default_rng(seed).standard_normal(n) * std
     return np.zeros(n)
+
+
+class SignalChunks:
+    """The signals of :func:`signals`, consecutive chunks at a time, never the whole run.
+
+    ``take(k1)`` returns samples ``next_k .. k1 - 1``: the reference at ``t = k Ts``
+    computed for those samples only, and the noise drawn from one generator in order (a
+    generator's draws in chunks are its draws at once) and, for Gauss-Markov noise,
+    filtered with the filter's state carried over. Sample for sample the numbers of
+    :func:`signals` (``tests/unit/study/test_streaming.py``), in memory of one chunk.
+    """
+
+    def __init__(self, cfg: ExperimentConfig, noise_seed: int) -> None:
+        self.cfg = cfg
+        self.ts = cfg.sample_time_s
+        self.n = int(round(cfg.duration_s / self.ts))
+        self.next_k = 0
+        self._rng = np.random.default_rng(noise_seed)
+        self._zi: np.ndarray | None = None  # the Gauss-Markov filter's state
+
+    def take(self, k1: int) -> I.Signals:
+        """Samples ``next_k`` to ``min(k1, n) - 1``; ``next_k`` moves on."""
+        k0, k1 = self.next_k, min(int(k1), self.n)
+        t = np.arange(k0, k1) * self.ts
+        ref = self.cfg.reference
+        if ref.kind == "sine":  # as _reference_arrays: unit sine, then scaled
+            unit = refs.unit_sine(t, ref.frequency_hz, ref.phase_rad)
+            profile = refs.scaled_sine(unit, ref.amplitude_m, ref.offset_m)
+        else:
+            profile = reference_signals(self.cfg, t)
+        r, rd, rdd = (np.ascontiguousarray(a, dtype=np.float64) for a in profile)
+        self.next_k = k1
+        return I.Signals(r=r, rd=rd, rdd=rdd, noise=self._noise(k1 - k0))
+
+    def _noise(self, m: int) -> np.ndarray:
+        std = self.cfg.sensor.noise_std_m
+        tau_c = self.cfg.sensor.correlation_time_s
+        if std <= 0:
+            return np.zeros(m)
+        draws = self._rng.standard_normal(m)
+        if tau_c <= 0:
+            return draws * std
+        from scipy.signal import lfilter  # as models.sensor (scipy.signal loads on use)
+
+        from npmdm_cli.models.sensor import ar1_coefficient
+
+        a = ar1_coefficient(self.ts, tau_c)
+        b0 = math.sqrt(1.0 - a * a) * std
+        if self._zi is None:  # gauss_markov_noise's start: the first output is sigma w_0
+            self._zi = np.array([(std - b0) * draws[0]]) if m else None
+        if not m:
+            return draws
+        out, self._zi = lfilter([b0], [1.0, -a], draws, zi=self._zi)
+        return np.ascontiguousarray(out)
 
 
 def plant_inputs(cfg: ExperimentConfig, true: PlantParameters | None = None) -> I.Plant:

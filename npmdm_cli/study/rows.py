@@ -15,15 +15,7 @@ from npmdm_cli.engine import codes as K  # not loop: numba and scipy.signal load
 from npmdm_cli.study.matrix import Run
 from npmdm_cli.study.records import scenario_hash
 from npmdm_cli.study.scenario import scenario_recovery
-from npmdm_cli.study.simulation import RunOutput, nominal_error, prepare, run
-
-
-def window_slice(n: int, ts: float, window: tuple[float, float | None]) -> slice:
-    """Samples of the metrics window ``[t0, t1)``."""
-    t0, t1 = window
-    i0 = min(n, int(np.ceil(t0 / ts - 1e-9)))
-    i1 = n if t1 is None else min(n, int(np.ceil(t1 / ts - 1e-9)))
-    return slice(i0, i1)
+from npmdm_cli.study.simulation import RunOutput, nominal_error, prepare, run, window_slice
 
 
 def base_row(run_: Run) -> dict[str, Any]:
@@ -40,12 +32,14 @@ def base_row(run_: Run) -> dict[str, Any]:
 def finish_row(run_: Run, row: dict[str, Any], inputs, out: RunOutput) -> dict[str, Any]:
     """Metrics over the window, status and reason, from one kernel output."""
     cfg = run_.scenario
-    sl = window_slice(inputs.n_steps, cfg.sample_time_s, cfg.metrics.window_s)
-    e = out.e[sl]
-    metrics = error_metrics(e, cfg.sample_time_s) if e.size else {}
+    if out.metrics is not None:  # a streamed run: its metrics came with it
+        metrics, n_window = out.metrics, out.window_samples
+    else:
+        e = out.e[window_slice(inputs.n_steps, cfg.sample_time_s, cfg.metrics.window_s)]
+        metrics, n_window = (error_metrics(e, cfg.sample_time_s) if e.size else {}), e.size
     status = "ok" if out.status == K.STATUS_OK else "failed"
     reason = out.reason
-    if status == "ok" and not e.size:
+    if status == "ok" and not n_window:
         status, reason = "failed", "the metrics window holds no samples"
     elif status == "ok" and not all(np.isfinite(v) for v in metrics.values()):
         status, reason = "failed", "non-finite error metrics"

@@ -6,6 +6,13 @@
 filters, the nominal loop, the reference model, the adaptive law and the observer.
 :func:`run` and :func:`run_batch` call the compiled kernel and return the error signal, the
 final weights and, on request, the traces.
+
+A run of more than :data:`STREAM_ABOVE_SAMPLES` samples without a scenario is streamed:
+its signals are made :data:`CHUNK_SAMPLES` at a time (:class:`~npmdm_cli.study.packing.SignalChunks`),
+the kernel resumes its state chunk after chunk (:func:`npmdm_cli.engine.loop.advance`) and
+the metrics over the window are accumulated as the error comes
+(:class:`~npmdm_cli.analysis.metrics.StreamingMetrics`), so its memory does not grow with
+its duration (traces, when kept, do). Shorter runs hold their whole error, as before.
 """
 
 from __future__ import annotations
@@ -14,16 +21,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from npmdm_cli.analysis.metrics import METRIC_COLUMNS, StreamingMetrics
 from npmdm_cli.config.schema import ControllerConfig, ExperimentConfig
 from npmdm_cli.control.design import Design
 from npmdm_cli.control.observer import ObserverDesign
 from npmdm_cli.engine import inputs as I
-from npmdm_cli.engine.codes import STATUS_OK, STATUS_REASONS, TRACE_COLUMNS
+from npmdm_cli.engine.codes import N_TRACE, STATUS_OK, STATUS_REASONS, TRACE_COLUMNS
 from npmdm_cli.models.friction import stribeck_force_array
 from npmdm_cli.models.parameters import PlantParameters
 from npmdm_cli.models.plant_setup import P_DELTA, P_FC, P_FORCE, P_FS, P_KATG, P_SIGMA, P_SIGN, P_VS
 from npmdm_cli.study.designs import make_design, observer_design
 from npmdm_cli.study.packing import (
+    SignalChunks,
     filters,
     law_inputs,
     nominal_inputs,
@@ -36,6 +45,8 @@ from npmdm_cli.study.packing import (
 from npmdm_cli.study.scenario import scenario_inputs, with_outliers
 
 __all__ = [
+    "CHUNK_SAMPLES",
+    "STREAM_ABOVE_SAMPLES",
     "KernelInputs",
     "RunOutput",
     "batch_args",
@@ -44,7 +55,33 @@ __all__ = [
     "prepare",
     "run",
     "run_batch",
+    "streamed",
+    "window_slice",
 ]
+
+#: Runs longer than this (samples; 419 s at 10 kHz) are streamed in chunks. Every shipped
+#: run is shorter, so its metrics are the whole-record ones of ``error_metrics``.
+STREAM_ABOVE_SAMPLES = 1 << 22
+#: Samples per chunk of a streamed run (105 s at 10 kHz, about 90 MB of per-sample arrays).
+CHUNK_SAMPLES = 1 << 20
+
+
+def streamed(cfg: ExperimentConfig) -> bool:
+    """True if a run of ``cfg`` is simulated in chunks with streamed metrics.
+
+    Runs with a scenario are not: the recovery metrics compare the whole error with the
+    nominal twin's, and the outlier bursts and dropouts are drawn for the whole run.
+    """
+    n = int(round(cfg.duration_s / cfg.sample_time_s))
+    return n > STREAM_ABOVE_SAMPLES and cfg.scenario is None
+
+
+def window_slice(n: int, ts: float, window: tuple[float, float | None]) -> slice:
+    """Samples of the metrics window ``[t0, t1)``."""
+    t0, t1 = window
+    i0 = min(n, int(np.ceil(t0 / ts - 1e-9)))
+    i1 = n if t1 is None else min(n, int(np.ceil(t1 / ts - 1e-9)))
+    return slice(i0, i1)
 
 
 @dataclass
@@ -57,9 +94,15 @@ class KernelInputs:
     nominal: PlantParameters
     feature_names: tuple[str, ...] = ()
     observer: ObserverDesign | None = None  # None when the run has no observer
+    #: A streamed run's signal source; ``kernel.signals`` then holds its first chunk only
+    chunks: SignalChunks | None = None
+    #: The metrics window ``(sample_time_s, window_s)`` of a streamed run
+    window: tuple[float, tuple[float, float | None]] | None = None
 
     @property
     def n_steps(self) -> int:
+        if self.chunks is not None:
+            return self.chunks.n
         return int(self.kernel.signals.r.shape[0])
 
     @property
@@ -80,10 +123,16 @@ def prepare(
     """The kernel's inputs for ``cfg`` with controller ``ctrl`` and the noise of ``noise_seed``."""
     design = design if design is not None else make_design(cfg)
     true, nominal = cfg.plant.resolved(), cfg.design.resolved()  # once: each is ~0.1 ms
-    sig = with_outliers(signals(cfg, noise_seed), cfg, noise_seed)
+    chunks = SignalChunks(cfg, noise_seed) if streamed(cfg) else None
+    if chunks is not None:
+        sig = chunks.take(CHUNK_SAMPLES)
+        n = chunks.n
+    else:
+        sig = with_outliers(signals(cfg, noise_seed), cfg, noise_seed)
+        n = sig.r.shape[0]
     od = observer_design(cfg, ctrl, design)
     kernel = I.Inputs(
-        run=run_record(cfg, ctrl, design, sig.r.shape[0], nominal, true),
+        run=run_record(cfg, ctrl, design, n, nominal, true),
         plant=plant_inputs(cfg, true),
         signals=sig,
         filters=filters(cfg, nominal),
@@ -91,7 +140,7 @@ def prepare(
         model=reference_model(cfg, design, nominal),
         law=law_inputs(ctrl),
         observer=observer_inputs(od),
-        scenario=scenario_inputs(cfg, sig.r.shape[0]),
+        scenario=scenario_inputs(cfg, n),
     )
     return KernelInputs(
         kernel=kernel,
@@ -100,6 +149,8 @@ def prepare(
         nominal=nominal,
         feature_names=tuple(ctrl.law_features_gains()[1]),
         observer=od,
+        chunks=chunks,
+        window=(cfg.sample_time_s, cfg.metrics.window_s) if chunks is not None else None,
     )
 
 
@@ -143,10 +194,14 @@ class RunOutput:
     status: int
     reason: str
     samples_done: int
-    e: np.ndarray  # error r - x1 per sample [m] (NaN after a divergence)
+    e: np.ndarray  # error r - x1 per sample [m] (NaN after a divergence); empty if streamed
     w_final: np.ndarray
     substeps: int
     traces: dict[str, np.ndarray] = field(default_factory=dict)
+    #: A streamed run's metrics over its window (``e`` is then not kept), else None
+    metrics: dict[str, float] | None = None
+    #: Samples in a streamed run's metrics window
+    window_samples: int = 0
 
 
 def _traces(inputs: KernelInputs, out: I.Outputs, n_kept: int) -> dict[str, np.ndarray]:
@@ -168,7 +223,13 @@ def _traces(inputs: KernelInputs, out: I.Outputs, n_kept: int) -> dict[str, np.n
 
 
 def run(inputs: KernelInputs, trace_every: int = 0) -> RunOutput:
-    """Run the kernel once; ``trace_every > 0`` keeps every n-th sample of the signals."""
+    """Run the kernel once; ``trace_every > 0`` keeps every n-th sample of the signals.
+
+    A streamed run (``inputs.chunks``) is simulated chunk by chunk and returns its metrics
+    instead of its error (:func:`_run_streamed`).
+    """
+    if inputs.chunks is not None:
+        return _run_streamed(inputs, trace_every)
     from npmdm_cli.engine.loop import simulate
 
     out = I.outputs(inputs.n_steps, inputs.n_features, trace_every)
@@ -186,6 +247,63 @@ def run(inputs: KernelInputs, trace_every: int = 0) -> RunOutput:
         w_final=np.asarray(w),
         substeps=inputs.substeps,
         traces=traces,
+    )
+
+
+def _run_streamed(inputs: KernelInputs, trace_every: int) -> RunOutput:
+    """A streamed run: signals, kernel and metrics :data:`CHUNK_SAMPLES` at a time.
+
+    The same samples as one kernel call on the whole signals (``advance`` carries the
+    state); after a divergence every metric is NaN, as the whole-record path makes them.
+    """
+    from npmdm_cli.engine.loop import advance, initial_state
+
+    chunks, (ts, window) = inputs.chunks, inputs.window
+    n = inputs.n_steps
+    sl = window_slice(n, ts, window)
+    acc = StreamingMetrics(sl.stop - sl.start, ts)
+    # the trace rows of the whole run (they grow with it), but no whole-run error
+    n_rec = (n + trace_every - 1) // trace_every if trace_every > 0 else 0
+    nf = inputs.n_features
+    traced = I.Outputs(
+        np.zeros(0), np.zeros((n_rec, N_TRACE)), np.zeros((n_rec, nf)), np.zeros((n_rec, nf))
+    )
+    e_buf = np.empty(CHUNK_SAMPLES)
+    kernel = inputs.kernel
+    st = initial_state(kernel)
+    status, done = STATUS_OK, 0
+    while done < n and status == STATUS_OK:
+        k0 = done
+        if k0 > 0:
+            kernel = kernel._replace(signals=chunks.take(k0 + CHUNK_SAMPLES))
+        m = kernel.signals.r.shape[0]
+        e = e_buf[:m]
+        e.fill(np.nan)
+        out = I.Outputs(e, traced.trace, traced.w_trace, traced.phi_trace)
+        status, done = advance(kernel, out, trace_every, st)
+        status, done = int(status), int(done)
+        lo, hi = max(sl.start, k0), min(sl.stop, done)
+        if hi > lo:
+            acc.update(e[lo - k0 : hi - k0])
+    n_window = sl.stop - sl.start
+    metrics: dict[str, float] = {}  # an empty window: no metrics (rows says why)
+    if n_window and acc.count == n_window:
+        metrics = acc.result()
+    elif n_window:  # diverged inside the window: NaN, as the NaN tail makes them
+        metrics = dict.fromkeys(METRIC_COLUMNS, float("nan"))
+    traces: dict[str, np.ndarray] = {}
+    if trace_every > 0:
+        traces = _traces(inputs, traced, (done + trace_every - 1) // trace_every)
+    return RunOutput(
+        status=status,
+        reason=STATUS_REASONS[status],
+        samples_done=done,
+        e=np.zeros(0),
+        w_final=np.array(st.w),
+        substeps=inputs.substeps,
+        traces=traces,
+        metrics=metrics,
+        window_samples=n_window,
     )
 
 
@@ -212,10 +330,14 @@ def run_batch(inputs: list[KernelInputs]) -> list[RunOutput]:
     """
     from npmdm_cli.engine.batch import simulate_batch
 
-    batch, e_out, w_out = batch_args(inputs)
+    whole = [i for i in inputs if i.chunks is None]
+    streamed_outs = {id(i): run(i) for i in inputs if i.chunks is not None}  # one at a time
+    if not whole:
+        return [streamed_outs[id(i)] for i in inputs]
+    batch, e_out, w_out = batch_args(whole)
     status, done = simulate_batch(batch, e_out, w_out)
     outs = []
-    for j, inp in enumerate(inputs):
+    for j, inp in enumerate(whole):
         e = e_out[j, : inp.n_steps].copy()
         st = int(status[j])
         if st != STATUS_OK:
@@ -230,4 +352,5 @@ def run_batch(inputs: list[KernelInputs]) -> list[RunOutput]:
                 substeps=inp.substeps,
             )
         )
-    return outs
+    by_id = {id(i): o for i, o in zip(whole, outs, strict=True)} | streamed_outs
+    return [by_id[id(i)] for i in inputs]
