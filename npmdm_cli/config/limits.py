@@ -31,9 +31,19 @@ REPR_LIMIT = 60
 
 #: Memory one run may need (its signals and traces); a config past it is refused.
 RUN_MEMORY_BUDGET_BYTES = 2 * 1024**3
-#: Float64 arrays of one sample each that a run holds: t, r, r_dot, r_ddot, noise, e and
-#: two temporaries of the reference generator (study/simulation.py ``prepare`` and ``run``).
-ARRAYS_PER_SAMPLE = 8
+#: Runs of more samples than this (419 s at 10 kHz) without a scenario are streamed: signals,
+#: kernel and metrics :data:`CHUNK_SAMPLES` at a time (``study.simulation``), in memory that
+#: does not grow with the duration. Every shipped run is shorter.
+STREAM_ABOVE_SAMPLES = 1 << 22
+#: Samples per chunk of a streamed run (105 s at 10 kHz).
+CHUNK_SAMPLES = 1 << 20
+#: Float64 arrays of one sample each that a whole-record run holds at its peak: r, r_dot,
+#: r_ddot, noise and the sine's sin and cos (memoised), e, the metrics' three work arrays
+#: and the Welch spectra; measured (``benchmarks/long_run.py``), not counted by hand.
+ARRAYS_PER_SAMPLE = 12
+#: The same for a streamed run's chunk: its signals, the reference's temporaries, e and the
+#: streamed metrics' work arrays (``benchmarks/long_run.py``).
+ARRAYS_PER_CHUNK_SAMPLE = 16
 #: Features counted per controller in the memory estimate (the largest preset has 11).
 MAX_FEATURES = 12
 #: Trace columns kept per saved sample beside the 2 x n_features weight and feature
@@ -73,34 +83,44 @@ def control_character(text: str) -> tuple[int, int, str] | None:
 
 
 def run_memory_bytes(
-    duration_s: float, sample_time_s: float, n_features: int, trace_every: int
+    duration_s: float, sample_time_s: float, n_features: int = 0, trace_every: int = 0
 ) -> float:
-    """Memory one run needs: its per-sample arrays and, if kept, its traces.
+    """Memory one run needs without traces, beyond the loaded interpreter and kernel.
 
-    Parameters
-    ----------
-    duration_s, sample_time_s : float
-        The run's length and the controller sample time, in seconds.
-    n_features : int
-        Regressor features of the controller (the weight and feature traces).
-    trace_every : int
-        Every n-th sample is kept in the traces.
-
-    Returns
-    -------
-    float
-        ``8 * (n * ARRAYS_PER_SAMPLE + ceil(n / every) * (TRACE_COLUMNS + 2 n_features))``
-        bytes with ``n = duration_s / sample_time_s`` samples (traces counted as if
-        saved: ``--save-traces`` is not known at validation).
+    ``8 * ARRAYS_PER_SAMPLE * n`` bytes for ``n = duration_s / sample_time_s`` samples
+    held whole, and ``8 * ARRAYS_PER_CHUNK_SAMPLE * CHUNK_SAMPLES`` for a streamed run
+    (``n > STREAM_ABOVE_SAMPLES``) whatever its length. The traces are not counted: whether
+    they are saved (``--save-traces``) is not known at validation; the run checks them with
+    :func:`trace_memory_bytes` when it keeps them. ``n_features`` and ``trace_every`` are
+    those of the traces, accepted and not used here.
 
     Examples
     --------
-    >>> round(run_memory_bytes(300.0, 1e-4, 6, 100) / 2**20)
-    190
+    >>> round(run_memory_bytes(300.0, 1e-4) / 2**20)
+    275
+    >>> round(run_memory_bytes(3600.0, 1e-4) / 2**20)
+    128
+    """
+    del n_features, trace_every  # the traces: trace_memory_bytes
+    n = duration_s / sample_time_s
+    if n > STREAM_ABOVE_SAMPLES:
+        return 8.0 * ARRAYS_PER_CHUNK_SAMPLE * CHUNK_SAMPLES
+    return 8.0 * ARRAYS_PER_SAMPLE * n
+
+
+def trace_memory_bytes(
+    duration_s: float, sample_time_s: float, n_features: int, trace_every: int
+) -> float:
+    """Memory of a run's kept traces: ``8 * ceil(n / every) * (TRACE_COLUMNS + 2 n_features)``.
+
+    Examples
+    --------
+    >>> round(trace_memory_bytes(300.0, 1e-4, 6, 100) / 2**20)
+    7
     """
     n = duration_s / sample_time_s
     kept = -(-n // trace_every)
-    return 8.0 * (n * ARRAYS_PER_SAMPLE + kept * (TRACE_COLUMNS + 2 * n_features))
+    return 8.0 * kept * (TRACE_COLUMNS + 2 * n_features)
 
 
 #: A name that becomes a file or folder name (the experiment's results folder, a controller's

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS, StreamingMetrics
+from npmdm_cli.config import limits
 from npmdm_cli.config.schema import ControllerConfig, ExperimentConfig
 from npmdm_cli.control.design import Design
 from npmdm_cli.control.observer import ObserverDesign
@@ -61,9 +62,9 @@ __all__ = [
 
 #: Runs longer than this (samples; 419 s at 10 kHz) are streamed in chunks. Every shipped
 #: run is shorter, so its metrics are the whole-record ones of ``error_metrics``.
-STREAM_ABOVE_SAMPLES = 1 << 22
-#: Samples per chunk of a streamed run (105 s at 10 kHz, about 90 MB of per-sample arrays).
-CHUNK_SAMPLES = 1 << 20
+STREAM_ABOVE_SAMPLES = limits.STREAM_ABOVE_SAMPLES
+#: Samples per chunk of a streamed run (105 s at 10 kHz).
+CHUNK_SAMPLES = limits.CHUNK_SAMPLES
 
 
 def streamed(cfg: ExperimentConfig) -> bool:
@@ -228,6 +229,15 @@ def run(inputs: KernelInputs, trace_every: int = 0) -> RunOutput:
     A streamed run (``inputs.chunks``) is simulated chunk by chunk and returns its metrics
     instead of its error (:func:`_run_streamed`).
     """
+    if trace_every > 0:  # the traces' own budget: validate cannot know they are kept
+        ts = float(inputs.kernel.run["ts"])
+        need = limits.trace_memory_bytes(inputs.n_steps * ts, ts, inputs.n_features, trace_every)
+        if need > limits.RUN_MEMORY_BUDGET_BYTES:
+            raise ValueError(
+                f"traces of {inputs.n_steps} samples every {trace_every} need "
+                f"{need / 2**30:.3g} GiB, over the {limits.RUN_MEMORY_BUDGET_BYTES / 2**30:g} "
+                "GiB budget (raise traces.every)"
+            )
     if inputs.chunks is not None:
         return _run_streamed(inputs, trace_every)
     from npmdm_cli.engine.loop import simulate

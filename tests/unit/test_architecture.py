@@ -155,6 +155,7 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
         "npmdm_cli.study.packing",
         "npmdm_cli.models.sensor",
     ): "models.sensor imports scipy.signal (~2 s), only for coloured noise",
+    ("npmdm_cli.study.packing", "scipy.signal"): _SCIPY,
     ("npmdm_cli.study.records", "pandas"): _PANDAS,
     (
         "npmdm_cli.study.runner",
