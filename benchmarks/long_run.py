@@ -75,7 +75,7 @@ def measure(duration: float, controller: str, work: Path) -> dict[str, float]:
         "samples": duration / 1e-4,
         "wall_s": wall,
         "peak_rss_mb": rss_kib / 1024,
-        "estimate_mb": limits.run_memory_bytes(duration, 1e-4, limits.MAX_FEATURES, 0) / 2**20,
+        "estimate_mb": limits.run_memory_bytes(duration, 1e-4) / 2**20,
     }
 
 

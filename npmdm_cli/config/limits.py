@@ -42,8 +42,11 @@ CHUNK_SAMPLES = 1 << 20
 #: and the Welch spectra; measured (``benchmarks/long_run.py``), not counted by hand.
 ARRAYS_PER_SAMPLE = 12
 #: The same for a streamed run's chunk: its signals, the reference's temporaries, e and the
-#: streamed metrics' work arrays (``benchmarks/long_run.py``).
-ARRAYS_PER_CHUNK_SAMPLE = 16
+#: streamed metrics' work arrays and spectra (``benchmarks/long_run.py``).
+ARRAYS_PER_CHUNK_SAMPLE = 18
+#: Most samples in one run (27.8 h at 10 kHz). A streamed run's memory no longer bounds its
+#: length, its time does: at the warm kernel's ~1e6 samples per second this is ~15-30 min.
+MAX_RUN_SAMPLES = 10**9
 #: Features counted per controller in the memory estimate (the largest preset has 11).
 MAX_FEATURES = 12
 #: Trace columns kept per saved sample beside the 2 x n_features weight and feature
@@ -82,28 +85,28 @@ def control_character(text: str) -> tuple[int, int, str] | None:
     return line, column, f"U+{ord(match.group()):04X}"
 
 
-def run_memory_bytes(
-    duration_s: float, sample_time_s: float, n_features: int = 0, trace_every: int = 0
-) -> float:
+def run_memory_bytes(duration_s: float, sample_time_s: float, streamed: bool = True) -> float:
     """Memory one run needs without traces, beyond the loaded interpreter and kernel.
 
     ``8 * ARRAYS_PER_SAMPLE * n`` bytes for ``n = duration_s / sample_time_s`` samples
-    held whole, and ``8 * ARRAYS_PER_CHUNK_SAMPLE * CHUNK_SAMPLES`` for a streamed run
-    (``n > STREAM_ABOVE_SAMPLES``) whatever its length. The traces are not counted: whether
-    they are saved (``--save-traces``) is not known at validation; the run checks them with
-    :func:`trace_memory_bytes` when it keeps them. ``n_features`` and ``trace_every`` are
-    those of the traces, accepted and not used here.
+    held whole, and ``8 * ARRAYS_PER_CHUNK_SAMPLE * CHUNK_SAMPLES`` for a run that is
+    streamed (``n > STREAM_ABOVE_SAMPLES`` and ``streamed``: no scenario), whatever its
+    length. Within 1.5x of the measured peak (``benchmarks/long_run.py``: 0.99x at 300 s,
+    1.0x at 3600 s at 10 kHz). The traces are not counted: whether they are saved
+    (``--save-traces``) is not known at validation; the run checks them with
+    :func:`trace_memory_bytes` when it keeps them.
 
     Examples
     --------
     >>> round(run_memory_bytes(300.0, 1e-4) / 2**20)
     275
     >>> round(run_memory_bytes(3600.0, 1e-4) / 2**20)
-    128
+    144
+    >>> round(run_memory_bytes(3600.0, 1e-4, streamed=False) / 2**30, 1)
+    3.2
     """
-    del n_features, trace_every  # the traces: trace_memory_bytes
     n = duration_s / sample_time_s
-    if n > STREAM_ABOVE_SAMPLES:
+    if n > STREAM_ABOVE_SAMPLES and streamed:
         return 8.0 * ARRAYS_PER_CHUNK_SAMPLE * CHUNK_SAMPLES
     return 8.0 * ARRAYS_PER_SAMPLE * n
 

@@ -254,10 +254,16 @@ class ExperimentConfig(Strict):
             if why := limits.name_problem(ctrl.label):
                 raise ValueError(f"controllers.{index}.name: {why}")
         need = limits.run_memory_bytes(
-            self.duration_s, self.sample_time_s, limits.MAX_FEATURES, self.traces.every
+            self.duration_s, self.sample_time_s, streamed=self.scenario is None
         )
+        samples = self.duration_s / self.sample_time_s
+        if samples > limits.MAX_RUN_SAMPLES:
+            raise ValueError(
+                f"duration_s: {self.duration_s:g} s at sample_time_s {self.sample_time_s:g} s "
+                f"is {samples:.3g} samples; a run holds at most {limits.MAX_RUN_SAMPLES:.3g} "
+                "(shorten the run)"
+            )
         if need > limits.RUN_MEMORY_BUDGET_BYTES:
-            samples = self.duration_s / self.sample_time_s
             raise ValueError(
                 f"duration_s: {self.duration_s:g} s at sample_time_s {self.sample_time_s:g} s "
                 f"is {samples:.3g} samples, about {need / 2**30:.3g} GiB per run; the budget is "

@@ -68,7 +68,7 @@ CASES = {
     "set_blame": (VALID, ["design.r_lqr=0"], "c.yaml: --set design.r_lqr=0: design.r_lqr:"),
     "amplitude_1": (VALID, ["reference.amplitude_m=1"], "beyond plant.position_bound_m"),
     "nyquist": (VALID, ["reference.frequency_hz=8000"], "at or above the Nyquist"),
-    "memory": (VALID, ["duration_s=1e9"], "the budget is 2 GiB"),
+    "memory": (VALID, ["duration_s=1e9"], "a run holds at most 1e+09"),
     "long_name": (VALID, ["name=" + "n" * 300], "a file name holds at most 255"),
     "duplicate_sweep": (
         VALID + "sweep: {product: {reference.amplitude_m: [1.0e-7, 1.0e-7]}}\n",

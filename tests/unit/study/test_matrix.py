@@ -141,7 +141,7 @@ def test_run_keys_do_not_depend_on_the_controller_shorthand(tmp_path):
         ("reference.frequency_hz=5000", "at or above the Nyquist frequency"),
         ("reference.amplitude_m=1.5e-2", "beyond its reach [-3.6, 6.75] N"),
         ("reference.offset_m=-1.2e-2", "reference.offset_m: needs -4.2 N"),
-        ("duration_s=1e9", "about 3.73e+06 GiB per run; the budget is 2 GiB"),
+        ("duration_s=1e9", "is 1e+13 samples; a run holds at most 1e+09"),
         ("name=" + "n" * 256, "name: is 256 bytes long; a file name holds at most 255"),
     ],
 )
@@ -161,7 +161,18 @@ def test_reference_limits_are_per_swept_scenario(tmp_path):
 def test_memory_estimate_matches_the_trace_layout():
     assert limits.TRACE_COLUMNS >= N_TRACE
     # 300 s at 10 kHz, traces every 100 samples: the longest shipped run
-    assert limits.run_memory_bytes(300.0, 1e-4, 12, 100) < 0.25 * 2**30
+    need = limits.run_memory_bytes(300.0, 1e-4) + limits.trace_memory_bytes(300.0, 1e-4, 12, 100)
+    assert need < 0.3 * 2**30
+
+
+def test_a_long_run_with_a_scenario_is_held_whole_and_refused_past_the_budget(tmp_path):
+    """Scenario runs are not streamed (their recovery metrics need the whole error)."""
+    text = BASE + (
+        "scenario:\n  events:\n    - {kind: plant, at_s: 0.5, parameter: mass_kg, value: 2.0}\n"
+    )
+    assert expand_text(tmp_path, BASE, ["duration_s=3000"])  # no scenario: streamed
+    (line,) = problems(tmp_path, text, ["duration_s=3000"])
+    assert "about 2.68 GiB per run; the budget is 2 GiB" in line
 
 
 def test_one_source_hash():
