@@ -1,6 +1,9 @@
 """The compiled sampled-data loop: plant, sensor, estimators, nominal, adaptive and DOB control.
 
-One call of :func:`simulate` runs one experiment at the controller's sample time ``Ts``.
+One call of :func:`simulate` runs one experiment at the controller's sample time ``Ts``;
+it is :func:`initial_state` and one :func:`advance`. A long run calls :func:`advance` once
+per chunk of samples with the same :class:`~npmdm_cli.engine.inputs.State`, which carries
+everything one sample leaves to the next (the same samples, bit for bit, in constant memory).
 Per sample ``k`` (time ``t_k = k Ts``) it
 
 1. measures ``y_k = x1 + n_k`` (Gaussian noise drawn by the caller), optionally quantised;
