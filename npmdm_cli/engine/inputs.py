@@ -174,7 +174,7 @@ class State(NamedTuple):
 
     A long run is simulated in chunks of samples (constant memory); everything the loop
     carries from one sample to the next is here, so chunk after chunk gives the samples of
-    one call, bit for bit. Built by :func:`npmdm_cli.engine.loop.initial_state`.
+    one call, bit for bit. Built by :func:`npmdm_cli.engine.start.initial_state`.
     """
 
     x: np.ndarray  # (N_EXT_STATE,) plant state [x1, v1, z, i, x2, v2]

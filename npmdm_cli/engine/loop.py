@@ -1,7 +1,7 @@
 """The compiled sampled-data loop: plant, sensor, estimators, nominal, adaptive and DOB control.
 
 One call of :func:`simulate` runs one experiment at the controller's sample time ``Ts``;
-it is :func:`initial_state` and one :func:`advance`. A long run calls :func:`advance` once
+it is :func:`npmdm_cli.engine.start.initial_state` and one :func:`advance`. A long run calls :func:`advance` once
 per chunk of samples with the same :class:`~npmdm_cli.engine.inputs.State`, which carries
 everything one sample leaves to the next (the same samples, bit for bit, in constant memory).
 Per sample ``k`` (time ``t_k = k Ts``) it
@@ -63,39 +63,15 @@ from npmdm_cli.engine.codes import (  # noqa: E402
     STATUS_NONFINITE,
     STATUS_OK,
 )
-from npmdm_cli.engine.inputs import State  # noqa: E402
 from npmdm_cli.engine.scenario import apply_events  # noqa: E402
-from npmdm_cli.models.extended_plant import (  # noqa: E402
-    E_TWO_MASS,
-    N_EXT_STATE,
-    X_POS2,
-    hold_ext,
-)
+from npmdm_cli.engine.start import initial_state  # noqa: E402
+from npmdm_cli.models.extended_plant import E_TWO_MASS, X_POS2, hold_ext  # noqa: E402
 from npmdm_cli.models.friction import SIGN_ATAN, SIGN_EXACT  # noqa: E402
 from npmdm_cli.models.plant import rk4_hold  # noqa: E402
 from npmdm_cli.models.plant_setup import P_SIGN  # noqa: E402
 from npmdm_cli.models.sensor import periodic_error  # noqa: E402
 
-__all__ = ["advance", "initial_state", "simulate"]
-
-
-@njit(cache=True, error_model="numpy")
-def _dob_at_rest(a, b, c, d, y0, z):
-    """Set the DOB states ``z`` to rest at ``y = y0`` and the ``u`` that zeroes ``u_dob``.
-
-    ``z = (I - A)^-1 B [y0, u0]`` with ``u0`` from output 0's DC gains (``u0 = P_n(0)^-1 y0``
-    for the SNR-DOB), so ``y_hat`` starts at ``y0`` rather than at 0.
-    """
-    n = a.shape[0]
-    gm = np.linalg.solve(np.eye(n) - a, np.ascontiguousarray(b))
-    gy = d[0, 0]
-    gu = d[0, 1]
-    for j in range(n):
-        gy += c[0, j] * gm[j, 0]
-        gu += c[0, j] * gm[j, 1]
-    u0 = -gy * y0 / gu if gu != 0.0 else 0.0
-    for j in range(n):
-        z[j] = gm[j, 0] * y0 + gm[j, 1] * u0
+__all__ = ["advance", "simulate"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -109,58 +85,6 @@ def _codes_known(run, plant, law):
         if math.isnan(probe):
             return False
     return True
-
-
-@njit(cache=True, error_model="numpy")
-def _dob_code_ok(run, dob_c):
-    """True if the run's DOB code has a kernel branch (and the SNR-DOB its second output)."""
-    dob = run.dob
-    return dob == D.DOB_NONE or dob == D.DOB_CLASSICAL or (dob == D.DOB_SNR and dob_c.shape[0] > 1)
-
-
-@njit(cache=True, error_model="numpy")
-def initial_state(inp):
-    """The loop's :class:`~npmdm_cli.engine.inputs.State` at ``t = 0``.
-
-    The stage at rest on ``plant.x0``, the differentiators at rest on ``x0`` and ``r[0]``
-    (``inp.signals`` of the first chunk), the DOB at rest on ``x0`` (else a ``2.7e5 x0`` kick
-    on the first sample), ``x_m = [x0, 0, 0]``, the weights ``w0`` and their history.
-    """
-    run, plant = inp.run, inp.plant
-    r = inp.signals.r
-    dob_a, dob_b, dob_c, dob_d = inp.filters.dob
-    w0 = inp.law.w0
-    nf = inp.law.features.shape[0]
-    x0 = plant.x0
-    x = np.zeros(N_EXT_STATE)
-    x[0] = x0[0]
-    x[1] = x0[1]
-    x[X_POS2] = x0[0]
-    x[X_POS2 + 1] = x0[1]
-    zv = np.zeros(2)
-    zv[0] = x0[0]
-    zr = np.zeros(2)
-    if r.shape[0] > 0:
-        zr[0] = r[0]
-    zd = np.zeros(dob_a.shape[0])
-    if run.dob != D.DOB_NONE and _dob_code_ok(run, dob_c) and x0[0] != 0.0:
-        _dob_at_rest(dob_a, dob_b, dob_c, dob_d, x0[0], zd)
-    xm = np.zeros(3)
-    xm[0] = x0[0]
-    w = w0.copy()
-    nbuf = max(run.delay_samples, 1)
-    hist = np.zeros((nbuf, nf))
-    if w0.shape[0] >= nf:
-        for j in range(nbuf):
-            hist[j] = w0[:nf]
-    ubuf = np.zeros(max(run.u_delay, 1))
-    ybuf = np.full(max(run.y_delay, 1), x0[0])
-    scalars = np.zeros(3)
-    scalars[2] = x0[0]  # the sensor's last reading (scenario dropout)
-    counts = np.zeros(2, dtype=np.int64)
-    return State(
-        x, zv, zr, zd, xm, w, hist, ubuf, ybuf, plant.pp.copy(), plant.pe.copy(), scalars, counts
-    )
 
 
 @njit(cache=True, error_model="numpy", nogil=True)

@@ -266,7 +266,8 @@ def _run_streamed(inputs: KernelInputs, trace_every: int) -> RunOutput:
     The same samples as one kernel call on the whole signals (``advance`` carries the
     state); after a divergence every metric is NaN, as the whole-record path makes them.
     """
-    from npmdm_cli.engine.loop import advance, initial_state
+    from npmdm_cli.engine.loop import advance
+    from npmdm_cli.engine.start import initial_state
 
     chunks, (ts, window) = inputs.chunks, inputs.window
     n = inputs.n_steps

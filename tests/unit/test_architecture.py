@@ -163,6 +163,7 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ): "the executors import the engine's numba code; validate and reused runs need none",
     ("npmdm_cli.study.simulation", "npmdm_cli.engine.batch"): _ENGINE,
     ("npmdm_cli.study.simulation", "npmdm_cli.engine.loop"): _ENGINE,
+    ("npmdm_cli.study.simulation", "npmdm_cli.engine.start"): _ENGINE,
     ("npmdm_cli.thesis.reproduce", "npmdm_cli.calibration.output"): _PANDAS,
     ("npmdm_cli.thesis.reproduce", "npmdm_cli.thesis.calibrated"): _PANDAS,
     ("npmdm_cli.thesis.reproduce", "npmdm_cli.thesis.check"): _PANDAS,
