@@ -271,7 +271,7 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant(
         "WINDOW",
         "metrics window starts at 0 whatever window_s says",
-        "study/rows.py",
+        "study/simulation.py",
         "i0 = min(n, int(np.ceil(t0 / ts - 1e-9)))",
         "i0 = 0",
         ("tests/unit/study/test_window.py",),
