@@ -92,6 +92,17 @@ MUTANTS: tuple[Mutant, ...] = (
         jit=True,
     ),
     Mutant(
+        "M1_TABLE2",
+        "integral law (Eq. 62) sign flipped, seen by the Table 2 weights test",
+        "control/laws/integral.py",
+        "w[i] += ts * gain[i] * phi[i] * s",
+        "w[i] -= ts * gain[i] * phi[i] * s",
+        (
+            "tests/reproduction/test_reproduction.py::test_table02_weights_have_the_direction_of_eq62",
+        ),
+        jit=True,
+    ),
+    Mutant(
         "INT_GAIN",
         "integral law (Eq. 62) gain doubled",
         "control/laws/integral.py",

@@ -23,16 +23,21 @@ from npmdm_cli.study.rows import execute
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 
 
-def run_config(name: str) -> pd.DataFrame:
+def run_config(name: str, trace_dir: Path | None = None) -> pd.DataFrame:
     raw, lines = load_yaml(CONFIGS / f"{name}.yaml")
     runs = expand(raw, name, lines, experiment=name)
-    rows = {r.key: execute(r) for r in runs}
+    rows = {r.key: execute(r, trace_dir) for r in runs}
     return build_frame(runs, rows)
 
 
 @pytest.fixture(scope="module")
-def table02() -> pd.DataFrame:
-    return run_config("table02_sine_sim")
+def table02_traces(tmp_path_factory) -> Path:
+    return tmp_path_factory.mktemp("table02") / "traces"
+
+
+@pytest.fixture(scope="module")
+def table02(table02_traces) -> pd.DataFrame:
+    return run_config("table02_sine_sim", table02_traces)
 
 
 def test_table02_within_factor_1_5(table02):
@@ -50,6 +55,25 @@ def test_table02_weights_have_the_published_magnitudes(table02):
     assert old[:2].max() < 1e-14 and 1e-8 < old[2] < 1e-6
     assert 1e-6 < new[2] < 1e-4
     assert np.delete(new, 2).max() < 1e-3 * new[2]
+
+
+@pytest.mark.parametrize(
+    "preset,gamma", [("old_mrac", (10.0, 10.0, 2e4)), ("new_mrac", (10.0, 10.0, 1e6, 1e2, 1e2))]
+)
+def test_table02_weights_have_the_direction_of_eq62(table02, table02_traces, preset, gamma):
+    """The published magnitudes with their direction: from W(0) = 0 the integral law (Eq. 62)
+    gives ``W(T) = Gamma Ts sum_k phi_k s_k``, computed here from the run's own traces (kept
+    every 10th sample, so the sum is scaled by 10). Measured: within 1-5 % for the three
+    weights that are not at the rounding floor, sign included; a flipped law gives -1."""
+    row = table02[table02["preset"] == preset].iloc[0]
+    d = np.load(table02_traces / f"{row['run_key']}.npz")
+    every = round(float(d["t"][1] - d["t"][0]) / 1e-4)
+    expected = np.array(gamma) * 1e-4 * every * (d["phi"] * d["s"][:, None]).sum(axis=0)
+    final = np.array(json.loads(row["w_final"]))
+    big = np.abs(expected) > 1e-3 * np.abs(expected).max()
+    assert big.sum() >= 1
+    np.testing.assert_array_less(0.85, final[big] / expected[big])
+    np.testing.assert_array_less(final[big] / expected[big], 1.15)
 
 
 @pytest.mark.parametrize(
