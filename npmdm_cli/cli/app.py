@@ -86,8 +86,8 @@ def guarded(fn):
             from npmdm_cli.study.executors import SchedulerError
             from npmdm_cli.study.records import OutputDirError
 
-            if isinstance(exc, (OutputDirError, SchedulerError)):
-                _fail([f"npmdm: {exc}"])
+            if isinstance(exc, (OutputDirError, SchedulerError)):  # StorageError: 1 or 2
+                _fail([f"npmdm: {exc}"], getattr(exc, "exit_code", 2))
             from npmdm_cli.study.rows import interrupted
 
             if interrupted(exc):  # Ctrl-C inside a numba kernel arrives as SystemError

@@ -200,6 +200,9 @@ def run_experiment(
     ------
     records.OutputDirError
         If ``out_dir`` cannot be created or written (checked before any run).
+    records.StorageError
+        If a record, trace, runs.csv or manifest.json cannot be written: one line naming
+        the path and the cause; exit code 1 when finished runs are kept.
     ConfigError
         If ``out_dir`` holds the results of another model (or of the nominal, for a model).
     """
@@ -235,19 +238,26 @@ def run_experiment(
         on_done=on_done,
         scheduler=scheduler,
     )
-    table = records.write_runs_csv(out_dir / "runs.csv", runs, rows, model_name)
-    if table is None and frame:
-        table = records.build_frame(runs, rows, model_name)
-    manifest.update(
-        finished=datetime.now(UTC).isoformat(),
-        wall_s=round(time.perf_counter() - t0, 3),
-        n_computed=computed,
-        n_reused=len(runs) - computed,
-        n_failed=sum(rows[k]["status"] != "ok" for k in records.frame_keys(runs, rows)),
-        jobs=jobs,
-        scheduler=scheduler,
-    )
-    records.atomic_write_text(
-        out_dir / "manifest.json", json.dumps(manifest, indent=2, default=str)
-    )
+    try:
+        table = records.write_runs_csv(out_dir / "runs.csv", runs, rows, model_name)
+        if table is None and frame:
+            table = records.build_frame(runs, rows, model_name)
+        manifest.update(
+            finished=datetime.now(UTC).isoformat(),
+            wall_s=round(time.perf_counter() - t0, 3),
+            n_computed=computed,
+            n_reused=len(runs) - computed,
+            n_failed=sum(rows[k]["status"] != "ok" for k in records.frame_keys(runs, rows)),
+            jobs=jobs,
+            scheduler=scheduler,
+        )
+        records.atomic_write_text(
+            out_dir / "manifest.json", json.dumps(manifest, indent=2, default=str)
+        )
+    except records.StorageError as exc:  # every run finished and is recorded: exit 1
+        raise records.StorageError(
+            f"{exc}; all {len(rows)} run(s) are kept under {out_dir / 'runs'} (rerun to "
+            "rebuild the tables)",
+            1,
+        ) from None
     return table, manifest

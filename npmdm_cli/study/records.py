@@ -8,10 +8,15 @@ Layout of an experiment's results directory::
     .runs.csv.stamp.json   the digest of the records runs.csv was built from (see below)
     manifest.json          provenance
 
-A record is reused only if it parses to a mapping that matches :data:`RecordModel` (the
-required fields and their types), carries its own ``run_key`` equal to its file name, and
-carries the content hash of its run's scenario and controller (:func:`scenario_hash`).
-Anything else is recomputed, with one warning line naming the file.
+A record is reused only if it is a regular file of at most :data:`MAX_RECORD_BYTES`, parses
+to a mapping that matches :data:`RecordModel` (the required fields and their types), carries
+its own ``run_key`` equal to its file name, the content hash of its run's scenario and
+controller (:func:`scenario_hash`) and the SHA-256 of its own contents (:func:`record_digest`:
+a hand-edited metric fails it), and, if it failed, failed in the simulation itself (an I/O
+error is never a result). Anything else is recomputed, with one warning line naming the file.
+
+An OSError while writing a record, runs.csv or any other result file is a
+:class:`StorageError`: one line naming the path and the cause, never a failed run.
 
 runs.csv is a function of the matrix's record keys in order, the records' contents and
 the code that writes it (:func:`build_frame`, pandas): :func:`write_runs_csv` keeps the
@@ -21,10 +26,14 @@ runs.csv that still matches both alone (it neither builds the frame nor imports 
 
 from __future__ import annotations
 
+import builtins
+import contextlib
+import errno
 import functools
 import hashlib
 import json
 import os
+import stat
 import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal
@@ -45,6 +54,43 @@ class OutputDirError(ValueError):
     """The results folder cannot be created or written (a usage error)."""
 
 
+class StorageError(OutputDirError):
+    """A result file cannot be written (disk full, read-only, a folder in the way).
+
+    The message names the path and the cause. ``exit_code`` is 2, or 1 once the caller
+    knows that finished runs are kept (:func:`npmdm_cli.study.runner.run_records`).
+    """
+
+    def __init__(self, message: str, exit_code: int = 2) -> None:
+        super().__init__(message)
+        self.exit_code = exit_code
+
+    def __reduce__(self):  # across a process pool or Dask: message and code both
+        return (type(self), (str(self), self.exit_code))
+
+
+def storage_error(path: str | Path, exc: OSError) -> StorageError:
+    """The :class:`StorageError` of ``exc`` raised while writing ``path``."""
+    if isinstance(exc, StorageError):
+        return exc
+    cause = exc.strerror or str(exc) or type(exc).__name__
+    code = f" ({errno.errorcode[exc.errno]})" if exc.errno in errno.errorcode else ""
+    return StorageError(f"cannot write {path}: {cause}{code}")
+
+
+#: Exception names of OSError and its subclasses: a failed record whose reason starts with
+#: one of them failed on I/O, not in the simulation, and is recomputed.
+IO_ERRORS = frozenset(
+    name
+    for name, obj in vars(builtins).items()
+    if isinstance(obj, type) and issubclass(obj, OSError)
+) | {"StorageError", "UnsupportedOperation"}
+
+#: The largest record file read [bytes]: a record is ~2 KB; a scenario's recovery
+#: columns add a few hundred bytes per event.
+MAX_RECORD_BYTES = 1 << 20
+
+
 @functools.cache
 def _file_mode() -> int:
     """The mode an ordinary ``open(path, "w")`` would give: ``0o666`` less the umask."""
@@ -59,12 +105,16 @@ def atomic_write_text(path: Path, text: str, durable: bool = True) -> None:
     The file gets the umask's mode (``tempfile.mkstemp`` alone would make it 0600).
     ``durable`` flushes it to the disk (fsync) before the rename, against an OS crash; a
     killed process (even ``kill -9``) loses nothing either way, the page cache survives it.
+    An OSError raises :class:`StorageError` naming ``path``; the temporary file is removed.
     """
-    try:  # the folder is there but for the first record: no mkdir call per record
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    except FileNotFoundError:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        try:  # the folder is there but for the first record: no mkdir call per record
+            fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        except FileNotFoundError:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    except OSError as exc:
+        raise storage_error(path, exc) from None
     try:
         os.fchmod(fd, _file_mode())
         with os.fdopen(fd, "w") as fh:
@@ -73,9 +123,11 @@ def atomic_write_text(path: Path, text: str, durable: bool = True) -> None:
                 fh.flush()
                 os.fsync(fh.fileno())
         os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
+    except BaseException as exc:
+        with contextlib.suppress(OSError):
             os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise storage_error(path, exc) from None
         raise
 
 
@@ -162,13 +214,58 @@ def record_path(records_dir: str | Path, key: str) -> Path:
     return Path(records_dir) / f"{key}.json"
 
 
+def record_digest(rec: dict[str, Any]) -> str:
+    """SHA-256 of a record's JSON contents without its ``digest`` field (sorted keys)."""
+    body = {k: v for k, v in rec.items() if k != "digest"}
+    return hashlib.sha256(json.dumps(body, sort_keys=True).encode()).hexdigest()
+
+
 def write_record(records_dir: str | Path, key: str, row: dict[str, Any]) -> None:
     """A finished run's record, written atomically: ``runs/<key>.json``.
 
-    Not fsync'ed (a few ms per run on this machine): a record an OS crash leaves empty or
-    torn fails :func:`verify_record` and its run is recomputed.
+    ``row`` gains its ``digest`` (:func:`record_digest` of the record as JSON reads it back:
+    numpy numbers become floats first). Not fsync'ed (a few ms per run on this machine): a
+    record an OS crash leaves empty or torn fails :func:`verify_record` and its run is
+    recomputed.
+
+    Raises
+    ------
+    StorageError
+        If the record cannot be written (``row`` is then a result no more: the run is lost,
+        never recorded as failed).
     """
-    atomic_write_text(record_path(records_dir, key), json.dumps(row, default=float), False)
+    body = json.loads(json.dumps({k: v for k, v in row.items() if k != "digest"}, default=float))
+    row["digest"] = body["digest"] = record_digest(body)
+    atomic_write_text(record_path(records_dir, key), json.dumps(body), False)
+
+
+def read_bounded(path: Path, limit: int) -> bytes | None:
+    """The bytes of ``path`` if it is a regular file of at most ``limit`` bytes.
+
+    None if there is no file. A FIFO, device or folder is never opened (a FIFO would
+    block, ``/dev/zero`` fill the memory).
+
+    Raises
+    ------
+    ValueError
+        If ``path`` is not a regular file or is larger than ``limit``.
+    OSError
+        If it cannot be read.
+    """
+    try:
+        st = path.stat()
+    except FileNotFoundError:
+        return None
+    if not stat.S_ISREG(st.st_mode):
+        kind = "a folder" if stat.S_ISDIR(st.st_mode) else "not a regular file"
+        raise ValueError(kind)
+    if st.st_size > limit:
+        raise ValueError(f"{st.st_size} bytes, over the {limit}-byte limit")
+    with path.open("rb") as fh:
+        data = fh.read(limit + 1)
+    if len(data) > limit:
+        raise ValueError(f"over the {limit}-byte limit")
+    return data
 
 
 def verify_record(path: Path, run_: Run, expected_hash: str) -> tuple[dict | None, str | None]:
@@ -177,10 +274,15 @@ def verify_record(path: Path, run_: Run, expected_hash: str) -> tuple[dict | Non
     A missing file is ``(None, None)``: nothing to warn about.
     """
     try:
-        text = path.read_text()
-    except FileNotFoundError:
-        return None, None
-    except (OSError, UnicodeDecodeError) as exc:
+        data = read_bounded(path, MAX_RECORD_BYTES)
+        if data is None:
+            return None, None
+        text = data.decode()
+    except ValueError as exc:  # UnicodeDecodeError is one
+        if isinstance(exc, UnicodeDecodeError):
+            return None, "unreadable (not UTF-8)"
+        return None, str(exc)
+    except OSError as exc:
         return None, f"unreadable ({type(exc).__name__})"
     try:
         rec = json.loads(text)
@@ -198,14 +300,19 @@ def verify_record(path: Path, run_: Run, expected_hash: str) -> tuple[dict | Non
         return None, f"holds run {rec['run_key']!r}, not {path.stem!r}"
     if rec["scenario_hash"] != expected_hash:
         return None, "its scenario hash does not match the run's scenario"
+    if rec.get("digest") != record_digest(rec):
+        what = "no digest" if "digest" not in rec else "its contents do not match its digest"
+        return None, f"{what} (edited or corrupted?)"
     if rec["status"] == "failed" and not rec["reason"]:
         return None, "a failed run without a reason"
+    if rec["status"] == "failed" and rec["reason"].split(":")[0] in IO_ERRORS:
+        return None, "failed on I/O, not in the simulation"
     return rec, None
 
 
 LEADING = ["run_key", "controller", "preset", "status", "reason"]
 #: Record-only fields: wall time and bookkeeping differ between reruns, runs.csv must not.
-VOLATILE = ("wall_s", "trace_every", "scenario_hash")
+VOLATILE = ("wall_s", "trace_every", "scenario_hash", "digest", "trace_bytes", "trace_sha256")
 
 
 def frame_keys(runs: list[Run], rows: dict[str, dict[str, Any]]) -> list[str]:
@@ -294,9 +401,52 @@ def write_runs_csv(
     except (OSError, ValueError, KeyError, TypeError):
         pass
     frame = build_frame(runs, rows, model)
-    _stamp_path(path).unlink(missing_ok=True)  # never a stamp beside another file
+    try:
+        _stamp_path(path).unlink(missing_ok=True)  # never a stamp beside another file
+    except OSError as exc:
+        raise storage_error(_stamp_path(path), exc) from None
     write_frame(frame, path)
     if digest is not None:
-        csv = hashlib.sha256(path.read_bytes()).hexdigest()
+        try:
+            csv = hashlib.sha256(path.read_bytes()).hexdigest()
+        except OSError as exc:
+            raise storage_error(path, exc) from None
         atomic_write_text(_stamp_path(path), json.dumps({"rows": digest, "csv": csv}), False)
     return frame
+
+
+def trace_digest(path: Path) -> tuple[int, str]:
+    """``(size in bytes, SHA-256)`` of a trace file, as its record keeps them."""
+    h = hashlib.sha256()
+    size = 0
+    with path.open("rb") as fh:
+        while chunk := fh.read(1 << 20):
+            h.update(chunk)
+            size += len(chunk)
+    return size, h.hexdigest()
+
+
+def verify_trace(path: Path, rec: dict[str, Any]) -> str | None:
+    """None if ``path`` is the trace ``rec`` was recorded with, else why not.
+
+    The record keeps the trace's size and SHA-256 (:func:`trace_digest`): a truncated,
+    replaced or missing trace is recomputed with its run.
+    """
+    if "trace_sha256" not in rec:
+        return "its record names no trace"
+    try:
+        st = path.stat()
+    except FileNotFoundError:
+        return "missing"
+    except OSError as exc:
+        return f"unreadable ({type(exc).__name__})"
+    if not stat.S_ISREG(st.st_mode):
+        return "not a regular file"
+    if st.st_size != rec.get("trace_bytes"):
+        return f"{st.st_size} bytes, its record says {rec.get('trace_bytes')} (truncated?)"
+    try:
+        if trace_digest(path)[1] != rec["trace_sha256"]:
+            return "its contents do not match its record's digest"
+    except OSError as exc:
+        return f"unreadable ({type(exc).__name__})"
+    return None

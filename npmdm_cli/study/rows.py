@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import time
@@ -13,7 +14,7 @@ import numpy as np
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS, error_metrics
 from npmdm_cli.engine import codes as K  # not loop: numba and scipy.signal load on use
 from npmdm_cli.study.matrix import Run
-from npmdm_cli.study.records import scenario_hash
+from npmdm_cli.study.records import scenario_hash, storage_error, trace_digest
 from npmdm_cli.study.scenario import scenario_recovery
 from npmdm_cli.study.simulation import RunOutput, nominal_error, prepare, run
 
@@ -64,7 +65,16 @@ def finish_row(run_: Run, row: dict[str, Any], inputs, out: RunOutput) -> dict[s
 
 
 def failed_row(run_: Run, row: dict[str, Any], exc: BaseException) -> dict[str, Any]:
-    """A run that raised: status failed, the exception as its reason, NaN metrics."""
+    """A run that raised: status failed, the exception as its reason, NaN metrics.
+
+    Raises
+    ------
+    StorageError
+        If ``exc`` is an OSError: a disk or file problem is not the run's result, and a
+        failed record would be reused by every rerun.
+    """
+    if isinstance(exc, OSError):
+        raise storage_error(getattr(exc, "filename", None) or run_.key, exc) from exc
     row.update(status="failed", reason=f"{type(exc).__name__}: {exc}")
     row.update({m: float("nan") for m in METRIC_COLUMNS})
     return row
@@ -85,6 +95,30 @@ def interrupted(exc: BaseException | None) -> bool:
     return False
 
 
+def save_trace(trace_dir: Path, key: str, traces: dict[str, np.ndarray]) -> tuple[int, str]:
+    """Write ``traces/<key>.npz`` atomically; return its size and SHA-256 for the record.
+
+    Raises
+    ------
+    StorageError
+        If it cannot be written; no temporary file is left.
+    """
+    tmp = trace_dir / f".{key}.tmp.npz"
+    try:
+        trace_dir.mkdir(parents=True, exist_ok=True)
+        # uncompressed: the noisy float signals shrink only ~16 % under zlib, for ~20x the
+        # write time; np.load reads both kinds
+        np.savez(tmp, **traces)
+        os.replace(tmp, trace_dir / f"{key}.npz")
+        return trace_digest(trace_dir / f"{key}.npz")
+    except BaseException as exc:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        if isinstance(exc, OSError):
+            raise storage_error(trace_dir / f"{key}.npz", exc) from None
+        raise
+
+
 def execute(run_: Run, trace_dir: Path | None = None) -> dict[str, Any]:
     """Simulate one run and return its record (a flat dict: the runs.csv row)."""
     cfg = run_.scenario
@@ -96,17 +130,14 @@ def execute(run_: Run, trace_dir: Path | None = None) -> dict[str, Any]:
         out = run(inputs, trace_every=trace_every)
         row["trace_every"] = trace_every
         finish_row(run_, row, inputs, out)
-        if trace_dir is not None and out.traces:
-            trace_dir.mkdir(parents=True, exist_ok=True)
-            tmp = trace_dir / f".{run_.key}.tmp.npz"
-            # uncompressed: the noisy float signals shrink only ~16 % under zlib, for
-            # ~20x the write time; np.load reads both kinds
-            np.savez(tmp, **out.traces)
-            os.replace(tmp, trace_dir / f"{run_.key}.npz")
     except Exception as exc:  # a failing run is reported, never fatal to the sweep
         if interrupted(exc):  # Ctrl-C is not a failed run: nothing is recorded
             raise KeyboardInterrupt from exc
         failed_row(run_, row, exc)
+    else:
+        if trace_dir is not None and out.traces:
+            size, sha = save_trace(trace_dir, run_.key, out.traces)
+            row.update(trace_bytes=size, trace_sha256=sha)
     row["wall_s"] = time.perf_counter() - t_wall
     row["noise_seed"] = str(run_.noise_seed)
     return row

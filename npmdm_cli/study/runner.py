@@ -14,7 +14,15 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from npmdm_cli.study.matrix import Run
-from npmdm_cli.study.records import build_frame, record_path, scenario_hash, verify_record
+from npmdm_cli.study.records import (
+    StorageError,
+    build_frame,
+    record_path,
+    scenario_hash,
+    storage_error,
+    verify_record,
+    verify_trace,
+)
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -43,17 +51,25 @@ def reusable(
         rec, problem = verify_record(path, r, scenario_hash(r))
         if problem:
             warn(f"{path}: {problem}; recomputing")
-        traces_ok = (
-            not save_traces
-            or (out_dir / "traces" / f"{r.key}.npz").exists()
-            and rec is not None
-            and rec.get("trace_every") == r.scenario.traces.every
-        )  # traces kept at another decimation are recomputed
+        traces_ok = not save_traces or rec is not None and _trace_ok(out_dir, r, rec, warn)
         if rec is not None and traces_ok:
             rows[r.key] = rec
         else:
             todo[r.key] = r
     return rows, list(todo.values())
+
+
+def _trace_ok(out_dir: Path, r: Run, rec: dict[str, Any], warn: Callable[[str], None]) -> bool:
+    """True if ``rec``'s trace is there, at the decimation asked for, as it was written."""
+    if rec.get("trace_every") != r.scenario.traces.every:
+        return False  # traces kept at another decimation are recomputed
+    path = out_dir / "traces" / f"{r.key}.npz"
+    if not path.exists() and "trace_sha256" not in rec:
+        return False  # run before without traces: nothing to warn about
+    problem = verify_trace(path, rec)
+    if problem:
+        warn(f"{path}: {problem}; recomputing its run")
+    return problem is None
 
 
 def run_records(
@@ -73,7 +89,10 @@ def run_records(
     to be computed.
     """
     records_dir = out_dir / "runs"
-    records_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        records_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise storage_error(records_dir, exc) from None
     trace_dir = str(out_dir / "traces") if save_traces else None
     if force:
         rows: dict[str, dict[str, Any]] = {}
@@ -88,6 +107,20 @@ def run_records(
     from npmdm_cli.study import executors as X
 
     sink = X.Sink(str(records_dir), rows, on_done)
+    try:
+        _execute(X, todo, jobs, sink, trace_dir, scheduler, executor, save_traces)
+    except StorageError as exc:
+        kept = sum(1 for k in rows if record_path(records_dir, k).is_file())
+        if kept:
+            raise StorageError(
+                f"{exc}; {kept} finished run(s) kept under {records_dir} (rerun to resume)", 1
+            ) from None
+        raise
+    return rows, len(todo)
+
+
+def _execute(X, todo, jobs, sink, trace_dir, scheduler, executor, save_traces) -> None:
+    """Hand ``todo`` to the executor :func:`run_matrix` describes."""
     with X.deferred_signals() as stop:
         if scheduler is not None:
             X.dask(todo, jobs, scheduler, sink, trace_dir, stop)
@@ -99,7 +132,6 @@ def run_records(
             X.serial(todo, sink, trace_dir, stop)
         else:
             X.processes(todo, jobs, sink, trace_dir, stop)
-    return rows, len(todo)
 
 
 def run_matrix(
@@ -128,6 +160,8 @@ def run_matrix(
         On SIGINT or SIGTERM, once every finished run is recorded.
     executors.SchedulerError
         If ``scheduler`` cannot be used.
+    records.StorageError
+        If a record or a trace cannot be written (exit code 1 when finished runs are kept).
     """
     rows, computed = run_records(
         runs, out_dir, jobs, force, save_traces, on_done, scheduler, executor
