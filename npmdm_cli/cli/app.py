@@ -84,10 +84,12 @@ def guarded(fn):
         except Exception as exc:  # noqa: BLE001
             # imported only on failure: they pull in numpy/pandas, which start-up avoids
             from npmdm_cli.study.executors import SchedulerError
-            from npmdm_cli.study.records import OutputDirError
+            from npmdm_cli.study.records import ENVIRONMENT_ERRNOS, OutputDirError, storage_error
 
             if isinstance(exc, (OutputDirError, SchedulerError)):  # StorageError: 1 or 2
                 _fail([f"npmdm: {exc}"], getattr(exc, "exit_code", 2))
+            if isinstance(exc, OSError) and (exc.filename or exc.errno in ENVIRONMENT_ERRNOS):
+                _fail([f"npmdm: {storage_error(exc.filename, exc)}"])  # a table, figure, page
             from npmdm_cli.study.rows import interrupted
 
             if interrupted(exc):  # Ctrl-C inside a numba kernel arrives as SystemError

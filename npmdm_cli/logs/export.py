@@ -15,6 +15,7 @@ import numpy as np
 import pandas as pd
 
 from npmdm_cli.logs.reader import UNITS, LogError
+from npmdm_cli.util.npz import NpzError, load_npz
 
 __all__ = ["SCALED_COLUMNS", "export_trace"]
 
@@ -48,10 +49,9 @@ def export_trace(trace: str | Path, out: str | Path, unit: str = "m") -> Path:
     if unit not in UNITS:
         raise LogError(f"--unit {unit!r}: choose one of {', '.join(UNITS)}")
     try:
-        with np.load(trace, allow_pickle=False) as z:
-            data = {k: z[k] for k in z.files}
-    except (OSError, ValueError) as exc:
-        raise LogError(f"{trace}: not a trace file (.npz): {' '.join(str(exc).split())}") from None
+        data = load_npz(trace)
+    except NpzError as exc:
+        raise LogError(str(exc)) from None
     if "t" not in data:
         raise LogError(f"{trace}: no 't' in the trace (is it an npmdm trace?)")
     n = len(data["t"])

@@ -12,12 +12,16 @@ missing (NaN, empty) value, a time column that does not increase, and a non-unif
 step (jitter above :data:`UNIFORM_RTOL` of the median step), unless ``resample`` is asked
 for: then every column is linearly interpolated onto ``t0 + k * median(dt)``. Non-uniform
 logs are not silently accepted because the metrics' spectra and the velocity estimates
-assume one sample time.
+assume one sample time. Bounded whatever the input: a path that is not a regular file (a
+FIFO would block), a file over :data:`MAX_LOG_BYTES`, and a resampled grid of more than
+:data:`MAX_RESAMPLE_FACTOR` times the log's samples or :data:`MAX_RESAMPLED` samples are
+refused the same way.
 """
 
 from __future__ import annotations
 
 import difflib
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -36,6 +40,12 @@ UNIFORM_RTOL = 0.01
 """Largest ``|dt - median(dt)| / median(dt)`` of a log read as uniformly sampled."""
 ALIASES = {"y": ("x",)}
 """A canonical column may be found under these names when it is absent."""
+MAX_LOG_BYTES = 512 << 20
+"""The largest log file read [bytes]: pandas needs a few times the file's size."""
+MAX_RESAMPLE_FACTOR = 4
+"""The resampled grid holds at most this many times the log's samples (more is invented)."""
+MAX_RESAMPLED = 40_000_000
+"""The most samples of a resampled grid: an hour at 10 kHz, with margin (0.3 GB a column)."""
 
 
 class LogError(ConfigError):
@@ -95,8 +105,20 @@ def _delimiter(path: Path) -> str:
 
 
 def _frame(path: Path) -> pd.DataFrame:
-    if not path.is_file():
-        raise LogError(f"{path}: no such file")
+    try:
+        st = path.stat()
+    except FileNotFoundError:
+        raise LogError(f"{path}: no such file") from None
+    except OSError as exc:
+        raise LogError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    if not stat.S_ISREG(st.st_mode):
+        what = "a folder" if stat.S_ISDIR(st.st_mode) else "not a regular file"
+        raise LogError(f"{path}: {what}; a log is a CSV file")
+    if st.st_size > MAX_LOG_BYTES:
+        raise LogError(
+            f"{path}: {st.st_size / 2**20:.0f} MiB, over the {MAX_LOG_BYTES >> 20} MiB a log may "
+            "have (cut it into windows)"
+        )
     try:
         frame = pd.read_csv(path, sep=_delimiter(path), comment="#", skipinitialspace=True)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError, OSError) as e:
@@ -156,8 +178,15 @@ def _uniform(path: Path, t: np.ndarray, resample: bool) -> tuple[np.ndarray | No
             f"{path}: column 't': non-uniform sample time (step {dt.min():.3g}-{dt.max():.3g} s, "
             f"median {ts:.3g} s); pass --resample to interpolate onto a uniform grid"
         )
-    n = int(np.floor((t[-1] - t[0]) / ts + 1e-9)) + 1
-    return t[0] + ts * np.arange(n), ts
+    n = np.floor((t[-1] - t[0]) / ts + 1e-9) + 1
+    cap = min(MAX_RESAMPLED, MAX_RESAMPLE_FACTOR * len(t))
+    if not n <= cap:
+        raise LogError(
+            f"{path}: column 't': --resample at the median step {ts:.3g} s would make {n:.3g} "
+            f"samples from {len(t)}, over the limit {cap} (min({MAX_RESAMPLE_FACTOR} x the "
+            f"log's samples, {MAX_RESAMPLED})): the time column has gaps or outliers"
+        )
+    return t[0] + ts * np.arange(int(n)), ts
 
 
 def read_log(

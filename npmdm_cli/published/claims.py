@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from npmdm_cli.published.tables import load_published
+from npmdm_cli.util.npz import load_npz
 
 if TYPE_CHECKING:
     import pandas as pd  # late: what is reused from a stamp needs no pandas
@@ -178,7 +179,7 @@ def drift_claim(root: Path) -> dict:
         path = exp / "traces" / f"{r['run_key']}.npz"
         if not path.exists():
             raise FileNotFoundError(f"{path}: weight_drift needs its traces")
-        w = np.abs(np.load(path)["W"][:, :2])
+        w = np.abs(load_npz(path, {"W"})["W"][:, :2])
         n = w.shape[0]
         growth[r["preset"]] = float(w[-n // 10 :].max() / w[: n // 10].max())
     mrac, df = growth.get("new_mrac", np.nan), growth.get("dfmrac", np.nan)

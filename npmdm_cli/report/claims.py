@@ -15,6 +15,7 @@ from npmdm_cli.published.claims import CLAIMS
 from npmdm_cli.published.evaluation import evaluate
 from npmdm_cli.published.tables import DATA_PATH
 from npmdm_cli.report import stamp
+from npmdm_cli.study.records import atomic_write_text
 
 STAMP = ".claims-stamp.json"
 """The claims' stamp in a results folder."""
@@ -57,7 +58,7 @@ def write_claims(results_root: Path) -> Path:
     if stamp.load(root / STAMP, digest) is not None:
         return path
     frame = evaluate(root)
-    frame.to_csv(path, index=False)
-    as_json.write_text(json.dumps(frame.to_dict("records"), indent=2, default=str))
+    atomic_write_text(path, frame.to_csv(index=False), False)
+    atomic_write_text(as_json, json.dumps(frame.to_dict("records"), indent=2, default=str), False)
     stamp.save(root / STAMP, digest, [path, as_json], {})
     return path

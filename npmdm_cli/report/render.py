@@ -16,6 +16,8 @@ import html
 import re
 from pathlib import Path
 
+from npmdm_cli.study.records import atomic_write_text
+
 __all__ = ["CSS", "parse_md_table", "render_html", "render_md", "write_pages"]
 
 REPORT_PAGES: tuple[str, ...] = ("report.md", "report.html")
@@ -151,6 +153,6 @@ def write_pages(directory: Path, page: tuple[str, list[tuple]]) -> list[Path]:
     """Write ``report.md`` and ``report.html`` of ``page = (title, blocks)`` in ``directory``."""
     title, blocks = page
     md_path, html_path = (directory / name for name in REPORT_PAGES)
-    md_path.write_text(render_md(blocks, directory), encoding="utf-8")
-    html_path.write_text(render_html(blocks, title), encoding="utf-8")
+    atomic_write_text(md_path, render_md(blocks, directory), False)
+    atomic_write_text(html_path, render_html(blocks, title), False)
     return [md_path, html_path]

@@ -39,6 +39,7 @@ import json
 from pathlib import Path
 
 from npmdm_cli.fingerprint import PACKAGE_ROOT, library_version, source_hash
+from npmdm_cli.study.records import atomic_write_text
 
 __all__ = [
     "STAMP",
@@ -180,7 +181,7 @@ def write_stamp(
     outputs = {p.resolve().relative_to(results_dir.resolve()).as_posix(): _sha(p) for p in written}
     data = {"digest": digest, "outputs": outputs, "title": page[0], "blocks": page[1]}
     data["scenarios"] = [list(s) for s in scenarios]
-    (results_dir / STAMP).write_text(json.dumps(data), encoding="utf-8")
+    atomic_write_text(results_dir / STAMP, json.dumps(data), False)
 
 
 def fresh_page(
@@ -278,4 +279,4 @@ def save(stamp_path: Path, digest: str | None, outputs: list[Path], payload: obj
     base = stamp_path.parent.resolve()
     files = {Path(p).resolve().relative_to(base).as_posix(): _sha(Path(p)) for p in outputs}
     data = {"digest": digest, "outputs": files, "payload": payload}
-    stamp_path.write_text(json.dumps(data), encoding="utf-8")
+    atomic_write_text(stamp_path, json.dumps(data), False)

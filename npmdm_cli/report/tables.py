@@ -17,6 +17,7 @@ import numpy as np
 
 from npmdm_cli.analysis.labels import key_label
 from npmdm_cli.analysis.recovery import RECOVERY_COLUMNS
+from npmdm_cli.study.records import atomic_write_text
 
 if TYPE_CHECKING:
     import pandas as pd  # late: what is reused from a stamp needs no pandas
@@ -123,12 +124,12 @@ def write_tables(
     }
     for metric, table in tables.items():
         path = tables_dir / f"{metric}.csv"
-        table.to_csv(path, na_rep="")
+        atomic_write_text(path, table.to_csv(na_rep=""), False)
         written.append(path)
     failed = runs.loc[runs["status"] != "ok", ["run_key", "controller", "reason"]]
     failed_path = tables_dir / "failed.csv"
     if len(failed):
-        failed.to_csv(failed_path, index=False)
+        atomic_write_text(failed_path, failed.to_csv(index=False), False)
         written.append(failed_path)
     else:
         failed_path.unlink(missing_ok=True)

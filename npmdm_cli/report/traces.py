@@ -40,6 +40,7 @@ import json
 import math
 import re
 import shutil
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -54,6 +55,7 @@ from npmdm_cli.report.figures.terms import terms_figure
 from npmdm_cli.report.figures.uncertainty import uncertainty_figure
 from npmdm_cli.report.figures.weights import weights_figure
 from npmdm_cli.report.plots import Task, run_tasks
+from npmdm_cli.util.npz import NpzError, load_npz
 
 __all__ = [
     "FIGURE_COST",
@@ -193,8 +195,11 @@ def _load_traces(results_dir: Path, scenario: Scenario, controllers: list[str]) 
         order[c] = len(order)
     traces = []
     for _, row in sorted(runs.iterrows(), key=lambda r: order[r[1]["controller"]]):
-        with np.load(results_dir / "traces" / f"{row['run_key']}.npz", allow_pickle=False) as z:
-            data = {k: z[k] for k in _NEEDED if k in z.files}
+        try:
+            data = load_npz(results_dir / "traces" / f"{row['run_key']}.npz", set(_NEEDED))
+        except NpzError as exc:  # a damaged trace costs its figure, not the report
+            print(f"npmdm: warning: {exc}; its trace figures are left out", file=sys.stderr)
+            continue
         if "t" not in data or "e" not in data:
             continue
         n = len(data["t"])

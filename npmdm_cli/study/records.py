@@ -75,7 +75,11 @@ def storage_error(path: str | Path, exc: OSError) -> StorageError:
         return exc
     cause = exc.strerror or str(exc) or type(exc).__name__
     code = f" ({errno.errorcode[exc.errno]})" if exc.errno in errno.errorcode else ""
-    return StorageError(f"cannot write {path}: {cause}{code}")
+    return StorageError(f"cannot write {path or 'a result file'}: {cause}{code}")
+
+
+#: Errors of the disk, not of the program: reported as one line even without a path.
+ENVIRONMENT_ERRNOS = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EIO, errno.EFBIG})
 
 
 #: Exception names of OSError and its subclasses: a failed record whose reason starts with
@@ -117,7 +121,7 @@ def atomic_write_text(path: Path, text: str, durable: bool = True) -> None:
         raise storage_error(path, exc) from None
     try:
         os.fchmod(fd, _file_mode())
-        with os.fdopen(fd, "w") as fh:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
             if durable:
                 fh.flush()
