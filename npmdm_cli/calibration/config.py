@@ -116,17 +116,32 @@ class ObjectiveConfig(Strict):
     )
 
 
+#: Upper bounds of the optimiser's options: each evaluation simulates every training run
+#: (seconds to minutes), so these are far beyond any fit and refuse only typing errors
+#: before they allocate (a start or a population member is a vector held in memory).
+MAX_EVALUATIONS = 1_000_000
+MAX_STARTS = 10_000
+MAX_POPSIZE = 1_000
+MAX_PROFILE_POINTS = 10_000
+
+
 class OptimiserConfig(Strict):
     """scipy.optimize: multi-start least_squares or differential_evolution, with a budget."""
 
     method: Literal["least_squares", "differential_evolution"] = "least_squares"
-    max_evaluations: int = Field(100, ge=1, description="objective evaluations in total")
-    starts: int = Field(3, ge=1, description="least_squares starts (Latin hypercube after #1)")
-    seed: int = Field(0, ge=0)
+    max_evaluations: int = Field(
+        100, ge=1, le=MAX_EVALUATIONS, description="objective evaluations in total"
+    )
+    starts: int = Field(
+        3, ge=1, le=MAX_STARTS, description="least_squares starts (Latin hypercube after #1)"
+    )
+    seed: int = Field(0, ge=0, lt=2**32, description="seed of the starts and of DE (32 bits)")
     fd_step: float = Field(
         0.02, gt=0, le=0.5, description="finite-difference step in unit-scaled coordinates"
     )
-    popsize: int = Field(8, ge=2, description="differential_evolution population per parameter")
+    popsize: int = Field(
+        8, ge=2, le=MAX_POPSIZE, description="differential_evolution population per parameter"
+    )
     tolerance: Positive = Field(1e-3, description="least_squares ftol/xtol, DE tol")
 
 
@@ -134,7 +149,9 @@ class IdentifiabilityConfig(Strict):
     """What is computed at the optimum."""
 
     jacobian: bool = Field(True, description="singular values of the scaled Jacobian")
-    profile_points: int = Field(0, ge=0, description="points of each 1-D objective profile")
+    profile_points: int = Field(
+        0, ge=0, le=MAX_PROFILE_POINTS, description="points of each 1-D objective profile"
+    )
     profile_refit: bool = Field(
         False,
         description="at each profile point re-fit the other parameters (a profile, not a slice)",

@@ -97,6 +97,8 @@ class Evaluator:
     budget: int | None = None
     on_eval: Callable[[Evaluation, Evaluation], None] | None = None
     protocol: Protocol = field(init=False)
+    #: The reason of the latest failed run (or refused values), for the outcome's message.
+    last_failure: str = field(default="", init=False)
     train: list[Plan] = field(init=False)
     history: list[dict[str, Any]] = field(init=False, default_factory=list)
     best: Evaluation | None = field(init=False, default=None)
@@ -197,8 +199,9 @@ class Evaluator:
         for p in plans:
             try:
                 runs_by_plan.append(runs_for(p, self.values_for(p, values)))
-            except ConfigError:
+            except ConfigError as exc:
                 runs_by_plan.append([])
+                self.last_failure = " ".join(str(exc.problems[0]).split()) if exc.problems else ""
         every = [r for rs in runs_by_plan for r in rs]
         by_key: dict[str, tuple[str, float, float]] = {}
         n_failed = sum(len(p.seeds) for p, rs in zip(plans, runs_by_plan, strict=True) if not rs)
@@ -213,6 +216,9 @@ class Evaluator:
             )
             by_key = {k: (s, float(a), float(b)) for k, s, a, b in cols}
             n_failed += int((frame["status"] != "ok").sum())
+            reasons = frame.loc[frame["status"] != "ok", "reason"]
+            if len(reasons):
+                self.last_failure = str(reasons.iloc[0])
         rows = []
         for p, rs in zip(plans, runs_by_plan, strict=True):
             for (_, c), i in zip(p.cells.iterrows(), p.cell_run, strict=True):

@@ -162,6 +162,7 @@ def calibrate(
             optimise(ev)
             if ev.best is None:
                 raise ConfigError([f"{config}: optimiser.max_evaluations: no evaluation ran"])
+            _check_some_point_ran(config, ev, json_path)
             ident = identifiability(ev, ev.best.values)
             cells = ev.best.cells
             if holdout:
@@ -175,6 +176,27 @@ def calibrate(
         finally:
             shutil.rmtree(ev.scratch, ignore_errors=True)
     return _finish(cfg, config, ev, cells, ident, json_path, echo)
+
+
+class CalibrationFailed(Exception):
+    """Every evaluated point failed: nothing was fitted (exit code 1, no overlay)."""
+
+
+def _check_some_point_ran(config: Path, ev: Evaluator, json_path: Path) -> None:
+    """Raise :class:`CalibrationFailed` if no evaluation simulated a single training cell.
+
+    The best point of such a search is an arbitrary one of equal penalties: its overlay
+    would be a model no run can use. calibration.json is kept (status ``failed``) with
+    every point's failed runs.
+    """
+    if np.isfinite(ev.best.cells["simulated"].to_numpy(dtype=float)).any():
+        return
+    write_json(json_path, _document(cfg=ev.cfg, source=config, ev=ev, status="failed"))
+    reasons = ev.last_failure or "no run finished"
+    raise CalibrationFailed(
+        f"{config}: every one of the {ev.n_evals} evaluated point(s) failed in every training "
+        f"run ({reasons}); no overlay written, details in {json_path}"
+    )
 
 
 def _finish(

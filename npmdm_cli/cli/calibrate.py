@@ -43,6 +43,8 @@ def calibrate_cmd(
             config, results_root=results, jobs=jobs, scheduler=scheduler,
             max_evaluations=budget, holdout=not no_holdout, echo=typer.echo,
         )  # fmt: skip
+    except session.CalibrationFailed as exc:  # nothing fitted: exit 1, no overlay
+        _fail([f"npmdm: {exc}"], 1)
     except KeyboardInterrupt:
         _fail(
             [f"npmdm: interrupted; the best point so far is in {results}/<name>/calibration.json"],

@@ -17,7 +17,7 @@ import numpy as np
 
 from npmdm_cli.analysis.labels import key_label
 from npmdm_cli.analysis.recovery import RECOVERY_COLUMNS
-from npmdm_cli.study.records import atomic_write_text
+from npmdm_cli.study.records import MAX_RECORD_BYTES, atomic_write_text, read_bounded, record_path
 
 if TYPE_CHECKING:
     import pandas as pd  # late: what is reused from a stamp needs no pandas
@@ -29,6 +29,7 @@ __all__ = [
     "frame_table",
     "load_results",
     "metric_table",
+    "records_mismatch",
     "window_text",
     "write_tables",
 ]
@@ -53,8 +54,9 @@ def load_results(results_dir: Path) -> tuple[pd.DataFrame, dict]:
     FileNotFoundError
         If either file is missing.
     ValueError
-        If ``runs.csv`` lacks a required, swept or table-metric column, or two runs share
-        the same swept values and controller.
+        If ``runs.csv`` lacks a required, swept or table-metric column, two runs share
+        the same swept values and controller, or it does not match the records under
+        ``runs/`` (:func:`records_mismatch`).
     """
     import pandas as pd  # late: what is reused from a stamp needs no pandas
 
@@ -71,6 +73,12 @@ def load_results(results_dir: Path) -> tuple[pd.DataFrame, dict]:
     if missing:
         raise ValueError(f"{runs_path} lacks column(s) {missing}")
     runs["reason"] = runs["reason"].fillna("").astype(str)
+    mismatch = records_mismatch(results_dir, runs)
+    if mismatch:
+        raise ValueError(
+            f"{runs_path} does not match its records: {mismatch}; it was edited or is "
+            "stale (rerun `npmdm run` with the same config to rebuild it)"
+        )
     dup = runs.duplicated([*sweep_keys, "controller"], keep=False)
     if dup.any():
         raise ValueError(
@@ -78,6 +86,62 @@ def load_results(results_dir: Path) -> tuple[pd.DataFrame, dict]:
             f"(run_key {runs.loc[dup, 'run_key'].tolist()}); a table cell would be ambiguous"
         )
     return runs, manifest
+
+
+#: Relative tolerance of a runs.csv number against its record (runs.csv keeps 10 digits).
+CSV_RTOL = 1e-9
+
+
+def records_mismatch(results_dir: Path, runs: pd.DataFrame) -> str | None:
+    """The first cell of ``runs`` that differs from its record ``runs/<run_key>.json``.
+
+    Every column a record also holds is compared (status, reason, controller, swept
+    values, metrics): numbers to :data:`CSV_RTOL`, the rest as text. None when every row
+    has its record and agrees with it, or when there is no ``runs/`` folder (a measured
+    log's results). A record that cannot be read as JSON counts as missing.
+    """
+    records_dir = Path(results_dir) / "runs"
+    if not records_dir.is_dir():
+        return None
+    columns = [str(c) for c in runs.columns]
+    for i, values in enumerate(runs.itertuples(index=False, name=None), start=2):
+        row = dict(zip(columns, values, strict=True))
+        key = str(row["run_key"])
+        where = f"line {i} (run {key})"
+        try:
+            data = read_bounded(record_path(records_dir, key), MAX_RECORD_BYTES)
+            rec = json.loads(data) if data is not None else None
+        except (OSError, ValueError):
+            rec = None
+        if not isinstance(rec, dict):
+            return f"{where} has no readable record"
+        for c in columns:
+            if c in rec and not _same(row[c], rec[c]):
+                return f"{where}: {c} = {row[c]!r}, its record says {rec[c]!r}"
+    return None
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except (TypeError, ValueError):
+        return False
+    return True
+
+
+def _same(cell, value) -> bool:
+    """A runs.csv cell (as pandas read it) equals the record's value."""
+    if value is None or isinstance(value, int | float) and not isinstance(value, bool):
+        try:
+            a, b = float(cell), float("nan") if value is None else float(value)
+        except (TypeError, ValueError):
+            return False
+        return bool(np.isnan(a) and np.isnan(b) or np.isclose(a, b, rtol=CSV_RTOL, atol=0))
+    if isinstance(cell, float) and np.isnan(cell):
+        cell = ""  # an empty text cell
+    elif isinstance(cell, int | float | np.number) and not isinstance(cell, bool):
+        return _same(cell, float(value)) if _is_number(value) else False  # a seed, read as int
+    return str(cell) == str(value)
 
 
 def metric_table(
