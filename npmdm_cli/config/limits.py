@@ -29,6 +29,11 @@ NAME_MAX_BYTES = 255
 #: Characters shown of a value inside an error message.
 REPR_LIMIT = 60
 
+#: Most runs in one config's matrix (sweep cells times controllers). ``validate`` expands
+#: and checks every scenario (~1.4 ms of CPU each, one controller per scenario the worst
+#: case): 5000 runs take 7.1 s of CPU and 91 MB, inside 10 s and 1 GB; the largest
+#: shipped config has 768 runs.
+MAX_SWEEP_RUNS = 5_000
 #: Memory one run may need (its signals and traces); a config past it is refused.
 RUN_MEMORY_BUDGET_BYTES = 2 * 1024**3
 #: Float64 arrays of one sample each that a run holds: t, r, r_dot, r_ddot, noise, e and

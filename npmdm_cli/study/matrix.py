@@ -25,13 +25,14 @@ import numpy as np
 from pydantic import ValidationError
 
 from npmdm_cli.config.errors import ConfigError, short_repr, where
+from npmdm_cli.config.limits import MAX_SWEEP_RUNS
 from npmdm_cli.config.messages import format_validation_error, line_for, valid_keys_from_model
 from npmdm_cli.config.overrides import PathError, set_path
 from npmdm_cli.config.schema import ControllerConfig, ExperimentConfig
 from npmdm_cli.fingerprint import __version__, source_hash
 
-#: A sweep larger than this is refused before anything is allocated.
-MAX_RUNS = 1_000_000
+#: A sweep larger than this is refused before anything is allocated (config.limits).
+MAX_RUNS = MAX_SWEEP_RUNS
 
 
 #: Hash of the sources that compute a run's record: a run key changes whenever that code

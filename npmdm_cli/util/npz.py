@@ -12,6 +12,7 @@ member's size (a truncated or forged member). Pickles are never loaded.
 
 from __future__ import annotations
 
+import math
 import os
 import stat
 import zipfile
@@ -85,12 +86,13 @@ def load_npz(path: str | Path, names: set[str] | None = None) -> dict[str, np.nd
                     shape, dtype, head = _header(fh, name)
                     if dtype.hasobject:
                         raise NpzError(f"{path}: member {name!r} holds Python objects (pickle)")
-                    need = int(np.prod(shape, dtype=np.int64)) * dtype.itemsize
+                    need = math.prod(shape) * dtype.itemsize  # Python ints: no overflow
                     if need != info.file_size - head:
                         raise NpzError(
                             f"{path}: member {name!r}: its header says {need} bytes, it holds "
                             f"{info.file_size - head} (truncated or forged)"
                         )
+                with zf.open(info) as fh:  # read_array reads the header again
                     out[name] = np.lib.format.read_array(fh, allow_pickle=False)
             return out
     except NpzError:

@@ -115,7 +115,8 @@ def test_no_holdout_cell_reaches_the_objective(workdir, synthetic_published, mon
 def test_diverging_runs_are_a_penalty_not_a_crash(workdir, synthetic_published):
     """Every run fails: 0.1 mm of sensor noise drives |x1| past a position bound just above
     the 100 nm reference (validate accepts the config; the run diverges). Each cell counts
-    |log10| = 3."""
+    |log10| = 3; as no point ran at all, the outcome is a failure: one message naming the
+    runs' reason, calibration.json with status failed, and no overlay."""
     (workdir / "tiny.yaml").write_text(
         (workdir / "tiny.yaml")
         .read_text()
@@ -125,10 +126,15 @@ def test_diverging_runs_are_a_penalty_not_a_crash(workdir, synthetic_published):
         )
         + "fixed:\n  sensor.noise_std_m: 1.0e-4\n"
     )
-    doc = session.calibrate(
-        workdir / "tiny.yaml", results_root=workdir / "results", holdout=False,
-        published=synthetic_published, echo=lambda s: None, max_evaluations=2,
-    )  # fmt: skip
+    with pytest.raises(session.CalibrationFailed, match="every one of the 2 evaluated") as exc:
+        session.calibrate(
+            workdir / "tiny.yaml", results_root=workdir / "results", holdout=False,
+            published=synthetic_published, echo=lambda s: None, max_evaluations=2,
+        )  # fmt: skip
+    assert "diverged" in str(exc.value) and "no overlay written" in str(exc.value)
+    doc = json.loads((workdir / "results" / "tiny" / "calibration.json").read_text())
+    assert doc["status"] == "failed"
+    assert not list((workdir / "results").rglob("*.yaml"))  # no overlay anywhere
     assert doc["objective"] == pytest.approx(9.0)
     assert all(h["failed_runs"] == 3 for h in doc["history"])
     assert all(c["simulated"] is None for c in doc["cells"])
