@@ -158,8 +158,11 @@ def _versions() -> tuple[tuple[str, str], ...]:
 def check_model_folder(out_dir: Path, model: str) -> None:
     """Refuse a results folder whose manifest.json names another model than ``model``
     (``nominal`` without ``--model``): one model's runs never overwrite another's."""
-    try:
-        recorded = json.loads((Path(out_dir) / "manifest.json").read_text()).get("model")
+    from npmdm_cli.study.records import read_bounded  # as run_experiment's
+
+    try:  # a FIFO or a huge file in its place is never read
+        data = read_bounded(Path(out_dir) / "manifest.json", 16 << 20)
+        recorded = json.loads(data or b"{}").get("model")
     except (OSError, ValueError, AttributeError):
         return  # no (readable) manifest: nothing to overwrite
     name = recorded.get("name", "nominal") if isinstance(recorded, dict) else "nominal"
