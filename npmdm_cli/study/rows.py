@@ -14,7 +14,7 @@ import numpy as np
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS, error_metrics
 from npmdm_cli.engine import codes as K  # not loop: numba and scipy.signal load on use
 from npmdm_cli.study.matrix import Run
-from npmdm_cli.study.records import scenario_hash, storage_error, trace_digest
+from npmdm_cli.study.records import StorageError, scenario_hash, storage_error, trace_digest
 from npmdm_cli.study.scenario import scenario_recovery
 from npmdm_cli.study.simulation import RunOutput, nominal_error, prepare, run
 
@@ -70,9 +70,11 @@ def failed_row(run_: Run, row: dict[str, Any], exc: BaseException) -> dict[str, 
     Raises
     ------
     StorageError
-        If ``exc`` is an OSError: a disk or file problem is not the run's result, and a
+        If ``exc`` is one, or an OSError: a disk or file problem is not the run's result, and a
         failed record would be reused by every rerun.
     """
+    if isinstance(exc, StorageError):  # from a worker (pool, Dask): the same one line
+        raise exc
     if isinstance(exc, OSError):
         raise storage_error(getattr(exc, "filename", None) or run_.key, exc) from exc
     row.update(status="failed", reason=f"{type(exc).__name__}: {exc}")
