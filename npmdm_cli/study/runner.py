@@ -21,8 +21,8 @@ from npmdm_cli.study.records import (
     scenario_hash,
     storage_error,
     verify_record,
-    verify_trace,
 )
+from npmdm_cli.study.traces import verify_trace
 
 if TYPE_CHECKING:
     import pandas as pd
