@@ -10,6 +10,7 @@ import contextlib
 import logging
 import signal
 import threading
+import time
 from multiprocessing import resource_tracker
 from pathlib import Path
 from typing import Any
@@ -27,7 +28,7 @@ from npmdm_cli.study.matrix import Run
 from npmdm_cli.study.rows import base_row, execute, failed_row, interrupted
 
 
-def _dask_client(scheduler: str, workers: int):
+def _dask_client(scheduler: str, workers: int, stop: StopFlag | None = None):
     """A connected Dask client (and its LocalCluster, or None), or :class:`SchedulerError`."""
     try:
         from dask.distributed import Client, LocalCluster
@@ -53,13 +54,58 @@ def _dask_client(scheduler: str, workers: int):
         return Client(cluster), cluster
     if "://" not in scheduler and ":" not in scheduler:
         raise SchedulerError(f"--scheduler {scheduler!r}: expected 'local' or HOST:PORT")
+    return _connect(scheduler, Client, stop), None
+
+
+def _connect(scheduler: str, client_cls, stop: StopFlag | None):
+    """``client_cls(scheduler)`` within :data:`CONNECT_TIMEOUT_S` in all, handshake included.
+
+    Dask's own timeout covers the TCP connect only: a server that accepts the connection
+    and never speaks Dask's protocol (a web dashboard) keeps the constructor waiting for
+    ever. So the client is built on a daemon thread, and this thread waits for it in
+    :data:`POLL_S` steps, looking at the interrupt flag between them; a client that comes
+    late is closed by that thread itself.
+    """
+    box: dict[str, Any] = {}
+    gave_up = threading.Event()
+
+    def build() -> None:
+        try:
+            client = client_cls(scheduler, timeout=CONNECT_TIMEOUT_S)
+        except BaseException as exc:  # noqa: BLE001 - reported by the waiting thread
+            box["error"] = exc
+            return
+        if gave_up.is_set():  # nobody waits for it any more
+            with contextlib.suppress(Exception):
+                client.close(timeout=1)
+            return
+        box["client"] = client
+
+    builder = threading.Thread(target=build, name="npmdm-dask-connect", daemon=True)
+    builder.start()
+    deadline = time.monotonic() + CONNECT_TIMEOUT_S
     try:
-        return Client(scheduler, timeout=CONNECT_TIMEOUT_S), None
-    except Exception as exc:  # noqa: BLE001 - whatever answers there, it is no scheduler
-        why = str(exc).splitlines()[0][:200] if str(exc) else type(exc).__name__
+        while builder.is_alive() and time.monotonic() < deadline:
+            if stop is not None:
+                stop.check()
+            builder.join(POLL_S)
+    except BaseException:
+        gave_up.set()
+        raise
+    if builder.is_alive():
+        gave_up.set()
         raise SchedulerError(
-            f"--scheduler {scheduler}: cannot connect within {CONNECT_TIMEOUT_S} s ({why})"
-        ) from None
+            f"--scheduler {scheduler}: no Dask scheduler answered within "
+            f"{CONNECT_TIMEOUT_S} s (something accepts connections there, but does not "
+            "speak Dask's protocol)"
+        )
+    if "client" in box:
+        return box["client"]
+    exc = box.get("error")
+    why = str(exc).splitlines()[0][:200] if str(exc) else type(exc).__name__
+    raise SchedulerError(
+        f"--scheduler {scheduler}: cannot connect within {CONNECT_TIMEOUT_S} s ({why})"
+    )
 
 
 def _main_thread() -> bool:
@@ -79,7 +125,7 @@ def dask(
     A lost worker's tasks are retried once by Dask (``retries=1``). Traces are written by
     the workers into ``trace_dir``, which must then be on a file system they share.
     """
-    client, cluster = _dask_client(scheduler, worker_count(jobs, len(todo)))
+    client, cluster = _dask_client(scheduler, worker_count(jobs, len(todo)), stop)
     from dask.distributed import wait as dask_wait
 
     try:
