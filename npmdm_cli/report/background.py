@@ -25,6 +25,7 @@ import signal
 from pathlib import Path
 
 from npmdm_cli.report.pages import report_experiment
+from npmdm_cli.study.executors.base import Interrupted
 
 __all__ = ["BackgroundReports"]
 
@@ -46,8 +47,11 @@ def _serve(conn, jobs: int, warm: bool) -> None:
     """The child: report each folder received until None (or the parent is gone)."""
     with contextlib.suppress(OSError):
         os.setpgid(0, 0)
-    # the parent decides about interrupts (it kills this process group)
+    # the parent decides about interrupts (it kills this process group); a SIGTERM sent
+    # to this process alone ends it at once (the parent's handler, inherited by the fork,
+    # would unwind it with a traceback)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
     if warm:
         _warm()
     while True:
@@ -108,6 +112,10 @@ class BackgroundReports:
             try:
                 status, payload = self._conn.recv()
             except EOFError:
+                self._proc.join(5)
+                code = self._proc.exitcode
+                if code is not None and -code in (signal.SIGINT, signal.SIGTERM):
+                    raise Interrupted(-code) from None  # the report was signalled, not broken
                 raise RuntimeError(
                     f"the report process ended unexpectedly (exit code {self._proc.exitcode})"
                 ) from None

@@ -27,6 +27,7 @@ from __future__ import annotations
 import hashlib
 import json
 import multiprocessing
+import os
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
@@ -38,6 +39,7 @@ import pandas as pd
 
 from npmdm_cli.analysis.metrics import METRIC_LABELS
 from npmdm_cli.report.axes import LOG_SPAN, _scaled, axis_quantity, decade_ticks, log_axis
+from npmdm_cli.util.workers import kill_pool, worker_init
 
 __all__ = ["Task", "comparison_plot", "errors_plot", "identical_to", "render", "run_tasks"]
 
@@ -327,8 +329,20 @@ def run_tasks(tasks: list[Task], jobs: int = 1) -> int:
         # longest first (LPT): the pool hands out jobs in this order, one at a time
         units.sort(key=lambda p: -p[2])
         ctx = multiprocessing.get_context("fork")
-        with ProcessPoolExecutor(max_workers=min(jobs, len(units)), mp_context=ctx) as pool:
+        pool = ProcessPoolExecutor(
+            max_workers=min(jobs, len(units)),
+            mp_context=ctx,
+            initializer=worker_init,
+            initargs=(os.getpid(),),
+        )
+        try:
             list(pool.map(_call, [p[0] for p in units], [p[1] for p in units]))
+        except BaseException:
+            # a signal or a failed figure: the workers are killed, not waited for (the
+            # context manager's shutdown would draw every queued figure first)
+            kill_pool(pool)
+            raise
+        pool.shutdown(wait=True)
     else:
         for t in stale:
             t.fn(*t.args)

@@ -7,10 +7,7 @@ a crashed worker's runs are retried once, each alone in a fresh process.
 from __future__ import annotations
 
 import contextlib
-import ctypes
 import os
-import signal
-import sys
 from collections import deque
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -26,20 +23,7 @@ from npmdm_cli.study.matrix import Run
 from npmdm_cli.study.records import write_record
 from npmdm_cli.study.rows import base_row, failed_row
 from npmdm_cli.study.simulation import prepare
-
-PR_SET_PDEATHSIG = 1
-
-
-def _worker_init(parent: int) -> None:
-    """In a pool worker: ignore Ctrl-C (the parent stops the pool) and die with the parent."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    if sys.platform.startswith("linux"):
-        with contextlib.suppress(OSError, AttributeError):
-            libc = ctypes.CDLL(None, use_errno=True)
-            libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
-    if os.getppid() != parent:  # the parent died before prctl
-        os._exit(1)
+from npmdm_cli.util.workers import kill_pool, worker_init
 
 
 def _work(run_: Run, records_dir: str, trace_dir: str | None) -> dict[str, Any]:
@@ -66,19 +50,7 @@ def _load_kernel(r: Run, traces: bool) -> None:
 
 
 def _new_pool(workers: int) -> ProcessPoolExecutor:
-    return ProcessPoolExecutor(workers, initializer=_worker_init, initargs=(os.getpid(),))
-
-
-def _kill_pool(pool: ProcessPoolExecutor) -> None:
-    """Cancel the queued runs and terminate the workers at once (their runs are lost)."""
-    procs = list(getattr(pool, "_processes", {}).values())
-    pool.shutdown(wait=False, cancel_futures=True)
-    for p in procs:
-        with contextlib.suppress(OSError, AttributeError):
-            p.kill()
-    for p in procs:
-        with contextlib.suppress(OSError, AttributeError, ValueError):
-            p.join(5)
+    return ProcessPoolExecutor(workers, initializer=worker_init, initargs=(os.getpid(),))
 
 
 def _crashed_row(r: Run) -> dict[str, Any]:
@@ -112,7 +84,7 @@ def processes(
                 except BrokenProcessPool:
                     suspects.append(futs[f])
     except BaseException:
-        _kill_pool(pool)
+        kill_pool(pool)
         raise
     pool.shutdown(wait=True)
     queue = deque(suspects)
@@ -134,4 +106,4 @@ def processes(
                     sink.finished(r, _crashed_row(r), write=False)  # not recorded: rerun
     finally:
         for _, one in live.values():
-            _kill_pool(one)
+            kill_pool(one)
