@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import signal
 import sys
 import time
 from collections.abc import Callable
@@ -115,6 +116,33 @@ def _document(cfg: CalibrationConfig, source: Path, ev: Evaluator, status: str) 
     }
 
 
+class CalibrationInterrupted(KeyboardInterrupt):
+    """A fit stopped by SIGINT or SIGTERM.
+
+    Attributes
+    ----------
+    signum : int
+        The signal (the command exits ``128 + signum``: 130, 143).
+    json_path : Path or None
+        The calibration.json holding the best point so far; None when no evaluation ended.
+    """
+
+    def __init__(self, signum: int, json_path: Path | None) -> None:
+        super().__init__(signal.Signals(signum).name)
+        self.signum, self.json_path = signum, json_path
+
+
+def _signal_number(exc: BaseException | None) -> int:
+    """The signal behind ``exc`` or its chain: SIGINT unless an exception there names one."""
+    seen: set[int] = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt) and getattr(exc, "signum", 0):
+            return exc.signum
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return signal.SIGINT
+
+
 def calibrate(
     config: Path,
     *,
@@ -132,9 +160,9 @@ def calibrate(
     ------
     ConfigError
         Any problem with the calibration config (one line each).
-    KeyboardInterrupt
-        On Ctrl-C, after calibration.json holds the best point so far (status
-        ``interrupted``).
+    CalibrationInterrupted
+        On SIGINT or SIGTERM, after calibration.json holds the best point so far (status
+        ``interrupted``), if any evaluation ended.
     """
     config = Path(config)
     cfg, _ = load_calibration(config)
@@ -168,9 +196,12 @@ def calibrate(
                 hold, _ = ev.simulate(ev.holdout_plans(), ev.best.values)
                 cells = pd.concat([cells, hold], ignore_index=True)
         except BaseException as exc:
-            if (isinstance(exc, KeyboardInterrupt) or interrupted(exc)) and ev.best is not None:
-                write_json(json_path, _document(cfg, config, ev, "interrupted"))
-                raise KeyboardInterrupt from exc
+            if isinstance(exc, KeyboardInterrupt) or interrupted(exc):
+                if ev.best is not None:
+                    write_json(json_path, _document(cfg, config, ev, "interrupted"))
+                raise CalibrationInterrupted(
+                    _signal_number(exc), json_path if ev.best is not None else None
+                ) from exc
             raise
         finally:
             shutil.rmtree(ev.scratch, ignore_errors=True)

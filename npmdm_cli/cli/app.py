@@ -1,14 +1,20 @@
 """The ``npmdm`` application: its options, verbosity, and the error guard every command wears.
 
 Exit codes: 0 success; 1 some run failed (the others still finish and are written);
-2 usage or configuration error (one line per problem, no traceback unless ``--debug``);
-3 an unexpected error (one line, ``--debug`` for the traceback).
+2 usage or configuration error, or a file the command cannot read or write (one line per
+problem, no traceback unless ``--debug``); 3 an unexpected error (one line, ``--debug`` for
+the traceback); 130 / 143 after SIGINT / SIGTERM; 141 when the reader of stdout went away
+(``npmdm ... | head -1``: quietly, as unix tools end on SIGPIPE).
 """
 
 from __future__ import annotations
 
 import contextlib
 import functools
+import os
+import signal
+import sys
+import threading
 import traceback
 from dataclasses import dataclass
 from typing import Annotated
@@ -61,6 +67,64 @@ def _fail(lines: list[str], code: int = 2) -> None:
 
 INTERRUPTED = "npmdm: interrupted; finished runs are kept under runs/ (rerun to resume)"
 
+#: Exit code after a closed stdout pipe: 128 + SIGPIPE, what a unix tool killed by it gives.
+BROKEN_PIPE_EXIT = 128 + signal.SIGPIPE
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM outside a sweep: unwinds like Ctrl-C (pools shut, records kept), exit 143."""
+
+    def __init__(self, signum: int = signal.SIGTERM) -> None:
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+def _raise_terminated(signum: int, _frame) -> None:
+    raise Terminated(signum)
+
+
+def install_signal_handlers() -> None:
+    """SIGTERM raises :class:`Terminated` in the main thread, as SIGINT raises
+    KeyboardInterrupt: every ``finally`` and pool shutdown then runs on both signals.
+
+    Sweeps replace both handlers by a flag while they run
+    (:func:`npmdm_cli.study.executors.deferred_signals`).
+    """
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, _raise_terminated)
+
+
+def signal_number(exc: BaseException | None) -> int:
+    """The signal behind ``exc`` or its chain (SIGINT when none says), 0 if none is."""
+    seen: set[int] = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return getattr(exc, "signum", signal.SIGINT)
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return 0
+
+
+def quiet_broken_pipe() -> None:
+    """Exit 141 without a word: the reader of stdout is gone (``npmdm ... | head -1``).
+
+    stdout is pointed at /dev/null first, so that the interpreter's final flush of the
+    lines still buffered cannot raise a second BrokenPipeError at exit.
+    """
+    with contextlib.suppress(OSError, ValueError):
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    raise typer.Exit(BROKEN_PIPE_EXIT)
+
+
+def _os_error_line(exc: OSError) -> str:
+    """One line naming the path and the cause of a failed read or write."""
+    where = exc.filename if exc.filename is not None else "a file"
+    if exc.filename2 is not None:
+        where = f"{where} -> {exc.filename2}"
+    why = exc.strerror or type(exc).__name__
+    return f"npmdm: cannot use {where}: {why}"
+
 
 def guarded(fn):
     """Turn user errors into one line + exit 2, and unexpected ones into one line + exit 3."""
@@ -81,6 +145,8 @@ def guarded(fn):
             _fail([f"npmdm: {exc}"])
         except KeyboardInterrupt as exc:  # SIGINT 130, SIGTERM 143 (executors.Interrupted)
             _fail([INTERRUPTED], 128 + getattr(exc, "signum", 2))
+        except BrokenPipeError:
+            quiet_broken_pipe()
         except Exception as exc:  # noqa: BLE001
             # imported only on failure: they pull in numpy/pandas, which start-up avoids
             from npmdm_cli.study.executors import SchedulerError
@@ -91,7 +157,11 @@ def guarded(fn):
             from npmdm_cli.study.rows import interrupted
 
             if interrupted(exc):  # Ctrl-C inside a numba kernel arrives as SystemError
-                _fail([INTERRUPTED], 130)
+                _fail([INTERRUPTED], 128 + signal_number(exc))
+            if isinstance(exc, OSError):  # read-only, full or missing: the environment's
+                if STATE.debug:
+                    traceback.print_exc()
+                _fail([_os_error_line(exc)])
             if STATE.debug:
                 traceback.print_exc()
             _fail([f"npmdm: internal error: {type(exc).__name__}: {exc} (rerun with --debug)"], 3)
@@ -121,6 +191,7 @@ def main_callback(
 ) -> None:
     if quiet and verbose:
         raise typer.BadParameter("--quiet and --verbose exclude each other")
+    install_signal_handlers()
     STATE.debug = debug
     STATE.verbosity = -1 if quiet else (1 if verbose else 0)
 

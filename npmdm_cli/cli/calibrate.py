@@ -43,8 +43,10 @@ def calibrate_cmd(
             config, results_root=results, jobs=jobs, scheduler=scheduler,
             max_evaluations=budget, holdout=not no_holdout, echo=typer.echo,
         )  # fmt: skip
-    except KeyboardInterrupt:
-        _fail(
-            [f"npmdm: interrupted; the best point so far is in {results}/<name>/calibration.json"],
-            130,
+    except session.CalibrationInterrupted as exc:  # SIGINT 130, SIGTERM 143
+        where = (
+            f"the best point so far is in {exc.json_path}"
+            if exc.json_path is not None
+            else "no evaluation had finished"
         )
+        _fail([f"npmdm: interrupted; {where}"], 128 + exc.signum)
