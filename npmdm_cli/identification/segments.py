@@ -161,8 +161,10 @@ def _windows(
     windows: list[tuple[np.ndarray, np.ndarray] | None] = []
     for a, b in _cruises(v_ref, opt):
         k = int(opt.trim * (b - a))
-        a2, b2 = a + k + int(round(opt.settle_s / ts)), b - k
-        row = {"t_start_s": float(t[a2]), "t_end_s": float(t[b2 - 1]), "samples": b2 - a2}
+        # the settle time in samples can exceed the cruise (a tiny time step): too short
+        a2, b2 = min(a + k + int(round(opt.settle_s / ts)), b - k), b - k
+        row = {"t_start_s": float(t[a2 if a2 < b2 else a]), "t_end_s": float(t[b2 - 1]),
+               "samples": b2 - a2}  # fmt: skip
         if b2 - a2 < max(3, round(opt.min_duration_s / ts)):
             rows.append({**row, "used": False, "reason": "too short"})
             windows.append(None)

@@ -9,6 +9,8 @@ can be written in um or nm, as a bench export might be.
 
 from __future__ import annotations
 
+import zipfile
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -50,7 +52,7 @@ def export_trace(trace: str | Path, out: str | Path, unit: str = "m") -> Path:
     try:
         with np.load(trace, allow_pickle=False) as z:
             data = {k: z[k] for k in z.files}
-    except (OSError, ValueError) as exc:
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error) as exc:
         raise LogError(f"{trace}: not a trace file (.npz): {' '.join(str(exc).split())}") from None
     if "t" not in data:
         raise LogError(f"{trace}: no 't' in the trace (is it an npmdm trace?)")

@@ -141,6 +141,22 @@ def _numeric(path: Path, frame: pd.DataFrame, col: str, name: str) -> np.ndarray
     return arr
 
 
+#: Largest position a log may hold [m]. Far beyond any stage, and far below where the
+#: error in nm squared (Eq. 35) overflows: a larger value would give an infinite RMSE beside
+#: NaN spectra, so it is refused instead.
+POSITION_LIMIT_M = 1.0e3
+
+
+def _bounded_position(path: Path, col: str, values: np.ndarray) -> None:
+    big = np.abs(values) > POSITION_LIMIT_M
+    if big.any():
+        row = int(np.flatnonzero(big)[0])
+        raise LogError(
+            f"{path}: column {col!r}: position {values[row]:.3g} m at data row {row + 1} is "
+            f"beyond {POSITION_LIMIT_M:g} m (wrong --unit?)"
+        )
+
+
 def _uniform(path: Path, t: np.ndarray, resample: bool) -> tuple[np.ndarray | None, float]:
     """The uniform grid to interpolate onto (None if ``t`` is uniform) and the step."""
     dt = np.diff(t)
@@ -220,6 +236,8 @@ def read_log(
             )
         values = _numeric(path, frame, col, name)
         signals[name] = values * UNITS[unit] if name in POSITION_COLUMNS else values
+        if name in POSITION_COLUMNS:
+            _bounded_position(path, col, signals[name])
     t = signals.pop("t")
     grid, ts = _uniform(path, t, resample)
     if grid is not None:
