@@ -268,3 +268,35 @@ def test_two_reports_racing_on_the_same_plots_folder(done, tmp_path) -> None:
         out, err = p.communicate(timeout=600)
         check(Outcome(p.returncode, out, err, 0.0), 0)
     assert (tmp_path / "report.html").is_file()
+
+
+@SIGNALS
+def test_signal_while_reproducing_kills_the_report_child(tmp_path, signum) -> None:
+    results = tmp_path / "results"
+    with started("reproduce", "--only", "2", "--jobs", "2", "--results", results,
+                 cwd=tmp_path) as proc:  # fmt: skip
+        wait_until(proc, lambda: any(results.glob("*/runs/*.json")), "running")
+        o = check(signal_and_wait(proc, signum), CODE[signum], SIGNAL_BOUND_S)
+    assert "interrupted" in o.stderr
+    for exp in results.iterdir():
+        if (exp / "runs").is_dir():
+            records(exp)  # every kept record is complete
+
+
+def test_two_reproduce_runs_racing_on_the_same_folder(tmp_path) -> None:
+    results = tmp_path / "results"
+    procs = [
+        subprocess.Popen(
+            cmd("-q", "reproduce", "--only", "2", "--jobs", "2", "--results", results),
+            cwd=tmp_path,
+            env=env(),
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )  # fmt: skip
+        for _ in range(2)
+    ]
+    for p in procs:
+        out, err = p.communicate(timeout=900)
+        check(Outcome(p.returncode, out, err, 0.0), 0)
+    assert (results / "report.html").is_file()
