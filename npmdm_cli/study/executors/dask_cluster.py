@@ -158,9 +158,10 @@ def dask(
         _silence_dask_logs()  # for good: the process is ending, with one line
         if cluster is not None:  # stop our LocalCluster's workers at once
             _kill_children()
+        # a signal must end the command within 5 s: the close is not waited for long
+        _close_quietly(client, cluster, wait_s=2.0)
         raise
-    finally:
-        _close_quietly(client, cluster)
+    _close_quietly(client, cluster)
 
 
 def _dask_result(fut, stop: StopFlag) -> Any:
@@ -205,8 +206,9 @@ def _silence_dask_logs() -> list[int]:
     return levels
 
 
-def _close_quietly(client, cluster) -> None:
-    """Close the client and cluster with Dask's shutdown noise (tracebacks) silenced."""
+def _close_quietly(client, cluster, wait_s: float = 3 * CONNECT_TIMEOUT_S) -> None:
+    """Close the client and cluster with Dask's shutdown noise (tracebacks) silenced,
+    waiting at most ``wait_s`` (the closing thread is a daemon: the process may end first)."""
     quiet = [logging.getLogger(n) for n in _DASK_LOGGERS]
     levels = _silence_dask_logs()
 
@@ -220,7 +222,7 @@ def _close_quietly(client, cluster) -> None:
     try:  # bounded: a cluster whose workers were killed may never answer
         closer = threading.Thread(target=close, daemon=True)
         closer.start()
-        closer.join(3 * CONNECT_TIMEOUT_S)
+        closer.join(wait_s)
     finally:
         for lg, level in zip(quiet, levels, strict=True):
             lg.setLevel(level)
