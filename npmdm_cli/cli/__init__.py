@@ -8,7 +8,9 @@ reproduce), :mod:`~npmdm_cli.cli.calibrate`, :mod:`~npmdm_cli.cli.report`,
 The console script is ``npmdm_cli.cli:main``; ``python -m npmdm_cli.cli`` runs the same.
 
 Exit codes: 0 success; 1 some run failed (the others still finish and are written);
-2 usage or configuration error (one line per problem, no traceback unless ``--debug``).
+2 usage or configuration error, or a file that cannot be read or written (one line per
+problem, no traceback unless ``--debug``); 130 / 143 after SIGINT / SIGTERM; 141 when the
+reader of stdout is gone (see :mod:`npmdm_cli.cli.app`).
 """
 
 from __future__ import annotations
