@@ -45,8 +45,10 @@ def calibrate_cmd(
         )  # fmt: skip
     except session.CalibrationFailed as exc:  # nothing fitted: exit 1, no overlay
         _fail([f"npmdm: {exc}"], 1)
-    except KeyboardInterrupt:
-        _fail(
-            [f"npmdm: interrupted; the best point so far is in {results}/<name>/calibration.json"],
-            130,
+    except session.CalibrationInterrupted as exc:  # SIGINT 130, SIGTERM 143
+        where = (
+            f"the best point so far is in {exc.json_path}"
+            if exc.json_path is not None
+            else "no evaluation had finished"
         )
+        _fail([f"npmdm: interrupted; {where}"], 128 + exc.signum)

@@ -9,6 +9,8 @@ can be written in um or nm, as a bench export might be.
 
 from __future__ import annotations
 
+import zipfile
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -52,6 +54,8 @@ def export_trace(trace: str | Path, out: str | Path, unit: str = "m") -> Path:
         data = load_npz(trace)
     except NpzError as exc:
         raise LogError(str(exc)) from None
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error) as exc:
+        raise LogError(f"{trace}: not a trace file (.npz): {' '.join(str(exc).split())}") from None
     if "t" not in data:
         raise LogError(f"{trace}: no 't' in the trace (is it an npmdm trace?)")
     n = len(data["t"])
