@@ -172,42 +172,49 @@ def write_json(path: Path, doc: dict[str, Any]) -> None:
     atomic_write_text(path, json.dumps(doc, indent=2, default=str) + "\n")
 
 
+#: The bands drawn around the diagonal of ``fit.png``: x1.5 is the "reproduced" bar of
+#: :mod:`npmdm_cli.published.verdicts`, x1.25 and x2 the summary's counts.
+PLOT_BANDS = (1.25, 1.5, 2.0)
+
+
 def plot_fit(cells: pd.DataFrame, path: Path, title: str) -> None:
-    """Simulated vs published, log-log, training filled and hold-out hollow, with the
-    x1.25 and x2 bands around the diagonal."""
+    """Simulated vs published, log-log, one axes per metric (max error, RMSE), training
+    filled and hold-out hollow, with the x1.25, x1.5 and x2 bands around the diagonal."""
     import matplotlib  # late: only when a fit is plotted
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     ok = cells[np.isfinite(cells["simulated"].astype(float)) & (cells["simulated"] > 0)]
-    fig, ax = plt.subplots(figsize=(6.4, 6.0))
-    if len(ok):
-        lo = float(min(ok["published"].min(), ok["simulated"].min())) / 2
-        hi = float(max(ok["published"].max(), ok["simulated"].max())) * 2
-    else:
-        lo, hi = 0.1, 1e4
-    xs = np.array([lo, hi])
-    ax.plot(xs, xs, "k-", lw=0.8)
-    for b, alpha in zip(BANDS, (0.25, 0.12), strict=True):
-        ax.fill_between(xs, xs / b, xs * b, color="C2", alpha=alpha, lw=0, label=f"x{b:g}")
-    for split, style in (("train", {"mfc": None}), ("holdout", {"mfc": "none"})):
-        sub = ok[ok["split"] == split]
-        for i, metric in enumerate(("max_error_nm", "rmse_nm")):
-            s = sub[sub["metric"] == metric]
-            if len(s):
+    metrics = (("max_error_nm", "max error"), ("rmse_nm", "RMSE"))
+    fig, axes = plt.subplots(1, 2, figsize=(11.0, 5.6))
+    for ax, (metric, label) in zip(axes, metrics, strict=True):
+        m = ok[ok["metric"] == metric]
+        if len(m):
+            lo = float(min(m["published"].min(), m["simulated"].min())) / 2
+            hi = float(max(m["published"].max(), m["simulated"].max())) * 2
+        else:
+            lo, hi = 0.1, 1e4
+        xs = np.array([lo, hi])
+        ax.plot(xs, xs, "k-", lw=0.8)
+        for b, alpha in zip(PLOT_BANDS, (0.28, 0.16, 0.08), strict=True):
+            ax.fill_between(xs, xs / b, xs * b, color="C2", alpha=alpha, lw=0, label=f"x{b:g}")
+        for split, style in (("train", {"mfc": None}), ("holdout", {"mfc": "none"})):
+            sub = m[m["split"] == split]
+            if len(sub):
                 ax.plot(
-                    s["published"], s["simulated"], "o" if i == 0 else "s", ls="none",
-                    color=f"C{0 if split == 'train' else 3}", ms=5, **style,
-                    label=f"{split} {metric.removesuffix('_nm')} ({len(s)})",
+                    sub["published"], sub["simulated"], "o" if split == "train" else "s",
+                    ls="none", color=f"C{0 if split == 'train' else 3}", ms=5, **style,
+                    label=f"{split} ({len(sub)})",
                 )  # fmt: skip
-    ax.set(xscale="log", yscale="log", xlim=(lo, hi), ylim=(lo, hi))
-    ax.set_xlabel("published (nm)")
-    ax.set_ylabel("simulated (nm)")
+        ax.set(xscale="log", yscale="log", xlim=(lo, hi), ylim=(lo, hi))
+        ax.set_xlabel(f"published {label} (nm)")
+        ax.set_ylabel(f"simulated {label} (nm)")
+        ax.set_title(label)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize="x-small", loc="upper left")
     missing = len(cells) - len(ok)
-    ax.set_title(f"{title}" + (f" ({missing} cells without a value)" if missing else ""))
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize="x-small", loc="upper left")
+    fig.suptitle(f"{title}" + (f" ({missing} cells without a value)" if missing else ""))
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 from pydantic import ValidationError
 
+from npmdm_cli.config import limits
 from npmdm_cli.config.loader import (
     ConfigError,
     apply_override,
@@ -173,6 +174,29 @@ def check_model_folder(out_dir: Path, model: str) -> None:
         )  # fmt: skip
 
 
+def check_trace_budget(config: Path | str, runs: list[Run]) -> None:
+    """Refuse, before any run, traces that would not fit the run budget (one line, exit 2).
+
+    Validation cannot know whether traces are kept (``--save-traces``); a run that keeps
+    them checks :func:`npmdm_cli.config.limits.trace_memory_bytes` here, not in the kernel
+    call, so that an over-budget trace is a usage error and never a ``failed`` record.
+    """
+    for r in runs:
+        cfg = r.scenario
+        n_features = len(r.ctrl.law_features_gains()[1])
+        need = limits.trace_memory_bytes(
+            cfg.duration_s, cfg.sample_time_s, n_features, cfg.traces.every
+        )
+        if need > limits.RUN_MEMORY_BUDGET_BYTES:
+            raise ConfigError(
+                [
+                    f"{config}: traces.every: traces of {cfg.duration_s:g} s every "
+                    f"{cfg.traces.every} samples need {need / 2**30:.3g} GiB, over the "
+                    f"{limits.RUN_MEMORY_BUDGET_BYTES / 2**30:g} GiB budget (raise traces.every)"
+                ]
+            )
+
+
 def run_experiment(
     config: Path,
     runs: list[Run],
@@ -216,6 +240,8 @@ def run_experiment(
     check_model_folder(out_dir, model_name)
     records.check_out_dir(out_dir)
     save_traces = save_traces or base.traces.save
+    if save_traces:
+        check_trace_budget(config, runs)
     manifest: dict[str, Any] = {
         "experiment": name,
         "config_path": str(config),
