@@ -163,9 +163,11 @@ def check_model_folder(out_dir: Path, model: str) -> None:
 
     try:  # a FIFO or a huge file in its place is never read
         data = read_bounded(Path(out_dir) / "manifest.json", 16 << 20)
-        recorded = json.loads(data or b"{}").get("model")
+        if data is None:
+            return  # no manifest: nothing to overwrite
+        recorded = json.loads(data).get("model")
     except (OSError, ValueError, AttributeError):
-        return  # no (readable) manifest: nothing to overwrite
+        return  # no readable manifest: nothing to overwrite
     name = recorded.get("name", "nominal") if isinstance(recorded, dict) else "nominal"
     if name != model:
         raise ConfigError(
