@@ -25,7 +25,6 @@ import signal
 from pathlib import Path
 
 from npmdm_cli.report.pages import report_experiment
-from npmdm_cli.study.executors.base import Interrupted
 
 __all__ = ["BackgroundReports"]
 
@@ -115,6 +114,10 @@ class BackgroundReports:
                 self._proc.join(5)
                 code = self._proc.exitcode
                 if code is not None and -code in (signal.SIGINT, signal.SIGTERM):
+                    # late: the executors' package loads the engine (numba), which a reused
+                    # reproduce never needs
+                    from npmdm_cli.study.executors.base import Interrupted
+
                     raise Interrupted(-code) from None  # the report was signalled, not broken
                 raise RuntimeError(
                     f"the report process ended unexpectedly (exit code {self._proc.exitcode})"

@@ -77,20 +77,20 @@ def test_provenance_follows_the_manifest_without_a_render(reproduced, tmp_path, 
     assert _files(d) == cached
 
 
-def test_changed_runs_csv_invalidates_the_stamp(reproduced, tmp_path):
+def test_changed_runs_csv_invalidates_the_stamp_and_is_refused(reproduced, tmp_path):
+    """A runs.csv edited by hand no longer matches the stamp, so the cached page is not
+    used; and since it no longer matches its records either, the report refuses it (one
+    ValueError naming the line and column) rather than showing the edited value."""
     d = tmp_path / NAME
     shutil.copytree(reproduced / NAME, d)
-    before = json.loads((d / stamp.STAMP).read_text())["digest"]
-    old = pd.read_csv(d / "comparison.csv")
     runs = pd.read_csv(d / "runs.csv", dtype={"run_key": str})
     runs.loc[0, "rmse_nm"] = runs.loc[0, "rmse_nm"] * 3
     runs.to_csv(d / "runs.csv", index=False)
-    report_experiment(d)
-    after = json.loads((d / stamp.STAMP).read_text())["digest"]
-    assert after != before
-    new = pd.read_csv(d / "comparison.csv")
-    assert not new["simulated"].equals(old["simulated"])
-    assert f"{runs.loc[0, 'rmse_nm']:.4g}" in (d / "report.md").read_text()
+    digest, _, cached = pages._fresh(d)
+    assert digest and cached is None
+    with pytest.raises(ValueError, match="does not match its records: line 2 .*rmse_nm"):
+        report_experiment(d)
+    assert f"{runs.loc[0, 'rmse_nm']:.4g}" not in (d / "report.md").read_text()
 
 
 def test_a_changed_or_missing_artefact_renders_again(reproduced, tmp_path, monkeypatch):

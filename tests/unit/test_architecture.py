@@ -122,6 +122,7 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.published.verdicts", "pandas"): _PANDAS,
     ("npmdm_cli.report.axes", "matplotlib.ticker"): _MPL,
     ("npmdm_cli.report.background", "npmdm_cli.report.plots"): _MPL,
+    ("npmdm_cli.report.background", "npmdm_cli.study.executors.base"): _ENGINE,
     ("npmdm_cli.report.background", "npmdm_cli.report.traces"): _MPL,
     ("npmdm_cli.report.experiment_page", "npmdm_cli.report.traces"): _MPL,
     ("npmdm_cli.report.experiment_page", "pandas"): _PANDAS,
