@@ -147,6 +147,10 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ): "dask (~1 s, an optional extra), only with --scheduler",
     (
         "npmdm_cli.study.executors.dask_cluster",
+        "distributed.deploy.spec",
+    ): "dask (an optional extra), only when an interrupted LocalCluster is abandoned",
+    (
+        "npmdm_cli.study.executors.dask_cluster",
         "psutil",
     ): "installed with the optional dask[distributed], only when a LocalCluster stops",
     ("npmdm_cli.study.executors.pool", "npmdm_cli.engine.loop"): _ENGINE,

@@ -6,6 +6,7 @@
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import logging
 import signal
@@ -160,6 +161,13 @@ def dask(
             _kill_children()
         # a signal must end the command within 5 s: the close is not waited for long
         _close_quietly(client, cluster, wait_s=2.0)
+        if cluster is not None:
+            # its workers are killed; distributed's own atexit close would wait for them
+            # and print a traceback as the process ends
+            with contextlib.suppress(Exception):
+                from distributed.deploy import spec  # late: dask is optional
+
+                atexit.unregister(spec.close_clusters)
         raise
     _close_quietly(client, cluster)
 
