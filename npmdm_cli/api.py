@@ -142,9 +142,10 @@ def run(
             path, loaded = Path(config), None
             stem = path.stem
         if model is not None:
-            from npmdm_cli.calibration.output import overlay_sets, resolve_overlay
+            from npmdm_cli.calibration.output import overlay_sets
+            from npmdm_cli.calibration.registry import resolve
 
-            sets = overlay_sets(resolve_overlay(model), stem) + sets
+            sets = overlay_sets(resolve(model), stem) + sets
         raw, base, runs, name = build_runs(path, sets, loaded=loaded)
         if loaded is not None:
             name = stem

@@ -252,14 +252,6 @@ def read_overlay(path: Path) -> Overlay:
         raise ConfigError(["; ".join(problems)]) from None
 
 
-def resolve_overlay(model: str, configs_dir: Path | None = None) -> Path:
-    """``--model NAME``: a shipped model, ``CONFIGS/machine/NAME.yaml``, or an overlay file
-    (:func:`npmdm_cli.calibration.registry.resolve`)."""
-    from npmdm_cli.calibration.registry import resolve
-
-    return resolve(model, configs_dir)
-
-
 def overlay_sets(path: Path, config: str | None = None) -> list[str]:
     """The overlay as ``--set KEY=VALUE`` items (``repr`` round-trips every float).
 

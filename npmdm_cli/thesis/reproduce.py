@@ -67,9 +67,9 @@ def reproduce(
     overlay_root = Path("configs") if configs_dir is None else Path(configs_dir)
     configs_dir = catalogue_dir() if configs_dir is None else Path(configs_dir)
     if model is not None:
-        from npmdm_cli.calibration.output import resolve_overlay  # late: pandas, --model only
+        from npmdm_cli.calibration.registry import resolve  # late: pandas, --model only
 
-        resolve_overlay(model, overlay_root)  # an unknown model fails before any run
+        resolve(model, overlay_root)  # an unknown model fails before any run
     expected_dir = expected_dir or configs_dir / "expected"
     loaded: dict[Path, tuple[dict, dict]] = {}
     paths = select(configs_dir, only, loaded)
@@ -97,7 +97,7 @@ def reproduce(
     if model is not None:
         from npmdm_cli.thesis.calibrated import reproduce_model  # late: pandas, --model only
 
-        stem = resolve_overlay(model, overlay_root).stem
+        stem = resolve(model, overlay_root).stem
         failed += reproduce_model(model, paths, overlay_root, results_root, jobs=jobs, echo=echo)
         html = report_catalogue(results_root, names, model=stem)
         echo(f"report (nominal and {stem} side by side): {html}")

@@ -7,7 +7,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from npmdm_cli.calibration.output import Overlay, overlay_sets, resolve_overlay, write_overlay
+from npmdm_cli.calibration.output import Overlay, overlay_sets, write_overlay
+from npmdm_cli.calibration.registry import resolve as resolve_overlay
 from npmdm_cli.config.loader import ConfigError, apply_override, parse_set_option
 
 #: The tiny experiment shared with the calibration tests.
