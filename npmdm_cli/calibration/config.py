@@ -166,7 +166,7 @@ class CalibrationConfig(Strict):
 
     name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
     description: str = ""
-    protocol: Literal["machine", "thesis_simulation"]
+    protocol: Literal["machine", "machine_baseline", "thesis_simulation"]
     parameters: dict[str, FreeParameter] = Field(min_length=1)
     fixed: dict[str, float | int | str] = Field(
         default_factory=dict,

@@ -1,6 +1,6 @@
 """Train / hold-out protocols: which published cells may enter an objective.
 
-Two protocols:
+Three protocols:
 
 ``machine``
     Training: the PI-SFC and ``old_mrac_machine`` columns of Tables 4-9 (Sections 5.1.1 and
@@ -8,6 +8,11 @@ Two protocols:
     ``new_mrac``, ``mrac_un``, ``dfmrac`` and ``dfmrac_un`` cell of Tables 4-9 and every
     cell of Tables 14-19 (Appendix A.3): the thesis's own controllers and the tests the fit
     never sees.
+``machine_baseline``
+    Training: the baseline columns (PI-SFC, ``old_mrac_machine``) of every machine table,
+    Tables 4-9 and 14-19; hold-out: every adaptive column. For what no baseline column can
+    tell apart from the controller (the reference profiles and metric windows the thesis
+    leaves open), fitted before any adaptive cell is judged.
 ``thesis_simulation``
     Training: the thesis's simulated results, Tables 2, 3 and 13 (Chapter 4, Appendix A.2)
     and Figure 60 (Chapter 6: DFMRAC with the classical DOB 40.24 nm max / 7.33 nm RMSE,
@@ -94,6 +99,14 @@ PROTOCOLS: dict[str, Protocol] = {
         train_tables=CHAPTER5,
         train_controllers=OLD_COLUMNS,
         holdout_tables=APPENDIX_A3,
+        holdout_controllers_in_train_tables=NEW_COLUMNS,
+        holdout_experiments=_MACHINE_CONFIGS,
+    ),
+    "machine_baseline": Protocol(
+        name="machine_baseline",
+        train_tables=CHAPTER5 + APPENDIX_A3,
+        train_controllers=OLD_COLUMNS,
+        holdout_tables=(),
         holdout_controllers_in_train_tables=NEW_COLUMNS,
         holdout_experiments=_MACHINE_CONFIGS,
     ),

@@ -64,3 +64,13 @@ def test_assert_train_only_refuses_a_holdout_cell():
         )
     with pytest.raises(ProtocolViolation):
         assert_train_only(MACHINE, [(14, "1 mm", "old_mrac_machine", "max_error_nm")])
+
+
+def test_machine_baseline_trains_every_baseline_column_and_no_adaptive_one():
+    base = PROTOCOLS["machine_baseline"]
+    assert base.split(18, "pi_sfc") == "train"
+    assert base.split(16, "old_mrac_machine") == "train"
+    assert base.split(4, "pi_sfc") == "train"
+    assert base.split(19, "dfmrac") == "holdout"
+    assert base.split(9, "new_mrac") == "holdout"
+    assert base.split(2, "pi_sfc") is None
