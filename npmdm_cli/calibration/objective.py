@@ -195,18 +195,35 @@ class Evaluator:
 
         A cell whose run failed, or whose values the schema refuses, is NaN.
         """
-        runs_by_plan = []
-        for p in plans:
-            try:
-                runs_by_plan.append(runs_for(p, self.values_for(p, values)))
-            except ConfigError as exc:
-                runs_by_plan.append([])
-                self.last_failure = " ".join(str(exc.problems[0]).split()) if exc.problems else ""
-        every = [r for rs in runs_by_plan for r in rs]
+        return self.simulate_many(plans, [values])[0]
+
+    def simulate_many(
+        self, plans: list[Plan], points: list[dict[str, float]]
+    ) -> list[tuple[pd.DataFrame, int]]:
+        """:meth:`simulate` at several points as one batch of runs.
+
+        The runs of every point go to :func:`run_matrix` together (a run shared by two points,
+        e.g. of an experiment a parameter does not reach, runs once), so the parallel kernel
+        balances them across workers instead of waiting for the slowest run of each point.
+        """
+        per_point = []
+        every: dict[str, Any] = {}
+        for values in points:
+            runs_by_plan = []
+            for p in plans:
+                try:
+                    runs_by_plan.append(runs_for(p, self.values_for(p, values)))
+                except ConfigError as exc:
+                    runs_by_plan.append([])
+                    msg = str(exc.problems[0]) if exc.problems else ""
+                    self.last_failure = " ".join(msg.split())
+            per_point.append(runs_by_plan)
+            every.update((r.key, r) for rs in runs_by_plan for r in rs)
         by_key: dict[str, tuple[str, float, float]] = {}
-        n_failed = sum(len(p.seeds) for p, rs in zip(plans, runs_by_plan, strict=True) if not rs)
         if every:
-            frame, _ = run_matrix(every, self.scratch, jobs=self.jobs, scheduler=self.scheduler)
+            frame, _ = run_matrix(
+                list(every.values()), self.scratch, jobs=self.jobs, scheduler=self.scheduler
+            )
             cols = zip(
                 frame["run_key"],
                 frame["status"],
@@ -215,22 +232,27 @@ class Evaluator:
                 strict=True,
             )
             by_key = {k: (s, float(a), float(b)) for k, s, a, b in cols}
-            n_failed += int((frame["status"] != "ok").sum())
             reasons = frame.loc[frame["status"] != "ok", "reason"]
             if len(reasons):
                 self.last_failure = str(reasons.iloc[0])
+        return [self._cells(plans, rbp, by_key) for rbp in per_point]
+
+    @staticmethod
+    def _cells(
+        plans: list[Plan], runs_by_plan: list[list], by_key: dict[str, tuple[str, float, float]]
+    ) -> tuple[pd.DataFrame, int]:
+        """One point's cells from the batch's results; (frame, failed runs)."""
+        missing = ("failed", np.nan, np.nan)
+        n_failed = sum(len(p.seeds) for p, rs in zip(plans, runs_by_plan, strict=True) if not rs)
+        n_failed += sum(by_key.get(r.key, missing)[0] != "ok" for rs in runs_by_plan for r in rs)
         rows = []
         for p, rs in zip(plans, runs_by_plan, strict=True):
             for (_, c), i in zip(p.cells.iterrows(), p.cell_run, strict=True):
-                status, mx, rms = (
-                    by_key.get(rs[i].key, ("failed", np.nan, np.nan))
-                    if rs
-                    else ("failed", np.nan, np.nan)
-                )
+                status, mx, rms = by_key.get(rs[i].key, missing) if rs else missing
                 sim = (mx if c["metric"] == "max_error_nm" else rms) if status == "ok" else np.nan
                 pub = float(c["value"])
                 rows.append([*_key(c), pub, sim, sim / pub, c["split"], float(c["weight"]), p.name])
-        return pd.DataFrame(rows, columns=CELL_COLUMNS), n_failed
+        return pd.DataFrame(rows, columns=CELL_COLUMNS), int(n_failed)
 
     def residuals_of(self, cells: pd.DataFrame) -> np.ndarray:
         """``sqrt(w_i / sum w) log10(ratio_i)``; failed cells get the penalty."""
@@ -250,29 +272,45 @@ class Evaluator:
         self, values: dict[str, float], count: bool = True
     ) -> tuple[Evaluation, np.ndarray]:
         """Simulate the training cells at ``values``; record history and the best point."""
-        if count and self.budget is not None and self.n_evals >= self.budget:
+        return self.evaluate_many([values], count)[0]
+
+    def evaluate_many(
+        self, points: list[dict[str, float]], count: bool = True
+    ) -> list[tuple[Evaluation, np.ndarray]]:
+        """:meth:`evaluate` at several points, simulated as one batch (:meth:`simulate_many`).
+
+        Counted points are checked against the budget before anything runs (all or none)
+        and enter the history in order, each with the batch's wall time shared equally.
+        """
+        if count and self.budget is not None and self.n_evals + len(points) > self.budget:
             raise BudgetExhausted
         t0 = time.perf_counter()
-        cells, n_failed = self.simulate(self.train, values)
-        res = self.residuals_of(cells)
-        ev = Evaluation(values, float(res @ res), cells, time.perf_counter() - t0, n_failed)
-        if count:
-            self.n_evals += 1
-            self.history.append(
-                {
-                    "evaluation": self.n_evals,
-                    "parameters": dict(values),
-                    "objective": ev.objective,
-                    "wall_s": round(ev.wall_s, 3),
-                    "failed_runs": n_failed,
-                }
-            )
-            improved = self.best is None or ev.objective < self.best.objective
-            if improved:
-                self.best = ev
-            if self.on_eval:
-                self.on_eval(ev, self.best)
-        return ev, res
+        batch = self.simulate_many(self.train, points)
+        wall = (time.perf_counter() - t0) / max(1, len(points))
+        out = []
+        for values, (cells, n_failed) in zip(points, batch, strict=True):
+            res = self.residuals_of(cells)
+            ev = Evaluation(values, float(res @ res), cells, wall, n_failed)
+            if count:
+                self._record(ev)
+            out.append((ev, res))
+        return out
+
+    def _record(self, ev: Evaluation) -> None:
+        self.n_evals += 1
+        self.history.append(
+            {
+                "evaluation": self.n_evals,
+                "parameters": dict(ev.values),
+                "objective": ev.objective,
+                "wall_s": round(ev.wall_s, 3),
+                "failed_runs": ev.n_failed,
+            }
+        )
+        if self.best is None or ev.objective < self.best.objective:
+            self.best = ev
+        if self.on_eval:
+            self.on_eval(ev, self.best)
 
     def residuals(self, z: np.ndarray) -> np.ndarray:
         """Residual vector at unit coordinates ``z`` (what ``least_squares`` calls)."""

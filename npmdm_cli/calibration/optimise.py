@@ -36,10 +36,13 @@ def starts(ev: Evaluator) -> np.ndarray:
     return np.vstack([first, lhs])
 
 
-def _least_squares(fun, z0: np.ndarray, opt, max_nfev: int | None = None):
+def _least_squares(fun, z0: np.ndarray, opt, max_nfev: int | None = None, workers=None):
     """``least_squares`` in unit coordinates with the optimiser's step and tolerance.
 
     ``tolerance`` is its ftol, xtol and gtol alike; ``max_nfev`` None: scipy's default.
+    ``workers``: scipy's map-like for the finite-difference Jacobian (scipy >= 1.16), here
+    :func:`batch_map`, so the Jacobian's columns are one batch of runs; scipy still chooses
+    the points (its relative step and bound handling), so the fit is the same as without it.
     """
     return least_squares(
         fun,
@@ -51,7 +54,24 @@ def _least_squares(fun, z0: np.ndarray, opt, max_nfev: int | None = None):
         xtol=opt.tolerance,
         gtol=opt.tolerance,
         max_nfev=max_nfev,
+        workers=workers,
     )
+
+
+def batch_map(ev: Evaluator, count: bool = True):
+    """A map-like ``workers(fun, points)`` for scipy's finite differences: the residuals at
+    every point of one Jacobian, simulated as one batch (:meth:`Evaluator.evaluate_many`).
+
+    ``fun`` is scipy's wrapper of the residuals; the points are evaluated directly, which
+    gives the same vectors.
+    """
+    cfg = ev.cfg
+
+    def workers(fun, points) -> list[np.ndarray]:
+        values = [to_values(cfg, np.asarray(z, dtype=float)) for z in points]
+        return [res for _, res in ev.evaluate_many(values, count=count)]
+
+    return workers
 
 
 def run_least_squares(ev: Evaluator) -> None:
@@ -65,7 +85,7 @@ def run_least_squares(ev: Evaluator) -> None:
             break
         ev.budget = ev.n_evals + max(1, left // (len(z0s) - i))
         try:
-            _least_squares(ev.residuals, z0, opt)
+            _least_squares(ev.residuals, z0, opt, workers=batch_map(ev))
         except BudgetExhausted:
             continue
     ev.budget = total
@@ -106,14 +126,17 @@ def jacobian(ev: Evaluator, values: dict[str, float]) -> tuple[np.ndarray, np.nd
     taken backwards at the upper bound); these evaluations do not count in the history."""
     cfg = ev.cfg
     z = to_unit(cfg, values)
-    r0 = ev.evaluate(to_values(cfg, z), count=False)[1]
     h = cfg.optimiser.fd_step
-    cols = []
+    steps, points = [], [to_values(cfg, z)]
     for j in range(len(z)):
         step = h if z[j] + h <= 1.0 else -h
         zj = z.copy()
         zj[j] += step
-        cols.append((ev.evaluate(to_values(cfg, zj), count=False)[1] - r0) / step)
+        steps.append(step)
+        points.append(to_values(cfg, zj))
+    res = [r for _, r in ev.evaluate_many(points, count=False)]  # one batch of runs
+    r0 = res[0]
+    cols = [(r - r0) / step for r, step in zip(res[1:], steps, strict=True)]
     return r0, np.column_stack(cols)
 
 
@@ -189,5 +212,15 @@ def _refit(ev: Evaluator, z: np.ndarray, j: int, r0: np.ndarray) -> float:
         zz[others] = zo
         return ev.evaluate(to_values(cfg, zz), count=False)[1]
 
-    sol = _least_squares(residuals, z[others], cfg.optimiser, cfg.identifiability.profile_budget)
+    def workers(fun, points) -> list[np.ndarray]:
+        pts = []
+        for zo in points:
+            zz = z.copy()
+            zz[others] = zo
+            pts.append(to_values(cfg, zz))
+        return [r for _, r in ev.evaluate_many(pts, count=False)]
+
+    sol = _least_squares(
+        residuals, z[others], cfg.optimiser, cfg.identifiability.profile_budget, workers
+    )
     return min(float(r0 @ r0), float(sol.fun @ sol.fun))

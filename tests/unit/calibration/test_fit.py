@@ -54,16 +54,16 @@ def test_check_passes_then_detects_drift(fitted, monkeypatch, synthetic_publishe
 
 
 def test_ctrl_c_keeps_the_best_point(workdir, synthetic_published, monkeypatch):
-    real = objective.Evaluator.simulate
+    real = objective.Evaluator.simulate_many
     calls = {"n": 0}
 
-    def interrupting(self, plans, values):
-        calls["n"] += 1
+    def interrupting(self, plans, points):
+        calls["n"] += len(points)  # one free parameter: every batch is one point
         if calls["n"] == 4:
             raise KeyboardInterrupt
-        return real(self, plans, values)
+        return real(self, plans, points)
 
-    monkeypatch.setattr(objective.Evaluator, "simulate", interrupting)
+    monkeypatch.setattr(objective.Evaluator, "simulate_many", interrupting)
     with pytest.raises(KeyboardInterrupt):
         session.calibrate(
             workdir / "tiny.yaml", results_root=workdir / "results",
@@ -170,3 +170,39 @@ def test_fixed_settings_reach_every_run_and_the_overlay(workdir, synthetic_publi
     ov.write_text(ov.read_text().replace("plant.k_atg: 250.0", "plant.k_atg: 300.0"))
     with pytest.raises(ConfigError, match="a fixed value differs"):
         session.check(workdir / "tiny.yaml", results_root=workdir / "r", echo=print)
+
+
+def test_batched_jacobian_is_the_sequential_fit(workdir, synthetic_published, monkeypatch):
+    """scipy's finite-difference points go through one batch per Jacobian (``workers``);
+    the fit's path (every evaluated point and objective) is the one without the batch."""
+    from npmdm_cli.calibration import optimise
+
+    from conftest import calibration_yaml
+
+    two = (
+        "\n  sensor.noise_std_m: {bounds: [1.0e-10, 3.0e-9], scale: log, initial: 1.5e-9}"
+        "\n  plant.friction.coulomb_N: {bounds: [0.01, 1.0], scale: log, initial: 0.1}"
+    )
+    (workdir / "tiny.yaml").write_text(calibration_yaml(parameters=two))
+
+    def fit(tag):
+        session.calibrate(
+            workdir / "tiny.yaml", results_root=workdir / tag, holdout=False,
+            published=synthetic_published, echo=lambda s: None, max_evaluations=8,
+        )  # fmt: skip
+        return json.loads((workdir / tag / "tiny" / "calibration.json").read_text())["history"]
+
+    sizes = []
+    real = objective.Evaluator.simulate_many
+
+    def spy(self, plans, points):
+        sizes.append(len(points))
+        return real(self, plans, points)
+
+    monkeypatch.setattr(objective.Evaluator, "simulate_many", spy)
+    batched = fit("batched")
+    assert 2 in sizes  # the two columns of a Jacobian ran as one batch
+    monkeypatch.setattr(optimise, "batch_map", lambda ev, count=True: None)
+    sequential = fit("sequential")
+    key = [(h["parameters"], h["objective"]) for h in batched]
+    assert key == [(h["parameters"], h["objective"]) for h in sequential]
