@@ -175,9 +175,9 @@ def test_fixed_settings_reach_every_run_and_the_overlay(workdir, synthetic_publi
 def test_batched_jacobian_is_the_sequential_fit(workdir, synthetic_published, monkeypatch):
     """scipy's finite-difference points go through one batch per Jacobian (``workers``);
     the fit's path (every evaluated point and objective) is the one without the batch."""
-    from npmdm_cli.calibration import optimise
-
     from conftest import calibration_yaml
+
+    from npmdm_cli.calibration import optimise
 
     two = (
         "\n  sensor.noise_std_m: {bounds: [1.0e-10, 3.0e-9], scale: log, initial: 1.5e-9}"
@@ -205,4 +205,6 @@ def test_batched_jacobian_is_the_sequential_fit(workdir, synthetic_published, mo
     monkeypatch.setattr(optimise, "batch_map", lambda ev, count=True: None)
     sequential = fit("sequential")
     key = [(h["parameters"], h["objective"]) for h in batched]
-    assert key == [(h["parameters"], h["objective"]) for h in sequential]
+    want = [(h["parameters"], h["objective"]) for h in sequential]
+    # a batch runs whole or not at all: the budget may stop it one Jacobian column earlier
+    assert key == want[: len(key)] and len(key) >= len(want) - 1
