@@ -29,6 +29,8 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, ValidationError, model_validator
 
+from npmdm_cli.calibration.folds import fold_of
+from npmdm_cli.calibration.protocol import FOLDS
 from npmdm_cli.config.loader import ConfigError, format_validation_error, load_yaml
 from npmdm_cli.config.loader import valid_keys_from_model as _valid_keys_from_model
 from npmdm_cli.config.schema import ExperimentConfig
@@ -161,12 +163,57 @@ class IdentifiabilityConfig(Strict):
     )
 
 
+class CrossValidation(Strict):
+    """Cross-validation by experiment (:mod:`npmdm_cli.calibration.folds`).
+
+    Each fold is fitted on the training cells of the other folds and predicts its own;
+    then, with ``refit_all``, one fit on every fold gives the model ``--model`` runs.
+    """
+
+    folds: dict[str, list[TableId]] = Field(
+        default_factory=lambda: {k: list(v) for k, v in FOLDS.items()},
+        description="fold name -> published tables (default: the six experiment groups of "
+        "Tables 4-9 and 14-19)",
+    )
+    looked_at: list[str] = Field(
+        default_factory=list,
+        description="folds this structure was formed by looking at: left out of its scores",
+    )
+    starts: int | None = Field(
+        None,
+        ge=1,
+        le=MAX_STARTS,
+        description="least_squares starts per fold (default: optimiser's)",
+    )
+    max_evaluations: int | None = Field(
+        None, ge=1, le=MAX_EVALUATIONS, description="budget per fold (default: optimiser's)"
+    )
+    refit_all: bool = Field(True, description="after the folds, fit on every fold (the model)")
+
+    @model_validator(mode="after")
+    def _folds(self) -> CrossValidation:
+        if len(self.folds) < 2:
+            raise ValueError("folds: a cross-validation needs at least two folds")
+        seen: dict = {}
+        for name, tables in self.folds.items():
+            if not tables:
+                raise ValueError(f"folds.{name}: names no table")
+            for t in tables:
+                if t in seen:
+                    raise ValueError(f"folds.{name}: table {t} is also in fold {seen[t]}")
+                seen[t] = name
+        bad = sorted(set(self.looked_at) - set(self.folds))
+        if bad:
+            raise ValueError(f"looked_at: {bad} are not folds ({sorted(self.folds)})")
+        return self
+
+
 class CalibrationConfig(Strict):
     """A calibration: what ``npmdm calibrate CONFIG`` reads."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
     description: str = ""
-    protocol: Literal["machine", "machine_baseline", "thesis_simulation"]
+    protocol: Literal["machine", "machine_baseline", "machine_all", "thesis_simulation"]
     parameters: dict[str, FreeParameter] = Field(min_length=1)
     fixed: dict[str, float | int | str] = Field(
         default_factory=dict,
@@ -177,6 +224,9 @@ class CalibrationConfig(Strict):
     objective: ObjectiveConfig = ObjectiveConfig()
     optimiser: OptimiserConfig = OptimiserConfig()
     identifiability: IdentifiabilityConfig = IdentifiabilityConfig()
+    cross_validation: CrossValidation | None = Field(
+        None, description="fit each fold on the others and predict it (the predictive score)"
+    )
     overlay: str | None = Field(
         None,
         description="where the fitted overlay goes, relative to this file (default: "
@@ -205,6 +255,33 @@ class CalibrationConfig(Strict):
             if both:
                 raise ValueError(f"parameters.{key}: {path} has two values in {both}")
             seen[path] |= set(p.only)
+        return self
+
+    @model_validator(mode="after")
+    def _every_fold_has_something_to_fit(self) -> CalibrationConfig:
+        cv = self.cross_validation
+        if cv is None:
+            return self
+        folds = {k: tuple(v) for k, v in cv.folds.items()}
+        where = {}
+        for i, e in enumerate(self.experiments):
+            hit = sorted(fold_of(e.tables, folds))
+            if len(hit) > 1:
+                raise ValueError(f"experiments.{i}: tables {e.tables} span the folds {hit}")
+            where[e.config] = hit[0] if hit else None
+        for fold in folds:
+            left = [c for c, f in where.items() if f != fold]
+            if not left:
+                raise ValueError(
+                    f"cross_validation.folds.{fold}: every experiment is in it: "
+                    "nothing is left to fit when it is held out"
+                )
+            for key, p in self.parameters.items():
+                if p.only and all(where.get(c) == fold for c in p.only):
+                    raise ValueError(
+                        f"parameters.{key}: only {p.only} lie in fold {fold}: nothing fits it "
+                        "when that fold is held out, and it has no value to predict with"
+                    )
         return self
 
     @model_validator(mode="after")

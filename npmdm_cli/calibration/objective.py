@@ -96,6 +96,9 @@ class Evaluator:
     published: pd.DataFrame | None = None
     budget: int | None = None
     on_eval: Callable[[Evaluation, Evaluation], None] | None = None
+    #: A fold's protocol (:func:`npmdm_cli.calibration.folds.fold_protocol`); default the
+    #: config's.
+    split: Protocol | None = None
     protocol: Protocol = field(init=False)
     #: The reason of the latest failed run (or refused values), for the outcome's message.
     last_failure: str = field(default="", init=False)
@@ -105,7 +108,7 @@ class Evaluator:
     n_evals: int = field(init=False, default=0)
 
     def __post_init__(self) -> None:
-        self.protocol = PROTOCOLS[self.cfg.protocol]
+        self.protocol = self.split or PROTOCOLS[self.cfg.protocol]
         self.published = published_cells() if self.published is None else self.published
         base = Path(self.source).parent
         self.train = []

@@ -1,6 +1,6 @@
 """Train / hold-out protocols: which published cells may enter an objective.
 
-Three protocols:
+Four protocols:
 
 ``machine``
     Training: the PI-SFC and ``old_mrac_machine`` columns of Tables 4-9 (Sections 5.1.1 and
@@ -13,6 +13,11 @@ Three protocols:
     Tables 4-9 and 14-19; hold-out: every adaptive column. For what no baseline column can
     tell apart from the controller (the reference profiles and metric windows the thesis
     leaves open), fitted before any adaptive cell is judged.
+``machine_all``
+    Training: every column of every machine table. Meant for a cross-validation
+    (``cross_validation`` in the calibration config): each fold's fit trains on the other
+    folds only and predicts its fold, so the scores are out-of-sample even though the
+    final fit, the model ``--model`` runs, sees every cell.
 ``thesis_simulation``
     Training: the thesis's simulated results, Tables 2, 3 and 13 (Chapter 4, Appendix A.2)
     and Figure 60 (Chapter 6: DFMRAC with the classical DOB 40.24 nm max / 7.33 nm RMSE,
@@ -40,6 +45,18 @@ OLD_COLUMNS = ("pi_sfc", "old_mrac_machine")
 CHAPTER5 = (4, 5, 6, 7, 8, 9)
 APPENDIX_A3 = (14, 15, 16, 17, 18, 19)
 SIMULATION = (2, 3, 13, "fig60")
+#: The experiment groups of Chapter 5 and Appendix A.3: the folds of a cross-validation
+#: (:mod:`npmdm_cli.calibration.folds`).
+FOLDS: dict[str, tuple[int, ...]] = {
+    "t45": (4, 5),
+    "t67": (6, 7),
+    "t89": (8, 9),
+    "t1415": (14, 15),
+    "t1617": (16, 17),
+    "t1819": (18, 19),
+}
+#: Tables of the thesis's headline reductions: 1 mm sines up to 2 Hz, steps up to 5 mm/s.
+HIGH_MOTION = (8, 9, 18, 19)
 
 #: Figure 60 (Chapter 6 outlook): DFMRAC with the classical DOB and with the SNR-DOB, as
 #: read from the thesis's text at the figure; matched to ``configs/snr_dob_fig60.yaml``,
@@ -108,6 +125,14 @@ PROTOCOLS: dict[str, Protocol] = {
         train_controllers=OLD_COLUMNS,
         holdout_tables=(),
         holdout_controllers_in_train_tables=NEW_COLUMNS,
+        holdout_experiments=_MACHINE_CONFIGS,
+    ),
+    "machine_all": Protocol(
+        name="machine_all",
+        train_tables=CHAPTER5 + APPENDIX_A3,
+        train_controllers=None,
+        holdout_tables=(),
+        holdout_controllers_in_train_tables=(),
         holdout_experiments=_MACHINE_CONFIGS,
     ),
     "thesis_simulation": Protocol(

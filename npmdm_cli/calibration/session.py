@@ -26,18 +26,17 @@ import numpy as np
 import pandas as pd
 
 from npmdm_cli.calibration.config import CalibrationConfig, load_calibration, overlay_path
+from npmdm_cli.calibration.crossval import predicted_cells, run_folds, score_lines
+from npmdm_cli.calibration.fitted import report_lines, write_fitted_overlay
+from npmdm_cli.calibration.folds import cv_scores
 from npmdm_cli.calibration.objective import Evaluation, Evaluator
 from npmdm_cli.calibration.optimise import identifiability, optimise
 from npmdm_cli.calibration.output import (
-    FittedOn,
-    Overlay,
     cell_records,
     plot_fit,
     read_overlay,
-    split_parts,
     summary,
     write_json,
-    write_overlay,
 )
 from npmdm_cli.calibration.plans import initial_values
 from npmdm_cli.config.loader import ConfigError
@@ -74,9 +73,9 @@ class Progress:
         if self.live is not None:
             self.live.__exit__(*exc)
 
-    def __call__(self, n: int, ev: Evaluation, best: Evaluation) -> None:
+    def __call__(self, n: int, ev: Evaluation, best: Evaluation, part: str = "") -> None:
         text = (
-            f"{self.label}: evaluation {n}/{self.budget}  objective {ev.objective:.5g}  "
+            f"{self.label}{' ' + part if part else ''}: evaluation {n}/{self.budget}  objective {ev.objective:.5g}  "
             f"best {best.objective:.5g}  ({ev.wall_s:.1f} s, {ev.n_failed} failed runs)"
         )
         if self.live is not None:
@@ -153,8 +152,14 @@ def calibrate(
     holdout: bool = True,
     published: pd.DataFrame | None = None,
     echo: Callable[[str], None] = print,
+    folds: list[str] | None = None,
 ) -> dict[str, Any]:
     """Fit ``config``; return the final calibration.json document.
+
+    With ``cross_validation`` in the config, first fit and predict each fold
+    (:func:`npmdm_cli.calibration.crossval.run_folds`; ``folds``: only these, and no fit on
+    every fold), then, with ``refit_all``, fit on every fold: that fit is the overlay, and
+    its scores are the cross-validated ones.
 
     Raises
     ------
@@ -172,14 +177,29 @@ def calibrate(
                 "optimiser": cfg.optimiser.model_copy(update={"max_evaluations": max_evaluations})
             }
         )
+    if folds and cfg.cross_validation is None:
+        raise ConfigError([f"{config}: --fold: the config has no cross_validation section"])
+    if max_evaluations is not None and cfg.cross_validation is not None:
+        cv = cfg.cross_validation.model_copy(update={"max_evaluations": max_evaluations})
+        cfg = cfg.model_copy(update={"cross_validation": cv})
     out_dir = Path(results_root) / cfg.name
     json_path = out_dir / "calibration.json"
+    extra: dict[str, Any] = {}
+    if cfg.cross_validation is not None:
+        extra = _cross_validate(
+            cfg, config, out_dir, json_path, jobs, scheduler, published, echo, folds
+        )
+        if folds is not None or not cfg.cross_validation.refit_all:
+            doc = {**_header(cfg, config, "cross-validated"), **extra}
+            write_json(json_path, doc)
+            echo(f"-> {json_path}, {out_dir / 'folds'}")
+            return doc
     budget = cfg.optimiser.max_evaluations
     with Progress(cfg.name, budget) as progress:
 
         def on_eval(e: Evaluation, best: Evaluation) -> None:
             if e is best:
-                write_json(json_path, _document(cfg, config, ev, "running"))
+                write_json(json_path, {**_document(cfg, config, ev, "running"), **extra})
             progress(ev.n_evals, e, best)
 
         ev = Evaluator(
@@ -199,14 +219,84 @@ def calibrate(
         except BaseException as exc:
             if isinstance(exc, KeyboardInterrupt) or interrupted(exc):
                 if ev.best is not None:
-                    write_json(json_path, _document(cfg, config, ev, "interrupted"))
+                    write_json(json_path, {**_document(cfg, config, ev, "interrupted"), **extra})
                 raise CalibrationInterrupted(
                     _signal_number(exc), json_path if ev.best is not None else None
                 ) from exc
             raise
         finally:
             shutil.rmtree(ev.scratch, ignore_errors=True)
-    return _finish(cfg, config, ev, cells, ident, json_path, echo)
+    return _finish(cfg, config, ev, cells, ident, json_path, echo, extra)
+
+
+def _header(cfg: CalibrationConfig, source: Path, status: str) -> dict[str, Any]:
+    return {
+        "name": cfg.name,
+        "config": str(source),
+        "protocol": cfg.protocol,
+        "status": status,
+        "updated": datetime.now(UTC).isoformat(),
+        **versions(),
+        **git_provenance(),
+    }
+
+
+def _cross_validate(
+    cfg: CalibrationConfig,
+    config: Path,
+    out_dir: Path,
+    json_path: Path,
+    jobs: int,
+    scheduler: str | None,
+    published: pd.DataFrame | None,
+    echo: Callable[[str], None],
+    only: list[str] | None,
+) -> dict[str, Any]:
+    """Run the folds; the ``folds`` and ``cross_validation`` entries of calibration.json.
+
+    Each finished fold's values are written as an overlay ``folds/<fold>.yaml``.
+    """
+    record: dict[str, Any] = {}
+
+    def save() -> None:
+        write_json(json_path, {**_header(cfg, config, "cross-validating"), "folds": record})
+
+    cv = cfg.cross_validation
+    budget = cv.max_evaluations or cfg.optimiser.max_evaluations
+    with Progress(f"{cfg.name} fold", budget) as progress:
+
+        def make(sub, split, scratch):
+            return Evaluator(
+                sub, config, scratch, jobs=jobs, scheduler=scheduler, published=published,
+                split=split,
+            )  # fmt: skip
+
+        try:
+            run_folds(
+                cfg, config, out_dir, record=record, save=save, make_evaluator=make,
+                progress=lambda fold, n, e, best: progress(n, e, best, fold),
+                only=only, echo=echo,
+            )  # fmt: skip
+        except BaseException as exc:
+            if isinstance(exc, KeyboardInterrupt) or interrupted(exc):
+                save()
+                raise CalibrationInterrupted(_signal_number(exc), json_path) from exc
+            raise
+        finally:
+            for scratch in out_dir.glob("scratch-*"):
+                shutil.rmtree(scratch, ignore_errors=True)
+    scores = cv_scores(predicted_cells(record), cv.looked_at)
+    for line in score_lines(scores):
+        echo(line)
+    for fold, entry in record.items():
+        if entry.get("status") == "finished":
+            write_fitted_overlay(
+                cfg, config, out_dir.parent, values=entry["parameters"],
+                objective=entry["objective"], scores={"fold": fold, **entry["predicted"]},
+                path=out_dir / "folds" / f"{fold}.yaml", name=f"{cfg.name}.{fold}",
+                training=entry["training"],
+            )  # fmt: skip
+    return {"folds": record, "cross_validation": scores}
 
 
 class CalibrationFailed(Exception):
@@ -238,10 +328,11 @@ def _finish(
     ident: dict,
     json_path: Path,
     echo: Callable[[str], None],
+    extra: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Write the finished calibration.json, fit.png and the overlay; echo the outcome."""
     out_dir = json_path.parent
-    doc = _document(cfg, config, ev, "finished")
+    doc = {**_document(cfg, config, ev, "finished"), **(extra or {})}
     doc["cells"] = cell_records(cells)
     doc["summary"] = summary(cells, ev.protocol.train_tables)
     doc["identifiability"] = ident
@@ -251,66 +342,17 @@ def _finish(
         out_dir / "fit.png",
         f"{cfg.name} ({cfg.protocol}): objective {ev.best.objective:.4g}",
     )
-    ov_path = _write_fitted_overlay(cfg, config, ev, doc, out_dir.parent)
+    scores = dict(doc["summary"])
+    if "cross_validation" in doc:
+        scores["cross_validated"] = doc["cross_validation"]
+    ov_path = write_fitted_overlay(
+        cfg, config, out_dir.parent, values=ev.best.values, objective=ev.best.objective,
+        scores=scores, path=overlay_path(cfg, config, out_dir.parent),
+    )  # fmt: skip
     for line in report_lines(doc):
         echo(line)
     echo(f"-> {json_path}, {out_dir / 'fit.png'}, {ov_path}")
     return doc
-
-
-def _write_fitted_overlay(
-    cfg: CalibrationConfig, config: Path, ev: Evaluator, doc: dict[str, Any], results_root: Path
-) -> Path:
-    """The fitted values as a machine model for ``--model``; its path."""
-    from npmdm_cli.calibration.registry import fitted_under
-
-    ov_path = overlay_path(cfg, config, results_root)
-    plant, implementation = split_parts({**cfg.fixed, **ev.best.values})
-    status = "thesis_simulation" if cfg.protocol == "thesis_simulation" else "hypothesis"
-    try:  # a re-fit keeps the status given to the model (adopting one is a review's call)
-        old = read_overlay(ov_path) if ov_path.is_file() else None
-        status = old.status if old is not None and old.name == cfg.name else status
-    except ConfigError:
-        pass
-    ov = Overlay(
-        name=cfg.name,
-        status=status,
-        description=cfg.description,
-        fitted_on=FittedOn(
-            calibration=str(config),
-            protocol=cfg.protocol,
-            training=[
-                f"{e.config}: Tables {', '.join(map(str, e.tables))} ({', '.join(e.controllers)})"
-                for e in cfg.experiments
-            ],
-        ),
-        objective=ev.best.objective,
-        scores=dict(doc["summary"]),
-        plant=plant,
-        implementation=implementation,
-        only={k: list(p.only) for k, p in cfg.parameters.items() if p.only},
-        fitted_under=fitted_under(cfg, config),
-    )
-    write_overlay(
-        ov_path, ov, f"Fitted by `npmdm calibrate {config}` ({doc['updated']}).\n"
-        f"Use: npmdm run CONFIG --model {ov_path}; --check compares `objective` (1 %).\n"
-        "status: a new model is a hypothesis until it is reviewed and set `adopted` by hand."
-    )  # fmt: skip
-    return ov_path
-
-
-def report_lines(doc: dict[str, Any]) -> list[str]:
-    """The outcome in a few lines: values, objective, train and hold-out errors."""
-    lines = [f"{doc['name']}: {doc['n_evaluations']} evaluations, objective {doc['objective']:.5g}"]
-    lines += [f"  {k} = {v:.6g}" for k, v in doc["parameters"].items()]
-    for part, s in doc.get("summary", {}).items():
-        if s.get("n") and "median_abs_log10" in s:
-            lines.append(
-                f"  {part}: {s['n']} cells, median |log10| {s['median_abs_log10']:.3f} "
-                f"(x{s['median_factor']:.3g}), worst {s['worst_abs_log10']:.3f} "
-                f"(x{s['worst_factor']:.3g}), {s['n_missing']} without a value"
-            )
-    return lines
 
 
 def check(

@@ -22,11 +22,19 @@ def calibrate_cmd(
         bool, typer.Option("--check", help="evaluate the committed overlay; exit 1 on drift")
     ] = False,
     budget: Annotated[
-        int | None, typer.Option("--budget", min=1, help="override optimiser.max_evaluations")
+        int | None, typer.Option("--budget", min=1, help="override optimiser.max_evaluations (and per fold)")
     ] = None,
     no_holdout: Annotated[
         bool, typer.Option("--no-holdout", help="skip the hold-out evaluation")
     ] = False,
+    fold: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--fold",
+            metavar="NAME",
+            help="cross-validation: run only this fold (repeatable), no fit on every fold",
+        ),
+    ] = None,
     results: Annotated[Path, typer.Option("--results", help="results root")] = Path("results"),
 ) -> None:
     """Fit free config parameters to published cells (train / hold-out protocol)."""
@@ -42,6 +50,7 @@ def calibrate_cmd(
         session.calibrate(
             config, results_root=results, jobs=jobs, scheduler=scheduler,
             max_evaluations=budget, holdout=not no_holdout, echo=typer.echo,
+            folds=fold or None,
         )  # fmt: skip
     except session.CalibrationFailed as exc:  # nothing fitted: exit 1, no overlay
         _fail([f"npmdm: {exc}"], 1)

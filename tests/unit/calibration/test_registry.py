@@ -181,19 +181,21 @@ def test_the_overlay_goes_under_the_results_folder_unless_the_config_names_a_pla
 def test_calibrate_writes_both_parts_and_keeps_an_adopted_status(workdir):
     """The fitted overlay: keys sorted into their parts, fitted_on and fitted_under from the
     training experiment; a re-fit of an adopted model stays adopted."""
-    from types import SimpleNamespace
-
-    from npmdm_cli.calibration import session
-    from npmdm_cli.calibration.config import load_calibration
+    from npmdm_cli.calibration.config import load_calibration, overlay_path
+    from npmdm_cli.calibration.fitted import write_fitted_overlay
 
     text = (workdir / "tiny.yaml").read_text() + "fixed:\n  estimator.cutoff_hz: 900.0\n"
     (workdir / "tiny.yaml").write_text(text)
     cfg, _ = load_calibration(workdir / "tiny.yaml")
-    best = SimpleNamespace(objective=0.5, values={"sensor.noise_std_m": 6e-10})
-    doc = {"summary": {"train": {"n": 6}}, "updated": "now"}
-    path = session._write_fitted_overlay(
-        cfg, workdir / "tiny.yaml", SimpleNamespace(best=best), doc, workdir / "results"
-    )
+    where = overlay_path(cfg, workdir / "tiny.yaml", workdir / "results")
+
+    def write():
+        return write_fitted_overlay(
+            cfg, workdir / "tiny.yaml", workdir / "results", values={"sensor.noise_std_m": 6e-10},
+            objective=0.5, scores={"train": {"n": 6}}, path=where,
+        )  # fmt: skip
+
+    path = write()
     ov = read_overlay(path)
     assert ov.plant == {"sensor.noise_std_m": 6e-10}
     assert ov.implementation == {"estimator.cutoff_hz": 900.0}
@@ -201,7 +203,5 @@ def test_calibrate_writes_both_parts_and_keeps_an_adopted_status(workdir):
     assert ov.fitted_on.training == ["tiny_noise.yaml: Tables 3 (old_mrac, new_mrac, dfmrac)"]
     assert ov.fitted_under["dob.kind"] == ["none"] and "sensor.noise_std_m" not in ov.fitted_under
     path.write_text(path.read_text().replace("status: thesis_simulation", "status: adopted"))
-    session._write_fitted_overlay(
-        cfg, workdir / "tiny.yaml", SimpleNamespace(best=best), doc, workdir / "results"
-    )
+    write()
     assert read_overlay(path).status == "adopted"

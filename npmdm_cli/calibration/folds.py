@@ -1,0 +1,105 @@
+"""Cross-validation by experiment: the folds, their protocols and the predictive scores.
+
+A machine model is judged by how well it predicts experiments it was not fitted on. The
+folds are the thesis's experiment groups (:data:`~npmdm_cli.calibration.protocol.FOLDS`): the amplitude sweep at 0.2 Hz
+(Tables 4/5), the frequency sweeps at 100 nm (6/7) and 1 mm (8/9), the amplitudes at 0.1 Hz
+(14/15), the steps (16/17) and the velocities (18/19). For each fold every free parameter
+is fitted on the other folds' cells (baseline and adaptive columns alike, as the
+calibration's protocol allows) and the fold is predicted (:func:`fold_protocol`: the
+fold's tables become its hold-out).
+
+The predictive score is computed over the held-out cells of the folds a structure was
+*not* formed on (:func:`cv_scores`): a calibration config names the folds its structure
+looked at (``cross_validation.looked_at``), and those folds are left out of its scores,
+whatever their fit.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from npmdm_cli.calibration.protocol import HIGH_MOTION, NEW_COLUMNS, OLD_COLUMNS, Protocol
+
+
+def fold_of(tables: Iterable, folds: dict[str, tuple]) -> set[str]:
+    """The folds the ``tables`` fall in."""
+    tables = set(tables)
+    return {name for name, ts in folds.items() if tables & set(ts)}
+
+
+def fold_protocol(base: Protocol, fold: str, folds: dict[str, tuple], configs: Iterable[str]):
+    """``base`` with ``fold``'s tables taken out of training and made the hold-out.
+
+    Every column of the fold's tables is hold-out (``holdout_controllers_in_train_tables``
+    is empty: no column of a held-out table may train); ``configs`` are the experiment
+    configs that simulate the fold (their hold-out cells are predicted).
+    """
+    held = tuple(folds[fold])
+    return replace(
+        base,
+        name=f"{base.name}-without-{fold}",
+        train_tables=tuple(t for t in base.train_tables if t not in held),
+        holdout_tables=held,
+        holdout_controllers_in_train_tables=(),
+        holdout_experiments=tuple(configs),
+    )
+
+
+def _median(cells: pd.DataFrame) -> dict[str, Any]:
+    r = cells["ratio"].to_numpy(dtype=float)
+    good = np.isfinite(r) & (r > 0)
+    a = np.abs(np.log10(r[good]))
+    out: dict[str, Any] = {"n": int(len(r)), "n_missing": int((~good).sum())}
+    if len(a):
+        med = float(np.median(a))
+        out.update(
+            median_abs_log10=med,
+            median_factor=float(10**med),
+            within_x1_5=float(np.mean(a <= np.log10(1.5) + 1e-12)),
+        )
+    return out
+
+
+def cv_scores(predicted: pd.DataFrame, looked_at: Iterable[str] = ()) -> dict[str, Any]:
+    """The cross-validated scores of the out-of-fold predictions.
+
+    Parameters
+    ----------
+    predicted : DataFrame
+        Every fold's held-out cells as predicted by its own fit: columns ``fold``,
+        ``table``, ``controller`` and ``ratio`` (simulated / published).
+    looked_at : iterable of str
+        Folds the model's structure was formed by looking at: left out of every score.
+
+    Returns
+    -------
+    dict
+        ``adaptive`` (the thesis's controllers: new MRAC, MRAC-UN, DFMRAC, DFMRAC-UN),
+        ``high_motion_adaptive`` (those in Tables 8/9 and 18/19), ``baseline`` (PI-SFC and
+        the old MRAC) and ``all``: each the count, the median |log10 ratio| (a cell
+        without a value is counted in ``n_missing``, not in the median) and the share
+        within x1.5; ``per_fold`` the same per fold; ``scored_folds`` and ``looked_at``.
+    """
+    looked = sorted(set(looked_at))
+    scored = predicted[~predicted["fold"].isin(looked)]
+    adaptive = scored[scored["controller"].isin(NEW_COLUMNS)]
+    return {
+        "scored_folds": sorted(set(scored["fold"])),
+        "looked_at": looked,
+        "adaptive": _median(adaptive),
+        "high_motion_adaptive": _median(adaptive[adaptive["table"].isin(HIGH_MOTION)]),
+        "baseline": _median(scored[scored["controller"].isin(OLD_COLUMNS)]),
+        "all": _median(scored),
+        "per_fold": {
+            f: {
+                "adaptive": _median(g[g["controller"].isin(NEW_COLUMNS)]),
+                "baseline": _median(g[g["controller"].isin(OLD_COLUMNS)]),
+            }
+            for f, g in predicted.groupby("fold", sort=False)
+        },
+    }

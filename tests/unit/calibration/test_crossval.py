@@ -1,0 +1,176 @@
+"""Cross-validation by experiment on two cheap folds (Tables 3 and 13, 0.3 s each).
+
+The published cells of both tables are replaced by the simulation at a known noise level,
+so a fold fitted on the other table must predict its own at ratio ~1; the protocol must
+keep every cell of the held-out fold out of that fold's objective.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from conftest import EXPERIMENT, TRUE_SIGMA, calibration_yaml
+
+from npmdm_cli.calibration import objective, session
+from npmdm_cli.calibration.config import load_calibration
+from npmdm_cli.calibration.folds import cv_scores
+from npmdm_cli.config.loader import ConfigError
+
+UN = EXPERIMENT.replace("name: tiny_noise", "name: tiny_un").replace('table: "3"', 'table: "13"')
+UN = UN.replace("controllers: [old_mrac, new_mrac, dfmrac]", "controllers: [mrac_un, dfmrac_un]")
+EXPERIMENTS = (
+    "\n  - {config: tiny_noise.yaml, tables: [3], controllers: [old_mrac, new_mrac, dfmrac]}"
+    "\n  - {config: tiny_un.yaml, tables: [13], controllers: [mrac_un, dfmrac_un]}"
+)
+CV = "{folds: {t3: [3], t13: [13]}, max_evaluations: 6, refit_all: false}"
+
+
+def cv_yaml(**over: str) -> str:
+    parts = {"experiments": EXPERIMENTS, "cross_validation": CV, "identifiability": None}
+    return calibration_yaml(**{**parts, **over})
+
+
+@pytest.fixture
+def cvdir(tmp_path: Path) -> Path:
+    (tmp_path / "tiny_noise.yaml").write_text(EXPERIMENT)
+    (tmp_path / "tiny_un.yaml").write_text(UN)
+    (tmp_path / "tiny.yaml").write_text(cv_yaml())
+    return tmp_path
+
+
+@pytest.fixture(scope="module")
+def published_3_13(tmp_path_factory):
+    """Tables 3 and 13 replaced by the tiny experiments simulated at TRUE_SIGMA."""
+    from npmdm_cli.calibration.objective import Evaluator
+    from npmdm_cli.calibration.protocol import published_cells
+
+    d = tmp_path_factory.mktemp("target")
+    (d / "tiny_noise.yaml").write_text(EXPERIMENT)
+    (d / "tiny_un.yaml").write_text(UN)
+    (d / "tiny.yaml").write_text(cv_yaml())
+    cfg, _ = load_calibration(d / "tiny.yaml")
+    ev = Evaluator(cfg, d / "tiny.yaml", d / "scratch")
+    cells, n_failed = ev.simulate(ev.train, {"sensor.noise_std_m": TRUE_SIGMA})
+    assert n_failed == 0
+    pub = published_cells()
+    for _, c in cells.iterrows():
+        mask = (
+            (pub["table"] == c["table"])
+            & (pub["controller"] == c["controller"])
+            & (pub["metric"] == c["metric"])
+        )
+        assert mask.sum() == 1
+        pub.loc[mask, "value"] = c["simulated"]
+    return pub
+
+
+def test_each_fold_is_fitted_without_it_and_predicts_it(cvdir, published_3_13, monkeypatch):
+    seen: list[set] = []
+    real = objective.Evaluator.residuals_of
+
+    def spy(self, cells):
+        seen.append(set(cells["table"]))
+        return real(self, cells)
+
+    monkeypatch.setattr(objective.Evaluator, "residuals_of", spy)
+    doc = session.calibrate(
+        cvdir / "tiny.yaml", results_root=cvdir / "results", published=published_3_13,
+        echo=lambda s: None,
+    )  # fmt: skip
+    assert doc["status"] == "cross-validated"
+    folds = doc["folds"]
+    assert list(folds) == ["t3", "t13"]
+    assert folds["t3"]["training"] == ["tiny_un.yaml"]
+    assert folds["t13"]["training"] == ["tiny_noise.yaml"]
+    # the objective saw Table 13 only, then Table 3 only
+    assert {3} not in seen[: folds["t3"]["n_evaluations"]]
+    assert all(t == {13} for t in seen[: folds["t3"]["n_evaluations"]])
+    assert all(t == {3} for t in seen[folds["t3"]["n_evaluations"] :])
+    for name, table in (("t3", 3), ("t13", 13)):
+        cells = pd.DataFrame(folds[name]["cells"])
+        assert set(cells["table"]) == {table} and set(cells["split"]) == {"holdout"}
+        # fitted on the other table alone, the noise level predicts this one
+        assert np.nanmax(np.abs(np.log10(cells["ratio"]))) < 0.05
+    cv = doc["cross_validation"]
+    assert cv["scored_folds"] == ["t13", "t3"]
+    # Table 13's columns are MRAC-UN and DFMRAC-UN: adaptive; Table 3's old MRAC is not in
+    # the baseline columns of the machine (pi_sfc, old_mrac_machine)
+    assert cv["adaptive"]["n"] == 4 + 4
+    saved = json.loads((cvdir / "results" / "tiny" / "calibration.json").read_text())
+    assert saved["cross_validation"] == json.loads(json.dumps(cv))
+    assert (cvdir / "results" / "tiny" / "folds" / "t3.yaml").is_file()
+
+
+def test_a_looked_at_fold_is_left_out_of_the_scores():
+    pred = pd.DataFrame(
+        {
+            "fold": ["a", "a", "b", "b"],
+            "table": [8, 8, 18, 18],
+            "controller": ["dfmrac", "pi_sfc", "dfmrac", "pi_sfc"],
+            "ratio": [10.0, 1.0, 1.2, 2.0],
+        }
+    )
+    both = cv_scores(pred)
+    assert both["adaptive"]["n"] == 2 and both["high_motion_adaptive"]["n"] == 2
+    only_b = cv_scores(pred, looked_at=["a"])
+    assert only_b["scored_folds"] == ["b"] and only_b["looked_at"] == ["a"]
+    assert only_b["adaptive"]["n"] == 1
+    assert only_b["adaptive"]["median_abs_log10"] == pytest.approx(np.log10(1.2))
+    assert only_b["baseline"]["median_abs_log10"] == pytest.approx(np.log10(2.0))
+    assert only_b["adaptive"]["within_x1_5"] == 1.0 and both["adaptive"]["within_x1_5"] == 0.5
+
+
+@pytest.mark.parametrize(
+    ("over", "message"),
+    [
+        ({"cross_validation": "{folds: {t3: [3]}}"}, "at least two folds"),
+        ({"cross_validation": "{folds: {t3: [3], t13: []}}"}, "names no table"),
+        ({"cross_validation": "{folds: {t3: [3], x: [3, 13]}}"}, "also in fold"),
+        ({"cross_validation": "{folds: {t3: [3], t13: [13]}, looked_at: [t9]}"}, "not folds"),
+        (
+            {
+                "experiments": "\n  - {config: tiny_noise.yaml, tables: [3], controllers: [old_mrac]}"
+            },
+            "nothing is left to fit",
+        ),
+        (
+            {
+                "parameters": "\n  sensor.noise_std_m: {bounds: [1.0e-10, 3.0e-9], scale: log,"
+                " only: [tiny_un.yaml]}"
+            },
+            "nothing fits it",
+        ),
+    ],
+)
+def test_bad_cross_validation_is_one_line(cvdir, over, message):
+    (cvdir / "tiny.yaml").write_text(cv_yaml(**over))
+    with pytest.raises(ConfigError) as err:
+        load_calibration(cvdir / "tiny.yaml")
+    assert len(err.value.problems) == 1 and message in err.value.problems[0]
+
+
+def test_a_fold_no_experiment_simulates_is_refused(cvdir, published_3_13):
+    (cvdir / "tiny.yaml").write_text(
+        cv_yaml(cross_validation="{folds: {t3: [3], t13: [13], t2: [2]}}")
+    )
+    with pytest.raises(ConfigError, match="no experiment simulates a cell of tables"):
+        session.calibrate(
+            cvdir / "tiny.yaml", results_root=cvdir / "results", published=published_3_13,
+            echo=lambda s: None, folds=["t2"],
+        )  # fmt: skip
+
+
+def test_cli_unknown_fold_and_fold_without_cv_exit_2(cvdir):
+    cmd = [sys.executable, "-m", "npmdm_cli.cli", "calibrate", str(cvdir / "tiny.yaml")]
+    r = subprocess.run([*cmd, "--fold", "t9"], capture_output=True, text=True, cwd=cvdir)
+    assert r.returncode == 2 and "not a fold" in r.stderr and "Traceback" not in r.stderr
+    (cvdir / "plain.yaml").write_text(calibration_yaml())
+    cmd[-1] = str(cvdir / "plain.yaml")
+    r = subprocess.run([*cmd, "--fold", "t3"], capture_output=True, text=True, cwd=cvdir)
+    assert r.returncode == 2 and "no cross_validation" in r.stderr
