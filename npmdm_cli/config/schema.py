@@ -125,7 +125,7 @@ class ExperimentConfig(Strict):
     controller_defaults: dict[PresetName, ControllerDefaults] = Field(
         default_factory=dict,
         description="per preset: options for every controller of that preset "
-        "(feedforward_offset; control.laws.options)",
+        "(feedforward_offset, gain_scale, initial_weights; control.laws.options)",
     )
     reference: Reference
     metrics: MetricsConfig = MetricsConfig()
@@ -168,6 +168,14 @@ class ExperimentConfig(Strict):
         dup = sorted({x for x in labels if labels.count(x) > 1})
         if dup:
             raise ValueError(f"controllers: duplicate names {dup}; give each a 'name'")
+        for c in self.controllers:
+            w0 = getattr(self.controller_defaults.get(c.preset), "initial_weights", None)
+            n = len(c.law_features_gains()[1])
+            if w0 is not None and len(w0) != n:
+                raise ValueError(
+                    f"controller_defaults.{c.preset}.initial_weights: {len(w0)} values for "
+                    f"the preset's {n} features"
+                )
         if self.duration_s < self.sample_time_s:
             raise ValueError(
                 f"duration_s ({self.duration_s}) is shorter than one sample ({self.sample_time_s})"

@@ -22,7 +22,7 @@ from npmdm_cli.control.design import Design
 from npmdm_cli.control.dob import DOB_KINDS, dob_filter
 from npmdm_cli.control.features import FEATURES
 from npmdm_cli.control.laws import LAWS
-from npmdm_cli.control.laws.options import resolved_feedforward_offset
+from npmdm_cli.control.laws.options import resolved_feedforward_offset, resolved_law_defaults
 from npmdm_cli.control.observer import OBSERVER_KINDS, ObserverDesign
 from npmdm_cli.engine import inputs as I
 from npmdm_cli.models import references as refs
@@ -274,13 +274,26 @@ def reference_model(
     return I.ReferenceModel(am_d=am_d, bm_d=bm_d, pb=design.PB.astype(np.float64))
 
 
-def law_inputs(ctrl: ControllerConfig) -> I.Law:
-    """The adaptive law's arrays: feature codes, gains, ``Omega_1`` and initial weights."""
+def law_inputs(ctrl: ControllerConfig, defaults: dict | None = None) -> I.Law:
+    """The adaptive law's arrays: feature codes, gains, ``Omega_1`` and initial weights.
+
+    ``defaults`` (the config's ``controller_defaults``) may scale the preset's gains and
+    give its initial weights (:class:`~npmdm_cli.control.laws.options.ControllerDefaults`);
+    a controller's own ``initial_weights`` win.
+    """
     _, feats, gains, omega = ctrl.law_features_gains()
-    w0 = ctrl.initial_weights if ctrl.initial_weights is not None else [0.0] * len(feats)
+    scale, w_default = resolved_law_defaults(ctrl.preset, defaults or {})
+    w0 = ctrl.initial_weights if ctrl.initial_weights is not None else w_default
+    if w0 is None:
+        w0 = [0.0] * len(feats)
+    elif len(w0) != len(feats):
+        raise ValueError(
+            f"controller_defaults.{ctrl.preset}.initial_weights: {len(w0)} values for "
+            f"{len(feats)} features {list(feats)}"
+        )
     return I.Law(
         features=np.array([FEATURES[f] for f in feats], dtype=np.int64),
-        gain=np.array(gains, dtype=np.float64),
+        gain=np.array(gains, dtype=np.float64) * scale,
         omega=np.array(omega, dtype=np.float64),
         w0=np.array(w0, dtype=np.float64),
     )

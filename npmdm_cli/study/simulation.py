@@ -139,7 +139,7 @@ def prepare(
         filters=filters(cfg, nominal),
         nominal=nominal_inputs(cfg, ctrl, design),
         model=reference_model(cfg, design, nominal),
-        law=law_inputs(ctrl),
+        law=law_inputs(ctrl, cfg.controller_defaults),
         observer=observer_inputs(od),
         scenario=scenario_inputs(cfg, n),
     )

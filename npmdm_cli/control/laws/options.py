@@ -81,9 +81,21 @@ class ControllerExtensions(Strict):
 
 
 class ControllerDefaults(Strict):
-    """Defaults for every controller of one preset (``controller_defaults.<preset>``)."""
+    """Defaults for every controller of one preset (``controller_defaults.<preset>``).
+
+    ``gain_scale`` and ``initial_weights`` are implementation hypotheses for a machine
+    model, not thesis settings: the adaptive gains the machine ran may differ from Table 12
+    by one factor per law, and its weights may not have started from zero (Figure 30 shows
+    weights of about 1e-6 at the start of a run). Defaults: none (Table 12, zero weights).
+    """
 
     feedforward_offset: FeedforwardOffset | None = None
+    gain_scale: float | None = Field(
+        None, gt=0, le=1e6, description="every adaptation gain of the preset times this"
+    )
+    initial_weights: list[float] | None = Field(
+        None, description="initial weights of every controller of the preset (one per feature)"
+    )
 
     @field_validator("feedforward_offset", mode="before")
     @classmethod
@@ -101,6 +113,16 @@ def resolved_feedforward_offset(
         return own
     entry = defaults.get(preset)
     return entry.feedforward_offset if entry is not None else None
+
+
+def resolved_law_defaults(
+    preset: str, defaults: dict[str, ControllerDefaults]
+) -> tuple[float, list[float] | None]:
+    """``(gain_scale, initial_weights)`` of a preset's ``controller_defaults`` (1, None)."""
+    entry = defaults.get(preset)
+    if entry is None:
+        return 1.0, None
+    return (entry.gain_scale or 1.0), entry.initial_weights
 
 
 # ---- observer (output feedback) -----------------------------------------------------------

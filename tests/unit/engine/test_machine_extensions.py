@@ -180,3 +180,36 @@ def test_batch_equals_serial_with_extensions():
 def test_bad_extension_configs_name_the_key(extra, key):
     with pytest.raises(ValidationError, match=key):
         cfg(**extra)
+
+
+def test_gain_scale_and_initial_weights_by_preset_equal_the_controllers_own():
+    """``controller_defaults.<preset>.gain_scale`` multiplies Table 12's gains and
+    ``initial_weights`` starts the weights: the same run as the controller's own ``gains``
+    and ``initial_weights``, and the preset's other controllers are untouched."""
+    from npmdm_cli.control.presets import PRESETS
+
+    gains = [2.5 * g for g in PRESETS["dfmrac"][2]]
+    w0 = [0.0, 0.0, 1.0e-6, 0.0, 0.0]
+    raw = {"duration_s": 0.2, "reference": {"kind": "sine", "amplitude_m": 1e-6, "frequency_hz": 1}}
+    by_default = ExperimentConfig(
+        **raw,
+        controllers=["dfmrac", "new_mrac"],
+        controller_defaults={"dfmrac": {"gain_scale": 2.5, "initial_weights": w0}},
+    )
+    own = ExperimentConfig(
+        **raw, controllers=[{"preset": "dfmrac", "gains": gains, "initial_weights": w0}]
+    )
+    plain = ExperimentConfig(**raw, controllers=["new_mrac"])
+    a = S.run(S.prepare(by_default, by_default.controllers[0], 0))
+    b = S.run(S.prepare(own, own.controllers[0], 0))
+    np.testing.assert_array_equal(a.e, b.e)
+    law = S.prepare(by_default, by_default.controllers[1], 0).kernel.law
+    np.testing.assert_array_equal(
+        law.gain, S.prepare(plain, plain.controllers[0], 0).kernel.law.gain
+    )
+    with pytest.raises(ValueError, match="initial_weights: 2 values"):
+        ExperimentConfig(
+            **raw,
+            controllers=["dfmrac"],
+            controller_defaults={"dfmrac": {"initial_weights": [0, 0]}},
+        )
