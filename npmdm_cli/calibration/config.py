@@ -77,6 +77,12 @@ class FreeParameter(Strict):
         "a value per test series",
     )
 
+    also: list[str] = Field(
+        default_factory=list,
+        description="further config paths set to the same value (one free number for "
+        "several keys, e.g. one gain scale for a law and its unknown-input variant)",
+    )
+
     @model_validator(mode="after")
     def _bounds(self) -> FreeParameter:
         lo, hi = self.bounds
@@ -289,6 +295,14 @@ class CalibrationConfig(Strict):
         both = sorted(set(self.fixed) & set(self.parameters))
         if both:
             raise ValueError(f"fixed: {both} are also free parameters")
+        taken = {param_path(k) for k in self.parameters} | set(self.fixed)
+        for key, p in self.parameters.items():
+            if "@" in key and p.also:
+                raise ValueError(f"parameters.{key}: a key PATH@TAG cannot have `also`")
+            clash = sorted(set(p.also) & taken)
+            if clash:
+                raise ValueError(f"parameters.{key}.also: {clash} are set elsewhere already")
+            taken |= set(p.also)
         return self
 
     @model_validator(mode="after")
@@ -299,6 +313,20 @@ class CalibrationConfig(Strict):
                 f"parameters {ints} are integers: use optimiser.method differential_evolution"
             )
         return self
+
+
+def also_paths(cfg: CalibrationConfig) -> dict[str, list[str]]:
+    """Parameter key -> the further paths its ``also`` sets (only keys that have some)."""
+    return {k: list(p.also) for k, p in cfg.parameters.items() if p.also}
+
+
+def with_also(cfg: CalibrationConfig, values: dict[str, Any]) -> dict[str, Any]:
+    """``values`` (by parameter key) with every ``also`` path set to its key's value."""
+    out = dict(values)
+    for key, paths in also_paths(cfg).items():
+        if key in values:
+            out.update((p, values[key]) for p in paths)
+    return out
 
 
 def param_path(key: str) -> str:
@@ -386,7 +414,8 @@ def load_calibration(path: Path) -> tuple[CalibrationConfig, dict]:
         valid = _valid_keys_from_model(CalibrationConfig)
         raise ConfigError(format_validation_error(exc, str(path), lines, valid, data=raw)) from None
     problems = []
-    for section, keys in (("parameters", cfg.parameters), ("fixed", cfg.fixed)):
+    alsos = [a for p in cfg.parameters.values() for a in p.also]
+    for section, keys in (("parameters", cfg.parameters), ("fixed", cfg.fixed), ("also", alsos)):
         for key in keys:
             why = check_path(param_path(key) if section == "parameters" else key)
             if why is not None:

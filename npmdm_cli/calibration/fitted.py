@@ -6,7 +6,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-from npmdm_cli.calibration.config import CalibrationConfig
+from npmdm_cli.calibration.config import CalibrationConfig, with_also
 from npmdm_cli.calibration.output import FittedOn, Overlay, read_overlay, split_parts, write_overlay
 from npmdm_cli.config.loader import ConfigError
 
@@ -32,7 +32,7 @@ def write_fitted_overlay(
 
     ov_path = path
     name = name or cfg.name
-    plant, implementation = split_parts({**cfg.fixed, **values})
+    plant, implementation = split_parts({**cfg.fixed, **with_also(cfg, values)})
     status = "thesis_simulation" if cfg.protocol == "thesis_simulation" else "hypothesis"
     try:  # a re-fit keeps the status given to the model (adopting one is a review's call)
         old = read_overlay(ov_path) if ov_path.is_file() else None

@@ -31,6 +31,7 @@ import pandas as pd
 from npmdm_cli.calibration.config import (
     CalibrationConfig,
     FitExperiment,
+    also_paths,
     param_path,
     scoped_values,
 )
@@ -170,6 +171,9 @@ class Evaluator:
             scoped = scoped_values(values, only, p.label)
         else:
             scoped = scoped_values(values, only, p.path.stem, scope_plain=False)
+        for key, paths in also_paths(self.cfg).items():
+            if key in scoped:
+                scoped.update((a, scoped[key]) for a in paths)
         return {**self.cfg.fixed, **scoped}
 
     def holdout_plans(self, configs_dir: Path | None = None) -> list[Plan]:
@@ -221,7 +225,13 @@ class Evaluator:
                     msg = str(exc.problems[0]) if exc.problems else ""
                     self.last_failure = " ".join(msg.split())
             per_point.append(runs_by_plan)
-            every.update((r.key, r) for rs in runs_by_plan for r in rs)
+            # only the runs a cell needs: a `rows` selection leaves the others out
+            every.update(
+                (rs[i].key, rs[i])
+                for p, rs in zip(plans, runs_by_plan, strict=True)
+                if rs
+                for i in sorted(set(p.cell_run))
+            )
         by_key: dict[str, tuple[str, float, float]] = {}
         if every:
             frame, _ = run_matrix(
@@ -247,7 +257,12 @@ class Evaluator:
         """One point's cells from the batch's results; (frame, failed runs)."""
         missing = ("failed", np.nan, np.nan)
         n_failed = sum(len(p.seeds) for p, rs in zip(plans, runs_by_plan, strict=True) if not rs)
-        n_failed += sum(by_key.get(r.key, missing)[0] != "ok" for rs in runs_by_plan for r in rs)
+        n_failed += sum(
+            by_key.get(rs[i].key, missing)[0] != "ok"
+            for p, rs in zip(plans, runs_by_plan, strict=True)
+            if rs
+            for i in set(p.cell_run)
+        )
         rows = []
         for p, rs in zip(plans, runs_by_plan, strict=True):
             for (_, c), i in zip(p.cells.iterrows(), p.cell_run, strict=True):

@@ -25,7 +25,12 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from npmdm_cli.calibration.config import CalibrationConfig, load_calibration, overlay_path
+from npmdm_cli.calibration.config import (
+    CalibrationConfig,
+    load_calibration,
+    overlay_path,
+    with_also,
+)
 from npmdm_cli.calibration.crossval import predicted_cells, run_folds, score_lines
 from npmdm_cli.calibration.fitted import report_lines, write_fitted_overlay
 from npmdm_cli.calibration.folds import cv_scores
@@ -372,7 +377,7 @@ def check(
         raise ConfigError([f"{config}: no committed overlay {path} (run npmdm calibrate first)"])
     ov = read_overlay(path)
     values = ov.values
-    keys = set(cfg.parameters) | set(cfg.fixed)
+    keys = set(with_also(cfg, dict.fromkeys(cfg.parameters, 0.0))) | set(cfg.fixed)
     stale = [k for k, v in cfg.fixed.items() if values.get(k) != v]
     if set(values) != keys or stale or ov.objective is None:
         raise ConfigError(
