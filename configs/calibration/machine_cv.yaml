@@ -7,8 +7,11 @@
 #   trains on its own tables);
 # - no per-series dv@t89: a value fitted on Tables 8/9 alone has nothing to fit it when that
 #   fold is held out (the cross-validation refuses such a key);
-# - one start per fold from the centre of the bounds, 40 evaluations per fold: a budget the
-#   2-core machine can afford for six folds (see docs/machine-model.md, "Cross-validation").
+# - one start per fold from the centre of the bounds, 24 evaluations per fold: a budget the
+#   2-core machine can afford for six folds (docs/machine-model.md, "Cross-validation"),
+#   and training on a subset of each sweep's rows (below);
+# - refit_all: false: the fold fits are the parameter sets (folds/<fold>.yaml), no fit on
+#   every fold yet.
 # looked_at: the placement of dv on the baseline controllers only was chosen after reading
 # the adaptive columns of Tables 4/5 and 8/9 (docs/machine-model.md), so those two folds
 # are left out of this structure's scores.
@@ -28,17 +31,22 @@ fixed:
   plant.lugre.sigma1_N_s_per_m: 393.0923651751264
   plant.friction.coulomb_N: 0.0462227339632268
 experiments:
-  - {config: sine_sweep, tables: [4, 5], controllers: [pi_sfc, old_mrac_machine, new_mrac, mrac_un, dfmrac, dfmrac_un]}
-  - {config: table06_07_sine_frequency_100nm, tables: [6, 7], controllers: [pi_sfc, old_mrac_machine, new_mrac, mrac_un, dfmrac, dfmrac_un]}
-  - {config: table08_09_sine_frequency_1mm, tables: [8, 9], controllers: [pi_sfc, old_mrac_machine, new_mrac, mrac_un, dfmrac, dfmrac_un]}
+  # Training rows: a subset of each sweep (the fold predicted is always every cell of its
+  # tables). Chosen by spacing alone, before any fit: 4 of the 11 amplitudes of Tables 4/5,
+  # 4 of the 8 frequencies of Tables 6/7 and 8/9, 5 of the 9 speeds of Tables 18/19,
+  # everything of Tables 14-17. It halves an evaluation (1.5 k simulated seconds, not 2.9 k).
+  - {config: sine_sweep, tables: [4, 5], rows: ['0.05', '5', '500', '5000'], controllers: [pi_sfc, old_mrac_machine, new_mrac, mrac_un, dfmrac, dfmrac_un]}
+  - {config: table06_07_sine_frequency_100nm, tables: [6, 7], rows: ['0.5', '1', '1.5', '2'], controllers: [pi_sfc, old_mrac_machine, new_mrac, mrac_un, dfmrac, dfmrac_un]}
+  - {config: table08_09_sine_frequency_1mm, tables: [8, 9], rows: ['0.5', '1', '1.5', '2'], controllers: [pi_sfc, old_mrac_machine, new_mrac, mrac_un, dfmrac, dfmrac_un]}
   - {config: table14_15_sine_amplitudes, tables: [14, 15], controllers: [old_mrac_machine, new_mrac, dfmrac]}
   - {config: table16_17_double_steps, tables: [16, 17], controllers: [old_mrac_machine, new_mrac, dfmrac]}
   - {config: table16_17_multi_step, tables: [16, 17], controllers: [old_mrac_machine, new_mrac, dfmrac]}
-  - {config: table18_19_velocity_sweep, tables: [18, 19], controllers: [pi_sfc, old_mrac_machine, new_mrac, mrac_un, dfmrac, dfmrac_un]}
+  - {config: table18_19_velocity_sweep, tables: [18, 19], rows: ['1', '2', '3', '4', '5'], controllers: [pi_sfc, old_mrac_machine, new_mrac, mrac_un, dfmrac, dfmrac_un]}
 cross_validation:
   looked_at: [t45, t89]
   starts: 1
-  max_evaluations: 40
+  max_evaluations: 24
+  refit_all: false
 objective:
   failed_penalty_log10: 3.0
 optimiser:

@@ -330,7 +330,7 @@ def run_record(
         x_bound=cfg.plant.position_bound_m,
         v_s=ctrl.stribeck_velocity_m_per_s or fr_nom.stribeck_velocity_m_per_s,
         delta=ctrl.shape_factor or fr_nom.shape_factor,
-        k_atg=ctrl.k_atg or cfg.plant.k_atg,
+        k_atg=ctrl.k_atg or _default_k_atg(cfg, ctrl.preset) or cfg.plant.k_atg,
         u_delay=cfg.plant.input_delay_samples,
         y_delay=cfg.sensor.delay_samples,
         plant_ext=cfg.plant.extended,
@@ -340,6 +340,11 @@ def run_record(
         observer=observer_code(ctrl),
         **ctrl.kernel_params(),
     )
+
+
+def _default_k_atg(cfg: ExperimentConfig, preset: str) -> float | None:
+    entry = cfg.controller_defaults.get(preset)
+    return entry.k_atg if entry is not None else None
 
 
 def nominal_inputs(cfg: ExperimentConfig, ctrl: ControllerConfig, design: Design) -> I.Nominal:

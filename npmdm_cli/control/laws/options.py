@@ -83,10 +83,12 @@ class ControllerExtensions(Strict):
 class ControllerDefaults(Strict):
     """Defaults for every controller of one preset (``controller_defaults.<preset>``).
 
-    ``gain_scale`` and ``initial_weights`` are implementation hypotheses for a machine
-    model, not thesis settings: the adaptive gains the machine ran may differ from Table 12
-    by one factor per law, and its weights may not have started from zero (Figure 30 shows
-    weights of about 1e-6 at the start of a run). Defaults: none (Table 12, zero weights).
+    ``gain_scale``, ``initial_weights`` and ``k_atg`` are implementation hypotheses for a
+    machine model, not thesis settings: the adaptive gains the machine ran may differ from
+    Table 12 by one factor per law, its weights may not have started from zero (Figure 30
+    shows weights of about 1e-6 at the start of a run), and the atan sign of its friction
+    features (Section 1.4.2) had a steepness the thesis does not give. Defaults: none
+    (Table 12, zero weights, the controller's or the plant's ``k_atg``).
     """
 
     feedforward_offset: FeedforwardOffset | None = None
@@ -95,6 +97,9 @@ class ControllerDefaults(Strict):
     )
     initial_weights: list[float] | None = Field(
         None, description="initial weights of every controller of the preset (one per feature)"
+    )
+    k_atg: float | None = Field(
+        None, gt=0, le=1e9, description="atan sign steepness of the preset's friction features"
     )
 
     @field_validator("feedforward_offset", mode="before")

@@ -213,3 +213,13 @@ def test_gain_scale_and_initial_weights_by_preset_equal_the_controllers_own():
             controllers=["dfmrac"],
             controller_defaults={"dfmrac": {"initial_weights": [0, 0]}},
         )
+
+
+def test_k_atg_by_preset_reaches_the_features_only():
+    raw = {"duration_s": 0.05, "reference": {"kind": "constant"}}
+    c = ExperimentConfig(
+        **raw, controllers=["dfmrac", "new_mrac"], controller_defaults={"dfmrac": {"k_atg": 77.0}}
+    )
+    rec = {x.label: S.prepare(c, x, 0).kernel.run for x in c.controllers}
+    assert float(rec["dfmrac"]["k_atg"]) == 77.0
+    assert float(rec["new_mrac"]["k_atg"]) == c.plant.k_atg
