@@ -45,8 +45,8 @@ experiments:
   - {config: table06_07_sine_frequency_100nm, tables: [6, 7], rows: ['0.5', '1', '1.5', '2'], controllers: [pi_sfc, old_mrac_machine, new_mrac, mrac_un, dfmrac, dfmrac_un]}
   - {config: table08_09_sine_frequency_1mm, tables: [8, 9], rows: ['0.5', '1', '1.5', '2'], controllers: [pi_sfc, old_mrac_machine, new_mrac, mrac_un, dfmrac, dfmrac_un]}
   - {config: table14_15_sine_amplitudes, tables: [14, 15], controllers: [old_mrac_machine, new_mrac, dfmrac]}
-  - {config: table16_17_double_steps, tables: [16, 17], controllers: [old_mrac_machine, new_mrac, dfmrac]}
-  - {config: table16_17_multi_step, tables: [16, 17], controllers: [old_mrac_machine, new_mrac, dfmrac]}
+  - {config: table16_17_double_steps, tables: [16, 17], rows: ['10 μm', '1 mm'], controllers: [old_mrac_machine, new_mrac, dfmrac]}
+  - {config: table16_17_multi_step, tables: [16, 17], rows: [Multi-step], controllers: [old_mrac_machine, new_mrac, dfmrac]}
   - {config: table18_19_velocity_sweep, tables: [18, 19], rows: ['1', '2', '3', '4', '5'], controllers: [pi_sfc, old_mrac_machine, new_mrac, mrac_un, dfmrac, dfmrac_un]}
 cross_validation:
   looked_at: [t45, t89]

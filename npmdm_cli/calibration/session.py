@@ -44,6 +44,7 @@ from npmdm_cli.calibration.output import (
     write_json,
 )
 from npmdm_cli.calibration.plans import initial_values
+from npmdm_cli.calibration.protocol import PROTOCOLS
 from npmdm_cli.config.loader import ConfigError
 from npmdm_cli.study.experiment import git_provenance, versions
 from npmdm_cli.study.rows import interrupted
@@ -267,6 +268,10 @@ def _cross_validate(
         write_json(json_path, {**_header(cfg, config, "cross-validating"), "folds": record})
 
     cv = cfg.cross_validation
+    # every experiment, cell and bound checked once before the first fold starts
+    Evaluator(
+        cfg, config, out_dir / "scratch-all", published=published, split=PROTOCOLS[cfg.protocol]
+    )
     budget = cv.max_evaluations or cfg.optimiser.max_evaluations
     with Progress(f"{cfg.name} fold", budget) as progress:
 
