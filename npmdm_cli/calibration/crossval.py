@@ -72,9 +72,11 @@ def run_folds(
     progress: Callable[[str, int, Evaluation, Evaluation], None],
     only: list[str] | None = None,
     echo: Callable[[str], None] = print,
+    done: Callable[[str, dict[str, Any]], None] | None = None,
 ) -> pd.DataFrame:
     """Fit and predict each fold; ``record[fold]`` is kept current and ``save`` called
-    after every improvement and every finished fold. Returns the predicted cells (with
+    after every improvement and every finished fold, then ``done(fold, record[fold])``
+    (e.g. to write the fold's overlay). Returns the predicted cells (with
     a ``fold`` column) of every fold run.
 
     Raises
@@ -128,6 +130,8 @@ def run_folds(
             cells=cell_records(cells.drop(columns="fold")),
         )
         save()
+        if done is not None:
+            done(fold, entry)
         a = scores["adaptive"].get("median_factor", float("nan"))
         b = scores["baseline"].get("median_factor", float("nan"))
         echo(

@@ -260,7 +260,7 @@ def _cross_validate(
 ) -> dict[str, Any]:
     """Run the folds; the ``folds`` and ``cross_validation`` entries of calibration.json.
 
-    Each finished fold's values are written as an overlay ``folds/<fold>.yaml``.
+    Each fold's values are written as an overlay ``folds/<fold>.yaml`` as the fold ends.
     """
     record: dict[str, Any] = {}
 
@@ -281,11 +281,19 @@ def _cross_validate(
                 split=split,
             )  # fmt: skip
 
+        def done(fold: str, entry: dict[str, Any]) -> None:
+            write_fitted_overlay(
+                cfg, config, out_dir.parent, values=entry["parameters"],
+                objective=entry["objective"], scores={"fold": fold, **entry["predicted"]},
+                path=out_dir / "folds" / f"{fold}.yaml", name=f"{cfg.name}.{fold}",
+                training=entry["training"],
+            )  # fmt: skip
+
         try:
             run_folds(
                 cfg, config, out_dir, record=record, save=save, make_evaluator=make,
                 progress=lambda fold, n, e, best: progress(n, e, best, fold),
-                only=only, echo=echo,
+                only=only, echo=echo, done=done,
             )  # fmt: skip
         except BaseException as exc:
             if isinstance(exc, KeyboardInterrupt) or interrupted(exc):
@@ -298,14 +306,6 @@ def _cross_validate(
     scores = cv_scores(predicted_cells(record), cv.looked_at)
     for line in score_lines(scores):
         echo(line)
-    for fold, entry in record.items():
-        if entry.get("status") == "finished":
-            write_fitted_overlay(
-                cfg, config, out_dir.parent, values=entry["parameters"],
-                objective=entry["objective"], scores={"fold": fold, **entry["predicted"]},
-                path=out_dir / "folds" / f"{fold}.yaml", name=f"{cfg.name}.{fold}",
-                training=entry["training"],
-            )  # fmt: skip
     return {"folds": record, "cross_validation": scores}
 
 

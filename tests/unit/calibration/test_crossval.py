@@ -174,3 +174,29 @@ def test_cli_unknown_fold_and_fold_without_cv_exit_2(cvdir):
     cmd[-1] = str(cvdir / "plain.yaml")
     r = subprocess.run([*cmd, "--fold", "t3"], capture_output=True, text=True, cwd=cvdir)
     assert r.returncode == 2 and "no cross_validation" in r.stderr
+
+
+def test_ctrl_c_keeps_every_finished_fold_and_the_best_of_the_current(
+    cvdir, published_3_13, monkeypatch
+):
+    real = objective.Evaluator.simulate_many
+    calls = {"n": 0}
+
+    def interrupting(self, plans, points):
+        calls["n"] += 1
+        if self.protocol.holdout_tables == (13,) and self.n_evals >= 2:
+            raise KeyboardInterrupt
+        return real(self, plans, points)
+
+    monkeypatch.setattr(objective.Evaluator, "simulate_many", interrupting)
+    with pytest.raises(session.CalibrationInterrupted) as err:
+        session.calibrate(
+            cvdir / "tiny.yaml", results_root=cvdir / "results", published=published_3_13,
+            echo=lambda s: None,
+        )  # fmt: skip
+    saved = json.loads(err.value.json_path.read_text())
+    assert saved["folds"]["t3"]["status"] == "finished" and saved["folds"]["t3"]["cells"]
+    current = saved["folds"]["t13"]
+    assert current["status"] == "interrupted" and current["n_evaluations"] == 2
+    assert set(current["parameters"]) == {"sensor.noise_std_m"}
+    assert (cvdir / "results" / "tiny" / "folds" / "t3.yaml").is_file()  # written as it ended
