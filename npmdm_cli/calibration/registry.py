@@ -1,9 +1,11 @@
 """The machine models that ship with npmdm, and what applying one to a config changes.
 
-A model is an overlay file (:class:`npmdm_cli.calibration.output.Overlay`). The shipped
-ones live in this package's ``overlays/`` folder, so ``--model NAME`` works from any
-directory once npmdm is installed; ``configs/machine`` of the checkout points there. A path
-to an overlay file works as well.
+A model is an overlay file (:class:`npmdm_cli.calibration.output.Overlay`), or an
+*ensemble* (:class:`Ensemble`): a file naming two or more overlays (``members``) that are
+all run, so that every predicted cell gets a low and a high value
+(:mod:`npmdm_cli.thesis.bands`). The shipped ones live in this package's ``overlays/``
+folder, so ``--model NAME`` works from any directory once npmdm is installed;
+``configs/machine`` of the checkout points there. A path to a model file works as well.
 
 For a config a model is applied to, :func:`change_lines` says which keys it sets, grouped by
 part, with the value each replaces, and :func:`setup_warnings` names every way the
@@ -15,10 +17,13 @@ from __future__ import annotations
 import difflib
 import hashlib
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
+
+from pydantic import Field, ValidationError
 
 from npmdm_cli.calibration.output import SETUP_KEYS, Overlay, part_of, read_overlay
-from npmdm_cli.config.loader import ConfigError
+from npmdm_cli.config.loader import ConfigError, format_validation_error, load_yaml
+from npmdm_cli.models.parameters import Strict
 
 #: Where the shipped models live (package data).
 OVERLAYS_DIR = Path(__file__).resolve().with_name("overlays")
@@ -33,6 +38,13 @@ def shipped() -> dict[str, Path]:
 
 def _is_path(model: str) -> bool:
     return Path(model).suffix in (".yaml", ".yml") or "/" in model
+
+
+def _unknown(what: str, model: str, have: dict[str, Path]) -> ConfigError:
+    near = difflib.get_close_matches(model, list(have), n=1)
+    hint = f"; did you mean {near[0]!r}?" if near else ""
+    available = ", ".join(sorted(have)) or "none"
+    return ConfigError([f"{what}: unknown model (available: {available}){hint}"])
 
 
 def resolve(model: str, configs_dir: Path | None = None) -> Path:
@@ -60,17 +72,118 @@ def resolve(model: str, configs_dir: Path | None = None) -> Path:
         if cand.is_file():
             return cand
         have.update({p.stem: p for p in (Path(configs_dir) / "machine").glob("*.yaml")})
-    near = difflib.get_close_matches(model, list(have), n=1)
-    hint = f"; did you mean {near[0]!r}?" if near else ""
-    raise ConfigError(
-        [f"--model {model}: unknown model (available: {', '.join(sorted(have)) or 'none'}){hint}"]
-    )
+    raise _unknown(f"--model {model}", model, have)
 
 
 def load(model: str, configs_dir: Path | None = None) -> tuple[Path, Overlay]:
     """:func:`resolve` and :func:`read_overlay` (every problem is one ConfigError line)."""
     path = resolve(model, configs_dir)
+    if is_ensemble(path):
+        raise ConfigError([f"{path}: an ensemble, where a single overlay is needed"])
     return path, read_overlay(path)
+
+
+class Ensemble(Strict):
+    """Several overlays run side by side: each predicted cell gets the members' lowest,
+    highest and central (geometric mean) value (:mod:`npmdm_cli.thesis.bands`).
+
+    ``members`` are model names (as ``--model`` takes them) or overlay files, a relative
+    path read from the ensemble file's folder; ``rule`` says how they were chosen.
+    """
+
+    name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+    status: Literal["ensemble"]
+    description: str = ""
+    members: list[str] = Field(min_length=2)
+    rule: str = Field(min_length=1)
+
+
+def is_ensemble(path: Path) -> bool:
+    """Whether the model file at ``path`` says ``status: ensemble`` (parsing errors are
+    left to the reader that follows)."""
+    try:
+        raw, _ = load_yaml(path)
+    except ConfigError:
+        return False
+    return isinstance(raw, dict) and raw.get("status") == "ensemble"
+
+
+def read_ensemble(path: Path) -> Ensemble:
+    """Load and validate an ensemble file; every problem is one ConfigError line naming the
+    file and the key."""
+    raw, lines = load_yaml(path)
+    if not isinstance(raw, dict):
+        raise ConfigError([f"{path}: an ensemble is a mapping (name, status, members, rule)"])
+    try:
+        return Ensemble.model_validate(raw)
+    except ValidationError as exc:
+        problems = format_validation_error(exc, str(path), lines, data=raw)
+        raise ConfigError(["; ".join(problems)]) from None
+
+
+def ensemble_members(
+    path: Path, ens: Ensemble, configs_dir: Path | None = None
+) -> list[tuple[str, Path, Overlay]]:
+    """``(label, file, overlay)`` of each member; the label (the file's stem) names its
+    results folder and its columns.
+
+    Raises
+    ------
+    ConfigError
+        One line naming the ensemble file and the member: no such file, an unknown name
+        ("did you mean"), a member that is itself an ensemble, a member given twice, or two
+        members with one label.
+    """
+    out: list[tuple[str, Path, Overlay]] = []
+    where = f"{path}: members"
+    for member in ens.members:
+        if _is_path(member):
+            file = Path(member) if Path(member).is_absolute() else Path(path).parent / member
+            if not file.is_file():
+                raise ConfigError([f"{where}: {member}: no such overlay file"])
+        else:
+            try:
+                file = resolve(member, configs_dir)
+            except ConfigError:
+                have = shipped()
+                if configs_dir is not None:
+                    have.update({p.stem: p for p in (Path(configs_dir) / "machine").glob("*.yaml")})
+                raise _unknown(f"{where}: {member}", member, have) from None
+        if is_ensemble(file):
+            raise ConfigError([f"{where}: {member} is an ensemble; members must be overlays"])
+        label = file.stem
+        if any(f.resolve() == file.resolve() for _, f, _ in out):
+            raise ConfigError([f"{where}: {member} is given twice"])
+        if any(lab == label for lab, _, _ in out):
+            raise ConfigError(
+                [f"{where}: two members named {label!r} (their results would share a folder)"]
+            )
+        out.append((label, file, read_overlay(file)))
+    return out
+
+
+def load_ensemble(
+    model: str, configs_dir: Path | None = None
+) -> tuple[Path, Ensemble, list[tuple[str, Path, Overlay]]] | None:
+    """The ensemble file of ``--model MODEL``, its contents and its members; None when the
+    model is a single overlay (an unknown model raises as :func:`resolve`)."""
+    path = resolve(model, configs_dir)
+    if not is_ensemble(path):
+        return None
+    ens = read_ensemble(path)
+    return path, ens, ensemble_members(path, ens, configs_dir)
+
+
+def ensemble_record(path: Path, ens: Ensemble, members: list[tuple[str, Path, Overlay]]) -> dict:
+    """What ``bands.json`` keeps of an ensemble: name, file hash, rule, each member's record."""
+    return {
+        "name": ens.name,
+        "status": ens.status,
+        "path": str(path),
+        "sha256": file_sha256(path),
+        "rule": ens.rule,
+        "members": {label: model_record(f, ov) for label, f, ov in members},
+    }
 
 
 def file_sha256(path: Path) -> str:
@@ -206,6 +319,13 @@ def listing() -> list[str]:
     lines = []
     for name, path in shipped().items():
         try:
+            if is_ensemble(path):
+                ens = read_ensemble(path)
+                lines.append(
+                    f"{name:<18} {'ensemble':<17} members {', '.join(ens.members)}; "
+                    f"rule: {ens.rule}"
+                )
+                continue
             ov = read_overlay(path)
         except ConfigError as exc:
             lines.append(f"{name:<18} unreadable: {exc.problems[0]}")

@@ -101,6 +101,16 @@ def run_cmd(
         from npmdm_cli.calibration import registry  # pandas: --model
         from npmdm_cli.calibration.output import overlay_sets
 
+        ensemble = registry.load_ensemble(model, Path("configs"))
+        if ensemble is not None:  # each member as its own run, then the band
+            from npmdm_cli.cli.ensemble import run_members
+
+            def one(member: str, member_out: str) -> None:
+                run_cmd(config, member_out or out, jobs, sets, dry_run, save_traces, force,
+                        scheduler, member)  # fmt: skip
+
+            run_members(ensemble, build_runs(config, sets)[3], out, one, dry_run)
+            return
         ov_path, ov = registry.load(model, Path("configs"))
         before = registry.resolved_dump(config, sets)
         mine = {item.partition("=")[0].strip() for item in sets or []}
@@ -214,10 +224,18 @@ def reproduce_cmd(
     if model is not None:  # what the model changes, before any run (an unknown one fails here)
         from npmdm_cli.calibration import registry
 
-        ov_path, ov = registry.load(model, Path("configs") if configs is None else configs)
-        say(registry.header_line(ov_path, ov))
-        for line in registry.change_lines(ov, None):
-            say(line)
+        where = Path("configs") if configs is None else configs
+        ensemble = registry.load_ensemble(model, where)
+        if ensemble is not None:
+            from npmdm_cli.cli.ensemble import ensemble_header
+
+            say(ensemble_header(*ensemble))
+        for ov_path, ov in (
+            [(f, o) for _, f, o in ensemble[2]] if ensemble else [registry.load(model, where)]
+        ):
+            say(registry.header_line(ov_path, ov))
+            for line in registry.change_lines(ov, None):
+                say(line)
     try:
         code = reproduce(
             configs,

@@ -11,10 +11,16 @@ model). This module turns them into report blocks (:mod:`npmdm_cli.report.render
 * per experiment, ``models/plots/<experiment>.png``: the published values (grey, hollow,
   dashed), the nominal simulation (thin, dotted, crosses) and the calibrated one (solid,
   filled), one colour per controller (:func:`overlay_plot`).
+
+For an ensemble model (``low_<model>`` / ``high_<model>`` columns, ``models/<model>/bands.json``)
+the section opens with the coverage and median band width per group of cells, and each
+figure shades the band low..high of each controller around the central line (the
+published markers on top) with the experiment's coverage in its title.
 """
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -22,6 +28,7 @@ import numpy as np
 import pandas as pd
 
 from npmdm_cli.analysis.metrics import METRIC_LABELS
+from npmdm_cli.published.bands import coverage, coverage_title
 from npmdm_cli.published.evaluation import claims_held, verdict
 from npmdm_cli.report import plots as P
 from npmdm_cli.report.axes import LOG_SPAN, axis_quantity, decade_ticks, log_axis
@@ -62,6 +69,7 @@ def overlay_plot(wide: pd.DataFrame, models: list[str], row_key: str, path: Path
         models[-1]: dict(ls="-", marker="o", ms=5, lw=1.6),
     }
     as_lines = False
+    has_band = f"low_{models[-1]}" in wide.columns
     try:
         for ax, low, metric in zip(axes[0], axes[1], metrics, strict=True):
             sub = wide[wide["metric"] == metric]
@@ -72,6 +80,8 @@ def overlay_plot(wide: pd.DataFrame, models: list[str], row_key: str, path: Path
                 as_lines = True
             else:
                 _bars(ax, sub, models)
+            if has_band:
+                _band(ax, sub, models[-1], row_key if lined else None)
             # the ratio strip: the model's cells over the x1.5 band, the others grey, hollow
             for m in [*models[1:], models[0]]:
                 P._ratio_strip(
@@ -92,6 +102,9 @@ def overlay_plot(wide: pd.DataFrame, models: list[str], row_key: str, path: Path
             if as_lines
             else f"thesis (grey), {', '.join(models)} (coloured bars)"
         )  # the line styles only where rows are drawn as lines
+        if has_band:
+            how = "shaded" if as_lines else "error bars"
+            key += f", band low..high of its members ({how})\n{coverage_title(_cells(wide, models[-1]))}"
         fig.suptitle(f"{title}: {key}")
         fixed_layout(fig, axes, legend)  # as published.png: no layout engine, one draw
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -99,6 +112,38 @@ def overlay_plot(wide: pd.DataFrame, models: list[str], row_key: str, path: Path
         plt.close(fig)
         raise
     return save(fig, path)
+
+
+def _cells(wide: pd.DataFrame, model: str) -> dict:
+    """:func:`~npmdm_cli.published.bands.coverage` of the cells of ``wide``."""
+    low, high = (pd.to_numeric(wide[f"{e}_{model}"], errors="coerce") for e in ("low", "high"))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        width = np.where(low > 0, high / low, np.nan)
+    return coverage(wide.assign(low=low, high=high, width=width))
+
+
+def _band(ax, sub: pd.DataFrame, model: str, key: str | None) -> None:
+    """The shaded band low..high of ``model`` per controller: behind the lines, or as
+    error bars on the model's bars; the published markers are drawn again on top."""
+    lo, hi = f"low_{model}", f"high_{model}"
+    if key is None:
+        first = sub.drop_duplicates("controller")
+        xs = np.arange(len(first))
+        width = 0.8 / 3  # the bars of nominal and model beside the thesis's (_bars)
+        mid = first[f"simulated_{model}"].to_numpy(dtype=float)
+        err = np.vstack(
+            [mid - first[lo].to_numpy(dtype=float), first[hi].to_numpy(dtype=float) - mid]
+        )
+        ax.errorbar(xs - 0.4 + width * 2.5, mid, yerr=np.clip(err, 0, None), fmt="none",
+                    ecolor="k", capsize=3, lw=1.0, label=f"{model} band")  # fmt: skip
+        return
+    _, scale = axis_quantity(key, list(sub["row_value"]))
+    for i, (_, g) in enumerate(sub.groupby("controller", sort=False)):
+        g = g.sort_values("row_value")
+        x = g["row_value"].to_numpy(dtype=float) * scale
+        ax.fill_between(x, g[lo].to_numpy(dtype=float), g[hi].to_numpy(dtype=float),
+                        color=f"C{i}", alpha=0.18, lw=0, zorder=1)  # fmt: skip
+        ax.plot(x, g["published"], "o", color=f"C{i}", mfc="none", zorder=4)
 
 
 def _lines(ax, sub: pd.DataFrame, models: list[str], styles: dict, key: str) -> None:
@@ -177,20 +222,45 @@ def model_blocks(results_root: Path, model: str, row_keys: dict[int, str]) -> li
         ),  # fmt: skip
         ("table", header, rows, {"id": "models", "caption": "Per table: |log10 ratio|"}),
     ]
+    blocks[1:1] = _band_blocks(d / model / "bands.json", model)
     if claims_path.is_file():
         claims = pd.read_csv(claims_path)
-        counts = [
-            f"{m}: {'{} of {}'.format(*claims_held(claims, f'holds_{m}'))} hold" for m in models
-        ]
+        # an ensemble has no claims of its own (they need traces): its members' are shown
+        cm = [c.removeprefix("holds_") for c in claims.columns if c.startswith("holds_")]
+        counts = [f"{m}: {'{} of {}'.format(*claims_held(claims, f'holds_{m}'))} hold" for m in cm]
         crow = []
         for r in claims.astype(object).where(claims.notna(), "").to_dict("records"):
             crow.append([r["claim"], str(r["published"]), r["criterion"],
-                         *(f"{r[f'simulated_{m}']} ({_verdict(r[f'holds_{m}'])})" for m in models)])  # fmt: skip
-        blocks.append(("table", ["claim", "published", "criterion", *models], crow,
+                         *(f"{r[f'simulated_{m}']} ({_verdict(r[f'holds_{m}'])})" for m in cm)])  # fmt: skip
+        blocks.append(("table", ["claim", "published", "criterion", *cm], crow,
                        {"id": "model-claims", "caption": "Claims per model; " + ", ".join(counts)}))  # fmt: skip
     for t in tasks:
         blocks.append(("img", t.outputs[0], f"{t.outputs[0].stem}: thesis, nominal, {model}"))
     return blocks
+
+
+def _band_blocks(path: Path, model: str) -> list[tuple]:
+    """The ensemble's coverage and median band width per group (``bands.json``)."""
+    if not path.is_file():
+        return []
+    doc = json.loads(path.read_text())
+    rule = doc.get("ensemble", {}).get("rule", "")
+    rows = []
+    for name, g in doc["groups"].items():
+        if not g["n"]:
+            continue
+        width = "–" if g["median_width"] is None else f"x{g['median_width']:.2f}"
+        rows.append([name, str(g["n"]), f"{g['inside']} ({100 * g['coverage']:.0f} %)",
+                     width, str(g["no_band"])])  # fmt: skip
+    text = (
+        f"`{model}` is an ensemble of {', '.join(doc['members'])} ({rule}). Its value is the "
+        f"geometric mean of theirs; each cell has the band low..high of the members' values "
+        f"(`models/{model}/band.csv`, `models/{model}/bands.json`). Coverage: the share of "
+        f"published cells inside their band, ends included; a cell without a band is outside."
+    )
+    header = ["cells", "n", "inside (coverage)", "median band width high/low", "without band"]
+    caption = "Prediction bands: " + coverage_title(doc["groups"])
+    return [("p", text), ("table", header, rows, {"id": "bands", "caption": caption})]
 
 
 def _verdict(holds) -> str:

@@ -13,6 +13,15 @@ verdict of each model, :func:`wide_claims`). The catalogue report (``report.md``
 and a figure per experiment overlaying published, nominal and calibrated
 (:mod:`npmdm_cli.report.model_pages`).
 
+An ensemble model (:class:`npmdm_cli.calibration.registry.Ensemble`) runs each member
+as above, under ``results/models/<member>/``, and writes ``results/models/<ensemble>/``:
+``band.csv`` (per published cell the members' lowest, central = geometric mean, and highest
+value, :mod:`npmdm_cli.thesis.bands`), ``bands.json`` (coverage and median band width per
+group of cells) and ``reproduction.csv`` of the central value, whose verdicts are computed
+as any model's; ``side_by_side.csv`` then holds the nominal, each member and the ensemble's
+central value with ``low_<ensemble>`` / ``high_<ensemble>`` columns
+(:func:`reproduce_ensemble`).
+
 Note: the overlay changes the sensor settings of a config, and the noise seed derives from
 them (``study.matrix``), so the model's runs see another noise realisation than the
 calibration's (which pins the nominal seeds): same statistics, slightly different cells.
@@ -30,10 +39,12 @@ from npmdm_cli.calibration import registry
 from npmdm_cli.calibration.output import overlay_sets
 from npmdm_cli.calibration.protocol import APPENDIX_A3, CHAPTER5, NEW_COLUMNS, OLD_COLUMNS
 from npmdm_cli.published import verdicts as V
+from npmdm_cli.published.bands import coverage_lines
 from npmdm_cli.published.evaluation import claims_held
 from npmdm_cli.report.claims import write_claims
 from npmdm_cli.report.pages import report_experiment
 from npmdm_cli.study.experiment import build_runs, run_experiment
+from npmdm_cli.thesis.bands import write_bands
 from npmdm_cli.thesis.reproduction import gather
 
 CELL = ["experiment", "table", "row", "controller", "metric"]
@@ -83,12 +94,21 @@ def median_abs_log10(ratio: pd.Series) -> float:
     return float(np.median(np.abs(np.log10(r)))) if r.size else float("nan")
 
 
-def side_by_side(results_root: Path, model_root: Path, model: str) -> tuple[Path, Path]:
+def side_by_side(
+    results_root: Path, model_root: Path, model: str, members: list[str] | None = None
+) -> tuple[Path, Path]:
     """``models/comparison.csv`` and ``models/claims.csv`` with a ``model`` column, and
-    their wide forms ``models/side_by_side.csv`` and ``models/claims_side_by_side.csv``."""
+    their wide forms ``models/side_by_side.csv`` and ``models/claims_side_by_side.csv``.
+
+    An ensemble ``model`` has ``members`` (their runs under ``models/<member>/``): each
+    member's columns come before the ensemble's (its central value), and the wide form
+    adds the band as ``low_<model>`` and ``high_<model>`` (``models/<model>/band.csv``).
+    """
     out = model_root.parent
+    labelled = [("nominal", Path(results_root))]
+    labelled += [(m, out / m) for m in members or []] + [(model, model_root)]
     comps, claims = [], []
-    for label, root in (("nominal", Path(results_root)), (model, model_root)):
+    for label, root in labelled:
         for frames, name in ((comps, "reproduction.csv"), (claims, "claims.csv")):
             path = root / name
             if path.exists() and path.stat().st_size:
@@ -96,17 +116,25 @@ def side_by_side(results_root: Path, model_root: Path, model: str) -> tuple[Path
                 f.insert(0, "model", label)
                 frames.append(f)
     comp_path, claims_path = out / "comparison.csv", out / "claims.csv"
-    models = ["nominal", model]
+    models = [label for label, _ in labelled]
     if comps:
         long = pd.concat(comps, ignore_index=True)
         long.to_csv(comp_path, index=False, float_format="%.6g")
-        wide_comparison(long, models).to_csv(
-            out / "side_by_side.csv", index=False, float_format="%.6g"
-        )
+        wide = wide_comparison(long, models)
+        band_csv = model_root / "band.csv"
+        if members and band_csv.is_file():
+            b = pd.read_csv(band_csv, dtype={"row": str})[[*CELL, "low", "high"]]
+            wide = wide.merge(
+                b.rename(columns={"low": f"low_{model}", "high": f"high_{model}"}),
+                on=CELL,
+                how="left",
+            )
+        wide.to_csv(out / "side_by_side.csv", index=False, float_format="%.6g")
     if claims:
         long = pd.concat(claims, ignore_index=True)
         long.to_csv(claims_path, index=False)
-        wide_claims(long, models).to_csv(out / "claims_side_by_side.csv", index=False)
+        have = [m for m in models if m in set(long["model"])]
+        wide_claims(long, have).to_csv(out / "claims_side_by_side.csv", index=False)
     return comp_path, claims_path
 
 
@@ -183,7 +211,8 @@ def summary_lines(out: Path, model: str) -> list[str]:
             )
     if claims_path.is_file():
         claims = pd.read_csv(claims_path)
-        for m in ("nominal", model):
+        # an ensemble has no claims of its own (they need traces): its members' are shown
+        for m in [c.removeprefix("holds_") for c in claims.columns if c.startswith("holds_")]:
             held, run = claims_held(claims, f"holds_{m}")
             line = f"  claims holding (two-sided), {m}: {held} of {run} evaluated"
             if f"at_least_{m}" in claims.columns:
@@ -197,20 +226,17 @@ def _tables(tables: list[int]) -> str:
     return ", ".join(str(t) for t in tables) if tables else "none"
 
 
-def reproduce_model(
-    model: str,
+def _run_model(
+    overlay: Path,
+    ov,
     paths: list[Path],
-    configs_dir: Path,
-    results_root: Path,
-    *,
-    jobs: int = 1,
-    echo: Callable[[str], None] = print,
+    root: Path,
+    jobs: int,
+    echo: Callable[[str], None],
 ) -> int:
-    """Run ``paths`` with the model's overlay; returns the number of failed runs."""
-
-    overlay, ov = registry.load(model, configs_dir)
+    """Run ``paths`` with one overlay into ``root`` (its ``reproduction.csv`` and
+    ``claims.csv``); returns the number of failed runs."""
     record = registry.model_record(overlay, ov)
-    root = Path(results_root) / "models" / overlay.stem
     names, failed = [], 0
     for path in paths:
         sets = overlay_sets(overlay, Path(path).stem)  # keys fitted with `only:` stay scoped
@@ -223,14 +249,94 @@ def reproduce_model(
         report_experiment(root / name)
         failed += manifest["n_failed"]
         names.append(name)
-        echo(f"{overlay.stem}/{name}: {len(runs)} runs ({manifest['n_failed']} failed)")
+        echo(f"{root.name}/{name}: {len(runs)} runs ({manifest['n_failed']} failed)")
     gather(root, names).to_csv(root / "reproduction.csv", index=False, float_format="%.6g")
     write_claims(root)
+    return failed
+
+
+def reproduce_model(
+    model: str,
+    paths: list[Path],
+    configs_dir: Path,
+    results_root: Path,
+    *,
+    jobs: int = 1,
+    echo: Callable[[str], None] = print,
+) -> int:
+    """Run ``paths`` with the model's overlay (or with each member of an ensemble,
+    :func:`reproduce_ensemble`); returns the number of failed runs."""
+    ensemble = registry.load_ensemble(model, configs_dir)
+    if ensemble is not None:
+        return reproduce_ensemble(*ensemble, paths, results_root, jobs=jobs, echo=echo)
+    overlay, ov = registry.load(model, configs_dir)
+    root = Path(results_root) / "models" / overlay.stem
+    failed = _run_model(overlay, ov, paths, root, jobs, echo)
     comp, claims = side_by_side(Path(results_root), root, overlay.stem)
     for line in summary_lines(comp.parent, overlay.stem):
         echo(line)
     echo(
         f"-> {comp.parent / 'side_by_side.csv'}, {comp.parent / 'claims_side_by_side.csv'} "
         f"(nominal and {overlay.stem} side by side; long form {comp.name}, {claims.name})"
+    )
+    return failed
+
+
+def central_reproduction(member_root: Path, bands: pd.DataFrame) -> pd.DataFrame:
+    """The ensemble's ``reproduction.csv``: a member's cells with ``simulated`` = the
+    band's central value and ``ratio`` = central / published (so that its verdicts are
+    computed as any model's)."""
+    rep = pd.read_csv(member_root / "reproduction.csv", dtype={"row": str})
+    rep = rep.drop_duplicates(CELL).drop(columns=["simulated", "ratio"])
+    rep = rep.merge(bands[[*CELL, "central"]], on=CELL, how="left")
+    rep = rep.rename(columns={"central": "simulated"})
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rep["ratio"] = rep["simulated"] / rep["published"]
+    cols = list(pd.read_csv(member_root / "reproduction.csv", nrows=0).columns)
+    return rep[cols]
+
+
+def reproduce_ensemble(
+    path: Path,
+    ens,
+    members: list,
+    paths: list[Path],
+    results_root: Path,
+    *,
+    jobs: int = 1,
+    echo: Callable[[str], None] = print,
+) -> int:
+    """Run ``paths`` with every member of an ensemble, each under ``models/<member>/``;
+    write the band (:func:`npmdm_cli.thesis.bands.write_bands`) and the central value's
+    reproduction under ``models/<ensemble>/``; print verdicts and coverage.
+
+    Returns the number of failed runs of all members.
+    """
+    models_dir = Path(results_root) / "models"
+    labels = [label for label, _, _ in members]
+    echo(f"ensemble {ens.name}: members {', '.join(labels)} ({ens.rule})")
+    failed = sum(
+        _run_model(file, ov, paths, models_dir / label, jobs, echo) for label, file, ov in members
+    )
+    long = []
+    for label in labels:
+        f = pd.read_csv(models_dir / label / "reproduction.csv", dtype={"row": str})
+        long.append(f.assign(model=label))
+    wide = wide_comparison(pd.concat(long, ignore_index=True), labels)
+    root = models_dir / path.stem
+    stats = write_bands(root, wide, labels, registry.ensemble_record(path, ens, members))
+    bands = pd.read_csv(root / "band.csv", dtype={"row": str})
+    central_reproduction(models_dir / labels[0], bands).to_csv(
+        root / "reproduction.csv", index=False, float_format="%.6g"
+    )
+    comp, claims = side_by_side(Path(results_root), root, path.stem, labels)
+    echo(f"  {path.stem}: the central value (geometric mean of {', '.join(labels)})")
+    for line in summary_lines(comp.parent, path.stem):
+        echo(line)
+    for line in coverage_lines(stats):
+        echo(line)
+    echo(
+        f"-> {root / 'band.csv'}, {root / 'bands.json'}, {comp.parent / 'side_by_side.csv'} "
+        f"(nominal, {', '.join(labels)} and {path.stem} with low_/high_ columns)"
     )
     return failed

@@ -1,0 +1,133 @@
+"""Prediction bands of an ensemble model (the arithmetic): low, central and high value per published cell.
+
+An ensemble (:class:`npmdm_cli.calibration.registry.Ensemble`) runs each of its member
+overlays; per published cell its band is
+
+* ``low`` = the lowest of the members' simulated values, ``high`` = the highest;
+* ``central`` = their geometric mean, ``exp(mean(log(value)))``: the cells are compared on
+  a log scale (``ratio = simulated / published``), where the geometric mean is the middle.
+
+A cell has no band when a member has no finite value there (a failed run), and no central
+value unless every member's value is positive. The band is scored by its **coverage** (the
+share of published cells with ``low <= published <= high``; a cell without band counts
+as outside) and its **median width** ``high / low``, per :data:`GROUPS` (:func:`coverage`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from npmdm_cli.published.claims import NEW, OLD
+
+CELL = ["experiment", "table", "row", "controller", "metric"]
+#: The machine's tables (Chapter 5 and Appendix A.3); the groups below count only these.
+MACHINE_TABLES = (4, 5, 6, 7, 8, 9, 14, 15, 16, 17, 18, 19)
+#: Groups of published cells scored apart: ``(name, tables or None for all, controllers
+#: or None for all)``. High motion: the 1 mm sine of Tables 8/9 and the large motions of
+#: Tables 18/19, where the nominal and calibrated models err most.
+GROUPS: tuple[tuple[str, tuple[int, ...] | None, tuple[str, ...] | None], ...] = (
+    ("overall", None, None),
+    ("adaptive", MACHINE_TABLES, NEW),
+    ("high-motion adaptive", (8, 9, 18, 19), NEW),
+    ("baseline", MACHINE_TABLES, OLD),
+)
+
+
+def band(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(low, central, high)`` per row of ``values`` (cells x members).
+
+    NaN where a member's value is not finite; ``central`` NaN also where one is <= 0.
+    """
+    v = np.asarray(values, dtype=float)
+    ok = np.isfinite(v).all(axis=1)
+    low = np.full(len(v), np.nan)
+    high = np.full(len(v), np.nan)
+    central = np.full(len(v), np.nan)
+    low[ok] = v[ok].min(axis=1)
+    high[ok] = v[ok].max(axis=1)
+    pos = ok & (v > 0).all(axis=1)
+    central[pos] = np.exp(np.log(v[pos]).mean(axis=1))
+    # the mean of logs can round a hair outside [min, max] when the members agree
+    central[pos] = np.clip(central[pos], low[pos], high[pos])
+    return low, central, high
+
+
+def inside(low, published, high) -> np.ndarray:
+    """Whether each published value lies in its band, ends included (NaN: outside)."""
+    lo, p, hi = (np.asarray(x, dtype=float) for x in (low, published, high))
+    with np.errstate(invalid="ignore"):
+        return (lo <= p) & (p <= hi)
+
+
+def band_frame(wide: pd.DataFrame, members: list[str]) -> pd.DataFrame:
+    """``band.csv``: each published cell with the members' simulated values, ``low``,
+    ``central``, ``high``, ``width`` (high / low) and ``inside``.
+
+    ``wide`` has a ``simulated_<member>`` column per member (``models/side_by_side.csv``).
+    """
+    keep = [c for c in [*CELL, "row_value", "published"] if c in wide.columns]
+    out = wide[keep].copy()
+    sims = wide[[f"simulated_{m}" for m in members]].apply(pd.to_numeric, errors="coerce")
+    for m in members:
+        out[f"simulated_{m}"] = sims[f"simulated_{m}"].to_numpy()
+    low, central, high = band(sims.to_numpy(dtype=float))
+    out["low"], out["central"], out["high"] = low, central, high
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out["width"] = np.where(low > 0, high / low, np.nan)
+    out["inside"] = inside(low, pd.to_numeric(out["published"], errors="coerce"), high)
+    return out
+
+
+def _select(frame: pd.DataFrame, tables, ctrls) -> pd.Series:
+    sel = pd.Series(True, index=frame.index)
+    if tables is not None:
+        sel &= pd.to_numeric(frame["table"], errors="coerce").isin(tables)
+    if ctrls is not None:
+        sel &= frame["controller"].isin(ctrls)
+    return sel
+
+
+def coverage(bands: pd.DataFrame) -> dict[str, dict]:
+    """Per :data:`GROUPS` group: published cells, cells inside, coverage, cells without a
+    band, and the median band width high / low (over the cells with a band)."""
+    published = pd.to_numeric(bands["published"], errors="coerce")
+    out = {}
+    for name, tables, ctrls in GROUPS:
+        g = bands[_select(bands, tables, ctrls) & np.isfinite(published)]
+        n = len(g)
+        within = int(inside(g["low"], g["published"], g["high"]).sum())
+        width = pd.to_numeric(g["width"], errors="coerce").to_numpy(dtype=float)
+        width = width[np.isfinite(width)]
+        out[name] = {
+            "n": n,
+            "inside": within,
+            "coverage": within / n if n else None,
+            "no_band": int((~np.isfinite(g["low"].to_numpy(dtype=float))).sum()),
+            "median_width": float(np.median(width)) if width.size else None,
+        }
+    return out
+
+
+def coverage_lines(stats: dict[str, dict]) -> list[str]:
+    """The terminal (and report) lines of :func:`coverage`, one per group with cells."""
+    lines = [f"  {'band (low..high of the members)':<32} {'cells':>5}  coverage  median width"]
+    for name, s in stats.items():
+        if not s["n"]:
+            continue  # a group this (partial) reproduction did not run
+        cov = f"{s['inside']}/{s['n']} = {100 * s['coverage']:.0f} %"
+        width = "-" if s["median_width"] is None else f"x{s['median_width']:.2f}"
+        gap = f" ({s['no_band']} without band)" if s["no_band"] else ""
+        lines.append(f"  {name:<32} {s['n']:>5}  {cov:<14} {width}{gap}")
+    return lines
+
+
+def coverage_title(stats: dict[str, dict]) -> str:
+    """One line for a figure title: coverage and median width of the cells drawn."""
+    s = stats["overall"]
+    if not s["n"]:
+        return "coverage: no published cell"
+    width = "-" if s["median_width"] is None else f"x{s['median_width']:.2f}"
+    return (
+        f"coverage {s['inside']}/{s['n']} = {100 * s['coverage']:.0f} %, median band width {width}"
+    )

@@ -1,0 +1,57 @@
+"""Prediction bands of an ensemble model: what ``run`` and ``reproduce --model`` write.
+
+The band arithmetic (low = min, central = geometric mean, high = max of the members'
+values per published cell; coverage and median width per group of cells) is
+:mod:`npmdm_cli.published.bands`; this module writes ``band.csv`` and ``bands.json``
+(:func:`write_bands`), for the catalogue or for one experiment (:func:`experiment_bands`).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+
+from npmdm_cli.published.bands import CELL, band_frame, coverage
+from npmdm_cli.published.compare import compare, parse_tables
+from npmdm_cli.report.tables import load_results
+
+
+def write_bands(out_dir: Path, wide: pd.DataFrame, members: list[str], record: dict) -> dict:
+    """Write ``band.csv`` and ``bands.json`` (the ensemble's record, how the band is made,
+    and :func:`coverage`) in ``out_dir``; returns the coverage."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    bands = band_frame(wide, members)
+    bands.to_csv(out_dir / "band.csv", index=False, float_format="%.6g")
+    stats = coverage(bands)
+    doc = {
+        "ensemble": record,
+        "members": members,
+        "band": "low = min, high = max, central = geometric mean of the members' values",
+        "coverage": "share of published cells with low <= published <= high",
+        "width": "high / low",
+        "groups": stats,
+    }
+    (out_dir / "bands.json").write_text(json.dumps(doc, indent=2) + "\n")
+    return stats
+
+
+def experiment_bands(member_dirs: dict[str, Path], out_dir: Path, record: dict) -> dict | None:
+    """``npmdm run CONFIG --model ENSEMBLE``: the band of one experiment from its members'
+    results folders (``runs.csv`` and ``manifest.json``), in ``out_dir``'s ``band.csv``
+    and ``bands.json``; None (nothing written) when the experiment names no thesis table."""
+    wide = None
+    for label, d in member_dirs.items():
+        runs, manifest = load_results(d)
+        tables = parse_tables(manifest.get("table"))
+        if not tables or "preset" not in runs.columns:
+            return None
+        f = compare(runs, tables, list(manifest.get("sweep_keys", [])))
+        f = f.assign(experiment=str(manifest.get("experiment", d.name))).drop_duplicates(CELL)
+        if wide is None:
+            wide = f[[c for c in [*CELL, "row_value", "published"] if c in f.columns]]
+        sim = f[[*CELL, "simulated"]].rename(columns={"simulated": f"simulated_{label}"})
+        wide = wide.merge(sim, on=CELL, how="left")
+    return write_bands(out_dir, wide, list(member_dirs), record)
