@@ -107,15 +107,24 @@ def test_models_lists_each_shipped_model(work):
     proc = run_cli("models", cwd=work)
     assert proc.returncode == 0, proc.stderr
     lines = proc.stdout.strip().splitlines()
-    assert [x.split()[0] for x in lines] == ["machine", "machine_h3", "thesis_simulation"]
-    assert [x.split()[1] for x in lines] == ["adopted", "hypothesis", "thesis_simulation"]
+    names = ["machine", "machine_ensemble", "machine_h3", "thesis_simulation"]
+    assert [x.split()[0] for x in lines] == names
+    assert [x.split()[1] for x in lines] == [
+        "adopted",
+        "ensemble",
+        "hypothesis",
+        "thesis_simulation",
+    ]
     assert "train median x1.08, 108/108 cells within x2, holdout median x2.34" in lines[0]
     assert "fitted on Tables 4, 5, 6, 7, 8, 9 (pi_sfc, old_mrac_machine)" in lines[0]
 
 
 def test_unknown_model_lists_the_available_ones(work):
     line = _one_line_exit_2(run_cli("run", "tiny.yaml", "--model", "machin", cwd=work))
-    assert "unknown model (available: machine, machine_h3, thesis_simulation)" in line
+    assert (
+        "unknown model (available: machine, machine_ensemble, machine_h3, thesis_simulation)"
+        in line
+    )
     assert "did you mean 'machine'?" in line
     line = _one_line_exit_2(run_cli("reproduce", "--only", "2", "--model", "thesis_sim", cwd=work))
     assert "did you mean 'thesis_simulation'?" in line
@@ -164,6 +173,7 @@ def test_models_ship_as_package_data(tmp_path):
     assert done.returncode == 0, done.stderr
     assert sorted(p.name for p in (lib / "npmdm_cli" / "calibration" / "overlays").iterdir()) == [
         "machine.yaml",
+        "machine_ensemble.yaml",
         "machine_h3.yaml",
         "thesis_simulation.yaml",
     ]

@@ -52,7 +52,10 @@ def test_bad_overlays_are_one_line(tmp_path, text, message):
 
 def test_shipped_models_load_and_one_is_adopted():
     models = registry.shipped()
-    assert set(models) == {"machine", "machine_h3", "thesis_simulation"}
+    assert set(models) == {"machine", "machine_ensemble", "machine_h3", "thesis_simulation"}
+    assert registry.is_ensemble(
+        models.pop("machine_ensemble")
+    )  # tests/unit/calibration/test_ensemble.py
     status = {n: read_overlay(p).status for n, p in models.items()}
     assert status == {
         "machine": "adopted",

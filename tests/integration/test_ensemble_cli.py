@@ -1,0 +1,150 @@
+"""``--model ENSEMBLE`` through real subprocesses: every member runs, the band is written.
+
+A tiny ensemble of two overlays that differ in the sensor noise only (so the band is wide
+and its order is known: the quiet member is low on every noise-driven cell), on a
+one-config catalogue with Table 3's set-up, shortened.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from helpers import run_cli, write_config
+
+TABLE3 = {
+    "name": "table03_noise_sim",
+    "table": "3",
+    "duration_s": 0.05,
+    "dob": {"kind": "none"},
+    "sensor": {"noise_std_m": 1e-9},
+    "controllers": ["old_mrac", "dfmrac"],
+    "reference": {"kind": "sine", "amplitude_m": 1e-7, "frequency_hz": 0.7957747154594768},
+}
+
+
+@pytest.fixture(scope="module")
+def work(tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("ensemble")
+    write_config(d / "configs" / "table03_noise_sim.yaml", TABLE3)
+    machine = d / "configs" / "machine"
+    machine.mkdir()
+    (machine / "quiet.yaml").write_text("name: quiet\nplant: {sensor.noise_std_m: 2.0e-10}\n")
+    (machine / "loud.yaml").write_text("name: loud\nplant: {sensor.noise_std_m: 4.0e-9}\n")
+    (machine / "duo.yaml").write_text(
+        "name: duo\nstatus: ensemble\nmembers: [quiet, loud.yaml]\nrule: a test pair\n"
+    )
+    return d
+
+
+def _one_line_exit_2(proc) -> str:
+    assert proc.returncode == 2, (proc.returncode, proc.stdout, proc.stderr)
+    assert "Traceback" not in proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    return lines[0]
+
+
+@pytest.fixture(scope="module")
+def reproduced(work):
+    proc = run_cli(
+        "reproduce", "--configs", "configs", "--only", "3", "--results", "results",
+        "--model", "duo", cwd=work,
+    )  # fmt: skip
+    assert proc.returncode in (0, 1), proc.stderr  # 1: a claim's experiment is missing
+    assert "Traceback" not in proc.stderr
+    return proc
+
+
+def test_reproduce_runs_each_member_in_its_own_folder(work, reproduced):
+    models = work / "results" / "models"
+    for member in ("quiet", "loud"):
+        runs = pd.read_csv(models / member / "table03_noise_sim" / "runs.csv")
+        assert set(runs["model"]) == {member}
+    assert "ensemble duo (configs/machine/duo.yaml): members quiet, loud" in reproduced.stdout
+
+
+def test_reproduce_writes_the_band_and_its_coverage(work, reproduced):
+    d = work / "results" / "models"
+    band = pd.read_csv(d / "duo" / "band.csv")
+    # Table 3 has three controllers; new_mrac is not run: its 2 cells have no band
+    assert len(band) == 6
+    ran = band[band["controller"] != "new_mrac"]
+    assert band.loc[band["controller"] == "new_mrac", ["low", "high"]].isna().all().all()
+    assert (ran["low"] == ran["simulated_quiet"]).all()  # the noise sets these cells
+    assert (ran["high"] == ran["simulated_loud"]).all()
+    geo = np.sqrt(ran["simulated_quiet"] * ran["simulated_loud"])
+    np.testing.assert_allclose(ran["central"], geo, rtol=1e-5)
+    within = (ran["low"] <= ran["published"]) & (ran["published"] <= ran["high"])
+    doc = json.loads((d / "duo" / "bands.json").read_text())
+    overall = doc["groups"]["overall"]
+    assert (overall["n"], overall["inside"], overall["no_band"]) == (6, int(within.sum()), 2)
+    assert overall["median_width"] == pytest.approx(np.median(ran["high"] / ran["low"]), rel=1e-5)
+    assert doc["ensemble"]["rule"] == "a test pair" and doc["members"] == ["quiet", "loud"]
+    line = next(x for x in reproduced.stdout.splitlines() if x.strip().startswith("overall"))
+    assert f"{int(within.sum())}/6" in line and "(2 without band)" in line
+    # the wide form: each member, then the central value with its band
+    wide = pd.read_csv(d / "side_by_side.csv")
+    assert {"simulated_quiet", "simulated_loud", "simulated_duo", "low_duo", "high_duo"} <= set(
+        wide.columns
+    )
+    np.testing.assert_allclose(
+        wide["ratio_duo"], wide["simulated_duo"] / wide["published"], rtol=1e-5
+    )
+    # the report: the coverage table, the figure with its band
+    report = (work / "results" / "report.md").read_text()
+    assert (
+        "Prediction bands: coverage" in report and "`duo` is an ensemble of quiet, loud" in report
+    )
+    assert (d / "plots" / "table03_noise_sim.png").stat().st_size
+
+
+def test_run_with_an_ensemble_runs_every_member_then_the_band(work):
+    proc = run_cli(
+        "run", "configs/table03_noise_sim.yaml", "--model", "duo", "--set", "duration_s=0.02",
+        cwd=work,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    results = work / "results"
+    for member in ("quiet", "loud"):
+        runs = pd.read_csv(results / f"table03_noise_sim@{member}" / "runs.csv")
+        assert set(runs["model"]) == {member}
+    band = pd.read_csv(results / "table03_noise_sim@duo" / "band.csv")
+    assert len(band) == 6 and (band["low"] <= band["high"]).sum() == 4
+    assert (results / "table03_noise_sim@duo" / "bands.json").is_file()
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("name: bad\nstatus: ensemble\nmembers: [quiet]\nrule: r\n", "members"),
+        ("name: bad\nstatus: ensemble\nmembers: [quiet, duo]\nrule: r\n", "is an ensemble"),
+        ("name: bad\nstatus: ensemble\nmembers: [quiet, lod]\nrule: r\n", "did you mean 'loud'"),
+    ],
+    ids=["one member", "nested", "unknown member"],
+)
+def test_a_bad_ensemble_is_one_line_exit_2_before_any_run(work, text, message):
+    (work / "configs" / "machine" / "bad.yaml").write_text(text)
+    try:
+        for args in (
+            ["run", "configs/table03_noise_sim.yaml", "--model", "bad"],
+            [
+                "reproduce",
+                "--configs",
+                "configs",
+                "--only",
+                "3",
+                "--results",
+                "r2",
+                "--model",
+                "bad",
+            ],
+        ):
+            line = _one_line_exit_2(run_cli(*args, cwd=work))
+            assert "bad.yaml" in line and message in line, line
+        assert not (work / "r2").exists()
+    finally:
+        (work / "configs" / "machine" / "bad.yaml").unlink()
