@@ -4,6 +4,8 @@ Each member runs as ``npmdm run CONFIG --model MEMBER`` would, into its own fold
 (``results/<name>@<member>/``, or ``OUT/<member>/`` with ``--out OUT``); the band of the
 published cells (:func:`npmdm_cli.thesis.bands.experiment_bands`) goes to
 ``results/<name>@<ensemble>/`` (or ``OUT/``): ``band.csv`` and ``bands.json``.
+
+Imported by ``npmdm run`` only when its ``--model`` is an ensemble (pandas, the study).
 """
 
 from __future__ import annotations
@@ -13,7 +15,10 @@ from pathlib import Path
 
 import typer
 
+from npmdm_cli.calibration import registry
 from npmdm_cli.cli.app import say
+from npmdm_cli.published.bands import coverage_lines
+from npmdm_cli.thesis.bands import experiment_bands
 
 
 def ensemble_header(path: Path, ens, members: list) -> str:
@@ -33,10 +38,6 @@ def run_members(
     A member whose runs fail does not stop the others; the command then exits 1 after the
     band is written.
     """
-    from npmdm_cli.calibration import registry  # pandas: --model
-    from npmdm_cli.published.bands import coverage_lines  # pandas: --model
-    from npmdm_cli.thesis.bands import experiment_bands  # pandas: --model
-
     path, ens, members = ensemble
     say(ensemble_header(path, ens, members))
     parent = Path(out) if out is not None else Path("results")

@@ -104,7 +104,8 @@ def overlay_plot(wide: pd.DataFrame, models: list[str], row_key: str, path: Path
         )  # the line styles only where rows are drawn as lines
         if has_band:
             how = "shaded" if as_lines else "error bars"
-            key += f", band low..high of its members ({how})\n{coverage_title(_cells(wide, models[-1]))}"
+            cover = coverage_title(_cells(wide, models[-1]))
+            key += f", band low..high of its members ({how})\n{cover}"
         fig.suptitle(f"{title}: {key}")
         fixed_layout(fig, axes, legend)  # as published.png: no layout engine, one draw
         path.parent.mkdir(parents=True, exist_ok=True)
