@@ -1,4 +1,4 @@
-"""Prediction bands of an ensemble model (the arithmetic): low, central and high value per published cell.
+"""Prediction bands of an ensemble model, the arithmetic: low, central, high per cell.
 
 An ensemble (:class:`npmdm_cli.calibration.registry.Ensemble`) runs each of its member
 overlays; per published cell its band is
