@@ -56,7 +56,8 @@ def reproduce(
     model : str, optional
         Also run the catalogue on that calibrated overlay (``machine/NAME.yaml`` in the
         configs folder given, default ./configs, or a path), beside the nominal
-        (:mod:`npmdm_cli.thesis.calibrated`).
+        (:mod:`npmdm_cli.thesis.calibrated`); an ensemble runs it on each member and adds
+        the prediction band of every published cell (:mod:`npmdm_cli.thesis.bands`).
 
     Raises
     ------
