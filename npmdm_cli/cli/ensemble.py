@@ -22,6 +22,7 @@ from npmdm_cli.thesis.bands import experiment_bands
 
 
 def ensemble_header(path: Path, ens, members: list) -> str:
+    """The line printed before an ensemble's runs: its file, members and rule."""
     labels = ", ".join(label for label, _, _ in members)
     return f"ensemble {ens.name} ({path}): members {labels}; rule: {ens.rule}"
 
@@ -55,7 +56,7 @@ def run_members(
             failed.append(label)
     if dry_run:
         return
-    band_dir = parent if out is not None else parent / f"{name}@{ens.name}"
+    band_dir = parent if out is not None else parent / f"{name}@{path.stem}"
     stats = experiment_bands(dirs, band_dir, registry.ensemble_record(path, ens, members))
     if stats is None:
         say(f"{name}: names no thesis table: no band")
