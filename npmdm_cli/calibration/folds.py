@@ -24,6 +24,7 @@ import numpy as np
 import pandas as pd
 
 from npmdm_cli.calibration.protocol import HIGH_MOTION, NEW_COLUMNS, OLD_COLUMNS, Protocol
+from npmdm_cli.published.bands import band, coverage
 
 
 def fold_of(tables: Iterable, folds: dict[str, tuple]) -> set[str]:
@@ -103,3 +104,72 @@ def cv_scores(predicted: pd.DataFrame, looked_at: Iterable[str] = ()) -> dict[st
             for f, g in predicted.groupby("fold", sort=False)
         },
     }
+
+
+def _predicted(doc: dict[str, Any]) -> pd.DataFrame:
+    """The finished folds' predicted cells of one calibration.json document."""
+    frames = [
+        pd.DataFrame(f["cells"]).assign(fold=name)
+        for name, f in (doc.get("folds") or {}).items()
+        if f.get("status") == "finished" and f.get("cells")
+    ]
+    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+
+
+def compare(docs: dict[str, dict[str, Any]], tolerance: float = 0.05) -> dict[str, Any]:
+    """Cross-validated structures side by side, and the band of those near the best.
+
+    Parameters
+    ----------
+    docs : dict
+        Structure name -> its cross-validation's ``calibration.json``.
+    tolerance : float
+        A structure joins the ensemble when its adaptive median |log10| over the common
+        folds is within this of the best one's (0.05: a factor 1.12).
+
+    Returns
+    -------
+    dict
+        ``common_folds`` (the finished folds no structure looked at), per structure its
+        ``scores`` on its own scored folds and ``common`` on the common folds, the
+        ``members`` within ``tolerance``, and ``band`` (:func:`npmdm_cli.published.bands.coverage`
+        of the members' out-of-fold predictions, per cell ``low..high`` over the members:
+        every value in it comes from a fit that did not see the cell's fold).
+    """
+    preds = {name: _predicted(doc) for name, doc in docs.items()}
+    looked = set().union(
+        *(d.get("cross_validation", {}).get("looked_at", []) for d in docs.values())
+    )
+    finished = [set(p["fold"]) if len(p) else set() for p in preds.values()]
+    common = sorted(set.intersection(*finished) - looked) if finished else []
+    out: dict[str, Any] = {"common_folds": common, "tolerance": tolerance, "structures": {}}
+    for name, p in preds.items():
+        doc = docs[name]
+        first = next(iter(doc.get("folds") or {}), None)
+        out["structures"][name] = {
+            "parameters": sorted(doc["folds"][first].get("parameters", {})) if first else [],
+            "scores": cv_scores(p, doc.get("cross_validation", {}).get("looked_at", [])),
+            "common": cv_scores(p[p["fold"].isin(common)]) if len(p) else {},
+        }
+    med = {
+        n: s["common"].get("adaptive", {}).get("median_abs_log10", np.inf)
+        for n, s in out["structures"].items()
+    }
+    best = min(med.values()) if med else np.inf
+    members = [n for n, m in med.items() if np.isfinite(m) and m <= best + tolerance]
+    out["members"] = members
+    if members:
+        key = ["table", "row", "controller", "metric"]
+        wide = None
+        for n in members:
+            p = preds[n][preds[n]["fold"].isin(common)]
+            p = p.assign(table=p["table"].astype(str))[[*key, "published", "simulated"]]
+            p = p.rename(columns={"simulated": f"simulated_{n}"})
+            wide = p if wide is None else wide.merge(p.drop(columns="published"), on=key)
+        low, central, high = band(wide[[f"simulated_{n}" for n in members]].to_numpy(dtype=float))
+        wide = wide.assign(low=low, central=central, high=high)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            wide["width"] = np.where(low > 0, high / low, np.nan)
+        out["band"] = coverage(wide)
+        out["band_cells"] = wide
+    return out

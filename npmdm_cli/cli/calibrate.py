@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Annotated
 
@@ -22,7 +23,8 @@ def calibrate_cmd(
         bool, typer.Option("--check", help="evaluate the committed overlay; exit 1 on drift")
     ] = False,
     budget: Annotated[
-        int | None, typer.Option("--budget", min=1, help="override optimiser.max_evaluations (and per fold)")
+        int | None,
+        typer.Option("--budget", min=1, help="override optimiser.max_evaluations (and per fold)"),
     ] = None,
     no_holdout: Annotated[
         bool, typer.Option("--no-holdout", help="skip the hold-out evaluation")
@@ -61,3 +63,75 @@ def calibrate_cmd(
             else "no evaluation had finished"
         )
         _fail([f"npmdm: interrupted; {where}"], 128 + exc.signum)
+
+
+@app.command("crossval")
+@guarded
+def crossval_cmd(
+    results: Annotated[
+        list[Path],
+        typer.Argument(help="calibration.json of cross-validations (or their folders)"),
+    ],
+    tolerance: Annotated[
+        float,
+        typer.Option(
+            "--tolerance", min=0.0, help="ensemble: adaptive median |log10| within this of the best"
+        ),
+    ] = 0.05,
+    out: Annotated[
+        Path | None, typer.Option("--out", help="write crossval.json and band.csv here")
+    ] = None,
+) -> None:
+    """Compare cross-validated machine models: scores per structure and their band."""
+    # late: the command's machinery stays out of `npmdm --help`
+    from npmdm_cli.calibration.folds import compare
+    from npmdm_cli.calibration.output import write_json
+    from npmdm_cli.published.bands import coverage_lines
+
+    docs = {}
+    for path in results:
+        path = path / "calibration.json" if path.is_dir() else path
+        try:
+            doc = json.loads(path.read_text())
+        except (OSError, ValueError) as exc:
+            _fail([f"npmdm: {path}: cannot read a calibration.json ({exc.__class__.__name__})"], 2)
+        if not isinstance(doc, dict) or not doc.get("folds"):
+            _fail(
+                [
+                    f"npmdm: {path}: no cross-validation folds (run npmdm calibrate on a config with cross_validation)"
+                ],
+                2,
+            )
+        docs[str(doc.get("name") or path.parent.name)] = doc
+    res = compare(docs, tolerance)
+    typer.echo(
+        f"common folds (finished by all, looked at by none): {', '.join(res['common_folds']) or '(none)'}"
+    )
+    head = f"{'structure':<22} {'params':>6}  {'scored folds':<28} {'adaptive':>9} {'high-mot.':>9} {'baseline':>9} {'common':>8}"
+    typer.echo(head)
+    for name, s in res["structures"].items():
+        sc, cm = s["scores"], s["common"]
+
+        def f(d):
+            return f"x{d['median_factor']:.2f}" if d and "median_factor" in d else "-"
+
+        member = " *" if name in res["members"] else ""
+        typer.echo(
+            f"{name:<22} {len(s['parameters']):>6}  {','.join(sc['scored_folds']):<28} "
+            f"{f(sc['adaptive']):>9} {f(sc['high_motion_adaptive']):>9} {f(sc['baseline']):>9} "
+            f"{f(cm.get('adaptive')):>8}{member}"
+        )
+    typer.echo(
+        f"* within {tolerance:g} (|log10|) of the best adaptive median on the common folds: "
+        f"the ensemble; its band over the members' out-of-fold predictions:"
+    )
+    if "band" in res:
+        for line in coverage_lines(res["band"]):
+            typer.echo(line)
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        cells = res.pop("band_cells", None)
+        if cells is not None:
+            cells.to_csv(out / "band.csv", index=False)
+        write_json(out / "crossval.json", res)
+        typer.echo(f"-> {out / 'crossval.json'}, {out / 'band.csv'}")

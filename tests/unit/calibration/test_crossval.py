@@ -200,3 +200,67 @@ def test_ctrl_c_keeps_every_finished_fold_and_the_best_of_the_current(
     assert current["status"] == "interrupted" and current["n_evaluations"] == 2
     assert set(current["parameters"]) == {"sensor.noise_std_m"}
     assert (cvdir / "results" / "tiny" / "folds" / "t3.yaml").is_file()  # written as it ended
+
+
+def _doc(name, looked, ratios):
+    """A calibration.json with two finished folds of DFMRAC and PI-SFC cells at ``ratios``."""
+    folds = {}
+    for fold, table in (("a", 8), ("b", 18)):
+        cells = [
+            {"table": table, "row": "1", "controller": c, "metric": "rmse_nm",
+             "published": 10.0, "simulated": 10.0 * ratios[(fold, c)],
+             "ratio": ratios[(fold, c)], "split": "holdout"}
+            for c in ("dfmrac", "pi_sfc")
+        ]  # fmt: skip
+        folds[fold] = {"status": "finished", "parameters": {"x": 1.0}, "cells": cells}
+    return {"name": name, "folds": folds, "cross_validation": {"looked_at": looked}}
+
+
+def test_compare_scores_on_common_folds_and_bands_the_members():
+    from npmdm_cli.calibration.folds import compare
+
+    good = _doc(
+        "good",
+        [],
+        {("a", "dfmrac"): 0.5, ("a", "pi_sfc"): 1.0, ("b", "dfmrac"): 0.8, ("b", "pi_sfc"): 1.1},
+    )
+    near = _doc(
+        "near",
+        [],
+        {("a", "dfmrac"): 2.0, ("a", "pi_sfc"): 1.0, ("b", "dfmrac"): 1.3, ("b", "pi_sfc"): 0.9},
+    )
+    far = _doc(
+        "far",
+        ["a"],
+        {("a", "dfmrac"): 1.0, ("a", "pi_sfc"): 1.0, ("b", "dfmrac"): 10.0, ("b", "pi_sfc"): 1.0},
+    )
+    res = compare({"good": good, "near": near, "far": far}, tolerance=0.05)
+    assert res["common_folds"] == ["b"]  # far looked at fold a: nobody is scored there
+    assert res["structures"]["far"]["scores"]["scored_folds"] == ["b"]
+    assert res["members"] == ["good", "near"]  # |log10 0.8| = 0.097, |log10 1.3| = 0.114
+    band = res["band"]
+    # fold b: DFMRAC 8..13 covers 10, PI-SFC 9..11 covers 10
+    assert band["overall"]["inside"] == 2 and band["overall"]["n"] == 2
+    assert band["high-motion adaptive"]["median_width"] == pytest.approx(1.3 / 0.8)
+    tight = compare({"good": good, "near": near}, tolerance=0.005)  # medians 0.199, 0.207
+    # one member: a zero-width band holds only the cell it predicts exactly (PI-SFC, fold a)
+    assert tight["members"] == ["good"] and tight["band"]["overall"]["inside"] == 1
+
+
+def test_crossval_cli_prints_the_table_and_refuses_a_plain_calibration(tmp_path):
+    ratios = {
+        ("a", "dfmrac"): 0.5,
+        ("a", "pi_sfc"): 1.0,
+        ("b", "dfmrac"): 0.8,
+        ("b", "pi_sfc"): 1.1,
+    }
+    (tmp_path / "one.json").write_text(json.dumps(_doc("one", [], ratios)))
+    cmd = [sys.executable, "-m", "npmdm_cli.cli", "crossval", str(tmp_path / "one.json")]
+    r = subprocess.run([*cmd, "--out", str(tmp_path / "o")], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "common folds" in r.stdout and "one" in r.stdout
+    assert (tmp_path / "o" / "crossval.json").is_file() and (tmp_path / "o" / "band.csv").is_file()
+    (tmp_path / "plain.json").write_text(json.dumps({"name": "plain", "parameters": {}}))
+    r = subprocess.run([*cmd[:-1], str(tmp_path / "plain.json")], capture_output=True, text=True)
+    assert r.returncode == 2 and "no cross-validation folds" in r.stderr
+    assert "Traceback" not in r.stderr
