@@ -110,7 +110,7 @@ def run(
         ``{"reference.frequency_hz": 5}`` or ``["reference.frequency_hz=5"]``, as ``--set``.
     model : str, optional
         A calibrated overlay (``configs/machine/NAME.yaml`` or a path), as ``--model``;
-        explicit ``overrides`` win over it.
+        explicit ``overrides`` win over it. An ensemble is refused (run its members).
     out : str or pathlib.Path, optional
         Results folder (default ``results/<name>``), as ``--out``.
     jobs, force, save_traces
@@ -143,9 +143,16 @@ def run(
             stem = path.stem
         if model is not None:
             from npmdm_cli.calibration.output import overlay_sets
-            from npmdm_cli.calibration.registry import resolve
+            from npmdm_cli.calibration.registry import is_ensemble, read_ensemble, resolve
 
-            sets = overlay_sets(resolve(model), stem) + sets
+            where = resolve(model)
+            if is_ensemble(where):
+                members = ", ".join(map(str, read_ensemble(where).members))
+                raise UsageError(
+                    f"--model {model}: an ensemble; run each member ({members}) with "
+                    "model=MEMBER, or `npmdm run CONFIG --model` for the band"
+                )
+            sets = overlay_sets(where, stem) + sets
         raw, base, runs, name = build_runs(path, sets, loaded=loaded)
         if loaded is not None:
             name = stem

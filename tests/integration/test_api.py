@@ -100,3 +100,12 @@ def test_reproduce_unknown_table_is_the_cli_message(tmp_path):
     with pytest.raises(npmdm.NpmdmError) as info:
         npmdm.reproduce(tables=[99], results=tmp_path / "r")
     assert str(info.value) == result.stderr.strip()
+
+
+def test_run_refuses_an_ensemble_in_one_line():
+    with pytest.raises(npmdm.NpmdmError, match="an ensemble; run each member") as err:
+        npmdm.run(
+            Path(__file__).resolve().parents[2] / "configs" / "table02_sine_sim.yaml",
+            model="machine_ensemble",
+        )
+    assert "\n" not in str(err.value)
