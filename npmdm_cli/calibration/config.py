@@ -55,6 +55,20 @@ EXPERIMENT_KEYS = (
     "seed",
 )
 
+#: Paths inside :data:`EXPERIMENT_KEYS` that the thesis leaves open, so that a calibration
+#: may fit them: the limit law, profile shape, waypoints and dwells of the step references
+#: (Section 5.2 gives only their maximum velocity) and the metric window (Eq. 35-36 define
+#: none). ``protocol: machine_baseline`` fits them on the baseline columns.
+OPEN_EXPERIMENT_KEYS = (
+    "reference.scaling",
+    "reference.a_max_m_s2",
+    "reference.j_max_m_s3",
+    "reference.profile",
+    "reference.waypoints_m",
+    "reference.dwell_s",
+    "metrics.window_s",
+)
+
 
 class FreeParameter(Strict):
     """One free parameter: bounds, scale and an optional start value."""
@@ -262,13 +276,15 @@ def check_path(path: str) -> str | None:
     """Why ``path`` cannot be a free parameter (None if it can).
 
     A valid path names a leaf of :class:`ExperimentConfig` (numeric indices into lists are
-    allowed) outside the experiment's own definition (:data:`EXPERIMENT_KEYS`).
+    allowed) outside the experiment's own definition (:data:`EXPERIMENT_KEYS`), or one of
+    the open unknowns inside it (:data:`OPEN_EXPERIMENT_KEYS`).
     """
     keys = _valid_keys()
     parts = path.split(".")
     if not all(parts):
         return "empty path component"
-    if parts[0] in EXPERIMENT_KEYS:
+    open_key = any(path == k or path.startswith(k + ".") for k in OPEN_EXPERIMENT_KEYS)
+    if parts[0] in EXPERIMENT_KEYS and not open_key:
         return f"{parts[0]!r} defines the experiment, not the model; it cannot be fitted"
     cur: tuple = ()
     for i, part in enumerate(parts):

@@ -31,7 +31,9 @@ BANDS = (1.25, 2.0)
 
 #: Top-level config sections of the ``implementation:`` part: how the machine's controller
 #: was built (feed-forward offsets, presets, the differentiator of Eq. 4, the DOB of
-#: Eq. 33), not physics. Every other section (plant, sensor, ...) is ``plant:``.
+#: Eq. 33) and how its experiments were run and evaluated (the step references' generator
+#: and the metric window, which the thesis leaves open), not physics. Every other section
+#: (plant, sensor, ...) is ``plant:``.
 IMPLEMENTATION_SECTIONS = (
     "controller_defaults",
     "controllers",
@@ -39,6 +41,8 @@ IMPLEMENTATION_SECTIONS = (
     "feedforward",
     "estimator",
     "dob",
+    "reference",
+    "metrics",
 )
 #: The set-up a model's training experiments share (:func:`fitted_under`), checked against
 #: every config it is applied to.

@@ -13,9 +13,18 @@ from pydantic import Field, model_validator
 
 from npmdm_cli.models.parameters import NonNegative, Positive, Strict
 from npmdm_cli.models.reach import actuator_range_N, holding_force_N, sine_force_swing_N
+from npmdm_cli.models.references.moves import (
+    DEFAULT_A_MAX_M_S2,
+    DEFAULT_ACCEL_EXPONENT,
+    DEFAULT_J_MAX_M_S3,
+    DEFAULT_JERK_EXPONENT,
+    DEFAULT_V_MAX_M_S,
+    check_limits,
+    scaled_limits,
+)
 
 if TYPE_CHECKING:
-    from npmdm_cli.models.references import VelocitySegments
+    from npmdm_cli.models.references import MultiStep, VelocitySegments
 
 
 class SineReference(Strict):
@@ -33,22 +42,117 @@ class ConstantReference(Strict):
     value_m: float = 0.0
 
 
-class MultiStepReference(Strict):
-    """Smooth moves through waypoints with dwell times (Section 5.2, Figure 51)."""
+class StepLimitLaw(Strict):
+    """How a step reference's acceleration and jerk limits follow its maximum velocity.
 
-    kind: Literal["multi_step"]
-    waypoints_m: list[float] = Field(min_length=1)
-    dwell_s: NonNegative | list[NonNegative] = 1.0
+    ``a_max = a_ref (v_max / v_ref)^p_a`` and ``j_max = j_ref (v_max / v_ref)^p_j``
+    (:func:`~npmdm_cli.models.references.scaled_limits`). With ``limits: fixed`` the
+    exponents are 0 (``a_max = a_ref``, ``j_max = j_ref``); with ``limits: scaled`` they
+    default to 2 and 3.
+
+    Section 5.2 says only that "the maximum velocity" sets the transition time of its
+    steps: the acceleration and jerk of the machine's generator, and how they change with
+    v_max (Figures 53-54), are hypotheses the thesis leaves open. The defaults are the
+    limits chosen to meet Section 5.2's peak velocities
+    (:data:`~npmdm_cli.models.references.DEFAULT_A_MAX_M_S2`); a calibration can fit
+    every key by its dotted path, e.g. ``reference.scaling.accel_exponent``.
+    """
+
+    v_ref_m_s: Positive = Field(
+        DEFAULT_V_MAX_M_S, description="speed at which the limits are a_ref and j_ref"
+    )
+    a_ref_m_s2: Positive = Field(
+        DEFAULT_A_MAX_M_S2, description="acceleration limit at v_ref (a hypothesis)"
+    )
+    j_ref_m_s3: Positive = Field(
+        DEFAULT_J_MAX_M_S3,
+        description="jerk limit at v_ref (a hypothesis; profile: trapezoid has none)",
+    )
+    accel_exponent: float | None = Field(
+        None, description="p_a of a ~ v^p_a (a hypothesis); limits: scaled only, default 2"
+    )
+    jerk_exponent: float | None = Field(
+        None, description="p_j of j ~ v^p_j (a hypothesis); limits: scaled only, default 3"
+    )
+
+
+class _StepReference(Strict):
+    """The keys the step references share: the limits of their moves (Section 5.2)."""
+
     v_max_m_s: Positive = 1e-3
-    a_max_m_s2: Positive | None = None
-    j_max_m_s3: Positive | None = None
-    start_s: NonNegative = 0.0
-    initial_m: float = 0.0
+    a_max_m_s2: Positive | None = Field(None, description="acceleration limit; default: scaling")
+    j_max_m_s3: Positive | None = Field(None, description="jerk limit; default: scaling")
     limits: Literal["fixed", "scaled"] = Field(
         "fixed",
         description="default a_max/j_max: fixed (Section 5.2 defaults) or scaled with v_max "
         "(a ~ v^2, j ~ v^3, so that a 10 mm step reaches 1-5 mm/s, Figures 53-54)",
     )
+    profile: Literal["s_curve", "trapezoid"] = Field(
+        "s_curve",
+        description="jerk-limited seven-segment S-curve, or the acceleration-limited "
+        "trapezoid (no jerk limit); the thesis says only 'smooth' (a hypothesis)",
+    )
+    scaling: StepLimitLaw = Field(
+        StepLimitLaw(), description="a_ref, j_ref and the exponents of the limit law"
+    )
+
+    def step_limits(self) -> tuple[float, float | None]:
+        """``(a_max, j_max)`` of the moves: the explicit limits, else :class:`StepLimitLaw`.
+
+        Returns
+        -------
+        a_max_m_s2, j_max_m_s3 : float
+            The jerk is None for ``profile: trapezoid``.
+
+        Raises
+        ------
+        ValueError
+            If the law gives a limit that is not a finite number > 0.
+        """
+        law = self.scaling
+        if self.limits == "scaled":
+            p_a = DEFAULT_ACCEL_EXPONENT if law.accel_exponent is None else law.accel_exponent
+            p_j = DEFAULT_JERK_EXPONENT if law.jerk_exponent is None else law.jerk_exponent
+            a_law, j_law = scaled_limits(
+                self.v_max_m_s, law.v_ref_m_s, law.a_ref_m_s2, law.j_ref_m_s3, p_a, p_j
+            )
+        else:
+            a_law, j_law = law.a_ref_m_s2, law.j_ref_m_s3
+        a_max = self.a_max_m_s2 if self.a_max_m_s2 is not None else a_law
+        j_max = self.j_max_m_s3 if self.j_max_m_s3 is not None else j_law
+        if self.profile == "trapezoid":
+            j_max = None
+        check_limits(self.v_max_m_s, a_max, j_max)
+        return a_max, j_max
+
+    @model_validator(mode="after")
+    def _law(self) -> _StepReference:
+        law = self.scaling
+        given = [k for k in ("accel_exponent", "jerk_exponent") if getattr(law, k) is not None]
+        if given and self.limits != "scaled":
+            raise ValueError(
+                f"scaling.{given[0]}: the limits scale with v_max only with limits: scaled"
+            )
+        if self.profile == "trapezoid" and self.j_max_m_s3 is not None:
+            raise ValueError("j_max_m_s3: profile trapezoid has no jerk limit")
+        self.step_limits()  # ValueError: a law whose limit overflows or vanishes
+        return self
+
+
+class MultiStepReference(_StepReference):
+    """Smooth moves through waypoints with dwell times (Section 5.2, Figure 51).
+
+    The thesis gives no waypoints for its multi-step test, and no dwell times: both are
+    hypotheses; a calibration can fit one waypoint by its dotted path
+    (``reference.waypoints_m.0``) or a dwell (``reference.dwell_s``, or
+    ``reference.dwell_s.1`` of a list).
+    """
+
+    kind: Literal["multi_step"]
+    waypoints_m: list[float] = Field(min_length=1)
+    dwell_s: NonNegative | list[NonNegative] = 1.0
+    start_s: NonNegative = 0.0
+    initial_m: float = 0.0
 
     @model_validator(mode="after")
     def _dwell_per_waypoint(self) -> MultiStepReference:
@@ -58,18 +162,33 @@ class MultiStepReference(Strict):
             )
         return self
 
+    def spec(self) -> MultiStep:
+        """These parameters as the :class:`~npmdm_cli.models.references.MultiStep`."""
+        from npmdm_cli.models.references import MultiStep
 
-class DoubleStepReference(Strict):
+        a_max, j_max = self.step_limits()
+        return MultiStep(
+            self.waypoints_m, self.dwell_s, self.v_max_m_s, a_max, j_max,
+            self.start_s, self.initial_m,
+        )  # fmt: skip
+
+
+class DoubleStepReference(_StepReference):
     """0 -> height -> 0 as a smooth profile (Section 5.2, Figures 48-50)."""
 
     kind: Literal["double_step"]
     height_m: float
     dwell_s: NonNegative = 1.0
-    v_max_m_s: Positive = 1e-3
-    a_max_m_s2: Positive | None = None
-    j_max_m_s3: Positive | None = None
     start_s: NonNegative = 0.0
-    limits: Literal["fixed", "scaled"] = "fixed"
+
+    def spec(self) -> MultiStep:
+        """This double step as the :class:`~npmdm_cli.models.references.MultiStep` it is."""
+        from npmdm_cli.models.references import MultiStep
+
+        a_max, j_max = self.step_limits()
+        return MultiStep(
+            [self.height_m, 0.0], self.dwell_s, self.v_max_m_s, a_max, j_max, self.start_s, 0.0
+        )
 
 
 class VelocitySegmentsReference(Strict):
@@ -151,7 +270,9 @@ def _extremes(ref: Any) -> tuple[str, list[float]]:
 def reference_problem(cfg: Any) -> str | None:
     """Why the plant cannot follow ``cfg.reference`` (a config error), or ``None``.
 
-    1. A sine's ``frequency_hz`` is below the Nyquist frequency ``1 / (2 sample_time_s)``.
+    1. A sine's ``frequency_hz`` is below the Nyquist frequency ``1 / (2 sample_time_s)``,
+       and a step reference's last move ends within ``duration_s`` (its limits, which a
+       calibration may fit, set how long the moves take).
     2. Every position the reference rests at or turns at lies within
        ``plant.position_bound_m`` (a 1 mm amplitude given as 1 m once "ran" to 7e8 nm).
     3. The actuator can hold it: the force of the linear part of Eq. (1),
@@ -170,6 +291,14 @@ def reference_problem(cfg: Any) -> str | None:
             f"reference.frequency_hz: {ref.frequency_hz:g} Hz is at or above the Nyquist "
             f"frequency {nyquist_hz:g} Hz of sample_time_s {cfg.sample_time_s:g} s"
         )
+    if ref.kind in ("multi_step", "double_step"):
+        moves, _ = ref.spec().schedule()
+        t0, _, _, last = moves[-1]
+        if t0 + last.duration > cfg.duration_s:
+            return (
+                f"reference: its last move ends at {t0 + last.duration:.4g} s, after duration_s "
+                f"{cfg.duration_s:g} s (slower limits of reference.scaling need a longer run)"
+            )
     key, positions = _extremes(ref)
     far = max(positions, key=abs)
     if abs(far) > plant.position_bound_m:

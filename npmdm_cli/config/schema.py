@@ -38,7 +38,14 @@ DEFAULT_WINDOW_START_S = 1.0
 
 
 class MetricsConfig(Strict):
-    """Evaluation window and which position enters ``e = r - x1`` (Eq. 35-36)."""
+    """Evaluation window and which position enters ``e = r - x1`` (Eq. 35-36).
+
+    ``window_s`` is ``[start, end]`` in seconds (end None: to the end of the run). Eq. 35-36
+    define no window, and the thesis does not say over which part of a measured run its
+    tables are computed: the window is a hypothesis, and a calibration can fit its start
+    or end by the dotted path ``metrics.window_s.0`` / ``metrics.window_s.1`` in a config
+    that states its window.
+    """
 
     window_s: tuple[NonNegative, NonNegative | None] = (0.0, None)
     position: Literal["measured", "true"] = Field(

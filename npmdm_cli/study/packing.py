@@ -63,17 +63,7 @@ def reference_signals(cfg: ExperimentConfig, t: np.ndarray) -> tuple[np.ndarray,
             t, ref.v_min_m_s, ref.v_max_m_s, ref.n_levels, ref.dwell_s, ref.stroke_m,
             ref.a_max_m_s2, ref.j_max_m_s3, ref.rest_s, ref.start_s, ref.initial_m,
         )  # fmt: skip
-    if ref.limits == "scaled":
-        a_def, j_def = refs.scaled_limits(ref.v_max_m_s)
-    else:
-        a_def, j_def = refs.DEFAULT_A_MAX_M_S2, refs.DEFAULT_J_MAX_M_S3
-    a_max = ref.a_max_m_s2 if ref.a_max_m_s2 is not None else a_def
-    j_max = ref.j_max_m_s3 if ref.j_max_m_s3 is not None else j_def
-    if ref.kind == "multi_step":
-        return refs.multi_step(
-            t, ref.waypoints_m, ref.dwell_s, ref.v_max_m_s, a_max, j_max, ref.start_s, ref.initial_m
-        )
-    return refs.double_step(t, ref.height_m, ref.dwell_s, ref.v_max_m_s, a_max, j_max, ref.start_s)
+    return refs.multi_step(t, ref.spec())  # the limits of config.references.StepLimitLaw
 
 
 def substeps_for(cfg: ExperimentConfig, true: PlantParameters | None = None) -> int:

@@ -37,7 +37,9 @@ from __future__ import annotations
 
 from npmdm_cli.models.references.moves import (
     DEFAULT_A_MAX_M_S2,
+    DEFAULT_ACCEL_EXPONENT,
     DEFAULT_J_MAX_M_S3,
+    DEFAULT_JERK_EXPONENT,
     DEFAULT_V_MAX_M_S,
     Profile,
     move_duration,
@@ -58,7 +60,9 @@ from npmdm_cli.models.references.steps import (
 )
 
 __all__ = [
+    "DEFAULT_ACCEL_EXPONENT",
     "DEFAULT_A_MAX_M_S2",
+    "DEFAULT_JERK_EXPONENT",
     "DEFAULT_J_MAX_M_S3",
     "DEFAULT_V_MAX_M_S",
     "MultiStep",

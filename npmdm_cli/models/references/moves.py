@@ -37,6 +37,9 @@ DEFAULT_V_MAX_M_S = 1.0e-3
 DEFAULT_A_MAX_M_S2 = 1.0e-3
 #: Default jerk limit [m/s^3] (1.5 mm/s^3); see the comment above.
 DEFAULT_J_MAX_M_S3 = 1.5e-3
+#: Exponents of the default scaling law of :func:`scaled_limits` (a ~ v^2, j ~ v^3).
+DEFAULT_ACCEL_EXPONENT = 2
+DEFAULT_JERK_EXPONENT = 3
 
 
 class Move(NamedTuple):
@@ -162,6 +165,8 @@ def scaled_limits(
     v_ref_m_s: float = DEFAULT_V_MAX_M_S,
     a_ref_m_s2: float = DEFAULT_A_MAX_M_S2,
     j_ref_m_s3: float | None = DEFAULT_J_MAX_M_S3,
+    accel_exponent: float = DEFAULT_ACCEL_EXPONENT,
+    jerk_exponent: float = DEFAULT_JERK_EXPONENT,
 ) -> tuple[float, float | None]:
     """Acceleration and jerk limits for a step sped up to ``v_max_m_s``.
 
@@ -171,28 +176,42 @@ def scaled_limits(
         Desired velocity limit [m/s], > 0.
     v_ref_m_s, a_ref_m_s2, j_ref_m_s3 : float, optional
         Reference limits to scale. The defaults are the Section 5.2 limits.
+    accel_exponent, jerk_exponent : float, optional
+        Exponents ``p_a`` and ``p_j`` of the scaling law, finite; default 2 and 3.
 
     Returns
     -------
     a_max_m_s2, j_max_m_s3 : float
-        ``a_ref k^2`` and ``j_ref k^3`` with ``k = v_max / v_ref``; the jerk is None if
+        ``a_ref k^p_a`` and ``j_ref k^p_j`` with ``k = v_max / v_ref``; the jerk is None if
         ``j_ref_m_s3`` is None.
 
     Raises
     ------
     ValueError
-        If a limit is not a finite number > 0.
+        If a limit is not a finite number > 0, or an exponent is not finite.
 
     Notes
     -----
     Figures 53-54 shorten the transition time of a 10 mm step until the reached
     velocity is 1-5 mm/s, and "all the maximum velocities can be achieved by a step
-    height of 10 mm". With the fixed default limits a 10 mm move peaks at about 2.8 mm/s. Scaling
-    a by ``k^2`` and j by ``k^3`` time-compresses the profile by ``k`` instead, so the
-    distance needed to reach v_max stays what it is at ``v_ref``: 1.67 mm with the
-    defaults.
+    height of 10 mm". With the fixed default limits a 10 mm move peaks at about 2.8 mm/s.
+    The default exponents (a by ``k^2``, j by ``k^3``) time-compress the profile by ``k``
+    instead, so the distance needed to reach v_max stays what it is at ``v_ref``: 1.67 mm
+    with the defaults. The thesis states neither law; other exponents are hypotheses a
+    calibration can fit (exponents 0 are the fixed limits).
     """
     check_limits(v_max_m_s, a_ref_m_s2, j_ref_m_s3)
     check_limits(v_ref_m_s, a_ref_m_s2, None)
+    for name, value in (("accel_exponent", accel_exponent), ("jerk_exponent", jerk_exponent)):
+        if not math.isfinite(value):
+            raise ValueError(f"{name} must be finite, got {value!r}")
     k = v_max_m_s / v_ref_m_s
-    return a_ref_m_s2 * k**2, (None if j_ref_m_s3 is None else j_ref_m_s3 * k**3)
+    try:
+        a = a_ref_m_s2 * k**accel_exponent
+        j = None if j_ref_m_s3 is None else j_ref_m_s3 * k**jerk_exponent
+    except OverflowError:
+        raise ValueError(
+            f"scaling: (v_max / v_ref)^exponent overflows at v_max_m_s {v_max_m_s!r}"
+        ) from None
+    check_limits(v_max_m_s, a, j)  # a law can still underflow to 0
+    return a, j
