@@ -10,7 +10,11 @@
 # - the window's start (@t1819): Table 18/19's runs are evaluated from this time on.
 # Training: the baseline columns (PI-SFC, old MRAC) of Tables 16-19 (protocol
 # machine_baseline); every adaptive column is held out and predicted after the fit.
-# The start is today's model (a_ref 1e-3, j_ref 1.5e-3, p_a 2, p_j 3, window from 0 s).
+# A first run from today's law (a_ref 1e-3, j_ref 1.5e-3, p_a 2, p_j 3, window from 0 s; 50
+# evaluations) stopped with p_j on a lower bound of 1.5; this one starts from its values with
+# that bound at 0.6. The lower bounds keep every move inside the runs' fixed lengths (a move
+# that outlasts its run is a config error). Result and reading: docs/machine-model.md,
+# "Reference and measurement unknowns".
 # Run: npmdm calibrate configs/calibration/reference_steps.yaml --jobs 2
 name: reference_steps
 description: the step references' limit law (a_ref, j_ref, exponents) and Table 18/19's metric window, fitted on the baseline columns of Tables 16-19 on top of the machine model
@@ -19,17 +23,17 @@ parameters:
   reference.scaling.a_ref_m_s2@steps:
     bounds: [5.0e-4, 2.0e-2]
     scale: log
-    initial: 1.0e-3
+    initial: 1.635e-3
     only: [table18_19_velocity_sweep, table16_17_double_steps, table16_17_multi_step]
   reference.scaling.j_ref_m_s3@steps:
     bounds: [1.0e-3, 2.0e-1]
     scale: log
-    initial: 1.5e-3
+    initial: 1.757e-3
     only: [table18_19_velocity_sweep, table16_17_double_steps, table16_17_multi_step]
   reference.scaling.accel_exponent@t1819:
-    {bounds: [0.6, 2.5], scale: linear, initial: 2.0, only: [table18_19_velocity_sweep]}
+    {bounds: [0.6, 2.5], scale: linear, initial: 1.285, only: [table18_19_velocity_sweep]}
   reference.scaling.jerk_exponent@t1819:
-    {bounds: [1.5, 4.0], scale: linear, initial: 3.0, only: [table18_19_velocity_sweep]}
+    {bounds: [0.6, 4.0], scale: linear, initial: 1.5, only: [table18_19_velocity_sweep]}
   metrics.window_s.0@t1819:
     {bounds: [0.0, 0.99], scale: linear, initial: 0.0, only: [table18_19_velocity_sweep]}
 # The adopted machine model (npmdm_cli/calibration/overlays/machine.yaml), held fixed; its
@@ -61,7 +65,7 @@ objective:
 optimiser:
   method: least_squares
   starts: 1
-  max_evaluations: 50
+  max_evaluations: 40
   seed: 0
   fd_step: 0.03
   tolerance: 1.0e-3

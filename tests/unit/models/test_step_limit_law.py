@@ -8,6 +8,7 @@ velocity stays within v_max and its acceleration within a_max, whatever law is d
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -22,7 +23,7 @@ from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.models import references as refs
 from npmdm_cli.study.packing import reference_signals
 
-CONFIGS = __import__("pathlib").Path(__file__).resolve().parents[3] / "configs"
+CONFIGS = Path(__file__).resolve().parents[3] / "configs"
 A0, J0, V0 = refs.DEFAULT_A_MAX_M_S2, refs.DEFAULT_J_MAX_M_S3, refs.DEFAULT_V_MAX_M_S
 
 
@@ -179,7 +180,7 @@ def test_profile_reaches_the_height_within_its_limits(law, v, height, profile):
 )  # fmt: skip
 def test_shipped_step_configs_keep_todays_profile_bit_for_bit(name):
     raw, _ = load_yaml(CONFIGS / f"{name}.yaml")
-    sweep = raw.pop("sweep", None) or {}
+    raw.pop("sweep", None)  # the base point of the sweep
     cfg = ExperimentConfig.model_validate(raw)
     ref = cfg.reference
     if ref.kind not in ("multi_step", "double_step"):
@@ -197,7 +198,6 @@ def test_shipped_step_configs_keep_todays_profile_bit_for_bit(name):
         old = refs.double_step(t, ref.height_m, ref.dwell_s, ref.v_max_m_s, a, j, ref.start_s)
     for new, before in zip(reference_signals(cfg, t), old, strict=True):
         np.testing.assert_array_equal(new, before)
-    assert sweep is not None
 
 
 def test_a_move_that_outlasts_the_run_is_a_config_error():
