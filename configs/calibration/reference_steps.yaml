@@ -12,8 +12,8 @@
 # machine_baseline); every adaptive column is held out and predicted after the fit.
 # A first run from today's law (a_ref 1e-3, j_ref 1.5e-3, p_a 2, p_j 3, window from 0 s; 50
 # evaluations) stopped with p_j on a lower bound of 1.5; this one starts from its values with
-# that bound at 0.6. The lower bounds keep every move inside the runs' fixed lengths (a move
-# that outlasts its run is a config error). Result and reading: docs/machine-model.md,
+# that bound at 0.6. The lower bounds keep every move inside the runs' fixed lengths (a law
+# whose move outlasts its run is a config error). Result and reading: docs/machine-model.md,
 # "Reference and measurement unknowns".
 # Run: npmdm calibrate configs/calibration/reference_steps.yaml --jobs 2
 name: reference_steps

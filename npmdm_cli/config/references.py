@@ -271,8 +271,9 @@ def reference_problem(cfg: Any) -> str | None:
     """Why the plant cannot follow ``cfg.reference`` (a config error), or ``None``.
 
     1. A sine's ``frequency_hz`` is below the Nyquist frequency ``1 / (2 sample_time_s)``,
-       and a step reference's last move ends within ``duration_s`` (its limits, which a
-       calibration may fit, set how long the moves take).
+       and a step reference with a limit law (``scaling``, which a calibration fits) ends
+       its last move within ``duration_s``: a fitted law must not cut the move short.
+       Without ``scaling`` a run may end during a move, as before.
     2. Every position the reference rests at or turns at lies within
        ``plant.position_bound_m`` (a 1 mm amplitude given as 1 m once "ran" to 7e8 nm).
     3. The actuator can hold it: the force of the linear part of Eq. (1),
@@ -291,7 +292,7 @@ def reference_problem(cfg: Any) -> str | None:
             f"reference.frequency_hz: {ref.frequency_hz:g} Hz is at or above the Nyquist "
             f"frequency {nyquist_hz:g} Hz of sample_time_s {cfg.sample_time_s:g} s"
         )
-    if ref.kind in ("multi_step", "double_step"):
+    if ref.kind in ("multi_step", "double_step") and "scaling" in ref.model_fields_set:
         moves, _ = ref.spec().schedule()
         t0, _, _, last = moves[-1]
         if t0 + last.duration > cfg.duration_s:

@@ -80,13 +80,17 @@ def test_shipped_config_loads_and_its_parameters_resolve(tmp_path):
     }
     assert set(ev.train[0].cells["controller"]) == {"pi_sfc", "old_mrac_machine"}
     sweep = runs_for(by_label["table18_19_velocity_sweep"], ev.values_for(ev.train[0], start))
-    ref = sweep[0].scenario.reference
-    assert (ref.scaling.a_ref_m_s2, ref.scaling.j_ref_m_s3) == (1.0e-3, 1.5e-3)
-    assert (ref.scaling.accel_exponent, ref.scaling.jerk_exponent) == (2.0, 3.0)
+    ref, law = sweep[0].scenario.reference, sweep[0].scenario.reference.scaling
+    assert law.a_ref_m_s2 == start["reference.scaling.a_ref_m_s2@steps"]
+    assert law.j_ref_m_s3 == start["reference.scaling.j_ref_m_s3@steps"]
+    assert law.accel_exponent == start["reference.scaling.accel_exponent@t1819"]
+    assert law.jerk_exponent == start["reference.scaling.jerk_exponent@t1819"]
+    assert sweep[0].scenario.metrics.window_s[0] == start["metrics.window_s.0@t1819"]
+    assert ref.step_limits() != (1.0e-3, 1.5e-3)  # the law, not today's limits, acts
     assert sweep[0].scenario.plant.friction_model == "lugre"  # the machine model, fixed
     double = by_label["table16_17_double_steps"]
     (run, *_) = runs_for(double, ev.values_for(double, start))
-    assert run.scenario.reference.scaling.a_ref_m_s2 == 1.0e-3
+    assert run.scenario.reference.scaling.a_ref_m_s2 == start["reference.scaling.a_ref_m_s2@steps"]
     assert run.scenario.reference.scaling.accel_exponent is None  # fixed limits: no law
     # the fit never sees an adaptive cell
     assert all(set(p.cells["controller"]) <= {"pi_sfc", "old_mrac_machine"} for p in ev.train)

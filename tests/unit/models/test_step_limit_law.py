@@ -200,11 +200,15 @@ def test_shipped_step_configs_keep_todays_profile_bit_for_bit(name):
         np.testing.assert_array_equal(new, before)
 
 
-def test_a_move_that_outlasts_the_run_is_a_config_error():
+def test_a_law_whose_move_outlasts_the_run_is_a_config_error():
     raw, _ = load_yaml(CONFIGS / "table18_19_velocity_sweep.yaml")
     raw.pop("sweep")
     raw["reference"]["scaling"] = {"a_ref_m_s2": 2e-4}  # v/a = 5 s: 16.1 s > 14.667 s
-    with pytest.raises(
-        ValidationError, match="last move ends at 16.13 s, after duration_s 14.667 s"
-    ):
+    with pytest.raises(ValidationError, match="last move ends at 16.13 s, after duration_s 14.667"):
         ExperimentConfig.model_validate(raw)
+    raw["reference"]["scaling"] = {"a_ref_m_s2": 1e-3}  # today's law, given: checked
+    raw["duration_s"] = 5.0
+    with pytest.raises(ValidationError, match="after duration_s 5"):
+        ExperimentConfig.model_validate(raw)
+    raw["reference"].pop("scaling")  # without a law, a run may still end during its move
+    ExperimentConfig.model_validate(raw)
