@@ -18,6 +18,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from npmdm_cli.calibration.config import CalibrationConfig
@@ -29,6 +30,10 @@ from npmdm_cli.calibration.plans import resolve_config
 from npmdm_cli.calibration.protocol import PROTOCOLS
 from npmdm_cli.config.loader import ConfigError, load_yaml
 from npmdm_cli.published.compare import parse_tables
+
+
+class FoldFailed(Exception):
+    """Every point a fold evaluated failed: nothing to predict it with (exit code 1)."""
 
 
 def fold_configs(cfg: CalibrationConfig, source: Path, tables: tuple) -> list[str]:
@@ -111,7 +116,16 @@ def run_folds(
             )  # fmt: skip
         try:
             optimise(ev)
+            if ev.best is None or not np.isfinite(ev.best.cells["simulated"].to_numpy(float)).any():
+                entry.update(status="failed", n_evaluations=ev.n_evals)
+                save()
+                raise FoldFailed(
+                    f"{source}: fold {fold}: every one of the {ev.n_evals} evaluated point(s) "
+                    f"failed in every training run ({ev.last_failure or 'no run finished'})"
+                )
             cells, _ = ev.simulate(plans, ev.best.values)
+        except FoldFailed:
+            raise
         except BaseException:
             entry["status"] = "interrupted"
             entry["n_evaluations"] = ev.n_evals
@@ -190,4 +204,12 @@ def score_lines(scores: dict[str, Any]) -> list[str]:
     return lines
 
 
-__all__ = ["cv_scores", "fold_configs", "fold_setup", "predicted_cells", "run_folds", "score_lines"]
+__all__ = [
+    "FoldFailed",
+    "cv_scores",
+    "fold_configs",
+    "fold_setup",
+    "predicted_cells",
+    "run_folds",
+    "score_lines",
+]

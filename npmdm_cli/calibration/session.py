@@ -31,7 +31,7 @@ from npmdm_cli.calibration.config import (
     overlay_path,
     with_also,
 )
-from npmdm_cli.calibration.crossval import predicted_cells, run_folds, score_lines
+from npmdm_cli.calibration.crossval import FoldFailed, predicted_cells, run_folds, score_lines
 from npmdm_cli.calibration.fitted import report_lines, write_fitted_overlay
 from npmdm_cli.calibration.folds import cv_scores
 from npmdm_cli.calibration.objective import Evaluation, Evaluator
@@ -295,6 +295,8 @@ def _cross_validate(
                 progress=lambda fold, n, e, best: progress(n, e, best, fold),
                 only=only, echo=echo, done=done,
             )  # fmt: skip
+        except FoldFailed as exc:  # nothing fitted in that fold: exit 1, no overlay
+            raise CalibrationFailed(f"{exc}; details in {json_path}") from None
         except BaseException as exc:
             if isinstance(exc, KeyboardInterrupt) or interrupted(exc):
                 save()

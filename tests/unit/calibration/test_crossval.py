@@ -264,3 +264,19 @@ def test_crossval_cli_prints_the_table_and_refuses_a_plain_calibration(tmp_path)
     r = subprocess.run([*cmd[:-1], str(tmp_path / "plain.json")], capture_output=True, text=True)
     assert r.returncode == 2 and "no cross-validation folds" in r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_a_fold_whose_every_point_fails_is_exit_1_and_no_overlay(cvdir, published_3_13):
+    """0.1 mm of noise past a position bound just above the reference: every run diverges."""
+    params = "\n  plant.position_bound_m: {bounds: [1.1e-7, 1.2e-7], scale: log}"
+    text = cv_yaml(parameters=params) + "fixed:\n  sensor.noise_std_m: 1.0e-4\n"
+    (cvdir / "tiny.yaml").write_text(text.replace("max_evaluations: 6", "max_evaluations: 2"))
+    with pytest.raises(session.CalibrationFailed, match="fold t3: every one of the 2") as exc:
+        session.calibrate(
+            cvdir / "tiny.yaml", results_root=cvdir / "results", published=published_3_13,
+            echo=lambda s: None,
+        )  # fmt: skip
+    assert "diverged" in str(exc.value)
+    doc = json.loads((cvdir / "results" / "tiny" / "calibration.json").read_text())
+    assert doc["folds"]["t3"]["status"] == "failed"
+    assert not list((cvdir / "results").rglob("*.yaml"))
