@@ -30,6 +30,7 @@ from chaos_helpers import (  # tests/chaos/chaos_helpers.py
     npmdm,
     read_only_dir,
     records,
+    session_alive,
     signal_and_wait,
     started,
     tiny_config,
@@ -87,6 +88,21 @@ def test_signal_while_handshaking(tmp_path, signum) -> None:
     finally:
         fake.close()
     assert "interrupted" in o.stderr
+
+
+@SIGNALS
+def test_signal_while_a_local_cluster_starts(tmp_path, signum) -> None:
+    """Starting a LocalCluster takes seconds; a signal then still ends the command in 5 s,
+    with no worker left and every record kept complete."""
+    cfg = write_config(tmp_path / "c.yaml", sweep(8))
+    out = tmp_path / "o"
+    with started("run", cfg, "--out", out, "--scheduler", "local", "--jobs", "2",
+                 cwd=tmp_path) as proc:  # fmt: skip
+        # the first process it spawns (resource tracker, nanny's worker): starting up
+        wait_until(proc, lambda: len(session_alive(proc.pid)) >= 2, "starting the cluster")
+        o = check(signal_and_wait(proc, signum), CODE[signum], SIGNAL_BOUND_S)
+    assert "interrupted" in o.stderr
+    records(out)  # whatever finished is complete
 
 
 @SIGNALS

@@ -31,15 +31,39 @@ from npmdm_cli.study.rows import base_row, execute, failed_row, interrupted
 
 def _dask_client(scheduler: str, workers: int, stop: StopFlag | None = None):
     """A connected Dask client (and its LocalCluster, or None), or :class:`SchedulerError`."""
+    if scheduler == "local":
+        return _local_cluster(workers, stop)
+    Client = _distributed()[0]
+    if "://" not in scheduler and ":" not in scheduler:
+        raise SchedulerError(f"--scheduler {scheduler!r}: expected 'local' or HOST:PORT")
+    return _connect(scheduler, Client, stop), None
+
+
+def _distributed():
+    """``(Client, LocalCluster)``, or :class:`SchedulerError` without Dask."""
     try:
         from dask.distributed import Client, LocalCluster
     except ImportError:
         raise SchedulerError("--scheduler needs Dask: pip install 'npmdm[dask]'") from None
-    if scheduler == "local":
-        # workers spawned with SIGINT ignored: Ctrl-C is the client's to handle
-        old = signal.signal(signal.SIGINT, signal.SIG_IGN) if _main_thread() else None
+    return Client, LocalCluster
+
+
+def _local_cluster(workers: int, stop: StopFlag | None):
+    """A client of a new LocalCluster, started on a thread while this one watches ``stop``.
+
+    Starting the scheduler and its worker processes takes seconds, and a signal must end
+    the command within 5 s at any point: the caller's handlers stay (a SIGINT ignored while
+    the workers are spawned would be lost) and the flag is looked at every :data:`POLL_S`.
+    On a signal the workers started so far are killed and the half-built cluster is left
+    to the ending process. Once up, the workers ignore SIGINT, as pool workers do: a
+    Ctrl-C at the terminal is the client's to handle.
+    """
+    Client, LocalCluster = _distributed()
+    box: dict[str, Any] = {}
+
+    def build() -> None:
         try:
-            cluster = LocalCluster(
+            box["cluster"] = LocalCluster(
                 n_workers=workers,
                 threads_per_worker=1,
                 processes=True,
@@ -49,13 +73,43 @@ def _dask_client(scheduler: str, workers: int, stop: StopFlag | None = None):
                 scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
                 silence_logs=logging.CRITICAL,  # failures are rows, not log tracebacks
             )
-        finally:
-            if old is not None:
-                signal.signal(signal.SIGINT, old)
-        return Client(cluster), cluster
-    if "://" not in scheduler and ":" not in scheduler:
-        raise SchedulerError(f"--scheduler {scheduler!r}: expected 'local' or HOST:PORT")
-    return _connect(scheduler, Client, stop), None
+        except BaseException as exc:  # noqa: BLE001 - raised by the waiting thread
+            box["error"] = exc
+
+    builder = threading.Thread(target=build, name="npmdm-dask-local", daemon=True)
+    builder.start()
+    try:
+        while builder.is_alive():
+            if stop is not None:
+                stop.check()
+            builder.join(POLL_S)
+    except BaseException:
+        _abandon_local_cluster()
+        raise
+    if "error" in box:
+        raise box["error"]
+    cluster = box["cluster"]
+    client = Client(cluster)
+    with contextlib.suppress(Exception):
+        client.run(_ignore_sigint)
+    return client, cluster
+
+
+def _ignore_sigint() -> None:
+    """In a Dask worker: leave Ctrl-C to the client."""
+    with contextlib.suppress(ValueError):  # not the worker's main thread
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _abandon_local_cluster() -> None:
+    """Kill our LocalCluster's workers and drop distributed's atexit close of it, which
+    would wait for them and print a traceback as the process ends."""
+    _silence_dask_logs()  # for good: the process is ending, with one line
+    _kill_children()
+    with contextlib.suppress(Exception):
+        from distributed.deploy import spec  # late: dask is optional
+
+        atexit.unregister(spec.close_clusters)
 
 
 def _connect(scheduler: str, client_cls, stop: StopFlag | None):
@@ -109,10 +163,6 @@ def _connect(scheduler: str, client_cls, stop: StopFlag | None):
     )
 
 
-def _main_thread() -> bool:
-    return threading.current_thread() is threading.main_thread()
-
-
 def dask(
     todo: list[Run],
     jobs: int,
@@ -156,18 +206,12 @@ def dask(
                 else:
                     sink.finished(r, row)
     except BaseException:
-        _silence_dask_logs()  # for good: the process is ending, with one line
         if cluster is not None:  # stop our LocalCluster's workers at once
-            _kill_children()
+            _abandon_local_cluster()
+        else:
+            _silence_dask_logs()  # for good: the process is ending, with one line
         # a signal must end the command within 5 s: the close is not waited for long
         _close_quietly(client, cluster, wait_s=2.0)
-        if cluster is not None:
-            # its workers are killed; distributed's own atexit close would wait for them
-            # and print a traceback as the process ends
-            with contextlib.suppress(Exception):
-                from distributed.deploy import spec  # late: dask is optional
-
-                atexit.unregister(spec.close_clusters)
         raise
     _close_quietly(client, cluster)
 
