@@ -1,8 +1,8 @@
-"""Chaos: hostile inputs, a fake scheduler and signals at chosen points, on real subprocesses.
+"""Chaos: hostile inputs, a fake scheduler and signals at chosen points, on real processes.
 
 Every case asserts the exit code, that it is never 3 and prints no traceback, a bound on
-the time (5 s after a signal, issue 22 item 1), and where runs finished, that their records
-are kept complete. Signals are sent when the command is seen to be at its point: the fake
+the time (5 s after a signal) and on the peak memory, and where runs finished, that their
+records are kept complete. Signals are sent when the command is seen to be at its point: the fake
 scheduler accepted the connection (handshaking), the first record exists (running), the
 plots folder appears (reporting), calibration.json exists (calibrating).
 """
@@ -12,7 +12,6 @@ from __future__ import annotations
 import json
 import shutil
 import signal
-import subprocess
 import time
 import zipfile
 from pathlib import Path
@@ -25,13 +24,12 @@ from chaos_helpers import (  # tests/chaos/chaos_helpers.py
     FakeScheduler,
     Outcome,
     check,
-    cmd,
-    env,
     npmdm,
-    read_only_dir,
+    peak_kib,
     records,
     session_alive,
     signal_and_wait,
+    spawn,
     started,
     tiny_config,
     wait_until,
@@ -56,7 +54,7 @@ def done(tmp_path_factory) -> Path:
     return root / "exp"
 
 
-# --- item 1: a scheduler that accepts TCP but is not Dask; signals at every stage ---------
+# --- a scheduler that accepts TCP but is not Dask; signals at every stage ---------------
 
 
 @pytest.mark.parametrize("answer", [False, True], ids=["silent", "web_page"])
@@ -169,7 +167,7 @@ def test_signal_while_calibrating_names_the_kept_point(tmp_path, signum) -> None
     assert not (tmp_path / "machine" / "tiny.yaml").exists()
 
 
-# --- item 9: no exit 3 for environment or user problems -----------------------------------
+# --- no exit 3 for environment or user problems -------------------------------------------
 
 
 def test_closed_pipe_is_quiet(tmp_path) -> None:
@@ -183,13 +181,6 @@ def test_closed_pipe_is_quiet(tmp_path) -> None:
     assert o.stderr == "", o.stderr
 
 
-def test_read_only_folder_for_report(done, tmp_path) -> None:
-    with read_only_dir(tmp_path / "ro", lambda d: shutil.copytree(done, d / "exp")) as ro:
-        o = check(npmdm("report", ro, cwd=tmp_path), 2)
-    lines = o.stderr.strip().splitlines()
-    assert len(lines) == 1 and "Read-only file system" in lines[0] and str(ro) in lines[0]
-
-
 def write_log(path: Path, y_at: dict[int, float] | None = None, ts: float = 1e-4) -> Path:
     t = np.arange(20000) * ts
     r = 1e-6 * np.sin(2 * np.pi * t / (20000 * ts))
@@ -199,14 +190,6 @@ def write_log(path: Path, y_at: dict[int, float] | None = None, ts: float = 1e-4
         y[i] = v
     pd.DataFrame({"t": t, "r": r, "y": y, "u": u}).to_csv(path, index=False)
     return path
-
-
-def test_read_only_folder_for_metrics(tmp_path) -> None:
-    log = write_log(tmp_path / "log.csv")
-    with read_only_dir(tmp_path / "ro") as ro:
-        o = check(npmdm("metrics", log, "--out", ro / "m", cwd=tmp_path), 2)
-    lines = o.stderr.strip().splitlines()
-    assert len(lines) == 1 and "Read-only file system" in lines[0], o.stderr
 
 
 def test_a_directory_where_a_record_should_be(tmp_path) -> None:
@@ -223,22 +206,6 @@ def test_a_directory_where_a_record_should_be(tmp_path) -> None:
     if o.code == 2:
         assert victim.name in o.stderr
     assert len(records(out)) == 1  # the other run is kept
-
-
-@pytest.mark.parametrize("kind", ["garbage", "truncated", "empty", "not_npz"])
-def test_hostile_npz_for_export_trace(done, tmp_path, kind) -> None:
-    good = sorted((done / "traces").glob("*.npz"))[0].read_bytes()
-    bad = tmp_path / "bad.npz"
-    bad.write_bytes(
-        {
-            "garbage": b"PK\x03\x04" + b"\x00" * 64,
-            "truncated": good[: len(good) // 2],
-            "empty": b"",
-            "not_npz": b"t,y\n0,1\n",
-        }[kind]  # fmt: skip
-    )
-    o = check(npmdm("export-trace", bad, "--out", tmp_path / "x.csv", cwd=tmp_path), 2)
-    assert len(o.stderr.strip().splitlines()) == 1 and str(bad) in o.stderr
 
 
 def test_npz_with_a_corrupt_member_for_export_trace(done, tmp_path) -> None:
@@ -269,20 +236,10 @@ def test_two_reports_racing_on_the_same_plots_folder(done, tmp_path) -> None:
     exp = tmp_path / "exp"
     shutil.copytree(done, exp)
     shutil.rmtree(exp / "plots", ignore_errors=True)
-    procs = [
-        subprocess.Popen(
-            cmd("report", tmp_path, "--jobs", "2"),
-            cwd=tmp_path,
-            env=env(),
-            stdout=subprocess.PIPE,
-            stderr=subprocess.PIPE,
-            text=True,
-        )  # fmt: skip
-        for _ in range(2)
-    ]
+    procs = [spawn("report", tmp_path, "--jobs", "2", cwd=tmp_path) for _ in range(2)]
     for p in procs:
         out, err = p.communicate(timeout=600)
-        check(Outcome(p.returncode, out, err, 0.0), 0)
+        check(Outcome(p.returncode, out, err, 0.0, peak_kib(p)), 0)
     assert (tmp_path / "report.html").is_file()
 
 
@@ -301,18 +258,9 @@ def test_signal_while_reproducing_kills_the_report_child(tmp_path, signum) -> No
 
 def test_two_reproduce_runs_racing_on_the_same_folder(tmp_path) -> None:
     results = tmp_path / "results"
-    procs = [
-        subprocess.Popen(
-            cmd("-q", "reproduce", "--only", "2", "--jobs", "2", "--results", results),
-            cwd=tmp_path,
-            env=env(),
-            stdout=subprocess.PIPE,
-            stderr=subprocess.PIPE,
-            text=True,
-        )  # fmt: skip
-        for _ in range(2)
-    ]
+    args = ("-q", "reproduce", "--only", "2", "--jobs", "2", "--results", results)
+    procs = [spawn(*args, cwd=tmp_path) for _ in range(2)]
     for p in procs:
         out, err = p.communicate(timeout=900)
-        check(Outcome(p.returncode, out, err, 0.0), 0)
+        check(Outcome(p.returncode, out, err, 0.0, peak_kib(p)), 0)
     assert (results / "report.html").is_file()

@@ -1,8 +1,8 @@
 """Chaos cases for storage failures, bounded inputs and the integrity of what is reused.
 
-Each case runs the real command in a child process and asserts its exit code, its wall
-time and peak memory, that every finished record survives, and that it never ends in
-exit 3 (an internal error). Full and read-only file systems are small tmpfs mounts, made
+Each case runs the real command in a process of its own (``chaos_helpers``) and asserts
+its exit code, its wall time and peak memory, that every finished record survives, and
+that it never ends in exit 3 (an internal error). Full and read-only file systems are small tmpfs mounts, made
 where the tests run as root (CI does) and skipped with the reason elsewhere.
 """
 
@@ -15,22 +15,20 @@ import re
 import resource
 import shutil
 import subprocess
-import sys
 import time
 import zipfile
 from pathlib import Path
 
+import chaos_helpers  # tests/chaos/chaos_helpers.py
 import numpy as np
 import pytest
+from chaos_helpers import records
 
 from npmdm_cli.study.records import record_digest
 from npmdm_cli.util.npz import MAX_RATIO, RATIO_FLOOR_BYTES, NpzError, load_npz
 
-ROOT = Path(__file__).resolve().parents[2]
 #: Wall-time bound of one command [s]; generous for a loaded 2-core CI machine.
 TIME_S = 120
-#: Peak resident memory of one command [bytes].
-MEMORY = 1 << 30
 
 CONFIG = """name: chaos
 duration_s: 0.05
@@ -42,29 +40,12 @@ sweep:
 
 
 def npmdm(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    """Run ``npmdm ARGS`` in a child; assert it ends in time, in memory, and not with 3."""
-    env = {**os.environ, "PYTHONPATH": str(ROOT), "NO_COLOR": "1"}
-    t0 = time.monotonic()
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "npmdm_cli.cli", *args],
-        cwd=cwd,
-        env=env,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
-        out, err = proc.communicate(timeout=TIME_S)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.communicate()
-        pytest.fail(f"npmdm {' '.join(args)}: still running after {TIME_S} s")
-    wall = time.monotonic() - t0
-    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024
-    assert proc.returncode != 3, err
-    assert wall < TIME_S
-    assert peak < MEMORY, f"{peak / 2**20:.0f} MiB"
-    return subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
+    """Run ``npmdm ARGS``; assert it ends in time, in memory, and not with 3."""
+    o = chaos_helpers.npmdm(*args, cwd=cwd or Path.cwd(), timeout=TIME_S)
+    assert o.code != 3, o.stderr
+    assert o.wall_s < TIME_S
+    assert o.maxrss_kib * 1024 < chaos_helpers.MEMORY_BOUND, f"{o.maxrss_kib / 1024:.0f} MiB"
+    return subprocess.CompletedProcess(list(args), o.code, o.stdout, o.stderr)
 
 
 PROGRESS = re.compile(r"^[\w.-]+: (evaluation \d|\d+/\d+ runs|defaults:)")
@@ -76,18 +57,6 @@ def one_line(err: str) -> str:
     assert len(lines) == 1, err
     assert "Traceback" not in err
     return lines[0]
-
-
-def records(out: Path) -> dict[str, dict]:
-    """Every record file under ``out/runs`` that carries a valid digest."""
-    found = {}
-    for p in sorted((out / "runs").glob("*.json")):
-        if not p.is_file() or p.is_fifo():
-            continue
-        rec = json.loads(p.read_text())
-        assert rec["digest"] == record_digest(rec), p
-        found[p.stem] = rec
-    return found
 
 
 def no_temporaries(folder: Path) -> None:
@@ -359,6 +328,7 @@ def _made(path: Path, make) -> Path:
 
 HOSTILE_NPZ = {
     "not-a-zip": lambda p: _bytes(p, b"PK\x03\x04 no zip at all" * 10),
+    "csv-text": lambda p: _bytes(p, b"t,y\n0,1\n"),
     "empty": lambda p: _bytes(p, b""),
     "truncated": _truncated,
     "forged-shape": lambda p: _write_npz(p, {"t.npy": _header_claiming(10**9)}),
@@ -384,7 +354,10 @@ def test_load_npz_refuses_hostile_archives_in_one_line(tmp_path, kind):
     assert "\n" not in str(exc.value) and str(path) in str(exc.value)
 
 
-@pytest.mark.parametrize("kind", ["truncated", "forged-shape", "pickle", "zip-bomb", "fifo"])
+@pytest.mark.parametrize(
+    "kind",
+    ["not-a-zip", "csv-text", "empty", "truncated", "forged-shape", "pickle", "zip-bomb", "fifo"],
+)
 def test_export_trace_of_a_hostile_npz_is_exit_2(tmp_path, kind):
     path = HOSTILE_NPZ[kind](tmp_path / "x.npz")
     res = npmdm("export-trace", str(path), "--out", str(tmp_path / "x.csv"))

@@ -3,7 +3,8 @@
 Configs (:func:`tiny_config`, :func:`write_config`), the CLI in-process (:func:`cli`) or as a
 subprocess in its own session (:func:`cli_cmd`, :func:`session_process`), and checks on an
 experiment's records (:func:`record_files`, :func:`assert_complete_records`,
-:func:`wait_for_records`). Imported by ``test_robustness.py`` and ``test_reliability.py``.
+:func:`wait_for_records`). Imported by the integration tests and by the chaos suite
+(``tests/chaos/chaos_helpers.py``).
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from typer.testing import CliRunner
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS
 from npmdm_cli.cli import app
 
+REPO = Path(__file__).resolve().parents[2]
 #: The line an interrupted run prints (cli.app.INTERRUPTED).
 INTERRUPTED_MSG = "finished runs are kept"
 
@@ -122,8 +124,11 @@ def run_in_subprocess(cfg: Path, out: Path, cwd: Path, n_runs: int) -> tuple[byt
 
 
 def subprocess_env() -> dict[str, str]:
+    """The test's environment for a CLI subprocess: no progress bar, no ``--debug``, and
+    this tree first on the import path whatever the working folder."""
     env = dict(os.environ)
     env["CI"] = "1"  # no progress bar
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (str(REPO), env.get("PYTHONPATH")) if p)
     env.pop("NPMDM_DEBUG", None)
     return env
 

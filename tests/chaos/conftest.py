@@ -1,0 +1,49 @@
+"""The chaos suite's warm interpreter (:mod:`zygote`), one per session."""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import pytest
+from chaos_helpers import ZYGOTE, env  # tests/chaos/chaos_helpers.py
+
+
+@pytest.fixture(scope="session", autouse=True)
+def zygote():
+    """Start the zygote; without it (or with NPMDM_CHAOS_EXEC=1) commands exec afresh."""
+    if os.environ.get("NPMDM_CHAOS_EXEC") == "1":
+        yield None
+        return
+    folder = tempfile.mkdtemp(prefix="npmdm-zygote-")
+    path = os.path.join(folder, "socket")
+    proc = subprocess.Popen(
+        [sys.executable, str(Path(__file__).with_name("zygote.py")), path],
+        env=env(), stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    ready = proc.stdout.readline().strip() == "ready"
+    if ready:
+        ZYGOTE["socket"] = path
+    try:
+        yield proc
+    finally:
+        ZYGOTE.clear()
+        with (
+            contextlib.suppress(OSError),
+            socket.socket(socket.AF_UNIX, socket.SOCK_SEQPACKET) as s,
+        ):
+            s.connect(path)
+            socket.send_fds(s, [b""], [])
+        try:
+            proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+        with contextlib.suppress(OSError):
+            os.unlink(path)
+            os.rmdir(folder)
