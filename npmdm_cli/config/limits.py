@@ -52,8 +52,6 @@ ARRAYS_PER_CHUNK_SAMPLE = 18
 #: Most samples in one run (27.8 h at 10 kHz). A streamed run's memory no longer bounds its
 #: length, its time does: at the warm kernel's ~1e6 samples per second this is ~15-30 min.
 MAX_RUN_SAMPLES = 10**9
-#: Features counted per controller in the memory estimate (the largest preset has 11).
-MAX_FEATURES = 12
 #: Trace columns kept per saved sample beside the 2 x n_features weight and feature
 #: columns; at least ``engine.loop.N_TRACE`` (a test holds them together).
 TRACE_COLUMNS = 18
