@@ -114,22 +114,27 @@ def serve(path: str) -> None:
     server.bind(path)
     server.listen(16)
     print("ready", flush=True)
+    waiters: set[int] = set()
     while True:
         conn, _ = server.accept()
         message, fds, _, _ = socket.recv_fds(conn, 1 << 20, 3)
-        if not message:  # the suite is done: reap every waiter (their CPU time counts)
-            with contextlib.suppress(ChildProcessError):
-                while True:
-                    os.wait()
-        if os.fork() == 0:
+        if not message:  # the suite is done: reap the waiters (their CPU time counts)
+            for pid in waiters:
+                with contextlib.suppress(ChildProcessError):
+                    os.waitpid(pid, 0)
+            return
+        pid = os.fork()
+        if pid == 0:
             server.close()
             _waiter(conn, json.loads(message), fds)
+        waiters.add(pid)
         for fd in fds:
             os.close(fd)
         conn.close()
-        with contextlib.suppress(ChildProcessError):
-            while os.waitpid(-1, os.WNOHANG)[0]:
-                pass
+        for pid in list(waiters):
+            with contextlib.suppress(ChildProcessError):
+                if os.waitpid(pid, os.WNOHANG)[0]:
+                    waiters.discard(pid)
 
 
 if __name__ == "__main__":
