@@ -100,7 +100,8 @@ def save_trace(trace_dir: Path, key: str, traces: dict[str, np.ndarray]) -> tupl
     StorageError
         If it cannot be written; no temporary file is left.
     """
-    tmp = trace_dir / f".{key}.tmp.npz"
+    # one temporary per process: two commands racing on one folder write the same key
+    tmp = trace_dir / f".{key}.{os.getpid()}.tmp.npz"
     try:
         trace_dir.mkdir(parents=True, exist_ok=True)
         # uncompressed: the noisy float signals shrink only ~16 % under zlib, for ~20x the
