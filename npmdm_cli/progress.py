@@ -7,7 +7,10 @@ stderr every :data:`LINE_INTERVAL_S` seconds (and one when the last run finishes
     sine_sweep: 12/36 runs (33 %), 10 s elapsed, ETA 20 s
 
 The ETA is the elapsed time per finished run times the runs left (reused runs finish at
-once, so the estimate settles after the first computed runs).
+once, so the estimate settles after the first computed runs). Time spent compiling the
+kernel (:func:`npmdm_cli.util.jit.compile_seconds`) is left out of it: it is paid once,
+not per run. While a progress display is active the first compile of the process says so
+in one line (:func:`npmdm_cli.util.jit.announcing_compiles`).
 """
 
 from __future__ import annotations
@@ -18,6 +21,8 @@ import sys
 import time
 from collections.abc import Callable, Iterator
 from typing import Any, TextIO
+
+from npmdm_cli.util import jit
 
 __all__ = ["LINE_INTERVAL_S", "LineProgress", "plural", "progress"]
 
@@ -56,6 +61,8 @@ class LineProgress:
         Least time between two lines.
     clock : callable, optional
         Monotonic clock in seconds (a parameter so that tests need not sleep).
+    compile_clock : callable, optional
+        Seconds spent compiling the kernel so far, left out of the ETA.
     """
 
     def __init__(
@@ -65,11 +72,13 @@ class LineProgress:
         stream: TextIO | None = None,
         interval_s: float = LINE_INTERVAL_S,
         clock: Callable[[], float] = time.monotonic,
+        compile_clock: Callable[[], float] = jit.compile_seconds,
     ) -> None:
         self.label, self.total, self.done = label, total, 0
         self.stream = stream if stream is not None else sys.stderr
-        self.interval_s, self.clock = interval_s, clock
+        self.interval_s, self.clock, self.compile_clock = interval_s, clock, compile_clock
         self.start = self.last = clock()
+        self.compile_start = compile_clock()
 
     def line(self) -> str:
         """The current state as one line (done/total, share, elapsed, ETA)."""
@@ -78,7 +87,8 @@ class LineProgress:
         text = f"{self.label}: {self.done}/{plural(self.total, 'run')} ({share:.0%}), "
         text += f"{_duration(elapsed)} elapsed"
         if 0 < self.done < self.total:
-            text += f", ETA {_duration(elapsed / self.done * (self.total - self.done))}"
+            work = max(0.0, elapsed - (self.compile_clock() - self.compile_start))
+            text += f", ETA {_duration(work / self.done * (self.total - self.done))}"
         return text
 
     def advance(self, _row: Any = None) -> None:
@@ -97,16 +107,22 @@ def progress(label: str, total: int, enabled: bool = True) -> Iterator[Callable 
         yield None
         return
     if not sys.stderr.isatty() or os.environ.get("CI"):
-        yield LineProgress(label, total).advance
+        with jit.announcing_compiles():
+            yield LineProgress(label, total).advance
         return
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
 
-    with Progress(
-        "[progress.description]{task.description}",
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeRemainingColumn(),
-        transient=True,
-    ) as bar:
+    # rich's time left is the speed between finished runs: a compile before the first one
+    # does not enter it
+    with (
+        jit.announcing_compiles(),
+        Progress(
+            "[progress.description]{task.description}",
+            BarColumn(),
+            MofNCompleteColumn(),
+            TimeRemainingColumn(),
+            transient=True,
+        ) as bar,
+    ):
         task = bar.add_task(label, total=total)
         yield lambda _row=None: bar.advance(task)

@@ -1,9 +1,18 @@
-"""Many runs in parallel numba threads: :func:`simulate_batch` (``prange`` over runs)."""
+"""Many runs in parallel threads: :func:`simulate_batch`, the serial kernel on each run.
+
+The batch calls the same compiled :func:`~npmdm_cli.engine.loop.simulate` as a serial run,
+with arguments of the same numba types, on ``numba.get_num_threads()`` Python threads:
+the kernel releases the GIL (``nogil``), so the threads run in parallel, and no second
+kernel is compiled. (A ``prange`` loop over runs compiled its own copy of the whole loop,
+as long again as the serial kernel's compile, for no gain in speed.)
+"""
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
+
+import numba
 import numpy as np
-from numba import njit, prange
 
 from npmdm_cli.engine.codes import N_TRACE
 from npmdm_cli.engine.inputs import (
@@ -24,54 +33,66 @@ from npmdm_cli.engine.inputs import (
 from npmdm_cli.engine.loop import simulate
 
 
-@njit(cache=True, error_model="numpy", parallel=True)
-def simulate_batch(batch, e_out, w_out):
+def one_run(batch: Inputs, e_out: np.ndarray, j: int) -> tuple[Inputs, Outputs]:
+    """Run ``j`` of ``batch`` as the serial kernel's :class:`Inputs` and :class:`Outputs`.
+
+    Views of the batch's rows, cut to the run's samples and features: C-contiguous arrays
+    of the serial run's dtypes, so the kernel's compiled code for serial runs is used.
+    """
+    run = batch.run[j]
+    m = int(run["n_steps"])
+    nf = int(run["n_features"])
+    sig, law = batch.signals, batch.law
+    sc = batch.scenario
+    inp = Inputs(
+        run,
+        Plant(*(a[j] for a in batch.plant)),
+        Signals(sig.r[j, :m], sig.rd[j, :m], sig.rdd[j, :m], sig.noise[j, :m]),
+        Filters(
+            Filter(*(a[j] for a in batch.filters.dv)), Filter(*(a[j] for a in batch.filters.dob))
+        ),
+        Nominal(*(a[j] for a in batch.nominal)),
+        ReferenceModel(*(a[j] for a in batch.model)),
+        Law(law.features[j, :nf], law.gain[j, :nf], law.omega[j, :nf], law.w0[j, :nf]),
+        Observer(*(a[j] for a in batch.observer)),
+        Scenario(sc.vec[j], sc.idx[j], sc.k0[j], sc.n_ramp[j], sc.v0[j], sc.v1[j], sc.hold[j, :m]),
+    )
+    empty_w = np.zeros((0, nf))
+    return inp, Outputs(e_out[j, :m], np.zeros((0, N_TRACE)), empty_w, empty_w)
+
+
+def simulate_batch(
+    batch: Inputs, e_out: np.ndarray, w_out: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Run every run of ``batch`` (:class:`Inputs` with a leading run axis) in parallel.
 
     ``batch.run`` is an array of records; every array has the run axis first. Signals are
     padded to the longest run (run ``j`` uses ``run[j].n_steps`` samples) and the law's
     arrays to the largest feature count (``run[j].n_features``). No traces: the errors go
     to ``e_out[j, :n_steps]`` and the final weights to ``w_out[j, :n_features]``.
-    Returns ``(status, samples_done)`` arrays.
+    Returns ``(status, samples_done)`` arrays. The runs share ``numba.get_num_threads()``
+    threads; each is the serial kernel's run, bit for bit.
     """
-    # parfors take arrays, not tuples: unpack every field before the parallel loop
-    runs = batch.run
-    pp, x0, u_lim, pe = batch.plant
-    r, rd, rdd, noise = batch.signals
-    dv_a, dv_b, dv_c, dv_d = batch.filters.dv
-    dob_a, dob_b, dob_c, dob_d = batch.filters.dob
-    k_tilde, kf_tilde = batch.nominal
-    am_d, bm_d, pb = batch.model
-    features, gain, omega, w0 = batch.law
-    obs_ad, obs_br, obs_by = batch.observer
-    sc_vec, sc_idx, sc_k0, sc_nr, sc_v0, sc_v1, sc_hold = batch.scenario
-    nrun = runs.shape[0]
+    nrun = batch.run.shape[0]
     status = np.zeros(nrun, dtype=np.int64)
     done = np.zeros(nrun, dtype=np.int64)
-    for j in prange(nrun):
-        m = runs[j].n_steps
-        nf = runs[j].n_features
-        inp = Inputs(
-            runs[j],
-            Plant(pp[j], x0[j], u_lim[j], pe[j]),
-            Signals(r[j, :m], rd[j, :m], rdd[j, :m], noise[j, :m]),
-            Filters(
-                Filter(dv_a[j], dv_b[j], dv_c[j], dv_d[j]),
-                Filter(dob_a[j], dob_b[j], dob_c[j], dob_d[j]),
-            ),
-            Nominal(k_tilde[j], kf_tilde[j]),
-            ReferenceModel(am_d[j], bm_d[j], pb[j]),
-            Law(features[j, :nf], gain[j, :nf], omega[j, :nf], w0[j, :nf]),
-            Observer(obs_ad[j], obs_br[j], obs_by[j]),
-            Scenario(sc_vec[j], sc_idx[j], sc_k0[j], sc_nr[j], sc_v0[j], sc_v1[j], sc_hold[j, :m]),
-        )
-        empty_w = np.zeros((0, nf))
-        out = Outputs(e_out[j, :m], np.zeros((0, N_TRACE)), empty_w, empty_w)
+
+    def work(j: int) -> None:
+        inp, out = one_run(batch, e_out, j)
         st, kk, wf = simulate(inp, out, 0)
         status[j] = st
         done[j] = kk
-        for i in range(nf):
-            w_out[j, i] = wf[i]
+        nf = inp.law.features.shape[0]
+        w_out[j, :nf] = wf[:nf]
+
+    workers = max(1, min(nrun, numba.get_num_threads()))
+    if workers == 1:
+        for j in range(nrun):
+            work(j)
+    else:
+        with ThreadPoolExecutor(workers, thread_name_prefix="npmdm-batch") as pool:
+            for f in [pool.submit(work, j) for j in range(nrun)]:
+                f.result()  # the first error, after every run has ended
     return status, done
 
 
@@ -90,7 +111,16 @@ def stack(inputs: list[Inputs]) -> tuple[Inputs, np.ndarray, np.ndarray]:
     nf_max = max(int(r["n_features"]) for r in runs)
 
     def rows(get, dtype=np.float64) -> np.ndarray:
-        return np.ascontiguousarray(np.stack([np.asarray(get(i), dtype) for i in inputs]))
+        arrays = [np.asarray(get(i), dtype) for i in inputs]
+        first = arrays[0]
+        if first.ndim == 2 and first.flags.f_contiguous and not first.flags.c_contiguous:
+            # keep each run's Fortran order, so that run j has the serial run's numba type
+            out = np.empty((len(arrays), first.shape[1], first.shape[0]), dtype)
+            out = out.transpose(0, 2, 1)
+            for j, a in enumerate(arrays):
+                out[j] = a
+            return out
+        return np.ascontiguousarray(np.stack(arrays))
 
     def padded(get, width: int, dtype=np.float64) -> np.ndarray:
         out = np.zeros((len(inputs), width), dtype)

@@ -38,11 +38,12 @@ import math
 import numpy as np
 from numba import njit
 
-from npmdm_cli.util.jit import compile_kernel_functions
+from npmdm_cli.util.jit import compile_kernel_functions, watch_compiles
 
 compile_kernel_functions(
     njit(cache=True, error_model="numpy", inline="always")
 )  # the features and friction inlined: no call per sample
+watch_compiles()  # a cache miss says so once and stays out of the progress ETA
 
 from npmdm_cli.control import dob as D  # noqa: E402  (after the kernel functions compile)
 from npmdm_cli.control import features as F  # noqa: E402

@@ -7,7 +7,7 @@
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, objmode
 
 from npmdm_cli.util.jit import compile_kernel_functions
 
@@ -30,7 +30,10 @@ def _dob_at_rest(a, b, c, d, y0, z):
     for the SNR-DOB), so ``y_hat`` starts at ``y0`` rather than at 0.
     """
     n = a.shape[0]
-    gm = np.linalg.solve(np.eye(n) - a, np.ascontiguousarray(b))
+    # numpy's solve, once per run (the twin's): numba's own np.linalg.solve took longer to
+    # compile than the rest of the start, mostly for the messages of its shape checks
+    with objmode(gm="float64[:, :]"):
+        gm = np.linalg.solve(np.eye(n) - a, np.ascontiguousarray(b))
     gy = d[0, 0]
     gu = d[0, 1]
     for j in range(n):
@@ -81,8 +84,9 @@ def initial_state(inp):
     nbuf = max(run.delay_samples, 1)
     hist = np.zeros((nbuf, nf))
     if w0.shape[0] >= nf:
-        for j in range(nbuf):
-            hist[j] = w0[:nf]
+        for j in range(nbuf):  # element by element: a slice copy compiles a shape check
+            for i in range(nf):
+                hist[j, i] = w0[i]
     ubuf = np.zeros(max(run.u_delay, 1))
     ybuf = np.full(max(run.y_delay, 1), x0[0])
     scalars = np.zeros(3)

@@ -134,7 +134,7 @@ def pack_extensions(
     return pe
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def rates(x1, v1, z, cur, x2, v2, u, pp, pe):
     """The six state rates ``(x1', v1', z', i', x2', v2')`` of the module docstring."""
     tau = pe[E_ACT_TAU]

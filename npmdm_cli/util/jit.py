@@ -13,8 +13,13 @@ never pays for numba.
 
 from __future__ import annotations
 
+import contextlib
+import json
+import os
 import sys
-from collections.abc import Callable
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
 from types import ModuleType
 from typing import Any, TypeVar, overload
 
@@ -89,3 +94,122 @@ def compile_kernel_functions(jit: Callable[[Callable[..., Any]], Any] | None = N
         for name, value in list(names.items()):
             if id(value) in originals and originals[id(value)] is value:
                 names[name] = COMPILED[value]
+
+
+# --- the first compile: announced once, timed, and left out of the progress ETA -------------
+
+#: Seconds a cold compile of the kernel took on the shared 2-core development machine
+#: (``benchmarks/first_run.py``), the estimate until this machine has measured its own.
+DEFAULT_COMPILE_S = 20.0
+#: Where the last measured compile time is kept (under the user's npmdm cache folder).
+COMPILE_RECORD = "compile-seconds.json"
+
+_WATCH: dict[str, Any] = {
+    "registered": False,
+    "announce": 0,  # > 0 while a progress display wants the compile announced
+    "announced": False,
+    "depth": 0,  # nesting of numba compiles of npmdm functions (callees compile inside)
+    "since": None,  # monotonic start of the outermost compile in progress
+    "total": 0.0,  # seconds of finished outermost compiles in this process
+}
+
+
+def compile_seconds() -> float:
+    """Seconds this process has spent compiling npmdm's kernel functions (so far, live)."""
+    since = _WATCH["since"]
+    live = time.monotonic() - since if since is not None else 0.0
+    return _WATCH["total"] + live
+
+
+def estimated_compile_s() -> tuple[float, str]:
+    """The expected seconds of a cold kernel compile and where the figure comes from.
+
+    The time the last compile took on this machine (stored in the npmdm cache folder after
+    every compile), else :data:`DEFAULT_COMPILE_S`.
+    """
+    path = _record_path()
+    if path is not None:
+        try:
+            return float(json.loads(path.read_text())["seconds"]), "measured"
+        except (OSError, ValueError, KeyError, TypeError):
+            pass
+    return DEFAULT_COMPILE_S, "default"
+
+
+@contextlib.contextmanager
+def announcing_compiles() -> Iterator[None]:
+    """While active, the first kernel compile of the process prints one line to stderr."""
+    _WATCH["announce"] += 1
+    try:
+        yield
+    finally:
+        _WATCH["announce"] -= 1
+
+
+def watch_compiles() -> None:
+    """Listen to numba's compile events (idempotent; the engine calls it when it loads).
+
+    A compile fires only on a cache miss (numba loads cached code without one), so the
+    announcement appears exactly when the kernel is compiled: a cold or stale cache.
+    """
+    if _WATCH["registered"]:
+        return
+    from numba.core import event
+
+    class _Listener(event.Listener):
+        def on_start(self, ev: Any) -> None:
+            if not _ours(ev):
+                return
+            _WATCH["depth"] += 1
+            if _WATCH["depth"] > 1:
+                return
+            _WATCH["since"] = time.monotonic()
+            if _WATCH["announce"] > 0 and not _WATCH["announced"]:
+                _WATCH["announced"] = True
+                seconds, _ = estimated_compile_s()
+                print(
+                    f"compiling the simulation kernel (one time, about {seconds:.0f} s)",
+                    file=sys.stderr,
+                    flush=True,
+                )
+
+        def on_end(self, ev: Any) -> None:
+            if not _ours(ev) or _WATCH["depth"] == 0:
+                return
+            _WATCH["depth"] -= 1
+            if _WATCH["depth"] > 0 or _WATCH["since"] is None:
+                return
+            took = time.monotonic() - _WATCH["since"]
+            _WATCH["total"] += took
+            _WATCH["since"] = None
+            if took >= 1.0:  # a whole kernel, not a small helper compiled later
+                _store(took)
+
+    event.register("numba:compile", _Listener())
+    _WATCH["registered"] = True
+
+
+def _ours(ev: Any) -> bool:
+    data = ev.data or {}
+    fn = getattr(data.get("dispatcher"), "py_func", None)
+    return getattr(fn, "__module__", "").startswith("npmdm_cli.")
+
+
+def _record_path() -> Path | None:
+    from npmdm_cli.fingerprint import cache_root
+
+    root = cache_root()
+    return None if root is None else root / COMPILE_RECORD
+
+
+def _store(seconds: float) -> None:
+    path = _record_path()
+    if path is None:
+        return
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(json.dumps({"seconds": round(seconds, 1)}))
+        os.replace(tmp, path)
+    except OSError:  # an unwritable cache: the next estimate is the default
+        pass
