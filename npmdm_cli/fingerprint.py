@@ -12,7 +12,6 @@ from __future__ import annotations
 import functools
 import hashlib
 import os
-from importlib import metadata
 from pathlib import Path
 
 #: The package version (``npmdm --version``, manifests); kept here, at the bottom layer,
@@ -77,6 +76,8 @@ def cache_root() -> Path | None:
 def library_version(name: str) -> str:
     """The installed version of distribution ``name`` from its metadata, without importing
     it (``"none"`` if it is not installed); read once per process."""
+    from importlib import metadata  # here: every start-up imports this module, few need it
+
     try:
         return metadata.version(name)
     except metadata.PackageNotFoundError:

@@ -22,8 +22,6 @@ import time
 from collections.abc import Callable, Iterator
 from typing import Any, TextIO
 
-from npmdm_cli.util import jit
-
 __all__ = ["LINE_INTERVAL_S", "LineProgress", "plural", "progress"]
 
 LINE_INTERVAL_S = 5.0
@@ -62,7 +60,8 @@ class LineProgress:
     clock : callable, optional
         Monotonic clock in seconds (a parameter so that tests need not sleep).
     compile_clock : callable, optional
-        Seconds spent compiling the kernel so far, left out of the ETA.
+        Seconds spent compiling the kernel so far, left out of the ETA (default
+        :func:`npmdm_cli.util.jit.compile_seconds`).
     """
 
     def __init__(
@@ -72,8 +71,10 @@ class LineProgress:
         stream: TextIO | None = None,
         interval_s: float = LINE_INTERVAL_S,
         clock: Callable[[], float] = time.monotonic,
-        compile_clock: Callable[[], float] = jit.compile_seconds,
+        compile_clock: Callable[[], float] | None = None,
     ) -> None:
+        if compile_clock is None:
+            from npmdm_cli.util.jit import compile_seconds as compile_clock
         self.label, self.total, self.done = label, total, 0
         self.stream = stream if stream is not None else sys.stderr
         self.interval_s, self.clock, self.compile_clock = interval_s, clock, compile_clock
@@ -106,6 +107,8 @@ def progress(label: str, total: int, enabled: bool = True) -> Iterator[Callable 
     if not enabled or total == 0:
         yield None
         return
+    from npmdm_cli.util import jit  # not at the top: ``npmdm --help`` imports this module
+
     if not sys.stderr.isatty() or os.environ.get("CI"):
         with jit.announcing_compiles():
             yield LineProgress(label, total).advance

@@ -15,7 +15,7 @@ from numba import njit
 __all__ = ["apply_events", "scheduled_value"]
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def scheduled_value(k, k0, n_ramp, v0, v1):
     """The value of one event at sample ``k >= k0``: the ramp ``v0 -> v1`` over ``n_ramp``."""
     if k - k0 >= n_ramp:

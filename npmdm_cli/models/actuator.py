@@ -28,7 +28,7 @@ from __future__ import annotations
 from numba import njit
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def amplifier_rate(i: float, u: float, tau_s: float) -> float:
     """``di/dt = (u - i) / tau_a``; 0 when the lag is off (``tau_a = 0``)."""
     if tau_s > 0.0:
@@ -36,7 +36,7 @@ def amplifier_rate(i: float, u: float, tau_s: float) -> float:
     return 0.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def amplifier_output(i: float, u: float, tau_s: float) -> float:
     """The amplifier's output driving the coil: the lag state ``i``, or ``u`` without lag."""
     if tau_s > 0.0:

@@ -74,13 +74,13 @@ from npmdm_cli.util.jit import compile_kernel_functions
 compile_kernel_functions()  # stribeck_shape (Eq. 3) is a kernel function: compile it first
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def stribeck_level(v: float, coulomb: float, static: float, v_s: float, delta: float) -> float:
     """``g(v) = F_c + (F_s - F_c) exp(-|v/v_s|^delta)`` (N): the magnitude of Eq. (3)."""
     return coulomb + (static - coulomb) * stribeck_shape(v, v_s, delta)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def bristle_rate(
     v: float, z: float, sigma0: float, coulomb: float, static: float, v_s: float, delta: float
 ) -> float:
@@ -88,7 +88,7 @@ def bristle_rate(
     return v - sigma0 * abs(v) * z / stribeck_level(v, coulomb, static, v_s, delta)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def bristle_exponential(
     v: float,
     z: float,
@@ -111,7 +111,7 @@ def bristle_exponential(
     return z - (z_ss - z) * math.expm1(-sigma0 * abs(v) * tau / g)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def lugre_force(
     v: float, z: float, zdot: float, sigma0: float, sigma1: float, sigma2: float
 ) -> float:

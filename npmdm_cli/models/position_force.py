@@ -23,7 +23,7 @@ from numba import njit
 MAX_DEGREE = 5
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def polynomial_force(x: float, coeffs: np.ndarray, start: int, n_coeffs: int) -> float:
     """``sum_k coeffs[start + k] x^k`` for ``k < n_coeffs`` by Horner's rule (N)."""
     f = 0.0

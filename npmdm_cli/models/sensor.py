@@ -68,7 +68,7 @@ def gauss_markov_noise(
     return np.ascontiguousarray(out)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy")
 def periodic_error(x: float, amplitude_m: float, period_m: float, phase_rad: float) -> float:
     """``A_pe sin(2 pi x / Lambda + phi)`` (m) at the true position ``x``."""
     return amplitude_m * math.sin(TWO_PI * x / period_m + phase_rad)

@@ -31,7 +31,7 @@ import math
 from numba import njit
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def coupling_force(x1: float, v1: float, x2: float, v2: float, k12: float, d12: float) -> float:
     """``k12 (x1 - x2) + d12 (v1 - v2)`` (N): the force body 1 exerts on body 2."""
     return k12 * (x1 - x2) + d12 * (v1 - v2)

@@ -14,7 +14,6 @@ never pays for numba.
 from __future__ import annotations
 
 import contextlib
-import json
 import os
 import sys
 import time
@@ -98,9 +97,10 @@ def compile_kernel_functions(jit: Callable[[Callable[..., Any]], Any] | None = N
 
 # --- the first compile: announced once, timed, and left out of the progress ETA -------------
 
-#: Seconds a cold compile of the kernel took on the shared 2-core development machine
-#: (``benchmarks/first_run.py``), the estimate until this machine has measured its own.
-DEFAULT_COMPILE_S = 20.0
+#: Seconds a cold compile of the kernel takes on the 2-core development machine when it is
+#: quiet (``benchmarks/first_run.py``, docs/speed.md), the estimate until this machine has
+#: measured its own.
+DEFAULT_COMPILE_S = 15.0
 #: Where the last measured compile time is kept (under the user's npmdm cache folder).
 COMPILE_RECORD = "compile-seconds.json"
 
@@ -124,9 +124,11 @@ def compile_seconds() -> float:
 def estimated_compile_s() -> tuple[float, str]:
     """The expected seconds of a cold kernel compile and where the figure comes from.
 
-    The time the last compile took on this machine (stored in the npmdm cache folder after
-    every compile), else :data:`DEFAULT_COMPILE_S`.
+    The compile time of the last process that compiled the kernel on this machine (stored
+    in the npmdm cache folder, :data:`COMPILE_RECORD`), else :data:`DEFAULT_COMPILE_S`.
     """
+    import json  # here, not at the top: the CLI's start-up imports this module
+
     path = _record_path()
     if path is not None:
         try:
@@ -182,8 +184,8 @@ def watch_compiles() -> None:
             took = time.monotonic() - _WATCH["since"]
             _WATCH["total"] += took
             _WATCH["since"] = None
-            if took >= 1.0:  # a whole kernel, not a small helper compiled later
-                _store(took)
+            if took >= 1.0:  # a kernel, not a small helper compiled later
+                _store(_WATCH["total"])  # all this process compiled: the next estimate
 
     event.register("numba:compile", _Listener())
     _WATCH["registered"] = True
@@ -203,6 +205,8 @@ def _record_path() -> Path | None:
 
 
 def _store(seconds: float) -> None:
+    import json
+
     path = _record_path()
     if path is None:
         return
