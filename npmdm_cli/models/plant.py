@@ -34,7 +34,7 @@ from npmdm_cli.util.jit import compile_kernel_functions
 compile_kernel_functions()  # stribeck_force (Eq. 3) is a kernel function: compile it first
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")  # the hot path of every run
 def acceleration(x1: float, x2: float, u: float, pp: np.ndarray) -> float:
     """``z_ddot`` of Eq. (1): ``(k_m k_r u - c z - d z_dot - F_r(z_dot) + F_ext) / m``."""
     fr = stribeck_force(
