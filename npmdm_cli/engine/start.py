@@ -7,7 +7,7 @@
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, objmode
+from numba import njit
 
 from npmdm_cli.util.jit import compile_kernel_functions
 
@@ -30,10 +30,7 @@ def _dob_at_rest(a, b, c, d, y0, z):
     for the SNR-DOB), so ``y_hat`` starts at ``y0`` rather than at 0.
     """
     n = a.shape[0]
-    # numpy's solve, once per run (the twin's): numba's own np.linalg.solve took longer to
-    # compile than the rest of the start, mostly for the messages of its shape checks
-    with objmode(gm="float64[:, :]"):
-        gm = np.linalg.solve(np.eye(n) - a, np.ascontiguousarray(b))
+    gm = np.linalg.solve(np.eye(n) - a, np.ascontiguousarray(b))
     gy = d[0, 0]
     gu = d[0, 1]
     for j in range(n):

@@ -192,9 +192,11 @@ def watch_compiles() -> None:
 
 
 def _ours(ev: Any) -> bool:
+    """True for a compile of the simulation kernel (the engine's functions and their callees
+    compile inside it), not for a helper such as the friction of a trace."""
     data = ev.data or {}
     fn = getattr(data.get("dispatcher"), "py_func", None)
-    return getattr(fn, "__module__", "").startswith("npmdm_cli.")
+    return getattr(fn, "__module__", "").startswith("npmdm_cli.engine.")
 
 
 def _record_path() -> Path | None:
