@@ -8,9 +8,9 @@ stderr every :data:`LINE_INTERVAL_S` seconds (and one when the last run finishes
 
 The ETA is the elapsed time per finished run times the runs left (reused runs finish at
 once, so the estimate settles after the first computed runs). Time spent compiling the
-kernel (:func:`npmdm_cli.util.jit.compile_seconds`) is left out of it: it is paid once,
-not per run. While a progress display is active the first compile of the process says so
-in one line (:func:`npmdm_cli.util.jit.announcing_compiles`).
+kernel (:func:`compile_seconds`) is left out of it: it is paid once, not per run. While a
+progress display is active the first compile of the process says so in one line
+(:func:`npmdm_cli.util.jit.watch_compiles`).
 """
 
 from __future__ import annotations
@@ -22,7 +22,18 @@ import time
 from collections.abc import Callable, Iterator
 from typing import Any, TextIO
 
-__all__ = ["LINE_INTERVAL_S", "LineProgress", "plural", "progress"]
+__all__ = ["ANNOUNCING", "LINE_INTERVAL_S", "LineProgress", "compile_seconds", "plural", "progress"]
+
+#: Progress displays active now; while > 0 the first kernel compile of the process says so
+#: (:mod:`npmdm_cli.util.jit` reads it; the two modules are siblings and import neither).
+ANNOUNCING = [0]
+
+
+def compile_seconds() -> float:
+    """Seconds this process has spent compiling the kernel (0 if the engine is not loaded)."""
+    jit = sys.modules.get("npmdm_cli.util.jit")
+    return jit.compile_seconds() if jit is not None else 0.0
+
 
 LINE_INTERVAL_S = 5.0
 """Seconds between two progress lines when stderr is not a terminal."""
@@ -61,7 +72,7 @@ class LineProgress:
         Monotonic clock in seconds (a parameter so that tests need not sleep).
     compile_clock : callable, optional
         Seconds spent compiling the kernel so far, left out of the ETA (default
-        :func:`npmdm_cli.util.jit.compile_seconds`).
+        :func:`compile_seconds`).
     """
 
     def __init__(
@@ -71,10 +82,8 @@ class LineProgress:
         stream: TextIO | None = None,
         interval_s: float = LINE_INTERVAL_S,
         clock: Callable[[], float] = time.monotonic,
-        compile_clock: Callable[[], float] | None = None,
+        compile_clock: Callable[[], float] = compile_seconds,
     ) -> None:
-        if compile_clock is None:
-            from npmdm_cli.util.jit import compile_seconds as compile_clock
         self.label, self.total, self.done = label, total, 0
         self.stream = stream if stream is not None else sys.stderr
         self.interval_s, self.clock, self.compile_clock = interval_s, clock, compile_clock
@@ -102,15 +111,22 @@ class LineProgress:
 
 
 @contextlib.contextmanager
+def _announcing() -> Iterator[None]:
+    ANNOUNCING[0] += 1
+    try:
+        yield
+    finally:
+        ANNOUNCING[0] -= 1
+
+
+@contextlib.contextmanager
 def progress(label: str, total: int, enabled: bool = True) -> Iterator[Callable | None]:
     """Yield a callback to call once per finished run (None when ``enabled`` is False)."""
     if not enabled or total == 0:
         yield None
         return
-    from npmdm_cli.util import jit  # not at the top: ``npmdm --help`` imports this module
-
     if not sys.stderr.isatty() or os.environ.get("CI"):
-        with jit.announcing_compiles():
+        with _announcing():
             yield LineProgress(label, total).advance
         return
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
@@ -118,7 +134,7 @@ def progress(label: str, total: int, enabled: bool = True) -> Iterator[Callable 
     # rich's time left is the speed between finished runs: a compile before the first one
     # does not enter it
     with (
-        jit.announcing_compiles(),
+        _announcing(),
         Progress(
             "[progress.description]{task.description}",
             BarColumn(),

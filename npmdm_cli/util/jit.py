@@ -13,11 +13,11 @@ never pays for numba.
 
 from __future__ import annotations
 
-import contextlib
+import json
 import os
 import sys
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 from types import ModuleType
 from typing import Any, TypeVar, overload
@@ -106,7 +106,6 @@ COMPILE_RECORD = "compile-seconds.json"
 
 _WATCH: dict[str, Any] = {
     "registered": False,
-    "announce": 0,  # > 0 while a progress display wants the compile announced
     "announced": False,
     "depth": 0,  # nesting of numba compiles of npmdm functions (callees compile inside)
     "since": None,  # monotonic start of the outermost compile in progress
@@ -127,8 +126,6 @@ def estimated_compile_s() -> tuple[float, str]:
     The compile time of the last process that compiled the kernel on this machine (stored
     in the npmdm cache folder, :data:`COMPILE_RECORD`), else :data:`DEFAULT_COMPILE_S`.
     """
-    import json  # here, not at the top: the CLI's start-up imports this module
-
     path = _record_path()
     if path is not None:
         try:
@@ -138,14 +135,14 @@ def estimated_compile_s() -> tuple[float, str]:
     return DEFAULT_COMPILE_S, "default"
 
 
-@contextlib.contextmanager
-def announcing_compiles() -> Iterator[None]:
-    """While active, the first kernel compile of the process prints one line to stderr."""
-    _WATCH["announce"] += 1
-    try:
-        yield
-    finally:
-        _WATCH["announce"] -= 1
+def _announcing() -> bool:
+    """True while a progress display is active (:mod:`npmdm_cli.progress` sets the count).
+
+    Read from the loaded module rather than imported: the two are siblings of the lowest
+    layer, and a process that never showed a display has not loaded it.
+    """
+    shown = sys.modules.get("npmdm_cli.progress")
+    return shown is not None and getattr(shown, "ANNOUNCING", [0])[0] > 0
 
 
 def watch_compiles() -> None:
@@ -166,7 +163,7 @@ def watch_compiles() -> None:
             if _WATCH["depth"] > 1:
                 return
             _WATCH["since"] = time.monotonic()
-            if _WATCH["announce"] > 0 and not _WATCH["announced"]:
+            if _announcing() and not _WATCH["announced"]:
                 _WATCH["announced"] = True
                 seconds, _ = estimated_compile_s()
                 print(
@@ -200,15 +197,16 @@ def _ours(ev: Any) -> bool:
 
 
 def _record_path() -> Path | None:
-    from npmdm_cli.fingerprint import cache_root
-
-    root = cache_root()
-    return None if root is None else root / COMPILE_RECORD
+    """:data:`COMPILE_RECORD` in ``fingerprint.cache_root()`` (the same rule, restated: the
+    two modules are siblings)."""
+    try:
+        root = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "npmdm"
+    except RuntimeError:  # no home directory
+        return None
+    return root / COMPILE_RECORD
 
 
 def _store(seconds: float) -> None:
-    import json
-
     path = _record_path()
     if path is None:
         return

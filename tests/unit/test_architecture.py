@@ -51,6 +51,11 @@ _CONFIG_MODELS = "the plant models (scipy behind them), only when the option is 
 
 #: ``(importing module, imported module) -> why it is imported inside a function``.
 LATE_IMPORTS: dict[tuple[str, str], str] = {
+    ("npmdm_cli.fingerprint", "importlib.metadata"): (
+        "importlib.metadata (~20 ms), only for the library versions of a manifest or stamp: "
+        "every start-up imports fingerprint"
+    ),
+    ("npmdm_cli.util.jit", "numba.core.event"): _NUMBA,
     ("npmdm_cli", "npmdm_cli.api"): _API,
     ("npmdm_cli.analysis.fast", "scipy.fft"): _SCIPY,
     ("npmdm_cli.analysis.fast", "scipy.fft._pocketfft.pypocketfft"): _SCIPY,
