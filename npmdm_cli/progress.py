@@ -7,7 +7,10 @@ stderr every :data:`LINE_INTERVAL_S` seconds (and one when the last run finishes
     sine_sweep: 12/36 runs (33 %), 10 s elapsed, ETA 20 s
 
 The ETA is the elapsed time per finished run times the runs left (reused runs finish at
-once, so the estimate settles after the first computed runs).
+once, so the estimate settles after the first computed runs). Time spent compiling the
+kernel (:func:`compile_seconds`) is left out of it: it is paid once, not per run. While a
+progress display is active the first compile of the process says so in one line
+(:func:`npmdm_cli.util.jit.watch_compiles`).
 """
 
 from __future__ import annotations
@@ -19,7 +22,18 @@ import time
 from collections.abc import Callable, Iterator
 from typing import Any, TextIO
 
-__all__ = ["LINE_INTERVAL_S", "LineProgress", "plural", "progress"]
+__all__ = ["ANNOUNCING", "LINE_INTERVAL_S", "LineProgress", "compile_seconds", "plural", "progress"]
+
+#: Progress displays active now; while > 0 the first kernel compile of the process says so
+#: (:mod:`npmdm_cli.util.jit` reads it; the two modules are siblings and import neither).
+ANNOUNCING = [0]
+
+
+def compile_seconds() -> float:
+    """Seconds this process has spent compiling the kernel (0 if the engine is not loaded)."""
+    jit = sys.modules.get("npmdm_cli.util.jit")
+    return jit.compile_seconds() if jit is not None else 0.0
+
 
 LINE_INTERVAL_S = 5.0
 """Seconds between two progress lines when stderr is not a terminal."""
@@ -56,6 +70,9 @@ class LineProgress:
         Least time between two lines.
     clock : callable, optional
         Monotonic clock in seconds (a parameter so that tests need not sleep).
+    compile_clock : callable, optional
+        Seconds spent compiling the kernel so far, left out of the ETA (default
+        :func:`compile_seconds`).
     """
 
     def __init__(
@@ -65,11 +82,13 @@ class LineProgress:
         stream: TextIO | None = None,
         interval_s: float = LINE_INTERVAL_S,
         clock: Callable[[], float] = time.monotonic,
+        compile_clock: Callable[[], float] = compile_seconds,
     ) -> None:
         self.label, self.total, self.done = label, total, 0
         self.stream = stream if stream is not None else sys.stderr
-        self.interval_s, self.clock = interval_s, clock
+        self.interval_s, self.clock, self.compile_clock = interval_s, clock, compile_clock
         self.start = self.last = clock()
+        self.compile_start = compile_clock()
 
     def line(self) -> str:
         """The current state as one line (done/total, share, elapsed, ETA)."""
@@ -78,7 +97,8 @@ class LineProgress:
         text = f"{self.label}: {self.done}/{plural(self.total, 'run')} ({share:.0%}), "
         text += f"{_duration(elapsed)} elapsed"
         if 0 < self.done < self.total:
-            text += f", ETA {_duration(elapsed / self.done * (self.total - self.done))}"
+            work = max(0.0, elapsed - (self.compile_clock() - self.compile_start))
+            text += f", ETA {_duration(work / self.done * (self.total - self.done))}"
         return text
 
     def advance(self, _row: Any = None) -> None:
@@ -91,22 +111,37 @@ class LineProgress:
 
 
 @contextlib.contextmanager
+def _announcing() -> Iterator[None]:
+    ANNOUNCING[0] += 1
+    try:
+        yield
+    finally:
+        ANNOUNCING[0] -= 1
+
+
+@contextlib.contextmanager
 def progress(label: str, total: int, enabled: bool = True) -> Iterator[Callable | None]:
     """Yield a callback to call once per finished run (None when ``enabled`` is False)."""
     if not enabled or total == 0:
         yield None
         return
     if not sys.stderr.isatty() or os.environ.get("CI"):
-        yield LineProgress(label, total).advance
+        with _announcing():
+            yield LineProgress(label, total).advance
         return
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
 
-    with Progress(
-        "[progress.description]{task.description}",
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeRemainingColumn(),
-        transient=True,
-    ) as bar:
+    # rich's time left is the speed between finished runs: a compile before the first one
+    # does not enter it
+    with (
+        _announcing(),
+        Progress(
+            "[progress.description]{task.description}",
+            BarColumn(),
+            MofNCompleteColumn(),
+            TimeRemainingColumn(),
+            transient=True,
+        ) as bar,
+    ):
         task = bar.add_task(label, total=total)
         yield lambda _row=None: bar.advance(task)

@@ -81,8 +81,9 @@ def initial_state(inp):
     nbuf = max(run.delay_samples, 1)
     hist = np.zeros((nbuf, nf))
     if w0.shape[0] >= nf:
-        for j in range(nbuf):
-            hist[j] = w0[:nf]
+        for j in range(nbuf):  # element by element: a slice copy compiles a shape check
+            for i in range(nf):
+                hist[j, i] = w0[i]
     ubuf = np.zeros(max(run.u_delay, 1))
     ybuf = np.full(max(run.y_delay, 1), x0[0])
     scalars = np.zeros(3)

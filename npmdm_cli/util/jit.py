@@ -13,8 +13,12 @@ never pays for numba.
 
 from __future__ import annotations
 
+import json
+import os
 import sys
+import time
 from collections.abc import Callable
+from pathlib import Path
 from types import ModuleType
 from typing import Any, TypeVar, overload
 
@@ -89,3 +93,127 @@ def compile_kernel_functions(jit: Callable[[Callable[..., Any]], Any] | None = N
         for name, value in list(names.items()):
             if id(value) in originals and originals[id(value)] is value:
                 names[name] = COMPILED[value]
+
+
+# --- the first compile: announced once, timed, and left out of the progress ETA -------------
+
+#: Seconds a cold compile of the kernel takes on the 2-core development machine when it is
+#: quiet (``benchmarks/first_run.py``, docs/speed.md), the estimate until this machine has
+#: measured its own.
+DEFAULT_COMPILE_S = 20.0
+#: Where the last measured compile time is kept (under the user's npmdm cache folder).
+COMPILE_RECORD = "compile-seconds.json"
+
+_WATCH: dict[str, Any] = {
+    "registered": False,
+    "announced": False,
+    "depth": 0,  # nesting of numba compiles of npmdm functions (callees compile inside)
+    "since": None,  # monotonic start of the outermost compile in progress
+    "total": 0.0,  # seconds of finished outermost compiles in this process
+}
+
+
+def compile_seconds() -> float:
+    """Seconds this process has spent compiling npmdm's kernel functions (so far, live)."""
+    since = _WATCH["since"]
+    live = time.monotonic() - since if since is not None else 0.0
+    return _WATCH["total"] + live
+
+
+def estimated_compile_s() -> tuple[float, str]:
+    """The expected seconds of a cold kernel compile and where the figure comes from.
+
+    The compile time of the last process that compiled the kernel on this machine (stored
+    in the npmdm cache folder, :data:`COMPILE_RECORD`), else :data:`DEFAULT_COMPILE_S`.
+    """
+    path = _record_path()
+    if path is not None:
+        try:
+            return float(json.loads(path.read_text())["seconds"]), "measured"
+        except (OSError, ValueError, KeyError, TypeError):
+            pass
+    return DEFAULT_COMPILE_S, "default"
+
+
+def _announcing() -> bool:
+    """True while a progress display is active (:mod:`npmdm_cli.progress` sets the count).
+
+    Read from the loaded module rather than imported: the two are siblings of the lowest
+    layer, and a process that never showed a display has not loaded it.
+    """
+    shown = sys.modules.get("npmdm_cli.progress")
+    return shown is not None and getattr(shown, "ANNOUNCING", [0])[0] > 0
+
+
+def watch_compiles() -> None:
+    """Listen to numba's compile events (idempotent; the engine calls it when it loads).
+
+    A compile fires only on a cache miss (numba loads cached code without one), so the
+    announcement appears exactly when the kernel is compiled: a cold or stale cache.
+    """
+    if _WATCH["registered"]:
+        return
+    from numba.core import event
+
+    class _Listener(event.Listener):
+        def on_start(self, ev: Any) -> None:
+            if not _ours(ev):
+                return
+            _WATCH["depth"] += 1
+            if _WATCH["depth"] > 1:
+                return
+            _WATCH["since"] = time.monotonic()
+            if _announcing() and not _WATCH["announced"]:
+                _WATCH["announced"] = True
+                seconds, _ = estimated_compile_s()
+                print(
+                    f"compiling the simulation kernel (one time, about {seconds:.0f} s)",
+                    file=sys.stderr,
+                    flush=True,
+                )
+
+        def on_end(self, ev: Any) -> None:
+            if not _ours(ev) or _WATCH["depth"] == 0:
+                return
+            _WATCH["depth"] -= 1
+            if _WATCH["depth"] > 0 or _WATCH["since"] is None:
+                return
+            took = time.monotonic() - _WATCH["since"]
+            _WATCH["total"] += took
+            _WATCH["since"] = None
+            if took >= 1.0:  # a kernel, not a small helper compiled later
+                _store(_WATCH["total"])  # all this process compiled: the next estimate
+
+    event.register("numba:compile", _Listener())
+    _WATCH["registered"] = True
+
+
+def _ours(ev: Any) -> bool:
+    """True for a compile of the simulation kernel (the engine's functions and their callees
+    compile inside it), not for a helper such as the friction of a trace."""
+    data = ev.data or {}
+    fn = getattr(data.get("dispatcher"), "py_func", None)
+    return getattr(fn, "__module__", "").startswith("npmdm_cli.engine.")
+
+
+def _record_path() -> Path | None:
+    """:data:`COMPILE_RECORD` in ``fingerprint.cache_root()`` (the same rule, restated: the
+    two modules are siblings)."""
+    try:
+        root = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "npmdm"
+    except RuntimeError:  # no home directory
+        return None
+    return root / COMPILE_RECORD
+
+
+def _store(seconds: float) -> None:
+    path = _record_path()
+    if path is None:
+        return
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(json.dumps({"seconds": round(seconds, 1)}))
+        os.replace(tmp, path)
+    except OSError:  # an unwritable cache: the next estimate is the default
+        pass
