@@ -29,7 +29,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, ValidationError, model_validator
 
-from npmdm_cli.calibration.folds import fold_of
+from npmdm_cli.calibration.folds import fold_problem
 from npmdm_cli.calibration.protocol import FOLDS
 from npmdm_cli.config.loader import ConfigError, format_validation_error, load_yaml
 from npmdm_cli.config.loader import valid_keys_from_model as _valid_keys_from_model
@@ -199,12 +199,7 @@ class CrossValidation(Strict):
         default_factory=list,
         description="folds this structure was formed by looking at: left out of its scores",
     )
-    starts: int | None = Field(
-        None,
-        ge=1,
-        le=MAX_STARTS,
-        description="least_squares starts per fold (default: optimiser's)",
-    )
+    starts: int | None = Field(None, ge=1, le=MAX_STARTS, description="starts per fold")
     max_evaluations: int | None = Field(
         None, ge=1, le=MAX_EVALUATIONS, description="budget per fold (default: optimiser's)"
     )
@@ -282,26 +277,9 @@ class CalibrationConfig(Strict):
         cv = self.cross_validation
         if cv is None:
             return self
-        folds = {k: tuple(v) for k, v in cv.folds.items()}
-        where = {}
-        for i, e in enumerate(self.experiments):
-            hit = sorted(fold_of(e.tables, folds))
-            if len(hit) > 1:
-                raise ValueError(f"experiments.{i}: tables {e.tables} span the folds {hit}")
-            where[e.config] = hit[0] if hit else None
-        for fold in folds:
-            left = [c for c, f in where.items() if f != fold]
-            if not left:
-                raise ValueError(
-                    f"cross_validation.folds.{fold}: every experiment is in it: "
-                    "nothing is left to fit when it is held out"
-                )
-            for key, p in self.parameters.items():
-                if p.only and all(where.get(c) == fold for c in p.only):
-                    raise ValueError(
-                        f"parameters.{key}: only {p.only} lie in fold {fold}: nothing fits it "
-                        "when that fold is held out, and it has no value to predict with"
-                    )
+        problem = fold_problem({k: tuple(v) for k, v in cv.folds.items()}, self)
+        if problem:
+            raise ValueError(problem)
         return self
 
     @model_validator(mode="after")

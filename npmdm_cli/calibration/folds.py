@@ -33,6 +33,34 @@ def fold_of(tables: Iterable, folds: dict[str, tuple]) -> set[str]:
     return {name for name, ts in folds.items() if tables & set(ts)}
 
 
+def fold_problem(folds: dict[str, tuple], cfg: Any) -> str | None:
+    """Why the calibration ``cfg`` cannot be cross-validated over ``folds`` (None if it can).
+
+    Each experiment's tables must lie in one fold; every fold must leave an experiment to
+    fit; a parameter set ``only`` in experiments of one fold has nothing to fit it, and no
+    value to predict with, when that fold is held out.
+    """
+    where = {}
+    for i, e in enumerate(cfg.experiments):
+        hit = sorted(fold_of(e.tables, folds))
+        if len(hit) > 1:
+            return f"experiments.{i}: tables {e.tables} span the folds {hit}"
+        where[e.config] = hit[0] if hit else None
+    for fold in folds:
+        if all(f == fold for f in where.values()):
+            return (
+                f"cross_validation.folds.{fold}: every experiment is in it: "
+                "nothing is left to fit when it is held out"
+            )
+        for key, p in cfg.parameters.items():
+            if p.only and all(where.get(c) == fold for c in p.only):
+                return (
+                    f"parameters.{key}: only {p.only} lie in fold {fold}: nothing fits it "
+                    "when that fold is held out, and it has no value to predict with"
+                )
+    return None
+
+
 def fold_protocol(base: Protocol, fold: str, folds: dict[str, tuple], configs: Iterable[str]):
     """``base`` with ``fold``'s tables taken out of training and made the hold-out.
 
