@@ -302,13 +302,18 @@ def render_figure(results_dir: Path, sc: Scenario, ctx: dict, name: str) -> Path
 
 
 def render_scenario(results_dir: Path, sc: Scenario, ctx: dict) -> list[Path]:
-    """Draw the figures of one scenario into ``plots/traces/<slug>/`` (emptied first)."""
+    """Draw the figures of one scenario into ``plots/traces/<slug>/``; then remove the
+    figures there that were not drawn (not the folder first: another command drawing the
+    same folder at the same time would lose the folder under its file)."""
     out = results_dir / "plots" / "traces" / sc.slug
-    if out.is_dir():
-        shutil.rmtree(out)
     drawn = [render_figure(results_dir, sc, ctx, name) for name in TRACE_FIGURES]
     _LOADED.clear()
-    return [p for p in drawn if p is not None]
+    kept = [p for p in drawn if p is not None]
+    if out.is_dir():
+        for stale in set(out.iterdir()) - {Path(p) for p in kept}:
+            if stale.is_file() and stale.suffix == ".png":
+                stale.unlink(missing_ok=True)
+    return kept
 
 
 def trace_tasks(results_dir: Path) -> list[Task]:

@@ -96,7 +96,7 @@ MAX_RECORD_BYTES = 1 << 20
 
 
 @functools.cache
-def _file_mode() -> int:
+def file_mode() -> int:
     """The mode an ordinary ``open(path, "w")`` would give: ``0o666`` less the umask."""
     mask = os.umask(0o022)
     os.umask(mask)
@@ -120,7 +120,7 @@ def atomic_write_text(path: Path, text: str, durable: bool = True) -> None:
     except OSError as exc:
         raise storage_error(path, exc) from None
     try:
-        os.fchmod(fd, _file_mode())
+        os.fchmod(fd, file_mode())
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
             if durable:

@@ -6,7 +6,10 @@ Used by the figure modules of :mod:`npmdm_cli.report.figures`; see
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -16,6 +19,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.text import Text  # noqa: E402
+
+from npmdm_cli.study.records import file_mode  # noqa: E402
 
 DPI = 120
 PNG_COMPRESS_LEVEL = 3
@@ -126,7 +131,18 @@ def save_png(fig, path: Path, dpi: int = DPI, compress_level: int | None = None)
         engine.execute(fig)
         fig.set_layout_engine(None)
     pil = {} if compress_level is None else {"compress_level": compress_level}
-    fig.savefig(path, dpi=dpi, pil_kwargs=pil)
+    # a temporary file and a rename: a reader (or a second command drawing the same file)
+    # never sees half a PNG
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        os.fchmod(fd, file_mode())  # mkstemp alone would make it 0600
+        with os.fdopen(fd, "wb") as fh:
+            fig.savefig(fh, format="png", dpi=dpi, pil_kwargs=pil)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
     return path
 
 

@@ -42,12 +42,12 @@ def good_record(run_) -> dict:
 
 def test_atomic_write_uses_the_umask_mode(tmp_path: Path) -> None:
     old = os.umask(0o022)
-    R._file_mode.cache_clear()
+    R.file_mode.cache_clear()
     try:
         R.atomic_write_text(tmp_path / "a.txt", "x")
     finally:
         os.umask(old)
-        R._file_mode.cache_clear()
+        R.file_mode.cache_clear()
     assert stat.S_IMODE((tmp_path / "a.txt").stat().st_mode) == 0o644
     assert [p.name for p in tmp_path.iterdir()] == ["a.txt"]  # no temporary left
 
