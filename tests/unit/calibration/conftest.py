@@ -36,16 +36,15 @@ def workdir(tmp_path: Path) -> Path:
     return tmp_path
 
 
-@pytest.fixture(scope="session")
-def synthetic_published(tmp_path_factory):
-    """Published cells with Table 3 replaced by the tiny experiment simulated at TRUE_SIGMA."""
+def simulated_published(d: Path, files: dict[str, str], calibration: str):
+    """Published cells with those of ``calibration``'s training experiments (``files``:
+    name -> text, written to ``d``) replaced by the simulation at TRUE_SIGMA."""
     from npmdm_cli.calibration.config import load_calibration
     from npmdm_cli.calibration.objective import Evaluator
     from npmdm_cli.calibration.protocol import published_cells
 
-    d = tmp_path_factory.mktemp("target")
-    (d / "tiny_noise.yaml").write_text(EXPERIMENT)
-    (d / "tiny.yaml").write_text(calibration_yaml())
+    for name, text in {**files, "tiny.yaml": calibration}.items():
+        (d / name).write_text(text)
     cfg, _ = load_calibration(d / "tiny.yaml")
     ev = Evaluator(cfg, d / "tiny.yaml", d / "scratch")
     cells, n_failed = ev.simulate(ev.train, {"sensor.noise_std_m": TRUE_SIGMA})
@@ -53,13 +52,20 @@ def synthetic_published(tmp_path_factory):
     pub = published_cells()
     for _, c in cells.iterrows():
         mask = (
-            (pub["table"] == 3)
+            (pub["table"] == c["table"])
             & (pub["controller"] == c["controller"])
             & (pub["metric"] == c["metric"])
         )
         assert mask.sum() == 1
         pub.loc[mask, "value"] = c["simulated"]
     return pub
+
+
+@pytest.fixture(scope="session")
+def synthetic_published(tmp_path_factory):
+    """Published cells with Table 3 replaced by the tiny experiment simulated at TRUE_SIGMA."""
+    d = tmp_path_factory.mktemp("target")
+    return simulated_published(d, {"tiny_noise.yaml": EXPERIMENT}, calibration_yaml())
 
 
 def write(path: Path, text: str) -> Path:

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import EXPERIMENT, TRUE_SIGMA, calibration_yaml
+from conftest import EXPERIMENT, calibration_yaml, simulated_published
 
 from npmdm_cli.calibration import objective, session
 from npmdm_cli.calibration.config import load_calibration
@@ -47,27 +47,8 @@ def cvdir(tmp_path: Path) -> Path:
 @pytest.fixture(scope="module")
 def published_3_13(tmp_path_factory):
     """Tables 3 and 13 replaced by the tiny experiments simulated at TRUE_SIGMA."""
-    from npmdm_cli.calibration.objective import Evaluator
-    from npmdm_cli.calibration.protocol import published_cells
-
     d = tmp_path_factory.mktemp("target")
-    (d / "tiny_noise.yaml").write_text(EXPERIMENT)
-    (d / "tiny_un.yaml").write_text(UN)
-    (d / "tiny.yaml").write_text(cv_yaml())
-    cfg, _ = load_calibration(d / "tiny.yaml")
-    ev = Evaluator(cfg, d / "tiny.yaml", d / "scratch")
-    cells, n_failed = ev.simulate(ev.train, {"sensor.noise_std_m": TRUE_SIGMA})
-    assert n_failed == 0
-    pub = published_cells()
-    for _, c in cells.iterrows():
-        mask = (
-            (pub["table"] == c["table"])
-            & (pub["controller"] == c["controller"])
-            & (pub["metric"] == c["metric"])
-        )
-        assert mask.sum() == 1
-        pub.loc[mask, "value"] = c["simulated"]
-    return pub
+    return simulated_published(d, {"tiny_noise.yaml": EXPERIMENT, "tiny_un.yaml": UN}, cv_yaml())
 
 
 def test_each_fold_is_fitted_without_it_and_predicts_it(cvdir, published_3_13, monkeypatch):
