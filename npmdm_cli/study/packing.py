@@ -343,14 +343,23 @@ def nominal_inputs(cfg: ExperimentConfig, ctrl: ControllerConfig, design: Design
     A ``feedforward_offset`` (the controller's own, else ``controller_defaults`` of its
     preset) is added to ``K~_f`` here only; the reference model keeps the design's ``B_mf``
     (the implementation-mismatch hypothesis of ``control.laws.options.ControllerExtensions``).
+    ``controller_defaults.<preset>.feedforward: false`` replaces ``K~_f`` by Eq. (12)'s
+    ``[k_p, 0, 0]`` and ``integral_gain_scale`` scales ``k~_I``, also here only
+    (``control.laws.options.ControllerDefaults``).
     """
     kf = design.K_f_tilde.astype(np.float64)
+    k = design.k_tilde.astype(np.float64)
+    entry = cfg.controller_defaults.get(ctrl.preset)
+    if entry is not None and entry.feedforward is False:  # Eq. (12): u_n = -K~ x~ + k_p r
+        kf = np.array([design.k_p, 0.0, 0.0], dtype=np.float64)
     offset = resolved_feedforward_offset(
         ctrl.preset, ctrl.feedforward_offset, cfg.controller_defaults
     )
     if offset is not None:
         kf = kf + np.array(offset, dtype=np.float64)
-    return I.Nominal(k_tilde=design.k_tilde.astype(np.float64), kf_tilde=kf)
+    if entry is not None and entry.integral_gain_scale is not None:
+        k[2] *= entry.integral_gain_scale
+    return I.Nominal(k_tilde=k, kf_tilde=kf)
 
 
 def observer_code(ctrl: ControllerConfig) -> int:

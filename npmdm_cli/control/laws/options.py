@@ -83,12 +83,18 @@ class ControllerExtensions(Strict):
 class ControllerDefaults(Strict):
     """Defaults for every controller of one preset (``controller_defaults.<preset>``).
 
-    ``gain_scale``, ``initial_weights`` and ``k_atg`` are implementation hypotheses for a
-    machine model, not thesis settings: the adaptive gains the machine ran may differ from
-    Table 12 by one factor per law, its weights may not have started from zero (Figure 30
-    shows weights of about 1e-6 at the start of a run), and the atan sign of its friction
-    features (Section 1.4.2) had a steepness the thesis does not give. Defaults: none
-    (Table 12, zero weights, the controller's or the plant's ``k_atg``).
+    ``gain_scale``, ``initial_weights``, ``k_atg``, ``feedforward`` and
+    ``integral_gain_scale`` are implementation hypotheses for a machine model, not thesis
+    settings: the adaptive gains the machine ran may differ from Table 12 by one factor per
+    law, its weights may not have started from zero (Figure 30 shows weights of about 1e-6 at
+    the start of a run), the atan sign of its friction features (Section 1.4.2) had a
+    steepness the thesis does not give, and its baseline may be the implementation of the
+    earlier thesis [19] (Section 2.4: "implemented in a similar approach in [19]"): without
+    the feed-forward of Eq. (31), ``u_n = -K~ x~ + k_p r`` (Eq. 12), and with an integral gain
+    of its own, ``k~_I`` of Eq. (17) times ``integral_gain_scale`` in the control law only (the
+    reference model keeps the design's). Defaults: none (Table 12, zero weights, the
+    controller's or the plant's ``k_atg``, the experiment's ``feedforward``, the design's
+    ``k~_I``).
     """
 
     feedforward_offset: FeedforwardOffset | None = None
@@ -100,6 +106,12 @@ class ControllerDefaults(Strict):
     )
     k_atg: float | None = Field(
         None, gt=0, le=1e9, description="atan sign steepness of the preset's friction features"
+    )
+    feedforward: bool | None = Field(
+        None, description="false: the preset's control law uses Eq. (12)'s k_p r, not K~_f"
+    )
+    integral_gain_scale: float | None = Field(
+        None, gt=0, le=1e3, description="the preset's k~_I (Eq. 17) times this, control law only"
     )
 
     @field_validator("feedforward_offset", mode="before")

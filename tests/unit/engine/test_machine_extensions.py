@@ -223,3 +223,41 @@ def test_k_atg_by_preset_reaches_the_features_only():
     rec = {x.label: S.prepare(c, x, 0).kernel.run for x in c.controllers}
     assert float(rec["dfmrac"]["k_atg"]) == 77.0
     assert float(rec["new_mrac"]["k_atg"]) == c.plant.k_atg
+
+
+def test_feedforward_off_by_preset_is_eq12_for_that_preset_only():
+    """``controller_defaults.pi_sfc.feedforward: false`` runs PI-SFC exactly as an experiment
+    with ``feedforward: false`` (Eq. 12) and leaves the other presets on Eq. (31)."""
+    raw = {"duration_s": 0.2, "reference": {"kind": "sine", "amplitude_m": 1e-5, "frequency_hz": 2}}
+    by_default = ExperimentConfig(
+        **raw,
+        controllers=["pi_sfc", "dfmrac"],
+        controller_defaults={"pi_sfc": {"feedforward": False}},
+    )
+    eq12 = ExperimentConfig(**raw, controllers=["pi_sfc"], feedforward=False)
+    eq31 = ExperimentConfig(**raw, controllers=["pi_sfc", "dfmrac"])
+    a = S.run(S.prepare(by_default, by_default.controllers[0], 0))
+    b = S.run(S.prepare(eq12, eq12.controllers[0], 0))
+    c = S.run(S.prepare(eq31, eq31.controllers[0], 0))
+    np.testing.assert_allclose(a.e, b.e, rtol=0, atol=1e-15)
+    assert np.max(np.abs(a.e - c.e)) > 1e-9  # the feed-forward matters on a 2 Hz sine
+    np.testing.assert_array_equal(
+        S.run(S.prepare(by_default, by_default.controllers[1], 0)).e,
+        S.run(S.prepare(eq31, eq31.controllers[1], 0)).e,
+    )
+
+
+def test_integral_gain_scale_by_preset_scales_k_i_in_the_control_law_only():
+    raw = {"duration_s": 0.05, "reference": {"kind": "constant"}}
+    c = ExperimentConfig(
+        **raw,
+        controllers=["pi_sfc", "dfmrac"],
+        controller_defaults={"pi_sfc": {"integral_gain_scale": 0.25}},
+    )
+    plain = ExperimentConfig(**raw, controllers=["pi_sfc", "dfmrac"])
+    got = [S.prepare(c, x, 0).kernel for x in c.controllers]
+    ref = [S.prepare(plain, x, 0).kernel for x in plain.controllers]
+    np.testing.assert_array_equal(got[0].nominal.k_tilde[:2], ref[0].nominal.k_tilde[:2])
+    assert got[0].nominal.k_tilde[2] == 0.25 * ref[0].nominal.k_tilde[2]
+    np.testing.assert_array_equal(got[1].nominal.k_tilde, ref[1].nominal.k_tilde)
+    np.testing.assert_array_equal(got[0].model.am_d, ref[0].model.am_d)
