@@ -1,7 +1,8 @@
-"""Human labels of swept keys for table headers: ``reference.frequency_hz`` -> "frequency [Hz]".
+"""Human labels of swept keys for table headers: ``reference.frequency_hz`` -> "frequency (Hz)".
 
 Tables print the swept values as ``runs.csv`` holds them, in SI units, so the label names
-the quantity (the key's last part without its unit suffix) and that unit. A key without a
+the quantity (the key's last part without its unit suffix) and that unit, in parentheses as
+the thesis's tables ("RMSE (nm)") and every figure axis of the report have it. A key without a
 known unit suffix keeps its section for context (``dob.kind`` -> "dob kind"). Plot axes,
 which rescale the values (m to mm or µm), are :func:`npmdm_cli.report.axes.axis_quantity`.
 """
@@ -36,9 +37,9 @@ def key_label(key: str) -> str:
     Examples
     --------
     >>> key_label("reference.frequency_hz")
-    'frequency [Hz]'
+    'frequency (Hz)'
     >>> key_label("sensor.noise_std_m")
-    'noise std [m]'
+    'noise std (m)'
     >>> key_label("dob.kind")
     'dob kind'
     """
@@ -47,7 +48,7 @@ def key_label(key: str) -> str:
     name = key.rsplit(".", 1)[-1]
     for suffix, unit in UNIT_SUFFIXES:
         if name.endswith(suffix) and len(name) > len(suffix):
-            return f"{name[: -len(suffix)].replace('_', ' ')} [{unit}]"
+            return f"{name[: -len(suffix)].replace('_', ' ')} ({unit})"
     return key.replace(".", " ")
 
 
@@ -66,4 +67,4 @@ def row_header(row_key: str) -> str:
     """
     if not row_key:
         return "controller"
-    return key_label(row_key).split(" [", 1)[0]
+    return key_label(row_key).split(" (", 1)[0]

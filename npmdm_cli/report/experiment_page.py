@@ -185,7 +185,7 @@ def experiment_page(
     )
     sweep_keys = list(manifest.get("sweep_keys", []))
     facts.append(
-        "Swept: " + ", ".join(f"{key_label(k)} (`{k}`)" for k in sweep_keys)
+        "Swept: " + ", ".join(f"{key_label(k)}, `{k}`" for k in sweep_keys)
         if sweep_keys
         else "Swept: nothing"
     )

@@ -12,15 +12,15 @@ from npmdm_cli.report.tables import frame_table
 @pytest.mark.parametrize(
     ("key", "label"),
     [
-        ("reference.frequency_hz", "frequency [Hz]"),
-        ("reference.amplitude_m", "amplitude [m]"),
-        ("sensor.noise_std_m", "noise std [m]"),
-        ("reference.velocity_m_s", "velocity [m/s]"),
-        ("dob.cutoff_rad_s", "cutoff [rad/s]"),
-        ("plant.stiffness_N_per_m", "stiffness [N/m]"),
-        ("plant.damping_N_s_per_m", "damping [N s/m]"),
-        ("plant.mass_kg", "mass [kg]"),
-        ("duration_s", "duration [s]"),
+        ("reference.frequency_hz", "frequency (Hz)"),
+        ("reference.amplitude_m", "amplitude (m)"),
+        ("sensor.noise_std_m", "noise std (m)"),
+        ("reference.velocity_m_s", "velocity (m/s)"),
+        ("dob.cutoff_rad_s", "cutoff (rad/s)"),
+        ("plant.stiffness_N_per_m", "stiffness (N/m)"),
+        ("plant.damping_N_s_per_m", "damping (N s/m)"),
+        ("plant.mass_kg", "mass (kg)"),
+        ("duration_s", "duration (s)"),
         ("dob.kind", "dob kind"),
         ("plant.k_atg", "plant k_atg"),
     ],
@@ -40,5 +40,5 @@ def test_frame_table_headers_carry_units():
         index=pd.Index([0.5, 5.0], name="reference.frequency_hz"),
     )
     header, rows = frame_table(table)
-    assert header == ["frequency [Hz]", "dfmrac"]
+    assert header == ["frequency (Hz)", "dfmrac"]
     assert rows[0][0] == "0.5"

@@ -133,7 +133,7 @@ def test_report_md_mentions_controllers_and_links_existing_images(results):
     for controller in CONTROLLERS:
         assert controller in md
     assert "## Maximum error (nm)" in md and "## RMSE (nm)" in md
-    assert "| amplitude [m] | pi_sfc | dfmrac |" in md
+    assert "| amplitude (m) | pi_sfc | dfmrac |" in md
     assert "## Simulated against published" in md  # table: "2" -> comparison.csv
     assert "| table | row | controller | metric | published | simulated | ratio |" in md
     links = _image_links(md)
