@@ -230,7 +230,8 @@ class CalibrationConfig(Strict):
     description: str = ""
     protocol: Literal["machine", "machine_baseline", "machine_all", "thesis_simulation"]
     parameters: dict[str, FreeParameter] = Field(min_length=1)
-    fixed: dict[str, float | int | str] = Field(
+    # bool first: pydantic's smart union would read ``false`` as the float 0.0.
+    fixed: dict[str, bool | float | int | str] = Field(
         default_factory=dict,
         description="dotted path -> value, set in every training and hold-out run and "
         "written into the overlay (a model option held fixed, e.g. plant.friction_model)",

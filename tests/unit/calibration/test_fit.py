@@ -172,6 +172,18 @@ def test_fixed_settings_reach_every_run_and_the_overlay(workdir, synthetic_publi
         session.check(workdir / "tiny.yaml", results_root=workdir / "r", echo=print)
 
 
+def test_fixed_booleans_stay_booleans(workdir):
+    """``fixed: {KEY: false}`` reaches the overlay as ``false``, not as the float 0.0."""
+    from npmdm_cli.calibration.config import load_calibration
+
+    text = (workdir / "tiny.yaml").read_text()
+    (workdir / "tiny.yaml").write_text(
+        text + "fixed:\n  controller_defaults.pi_sfc.feedforward: false\n"
+    )
+    cfg, _ = load_calibration(workdir / "tiny.yaml")
+    assert cfg.fixed["controller_defaults.pi_sfc.feedforward"] is False
+
+
 def test_batched_jacobian_is_the_sequential_fit(workdir, synthetic_published, monkeypatch):
     """scipy's finite-difference points go through one batch per Jacobian (``workers``);
     the fit's path (every evaluated point and objective) is the one without the batch."""
