@@ -24,7 +24,7 @@ import numpy as np
 import pandas as pd
 
 from npmdm_cli.calibration.protocol import HIGH_MOTION, NEW_COLUMNS, OLD_COLUMNS, Protocol
-from npmdm_cli.published.bands import band, coverage
+from npmdm_cli.published.bands import band, conformal_halfwidth, coverage
 
 
 def fold_of(tables: Iterable, folds: dict[str, tuple]) -> set[str]:
@@ -134,6 +134,49 @@ def cv_scores(predicted: pd.DataFrame, looked_at: Iterable[str] = ()) -> dict[st
     }
 
 
+#: The column groups a conformal half-width is calibrated apart (their errors differ).
+BAND_GROUPS = {"adaptive": NEW_COLUMNS, "baseline": OLD_COLUMNS}
+
+
+def conformal_band(
+    predicted: pd.DataFrame, scored: Iterable[str], level: float
+) -> tuple[pd.DataFrame, dict[str, float]]:
+    """Cross-conformal bands of one structure's out-of-fold predictions.
+
+    Each scored fold's cells get ``simulated ×/÷ 10**q``, ``q`` the conformal half-width
+    (:func:`~npmdm_cli.published.bands.conformal_halfwidth`) of the |log10 ratio| of the
+    *other* scored folds' cells in the same column group (:data:`BAND_GROUPS`): no cell's
+    band is calibrated on its own fold, so the coverage measured on it is a prediction's.
+    Folds the structure looked at are not in ``scored`` and calibrate nothing.
+
+    Returns
+    -------
+    (DataFrame, dict)
+        The cells with ``low``, ``central`` (= simulated), ``high``, ``width`` and
+        ``halfwidth_log10``; and per group the half-width from every scored fold, the band a
+        new prediction of the structure gets.
+    """
+    scored = sorted(set(scored))
+    p = predicted[predicted["fold"].isin(scored)].reset_index(drop=True)
+    sim = pd.to_numeric(p["simulated"], errors="coerce").to_numpy(dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = np.abs(np.log10(pd.to_numeric(p["ratio"], errors="coerce").to_numpy(dtype=float)))
+    q = np.full(len(p), np.nan)
+    overall = {}
+    for group, columns in BAND_GROUPS.items():
+        in_group = p["controller"].isin(columns).to_numpy()
+        overall[group] = conformal_halfwidth(r[in_group], level)
+        for fold in scored:
+            here = in_group & (p["fold"] == fold).to_numpy()
+            q[here] = conformal_halfwidth(r[in_group & ~(p["fold"] == fold).to_numpy()], level)
+    with np.errstate(invalid="ignore", over="ignore"):
+        factor = 10.0**q
+    out = p.assign(
+        low=sim / factor, central=sim, high=sim * factor, width=factor**2, halfwidth_log10=q
+    )
+    return out, overall
+
+
 def _predicted(doc: dict[str, Any]) -> pd.DataFrame:
     """The finished folds' predicted cells of one calibration.json document."""
     frames = [
@@ -144,7 +187,9 @@ def _predicted(doc: dict[str, Any]) -> pd.DataFrame:
     return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
 
 
-def compare(docs: dict[str, dict[str, Any]], tolerance: float = 0.05) -> dict[str, Any]:
+def compare(
+    docs: dict[str, dict[str, Any]], tolerance: float = 0.05, level: float = 0.8
+) -> dict[str, Any]:
     """Cross-validated structures side by side, and the band of those near the best.
 
     Parameters
@@ -154,6 +199,8 @@ def compare(docs: dict[str, dict[str, Any]], tolerance: float = 0.05) -> dict[st
     tolerance : float
         A structure joins the ensemble when its adaptive median |log10| over the common
         folds is within this of the best one's (0.05: a factor 1.12).
+    level : float
+        Coverage level of each structure's conformal band (:func:`conformal_band`).
 
     Returns
     -------
@@ -162,7 +209,9 @@ def compare(docs: dict[str, dict[str, Any]], tolerance: float = 0.05) -> dict[st
         ``scores`` on its own scored folds and ``common`` on the common folds, the
         ``members`` within ``tolerance``, and ``band`` (:func:`npmdm_cli.published.bands.coverage`
         of the members' out-of-fold predictions, per cell ``low..high`` over the members:
-        every value in it comes from a fit that did not see the cell's fold).
+        every value in it comes from a fit that did not see the cell's fold); per
+        structure also ``conformal``: its cross-conformal band's half-widths and coverage on
+        its scored folds.
     """
     preds = {name: _predicted(doc) for name, doc in docs.items()}
     looked = set().union(
@@ -179,6 +228,14 @@ def compare(docs: dict[str, dict[str, Any]], tolerance: float = 0.05) -> dict[st
             "scores": cv_scores(p, doc.get("cross_validation", {}).get("looked_at", [])),
             "common": cv_scores(p[p["fold"].isin(common)]) if len(p) else {},
         }
+        if len(p):
+            scored = out["structures"][name]["scores"]["scored_folds"]
+            cells, halfwidth = conformal_band(p, scored, level)
+            out["structures"][name]["conformal"] = {
+                "level": level,
+                "halfwidth_log10": halfwidth,
+                "coverage": coverage(cells),
+            }
     med = {
         n: s["common"].get("adaptive", {}).get("median_abs_log10", np.inf)
         for n, s in out["structures"].items()
@@ -201,3 +258,33 @@ def compare(docs: dict[str, dict[str, Any]], tolerance: float = 0.05) -> dict[st
         out["band"] = coverage(wide)
         out["band_cells"] = wide
     return out
+
+
+def conformal_lines(res: dict[str, Any], level: float) -> list[str]:
+    """The terminal lines of each structure's conformal band (:func:`compare`)."""
+
+    def pct(c: dict) -> str:
+        return f"{c['inside']}/{c['n']} = {100 * c['coverage']:.0f} %" if c["n"] else "-"
+
+    def times(q: float) -> str:
+        return f"x{10**q:.2f}" if np.isfinite(q) else "-"
+
+    lines = [
+        f"conformal band at {100 * level:.0f} % (simulated x/÷ 10^q, q from the other scored "
+        "folds' cells of the same column group; scored folds only):",
+        f"  {'structure':<20} {'q adaptive':>10} {'q baseline':>10}  {'coverage':<15} "
+        f"{'adaptive':<15} {'high-motion':<13} {'baseline':<13} {'width':>7}",
+    ]
+    for name, s in res["structures"].items():
+        c = s.get("conformal")
+        if not c:
+            continue
+        q, cov = c["halfwidth_log10"], c["coverage"]
+        width = cov["overall"]["median_width"]
+        lines.append(
+            f"  {name:<20} {times(q['adaptive']):>10} {times(q['baseline']):>10}  "
+            f"{pct(cov['overall']):<15} {pct(cov['adaptive']):<15} "
+            f"{pct(cov['high-motion adaptive']):<13} {pct(cov['baseline']):<13} "
+            f"{'-' if width is None else f'x{width:.2f}':>7}"
+        )
+    return lines

@@ -78,13 +78,17 @@ def crossval_cmd(
             "--tolerance", min=0.0, help="ensemble: adaptive median |log10| within this of the best"
         ),
     ] = 0.05,
+    level: Annotated[
+        float,
+        typer.Option("--level", min=0.5, max=0.99, help="coverage level of the conformal bands"),
+    ] = 0.8,
     out: Annotated[
         Path | None, typer.Option("--out", help="write crossval.json and band.csv here")
     ] = None,
 ) -> None:
-    """Compare cross-validated machine models: scores per structure and their band."""
+    """Compare cross-validated machine models: scores per structure and their bands."""
     # late: the command's machinery stays out of `npmdm --help`
-    from npmdm_cli.calibration.folds import compare
+    from npmdm_cli.calibration.folds import compare, conformal_lines
     from npmdm_cli.calibration.output import write_json
     from npmdm_cli.published.bands import coverage_lines
 
@@ -103,7 +107,7 @@ def crossval_cmd(
                 2,
             )
         docs[str(doc.get("name") or path.parent.name)] = doc
-    res = compare(docs, tolerance)
+    res = compare(docs, tolerance, level)
     typer.echo(
         f"common folds (finished by all, looked at by none): {', '.join(res['common_folds']) or '(none)'}"
     )
@@ -128,6 +132,8 @@ def crossval_cmd(
     if "band" in res:
         for line in coverage_lines(res["band"]):
             typer.echo(line)
+    for line in conformal_lines(res, level):
+        typer.echo(line)
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         cells = res.pop("band_cells", None)

@@ -11,6 +11,11 @@ A cell has no band when a member has no finite value there (a failed run), and n
 value unless every member's value is positive. The band is scored by its **coverage** (the
 share of published cells with ``low <= published <= high``; a cell without band counts
 as outside) and its **median width** ``high / low``, per :data:`GROUPS` (:func:`coverage`).
+
+A **conformal** band (:func:`conformal_halfwidth`) is ``simulated ×/÷ 10**q`` with ``q``
+taken from the out-of-fold errors of cross-validation
+(:func:`npmdm_cli.calibration.folds.conformal_band`): its width is set by how far the model
+missed on experiments it did not see, not by how much its members disagree.
 """
 
 from __future__ import annotations
@@ -51,6 +56,24 @@ def band(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     # the mean of logs can round a hair outside [min, max] when the members agree
     central[pos] = np.clip(central[pos], low[pos], high[pos])
     return low, central, high
+
+
+def conformal_halfwidth(scores: np.ndarray, level: float) -> float:
+    """The split-conformal half-width of ``scores`` at coverage ``level``.
+
+    ``scores`` are the calibration cells' |log10(simulated / published)|; the half-width is
+    their ``ceil((n + 1) level)``-th smallest (Lei, G'Sell, Rinaldo, Tibshirani, Wasserman,
+    JASA 113, 2018, Sec. 2.2), so that a new cell exchangeable with them lies in
+    ``simulated ×/÷ 10**halfwidth`` with probability at least ``level``. Infinite when there
+    are too few scores for that level (fewer than ``level / (1 - level)``), NaN with none.
+    Non-finite scores (failed runs) are dropped.
+    """
+    a = np.sort(np.asarray(scores, dtype=float))
+    a = a[np.isfinite(a)]
+    if not a.size:
+        return float("nan")
+    k = int(np.ceil((a.size + 1) * level))
+    return float(a[k - 1]) if k <= a.size else float("inf")
 
 
 def inside(low, published, high) -> np.ndarray:

@@ -352,6 +352,22 @@ MUTANTS: tuple[Mutant, ...] = (
         "BARS: tuple[Bar, ...] = (Bar(REPRODUCED, 1.5, 0.5), Bar(PARTLY, 2.0, 0.5))",
         ("tests/unit/published/test_verdicts.py",),
     ),
+    Mutant(
+        "CONFORMAL_OWN_FOLD",
+        "a fold's conformal band is calibrated on its own errors too (a leak)",
+        "calibration/folds.py",
+        'conformal_halfwidth(r[in_group & ~(p["fold"] == fold).to_numpy()], level)',
+        "conformal_halfwidth(r[in_group], level)",
+        ("tests/unit/calibration/test_conformal.py",),
+    ),
+    Mutant(
+        "CONFORMAL_ORDER",
+        "the conformal half-width is the ceil(n level)-th score (no finite-sample correction)",
+        "published/bands.py",
+        "k = int(np.ceil((a.size + 1) * level))",
+        "k = int(np.ceil(a.size * level))",
+        ("tests/unit/calibration/test_conformal.py",),
+    ),
 )
 
 #: Mutants that are listed but not run (none: the removed expectation is CHECK_NO_EXPECTATION).

@@ -240,6 +240,7 @@ def test_crossval_cli_prints_the_table_and_refuses_a_plain_calibration(tmp_path)
     r = subprocess.run([*cmd, "--out", str(tmp_path / "o")], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert "common folds" in r.stdout and "one" in r.stdout
+    assert "conformal band at 80 %" in r.stdout
     assert (tmp_path / "o" / "crossval.json").is_file() and (tmp_path / "o" / "band.csv").is_file()
     (tmp_path / "plain.json").write_text(json.dumps({"name": "plain", "parameters": {}}))
     r = subprocess.run([*cmd[:-1], str(tmp_path / "plain.json")], capture_output=True, text=True)
