@@ -201,6 +201,21 @@ def score_lines(scores: dict[str, Any]) -> list[str]:
             )
         else:
             lines.append(f"  {label}: {s['n']} cells, none with a value")
+    band = scores.get("band")
+    if band:
+        q = band["halfwidth_log10"]
+        cov = band["out_of_fold_coverage"]["overall"]
+        half = ", ".join(
+            f"{g} x/÷ {10**v:.3g}" if v is not None else f"{g} none" for g, v in q.items()
+        )
+        where = (
+            f"{cov['inside']}/{cov['n']} = {100 * cov['coverage']:.0f} % inside"
+            if cov["n"]
+            else "no cell"
+        )
+        lines.append(
+            f"  conformal band at {100 * band['level']:.0f} %: {half}; out of fold {where}"
+        )
     return lines
 
 

@@ -136,6 +136,22 @@ def cv_scores(predicted: pd.DataFrame, looked_at: Iterable[str] = ()) -> dict[st
 
 #: The column groups a conformal half-width is calibrated apart (their errors differ).
 BAND_GROUPS = {"adaptive": NEW_COLUMNS, "baseline": OLD_COLUMNS}
+#: Coverage level of the band a cross-validated model carries (``--model``'s band).
+BAND_LEVEL = 0.8
+
+
+def band_record(predicted: pd.DataFrame, scored: Iterable[str], level: float = BAND_LEVEL):
+    """The conformal band a cross-validated model carries into its overlay: ``level``,
+    per column group the half-width from every scored fold (None: no finite band), and
+    the cross-conformal coverage measured on the scored folds (:func:`conformal_band`)."""
+    cells, q = conformal_band(predicted, scored, level)
+    return {
+        "kind": "conformal",
+        "level": level,
+        "halfwidth_log10": {g: (v if np.isfinite(v) else None) for g, v in q.items()},
+        "out_of_fold_coverage": coverage(cells),
+        "scored_folds": sorted(set(scored)),
+    }
 
 
 def conformal_band(

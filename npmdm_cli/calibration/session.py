@@ -33,7 +33,7 @@ from npmdm_cli.calibration.config import (
 )
 from npmdm_cli.calibration.crossval import FoldFailed, predicted_cells, run_folds, score_lines
 from npmdm_cli.calibration.fitted import report_lines, write_fitted_overlay
-from npmdm_cli.calibration.folds import cv_scores
+from npmdm_cli.calibration.folds import band_record, cv_scores
 from npmdm_cli.calibration.objective import Evaluation, Evaluator
 from npmdm_cli.calibration.optimise import identifiability, optimise
 from npmdm_cli.calibration.output import (
@@ -305,7 +305,9 @@ def _cross_validate(
         finally:
             for scratch in out_dir.glob("scratch-*"):
                 shutil.rmtree(scratch, ignore_errors=True)
-    scores = cv_scores(predicted_cells(record), cv.looked_at)
+    predicted = predicted_cells(record)
+    scores = cv_scores(predicted, cv.looked_at)
+    scores["band"] = band_record(predicted, scores["scored_folds"])
     for line in score_lines(scores):
         echo(line)
     return {"folds": record, "cross_validation": scores}

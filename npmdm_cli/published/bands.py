@@ -102,6 +102,26 @@ def band_frame(wide: pd.DataFrame, members: list[str]) -> pd.DataFrame:
     return out
 
 
+def conformal_frame(cells: pd.DataFrame, halfwidth: dict[str, float | None]) -> pd.DataFrame:
+    """``band.csv`` of one model with a conformal band: each cell's ``simulated ×/÷ 10**q``,
+    ``q`` the half-width of its column group (``adaptive``: :data:`NEW`, ``baseline``:
+    :data:`OLD`; other columns and a group without a half-width get no band)."""
+    keep = [c for c in [*CELL, "row_value", "published", "simulated"] if c in cells.columns]
+    out = cells[keep].copy()
+    sim = pd.to_numeric(out["simulated"], errors="coerce").to_numpy(dtype=float)
+    q = np.full(len(out), np.nan)
+    for group, columns in (("adaptive", NEW), ("baseline", OLD)):
+        v = halfwidth.get(group)
+        q[out["controller"].isin(columns).to_numpy()] = np.nan if v is None else v
+    factor = 10.0**q
+    out["low"], out["central"], out["high"] = sim / factor, sim, sim * factor
+    out["width"] = factor**2
+    out["inside"] = inside(
+        out["low"], pd.to_numeric(out["published"], errors="coerce"), out["high"]
+    )
+    return out
+
+
 def _select(frame: pd.DataFrame, tables, ctrls) -> pd.Series:
     sel = pd.Series(True, index=frame.index)
     if tables is not None:

@@ -253,12 +253,24 @@ def _band_blocks(path: Path, model: str) -> list[tuple]:
         width = "–" if g["median_width"] is None else f"x{g['median_width']:.2f}"
         rows.append([name, str(g["n"]), f"{g['inside']} ({100 * g['coverage']:.0f} %)",
                      width, str(g["no_band"])])  # fmt: skip
-    text = (
-        f"`{model}` is an ensemble of {', '.join(doc['members'])} ({rule}). Its value is the "
-        f"geometric mean of theirs; each cell has the band low..high of the members' values "
-        f"(`models/{model}/band.csv`, `models/{model}/bands.json`). Coverage: the share of "
-        f"published cells inside their band, ends included; a cell without a band is outside."
-    )
+    files = f"(`models/{model}/band.csv`, `models/{model}/bands.json`)"
+    if doc.get("kind") == "conformal":
+        oof = doc.get("out_of_fold") or {}
+        text = (
+            f"`{model}` carries a conformal band at {100 * doc['level']:.0f} % {files}: each "
+            f"cell is simulated ×/÷ 10^q, q per column group from the cross-validation's "
+            f"out-of-fold errors on folds {', '.join(doc.get('scored_folds') or [])}. "
+            f"Out of fold (the coverage that predicts): "
+            f"{coverage_title(oof) if oof else 'not recorded'}. The table below is "
+            f"in-sample: the model was fitted on these cells, so it flatters the band."
+        )
+    else:
+        text = (
+            f"`{model}` is an ensemble of {', '.join(doc['members'])} ({rule}). Its value is "
+            f"the geometric mean of theirs; each cell has the band low..high of the members' "
+            f"values {files}. Coverage: the share of published cells inside their band, ends "
+            f"included; a cell without a band is outside."
+        )
     header = ["cells", "n", "inside (coverage)", "median band width high/low", "without band"]
     caption = "Prediction bands: " + coverage_title(doc["groups"])
     return [("p", text), ("table", header, rows, {"id": "bands", "caption": caption})]

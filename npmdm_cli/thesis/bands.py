@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from npmdm_cli.published.bands import CELL, band_frame, coverage
+from npmdm_cli.published.bands import CELL, band_frame, conformal_frame, coverage
 from npmdm_cli.published.compare import compare, parse_tables
 from npmdm_cli.report.tables import load_results
 
@@ -55,3 +55,33 @@ def experiment_bands(member_dirs: dict[str, Path], out_dir: Path, record: dict) 
         sim = f[[*CELL, "simulated"]].rename(columns={"simulated": f"simulated_{label}"})
         wide = wide.merge(sim, on=CELL, how="left")
     return write_bands(out_dir, wide, list(member_dirs), record)
+
+
+def write_conformal_bands(out_dir: Path, cells: pd.DataFrame, band: dict, record: dict) -> dict:
+    """``band.csv`` and ``bands.json`` of one cross-validated model (``reproduce --model``):
+    every cell ``simulated ×/÷ 10**q`` with the half-widths ``band`` carries
+    (:func:`npmdm_cli.calibration.folds.band_record`); returns the coverage on ``cells``.
+
+    The model was fitted on these cells, so this coverage is in-sample; the one that
+    predicts is ``band["out_of_fold_coverage"]``, written beside it.
+    """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    bands = conformal_frame(cells.drop_duplicates(CELL), band["halfwidth_log10"])
+    bands.to_csv(out_dir / "band.csv", index=False, float_format="%.6g")
+    stats = coverage(bands)
+    doc = {
+        "model": record,
+        "kind": "conformal",
+        "level": band["level"],
+        "halfwidth_log10": band["halfwidth_log10"],
+        "band": "simulated x/÷ 10**q, q per column group from the cross-validation's "
+        "out-of-fold errors (split conformal)",
+        "coverage": "share of published cells with low <= published <= high",
+        "groups": stats,
+        "groups_are": "in-sample: the model was fitted on every fold",
+        "out_of_fold": band.get("out_of_fold_coverage"),
+        "scored_folds": band.get("scored_folds"),
+    }
+    (out_dir / "bands.json").write_text(json.dumps(doc, indent=2) + "\n")
+    return stats

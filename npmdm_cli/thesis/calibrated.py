@@ -39,12 +39,12 @@ from npmdm_cli.calibration import registry
 from npmdm_cli.calibration.output import overlay_sets
 from npmdm_cli.calibration.protocol import APPENDIX_A3, CHAPTER5, NEW_COLUMNS, OLD_COLUMNS
 from npmdm_cli.published import verdicts as V
-from npmdm_cli.published.bands import coverage_lines
+from npmdm_cli.published.bands import coverage_lines, coverage_title
 from npmdm_cli.published.evaluation import claims_held
 from npmdm_cli.report.claims import write_claims
 from npmdm_cli.report.pages import report_experiment
 from npmdm_cli.study.experiment import build_runs, run_experiment
-from npmdm_cli.thesis.bands import write_bands
+from npmdm_cli.thesis.bands import write_bands, write_conformal_bands
 from npmdm_cli.thesis.reproduction import gather
 
 CELL = ["experiment", "table", "row", "controller", "metric"]
@@ -95,14 +95,19 @@ def median_abs_log10(ratio: pd.Series) -> float:
 
 
 def side_by_side(
-    results_root: Path, model_root: Path, model: str, members: list[str] | None = None
+    results_root: Path,
+    model_root: Path,
+    model: str,
+    members: list[str] | None = None,
+    banded: bool = False,
 ) -> tuple[Path, Path]:
     """``models/comparison.csv`` and ``models/claims.csv`` with a ``model`` column, and
     their wide forms ``models/side_by_side.csv`` and ``models/claims_side_by_side.csv``.
 
     An ensemble ``model`` has ``members`` (their runs under ``models/<member>/``): each
     member's columns come before the ensemble's (its central value), and the wide form
-    adds the band as ``low_<model>`` and ``high_<model>`` (``models/<model>/band.csv``).
+    adds the band as ``low_<model>`` and ``high_<model>`` (``models/<model>/band.csv``), as
+    it does for a ``banded`` single model (a cross-validated model's conformal band).
     """
     out = model_root.parent
     labelled = [("nominal", Path(results_root))]
@@ -122,7 +127,7 @@ def side_by_side(
         long.to_csv(comp_path, index=False, float_format="%.6g")
         wide = wide_comparison(long, models)
         band_csv = model_root / "band.csv"
-        if members and band_csv.is_file():
+        if (members or banded) and band_csv.is_file():
             b = pd.read_csv(band_csv, dtype={"row": str})[[*CELL, "low", "high"]]
             wide = wide.merge(
                 b.rename(columns={"low": f"low_{model}", "high": f"high_{model}"}),
@@ -272,9 +277,21 @@ def reproduce_model(
     overlay, ov = registry.load(model, configs_dir)
     root = Path(results_root) / "models" / overlay.stem
     failed = _run_model(overlay, ov, paths, root, jobs, echo)
-    comp, claims = side_by_side(Path(results_root), root, overlay.stem)
+    band = (ov.scores.get("cross_validated") or {}).get("band")
+    for stale in ("band.csv", "bands.json"):
+        (root / stale).unlink(missing_ok=True)
+    stats = None
+    if band:
+        rep = pd.read_csv(root / "reproduction.csv", dtype={"row": str})
+        stats = write_conformal_bands(root, rep, band, registry.model_record(overlay, ov))
+    comp, claims = side_by_side(Path(results_root), root, overlay.stem, banded=bool(band))
     for line in summary_lines(comp.parent, overlay.stem):
         echo(line)
+    if stats is not None:
+        echo(f"  conformal band at {100 * band['level']:.0f} % (in-sample coverage below; "
+             "out of fold: " + coverage_title(band["out_of_fold_coverage"]) + ")")  # fmt: skip
+        for line in coverage_lines(stats):
+            echo(line)
     echo(
         f"-> {comp.parent / 'side_by_side.csv'}, {comp.parent / 'claims_side_by_side.csv'} "
         f"(nominal and {overlay.stem} side by side; long form {comp.name}, {claims.name})"

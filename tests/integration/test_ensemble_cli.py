@@ -148,3 +148,45 @@ def test_a_bad_ensemble_is_one_line_exit_2_before_any_run(work, text, message):
         assert not (work / "r2").exists()
     finally:
         (work / "configs" / "machine" / "bad.yaml").unlink()
+
+
+BANDED = """name: banded
+plant: {sensor.noise_std_m: 1.0e-9}
+scores:
+  cross_validated:
+    band:
+      kind: conformal
+      level: 0.8
+      halfwidth_log10: {adaptive: 0.3, baseline: null}
+      out_of_fold_coverage:
+        overall: {n: 4, inside: 3, coverage: 0.75, no_band: 0, median_width: 4.0}
+      scored_folds: [t67]
+"""
+
+
+def test_a_cross_validated_model_carries_its_conformal_band(work):
+    """A single overlay with a cross-validation band: ``reproduce --model`` gives every
+    cell of a banded column group ``simulated ×/÷ 10**q``, writes it beside the runs and
+    says which coverage predicts (out of fold) and which is in-sample."""
+    (work / "configs" / "machine" / "banded.yaml").write_text(BANDED)
+    proc = run_cli(
+        "reproduce", "--configs", "configs", "--only", "3", "--results", "results_banded",
+        "--model", "banded", cwd=work,
+    )  # fmt: skip
+    assert proc.returncode in (0, 1), proc.stderr
+    assert "conformal band at 80 %" in proc.stdout and "out of fold: coverage 3/4" in proc.stdout
+    d = work / "results_banded" / "models"
+    band = pd.read_csv(d / "banded" / "band.csv")
+    ad = band[band["controller"] == "dfmrac"]
+    assert len(ad) == 2
+    np.testing.assert_allclose(ad["low"], ad["simulated"] / 10**0.3, rtol=1e-5)
+    np.testing.assert_allclose(ad["high"], ad["simulated"] * 10**0.3, rtol=1e-5)
+    # old MRAC is in neither group (baseline: PI-SFC, old MRAC of the machine): no band
+    assert band.loc[band["controller"] != "dfmrac", ["low", "high"]].isna().all().all()
+    doc = json.loads((d / "banded" / "bands.json").read_text())
+    assert doc["kind"] == "conformal" and doc["groups_are"].startswith("in-sample")
+    assert doc["out_of_fold"]["overall"]["inside"] == 3
+    wide = pd.read_csv(d / "side_by_side.csv")
+    assert {"low_banded", "high_banded"} <= set(wide.columns)
+    report = (work / "results_banded" / "report.md").read_text()
+    assert "carries a conformal band at 80 %" in report and "in-sample" in report
