@@ -174,6 +174,17 @@ def run_cmd(
         f"{manifest['n_reused']} reused, {n_failed} failed) in {manifest['wall_s']:.1f} s "
         f"-> {out_dir / 'runs.csv'}"
     )
+    band = (ov.scores.get("cross_validated") or {}).get("band") if record else None
+    if band:  # a cross-validated model: every published cell gets its conformal band
+        from npmdm_cli.published.bands import coverage_lines
+        from npmdm_cli.thesis.bands import experiment_conformal_bands
+
+        stats = experiment_conformal_bands(out_dir, band, record)
+        if stats is not None:
+            say(f"conformal band at {100 * band['level']:.0f} % (in-sample coverage):")
+            for line in coverage_lines(stats):
+                say(line)
+            say(f"-> {out_dir / 'band.csv'}, {out_dir / 'bands.json'}")
     say(f"next: npmdm report {out_dir}")
     if n_failed:
         for _, row in frame[frame["status"] != "ok"].iterrows():

@@ -57,6 +57,19 @@ def experiment_bands(member_dirs: dict[str, Path], out_dir: Path, record: dict) 
     return write_bands(out_dir, wide, list(member_dirs), record)
 
 
+def experiment_conformal_bands(results_dir: Path, band: dict, record: dict) -> dict | None:
+    """``npmdm run CONFIG --model MODEL`` with a cross-validated model: its conformal band
+    (:func:`write_conformal_bands`) of the experiment's published cells, in the results
+    folder; None (nothing written) when the experiment names no thesis table."""
+    runs, manifest = load_results(results_dir)
+    tables = parse_tables(manifest.get("table"))
+    if not tables or "preset" not in runs.columns:
+        return None
+    f = compare(runs, tables, list(manifest.get("sweep_keys", [])))
+    f = f.assign(experiment=str(manifest.get("experiment", Path(results_dir).name)))
+    return write_conformal_bands(results_dir, f, band, record)
+
+
 def write_conformal_bands(out_dir: Path, cells: pd.DataFrame, band: dict, record: dict) -> dict:
     """``band.csv`` and ``bands.json`` of one cross-validated model (``reproduce --model``):
     every cell ``simulated ×/÷ 10**q`` with the half-widths ``band`` carries

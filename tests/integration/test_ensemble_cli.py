@@ -190,3 +190,16 @@ def test_a_cross_validated_model_carries_its_conformal_band(work):
     assert {"low_banded", "high_banded"} <= set(wide.columns)
     report = (work / "results_banded" / "report.md").read_text()
     assert "carries a conformal band at 80 %" in report and "in-sample" in report
+
+
+def test_run_with_a_cross_validated_model_writes_its_band(work):
+    (work / "configs" / "machine" / "banded.yaml").write_text(BANDED)
+    proc = run_cli(
+        "run", "configs/table03_noise_sim.yaml", "--model", "banded", "--out", "run_banded",
+        cwd=work,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    assert "conformal band at 80 % (in-sample coverage):" in proc.stdout
+    band = pd.read_csv(work / "run_banded" / "band.csv")
+    ad = band[band["controller"] == "dfmrac"]
+    np.testing.assert_allclose(ad["high"] / ad["low"], 10**0.6, rtol=1e-5)

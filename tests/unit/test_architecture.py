@@ -101,6 +101,8 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.cli.experiments", "npmdm_cli.calibration.output"): _COMMAND,
     ("npmdm_cli.cli.experiments", "npmdm_cli.calibration.registry"): _COMMAND,
     ("npmdm_cli.cli.experiments", "npmdm_cli.cli.ensemble"): _COMMAND,
+    ("npmdm_cli.cli.experiments", "npmdm_cli.published.bands"): _COMMAND,
+    ("npmdm_cli.cli.experiments", "npmdm_cli.thesis.bands"): _COMMAND,
     ("npmdm_cli.cli.experiments", "npmdm_cli.study.experiment"): _COMMAND,
     ("npmdm_cli.cli.experiments", "npmdm_cli.thesis.reproduce"): _COMMAND,
     ("npmdm_cli.cli.experiments", "npmdm_cli.thesis.runs"): _COMMAND,
