@@ -29,6 +29,7 @@ from npmdm_cli.engine.inputs import (
     Scenario,
     Signals,
     run_record,
+    run_stats,
 )
 from npmdm_cli.engine.loop import simulate
 
@@ -58,30 +59,35 @@ def one_run(batch: Inputs, e_out: np.ndarray, j: int) -> tuple[Inputs, Outputs]:
         Scenario(sc.vec[j], sc.idx[j], sc.k0[j], sc.n_ramp[j], sc.v0[j], sc.v1[j], sc.hold[j, :m]),
     )
     empty_w = np.zeros((0, nf))
-    return inp, Outputs(e_out[j, :m], np.zeros((0, N_TRACE)), empty_w, empty_w)
+    return inp, Outputs(e_out[j, :m], np.zeros((0, N_TRACE)), empty_w, empty_w, *run_stats())
 
 
 def simulate_batch(
     batch: Inputs, e_out: np.ndarray, w_out: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Run every run of ``batch`` (:class:`Inputs` with a leading run axis) in parallel.
 
     ``batch.run`` is an array of records; every array has the run axis first. Signals are
     padded to the longest run (run ``j`` uses ``run[j].n_steps`` samples) and the law's
     arrays to the largest feature count (``run[j].n_features``). No traces: the errors go
     to ``e_out[j, :n_steps]`` and the final weights to ``w_out[j, :n_features]``.
-    Returns ``(status, samples_done)`` arrays. The runs share ``numba.get_num_threads()``
-    threads; each is the serial kernel's run, bit for bit.
+    Returns ``(status, samples_done, n_sat, w_sq_max)`` arrays, the last two the runs'
+    :class:`Outputs` statistics. The runs share ``numba.get_num_threads()`` threads; each
+    is the serial kernel's run, bit for bit.
     """
     nrun = batch.run.shape[0]
     status = np.zeros(nrun, dtype=np.int64)
     done = np.zeros(nrun, dtype=np.int64)
+    n_sat = np.zeros(nrun, dtype=np.int64)
+    w_sq = np.zeros(nrun)
 
     def work(j: int) -> None:
         inp, out = one_run(batch, e_out, j)
         st, kk, wf = simulate(inp, out, 0)
         status[j] = st
         done[j] = kk
+        n_sat[j] = out.n_sat[0]
+        w_sq[j] = out.w_sq_max[0]
         nf = inp.law.features.shape[0]
         w_out[j, :nf] = wf[:nf]
 
@@ -93,7 +99,7 @@ def simulate_batch(
         with ThreadPoolExecutor(workers, thread_name_prefix="npmdm-batch") as pool:
             for f in [pool.submit(work, j) for j in range(nrun)]:
                 f.result()  # the first error, after every run has ended
-    return status, done
+    return status, done, n_sat, w_sq
 
 
 def stack(inputs: list[Inputs]) -> tuple[Inputs, np.ndarray, np.ndarray]:

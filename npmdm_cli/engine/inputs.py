@@ -42,6 +42,8 @@ _RUN_FIELDS: tuple[tuple[str, str], ...] = (
     ("periodic_period", "f8"),  # its period in the true position [m]
     ("periodic_phase", "f8"),  # its phase [rad]
     ("observer", "i8"),  # control.observer.OBSERVER_KINDS code (0 = Eq. 4 + x_m)
+    ("win_k0", "i8"),  # first sample of the metrics window (the saturation count's)
+    ("win_k1", "i8"),  # one past its last sample
 )
 RUN_DTYPE = np.dtype(list(_RUN_FIELDS + LAW_PARAM_FIELDS), align=True)
 
@@ -161,12 +163,23 @@ class Inputs(NamedTuple):
 
 
 class Outputs(NamedTuple):
-    """What the kernel writes: the error per sample and, optionally, traces."""
+    """What the kernel writes: the error per sample, two run statistics and, optionally, traces.
+
+    ``n_sat`` and ``w_sq_max`` are accumulated (added to, maxed with), so that the chunks of
+    a streamed run share one pair: they start at 0 for a new run.
+    """
 
     e: np.ndarray  # (n,) error r - x1 [m]
     trace: np.ndarray  # (n_rec, N_TRACE), columns engine.codes.TRACE_COLUMNS
     w_trace: np.ndarray  # (n_rec, nf)
     phi_trace: np.ndarray  # (n_rec, nf)
+    n_sat: np.ndarray  # (1,) int64: samples of the record's window with u clipped
+    w_sq_max: np.ndarray  # (1,) the largest |W|^2 of the weights u_ad used
+
+
+def run_stats() -> tuple[np.ndarray, np.ndarray]:
+    """A new run's ``(n_sat, w_sq_max)`` of :class:`Outputs`, both zero."""
+    return np.zeros(1, dtype=np.int64), np.zeros(1)
 
 
 class State(NamedTuple):
@@ -214,4 +227,6 @@ def outputs(n: int, nf: int, trace_every: int = 0) -> Outputs:
         trace=np.zeros((n_rec, N_TRACE)),
         w_trace=np.zeros((n_rec, nf)),
         phi_trace=np.zeros((n_rec, nf)),
+        n_sat=np.zeros(1, dtype=np.int64),
+        w_sq_max=np.zeros(1),
     )

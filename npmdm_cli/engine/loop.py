@@ -15,7 +15,10 @@ Per sample ``k`` (time ``t_k = k Ts``) it
    with ``run.observer`` the observer ``x^`` of :mod:`npmdm_cli.control.observer` takes the
    place of ``x_m`` and of ``v`` (code 2, ``measured``) or of all of ``[y, v, x_I]`` (code 1,
    ``estimate``) in the nominal control and the features (output feedback, Ch. 6);
-6. subtracts the DOB estimate (Eq. 32-34) and saturates: ``u = sat(u_n - u_ad - u_dob)``;
+6. subtracts the DOB estimate (Eq. 32-34) and saturates: ``u = sat(u_n - u_ad - u_dob)``,
+   counting the samples of the record's metrics window ``[win_k0, win_k1)`` where the
+   limits clipped ``u`` (``out.n_sat``) and keeping the largest ``|W|^2`` that ``u_ad`` used
+   (``out.w_sq_max``);
 7. updates ``W`` by the integral-type laws, the filters, ``x_I += Ts e`` (forward Euler, as
    Simulink's discrete integrator) and the reference model ``x_m`` (exact ZOH
    discretisation of Eq. 41/66);
@@ -123,7 +126,7 @@ def advance(inp, out, trace_every, st):
     k_tilde, kf_tilde = nom
     am_d, bm_d, pb = model
     features, gain, omega, w0 = lw
-    e_out, trace, w_trace, phi_trace = out
+    e_out, trace, w_trace, phi_trace, n_sat_out, w_sq_out = out
     k0 = st.counts[0]  # this chunk's first sample
     m = r.shape[0]
     n = k0 + m
@@ -134,7 +137,7 @@ def advance(inp, out, trace_every, st):
         return STATUS_BAD_SHAPE, k0
     if min(gain.shape[0], omega.shape[0], w_trace.shape[1], phi_trace.shape[1], w.shape[0]) < nf:
         return STATUS_BAD_SHAPE, k0
-    if st.hist.shape[1] < nf:
+    if st.hist.shape[1] < nf or n_sat_out.shape[0] < 1 or w_sq_out.shape[0] < 1:
         return STATUS_BAD_SHAPE, k0
     # DOB kind (Eq. 32-34; SNR: the controller gets y_hat); unknown codes end the run here
     dob = run.dob
@@ -194,6 +197,10 @@ def advance(inp, out, trace_every, st):
     v_true = run.v_true
     lo = plant.u_lim[0]
     hi = plant.u_lim[1]
+    win0 = run.win_k0
+    win1 = run.win_k1
+    n_sat = n_sat_out[0]
+    w_sq = w_sq_out[0]
     pp = st.pp
     # the scenario: scheduled plant changes, sensor dropout (engine.scenario)
     sc = inp.scenario
@@ -281,8 +288,12 @@ def advance(inp, out, trace_every, st):
                 phi[i] = F.value(features[i], yc, v, xic, un, rk, rdk, rddk, vs, delta, katg, fsign)
             if law == derivative_free.CODE:
                 derivative_free.step(w, phi, s, gain, omega, hist, k)
+            wsq = 0.0
             for i in range(nf):
                 uad += w[i] * phi[i]
+                wsq += w[i] * w[i]
+            if wsq > w_sq:
+                w_sq = wsq
         # 6. DOB (Eq. 32-34) and saturation
         udob = 0.0
         d_u = 0.0
@@ -296,8 +307,12 @@ def advance(inp, out, trace_every, st):
         u = (un - uad - udob) / (1.0 + d_u)
         if u < lo:
             u = lo
+            if win0 <= k < win1:
+                n_sat += 1
         elif u > hi:
             u = hi
+            if win0 <= k < win1:
+                n_sat += 1
         udob += d_u * u
         # outputs at t_k
         e_out[kc] = rk - (x[im] if e_true else ym)
@@ -413,4 +428,6 @@ def advance(inp, out, trace_every, st):
     st.scalars[2] = y_last
     st.counts[0] = k
     st.counts[1] = rec
+    n_sat_out[0] = n_sat
+    w_sq_out[0] = w_sq
     return status, k

@@ -48,6 +48,7 @@ __all__ = [
     "sampled_reference_model",
     "signals",
     "substeps_for",
+    "window_slice",
 ]
 
 
@@ -299,10 +300,14 @@ def run_record(
 ) -> np.void:
     """The per-run scalars and flags (:data:`~npmdm_cli.engine.inputs.RUN_DTYPE`).
 
+    ``win_k0, win_k1``: the samples of the metrics window (:func:`window_slice`), over which
+    the kernel counts the saturated samples.
+
     ``nominal``, ``true``: ``cfg.design.resolved()``, ``cfg.plant.resolved()`` if known.
     """
     law, feats, _, _ = ctrl.law_features_gains()
     fr_nom = (nominal if nominal is not None else cfg.design.resolved()).friction
+    win = window_slice(n_steps, cfg.sample_time_s, cfg.metrics.window_s)
     return I.run_record(
         ts=cfg.sample_time_s,
         substeps=substeps_for(cfg, true),
@@ -328,8 +333,18 @@ def run_record(
         periodic_period=cfg.sensor.periodic_error.period_m,
         periodic_phase=cfg.sensor.periodic_error.phase_rad,
         observer=observer_code(ctrl),
+        win_k0=win.start,
+        win_k1=win.stop,
         **ctrl.kernel_params(),
     )
+
+
+def window_slice(n: int, ts: float, window: tuple[float, float | None]) -> slice:
+    """Samples of the metrics window ``[t0, t1)`` of a run of ``n`` samples."""
+    t0, t1 = window
+    i0 = min(n, int(np.ceil(t0 / ts - 1e-9)))
+    i1 = n if t1 is None else min(n, int(np.ceil(t1 / ts - 1e-9)))
+    return slice(i0, i1)
 
 
 def _default_k_atg(cfg: ExperimentConfig, preset: str) -> float | None:

@@ -55,6 +55,8 @@ def finish_row(run_: Run, row: dict[str, Any], inputs, out: RunOutput) -> dict[s
         substeps=out.substeps,
         samples=inputs.n_steps,
         w_final=json.dumps([float(x) for x in out.w_final]),
+        saturation_fraction=float(out.saturation_fraction),
+        w_norm_max=float(out.w_norm_max),
     )
     return row
 

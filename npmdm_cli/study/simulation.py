@@ -42,6 +42,7 @@ from npmdm_cli.study.packing import (
     reference_model,
     run_record,
     signals,
+    window_slice,
 )
 from npmdm_cli.study.scenario import scenario_inputs, with_outliers
 
@@ -56,6 +57,7 @@ __all__ = [
     "prepare",
     "run",
     "run_batch",
+    "run_statistics",
     "streamed",
     "window_slice",
 ]
@@ -75,14 +77,6 @@ def streamed(cfg: ExperimentConfig) -> bool:
     """
     n = int(round(cfg.duration_s / cfg.sample_time_s))
     return n > STREAM_ABOVE_SAMPLES and cfg.scenario is None
-
-
-def window_slice(n: int, ts: float, window: tuple[float, float | None]) -> slice:
-    """Samples of the metrics window ``[t0, t1)``."""
-    t0, t1 = window
-    i0 = min(n, int(np.ceil(t0 / ts - 1e-9)))
-    i1 = n if t1 is None else min(n, int(np.ceil(t1 / ts - 1e-9)))
-    return slice(i0, i1)
 
 
 @dataclass
@@ -203,6 +197,21 @@ class RunOutput:
     metrics: dict[str, float] | None = None
     #: Samples in a streamed run's metrics window
     window_samples: int = 0
+    #: Fraction of the simulated samples of the metrics window with ``u`` clipped by the
+    #: actuator limits (NaN if none of the window was simulated)
+    saturation_fraction: float = float("nan")
+    #: Largest Euclidean norm of the weights ``W`` that ``u_ad`` used (0 without a law)
+    w_norm_max: float = 0.0
+
+
+def run_statistics(run_rec: np.void, done: int, n_sat: int, w_sq_max: float) -> dict[str, float]:
+    """``saturation_fraction`` and ``w_norm_max`` of :class:`RunOutput` from the kernel's counts.
+
+    The fraction is over the window samples ``[win_k0, min(done, win_k1))`` the run reached.
+    """
+    k0, k1 = int(run_rec["win_k0"]), min(int(done), int(run_rec["win_k1"]))
+    frac = int(n_sat) / (k1 - k0) if k1 > k0 else float("nan")
+    return {"saturation_fraction": frac, "w_norm_max": float(np.sqrt(w_sq_max))}
 
 
 def _traces(inputs: KernelInputs, out: I.Outputs, n_kept: int) -> dict[str, np.ndarray]:
@@ -257,6 +266,7 @@ def run(inputs: KernelInputs, trace_every: int = 0) -> RunOutput:
         w_final=np.asarray(w),
         substeps=inputs.substeps,
         traces=traces,
+        **run_statistics(inputs.kernel.run, done, out.n_sat[0], out.w_sq_max[0]),
     )
 
 
@@ -277,8 +287,9 @@ def _run_streamed(inputs: KernelInputs, trace_every: int) -> RunOutput:
     n_rec = (n + trace_every - 1) // trace_every if trace_every > 0 else 0
     nf = inputs.n_features
     traced = I.Outputs(
-        np.zeros(0), np.zeros((n_rec, N_TRACE)), np.zeros((n_rec, nf)), np.zeros((n_rec, nf))
-    )
+        np.zeros(0), np.zeros((n_rec, N_TRACE)), np.zeros((n_rec, nf)), np.zeros((n_rec, nf)),
+        *I.run_stats(),
+    )  # fmt: skip
     e_buf = np.empty(CHUNK_SAMPLES)
     kernel = inputs.kernel
     st = initial_state(kernel)
@@ -290,7 +301,7 @@ def _run_streamed(inputs: KernelInputs, trace_every: int) -> RunOutput:
         m = kernel.signals.r.shape[0]
         e = e_buf[:m]
         e.fill(np.nan)
-        out = I.Outputs(e, traced.trace, traced.w_trace, traced.phi_trace)
+        out = traced._replace(e=e)  # the traces and the run statistics carry on
         status, done = advance(kernel, out, trace_every, st)
         status, done = int(status), int(done)
         lo, hi = max(sl.start, k0), min(sl.stop, done)
@@ -315,6 +326,7 @@ def _run_streamed(inputs: KernelInputs, trace_every: int) -> RunOutput:
         traces=traces,
         metrics=metrics,
         window_samples=n_window,
+        **run_statistics(kernel.run, done, traced.n_sat[0], traced.w_sq_max[0]),
     )
 
 
@@ -346,7 +358,7 @@ def run_batch(inputs: list[KernelInputs]) -> list[RunOutput]:
     if not whole:
         return [streamed_outs[id(i)] for i in inputs]
     batch, e_out, w_out = batch_args(whole)
-    status, done = simulate_batch(batch, e_out, w_out)
+    status, done, n_sat, w_sq = simulate_batch(batch, e_out, w_out)
     outs = []
     for j, inp in enumerate(whole):
         e = e_out[j, : inp.n_steps].copy()
@@ -361,6 +373,7 @@ def run_batch(inputs: list[KernelInputs]) -> list[RunOutput]:
                 e=e,
                 w_final=w_out[j, : inp.n_features].copy(),
                 substeps=inp.substeps,
+                **run_statistics(inp.kernel.run, done[j], n_sat[j], w_sq[j]),
             )
         )
     by_id = {id(i): o for i, o in zip(whole, outs, strict=True)} | streamed_outs

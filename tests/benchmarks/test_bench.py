@@ -36,7 +36,7 @@ from npmdm_cli.engine.batch import simulate_batch
 from npmdm_cli.models import extended_plant as XP
 from npmdm_cli.models import plant as P
 from npmdm_cli.models.friction import sign_code
-from npmdm_cli.study.simulation import batch_args, prepare, run
+from npmdm_cli.study.simulation import batch_args, prepare, run, run_statistics
 
 ROOT = Path(__file__).resolve().parents[2]
 BENCH_DIR = ROOT / "benchmarks"
@@ -49,6 +49,13 @@ IV = load_module(REFERENCE / "solve_ivp_loop.py", "npmdm_reference_solve_ivp_loo
 def _kernel_table(out) -> np.ndarray:
     cols = [out.traces[name] for name in K.TRACE_COLUMNS]
     return np.column_stack([*cols, out.traces["W"], out.traces["phi"]])
+
+
+def _same_statistics(twin, out, inputs) -> None:
+    """The twin's saturation count and weight norm are the kernel's (bit for bit)."""
+    stats = run_statistics(inputs.kernel.run, twin.samples_done, twin.n_sat, twin.w_sq_max)
+    assert stats["w_norm_max"] == out.w_norm_max
+    assert np.array_equal(stats["saturation_fraction"], out.saturation_fraction, equal_nan=True)
 
 
 def test_python_loop_codes_match_the_kernel():
@@ -114,7 +121,9 @@ def _agree(controller: dict | str, **extra) -> tuple:
     ctrl = cfg.controllers[0]
     inputs = prepare(cfg, ctrl, 5)
     out = run(inputs, trace_every=1)
-    status, done, w, e, trace = PL.run(inputs, trace_every=1)
+    twin = PL.run(inputs, trace_every=1)
+    status, done, w, e, trace = twin[:5]
+    _same_statistics(twin, out, inputs)
     assert (status, done) == (out.status, out.samples_done) == (K.STATUS_OK, 200), ctrl.label
     assert np.array_equal(np.array(trace), _kernel_table(out)), ctrl.label
     assert np.array_equal(np.array(e), out.e), ctrl.label
@@ -140,6 +149,15 @@ def test_python_loop_agrees_on_every_registered_feature(feature):
     assert np.abs(out.traces["phi"]).max() > 0.0, feature
 
 
+@pytest.mark.parametrize("preset", ["pi_sfc", "dfmrac"])
+def test_python_loop_agrees_when_the_actuator_saturates(preset):
+    """A 0.1 mm step from rest: u sits on its limit for a while, part of the window."""
+    step = {"kind": "constant", "value_m": 1e-4}
+    _, out = _agree(preset, reference=step, metrics={"window_s": (0.002, None)})
+    assert 0.0 < out.saturation_fraction < 1.0
+    assert (out.w_norm_max > 0.0) == (preset != "pi_sfc")
+
+
 @pytest.mark.parametrize("kind", list(D.DOB_KINDS))
 def test_python_loop_agrees_on_every_registered_dob_kind(kind):
     inputs, _ = _agree("dfmrac", dob={"kind": kind})
@@ -163,7 +181,9 @@ def test_python_loop_agrees_with_kernel(preset):
     inputs = prepare(cfg, ctrl, 1)
     assert inputs.n_steps == 200
     out = run(inputs, trace_every=1)
-    status, done, w, e, trace = PL.run(inputs, trace_every=1)
+    twin = PL.run(inputs, trace_every=1)
+    status, done, w, e, trace = twin[:5]
+    _same_statistics(twin, out, inputs)
     assert (status, done) == (out.status, out.samples_done) == (K.STATUS_OK, 200)
     ker = _kernel_table(out)
     py = np.array(trace)
@@ -191,7 +211,9 @@ def test_python_loop_agrees_on_robust_laws_and_options():
     for ctrl in cfg.controllers:
         inputs = prepare(cfg, ctrl, 3)
         out = run(inputs, trace_every=1)
-        *_, trace = PL.run(inputs, trace_every=1)
+        twin = PL.run(inputs, trace_every=1)
+        trace = twin.trace
+        _same_statistics(twin, out, inputs)
         ker = _kernel_table(out)
         scale = np.maximum(np.abs(ker).max(axis=0), 1e-300)
         assert np.all(np.abs(np.array(trace) - ker) <= 1e-9 * scale), ctrl.label
@@ -223,7 +245,9 @@ def test_python_loop_agrees_on_dob_delay_and_sensor_options(extra):
     for ctrl in cfg.controllers:
         inputs = prepare(cfg, ctrl, 5)
         out = run(inputs, trace_every=1)
-        status, done, _, _, trace = PL.run(inputs, trace_every=1)
+        twin = PL.run(inputs, trace_every=1)
+        status, done, _, _, trace = twin[:5]
+        _same_statistics(twin, out, inputs)
         assert (status, done) == (out.status, out.samples_done)
         ker = _kernel_table(out)
         scale = np.maximum(np.abs(ker).max(axis=0), 1e-300)
@@ -302,7 +326,9 @@ def test_python_loop_agrees_with_the_machine_extensions(extra):
         inputs = prepare(cfg, ctrl, 5)
         assert bool(inputs.kernel.run["plant_ext"])
         out = run(inputs, trace_every=1)
-        status, done, w, e, trace = PL.run(inputs, trace_every=1)
+        twin = PL.run(inputs, trace_every=1)
+        status, done, w, e, trace = twin[:5]
+        _same_statistics(twin, out, inputs)
         assert (status, done) == (out.status, out.samples_done) == (K.STATUS_OK, 200)
         assert np.array_equal(np.array(trace), _kernel_table(out)), ctrl.label
         assert np.array_equal(np.array(e), out.e), ctrl.label
@@ -334,7 +360,9 @@ def test_python_loop_agrees_with_a_scenario(plant):
         inputs = prepare(cfg, ctrl, 5)
         assert inputs.kernel.scenario.idx.shape[0] == 3 + bool(plant)  # + pe[E_M1] with LuGre
         out = run(inputs, trace_every=1)
-        status, done, w, e, trace = PL.run(inputs, trace_every=1)
+        twin = PL.run(inputs, trace_every=1)
+        status, done, w, e, trace = twin[:5]
+        _same_statistics(twin, out, inputs)
         assert (status, done) == (out.status, out.samples_done) == (K.STATUS_OK, 200)
         assert np.array_equal(np.array(trace), _kernel_table(out)), ctrl.label
         assert np.array_equal(np.array(e), out.e), ctrl.label
@@ -459,10 +487,13 @@ def test_simulate_batch_matches_serial():
         prepare(cfg, ctrls["new_mrac"], 3),
     ]
     batch, e_out, w_out = batch_args(inputs)
-    status, done = simulate_batch(batch, e_out, w_out)
+    status, done, n_sat, w_sq = simulate_batch(batch, e_out, w_out)
     for j, inp in enumerate(inputs):
         out = run(inp)
         assert status[j] == out.status and done[j] == out.samples_done
+        stats = run_statistics(inp.kernel.run, done[j], n_sat[j], w_sq[j])
+        assert stats["w_norm_max"] == out.w_norm_max
+        assert stats["saturation_fraction"] == out.saturation_fraction
         np.testing.assert_array_equal(e_out[j, : inp.n_steps], out.e)
         np.testing.assert_array_equal(w_out[j, : inp.n_features], out.w_final)
     assert np.isnan(e_out[1, 170:]).all()
@@ -590,7 +621,9 @@ def test_python_loop_agrees_with_the_observer(extra):
         inputs = prepare(cfg, ctrl, 5)
         assert int(inputs.kernel.run["observer"]) == (1 if ctrl.label.endswith("_est") else 2)
         out = run(inputs, trace_every=1)
-        status, done, w, e, trace = PL.run(inputs, trace_every=1)
+        twin = PL.run(inputs, trace_every=1)
+        status, done, w, e, trace = twin[:5]
+        _same_statistics(twin, out, inputs)
         assert (status, done) == (out.status, out.samples_done) == (K.STATUS_OK, 200)
         assert np.array_equal(np.array(trace), _kernel_table(out)), ctrl.label
         assert np.array_equal(np.array(e), out.e), ctrl.label

@@ -17,6 +17,7 @@ checkout.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 # Codes copied from npmdm_cli.control.{features,laws,dob}, engine.codes, models.plant and
 # models.friction (tests/benchmarks/test_bench.py checks them against the registries).
@@ -252,12 +253,22 @@ def apply_events(pp, pe, events, k):
             pe[idx] = val
 
 
+class Result(NamedTuple):
+    """What :func:`simulate` returns (the first five unpack as ``status, done, w, e, trace``)."""
+
+    status: int
+    samples_done: int
+    w_final: list
+    e: list  # the errors (NaN after a divergence)
+    trace: list  # rows (TRACE_COLUMNS..., W..., phi...) every trace_every samples
+    n_sat: int = 0  # samples of the window [win_k0, win_k1) with u clipped
+    w_sq_max: float = 0.0  # the largest |W|^2 that u_ad used
+
+
 def simulate(inputs, trace_every=0):
     """Same inputs as ``engine.loop.simulate`` (an ``engine.inputs.Inputs``) minus the outputs.
 
-    Returns ``(status, samples_done, w_final, e, trace)``: ``e`` the list of errors (NaN
-    after a divergence), ``trace`` a list of rows ``(TRACE_COLUMNS..., W..., phi...)``
-    every ``trace_every`` samples (empty for 0).
+    Returns a :class:`Result`; ``trace`` is empty for ``trace_every = 0``.
     """
     run = inputs.run
     pp = [float(v) for v in inputs.plant.pp]
@@ -276,16 +287,16 @@ def simulate(inputs, trace_every=0):
     ts = float(run["ts"])
     dob = int(run["dob"])
     if dob not in (DOB_NONE, DOB_CLASSICAL, DOB_SNR):
-        return STATUS_BAD_CODE, 0, list(w0), [math.nan] * len(r), []
+        return Result(STATUS_BAD_CODE, 0, list(w0), [math.nan] * len(r), [])
     obs_full = int(run["observer"]) == OBSERVER_RICCATI  # -- observer
     use_obs = obs_full or int(run["observer"]) == OBSERVER_VELOCITY
     if int(run["observer"]) not in (OBSERVER_NONE, OBSERVER_RICCATI, OBSERVER_VELOCITY):
-        return STATUS_BAD_CODE, 0, list(w0), [math.nan] * len(r), []
+        return Result(STATUS_BAD_CODE, 0, list(w0), [math.nan] * len(r), [])
     if any(
         math.isnan(feature(c, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0))
         for c in features
     ):
-        return STATUS_BAD_CODE, 0, list(w0), [math.nan] * len(r), []
+        return Result(STATUS_BAD_CODE, 0, list(w0), [math.nan] * len(r), [])
     n = len(r)
     nf = len(features)
     x1, x2 = float(x0[0]), float(x0[1])  # the measured body's position and velocity
@@ -319,6 +330,9 @@ def simulate(inputs, trace_every=0):
     e_true = bool(run["e_true"])
     v_true = bool(run["v_true"])
     lo, hi = float(u_lim[0]), float(u_lim[1])
+    win0, win1 = int(run["win_k0"]), int(run["win_k1"])
+    n_sat = 0
+    w_sq = 0.0
     n_delay = int(run["u_delay"])
     ubuf = [0.0] * max(n_delay, 1)
     n_ydelay = int(run["y_delay"])
@@ -407,6 +421,10 @@ def simulate(inputs, trace_every=0):
                     row[i] = w[i]
             for i in range(nf):
                 uad += w[i] * phi[i]
+            wsq = 0.0
+            for i in range(nf):
+                wsq += w[i] * w[i]
+            w_sq = max(w_sq, wsq)
         # 6. DOB and saturation
         udob = 0.0
         d_u = 0.0
@@ -417,10 +435,13 @@ def simulate(inputs, trace_every=0):
             udob += dob_d[0][0] * ym
             d_u = dob_d[0][1]
         u = (un - uad - udob) / (1.0 + d_u)
+        clipped = u < lo or u > hi
         if u < lo:
             u = lo
         elif u > hi:
             u = hi
+        if clipped and win0 <= k < win1:
+            n_sat += 1
         udob += d_u * u
         e_out[k] = rk - (x1 if e_true else ym)
         if trace_every > 0 and k % trace_every == 0:
@@ -511,7 +532,7 @@ def simulate(inputs, trace_every=0):
             k += 1
             break
         k += 1
-    return status, k, w, e_out, trace
+    return Result(status, k, w, e_out, trace, n_sat, w_sq)
 
 
 def run(inputs, trace_every=0):

@@ -88,6 +88,8 @@ def test_a_streamed_run_is_the_whole_run(case, monkeypatch):
     got = S.run(inputs, trace_every=7)
     assert (got.status, got.samples_done) == (whole.status, whole.samples_done)
     np.testing.assert_array_equal(got.w_final, whole.w_final)
+    assert got.w_norm_max == whole.w_norm_max
+    assert got.saturation_fraction == whole.saturation_fraction
     assert got.traces.keys() == whole.traces.keys()
     for name, trace in whole.traces.items():
         np.testing.assert_array_equal(got.traces[name], trace, err_msg=name)
