@@ -44,6 +44,8 @@ _RUN_FIELDS: tuple[tuple[str, str], ...] = (
     ("observer", "i8"),  # control.observer.OBSERVER_KINDS code (0 = Eq. 4 + x_m)
     ("win_k0", "i8"),  # first sample of the metrics window (the saturation count's)
     ("win_k1", "i8"),  # one past its last sample
+    ("anti_windup", "i8"),  # control.anti_windup.ANTI_WINDUP_KINDS code (0 = none)
+    ("aw_gain", "f8"),  # its back-calculation gain
 )
 RUN_DTYPE = np.dtype(list(_RUN_FIELDS + LAW_PARAM_FIELDS), align=True)
 

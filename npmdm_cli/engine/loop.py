@@ -20,8 +20,9 @@ Per sample ``k`` (time ``t_k = k Ts``) it
    limits clipped ``u`` (``out.n_sat``) and keeping the largest ``|W|^2`` that ``u_ad`` used
    (``out.w_sq_max``);
 7. updates ``W`` by the integral-type laws, the filters, ``x_I += Ts e`` (forward Euler, as
-   Simulink's discrete integrator) and the reference model ``x_m`` (exact ZOH
-   discretisation of Eq. 41/66);
+   Simulink's discrete integrator; with ``run.anti_windup`` clamped or back-calculated from
+   ``u`` and the unclipped ``u_c``, :mod:`npmdm_cli.control.anti_windup`) and the reference
+   model ``x_m`` (exact ZOH discretisation of Eq. 41/66);
 8. integrates the plant over ``[t_k, t_k + Ts]`` with ``u`` held (RK4 substeps): Eq. (1)-(3)
    (``plant.rk4_hold``), or, with ``run.plant_ext``, the plant with the machine extensions
    (``extended_plant.hold_ext``: LuGre, actuator lag, F_x(x), a second mass whose
@@ -48,7 +49,8 @@ compile_kernel_functions(
 )  # the features and friction inlined: no call per sample
 watch_compiles()  # a cache miss says so once and stays out of the progress ETA
 
-from npmdm_cli.control import dob as D  # noqa: E402  (after the kernel functions compile)
+from npmdm_cli.control import anti_windup as AW  # noqa: E402  (after the kernels compile)
+from npmdm_cli.control import dob as D  # noqa: E402
 from npmdm_cli.control import features as F  # noqa: E402
 from npmdm_cli.control import observer as O  # noqa: E402
 from npmdm_cli.control.laws import (  # noqa: E402
@@ -154,6 +156,10 @@ def advance(inp, out, trace_every, st):
         return STATUS_BAD_CODE, k0
     if not _codes_known(run, plant, lw):
         return STATUS_BAD_CODE, k0
+    aw = run.anti_windup  # anti-windup of x_I (0: none, the thesis)
+    if aw != AW.NONE and aw != AW.CLAMP and aw != AW.BACK_CALCULATION:
+        return STATUS_BAD_CODE, k0
+    k_aw = AW.back_calculation_gain(run.aw_gain, run.ts, k_tilde[2])
     law = run.law
     # the observer-based reference model replaces Eq. (4) and x_m (Ch. 6)
     obs_full = run.observer == O.OBSERVER_RICCATI  # x^ for [x1, x2, x_I], else x^_2 only
@@ -304,7 +310,8 @@ def advance(inp, out, trace_every, st):
             # the Tustin DOB feeds the current u through (D_u = -2.3e-3): solve the loop
             # u = u_n - u_ad - (udob + D_u u) exactly (1 + D_u > 0)
             d_u = dob_d[0, 1]
-        u = (un - uad - udob) / (1.0 + d_u)
+        u_c = (un - uad - udob) / (1.0 + d_u)
+        u = u_c
         if u < lo:
             u = lo
             if win0 <= k < win1:
@@ -401,7 +408,7 @@ def advance(inp, out, trace_every, st):
                     + bm_d[i, 1] * rdk
                     + bm_d[i, 2] * rddk
                 )
-        xi += ts * e_k
+        xi = AW.integrate(xi, e_k, ts, u, u_c, aw, k_tilde[2], k_aw)
         u_prev = u
         # 8. plant (with the actuator delay), and the divergence checks
         if n_delay > 0:

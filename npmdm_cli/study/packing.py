@@ -18,11 +18,16 @@ from scipy.linalg import expm
 
 from npmdm_cli.config.references import reference_speed
 from npmdm_cli.config.schema import ControllerConfig, ExperimentConfig
+from npmdm_cli.control.anti_windup import ANTI_WINDUP_KINDS
 from npmdm_cli.control.design import Design
 from npmdm_cli.control.dob import DOB_KINDS, dob_filter
 from npmdm_cli.control.features import FEATURES
 from npmdm_cli.control.laws import LAWS
-from npmdm_cli.control.laws.options import resolved_feedforward_offset, resolved_law_defaults
+from npmdm_cli.control.laws.options import (
+    resolved_anti_windup,
+    resolved_feedforward_offset,
+    resolved_law_defaults,
+)
 from npmdm_cli.control.observer import OBSERVER_KINDS, ObserverDesign
 from npmdm_cli.engine import inputs as I
 from npmdm_cli.models import references as refs
@@ -301,13 +306,15 @@ def run_record(
     """The per-run scalars and flags (:data:`~npmdm_cli.engine.inputs.RUN_DTYPE`).
 
     ``win_k0, win_k1``: the samples of the metrics window (:func:`window_slice`), over which
-    the kernel counts the saturated samples.
+    the kernel counts the saturated samples. ``anti_windup, aw_gain``: the controller's own
+    ``anti_windup``, else its preset's ``controller_defaults`` one, else none (the thesis).
 
     ``nominal``, ``true``: ``cfg.design.resolved()``, ``cfg.plant.resolved()`` if known.
     """
     law, feats, _, _ = ctrl.law_features_gains()
     fr_nom = (nominal if nominal is not None else cfg.design.resolved()).friction
     win = window_slice(n_steps, cfg.sample_time_s, cfg.metrics.window_s)
+    aw = resolved_anti_windup(ctrl.preset, ctrl.anti_windup, cfg.controller_defaults)
     return I.run_record(
         ts=cfg.sample_time_s,
         substeps=substeps_for(cfg, true),
@@ -335,6 +342,8 @@ def run_record(
         observer=observer_code(ctrl),
         win_k0=win.start,
         win_k1=win.stop,
+        anti_windup=ANTI_WINDUP_KINDS[aw.kind],
+        aw_gain=aw.gain,
         **ctrl.kernel_params(),
     )
 

@@ -27,6 +27,7 @@ from npmdm_cli.cli import app
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control import dob as D
 from npmdm_cli.control import features as F
+from npmdm_cli.control.anti_windup import ANTI_WINDUP_KINDS
 from npmdm_cli.control.features import FEATURES
 from npmdm_cli.control.laws import LAWS, MODULES
 from npmdm_cli.control.observer import OBSERVER_KINDS
@@ -81,8 +82,8 @@ def _twin_codes(prefix: str) -> dict[str, int]:
 
 @pytest.mark.parametrize(
     "prefix,registry",
-    [("LAW_", LAWS), ("DOB_", D.DOB_KINDS), ("OBSERVER_", None)],
-    ids=["laws", "dob_kinds", "observer_kinds"],
+    [("LAW_", LAWS), ("DOB_", D.DOB_KINDS), ("OBSERVER_", None), ("AW_", ANTI_WINDUP_KINDS)],
+    ids=["laws", "dob_kinds", "observer_kinds", "anti_windup_kinds"],
 )
 def test_the_twin_knows_every_registered_code_and_no_other(prefix, registry):
     """A law, DOB kind or observer mode registered in the package but not in the twin (or
@@ -156,6 +157,17 @@ def test_python_loop_agrees_when_the_actuator_saturates(preset):
     _, out = _agree(preset, reference=step, metrics={"window_s": (0.002, None)})
     assert 0.0 < out.saturation_fraction < 1.0
     assert (out.w_norm_max > 0.0) == (preset != "pi_sfc")
+
+
+@pytest.mark.parametrize("kind", list(ANTI_WINDUP_KINDS))
+@pytest.mark.parametrize("preset", ["pi_sfc", "dfmrac", "of_dfmrac"])
+def test_python_loop_agrees_on_every_anti_windup_kind(kind, preset):
+    """The step of the saturation test, where the integrator winds up, under each kind."""
+    step = {"kind": "constant", "value_m": 1e-4}
+    ctrl = {"preset": preset, "anti_windup": {"kind": kind, "gain": 0.7}}
+    inputs, out = _agree(ctrl, reference=step, metrics={"window_s": (0.0, None)})
+    assert int(inputs.kernel.run["anti_windup"]) == ANTI_WINDUP_KINDS[kind]
+    assert out.saturation_fraction > 0.0
 
 
 @pytest.mark.parametrize("kind", list(D.DOB_KINDS))

@@ -33,6 +33,7 @@ P_FORCE = 12
 SIGN_EXACT = 0
 N_TRACE = 18
 OBSERVER_NONE, OBSERVER_RICCATI, OBSERVER_VELOCITY = range(3)  # -- observer (control.observer)
+AW_NONE, AW_CLAMP, AW_BACK_CALCULATION = range(3)  # control.anti_windup
 
 
 def sign_approx(v, sign_mode, k_atg):
@@ -292,6 +293,11 @@ def simulate(inputs, trace_every=0):
     use_obs = obs_full or int(run["observer"]) == OBSERVER_VELOCITY
     if int(run["observer"]) not in (OBSERVER_NONE, OBSERVER_RICCATI, OBSERVER_VELOCITY):
         return Result(STATUS_BAD_CODE, 0, list(w0), [math.nan] * len(r), [])
+    aw = int(run["anti_windup"])  # -- anti-windup of x_I
+    if aw not in (AW_NONE, AW_CLAMP, AW_BACK_CALCULATION):
+        return Result(STATUS_BAD_CODE, 0, list(w0), [math.nan] * len(r), [])
+    k_i = k_tilde[2]
+    k_aw = 0.0 if k_i == 0.0 else -float(run["aw_gain"]) / (ts * k_i)
     if any(
         math.isnan(feature(c, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0))
         for c in features
@@ -434,7 +440,8 @@ def simulate(inputs, trace_every=0):
                 udob += c0[j] * zd[j]
             udob += dob_d[0][0] * ym
             d_u = dob_d[0][1]
-        u = (un - uad - udob) / (1.0 + d_u)
+        u_c = (un - uad - udob) / (1.0 + d_u)
+        u = u_c
         clipped = u < lo or u > hi
         if u < lo:
             u = lo
@@ -504,7 +511,10 @@ def simulate(inputs, trace_every=0):
                 a = am_d[i]
                 b = bm_d[i]
                 xm[i] = a[0] * m0 + a[1] * m1 + a[2] * m2 + b[0] * rk + b[1] * rdk + b[2] * rddk
-        xi += ts * e_k
+        if aw == AW_BACK_CALCULATION:
+            xi += ts * (e_k + k_aw * (u - u_c))
+        elif not (aw == AW_CLAMP and u != u_c and (u_c - u) * k_i * e_k < 0.0):
+            xi += ts * e_k
         u_prev = u
         # 8. plant
         if n_delay > 0:

@@ -1,4 +1,4 @@
-"""Per-controller options every law's config shares: the feed-forward offset and the observer.
+"""Per-controller options every law's config shares: feed-forward offset, anti-windup, observer.
 
 Mixins of :class:`npmdm_cli.control.laws.base.LawConfig` (and, for
 ``controller_defaults.<preset>``, :class:`ControllerDefaults`), so that the control layer
@@ -11,7 +11,8 @@ optional)::
       - preset: of_dfmrac                    # the observer on by default
         observer: {v: 0.5, q0: [0, 0, 1.0e-4], r0: [1.0e-10, 1.0e-10]}
       - {preset: new_mrac, name: new_mrac_obs, observer: {}}
-    controller_defaults: {<preset>: {feedforward_offset: [dp, dv, da]}}
+      - {preset: pi_sfc, anti_windup: {kind: back_calculation, gain: 0.5}}
+    controller_defaults: {<preset>: {feedforward_offset: [dp, dv, da], anti_windup: {...}}}
 
 ``observer: {kind: none}`` turns the observer off again (the differentiator of Eq. 4 and
 ``x_m``). Numba- and scipy-free: only pydantic; the observer design itself runs in
@@ -24,15 +25,18 @@ from typing import Annotated, Literal
 
 from pydantic import Field, field_validator
 
+from npmdm_cli.control.anti_windup import ANTI_WINDUP_KINDS
 from npmdm_cli.models.parameters import Strict
 
 __all__ = [
     "OBSERVER_PRESETS",
+    "AntiWindup",
     "ControllerDefaults",
     "ControllerExtensions",
     "ControllerObserver",
     "FeedforwardOffset",
     "ObserverConfig",
+    "resolved_anti_windup",
     "resolved_feedforward_offset",
 ]
 
@@ -56,6 +60,39 @@ def _offset_from_mapping(value: object) -> object:
     return tuple(out)
 
 
+# ---- anti-windup of the nominal integrator ------------------------------------------------
+
+AntiWindupKind = Literal[tuple(ANTI_WINDUP_KINDS)]  # type: ignore[valid-type]
+
+
+class AntiWindup(Strict):
+    """Anti-windup of the nominal integrator ``x_I`` (Eq. 8); not in the thesis.
+
+    ``kind: none`` is the thesis's ``x_I[k+1] = x_I[k] + Ts e_k``; ``clamp`` holds ``x_I``
+    while the limits clip ``u`` and ``e`` drives it further past them; ``back_calculation``
+    adds ``Ts k_aw (u - u_c)`` with ``k_aw = gain / (Ts k_I)`` (``u_c`` the commanded
+    control, ``gain`` the share of the clipped excess taken back per sample). The equations:
+    :mod:`npmdm_cli.control.anti_windup`.
+    """
+
+    kind: AntiWindupKind = Field("none", description="none (the thesis), clamp, back_calculation")
+    gain: float = Field(
+        1.0, gt=0, le=2, description="back_calculation: share of the clipped excess per sample"
+    )
+
+
+def resolved_anti_windup(
+    preset: str, own: AntiWindup | None, defaults: dict[str, ControllerDefaults]
+) -> AntiWindup:
+    """The controller's own anti-windup, else its preset's ``controller_defaults``, else none."""
+    if own is not None:
+        return own
+    entry = defaults.get(preset)
+    if entry is not None and entry.anti_windup is not None:
+        return entry.anti_windup
+    return AntiWindup()
+
+
 class ControllerExtensions(Strict):
     """Per-controller options; mixed into ``LawConfig``.
 
@@ -72,6 +109,9 @@ class ControllerExtensions(Strict):
 
     feedforward_offset: FeedforwardOffset | None = Field(
         None, description="[dp, dv, da] added to K~_f (Eq. 31), not to B_mf; not physics"
+    )
+    anti_windup: AntiWindup | None = Field(
+        None, description="of the nominal integrator x_I (AntiWindup); default none"
     )
 
     @field_validator("feedforward_offset", mode="before")
@@ -92,6 +132,9 @@ class ControllerDefaults(Strict):
     """
 
     feedforward_offset: FeedforwardOffset | None = None
+    anti_windup: AntiWindup | None = Field(
+        None, description="of every controller of the preset unless it has its own"
+    )
     gain_scale: float | None = Field(
         None, gt=0, le=1e6, description="every adaptation gain of the preset times this"
     )
