@@ -472,6 +472,16 @@ def test_solve_ivp_loop_refuses_the_machine_extensions():
         IV.build_rhs(cfg, prepare(cfg, cfg.controllers[0], 1))
 
 
+def test_solve_ivp_loop_refuses_anti_windup():
+    cfg = ExperimentConfig(
+        duration_s=0.002,
+        controllers=[{"preset": "pi_sfc", "anti_windup": {"kind": "clamp"}}],
+        reference={"kind": "sine", "amplitude_m": 1e-7, "frequency_hz": 0.5},
+    )
+    with pytest.raises(ValueError, match="no anti-windup"):
+        IV.build_rhs(cfg, prepare(cfg, cfg.controllers[0], 1))
+
+
 def test_solve_ivp_loop_follows_the_sampled_loop():
     """Noise-free: the continuous loop's error tracks the kernel's (corr > 0.95, RMS +-20 %)."""
     cfg = ExperimentConfig(

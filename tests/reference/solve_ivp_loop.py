@@ -183,6 +183,8 @@ def build_rhs(cfg, inputs, noise: str = "linear"):
         raise ValueError("solve_ivp baseline: the plant of Eq. (1)-(3) only, no machine extension")
     k_in = inputs.kernel
     run = k_in.run
+    if int(run["anti_windup"]):
+        raise ValueError("solve_ivp baseline: the thesis's integrator only, no anti-windup")
     ts = float(run["ts"])
     amp, om, ph, off = (
         ref.amplitude_m,
