@@ -196,6 +196,11 @@ def test_the_gain_is_a_dotted_path():
     raw, lines, _ = load_config(path, sets)
     ctrl = validate(raw, str(path), lines).controllers[0]
     assert (ctrl.anti_windup.kind, ctrl.anti_windup.gain) == ("back_calculation", 2.0)
+    raw, lines, _ = load_config(path, ["controller_defaults.new_mrac.anti_windup.kind=clamp"])
+    cfg = validate(raw, str(path), lines)
+    codes = [int(S.prepare(cfg, c, 1).kernel.run["anti_windup"]) for c in cfg.controllers]
+    assert [c.preset for c in cfg.controllers] == ["old_mrac", "new_mrac", "dfmrac"]
+    assert codes == [AW.NONE, AW.CLAMP, AW.NONE]
 
 
 @pytest.mark.parametrize(

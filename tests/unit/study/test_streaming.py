@@ -59,6 +59,7 @@ def test_signal_chunks_are_the_whole_signals(reference, tau_c):
         np.testing.assert_array_equal(got, getattr(whole, name), err_msg=name)
 
 
+FAST = {"reference": {"kind": "sine", "amplitude_m": 1e-4, "frequency_hz": 20.0}}
 CASES = {
     "pi_sfc": {},
     "dfmrac": {"controllers": ["dfmrac"]},  # the derivative-free law's W(t - tau) history
@@ -68,6 +69,12 @@ CASES = {
         "plant": {"input_delay_samples": 2},
     },
     "snr_dob": {"controllers": ["dfmrac_un"], "dob": {"kind": "snr"}},
+    # a 0.1 mm 20 Hz sine: u clipped in every period, x_I held or corrected
+    "clamp": {"controllers": [{"preset": "pi_sfc", "anti_windup": {"kind": "clamp"}}], **FAST},
+    "back_calculation": {
+        "controllers": [{"preset": "dfmrac", "anti_windup": {"kind": "back_calculation"}}],
+        **FAST,
+    },
     "lugre": {
         "controllers": ["old_mrac"],
         "plant": {"friction_model": "lugre", "friction": {"static_N": 3.0}},
@@ -90,6 +97,7 @@ def test_a_streamed_run_is_the_whole_run(case, monkeypatch):
     np.testing.assert_array_equal(got.w_final, whole.w_final)
     assert got.w_norm_max == whole.w_norm_max
     assert got.saturation_fraction == whole.saturation_fraction
+    assert (whole.saturation_fraction > 0.0) == (case in ("clamp", "back_calculation"))
     assert got.traces.keys() == whole.traces.keys()
     for name, trace in whole.traces.items():
         np.testing.assert_array_equal(got.traces[name], trace, err_msg=name)
