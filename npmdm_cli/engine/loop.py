@@ -15,10 +15,14 @@ Per sample ``k`` (time ``t_k = k Ts``) it
    with ``run.observer`` the observer ``x^`` of :mod:`npmdm_cli.control.observer` takes the
    place of ``x_m`` and of ``v`` (code 2, ``measured``) or of all of ``[y, v, x_I]`` (code 1,
    ``estimate``) in the nominal control and the features (output feedback, Ch. 6);
-6. subtracts the DOB estimate (Eq. 32-34) and saturates: ``u = sat(u_n - u_ad - u_dob)``;
+6. subtracts the DOB estimate (Eq. 32-34) and saturates: ``u = sat(u_n - u_ad - u_dob)``,
+   counting the samples of the record's metrics window ``[win_k0, win_k1)`` where the
+   limits clipped ``u`` (``out.n_sat``) and keeping the largest ``|W|^2`` that ``u_ad`` used
+   (``out.w_sq_max``);
 7. updates ``W`` by the integral-type laws, the filters, ``x_I += Ts e`` (forward Euler, as
-   Simulink's discrete integrator) and the reference model ``x_m`` (exact ZOH
-   discretisation of Eq. 41/66);
+   Simulink's discrete integrator; with ``run.anti_windup`` clamped or back-calculated from
+   ``u`` and the unclipped ``u_c``, :mod:`npmdm_cli.control.anti_windup`) and the reference
+   model ``x_m`` (exact ZOH discretisation of Eq. 41/66);
 8. integrates the plant over ``[t_k, t_k + Ts]`` with ``u`` held (RK4 substeps): Eq. (1)-(3)
    (``plant.rk4_hold``), or, with ``run.plant_ext``, the plant with the machine extensions
    (``extended_plant.hold_ext``: LuGre, actuator lag, F_x(x), a second mass whose
@@ -45,7 +49,8 @@ compile_kernel_functions(
 )  # the features and friction inlined: no call per sample
 watch_compiles()  # a cache miss says so once and stays out of the progress ETA
 
-from npmdm_cli.control import dob as D  # noqa: E402  (after the kernel functions compile)
+from npmdm_cli.control import anti_windup as AW  # noqa: E402  (after the kernels compile)
+from npmdm_cli.control import dob as D  # noqa: E402
 from npmdm_cli.control import features as F  # noqa: E402
 from npmdm_cli.control import observer as O  # noqa: E402
 from npmdm_cli.control.laws import (  # noqa: E402
@@ -123,7 +128,7 @@ def advance(inp, out, trace_every, st):
     k_tilde, kf_tilde = nom
     am_d, bm_d, pb = model
     features, gain, omega, w0 = lw
-    e_out, trace, w_trace, phi_trace = out
+    e_out, trace, w_trace, phi_trace, n_sat_out, w_sq_out = out
     k0 = st.counts[0]  # this chunk's first sample
     m = r.shape[0]
     n = k0 + m
@@ -134,7 +139,7 @@ def advance(inp, out, trace_every, st):
         return STATUS_BAD_SHAPE, k0
     if min(gain.shape[0], omega.shape[0], w_trace.shape[1], phi_trace.shape[1], w.shape[0]) < nf:
         return STATUS_BAD_SHAPE, k0
-    if st.hist.shape[1] < nf:
+    if st.hist.shape[1] < nf or n_sat_out.shape[0] < 1 or w_sq_out.shape[0] < 1:
         return STATUS_BAD_SHAPE, k0
     # DOB kind (Eq. 32-34; SNR: the controller gets y_hat); unknown codes end the run here
     dob = run.dob
@@ -151,6 +156,10 @@ def advance(inp, out, trace_every, st):
         return STATUS_BAD_CODE, k0
     if not _codes_known(run, plant, lw):
         return STATUS_BAD_CODE, k0
+    aw = run.anti_windup  # anti-windup of x_I (0: none, the thesis)
+    if aw != AW.NONE and aw != AW.CLAMP and aw != AW.BACK_CALCULATION:
+        return STATUS_BAD_CODE, k0
+    k_aw = AW.back_calculation_gain(run.aw_gain, run.ts, k_tilde[2])
     law = run.law
     # the observer-based reference model replaces Eq. (4) and x_m (Ch. 6)
     obs_full = run.observer == O.OBSERVER_RICCATI  # x^ for [x1, x2, x_I], else x^_2 only
@@ -194,6 +203,10 @@ def advance(inp, out, trace_every, st):
     v_true = run.v_true
     lo = plant.u_lim[0]
     hi = plant.u_lim[1]
+    win0 = run.win_k0
+    win1 = run.win_k1
+    n_sat = n_sat_out[0]
+    w_sq = w_sq_out[0]
     pp = st.pp
     # the scenario: scheduled plant changes, sensor dropout (engine.scenario)
     sc = inp.scenario
@@ -281,8 +294,12 @@ def advance(inp, out, trace_every, st):
                 phi[i] = F.value(features[i], yc, v, xic, un, rk, rdk, rddk, vs, delta, katg, fsign)
             if law == derivative_free.CODE:
                 derivative_free.step(w, phi, s, gain, omega, hist, k)
+            wsq = 0.0
             for i in range(nf):
                 uad += w[i] * phi[i]
+                wsq += w[i] * w[i]
+            if wsq > w_sq:
+                w_sq = wsq
         # 6. DOB (Eq. 32-34) and saturation
         udob = 0.0
         d_u = 0.0
@@ -293,11 +310,16 @@ def advance(inp, out, trace_every, st):
             # the Tustin DOB feeds the current u through (D_u = -2.3e-3): solve the loop
             # u = u_n - u_ad - (udob + D_u u) exactly (1 + D_u > 0)
             d_u = dob_d[0, 1]
-        u = (un - uad - udob) / (1.0 + d_u)
+        u_c = (un - uad - udob) / (1.0 + d_u)
+        u = u_c
         if u < lo:
             u = lo
+            if win0 <= k < win1:
+                n_sat += 1
         elif u > hi:
             u = hi
+            if win0 <= k < win1:
+                n_sat += 1
         udob += d_u * u
         # outputs at t_k
         e_out[kc] = rk - (x[im] if e_true else ym)
@@ -386,7 +408,7 @@ def advance(inp, out, trace_every, st):
                     + bm_d[i, 1] * rdk
                     + bm_d[i, 2] * rddk
                 )
-        xi += ts * e_k
+        xi = AW.integrate(xi, e_k, ts, u, u_c, aw, k_tilde[2], k_aw)
         u_prev = u
         # 8. plant (with the actuator delay), and the divergence checks
         if n_delay > 0:
@@ -413,4 +435,6 @@ def advance(inp, out, trace_every, st):
     st.scalars[2] = y_last
     st.counts[0] = k
     st.counts[1] = rec
+    n_sat_out[0] = n_sat
+    w_sq_out[0] = w_sq
     return status, k

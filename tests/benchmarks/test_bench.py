@@ -27,6 +27,7 @@ from npmdm_cli.cli import app
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control import dob as D
 from npmdm_cli.control import features as F
+from npmdm_cli.control.anti_windup import ANTI_WINDUP_KINDS
 from npmdm_cli.control.features import FEATURES
 from npmdm_cli.control.laws import LAWS, MODULES
 from npmdm_cli.control.observer import OBSERVER_KINDS
@@ -36,7 +37,7 @@ from npmdm_cli.engine.batch import simulate_batch
 from npmdm_cli.models import extended_plant as XP
 from npmdm_cli.models import plant as P
 from npmdm_cli.models.friction import sign_code
-from npmdm_cli.study.simulation import batch_args, prepare, run
+from npmdm_cli.study.simulation import batch_args, prepare, run, run_statistics
 
 ROOT = Path(__file__).resolve().parents[2]
 BENCH_DIR = ROOT / "benchmarks"
@@ -49,6 +50,13 @@ IV = load_module(REFERENCE / "solve_ivp_loop.py", "npmdm_reference_solve_ivp_loo
 def _kernel_table(out) -> np.ndarray:
     cols = [out.traces[name] for name in K.TRACE_COLUMNS]
     return np.column_stack([*cols, out.traces["W"], out.traces["phi"]])
+
+
+def _same_statistics(twin, out, inputs) -> None:
+    """The twin's saturation count and weight norm are the kernel's (bit for bit)."""
+    stats = run_statistics(inputs.kernel.run, twin.samples_done, twin.n_sat, twin.w_sq_max)
+    assert stats["w_norm_max"] == out.w_norm_max
+    assert np.array_equal(stats["saturation_fraction"], out.saturation_fraction, equal_nan=True)
 
 
 def test_python_loop_codes_match_the_kernel():
@@ -74,8 +82,8 @@ def _twin_codes(prefix: str) -> dict[str, int]:
 
 @pytest.mark.parametrize(
     "prefix,registry",
-    [("LAW_", LAWS), ("DOB_", D.DOB_KINDS), ("OBSERVER_", None)],
-    ids=["laws", "dob_kinds", "observer_kinds"],
+    [("LAW_", LAWS), ("DOB_", D.DOB_KINDS), ("OBSERVER_", None), ("AW_", ANTI_WINDUP_KINDS)],
+    ids=["laws", "dob_kinds", "observer_kinds", "anti_windup_kinds"],
 )
 def test_the_twin_knows_every_registered_code_and_no_other(prefix, registry):
     """A law, DOB kind or observer mode registered in the package but not in the twin (or
@@ -114,7 +122,9 @@ def _agree(controller: dict | str, **extra) -> tuple:
     ctrl = cfg.controllers[0]
     inputs = prepare(cfg, ctrl, 5)
     out = run(inputs, trace_every=1)
-    status, done, w, e, trace = PL.run(inputs, trace_every=1)
+    twin = PL.run(inputs, trace_every=1)
+    status, done, w, e, trace = twin[:5]
+    _same_statistics(twin, out, inputs)
     assert (status, done) == (out.status, out.samples_done) == (K.STATUS_OK, 200), ctrl.label
     assert np.array_equal(np.array(trace), _kernel_table(out)), ctrl.label
     assert np.array_equal(np.array(e), out.e), ctrl.label
@@ -140,6 +150,26 @@ def test_python_loop_agrees_on_every_registered_feature(feature):
     assert np.abs(out.traces["phi"]).max() > 0.0, feature
 
 
+@pytest.mark.parametrize("preset", ["pi_sfc", "dfmrac"])
+def test_python_loop_agrees_when_the_actuator_saturates(preset):
+    """A 0.1 mm step from rest: u sits on its limit for a while, part of the window."""
+    step = {"kind": "constant", "value_m": 1e-4}
+    _, out = _agree(preset, reference=step, metrics={"window_s": (0.002, None)})
+    assert 0.0 < out.saturation_fraction < 1.0
+    assert (out.w_norm_max > 0.0) == (preset != "pi_sfc")
+
+
+@pytest.mark.parametrize("kind", list(ANTI_WINDUP_KINDS))
+@pytest.mark.parametrize("preset", ["pi_sfc", "dfmrac", "of_dfmrac"])
+def test_python_loop_agrees_on_every_anti_windup_kind(kind, preset):
+    """The step of the saturation test, where the integrator winds up, under each kind."""
+    step = {"kind": "constant", "value_m": 1e-4}
+    ctrl = {"preset": preset, "anti_windup": {"kind": kind, "gain": 0.7}}
+    inputs, out = _agree(ctrl, reference=step, metrics={"window_s": (0.0, None)})
+    assert int(inputs.kernel.run["anti_windup"]) == ANTI_WINDUP_KINDS[kind]
+    assert out.saturation_fraction > 0.0
+
+
 @pytest.mark.parametrize("kind", list(D.DOB_KINDS))
 def test_python_loop_agrees_on_every_registered_dob_kind(kind):
     inputs, _ = _agree("dfmrac", dob={"kind": kind})
@@ -163,7 +193,9 @@ def test_python_loop_agrees_with_kernel(preset):
     inputs = prepare(cfg, ctrl, 1)
     assert inputs.n_steps == 200
     out = run(inputs, trace_every=1)
-    status, done, w, e, trace = PL.run(inputs, trace_every=1)
+    twin = PL.run(inputs, trace_every=1)
+    status, done, w, e, trace = twin[:5]
+    _same_statistics(twin, out, inputs)
     assert (status, done) == (out.status, out.samples_done) == (K.STATUS_OK, 200)
     ker = _kernel_table(out)
     py = np.array(trace)
@@ -191,7 +223,9 @@ def test_python_loop_agrees_on_robust_laws_and_options():
     for ctrl in cfg.controllers:
         inputs = prepare(cfg, ctrl, 3)
         out = run(inputs, trace_every=1)
-        *_, trace = PL.run(inputs, trace_every=1)
+        twin = PL.run(inputs, trace_every=1)
+        trace = twin.trace
+        _same_statistics(twin, out, inputs)
         ker = _kernel_table(out)
         scale = np.maximum(np.abs(ker).max(axis=0), 1e-300)
         assert np.all(np.abs(np.array(trace) - ker) <= 1e-9 * scale), ctrl.label
@@ -223,7 +257,9 @@ def test_python_loop_agrees_on_dob_delay_and_sensor_options(extra):
     for ctrl in cfg.controllers:
         inputs = prepare(cfg, ctrl, 5)
         out = run(inputs, trace_every=1)
-        status, done, _, _, trace = PL.run(inputs, trace_every=1)
+        twin = PL.run(inputs, trace_every=1)
+        status, done, _, _, trace = twin[:5]
+        _same_statistics(twin, out, inputs)
         assert (status, done) == (out.status, out.samples_done)
         ker = _kernel_table(out)
         scale = np.maximum(np.abs(ker).max(axis=0), 1e-300)
@@ -302,7 +338,9 @@ def test_python_loop_agrees_with_the_machine_extensions(extra):
         inputs = prepare(cfg, ctrl, 5)
         assert bool(inputs.kernel.run["plant_ext"])
         out = run(inputs, trace_every=1)
-        status, done, w, e, trace = PL.run(inputs, trace_every=1)
+        twin = PL.run(inputs, trace_every=1)
+        status, done, w, e, trace = twin[:5]
+        _same_statistics(twin, out, inputs)
         assert (status, done) == (out.status, out.samples_done) == (K.STATUS_OK, 200)
         assert np.array_equal(np.array(trace), _kernel_table(out)), ctrl.label
         assert np.array_equal(np.array(e), out.e), ctrl.label
@@ -334,7 +372,9 @@ def test_python_loop_agrees_with_a_scenario(plant):
         inputs = prepare(cfg, ctrl, 5)
         assert inputs.kernel.scenario.idx.shape[0] == 3 + bool(plant)  # + pe[E_M1] with LuGre
         out = run(inputs, trace_every=1)
-        status, done, w, e, trace = PL.run(inputs, trace_every=1)
+        twin = PL.run(inputs, trace_every=1)
+        status, done, w, e, trace = twin[:5]
+        _same_statistics(twin, out, inputs)
         assert (status, done) == (out.status, out.samples_done) == (K.STATUS_OK, 200)
         assert np.array_equal(np.array(trace), _kernel_table(out)), ctrl.label
         assert np.array_equal(np.array(e), out.e), ctrl.label
@@ -432,6 +472,16 @@ def test_solve_ivp_loop_refuses_the_machine_extensions():
         IV.build_rhs(cfg, prepare(cfg, cfg.controllers[0], 1))
 
 
+def test_solve_ivp_loop_refuses_anti_windup():
+    cfg = ExperimentConfig(
+        duration_s=0.002,
+        controllers=[{"preset": "pi_sfc", "anti_windup": {"kind": "clamp"}}],
+        reference={"kind": "sine", "amplitude_m": 1e-7, "frequency_hz": 0.5},
+    )
+    with pytest.raises(ValueError, match="no anti-windup"):
+        IV.build_rhs(cfg, prepare(cfg, cfg.controllers[0], 1))
+
+
 def test_solve_ivp_loop_follows_the_sampled_loop():
     """Noise-free: the continuous loop's error tracks the kernel's (corr > 0.95, RMS +-20 %)."""
     cfg = ExperimentConfig(
@@ -459,10 +509,13 @@ def test_simulate_batch_matches_serial():
         prepare(cfg, ctrls["new_mrac"], 3),
     ]
     batch, e_out, w_out = batch_args(inputs)
-    status, done = simulate_batch(batch, e_out, w_out)
+    status, done, n_sat, w_sq = simulate_batch(batch, e_out, w_out)
     for j, inp in enumerate(inputs):
         out = run(inp)
         assert status[j] == out.status and done[j] == out.samples_done
+        stats = run_statistics(inp.kernel.run, done[j], n_sat[j], w_sq[j])
+        assert stats["w_norm_max"] == out.w_norm_max
+        assert stats["saturation_fraction"] == out.saturation_fraction
         np.testing.assert_array_equal(e_out[j, : inp.n_steps], out.e)
         np.testing.assert_array_equal(w_out[j, : inp.n_features], out.w_final)
     assert np.isnan(e_out[1, 170:]).all()
@@ -590,7 +643,9 @@ def test_python_loop_agrees_with_the_observer(extra):
         inputs = prepare(cfg, ctrl, 5)
         assert int(inputs.kernel.run["observer"]) == (1 if ctrl.label.endswith("_est") else 2)
         out = run(inputs, trace_every=1)
-        status, done, w, e, trace = PL.run(inputs, trace_every=1)
+        twin = PL.run(inputs, trace_every=1)
+        status, done, w, e, trace = twin[:5]
+        _same_statistics(twin, out, inputs)
         assert (status, done) == (out.status, out.samples_done) == (K.STATUS_OK, 200)
         assert np.array_equal(np.array(trace), _kernel_table(out)), ctrl.label
         assert np.array_equal(np.array(e), out.e), ctrl.label
