@@ -22,49 +22,26 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["format_validation_error", "line_for", "suggest", "valid_keys_from_model"]
 
 _MISSING = object()
-_GENERATED_LOC = re.compile(r"[\[\]()]")  # 'list[float]', 'function-after[...]', '[key]'
 _QUOTED = re.compile(r"'((?:[^'\\]|\\.)*)'")
 
 
-def _display_loc(loc: tuple, etype: str, lines: dict[tuple, int | str], data: object) -> tuple:
-    """Drop pydantic's union/validator tags from ``loc``, keeping the user's key path.
+def _display_loc(loc: tuple, etype: str, data: object) -> tuple:
+    """The user's key path in pydantic's ``loc``, walking the validated ``data``.
 
-    With ``data``, a component that is not a key or index of the container reached is a
-    tag (but the last of a ``missing`` error). Without, a component is a tag when it looks
-    generated (``list[float]``), when the next one is a known key, or under a scalar.
+    A component that is not a key or index of the container reached (but the last of a
+    ``missing`` error) is a union-member or validator tag, and is dropped.
     """
     out: list = []
     node = data
     for i, part in enumerate(loc):
-        last = i == len(loc) - 1
-        if data is not _MISSING:
-            if isinstance(node, dict) and part in node:
-                out.append(part)
-                node = node[part]
-            elif (
-                isinstance(node, list) and isinstance(part, int) and -len(node) <= part < len(node)
-            ):
-                out.append(part)
-                node = node[part]
-            elif last and etype == "missing" and isinstance(node, dict):
-                out.append(part)
-            continue
-        here = tuple(out)
-        if here + (part,) in lines:
+        if (isinstance(node, dict) and part in node) or (
+            isinstance(node, list) and isinstance(part, int) and -len(node) <= part < len(node)
+        ):
             out.append(part)
-        elif isinstance(part, str) and _GENERATED_LOC.search(part):
-            continue
-        elif not last and here + (loc[i + 1],) in lines:
-            continue
-        elif here in lines and etype != "missing" and not any(_extends(k, here) for k in lines):
-            continue  # ``here`` is a scalar in the file: ``part`` can only be a tag
-        else:
+            node = node[part]
+        elif i == len(loc) - 1 and etype == "missing" and isinstance(node, dict):
             out.append(part)
     return tuple(out)
-
-
-def _extends(path: tuple, prefix: tuple) -> bool:
-    return len(path) > len(prefix) and path[: len(prefix)] == prefix
 
 
 def line_for(loc: tuple, lines: dict[tuple, int | str]) -> int | str | None:
@@ -194,7 +171,7 @@ def format_validation_error(
     lines: dict[tuple, int | str],
     valid_keys: dict[tuple, list[str]] | None = None,
     *,
-    data: object = _MISSING,
+    data: object,
 ) -> list[str]:
     """One ``SOURCE:LINE: dotted.loc: message`` line per distinct error, by line number.
 
@@ -210,9 +187,9 @@ def format_validation_error(
     valid_keys : dict of tuple to list of str, optional
         Valid keys per parent path (``"*"``: any index or key; see
         :func:`valid_keys_from_model`), the candidates of "did you mean".
-    data : object, optional
-        The validated input: pydantic's union and validator tags are then dropped from
-        the paths by walking it, else guessed from ``lines``.
+    data : object
+        The validated input, walked to drop pydantic's union and validator tags from the
+        paths.
 
     Examples
     --------
@@ -221,16 +198,15 @@ def format_validation_error(
     ...     model_config = ConfigDict(extra="forbid")
     ...     amplitude_m: float
     >>> try:
-    ...     Ref.model_validate({"amplitud_m": 1.0})
+    ...     Ref.model_validate(data := {"amplitud_m": 1.0})
     ... except ValidationError as exc:
-    ...     print("\\n".join(format_validation_error(exc, "c.yaml", {("amplitud_m",): 2})))
+    ...     lines = format_validation_error(exc, "c.yaml", {("amplitud_m",): 2}, data=data)
+    ...     print("\\n".join(lines))
     c.yaml:2: amplitud_m: unknown key (did you mean 'amplitude_m'?)
     c.yaml: amplitude_m: required key missing
     """
     errors = err.errors(include_url=False)
-    located = [
-        (error, _display_loc(tuple(error["loc"]), error["type"], lines, data)) for error in errors
-    ]
+    located = [(error, _display_loc(tuple(error["loc"]), error["type"], data)) for error in errors]
     missing_keys: dict[tuple, list[str]] = {}
     for error, loc in located:
         if error["type"] == "missing" and loc and isinstance(loc[-1], str):

@@ -682,7 +682,7 @@ def validation_lines(path: Path, model=Experiment, **kwargs) -> list[str]:
     data, lines = load_yaml(path)
     with pytest.raises(ValidationError) as info:
         model.model_validate(data)
-    return format_validation_error(info.value, str(path), lines, **kwargs)
+    return format_validation_error(info.value, str(path), lines, data=data, **kwargs)
 
 
 def test_unknown_key_with_suggestion_from_missing_sibling(tmp_path):
@@ -824,9 +824,6 @@ def test_union_tags_are_dropped_from_locations(tmp_path):
         f"{path}:7: amplitude: Input should be a valid list (got 'big')",
     ]
     assert format_validation_error(info.value, str(path), lines, data=data) == expected
-    without_data = format_validation_error(info.value, str(path), lines)
-    assert without_data[0] == expected[0]
-    assert without_data[4:] == expected[4:]
 
 
 def test_valid_keys_from_model():
