@@ -169,57 +169,61 @@ _COLLECTION_TAGS = {SequenceNode: _TAG + "seq", MappingNode: _TAG + "map"}
 
 
 class _Builder:
-    """Build Python data from composed nodes, recording key lines and duplicate keys.
+    """Build Python data from composed nodes: key lines, duplicate keys, expansion limits.
 
-    A node reached again through an alias is the same object, described once at its first
-    path: "billion laughs" stays cheap, and an error under a later alias gets the aliasing
-    key's line through :func:`~npmdm_cli.config.messages.line_for`.
+    A node reached again through an alias is the same object, built once at its first path
+    with its expanded size and height: "billion laughs" stays linear, a self-containing
+    alias and a document too deep or too large once expanded are refused, and an error
+    under a later alias gets the aliasing key's line through
+    :func:`~npmdm_cli.config.messages.line_for`.
     """
 
     def __init__(self, source: str):
         self.source = source
         self.lines: dict[tuple, int] = {}
         self.problems: list[tuple[int, str]] = []
-        self._built: dict[int, Any] = {}
+        self._built: dict[int, tuple[Any, int, int]] = {}  # id -> (value, size, height)
+        self._active: set[int] = set()
         self._entries: dict[int, dict[Any, tuple[int, Node]]] = {}
 
-    def build(self, node: Node, path: tuple) -> Any:
-        if id(node) in self._built:
-            return self._built[id(node)]
+    def _refuse(self, node: Node, message: str) -> ConfigError:
+        return ConfigError([problem(self.source, node.start_mark.line + 1, None, message)])
+
+    def build(self, node: Node, path: tuple, depth: int = 1) -> tuple[Any, int, int]:
+        """``(value, expanded size, height)`` of ``node`` at ``depth`` (the root is 1)."""
+        if id(node) in self._active:
+            raise self._refuse(node, "an alias refers to a node that contains it")
+        if id(node) not in self._built:
+            self._active.add(id(node))
+            acc = [1, 1]
+            self._built[id(node)] = (self._construct(node, path, depth, acc), *acc)
+            self._active.discard(id(node))
+        built = self._built[id(node)]
+        if depth + built[2] - 1 > limits.MAX_DEPTH:
+            message = f"nested deeper than {limits.MAX_DEPTH} levels once aliases are expanded"
+            raise self._refuse(node, message)
+        return built
+
+    def _child(self, node: Node, path: tuple, depth: int, acc: list[int]) -> Any:
+        """Build a child of the node at ``depth``, adding its size and height to ``acc``."""
+        value, size, height = self.build(node, path, depth + 1)
+        acc[0] = min(limits.MAX_EXPANDED_NODES + 1, acc[0] + size)
+        acc[1] = max(acc[1], height + 1)
+        return value
+
+    def _construct(self, node: Node, path: tuple, depth: int, acc: list[int]) -> Any:
         kind = _COLLECTION_TAGS.get(type(node))
         if kind is not None and str(node.tag) != kind:
             tag = short_repr(str(node.tag))
             raise _Invalid(node, f"could not determine a constructor for the tag {tag}")
         if isinstance(node, ScalarNode):
-            value = _scalar(node, path)
-        elif isinstance(node, SequenceNode):
-            value = []
-            self._built[id(node)] = value
+            return _scalar(node, path)
+        if isinstance(node, SequenceNode):
+            items = []
             for index, item in enumerate(node.value):
                 self.lines[path + (index,)] = item.start_mark.line + 1
-                value.append(self.build(item, path + (index,)))
-        elif isinstance(node, MappingNode):
-            value = {}
-            self._built[id(node)] = value
-            self._mapping(node, path, value)
-        else:  # pragma: no cover - the composer makes only these three
-            raise _Invalid(node, f"unexpected node {node.id}")
-        self._built[id(node)] = value
-        return value
-
-    def _key(self, node: Node, path: tuple) -> Any:
-        try:
-            key = self.build(node, path)
-        except _Invalid as bad:
-            bad.message = bad.message.replace(" in a string ", " in a key ")
-            raise
-        try:
-            hash(key)
-        except TypeError:
-            raise _Invalid(node, f"found unhashable key {short_repr(key)}") from None
-        return key
-
-    def _mapping(self, node: MappingNode, path: tuple, value: dict) -> None:
+                items.append(self._child(item, path + (index,), depth, acc))
+            return items
         # Merged entries first and explicit ones after, each overriding in place, as PyYAML
         # orders them; of a list of merged mappings the first wins.
         merged: list[tuple[Any, tuple[int, Node]]] = []
@@ -232,10 +236,10 @@ class _Builder:
                     if not isinstance(source, MappingNode):
                         message = "expected a mapping or a list of mappings for merging"
                         raise _Invalid(source, message)
-                    self.build(source, path)
+                    self._child(source, path, depth + many, acc)
                     merged.extend(self._entries[id(source)].items())
                 continue
-            key = self._key(key_node, path)
+            key = self._key(key_node, path, depth, acc)
             line = key_node.start_mark.line + 1
             if key in seen:
                 message = f"duplicate key {short_repr(key)}: defined at line {seen[key]} and again at line {line}"
@@ -243,11 +247,24 @@ class _Builder:
             else:
                 seen[key] = line
             explicit.append((key, (line, value_node)))
-        entries = dict(merged + explicit)
-        self._entries[id(node)] = entries
+        entries = self._entries[id(node)] = dict(merged + explicit)
+        mapping = {}
         for key, (line, value_node) in entries.items():
             self.lines[path + (key,)] = line
-            value[key] = self.build(value_node, path + (key,))
+            mapping[key] = self._child(value_node, path + (key,), depth, acc)
+        return mapping
+
+    def _key(self, node: Node, path: tuple, depth: int, acc: list[int]) -> Any:
+        try:
+            key = self._child(node, path, depth, acc)
+        except _Invalid as bad:
+            bad.message = bad.message.replace(" in a string ", " in a key ")
+            raise
+        try:
+            hash(key)
+        except TypeError:
+            raise _Invalid(node, f"found unhashable key {short_repr(key)}") from None
+        return key
 
 
 def _yaml_error_problem(source: str, exc: YAMLError) -> str:
@@ -307,49 +324,6 @@ def _flow_depth_exceeded(text: str) -> int | None:
     return None
 
 
-def _children(node: Node) -> list[Node]:
-    if isinstance(node, MappingNode):
-        return [n for pair in node.value for n in pair]
-    return list(node.value) if isinstance(node, SequenceNode) else []
-
-
-def _check_expansion(root: Node, source: str) -> None:
-    """Refuse a self-containing alias, and a document too large or deep once expanded.
-
-    Each node is sized once (with its height), so the count is linear in the document even
-    when it stands for 10^9 nodes.
-    """
-    memo: dict[int, tuple[int, int]] = {}  # id -> (expanded size, height)
-    active: set[int] = set()
-    cap = limits.MAX_EXPANDED_NODES + 1
-
-    def visit(node: Node, depth: int) -> tuple[int, int]:
-        if id(node) in active:
-            line = node.start_mark.line + 1
-            message = "an alias refers to a node that contains it"
-            raise ConfigError([problem(source, line, None, message)])
-        if id(node) not in memo:
-            active.add(id(node))
-            total, height = 1, 1
-            for child in _children(node):
-                size, tall = visit(child, depth + 1)
-                total, height = min(cap, total + size), max(height, tall + 1)
-            active.discard(id(node))
-            memo[id(node)] = (total, height)
-        if depth + memo[id(node)][1] - 1 > limits.MAX_DEPTH:
-            line = node.start_mark.line + 1
-            message = f"nested deeper than {limits.MAX_DEPTH} levels once aliases are expanded"
-            raise ConfigError([problem(source, line, None, message)])
-        return memo[id(node)]
-
-    if visit(root, 1)[0] > limits.MAX_EXPANDED_NODES:
-        message = (
-            f"the document expands to more than {limits.MAX_EXPANDED_NODES:,} nodes "
-            "through its aliases and merges"
-        )
-        raise ConfigError([problem(source, None, None, message)])
-
-
 def compose_and_construct(text: str, source: str) -> tuple[Node | None, Any, dict[tuple, int]]:
     """``(root node or None, data, lines)`` of a YAML document, built within the limits.
 
@@ -374,10 +348,15 @@ def compose_and_construct(text: str, source: str) -> tuple[Node | None, Any, dic
         raise ConfigError([_yaml_error_problem(source, exc)]) from None
     if node is None:
         return None, None, {}
-    _check_expansion(node, source)
     builder = _Builder(source)
     try:
-        data = builder.build(node, ())
+        data, size, _ = builder.build(node, ())
+        if size > limits.MAX_EXPANDED_NODES:
+            message = (
+                f"the document expands to more than {limits.MAX_EXPANDED_NODES:,} nodes "
+                "through its aliases and merges"
+            )
+            raise ConfigError([problem(source, None, None, message)])
     except _Invalid as bad:
         line, column = bad.node.start_mark.line + 1, bad.node.start_mark.column + 1
         if bad.path is not None:  # a string's problem: named by its key, if any
