@@ -1,21 +1,9 @@
 """Config options of the machine extensions, each off by default (then the thesis's model).
 
 Mixed into ``PlantConfig``, ``SensorConfig`` and ``DobConfig`` by
-:mod:`npmdm_cli.config.sections`; the physics, and why each candidate can or cannot give
-the Chapter-5 signatures of Tables 4-9, are in :mod:`npmdm_cli.models.lugre`, ``actuator``,
-``position_force``, ``structure`` and ``sensor``. Keys (all optional)::
-
-    plant:
-      friction_model: stribeck | lugre        # lugre: Canudas de Wit et al. 1995 on Eq. (3)
-      lugre: {sigma0_N_per_m, sigma1_N_s_per_m, sigma2_N_s_per_m, integrator: rk4 | exponential}
-      actuator: {time_constant_s, gain_scale}  # the delay is plant.input_delay_samples
-      position_force_N_per_m_k: [a0, a1, ...] # F_x = sum a_k x^k on the stage
-      two_mass: {measured_mass_kg, stiffness_N_per_m, damping_N_s_per_m}
-    sensor:
-      correlation_time_s: 0                   # first-order Gauss-Markov noise, same sigma
-      periodic_error: {amplitude_m, period_m, phase_rad}
-    dob:
-      nominal: {parameters, mass_scale, damping_scale, stiffness_scale, gain_scale}
+:mod:`npmdm_cli.config.sections`; the keys are tabled in ``docs/machine-model.md`` (section
+"Model extensions"), the physics are in :mod:`npmdm_cli.models.lugre`, ``actuator``,
+``position_force``, ``structure`` and ``sensor``.
 """
 
 from __future__ import annotations

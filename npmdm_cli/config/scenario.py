@@ -1,26 +1,9 @@
-"""Robustness scenarios: time-varying plant parameters and sensor faults.
+"""Robustness scenarios: events on the TRUE plant and the sensor during a run.
 
-A ``scenario:`` section schedules events on the TRUE plant and the sensor during a run; the
-controller's design, reference model and features stay nominal (Section 6: a precision
-machine "should not undergo drastic changes" -- these events test what happens when it
-does). Keys::
-
-    scenario:
-      events:
-        - {kind: plant, parameter: mass_kg, at_s: 2.0, factor: 1.2}          # a step
-        - {kind: plant, parameter: stiffness_N_per_m, at_s: 1.0, ramp_s: 8.0,
-           factor: 1.05}                                                         # a ramp
-        - {kind: plant, parameter: friction.coulomb_N, at_s: 2.0, value: 3.0}
-        - {kind: outliers, at_s: 2.0, duration_s: 0.005, amplitude_m: 5.0e-8}
-        - {kind: dropout, at_s: 3.0, samples: 10}
-      recovery: {factor: 3.0, floor_m: 1.0e-9}     # the band of analysis.recovery
-
-``factor`` multiplies the true plant's value at t = 0 of ``parameter`` (:data:`PARAMETERS`),
-``value`` sets it; events on one parameter must not overlap, each starting from the value
-the previous one left. With the LuGre plant the viscous term is ``lugre.sigma2_N_s_per_m``
-(``friction.viscous_N_s_per_m`` is refused); a mass event is refused with the two-mass
-plant (which body carries the payload is not defined). The kernel arrays are built by
-:mod:`npmdm_cli.study.scenario`.
+The controller's design, reference model and features stay nominal (Section 6: a precision
+machine "should not undergo drastic changes"; these events test what happens when it does).
+The keys, and which events are refused, are tabled in ``docs/robustness.md``; the kernel's
+arrays are built by :mod:`npmdm_cli.study.scenario`.
 """
 
 from __future__ import annotations
@@ -132,10 +115,6 @@ class ScenarioConfig(Strict):
 
     events: list[Event] = Field(min_length=1, max_length=100)
     recovery: RecoveryBand = RecoveryBand()
-
-    @property
-    def first_event_s(self) -> float:
-        return min(e.at_s for e in self.events)
 
 
 def nominal_value(plant: Any, name: str) -> float:

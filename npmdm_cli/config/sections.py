@@ -57,16 +57,11 @@ class ModelSpec(Strict):
     friction: FrictionOverrides | None = None
 
     def resolved(self) -> PlantParameters:
-        """The named set with the overrides applied, memoized (``repr`` keeps ``-0.0``
-        apart from ``0.0``): a sweep resolves the same specs in every stage of every run."""
-        fr = self.friction
-        key = (
-            self.parameters,
-            id(PARAMETER_SETS[self.parameters]),
-            *(repr(getattr(self, name)) for name in _OVERRIDES),
-            None if fr is None else tuple(repr(v) for v in fr.__dict__.values()),
-        )
-        return _RESOLVED.get(key, self._resolve)
+        """The named set with the overrides applied, memoized on the ``repr`` of every field
+        of a spec (``-0.0`` apart from ``0.0``): a sweep resolves the same specs in every
+        stage of every run."""
+        fields = (repr(getattr(self, name)) for name in ModelSpec.model_fields)
+        return _RESOLVED.get((id(PARAMETER_SETS[self.parameters]), *fields), self._resolve)
 
     def _resolve(self) -> PlantParameters:
         base = PARAMETER_SETS[self.parameters]
@@ -82,14 +77,6 @@ class ModelSpec(Strict):
         return PlantParameters(**{**base.model_dump(), **top, "friction": fr})
 
 
-#: The overrides :meth:`ModelSpec.resolved` reads besides the set and the friction.
-_OVERRIDES = (
-    "mass_kg",
-    "stiffness_N_per_m",
-    "damping_N_s_per_m",
-    "motor_constant_N_per_A",
-    "resistance_coefficient",
-)
 _RESOLVED: Memo[PlantParameters] = Memo(256)
 
 

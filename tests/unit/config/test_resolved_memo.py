@@ -18,7 +18,9 @@ def config(**plant) -> ExperimentConfig:
 
 
 def test_the_key_reads_every_field_resolved_reads() -> None:
-    assert set(S._OVERRIDES) | {"parameters", "friction"} == set(S.ModelSpec.model_fields)
+    base = config().plant.resolved()
+    for name in set(S.ModelSpec.model_fields) - {"parameters", "friction"}:
+        assert config(**{name: 0.5}).plant.resolved() != base, name
 
 
 def test_an_equal_spec_shares_the_result_and_it_is_the_unmemoized_one() -> None:
