@@ -60,6 +60,11 @@ class ConfigError(Exception):
     def __str__(self) -> str:
         return "\n".join(self.problems)
 
+    @classmethod
+    def at(cls, source: str, line: int | str | None, message: str, path: tuple | None = None):
+        """The error of one :func:`problem` line."""
+        return cls([problem(source, line, path, message)])
+
 
 def format_path(path: tuple) -> str:
     """A key path as the dotted key ``--set`` accepts (each part clipped), or ``<root>``.

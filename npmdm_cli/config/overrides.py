@@ -28,8 +28,6 @@ __all__ = ["PathError", "apply_override", "parse_scalar", "parse_set_option", "s
 
 #: Mappings whose keys are dotted paths: ``--set sweep.product.a.b=[..]`` sets key ``a.b``.
 DOTTED_KEY_MAPPINGS = {("sweep", "product"), ("sweep", "zip")}
-#: A string at these paths stands for ``{KEY: string}`` (``"*"``: any index or key).
-SHORTHANDS: dict[tuple, str] = {("controllers", "*"): "preset"}
 _INDEX = re.compile(r"-?[0-9]+")
 
 
@@ -49,24 +47,16 @@ def parse_scalar(text: str) -> object:
     >>> parse_scalar("1e-9"), parse_scalar("off"), parse_scalar("TRUE"), parse_scalar("[1, 2]")
     (1e-09, 'off', True, [1, 2])
     """
+    shown = f"cannot parse value {short_repr(text)}"
     try:
         node, data, _ = compose_and_construct(text, "<value>")
     except ConfigError as exc:
-        reason = exc.problems[0].split(": ", 1)[-1]
-        raise ConfigError([f"cannot parse value {short_repr(text)}: {reason}"]) from None
+        raise ConfigError([f"{shown}: {exc.problems[0].split(': ', 1)[-1]}"]) from None
     if node is None and text.strip():
-        raise ConfigError(
-            [
-                f"cannot parse value {short_repr(text)}: it is only a YAML comment; quote it for a string"
-            ]
-        )
+        raise ConfigError([f"{shown}: it is only a YAML comment; quote it for a string"])
     if isinstance(node, (MappingNode, SequenceNode)) and not node.flow_style:
-        raise ConfigError(
-            [
-                f"cannot parse value {short_repr(text)}: it reads as a YAML block "
-                "collection; quote it for a string or use [..] / {..} flow syntax"
-            ]
-        )
+        hint = "quote it for a string or use [..] / {..} flow syntax"
+        raise ConfigError(f"{shown}: it reads as a YAML block collection; {hint}")
     return data
 
 
@@ -100,10 +90,6 @@ def _describe(value: object) -> str:
     kind = "list" if isinstance(value, list) else type(value).__name__
     article = "an" if kind[0] in "aeiou" else "a"
     return f"{article} {kind} ({short_repr(value)})"
-
-
-def _shorthand(path: tuple) -> str | None:
-    return next((key for pattern, key in SHORTHANDS.items() if matches(pattern, path)), None)
 
 
 def _step(container: Any, part: str, where: tuple) -> Any:
@@ -155,8 +141,8 @@ def set_path(data: dict, dotted_key: str, value: Any) -> tuple:
         child = container[key] if isinstance(container, list) else container.get(key)
         if child is None:
             child = container[key] = {}
-        elif isinstance(child, str) and (wrap := _shorthand(path + (key,))) is not None:
-            child = container[key] = {wrap: child}
+        elif isinstance(child, str) and matches(("controllers", "*"), path + (key,)):
+            child = container[key] = {"preset": child}  # the shorthand the schema expands
         if not isinstance(child, (dict, list)):
             raise PathError(
                 f"cannot set {parts[depth + 1]!r} inside {format_path(path + (key,))}, "

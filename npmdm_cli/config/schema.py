@@ -14,7 +14,7 @@ from typing import Literal
 from pydantic import Field, field_validator, model_validator
 
 from npmdm_cli.config import limits
-from npmdm_cli.config.errors import ConfigError, problem
+from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.config.references import Reference, reference_problem, reference_speed
 from npmdm_cli.config.scenario import ScenarioField
 from npmdm_cli.config.sections import (
@@ -278,7 +278,7 @@ def experiment_name(raw: dict, path: str | Path) -> str:
     why = limits.name_problem(stem)
     if why is not None:
         message = f"no 'name:' given and the file stem {why} (give the config a name)"
-        raise ConfigError([problem(str(path), None, ("name",), message)])
+        raise ConfigError.at(str(path), None, message, ("name",))
     return stem
 
 

@@ -65,6 +65,7 @@ _FLOAT_RE = re.compile(
 _NULL_RE = re.compile(r"^(?:~|null|Null|NULL|)$")
 #: What an escape may not produce in a string: C0 controls except TAB and LF, DEL, C1.
 _ESCAPED_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
+_DEEP = f"nested deeper than {limits.MAX_DEPTH} levels"
 _FLOW_TOKENS = re.compile(r"""[\[\]{}'"#\n\\]""")
 
 
@@ -186,13 +187,11 @@ class _Builder:
         self._active: set[int] = set()
         self._entries: dict[int, dict[Any, tuple[int, Node]]] = {}
 
-    def _refuse(self, node: Node, message: str) -> ConfigError:
-        return ConfigError([problem(self.source, node.start_mark.line + 1, None, message)])
-
     def build(self, node: Node, path: tuple, depth: int = 1) -> tuple[Any, int, int]:
         """``(value, expanded size, height)`` of ``node`` at ``depth`` (the root is 1)."""
         if id(node) in self._active:
-            raise self._refuse(node, "an alias refers to a node that contains it")
+            message = "an alias refers to a node that contains it"
+            raise ConfigError.at(self.source, node.start_mark.line + 1, message)
         if id(node) not in self._built:
             self._active.add(id(node))
             acc = [1, 1]
@@ -200,8 +199,8 @@ class _Builder:
             self._active.discard(id(node))
         built = self._built[id(node)]
         if depth + built[2] - 1 > limits.MAX_DEPTH:
-            message = f"nested deeper than {limits.MAX_DEPTH} levels once aliases are expanded"
-            raise self._refuse(node, message)
+            message = f"{_DEEP} once aliases are expanded"
+            raise ConfigError.at(self.source, node.start_mark.line + 1, message)
         return built
 
     def _child(self, node: Node, path: tuple, depth: int, acc: list[int]) -> Any:
@@ -271,7 +270,7 @@ def _yaml_error_problem(source: str, exc: YAMLError) -> str:
     """Format a ruamel.yaml exception as one problem line."""
     if isinstance(exc, MaxDepthExceededError):
         line = exc.problem_mark.line + 1 if exc.problem_mark is not None else None
-        return problem(source, line, None, f"nested deeper than {limits.MAX_DEPTH} levels")
+        return problem(source, line, None, _DEEP)
     if isinstance(exc, MarkedYAMLError):
         mark = exc.problem_mark or exc.context_mark
         message = "YAML syntax error: "
@@ -333,13 +332,12 @@ def compose_and_construct(text: str, source: str) -> tuple[Node | None, Any, dic
     found = limits.control_character(text)
     if found is not None:
         line, column, code = found
-        message = f"control character {code} at column {column} (remove it)"
-        raise ConfigError([problem(source, line, None, message)])
+        raise ConfigError.at(
+            source, line, f"control character {code} at column {column} (remove it)"
+        )
     deep = _flow_depth_exceeded(text)
     if deep is not None:
-        raise ConfigError(
-            [problem(source, deep, None, f"nested deeper than {limits.MAX_DEPTH} levels")]
-        )
+        raise ConfigError.at(source, deep, _DEEP)
     yaml = YAML(typ="safe", pure=True)
     yaml.Resolver, yaml.Composer, yaml.max_depth = _Resolver, _Composer, limits.MAX_DEPTH
     try:
@@ -351,18 +349,16 @@ def compose_and_construct(text: str, source: str) -> tuple[Node | None, Any, dic
     builder = _Builder(source)
     try:
         data, size, _ = builder.build(node, ())
-        if size > limits.MAX_EXPANDED_NODES:
-            message = (
-                f"the document expands to more than {limits.MAX_EXPANDED_NODES:,} nodes "
-                "through its aliases and merges"
-            )
-            raise ConfigError([problem(source, None, None, message)])
     except _Invalid as bad:
         line, column = bad.node.start_mark.line + 1, bad.node.start_mark.column + 1
         if bad.path is not None:  # a string's problem: named by its key, if any
-            raise ConfigError([problem(source, line, bad.path or None, bad.message)]) from None
-        message = f"invalid value: {bad.message} (column {column})"
-        raise ConfigError([problem(source, line, None, message)]) from None
+            raise ConfigError.at(source, line, bad.message, bad.path or None) from None
+        raise ConfigError.at(
+            source, line, f"invalid value: {bad.message} (column {column})"
+        ) from None
+    if size > limits.MAX_EXPANDED_NODES:
+        message = f"the document expands to more than {limits.MAX_EXPANDED_NODES:,} nodes"
+        raise ConfigError.at(source, None, message + " through its aliases and merges")
     if builder.problems:
         raise ConfigError([text for _, text in sorted(builder.problems, key=lambda p: p[0])])
     return node, data, builder.lines
@@ -375,15 +371,16 @@ def _read(path: str | Path, source: str) -> str:
             raw = handle.read(limits.MAX_DOCUMENT_BYTES + 1)
     except OSError as exc:
         reason = exc.strerror or exc.__class__.__name__
-        raise ConfigError([problem(source, None, None, f"cannot read config: {reason}")]) from None
+        raise ConfigError.at(source, None, f"cannot read config: {reason}") from None
     if len(raw) > limits.MAX_DOCUMENT_BYTES:
-        message = f"config larger than {limits.MAX_DOCUMENT_BYTES:,} bytes"
-        raise ConfigError([problem(source, None, None, message)])
+        raise ConfigError.at(
+            source, None, f"config larger than {limits.MAX_DOCUMENT_BYTES:,} bytes"
+        )
     try:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         message = f"cannot read config: not UTF-8 text (byte offset {exc.start})"
-        raise ConfigError([problem(source, None, None, message)]) from None
+        raise ConfigError.at(source, None, message) from None
 
 
 def load_yaml(path: str | Path) -> tuple[dict, dict[tuple, int]]:
@@ -410,10 +407,9 @@ def load_yaml(path: str | Path) -> tuple[dict, dict[tuple, int]]:
     source = str(path)
     node, data, lines = compose_and_construct(_read(path, source), source)
     if node is None or data is None:
-        message = "the config is empty; expected a mapping of keys"
-        raise ConfigError([problem(source, None, (), message)])
+        raise ConfigError.at(source, None, "the config is empty; expected a mapping of keys", ())
     if not isinstance(node, MappingNode):
         got = "a list" if isinstance(node, SequenceNode) else f"the scalar {short_repr(data)}"
         message = f"expected a mapping of keys at the top level, got {got}"
-        raise ConfigError([problem(source, node.start_mark.line + 1, (), message)])
+        raise ConfigError.at(source, node.start_mark.line + 1, message, ())
     return data, lines
