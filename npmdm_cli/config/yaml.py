@@ -1,32 +1,11 @@
-"""Strict YAML: ruamel.yaml's parser, a small set of scalar rules, key lines, bounded documents.
+"""Strict YAML: ruamel.yaml's YAML 1.2 parser, a small set of scalar rules, key lines, limits.
 
-ruamel.yaml (pure Python, YAML 1.2 syntax) composes the document into nodes with line
-marks; one walk here builds them, recording the line of every key and list item, reporting
-every duplicate key and expanding ``<<`` merges (an explicit key overrides a merged one).
-Quoted scalars are strings; plain ones, and explicit tags (only ``str``, ``int``, ``float``,
-``bool``, ``null``, ``seq``, ``map``), follow these rules:
-
-==============================================  ==========================================
-Spelling                                        Result
-==============================================  ==========================================
-``true``, ``False``, ``TRUE`` (any case)        :class:`bool`
-``yes``, ``no``, ``on``, ``off``, ``y``, ``n``  :class:`str` (never booleans, any case)
-``null``, ``Null``, ``NULL``, ``~``, empty      ``None``
-``42``, ``-7``, ``+3``, ``1_000``               :class:`int`
-``010``, ``007``                                :class:`int`, **decimal** (10, 7): no octal
-``0x1F``, ``0o17``, ``0b101``                   :class:`str` (no hex/octal/binary ints)
-``1.5``, ``1.``, ``.5``, ``1e-9``, ``1E-9``,    :class:`float`
-``5e-4``, ``-2.5E+3``, ``1e3``, ``1_000.5``
-``.inf``, ``-.inf``, ``.nan`` (YAML spelling)   :class:`float`
-``inf``, ``nan``, ``Infinity``                  :class:`str`
-``1:20``, ``2024-01-01``, ``12:30:00``          :class:`str` (no sexagesimal, no dates)
-==============================================  ==========================================
-
-Hostile documents end in one config error within a second (the limits of
-:mod:`npmdm_cli.config.limits`): too many bytes, a control character anywhere (comments
-too, or made by an escape such as ``"\\e"``), too deep (also through aliases), too many
-aliases, an alias that contains itself, too many nodes once expanded ("billion laughs"),
-an integer of too many digits.
+ruamel.yaml composes the document into nodes with line marks, refusing nesting deeper than
+:data:`~npmdm_cli.config.limits.MAX_DEPTH` (``max_depth``); one walk here builds them,
+recording the line of every key and list item, reporting every duplicate key and expanding
+``<<`` merges. Plain scalars and explicit tags follow the rules tabled in ``docs/usage.md``
+("The YAML rules": only ``true``/``false`` are booleans, ``010`` is decimal, no hex, dates
+or sexagesimals). The hostile-input limits are those of :mod:`npmdm_cli.config.limits`.
 """
 
 from __future__ import annotations
@@ -66,7 +45,6 @@ _NULL_RE = re.compile(r"^(?:~|null|Null|NULL|)$")
 #: What an escape may not produce in a string: C0 controls except TAB and LF, DEL, C1.
 _ESCAPED_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
 _DEEP = f"nested deeper than {limits.MAX_DEPTH} levels"
-_FLOW_TOKENS = re.compile(r"""[\[\]{}'"#\n\\]""")
 
 
 class _Resolver(BaseResolver):
@@ -289,40 +267,6 @@ def _yaml_error_problem(source: str, exc: YAMLError) -> str:
     return problem(source, None, None, f"YAML error: {exc}")
 
 
-def _flow_depth_exceeded(text: str) -> int | None:
-    """The line where ``[``/``{`` nesting passes the depth limit, found without parsing.
-
-    The scanner's time is quadratic in the flow depth, so deep nesting is refused before
-    it. Quotes and comments are skipped; a bracket in a plain scalar can only count one
-    too many, and the composer checks the true depth anyway.
-    """
-    depth, quote, escaped, comment, line = 0, "", False, False, 1
-    for match in _FLOW_TOKENS.finditer(text):
-        char = match.group()
-        if char == "\n":
-            line, comment = line + 1, False
-        elif comment:
-            continue
-        elif quote:
-            if quote == '"' and char == "\\":
-                escaped = not escaped
-                continue
-            if char == quote and not escaped:
-                quote = ""
-            escaped = False
-        elif char in "'\"":
-            quote = char
-        elif char == "#":
-            comment = match.start() == 0 or text[match.start() - 1] in " \t\n"
-        elif char in "[{":
-            depth += 1
-            if depth > limits.MAX_DEPTH:
-                return line
-        elif char in "]}":
-            depth = max(0, depth - 1)
-    return None
-
-
 def compose_and_construct(text: str, source: str) -> tuple[Node | None, Any, dict[tuple, int]]:
     """``(root node or None, data, lines)`` of a YAML document, built within the limits.
 
@@ -335,9 +279,6 @@ def compose_and_construct(text: str, source: str) -> tuple[Node | None, Any, dic
         raise ConfigError.at(
             source, line, f"control character {code} at column {column} (remove it)"
         )
-    deep = _flow_depth_exceeded(text)
-    if deep is not None:
-        raise ConfigError.at(source, deep, _DEEP)
     yaml = YAML(typ="safe", pure=True)
     yaml.Resolver, yaml.Composer, yaml.max_depth = _Resolver, _Composer, limits.MAX_DEPTH
     try:
