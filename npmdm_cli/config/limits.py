@@ -1,9 +1,7 @@
-"""The stated limits a config must respect: one place, cited by the README.
+"""The stated limits a config must respect (listed in ``docs/usage.md``, "What validate refuses").
 
-Every limit here turns hostile or mistaken input into a one-line config error (exit 2)
-within a second, instead of a hang, a crash or a run that "succeeds" with nonsense. The
-shipped catalogue configs are far inside every limit (the largest is 2.6 KiB, 4 levels
-deep, no aliases; the longest run, ``weight_drift``, needs about 0.2 GiB).
+Each turns hostile or mistaken input into a one-line config error (exit 2) within a second.
+The shipped configs are far inside them (at most 2.6 KiB, 4 levels deep, no aliases).
 """
 
 from __future__ import annotations
@@ -61,18 +59,7 @@ CONTROL_CHARACTERS = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f]")
 
 
 def control_character(text: str) -> tuple[int, int, str] | None:
-    """Find the first control character of ``text``.
-
-    Parameters
-    ----------
-    text : str
-        A config document or a ``--set`` argument.
-
-    Returns
-    -------
-    tuple of (int, int, str) or None
-        ``(line, column, "U+0007")`` (1-based) of the first character matched by
-        :data:`CONTROL_CHARACTERS`, or ``None`` when there is none.
+    """``(line, column, "U+0007")`` (1-based) of the first :data:`CONTROL_CHARACTERS`, or None.
 
     Examples
     --------
@@ -92,12 +79,10 @@ def run_memory_bytes(duration_s: float, sample_time_s: float, streamed: bool = T
     """Memory one run needs without traces, beyond the loaded interpreter and kernel.
 
     ``8 * ARRAYS_PER_SAMPLE * n`` bytes for ``n = duration_s / sample_time_s`` samples
-    held whole, and ``8 * ARRAYS_PER_CHUNK_SAMPLE * CHUNK_SAMPLES`` for a run that is
-    streamed (``n > STREAM_ABOVE_SAMPLES`` and ``streamed``: no scenario), whatever its
-    length. Within 1.5x of the measured peak (``benchmarks/long_run.py``: 0.99x at 300 s,
-    1.0x at 3600 s at 10 kHz). The traces are not counted: whether they are saved
-    (``--save-traces``) is not known at validation; the run checks them with
-    :func:`trace_memory_bytes` when it keeps them.
+    held whole, ``8 * ARRAYS_PER_CHUNK_SAMPLE * CHUNK_SAMPLES`` for a streamed run
+    (``n > STREAM_ABOVE_SAMPLES`` and ``streamed``: no scenario). Within 1.5x of the measured
+    peak (``benchmarks/long_run.py``). Traces are checked when kept
+    (:func:`trace_memory_bytes`).
 
     Examples
     --------

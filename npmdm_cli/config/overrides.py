@@ -2,15 +2,8 @@
 
 :func:`set_path` is the only code that writes a value at a dotted key path: ``--set``
 (:func:`apply_override`) and the sweep expansion (:func:`npmdm_cli.study.matrix.expand`)
-both call it, so a key means the same on the command line and in ``sweep:``.
-
-Path rules: a component indexes a list when the container is a list (``0``, or ``-1``
-for the last item); otherwise it is a mapping key (an existing integer key is used when
-the file has one, e.g. ``5:``). Missing intermediate mappings are created, and so are
-intermediate keys whose value is ``null``. Under ``sweep.product`` and ``sweep.zip`` the
-rest of the path is one key (their keys are dotted paths themselves). A controller given
-by name (``controllers: [pi_sfc, dfmrac]``) is the shorthand of ``{preset: NAME}``: a
-path that descends into it (``controllers.1.gains``) expands it first, as the schema does.
+both call it, so a key means the same on the command line and in ``sweep:``. The path
+rules are those of ``docs/usage.md`` ("``--set KEY=VALUE``").
 """
 
 from __future__ import annotations

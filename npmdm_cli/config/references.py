@@ -45,17 +45,10 @@ class ConstantReference(Strict):
 class StepLimitLaw(Strict):
     """How a step reference's acceleration and jerk limits follow its maximum velocity.
 
-    ``a_max = a_ref (v_max / v_ref)^p_a`` and ``j_max = j_ref (v_max / v_ref)^p_j``
-    (:func:`~npmdm_cli.models.references.scaled_limits`). With ``limits: fixed`` the
-    exponents are 0 (``a_max = a_ref``, ``j_max = j_ref``); with ``limits: scaled`` they
-    default to 2 and 3.
-
-    Section 5.2 says only that "the maximum velocity" sets the transition time of its
-    steps: the acceleration and jerk of the machine's generator, and how they change with
-    v_max (Figures 53-54), are hypotheses the thesis leaves open. The defaults are the
-    limits chosen to meet Section 5.2's peak velocities
-    (:data:`~npmdm_cli.models.references.DEFAULT_A_MAX_M_S2`); a calibration can fit
-    every key by its dotted path, e.g. ``reference.scaling.accel_exponent``.
+    ``a_max = a_ref (v_max / v_ref)^p_a``, ``j_max = j_ref (v_max / v_ref)^p_j``
+    (:func:`~npmdm_cli.models.references.scaled_limits`; ``limits: fixed``: p = 0). Section
+    5.2 leaves these open: hypotheses, tabled in ``docs/machine-model.md`` ("Reference and
+    measurement unknowns").
     """
 
     v_ref_m_s: Positive = Field(
@@ -97,18 +90,8 @@ class _StepReference(Strict):
     )
 
     def step_limits(self) -> tuple[float, float | None]:
-        """``(a_max, j_max)`` of the moves: the explicit limits, else :class:`StepLimitLaw`.
-
-        Returns
-        -------
-        a_max_m_s2, j_max_m_s3 : float
-            The jerk is None for ``profile: trapezoid``.
-
-        Raises
-        ------
-        ValueError
-            If the law gives a limit that is not a finite number > 0.
-        """
+        """``(a_max, j_max)``: the explicit limits, else :class:`StepLimitLaw`'s (``j_max``
+        None for ``profile: trapezoid``); a ValueError for a limit that is not finite > 0."""
         law = self.scaling
         if self.limits == "scaled":
             p_a = DEFAULT_ACCEL_EXPONENT if law.accel_exponent is None else law.accel_exponent
@@ -125,6 +108,12 @@ class _StepReference(Strict):
         check_limits(self.v_max_m_s, a_max, j_max)
         return a_max, j_max
 
+    def _moves(self, waypoints: list[float], dwell: Any, initial: float) -> MultiStep:
+        from npmdm_cli.models.references import MultiStep
+
+        limits = self.step_limits()
+        return MultiStep(waypoints, dwell, self.v_max_m_s, *limits, self.start_s, initial)
+
     @model_validator(mode="after")
     def _law(self) -> _StepReference:
         law = self.scaling
@@ -140,13 +129,8 @@ class _StepReference(Strict):
 
 
 class MultiStepReference(_StepReference):
-    """Smooth moves through waypoints with dwell times (Section 5.2, Figure 51).
-
-    The thesis gives no waypoints for its multi-step test, and no dwell times: both are
-    hypotheses; a calibration can fit one waypoint by its dotted path
-    (``reference.waypoints_m.0``) or a dwell (``reference.dwell_s``, or
-    ``reference.dwell_s.1`` of a list).
-    """
+    """Smooth moves through waypoints with dwell times (Section 5.2, Figure 51); the thesis
+    gives neither (hypotheses a calibration can fit, ``reference.waypoints_m.0``)."""
 
     kind: Literal["multi_step"]
     waypoints_m: list[float] = Field(min_length=1)
@@ -164,13 +148,7 @@ class MultiStepReference(_StepReference):
 
     def spec(self) -> MultiStep:
         """These parameters as the :class:`~npmdm_cli.models.references.MultiStep`."""
-        from npmdm_cli.models.references import MultiStep
-
-        a_max, j_max = self.step_limits()
-        return MultiStep(
-            self.waypoints_m, self.dwell_s, self.v_max_m_s, a_max, j_max,
-            self.start_s, self.initial_m,
-        )  # fmt: skip
+        return self._moves(self.waypoints_m, self.dwell_s, self.initial_m)
 
 
 class DoubleStepReference(_StepReference):
@@ -183,12 +161,7 @@ class DoubleStepReference(_StepReference):
 
     def spec(self) -> MultiStep:
         """This double step as the :class:`~npmdm_cli.models.references.MultiStep` it is."""
-        from npmdm_cli.models.references import MultiStep
-
-        a_max, j_max = self.step_limits()
-        return MultiStep(
-            [self.height_m, 0.0], self.dwell_s, self.v_max_m_s, a_max, j_max, self.start_s, 0.0
-        )
+        return self._moves([self.height_m, 0.0], self.dwell_s, 0.0)
 
 
 class VelocitySegmentsReference(Strict):
@@ -270,20 +243,11 @@ def _extremes(ref: Any) -> tuple[str, list[float]]:
 def reference_problem(cfg: Any) -> str | None:
     """Why the plant cannot follow ``cfg.reference`` (a config error), or ``None``.
 
-    1. A sine's ``frequency_hz`` is below the Nyquist frequency ``1 / (2 sample_time_s)``,
-       and a step reference with a limit law (``scaling``, which a calibration fits) ends
-       its last move within ``duration_s``: a fitted law must not cut the move short.
-       Without ``scaling`` a run may end during a move, as before.
-    2. Every position the reference rests at or turns at lies within
-       ``plant.position_bound_m`` (a 1 mm amplitude given as 1 m once "ran" to 7e8 nm).
-    3. The actuator can hold it: the force of the linear part of Eq. (1),
-       ``c r + d r_dot + m r_ddot - F_ext``, lies within ``k_m k_r [u_min, u_max]``
-       (Section 1.4.1): for a sine ``c offset +- A |c - m w^2 + j d w|``, for the steps and
-       the constant the static ``c r`` at every rest (``m a_max`` is below 0.01 N by
-       default). Friction (Eq. 3) vanishes at rest and the integral action overcomes it.
-
-    With Table 10 and the default saturation the reach is 6.75 N up and 3.6 N down:
-    about 19 mm and -10 mm at rest, and a 1 mm sine up to 7.6 Hz.
+    A sine at or above Nyquist; a step reference with a limit law (``scaling``) whose last
+    move ends after ``duration_s``; a rest or turning point beyond ``plant.position_bound_m``;
+    a force of the linear part of Eq. (1), ``c r + d r_dot + m r_ddot - F_ext`` (for a sine
+    ``c offset +- A |c - m w^2 + j d w|``, else ``c r`` at every rest), outside the
+    actuator's ``k_m k_r [u_min, u_max]`` (Section 1.4.1; Table 10: -3.6 to 6.75 N).
     """
     ref, plant = cfg.reference, cfg.plant
     nyquist_hz = 0.5 / cfg.sample_time_s

@@ -188,14 +188,11 @@ class ExperimentConfig(Strict):
                 f"duration_s ({self.duration_s}) is shorter than one sample ({self.sample_time_s})"
             )
         t0, t1 = self.metrics.window_s
+        after = f"after duration_s {self.duration_s}"
         if t1 is not None and t1 > self.duration_s:
-            raise ValueError(
-                f"metrics.window_s: ends at {t1} s, after duration_s {self.duration_s}"
-            )
+            raise ValueError(f"metrics.window_s: ends at {t1} s, {after}")
         if t0 >= self.duration_s:
-            raise ValueError(
-                f"metrics.window_s: starts at {t0} s, after duration_s {self.duration_s}"
-            )
+            raise ValueError(f"metrics.window_s: starts at {t0} s, {after}")
         nyquist_hz = 0.5 / self.sample_time_s
         if self.estimator.cutoff_hz > nyquist_hz:
             raise ValueError(
@@ -246,17 +243,15 @@ class ExperimentConfig(Strict):
             self.duration_s, self.sample_time_s, streamed=self.scenario is None
         )
         samples = self.duration_s / self.sample_time_s
+        run = f"duration_s: {self.duration_s:g} s at sample_time_s {self.sample_time_s:g} s is "
         if samples > limits.MAX_RUN_SAMPLES:
-            raise ValueError(
-                f"duration_s: {self.duration_s:g} s at sample_time_s {self.sample_time_s:g} s "
-                f"is {samples:.3g} samples; a run holds at most {limits.MAX_RUN_SAMPLES:.3g} "
-                "(shorten the run)"
-            )
+            most = f"a run holds at most {limits.MAX_RUN_SAMPLES:.3g}"
+            raise ValueError(f"{run}{samples:.3g} samples; {most} (shorten the run)")
         if need > limits.RUN_MEMORY_BUDGET_BYTES:
+            budget = f"the budget is {limits.RUN_MEMORY_BUDGET_BYTES / 2**30:g} GiB"
             raise ValueError(
-                f"duration_s: {self.duration_s:g} s at sample_time_s {self.sample_time_s:g} s "
-                f"is {samples:.3g} samples, about {need / 2**30:.3g} GiB per run; the budget is "
-                f"{limits.RUN_MEMORY_BUDGET_BYTES / 2**30:g} GiB (shorten the run)"
+                f"{run}{samples:.3g} samples, about {need / 2**30:.3g} GiB per run; {budget} "
+                "(shorten the run)"
             )
         return self
 
