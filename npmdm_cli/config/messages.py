@@ -1,13 +1,10 @@
 """pydantic validation errors as one-line messages: ``WHERE: dotted.key: message``.
 
-Pydantic's locations carry union-member and validator tags (``controllers.0.dfmrac``,
-``amplitude.list[float]``); :func:`format_validation_error` removes them, finds the line
-of each key (or the ``--set`` argument that set it), suggests the closest valid key for
-an unknown one ("did you mean", :mod:`difflib`) and shows the offending input through
-the bounded :func:`~npmdm_cli.config.errors.short_repr`.
+Union-member and validator tags (``controllers.0.dfmrac``) are dropped from the paths, each
+key is placed at its line (or ``--set`` argument), an unknown key gets a "did you mean"
+and the input is shown bounded (:func:`~npmdm_cli.config.errors.short_repr`).
 """
 
-import collections.abc
 import difflib
 import re
 import types
@@ -247,8 +244,6 @@ def valid_keys_from_model(model: type) -> dict[tuple, list[str]]:
     import pydantic
 
     result: dict[tuple, list[str]] = {}
-    sequences = (list, tuple, set, frozenset, collections.abc.Sequence, collections.abc.Set)
-    mappings = (dict, collections.abc.Mapping)
 
     def visit(annotation: Any, path: tuple, active: frozenset) -> None:
         origin = typing.get_origin(annotation)
@@ -258,13 +253,11 @@ def valid_keys_from_model(model: type) -> dict[tuple, list[str]]:
         elif origin is typing.Union or origin is types.UnionType:
             for arg in args:
                 visit(arg, path, active)
-        elif origin in mappings:
-            if len(args) == 2:
-                visit(args[1], path + ("*",), active)
-        elif origin in sequences:
+        elif origin is dict:
+            visit(args[1], path + ("*",), active)
+        elif origin in (list, tuple):
             for arg in args:
-                if arg is not Ellipsis:
-                    visit(arg, path + ("*",), active)
+                visit(arg, path + ("*",), active)
         elif isinstance(annotation, type) and issubclass(annotation, pydantic.BaseModel):
             if annotation in active:
                 return
