@@ -26,20 +26,13 @@ Scale = Annotated[float, Field(gt=0, le=1e3)]
 MAX_POSITION_COEFFS = 6
 
 
-# ---- plant ---------------------------------------------------------------------------------
-
-
 class LugreConfig(Strict):
     """LuGre bristle parameters (Canudas de Wit et al., IEEE TAC 40(3):419-425, 1995).
 
-    ``dz/dt = v - sigma0 |v| z / g(v)``, ``F_r = sigma0 z + sigma1 dz/dt + sigma2 v`` with
-    ``g`` the Stribeck curve of Eq. (3). Defaults: sigma0 = 2e6 N/m (fits Table 7's 100 nm
-    excess), sigma1 = 1e3 N s/m (damping ratio ~0.25 of the 172 Hz bristle mode on
-    1.7 kg), sigma2 = the plant's viscous term, so that the steady state is Eq. (3).
-    ``integrator: exponential`` steps ``z`` exactly in a Strang splitting
-    (:func:`npmdm_cli.models.extended_plant.strang_hold_ext`), so that the bristle rate
-    sets no RK4 substep. Ignored unless ``plant.friction_model`` is ``lugre`` (a sweep over
-    the friction model can keep it).
+    The model is :mod:`npmdm_cli.models.lugre`. Defaults: sigma0 = 2e6 N/m (fits Table 7's
+    100 nm excess), sigma1 = 1e3 N s/m (damping ratio ~0.25 of the 172 Hz bristle mode on
+    1.7 kg), sigma2 = the plant's viscous term, so that the steady state is Eq. (3). Ignored
+    unless ``plant.friction_model`` is ``lugre``.
     """
 
     sigma0_N_per_m: float = Field(2.0e6, gt=0, le=1e9, description="bristle stiffness")
@@ -132,9 +125,6 @@ class PlantExtensions(Strict):
         return None
 
 
-# ---- sensor --------------------------------------------------------------------------------
-
-
 class PeriodicErrorConfig(Strict):
     """Interferometer periodic error ``A sin(2 pi x / Lambda + phi)`` of the true position."""
 
@@ -155,9 +145,6 @@ class SensorExtensions(Strict):
         description="first-order Gauss-Markov noise of the same sigma; 0 = white",
     )
     periodic_error: PeriodicErrorConfig = PeriodicErrorConfig()
-
-
-# ---- DOB -----------------------------------------------------------------------------------
 
 
 class DobNominalConfig(Strict):

@@ -20,7 +20,6 @@ from npmdm_cli.models.parameters import (
     NonNegative,
     PlantParameters,
     Positive,
-    StribeckFriction,
     Strict,
 )
 from npmdm_cli.util.memo import Memo
@@ -64,17 +63,10 @@ class ModelSpec(Strict):
         return _RESOLVED.get((id(PARAMETER_SETS[self.parameters]), *fields), self._resolve)
 
     def _resolve(self) -> PlantParameters:
-        base = PARAMETER_SETS[self.parameters]
-        top = {
-            k: v
-            for k, v in self.model_dump(exclude={"parameters", "friction"}).items()
-            if k in PlantParameters.model_fields and v is not None
-        }
-        fr = base.friction
-        if self.friction is not None:
-            upd = {k: v for k, v in self.friction.model_dump().items() if v is not None}
-            fr = StribeckFriction(**{**fr.model_dump(), **upd})
-        return PlantParameters(**{**base.model_dump(), **top, "friction": fr})
+        base = PARAMETER_SETS[self.parameters].model_dump()
+        top = self.model_dump(include=set(PlantParameters.model_fields), exclude_none=True)
+        friction = self.friction.model_dump(exclude_none=True) if self.friction else {}
+        return PlantParameters(**{**base, **top, "friction": {**base["friction"], **friction}})
 
 
 _RESOLVED: Memo[PlantParameters] = Memo(256)
