@@ -209,17 +209,12 @@ def format_validation_error(
         if error["type"] == "missing" and loc and isinstance(loc[-1], str):
             missing_keys.setdefault(loc[:-1], []).append(loc[-1])
 
-    result: list[tuple[tuple[int, float], str]] = []
-    seen: set[str] = set()
+    found: dict[str, tuple[int, float]] = {}  # each distinct line, in order of the errors
     for error, loc in located:
         loc, message = _humanize(error, loc, valid_keys, missing_keys)
         line = line_for(loc, lines)
-        text = problem(source, line, loc, message)
-        if text not in seen:
-            seen.add(text)
-            result.append((_order(line), text))
-    result.sort(key=lambda item: item[0])
-    return [text for _, text in result]
+        found.setdefault(problem(source, line, loc, message), _order(line))
+    return sorted(found, key=found.__getitem__)
 
 
 def valid_keys_from_model(model: type) -> dict[tuple, list[str]]:

@@ -46,7 +46,7 @@ def parse_scalar(text: str) -> object:
     except ConfigError as exc:
         raise ConfigError([f"{shown}: {exc.problems[0].split(': ', 1)[-1]}"]) from None
     if node is None and text.strip():
-        raise ConfigError([f"{shown}: it is only a YAML comment; quote it for a string"])
+        raise ConfigError(f"{shown}: it is only a YAML comment; quote it for a string")
     if isinstance(node, (MappingNode, SequenceNode)) and not node.flow_style:
         hint = "quote it for a string or use [..] / {..} flow syntax"
         raise ConfigError(f"{shown}: it reads as a YAML block collection; {hint}")
@@ -71,11 +71,10 @@ def parse_set_option(item: str) -> tuple[str, str]:
     if found is not None:
         raise ConfigError([f"--set {shown!r}: control character {found[2]} (remove it)"])
     if len(item) > limits.MAX_SET_CHARS:
-        message = f"--set {shown}: longer than {limits.MAX_SET_CHARS:,} characters"
-        raise ConfigError([message])
+        raise ConfigError(f"--set {shown}: longer than {limits.MAX_SET_CHARS:,} characters")
     key, sep, value = item.partition("=")
     if not sep or not key.strip():
-        raise ConfigError([f"--set {shown}: expected KEY=VALUE"])
+        raise ConfigError(f"--set {shown}: expected KEY=VALUE")
     return key.strip(), value
 
 
@@ -174,7 +173,7 @@ def apply_override(
     try:
         path = set_path(data, dotted_key, value)
     except PathError as exc:
-        raise ConfigError([f"{label}: {exc}"]) from None
+        raise ConfigError(f"{label}: {exc}") from None
     if lines is not None:
         for known in [k for k in lines if k[: len(path)] == path]:
             del lines[known]
