@@ -278,7 +278,6 @@ def experiment_name(raw: dict, path: str | Path) -> str:
 
 
 __all__ = [
-    "ControllerConfig",
     "DEFAULT_WINDOW_START_S",
     "ExperimentConfig",
     "MetricsConfig",

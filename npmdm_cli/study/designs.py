@@ -14,7 +14,8 @@ import numpy as np
 from npmdm_cli.control.design import Design, DesignError, cached_design
 
 if TYPE_CHECKING:
-    from npmdm_cli.config.schema import ControllerConfig, ExperimentConfig
+    from npmdm_cli.config.schema import ExperimentConfig
+    from npmdm_cli.control.laws import ControllerConfig
     from npmdm_cli.control.observer import ObserverDesign
     from npmdm_cli.models.parameters import PlantParameters
 

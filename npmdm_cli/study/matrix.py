@@ -28,7 +28,8 @@ from npmdm_cli.config.errors import ConfigError, short_repr, where
 from npmdm_cli.config.limits import MAX_SWEEP_RUNS
 from npmdm_cli.config.messages import format_validation_error, line_for, valid_keys_from_model
 from npmdm_cli.config.overrides import PathError, set_path
-from npmdm_cli.config.schema import ControllerConfig, ExperimentConfig
+from npmdm_cli.config.schema import ExperimentConfig
+from npmdm_cli.control.laws import ControllerConfig
 from npmdm_cli.fingerprint import __version__, source_hash
 
 #: A sweep larger than this is refused before anything is allocated (config.limits).

@@ -17,11 +17,11 @@ import numpy as np
 from scipy.linalg import expm
 
 from npmdm_cli.config.references import reference_speed
-from npmdm_cli.config.schema import ControllerConfig, ExperimentConfig
+from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control.design import Design
 from npmdm_cli.control.dob import DOB_KINDS, dob_filter
 from npmdm_cli.control.features import FEATURES
-from npmdm_cli.control.laws import LAWS
+from npmdm_cli.control.laws import LAWS, ControllerConfig
 from npmdm_cli.control.laws.options import resolved_feedforward_offset, resolved_law_defaults
 from npmdm_cli.control.observer import OBSERVER_KINDS, ObserverDesign
 from npmdm_cli.engine import inputs as I

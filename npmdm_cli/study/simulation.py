@@ -23,8 +23,9 @@ import numpy as np
 
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS, StreamingMetrics
 from npmdm_cli.config import limits
-from npmdm_cli.config.schema import ControllerConfig, ExperimentConfig
+from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control.design import Design
+from npmdm_cli.control.laws import ControllerConfig
 from npmdm_cli.control.observer import ObserverDesign
 from npmdm_cli.engine import inputs as I
 from npmdm_cli.engine.codes import N_TRACE, STATUS_OK, STATUS_REASONS, TRACE_COLUMNS
