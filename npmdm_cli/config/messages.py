@@ -52,12 +52,8 @@ def line_for(loc: tuple, lines: dict[tuple, int | str]) -> int | str | None:
 
 def _lookup_valid_keys(parent: tuple, valid_keys: dict[tuple, list[str]] | None) -> list[str]:
     """Valid keys at ``parent``; ``"*"`` in a ``valid_keys`` path matches any component."""
-    if not valid_keys:
-        return []
-    if parent in valid_keys:
-        return list(valid_keys[parent])
     found: list[str] = []
-    for pattern, keys in valid_keys.items():
+    for pattern, keys in (valid_keys or {}).items():
         if matches(pattern, parent):
             found.extend(k for k in keys if k not in found)
     return found
