@@ -2,15 +2,8 @@
 
 :func:`set_path` is the only code that writes a value at a dotted key path: ``--set``
 (:func:`apply_override`) and the sweep expansion (:func:`npmdm_cli.study.matrix.expand`)
-both call it, so a key means the same on the command line and in ``sweep:``.
-
-Path rules: a component indexes a list when the container is a list (``0``, or ``-1``
-for the last item); otherwise it is a mapping key (an existing integer key is used when
-the file has one, e.g. ``5:``). Missing intermediate mappings are created, and so are
-intermediate keys whose value is ``null``. Under ``sweep.product`` and ``sweep.zip`` the
-rest of the path is one key (their keys are dotted paths themselves). A controller given
-by name (``controllers: [pi_sfc, dfmrac]``) is the shorthand of ``{preset: NAME}``: a
-path that descends into it (``controllers.1.gains``) expands it first, as the schema does.
+both call it, so a key means the same on the command line and in ``sweep:``. The path
+rules are those of ``docs/usage.md`` ("``--set KEY=VALUE``").
 """
 
 from __future__ import annotations
@@ -28,8 +21,6 @@ __all__ = ["PathError", "apply_override", "parse_scalar", "parse_set_option", "s
 
 #: Mappings whose keys are dotted paths: ``--set sweep.product.a.b=[..]`` sets key ``a.b``.
 DOTTED_KEY_MAPPINGS = {("sweep", "product"), ("sweep", "zip")}
-#: A string at these paths stands for ``{KEY: string}`` (``"*"``: any index or key).
-SHORTHANDS: dict[tuple, str] = {("controllers", "*"): "preset"}
 _INDEX = re.compile(r"-?[0-9]+")
 
 
@@ -49,24 +40,16 @@ def parse_scalar(text: str) -> object:
     >>> parse_scalar("1e-9"), parse_scalar("off"), parse_scalar("TRUE"), parse_scalar("[1, 2]")
     (1e-09, 'off', True, [1, 2])
     """
+    shown = f"cannot parse value {short_repr(text)}"
     try:
         node, data, _ = compose_and_construct(text, "<value>")
     except ConfigError as exc:
-        reason = exc.problems[0].split(": ", 1)[-1]
-        raise ConfigError([f"cannot parse value {short_repr(text)}: {reason}"]) from None
+        raise ConfigError([f"{shown}: {exc.problems[0].split(': ', 1)[-1]}"]) from None
     if node is None and text.strip():
-        raise ConfigError(
-            [
-                f"cannot parse value {short_repr(text)}: it is only a YAML comment; quote it for a string"
-            ]
-        )
+        raise ConfigError(f"{shown}: it is only a YAML comment; quote it for a string")
     if isinstance(node, (MappingNode, SequenceNode)) and not node.flow_style:
-        raise ConfigError(
-            [
-                f"cannot parse value {short_repr(text)}: it reads as a YAML block "
-                "collection; quote it for a string or use [..] / {..} flow syntax"
-            ]
-        )
+        hint = "quote it for a string or use [..] / {..} flow syntax"
+        raise ConfigError(f"{shown}: it reads as a YAML block collection; {hint}")
     return data
 
 
@@ -88,11 +71,10 @@ def parse_set_option(item: str) -> tuple[str, str]:
     if found is not None:
         raise ConfigError([f"--set {shown!r}: control character {found[2]} (remove it)"])
     if len(item) > limits.MAX_SET_CHARS:
-        message = f"--set {shown}: longer than {limits.MAX_SET_CHARS:,} characters"
-        raise ConfigError([message])
+        raise ConfigError(f"--set {shown}: longer than {limits.MAX_SET_CHARS:,} characters")
     key, sep, value = item.partition("=")
     if not sep or not key.strip():
-        raise ConfigError([f"--set {shown}: expected KEY=VALUE"])
+        raise ConfigError(f"--set {shown}: expected KEY=VALUE")
     return key.strip(), value
 
 
@@ -100,10 +82,6 @@ def _describe(value: object) -> str:
     kind = "list" if isinstance(value, list) else type(value).__name__
     article = "an" if kind[0] in "aeiou" else "a"
     return f"{article} {kind} ({short_repr(value)})"
-
-
-def _shorthand(path: tuple) -> str | None:
-    return next((key for pattern, key in SHORTHANDS.items() if matches(pattern, path)), None)
 
 
 def _step(container: Any, part: str, where: tuple) -> Any:
@@ -155,8 +133,8 @@ def set_path(data: dict, dotted_key: str, value: Any) -> tuple:
         child = container[key] if isinstance(container, list) else container.get(key)
         if child is None:
             child = container[key] = {}
-        elif isinstance(child, str) and (wrap := _shorthand(path + (key,))) is not None:
-            child = container[key] = {wrap: child}
+        elif isinstance(child, str) and matches(("controllers", "*"), path + (key,)):
+            child = container[key] = {"preset": child}  # the shorthand the schema expands
         if not isinstance(child, (dict, list)):
             raise PathError(
                 f"cannot set {parts[depth + 1]!r} inside {format_path(path + (key,))}, "
@@ -195,7 +173,7 @@ def apply_override(
     try:
         path = set_path(data, dotted_key, value)
     except PathError as exc:
-        raise ConfigError([f"{label}: {exc}"]) from None
+        raise ConfigError(f"{label}: {exc}") from None
     if lines is not None:
         for known in [k for k in lines if k[: len(path)] == path]:
             del lines[known]

@@ -1,32 +1,11 @@
-"""Strict YAML: ruamel.yaml's parser, a small set of scalar rules, key lines, bounded documents.
+"""Strict YAML: ruamel.yaml's YAML 1.2 parser, a small set of scalar rules, key lines, limits.
 
-ruamel.yaml (pure Python, YAML 1.2 syntax) composes the document into nodes with line
-marks; one walk here builds them, recording the line of every key and list item, reporting
-every duplicate key and expanding ``<<`` merges (an explicit key overrides a merged one).
-Quoted scalars are strings; plain ones, and explicit tags (only ``str``, ``int``, ``float``,
-``bool``, ``null``, ``seq``, ``map``), follow these rules:
-
-==============================================  ==========================================
-Spelling                                        Result
-==============================================  ==========================================
-``true``, ``False``, ``TRUE`` (any case)        :class:`bool`
-``yes``, ``no``, ``on``, ``off``, ``y``, ``n``  :class:`str` (never booleans, any case)
-``null``, ``Null``, ``NULL``, ``~``, empty      ``None``
-``42``, ``-7``, ``+3``, ``1_000``               :class:`int`
-``010``, ``007``                                :class:`int`, **decimal** (10, 7): no octal
-``0x1F``, ``0o17``, ``0b101``                   :class:`str` (no hex/octal/binary ints)
-``1.5``, ``1.``, ``.5``, ``1e-9``, ``1E-9``,    :class:`float`
-``5e-4``, ``-2.5E+3``, ``1e3``, ``1_000.5``
-``.inf``, ``-.inf``, ``.nan`` (YAML spelling)   :class:`float`
-``inf``, ``nan``, ``Infinity``                  :class:`str`
-``1:20``, ``2024-01-01``, ``12:30:00``          :class:`str` (no sexagesimal, no dates)
-==============================================  ==========================================
-
-Hostile documents end in one config error within a second (the limits of
-:mod:`npmdm_cli.config.limits`): too many bytes, a control character anywhere (comments
-too, or made by an escape such as ``"\\e"``), too deep (also through aliases), too many
-aliases, an alias that contains itself, too many nodes once expanded ("billion laughs"),
-an integer of too many digits.
+ruamel.yaml composes the document into nodes with line marks, refusing nesting deeper than
+:data:`~npmdm_cli.config.limits.MAX_DEPTH` (``max_depth``); one walk here builds them,
+recording the line of every key and list item, reporting every duplicate key and expanding
+``<<`` merges. Plain scalars and explicit tags follow the rules tabled in ``docs/usage.md``
+("The YAML rules": only ``true``/``false`` are booleans, ``010`` is decimal, no hex, dates
+or sexagesimals). The hostile-input limits are those of :mod:`npmdm_cli.config.limits`.
 """
 
 from __future__ import annotations
@@ -65,7 +44,7 @@ _FLOAT_RE = re.compile(
 _NULL_RE = re.compile(r"^(?:~|null|Null|NULL|)$")
 #: What an escape may not produce in a string: C0 controls except TAB and LF, DEL, C1.
 _ESCAPED_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
-_FLOW_TOKENS = re.compile(r"""[\[\]{}'"#\n\\]""")
+_DEEP = f"nested deeper than {limits.MAX_DEPTH} levels"
 
 
 class _Resolver(BaseResolver):
@@ -169,57 +148,59 @@ _COLLECTION_TAGS = {SequenceNode: _TAG + "seq", MappingNode: _TAG + "map"}
 
 
 class _Builder:
-    """Build Python data from composed nodes, recording key lines and duplicate keys.
+    """Build Python data from composed nodes: key lines, duplicate keys, expansion limits.
 
-    A node reached again through an alias is the same object, described once at its first
-    path: "billion laughs" stays cheap, and an error under a later alias gets the aliasing
-    key's line through :func:`~npmdm_cli.config.messages.line_for`.
+    A node reached again through an alias is the same object, built once at its first path
+    with its expanded size and height: "billion laughs" stays linear, a self-containing
+    alias and a document too deep or too large once expanded are refused, and an error
+    under a later alias gets the aliasing key's line through
+    :func:`~npmdm_cli.config.messages.line_for`.
     """
 
     def __init__(self, source: str):
         self.source = source
         self.lines: dict[tuple, int] = {}
         self.problems: list[tuple[int, str]] = []
-        self._built: dict[int, Any] = {}
+        self._built: dict[int, tuple[Any, int, int]] = {}  # id -> (value, size, height)
+        self._active: set[int] = set()
         self._entries: dict[int, dict[Any, tuple[int, Node]]] = {}
 
-    def build(self, node: Node, path: tuple) -> Any:
-        if id(node) in self._built:
-            return self._built[id(node)]
+    def build(self, node: Node, path: tuple, depth: int = 1) -> tuple[Any, int, int]:
+        """``(value, expanded size, height)`` of ``node`` at ``depth`` (the root is 1)."""
+        if id(node) in self._active:
+            message = "an alias refers to a node that contains it"
+            raise ConfigError.at(self.source, node.start_mark.line + 1, message)
+        if id(node) not in self._built:
+            self._active.add(id(node))
+            acc = [1, 1]
+            self._built[id(node)] = (self._construct(node, path, depth, acc), *acc)
+            self._active.discard(id(node))
+        built = self._built[id(node)]
+        if depth + built[2] - 1 > limits.MAX_DEPTH:
+            message = f"{_DEEP} once aliases are expanded"
+            raise ConfigError.at(self.source, node.start_mark.line + 1, message)
+        return built
+
+    def _child(self, node: Node, path: tuple, depth: int, acc: list[int]) -> Any:
+        """Build a child of the node at ``depth``, adding its size and height to ``acc``."""
+        value, size, height = self.build(node, path, depth + 1)
+        acc[0] = min(limits.MAX_EXPANDED_NODES + 1, acc[0] + size)
+        acc[1] = max(acc[1], height + 1)
+        return value
+
+    def _construct(self, node: Node, path: tuple, depth: int, acc: list[int]) -> Any:
         kind = _COLLECTION_TAGS.get(type(node))
         if kind is not None and str(node.tag) != kind:
             tag = short_repr(str(node.tag))
             raise _Invalid(node, f"could not determine a constructor for the tag {tag}")
         if isinstance(node, ScalarNode):
-            value = _scalar(node, path)
-        elif isinstance(node, SequenceNode):
-            value = []
-            self._built[id(node)] = value
+            return _scalar(node, path)
+        if isinstance(node, SequenceNode):
+            items = []
             for index, item in enumerate(node.value):
                 self.lines[path + (index,)] = item.start_mark.line + 1
-                value.append(self.build(item, path + (index,)))
-        elif isinstance(node, MappingNode):
-            value = {}
-            self._built[id(node)] = value
-            self._mapping(node, path, value)
-        else:  # pragma: no cover - the composer makes only these three
-            raise _Invalid(node, f"unexpected node {node.id}")
-        self._built[id(node)] = value
-        return value
-
-    def _key(self, node: Node, path: tuple) -> Any:
-        try:
-            key = self.build(node, path)
-        except _Invalid as bad:
-            bad.message = bad.message.replace(" in a string ", " in a key ")
-            raise
-        try:
-            hash(key)
-        except TypeError:
-            raise _Invalid(node, f"found unhashable key {short_repr(key)}") from None
-        return key
-
-    def _mapping(self, node: MappingNode, path: tuple, value: dict) -> None:
+                items.append(self._child(item, path + (index,), depth, acc))
+            return items
         # Merged entries first and explicit ones after, each overriding in place, as PyYAML
         # orders them; of a list of merged mappings the first wins.
         merged: list[tuple[Any, tuple[int, Node]]] = []
@@ -232,10 +213,10 @@ class _Builder:
                     if not isinstance(source, MappingNode):
                         message = "expected a mapping or a list of mappings for merging"
                         raise _Invalid(source, message)
-                    self.build(source, path)
+                    self._child(source, path, depth + many, acc)
                     merged.extend(self._entries[id(source)].items())
                 continue
-            key = self._key(key_node, path)
+            key = self._key(key_node, path, depth, acc)
             line = key_node.start_mark.line + 1
             if key in seen:
                 message = f"duplicate key {short_repr(key)}: defined at line {seen[key]} and again at line {line}"
@@ -243,18 +224,31 @@ class _Builder:
             else:
                 seen[key] = line
             explicit.append((key, (line, value_node)))
-        entries = dict(merged + explicit)
-        self._entries[id(node)] = entries
+        entries = self._entries[id(node)] = dict(merged + explicit)
+        mapping = {}
         for key, (line, value_node) in entries.items():
             self.lines[path + (key,)] = line
-            value[key] = self.build(value_node, path + (key,))
+            mapping[key] = self._child(value_node, path + (key,), depth, acc)
+        return mapping
+
+    def _key(self, node: Node, path: tuple, depth: int, acc: list[int]) -> Any:
+        try:
+            key = self._child(node, path, depth, acc)
+        except _Invalid as bad:
+            bad.message = bad.message.replace(" in a string ", " in a key ")
+            raise
+        try:
+            hash(key)
+        except TypeError:
+            raise _Invalid(node, f"found unhashable key {short_repr(key)}") from None
+        return key
 
 
 def _yaml_error_problem(source: str, exc: YAMLError) -> str:
     """Format a ruamel.yaml exception as one problem line."""
     if isinstance(exc, MaxDepthExceededError):
         line = exc.problem_mark.line + 1 if exc.problem_mark is not None else None
-        return problem(source, line, None, f"nested deeper than {limits.MAX_DEPTH} levels")
+        return problem(source, line, None, _DEEP)
     if isinstance(exc, MarkedYAMLError):
         mark = exc.problem_mark or exc.context_mark
         message = "YAML syntax error: "
@@ -273,83 +267,6 @@ def _yaml_error_problem(source: str, exc: YAMLError) -> str:
     return problem(source, None, None, f"YAML error: {exc}")
 
 
-def _flow_depth_exceeded(text: str) -> int | None:
-    """The line where ``[``/``{`` nesting passes the depth limit, found without parsing.
-
-    The scanner's time is quadratic in the flow depth, so deep nesting is refused before
-    it. Quotes and comments are skipped; a bracket in a plain scalar can only count one
-    too many, and the composer checks the true depth anyway.
-    """
-    depth, quote, escaped, comment, line = 0, "", False, False, 1
-    for match in _FLOW_TOKENS.finditer(text):
-        char = match.group()
-        if char == "\n":
-            line, comment = line + 1, False
-        elif comment:
-            continue
-        elif quote:
-            if quote == '"' and char == "\\":
-                escaped = not escaped
-                continue
-            if char == quote and not escaped:
-                quote = ""
-            escaped = False
-        elif char in "'\"":
-            quote = char
-        elif char == "#":
-            comment = match.start() == 0 or text[match.start() - 1] in " \t\n"
-        elif char in "[{":
-            depth += 1
-            if depth > limits.MAX_DEPTH:
-                return line
-        elif char in "]}":
-            depth = max(0, depth - 1)
-    return None
-
-
-def _children(node: Node) -> list[Node]:
-    if isinstance(node, MappingNode):
-        return [n for pair in node.value for n in pair]
-    return list(node.value) if isinstance(node, SequenceNode) else []
-
-
-def _check_expansion(root: Node, source: str) -> None:
-    """Refuse a self-containing alias, and a document too large or deep once expanded.
-
-    Each node is sized once (with its height), so the count is linear in the document even
-    when it stands for 10^9 nodes.
-    """
-    memo: dict[int, tuple[int, int]] = {}  # id -> (expanded size, height)
-    active: set[int] = set()
-    cap = limits.MAX_EXPANDED_NODES + 1
-
-    def visit(node: Node, depth: int) -> tuple[int, int]:
-        if id(node) in active:
-            line = node.start_mark.line + 1
-            message = "an alias refers to a node that contains it"
-            raise ConfigError([problem(source, line, None, message)])
-        if id(node) not in memo:
-            active.add(id(node))
-            total, height = 1, 1
-            for child in _children(node):
-                size, tall = visit(child, depth + 1)
-                total, height = min(cap, total + size), max(height, tall + 1)
-            active.discard(id(node))
-            memo[id(node)] = (total, height)
-        if depth + memo[id(node)][1] - 1 > limits.MAX_DEPTH:
-            line = node.start_mark.line + 1
-            message = f"nested deeper than {limits.MAX_DEPTH} levels once aliases are expanded"
-            raise ConfigError([problem(source, line, None, message)])
-        return memo[id(node)]
-
-    if visit(root, 1)[0] > limits.MAX_EXPANDED_NODES:
-        message = (
-            f"the document expands to more than {limits.MAX_EXPANDED_NODES:,} nodes "
-            "through its aliases and merges"
-        )
-        raise ConfigError([problem(source, None, None, message)])
-
-
 def compose_and_construct(text: str, source: str) -> tuple[Node | None, Any, dict[tuple, int]]:
     """``(root node or None, data, lines)`` of a YAML document, built within the limits.
 
@@ -359,12 +276,8 @@ def compose_and_construct(text: str, source: str) -> tuple[Node | None, Any, dic
     found = limits.control_character(text)
     if found is not None:
         line, column, code = found
-        message = f"control character {code} at column {column} (remove it)"
-        raise ConfigError([problem(source, line, None, message)])
-    deep = _flow_depth_exceeded(text)
-    if deep is not None:
-        raise ConfigError(
-            [problem(source, deep, None, f"nested deeper than {limits.MAX_DEPTH} levels")]
+        raise ConfigError.at(
+            source, line, f"control character {code} at column {column} (remove it)"
         )
     yaml = YAML(typ="safe", pure=True)
     yaml.Resolver, yaml.Composer, yaml.max_depth = _Resolver, _Composer, limits.MAX_DEPTH
@@ -374,16 +287,19 @@ def compose_and_construct(text: str, source: str) -> tuple[Node | None, Any, dic
         raise ConfigError([_yaml_error_problem(source, exc)]) from None
     if node is None:
         return None, None, {}
-    _check_expansion(node, source)
     builder = _Builder(source)
     try:
-        data = builder.build(node, ())
+        data, size, _ = builder.build(node, ())
     except _Invalid as bad:
         line, column = bad.node.start_mark.line + 1, bad.node.start_mark.column + 1
         if bad.path is not None:  # a string's problem: named by its key, if any
-            raise ConfigError([problem(source, line, bad.path or None, bad.message)]) from None
-        message = f"invalid value: {bad.message} (column {column})"
-        raise ConfigError([problem(source, line, None, message)]) from None
+            raise ConfigError.at(source, line, bad.message, bad.path or None) from None
+        raise ConfigError.at(
+            source, line, f"invalid value: {bad.message} (column {column})"
+        ) from None
+    if size > limits.MAX_EXPANDED_NODES:
+        message = f"the document expands to more than {limits.MAX_EXPANDED_NODES:,} nodes"
+        raise ConfigError.at(source, None, message + " through its aliases and merges")
     if builder.problems:
         raise ConfigError([text for _, text in sorted(builder.problems, key=lambda p: p[0])])
     return node, data, builder.lines
@@ -396,15 +312,16 @@ def _read(path: str | Path, source: str) -> str:
             raw = handle.read(limits.MAX_DOCUMENT_BYTES + 1)
     except OSError as exc:
         reason = exc.strerror or exc.__class__.__name__
-        raise ConfigError([problem(source, None, None, f"cannot read config: {reason}")]) from None
+        raise ConfigError.at(source, None, f"cannot read config: {reason}") from None
     if len(raw) > limits.MAX_DOCUMENT_BYTES:
-        message = f"config larger than {limits.MAX_DOCUMENT_BYTES:,} bytes"
-        raise ConfigError([problem(source, None, None, message)])
+        raise ConfigError.at(
+            source, None, f"config larger than {limits.MAX_DOCUMENT_BYTES:,} bytes"
+        )
     try:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         message = f"cannot read config: not UTF-8 text (byte offset {exc.start})"
-        raise ConfigError([problem(source, None, None, message)]) from None
+        raise ConfigError.at(source, None, message) from None
 
 
 def load_yaml(path: str | Path) -> tuple[dict, dict[tuple, int]]:
@@ -431,10 +348,9 @@ def load_yaml(path: str | Path) -> tuple[dict, dict[tuple, int]]:
     source = str(path)
     node, data, lines = compose_and_construct(_read(path, source), source)
     if node is None or data is None:
-        message = "the config is empty; expected a mapping of keys"
-        raise ConfigError([problem(source, None, (), message)])
+        raise ConfigError.at(source, None, "the config is empty; expected a mapping of keys", ())
     if not isinstance(node, MappingNode):
         got = "a list" if isinstance(node, SequenceNode) else f"the scalar {short_repr(data)}"
         message = f"expected a mapping of keys at the top level, got {got}"
-        raise ConfigError([problem(source, node.start_mark.line + 1, (), message)])
+        raise ConfigError.at(source, node.start_mark.line + 1, message, ())
     return data, lines
