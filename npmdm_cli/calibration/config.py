@@ -72,8 +72,9 @@ OPEN_EXPERIMENT_KEYS = (
 )
 
 
-class FreeParameter(Strict):
-    """One free parameter: bounds, scale and an optional start value."""
+class Bounded(Strict):
+    """A number an optimiser moves: bounds, scale and an optional start value (also the
+    tunable parameters of :mod:`npmdm_cli.tuning.config`)."""
 
     bounds: tuple[float, float] = Field(description="[low, high], low < high")
     scale: Literal["linear", "log"] = Field(
@@ -83,6 +84,22 @@ class FreeParameter(Strict):
     integer: bool = Field(
         False, description="round to an integer (e.g. a delay in samples); differential_evolution"
     )
+
+    @model_validator(mode="after")
+    def _bounds(self) -> Bounded:
+        lo, hi = self.bounds
+        if not lo < hi:
+            raise ValueError(f"bounds: low ({lo:g}) must be < high ({hi:g})")
+        if self.scale == "log" and lo <= 0:
+            raise ValueError(f"bounds: a log scale needs positive bounds (low is {lo:g})")
+        if self.initial is not None and not lo <= self.initial <= hi:
+            raise ValueError(f"initial: {self.initial:g} is outside the bounds [{lo:g}, {hi:g}]")
+        return self
+
+
+class FreeParameter(Bounded):
+    """One free parameter of a calibration: a :class:`Bounded` number at a config path."""
+
     only: list[str] | None = Field(
         None,
         description="set it only in these experiments (their `config` entries); default all "
@@ -96,17 +113,6 @@ class FreeParameter(Strict):
         description="further config paths set to the same value (one free number for "
         "several keys, e.g. one gain scale for a law and its unknown-input variant)",
     )
-
-    @model_validator(mode="after")
-    def _bounds(self) -> FreeParameter:
-        lo, hi = self.bounds
-        if not lo < hi:
-            raise ValueError(f"bounds: low ({lo:g}) must be < high ({hi:g})")
-        if self.scale == "log" and lo <= 0:
-            raise ValueError(f"bounds: a log scale needs positive bounds (low is {lo:g})")
-        if self.initial is not None and not lo <= self.initial <= hi:
-            raise ValueError(f"initial: {self.initial:g} is outside the bounds [{lo:g}, {hi:g}]")
-        return self
 
 
 class FitExperiment(Strict):
@@ -362,13 +368,24 @@ def check_path(path: str) -> str | None:
     allowed) outside the experiment's own definition (:data:`EXPERIMENT_KEYS`), or one of
     the open unknowns inside it (:data:`OPEN_EXPERIMENT_KEYS`).
     """
-    keys = _valid_keys()
     parts = path.split(".")
     if not all(parts):
         return "empty path component"
     open_key = any(path == k or path.startswith(k + ".") for k in OPEN_EXPERIMENT_KEYS)
     if parts[0] in EXPERIMENT_KEYS and not open_key:
         return f"{parts[0]!r} defines the experiment, not the model; it cannot be fitted"
+    return unknown_key(path, _valid_keys())
+
+
+def unknown_key(path: str, keys: dict[tuple, list[str]]) -> str | None:
+    """Why the dotted ``path`` names no value of a schema (None if it does).
+
+    ``keys`` is :func:`npmdm_cli.config.loader.valid_keys_from_model` of the schema; a
+    numeric component indexes a list, an unknown one gets "did you mean".
+    """
+    parts = path.split(".")
+    if not all(parts):
+        return "empty path component"
     cur: tuple = ()
     for i, part in enumerate(parts):
         if part in keys.get(cur, []):

@@ -1,0 +1,122 @@
+"""Stability margins of the nominal loop and the Lyapunov check of a design.
+
+The nominal controller is the state feedback ``u = -k~' x~`` of Eq. (16)-(17) on the
+integrator-extended plant ``x~' = A~ x~ + B~ u`` of Eq. (14). Broken at the plant input,
+its loop transfer is
+
+.. math:: L(s) = \\tilde k^T (sI - \\tilde A)^{-1} \\tilde B \\, e^{-s T_d},
+
+with ``k~`` designed on the design model (Table 1) and ``A~, B~`` of the simulated plant
+(Table 10, or a machine model's), so that the margins see the mismatch the simulation
+has. ``T_d`` is the configured input and sensor delays plus half a sample for the
+sample-and-hold. The differentiator of Eq. (4), friction and saturation are not in ``L``.
+With ``A~, B~`` of the design model and no delay, LQR guarantees an infinite upward gain
+margin, at least 6 dB downward and 60 degrees of phase (Safonov and Athans 1977): the
+constraint binds through model mismatch and delay.
+
+The gain margin is the smallest ``|20 log10 |L||`` at a phase crossover (upward or
+downward), the phase margin ``180 + arg L`` at the smallest gain crossover's worst, both
+found on a logarithmic frequency grid and refined by bisection.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from npmdm_cli.control.design import Design, DesignError, extended_system
+from npmdm_cli.study.designs import make_design
+
+#: Frequency grid of the search (rad/s): far below and above any crossover of the machine.
+GRID_RAD_S = np.logspace(-3, 7, 4001)
+
+
+@dataclass(frozen=True)
+class Margins:
+    """Gain margin (dB, inf without a phase crossover), phase margin (deg, inf without a
+    gain crossover) and the crossover frequencies (rad/s, NaN without)."""
+
+    gain_db: float
+    phase_deg: float
+    gain_crossover_rad_s: float
+    phase_crossover_rad_s: float
+
+
+def loop_response(
+    a: np.ndarray, b: np.ndarray, k: np.ndarray, w: np.ndarray, delay_s: float = 0.0
+) -> np.ndarray:
+    """``L(jw) = k' (jwI - A)^-1 b exp(-jw T_d)`` at each frequency of ``w``."""
+    n = a.shape[0]
+    eye = np.eye(n)
+    out = np.empty(len(w), dtype=complex)
+    for i, wi in enumerate(np.atleast_1d(w)):
+        out[i] = k @ np.linalg.solve(1j * wi * eye - a, b)
+    return out * np.exp(-1j * np.atleast_1d(w) * delay_s)
+
+
+def _unwrapped_phase(a, b, k, w, delay_s) -> np.ndarray:
+    lw = loop_response(a, b, k, w, 0.0)
+    return np.unwrap(np.angle(lw)) - w * delay_s  # the delay's phase added unwrapped
+
+
+def loop_margins(a: np.ndarray, b: np.ndarray, k: np.ndarray, delay_s: float = 0.0) -> Margins:
+    """Gain and phase margins of ``L(s) = k' (sI - A)^-1 b e^{-s T_d}`` (negative feedback)."""
+    a, b, k = (np.asarray(x, dtype=float) for x in (a, b, k))
+    w = GRID_RAD_S
+    mag = np.abs(loop_response(a, b, k, w, 0.0))
+    ph = _unwrapped_phase(a, b, k, w, delay_s)
+
+    def mag_at(x: float) -> float:
+        return float(np.abs(loop_response(a, b, k, np.array([x]))[0]))
+
+    def ph_at(x: float) -> float:
+        # continue the grid's unwrapping: the nearest branch to the neighbouring grid value
+        i = min(int(np.searchsorted(w, x)), len(w) - 1)
+        raw = float(np.angle(loop_response(a, b, k, np.array([x]))[0]))
+        raw += 2 * math.pi * round((ph[i] + w[i] * delay_s - raw) / (2 * math.pi))
+        return raw - x * delay_s
+
+    pm, w_gc = math.inf, math.nan
+    lm = np.log(mag)
+    for i in np.nonzero(np.sign(lm[:-1]) != np.sign(lm[1:]))[0]:
+        x = brentq(lambda t: math.log(mag_at(t)), w[i], w[i + 1], xtol=1e-12, rtol=1e-12)
+        p = 180.0 + math.degrees(ph_at(x))
+        p = (p + 180.0) % 360.0 - 180.0  # the margin to the nearest -180 deg branch
+        if abs(p) < abs(pm):
+            pm, w_gc = p, x
+    gm, w_pc = math.inf, math.nan
+    for branch in range(-1, -int(abs(ph).max() / (2 * math.pi)) - 3, -1):
+        level = (2 * branch + 1) * math.pi  # -pi, -3 pi, ...
+        d = ph - level
+        for i in np.nonzero(np.sign(d[:-1]) != np.sign(d[1:]))[0]:
+            x = brentq(lambda t, lv=level: ph_at(t) - lv, w[i], w[i + 1], xtol=1e-12, rtol=1e-12)
+            g = -20.0 * math.log10(mag_at(x))
+            if abs(g) < abs(gm):
+                gm, w_pc = abs(g), x
+    return Margins(gm, pm, w_gc, w_pc)
+
+
+def nominal_margins(scenario) -> Margins:
+    """Margins of a scenario's nominal loop: ``k~`` from its design, ``A~, B~`` from its
+    plant (an :class:`~npmdm_cli.config.schema.ExperimentConfig`)."""
+    design = make_design(scenario)
+    at, bt, _ = extended_system(scenario.plant.resolved())
+    delay = (
+        scenario.plant.input_delay_samples + scenario.sensor.delay_samples + 0.5
+    ) * scenario.sample_time_s
+    return loop_margins(at, bt, design.k_tilde, delay)
+
+
+def lyapunov_ok(design: Design) -> bool:
+    """Whether ``P`` of Eq. (44) is symmetric positive definite (the laws' ``s = e'PB~``)."""
+    try:
+        return bool(np.linalg.eigvalsh(0.5 * (design.P + design.P.T)).min() > 0)
+    except np.linalg.LinAlgError:
+        return False
+
+
+__all__ = ["DesignError", "Margins", "loop_margins", "loop_response", "lyapunov_ok",
+           "nominal_margins"]  # fmt: skip
