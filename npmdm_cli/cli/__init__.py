@@ -26,6 +26,7 @@ from npmdm_cli.cli.configs import design_cmd, validate_cmd
 from npmdm_cli.cli.presets import presets_cmd
 from npmdm_cli.cli.experiments import reproduce_cmd, run_cmd
 from npmdm_cli.cli.calibrate import calibrate_cmd
+from npmdm_cli.cli.tune import tune_cmd
 from npmdm_cli.cli.models import models_cmd
 from npmdm_cli.cli.report import report_cmd
 from npmdm_cli.cli.bench import bench_cmd
@@ -61,6 +62,7 @@ __all__ = [
     "report_cmd",
     "reproduce_cmd",
     "run_cmd",
+    "tune_cmd",
     "say",
     "validate_cmd",
     "version_cmd",

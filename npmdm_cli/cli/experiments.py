@@ -87,6 +87,13 @@ def run_cmd(
             "--model", help="apply a machine model: a name (npmdm models) or an overlay file"
         ),
     ] = None,
+    controller_overlay: Annotated[
+        Path | None,
+        typer.Option(
+            "--controller-overlay",
+            help="apply a tuned controller (the overlay npmdm tune writes) to its preset",
+        ),
+    ] = None,
 ) -> None:
     """Run every experiment of CONFIG's run matrix and write runs.csv and manifest.json.
 
@@ -107,7 +114,7 @@ def run_cmd(
 
             def one(member: str, member_out: str) -> None:
                 run_cmd(config, member_out or out, jobs, sets, dry_run, save_traces, force,
-                        scheduler, member)  # fmt: skip
+                        scheduler, member, controller_overlay)  # fmt: skip
 
             run_members(ensemble, build_runs(config, sets)[3], out, one, dry_run)
             return
@@ -116,7 +123,21 @@ def run_cmd(
         mine = {item.partition("=")[0].strip() for item in sets or []}
         sets = overlay_sets(ov_path, Path(config).stem) + (sets or [])
         record = registry.model_record(ov_path, ov)
-    raw, base, runs, name = build_runs(config, sets)
+    loaded, tuned_lines, tuned_name = None, [], None
+    if controller_overlay is not None:  # the tuned controller before any --set
+        from npmdm_cli.config.controller_overlay import (
+            apply_controller_overlay,
+            read_controller_overlay,
+        )
+        from npmdm_cli.config.loader import load_yaml
+
+        ctrl_ov = read_controller_overlay(controller_overlay)
+        loaded = load_yaml(config)
+        tuned_lines = apply_controller_overlay(loaded[0], ctrl_ov, controller_overlay)
+        tuned_name = ctrl_ov.name
+    raw, base, runs, name = build_runs(config, sets, loaded=loaded)
+    for line in tuned_lines:
+        say(line)
 
     def describe_model() -> None:
         """What the model changes (stdout) and where the set-up differs (stderr)."""
@@ -144,6 +165,7 @@ def run_cmd(
     if out == "":
         raise UsageError("--out: empty path (give a folder)")
     default = name if record is None else f"{name}@{record['name']}"  # a model's own folder
+    default += f"+{tuned_name}" if tuned_name else ""  # and a tuned controller's
     out_dir = Path(out) if out is not None else Path("results") / default
     if out_dir.exists() and not out_dir.is_dir():
         raise UsageError(f"--out {out_dir}: exists and is not a directory")
