@@ -19,7 +19,6 @@ from typing import Any
 from pydantic import TypeAdapter, ValidationError
 
 from npmdm_cli.calibration.config import check_path, unknown_key
-from npmdm_cli.calibration.plans import initial_values
 from npmdm_cli.config.loader import ConfigError, valid_keys_from_model
 from npmdm_cli.config.overrides import PathError, set_path
 from npmdm_cli.control.laws import MODULES, ControllerConfig, law_of
@@ -80,7 +79,7 @@ def _law_keys(mapping: dict[str, Any]) -> dict[tuple, list[str]]:
 
 
 def check_parameters(cfg: TuningConfig, source: Path, lines: dict) -> None:
-    """Every tunable path names a value, and each bound (others at their start) gives a
+    """Every tunable path names a value, and each bound (the others as the baseline has them) gives a
     valid controller; a ConfigError with one line per problem otherwise.
 
     Experiment paths are checked as calibration's free parameters are
@@ -104,14 +103,13 @@ def check_parameters(cfg: TuningConfig, source: Path, lines: dict) -> None:
             problems.append(f"{where('parameters', key)}: parameters.{key}: {why}")
     if problems:
         raise ConfigError(problems)
-    start = initial_values(cfg)
     for key, spec in cfg.parameters.items():
         if is_experiment_key(key):
             continue
         for bound in spec.bounds:
             value = int(bound) if spec.integer else bound
             try:
-                why = validate_controller(tuned_controller(base, {**start, key: value}))
+                why = validate_controller(tuned_controller(base, {key: value}))
             except PathError as exc:
                 why = str(exc)
             if why is not None:

@@ -1,0 +1,70 @@
+"""A user's mistake in a tuning config is one line and exit 2, never a traceback."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from conftest import tuning_yaml
+from typer.testing import CliRunner
+
+from npmdm_cli.cli import app
+
+CASES = {
+    "unknown controller path": (
+        {"parameters": "\n  omgea.2: {bounds: [0.5, 0.9]}"},
+        "parameters.omgea.2: unknown key 'omgea' in the top level (did you mean 'omega'?)",
+    ),
+    "unknown design path": (
+        {"parameters": "\n  design.q_lqrr: {bounds: [1.0, 10.0]}"},
+        "did you mean 'q_lqr'",
+    ),
+    "empty bounds": (
+        {"parameters": "\n  omega.2: {bounds: [0.8, 0.8]}"},
+        "must be < high",
+    ),
+    "log of non-positive": (
+        {"parameters": "\n  omega.2: {bounds: [0.0, 0.9], scale: log}"},
+        "a log scale needs positive bounds",
+    ),
+    "bound the controller refuses": (
+        {"parameters": "\n  omega.2: {bounds: [0.5, 1.5]}"},
+        "parameters.omega.2: bound 1.5",
+    ),
+    "constraint on an unknown metric": (
+        {"constraints": "{max_saturaton_fraction: 0.1}"},
+        "did you mean 'max_saturation_fraction'",
+    ),
+    "unknown model": ({"models": "[machin]"}, "did you mean 'machine'"),
+}
+
+
+def run_cli(workdir: Path, text: str):
+    (workdir / "bad.yaml").write_text(text)
+    return CliRunner().invoke(app, ["tune", str(workdir / "bad.yaml"), "--results",
+                                    str(workdir / "results")])  # fmt: skip
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_bad_tuning_config(workdir, case):
+    over, message = CASES[case]
+    res = run_cli(workdir, tuning_yaml(**over))
+    assert res.exit_code == 2, res.output
+    lines = [x for x in res.output.splitlines() if x.strip()]
+    assert len(lines) == 1, res.output
+    assert message in lines[0], lines[0]
+    assert "Traceback" not in res.output
+
+
+def test_held_out_must_be_unseen(workdir):
+    text = tuning_yaml().replace("table16_17_double_steps, rows: [0], set: {duration_s: 3.0}",
+                                 "sine_sweep, rows: [5]")  # fmt: skip
+    res = run_cli(workdir, text)
+    assert res.exit_code == 2, res.output
+    assert "held-out scenarios must be unseen" in res.output
+
+
+def test_rows_beyond_the_sweep(workdir):
+    res = run_cli(workdir, tuning_yaml().replace("rows: [5]", "rows: [99]"))
+    assert res.exit_code == 2, res.output
+    assert "rows [99]: the sweep has 11 points" in res.output
