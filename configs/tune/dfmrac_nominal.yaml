@@ -1,7 +1,7 @@
 # Tune DFMRAC (Eq. 103-104) on the nominal simulation (Table 10 plant, sensor noise
 # sigma = 1 nm, classical DOB) and judge it on scenarios the search never sees. Small on
 # purpose: three sine-sweep rows of 6 s for training, the double steps and two rows of the
-# velocity test held out, 30 evaluations; a few minutes on two cores (docs/tuning.md).
+# velocity test held out, 200 evaluations; about a minute on two cores (docs/tuning.md).
 # Baseline: the dfmrac preset as given, i.e. Table 12's Gamma and Omega_1.
 name: dfmrac_nominal
 description: DFMRAC gains, Omega_1 and DOB cutoff tuned on sine sweeps, judged on steps
@@ -32,4 +32,4 @@ constraints:
     config: weight_drift
     set: {duration_s: 20.0}
     max_ratio: 2.0
-optimiser: {method: least_squares, starts: 2, max_evaluations: 30, seed: 0}
+optimiser: {method: least_squares, starts: 4, max_evaluations: 200, seed: 0}
