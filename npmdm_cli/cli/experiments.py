@@ -221,12 +221,24 @@ def reproduce_cmd(
         typer.Option("--configs", help="catalogue dir (default: the one shipped with npmdm)"),
     ] = None,
     results: Annotated[
-        Path, typer.Option("--results", help="folder of the catalogue's results and report")
-    ] = Path("results/reproduction"),
+        Path | None,
+        typer.Option(
+            "--results",
+            help="folder of the catalogue's results and report (default results/reproduction, "
+            "with --controller-overlay results/reproduction+<its name>)",
+        ),
+    ] = None,
     model: Annotated[
         str | None,
         typer.Option(
             "--model", help="also run on a machine model: a name (npmdm models) or an overlay file"
+        ),
+    ] = None,
+    controller_overlay: Annotated[
+        Path | None,
+        typer.Option(
+            "--controller-overlay",
+            help="run a tuned controller (the overlay npmdm tune writes) in place of its preset",
         ),
     ] = None,
 ) -> None:
@@ -243,6 +255,16 @@ def reproduce_cmd(
             tables = [int(x) for x in only.replace(" ", "").split(",") if x]
         except ValueError:
             raise UsageError(f"--only {only!r}: expected table numbers like '2,3,13'") from None
+    if controller_overlay is not None and model is not None:
+        raise UsageError("--controller-overlay with --model: run the tuned controller on the "
+                         "model with npmdm run --model --controller-overlay")  # fmt: skip
+    if results is None:
+        results = Path("results/reproduction")
+        if controller_overlay is not None:
+            from npmdm_cli.config.controller_overlay import read_controller_overlay
+
+            name = read_controller_overlay(controller_overlay).name
+            results = Path(f"results/reproduction+{name}")
     if model is not None:  # what the model changes, before any run (an unknown one fails here)
         from npmdm_cli.calibration import registry
 
@@ -270,6 +292,7 @@ def reproduce_cmd(
             progress=run_progress,
             show_rows=True if only or STATE.verbosity > 0 else None,
             model=model,
+            controller_overlay=controller_overlay,
         )
     except CatalogueError as exc:
         raise UsageError(str(exc)) from None

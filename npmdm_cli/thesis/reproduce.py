@@ -18,6 +18,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
+from npmdm_cli.config.controller_overlay import apply_controller_overlay, read_controller_overlay
+from npmdm_cli.config.loader import ConfigError
 from npmdm_cli.report.claims import write_claims
 from npmdm_cli.report.pages import report_catalogue
 from npmdm_cli.thesis.reproduction import write_reproduction
@@ -40,6 +42,7 @@ def reproduce(
     progress: Callable | None = None,
     show_rows: bool | None = None,
     model: str | None = None,
+    controller_overlay: Path | None = None,
 ) -> int:
     """Run, report and (optionally) check the catalogue; returns the exit code.
 
@@ -58,6 +61,9 @@ def reproduce(
         configs folder given, default ./configs, or a path), beside the nominal
         (:mod:`npmdm_cli.thesis.calibrated`); an ensemble runs it on each member and adds
         the prediction band of every published cell (:mod:`npmdm_cli.thesis.bands`).
+    controller_overlay : pathlib.Path, optional
+        A tuned controller (:mod:`npmdm_cli.config.controller_overlay`) applied to every
+        experiment that runs its preset; the others run as the catalogue gives them.
 
     Raises
     ------
@@ -74,6 +80,8 @@ def reproduce(
     expected_dir = expected_dir or configs_dir / "expected"
     loaded: dict[Path, tuple[dict, dict]] = {}
     paths = select(configs_dir, only, loaded)
+    if controller_overlay is not None:
+        _apply_controller_overlay(controller_overlay, paths, loaded, echo)
     results_root.mkdir(parents=True, exist_ok=True)
     # the claims need only runs.csv and traces: evaluated while the last reports are drawn
     claims: list[Path] = []
@@ -111,3 +119,25 @@ def reproduce(
         if do_check and not check.check_expected(results_root, expected_dir, reproduced, echo):
             return 1
     return 1 if failed else 0
+
+
+def _apply_controller_overlay(
+    source: Path, paths: list[Path], loaded: dict[Path, tuple[dict, dict]], echo
+) -> None:
+    """Apply the tuned controller to the loaded experiments that run its preset."""
+    ov = read_controller_overlay(source)
+    hit = []
+    for path in paths:
+        raw = loaded.get(path, (None,))[0]
+        ctrls = (raw or {}).get("controllers") or []
+        if any(
+            (c if isinstance(c, str) else (c or {}).get("preset")) == ov.preset() for c in ctrls
+        ):
+            apply_controller_overlay(raw, ov, source)
+            hit.append(path.stem)
+    if not hit:
+        raise ConfigError(
+            [f"--controller-overlay {source}: no experiment selected runs {ov.preset()}"]
+        )
+    echo(f"controller overlay {ov.name} ({ov.status}): {ov.preset()} tuned in {len(hit)} of "
+         f"{len(paths)} experiments")  # fmt: skip

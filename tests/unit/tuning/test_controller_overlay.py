@@ -1,0 +1,46 @@
+"""A controller overlay replaces its preset's entries (keeping their other keys) and sets
+its experiment paths; reproduce applies it to the experiments that run the preset."""
+
+from __future__ import annotations
+
+import pytest
+import yaml
+
+from npmdm_cli.config.controller_overlay import (
+    ControllerOverlay,
+    apply_controller_overlay,
+    read_controller_overlay,
+)
+from npmdm_cli.config.loader import ConfigError
+
+
+def test_apply_replaces_the_preset_entries_only(tmp_path):
+    ov = ControllerOverlay(
+        name="t", controller={"preset": "dfmrac", "gains": [1.0, 2.0, 3.0, 4.0, 5.0]},
+        experiment={"dob.cutoff_rad_s": 800.0},
+    )  # fmt: skip
+    raw = {
+        "controllers": ["pi_sfc", "dfmrac", {"preset": "dfmrac", "label": "mine"}],
+        "dob": {"kind": "classical", "cutoff_rad_s": 1000.0},
+    }
+    lines = apply_controller_overlay(raw, ov, tmp_path / "t.yaml")
+    assert raw["controllers"][0] == "pi_sfc"
+    assert raw["controllers"][1] == {"preset": "dfmrac", "gains": [1.0, 2.0, 3.0, 4.0, 5.0]}
+    assert raw["controllers"][2]["label"] == "mine" and raw["controllers"][2]["gains"][4] == 5.0
+    assert raw["dob"] == {"kind": "classical", "cutoff_rad_s": 800.0}
+    assert lines[0] == "controller overlay t (tuned): dfmrac gains"
+
+
+def test_bad_overlays_are_one_line(tmp_path):
+    with pytest.raises(ConfigError, match="no such file"):
+        read_controller_overlay(tmp_path / "none.yaml")
+    (tmp_path / "o.yaml").write_text(yaml.safe_dump({"name": "o", "controller": {"gains": [1]}}))
+    with pytest.raises(ConfigError, match="needs its preset"):
+        read_controller_overlay(tmp_path / "o.yaml")
+    (tmp_path / "o.yaml").write_text(yaml.safe_dump({"name": "o", "controler": {}}))
+    with pytest.raises(ConfigError) as exc:
+        read_controller_overlay(tmp_path / "o.yaml")
+    assert len(exc.value.problems) == 1
+    ov = ControllerOverlay(name="o", controller={"preset": "dfmrac"})
+    with pytest.raises(ConfigError, match="runs no dfmrac controller"):
+        apply_controller_overlay({"controllers": ["pi_sfc"]}, ov, tmp_path / "o.yaml")
