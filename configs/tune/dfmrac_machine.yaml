@@ -1,8 +1,9 @@
-# Tune DFMRAC (Eq. 103-104) on the adopted machine model (npmdm models: machine; the Table 10 plant with
-# the friction and implementation fitted to the machine tables) and judge it on scenarios the search never sees. Small on
-# purpose: three sine-sweep rows of 6 s for training, the double steps and two rows of the
-# velocity test held out, 200 evaluations; about a minute on two cores (docs/tuning.md).
-# Baseline: the dfmrac preset as given, i.e. Table 12's Gamma and Omega_1.
+# Tune DFMRAC (Eq. 103-104) on the adopted machine model (npmdm models: machine: the
+# Table 10 plant with the LuGre friction, sensor noise and implementation fitted to the
+# machine's tables) and judge it on scenarios the search never sees: the training and
+# held-out scenarios, constraints and budget of dfmrac_nominal.yaml. About a minute on two
+# cores (docs/tuning.md). Baseline: the dfmrac preset as given, i.e. Table 12's Gamma and
+# Omega_1.
 name: dfmrac_machine
 description: DFMRAC gains, Omega_1 and DOB cutoff tuned on sine sweeps, judged on steps
 controller: dfmrac

@@ -1,8 +1,6 @@
-# Tune DFMRAC (Eq. 103-104) on the adopted machine model (npmdm models: machine; the Table 10 plant with
-# the friction and implementation fitted to the machine tables) and judge it on scenarios the search never sees. Small on
-# purpose: three sine-sweep rows of 6 s for training, the double steps and two rows of the
-# velocity test held out, 200 evaluations; about a minute on two cores (docs/tuning.md).
-# Baseline: the dfmrac preset as given, i.e. Table 12's Gamma and Omega_1.
+# Robust tuning: dfmrac_machine.yaml on every member of the machine ensemble (npmdm
+# models: machine_ensemble), scored by the worst member, so that the tuned DFMRAC is not
+# tuned to one model's quirks. Baseline: Table 12's Gamma and Omega_1 (docs/tuning.md).
 name: dfmrac_robust
 description: DFMRAC gains, Omega_1 and DOB cutoff tuned on sine sweeps, judged on steps
 controller: dfmrac
