@@ -25,6 +25,12 @@ def tuning_yaml(parameters: str = "", models: str = "[nominal]", constraints: st
     return TUNING.format(parameters=parameters, models=models, constraints=constraints)
 
 
+@pytest.fixture(name="tuning_yaml")
+def tuning_yaml_fixture():
+    """:func:`tuning_yaml` (a fixture: another folder's conftest may be the one imported)."""
+    return tuning_yaml
+
+
 @pytest.fixture
 def workdir(tmp_path: Path) -> Path:
     (tmp_path / "tiny_tune.yaml").write_text(tuning_yaml())

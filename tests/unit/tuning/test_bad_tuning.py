@@ -5,7 +5,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from conftest import tuning_yaml
 from typer.testing import CliRunner
 
 from npmdm_cli.cli import app
@@ -46,7 +45,7 @@ def run_cli(workdir: Path, text: str):
 
 
 @pytest.mark.parametrize("case", sorted(CASES))
-def test_bad_tuning_config(workdir, case):
+def test_bad_tuning_config(workdir, tuning_yaml, case):
     over, message = CASES[case]
     res = run_cli(workdir, tuning_yaml(**over))
     assert res.exit_code == 2, res.output
@@ -56,7 +55,7 @@ def test_bad_tuning_config(workdir, case):
     assert "Traceback" not in res.output
 
 
-def test_held_out_must_be_unseen(workdir):
+def test_held_out_must_be_unseen(workdir, tuning_yaml):
     text = tuning_yaml().replace("table16_17_double_steps, rows: [0], set: {duration_s: 3.0}",
                                  "sine_sweep, rows: [5]")  # fmt: skip
     res = run_cli(workdir, text)
@@ -64,7 +63,7 @@ def test_held_out_must_be_unseen(workdir):
     assert "held-out scenarios must be unseen" in res.output
 
 
-def test_rows_beyond_the_sweep(workdir):
+def test_rows_beyond_the_sweep(workdir, tuning_yaml):
     res = run_cli(workdir, tuning_yaml().replace("rows: [5]", "rows: [99]"))
     assert res.exit_code == 2, res.output
     assert "rows [99]: the sweep has 11 points" in res.output
