@@ -23,9 +23,12 @@ def tune_cmd(
     ] = None,
     results: Annotated[Path, typer.Option("--results", help="results root")] = Path("results"),
 ) -> None:
-    """Tune controller gains, design and DOB on training scenarios and machine models;
-    compare Table 12's controller and the tuned one on held-out scenarios; write an overlay
-    for `npmdm run --controller-overlay`."""
+    """Tune a controller on machine models, judged on held-out scenarios.
+
+    Gains, design and DOB are searched on the training scenarios; Table 12's controller and
+    the tuned one are compared on training and held-out; the overlay written is what
+    `npmdm run --controller-overlay` applies.
+    """
     # late: the command's machinery stays out of `npmdm --help`
     from npmdm_cli.calibration.session import CalibrationInterrupted
     from npmdm_cli.tuning import session

@@ -30,6 +30,7 @@ COMMANDS = [
     "run",
     "reproduce",
     "calibrate",
+    "tune",
     "report",
     "bench",
     "metrics",
