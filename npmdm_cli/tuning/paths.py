@@ -79,8 +79,8 @@ def _law_keys(mapping: dict[str, Any]) -> dict[tuple, list[str]]:
 
 
 def check_parameters(cfg: TuningConfig, source: Path, lines: dict) -> None:
-    """Every tunable path names a value, and each bound (the others as the baseline has them) gives a
-    valid controller; a ConfigError with one line per problem otherwise.
+    """Every tunable path names a value, and each bound (the others as the baseline has
+    them) gives a valid controller; a ConfigError with one line per problem otherwise.
 
     Experiment paths are checked as calibration's free parameters are
     (:func:`~npmdm_cli.calibration.config.check_path`); their bounds meet the scenario

@@ -34,8 +34,8 @@ def test_the_residuals_square_to_the_objective(how):
     obj = ObjectiveConfig(rmse_weight=1.0, max_error_weight=0.5, aggregate=how, q=0.5)
     rng = np.random.default_rng(3)
     per_model = {
-        m: ([O.Term(rng.uniform(0, 2, n), rng.uniform(0.5, 3, n), w) for n, w in ((2, 1.0), (3, 2.0))],
-            pen)
+        m: ([O.Term(rng.uniform(0, 2, n), rng.uniform(0.5, 3, n), w)
+             for n, w in ((2, 1.0), (3, 2.0))], pen)
         for m, pen in (("nominal", 0.0), ("machine", 0.7), ("h3", 0.0))
     }  # fmt: skip
     j, res, scores = O.combine(per_model, {"gain_margin": 0.4, "weight_growth": 0.0}, obj)
