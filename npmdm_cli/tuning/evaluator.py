@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import difflib
 import shutil
 import time
 from collections.abc import Callable
@@ -29,7 +30,7 @@ import pandas as pd
 from npmdm_cli.calibration import registry
 from npmdm_cli.calibration.config import scoped_values
 from npmdm_cli.calibration.objective import BudgetExhausted
-from npmdm_cli.calibration.plans import resolve_config, to_values
+from npmdm_cli.calibration.plans import CATALOGUE_DIR, resolve_config, to_values
 from npmdm_cli.config.loader import ConfigError, load_yaml
 from npmdm_cli.config.overrides import set_path
 from npmdm_cli.study.designs import make_design
@@ -90,15 +91,27 @@ def _apply_model(raw: dict, ov: Any, stem: str) -> None:
 def make_cases(cfg: TuningConfig, source: Path, configs_dir: Path = Path("configs")) -> list[Case]:
     """Every (scenario, model) of training, held-out and the drift constraint."""
     base = Path(source).parent
-    groups: list[tuple[str, Scenario | WeightGrowth, list[str]]] = [
-        *(("training", s, s.models) for s in cfg.training),
-        *(("held_out", s, s.models) for s in cfg.held_out),
+    groups: list[tuple[str, str, Scenario | WeightGrowth, list[str]]] = [
+        *(("training", f"training.{i}", s, s.models) for i, s in enumerate(cfg.training)),
+        *(("held_out", f"held_out.{i}", s, s.models) for i, s in enumerate(cfg.held_out)),
     ]
     if cfg.constraints.weight_growth is not None:
-        groups.append(("drift", cfg.constraints.weight_growth, [NOMINAL]))
+        wg = cfg.constraints.weight_growth
+        groups.append(("drift", "constraints.weight_growth", wg, [NOMINAL]))
     cases = []
-    for group, s, models in groups:
-        path = resolve_config(s.config, base)
+    for group, where, s, models in groups:
+        try:
+            path = resolve_config(s.config, base)
+        except ConfigError:
+            near = difflib.get_close_matches(
+                s.config, [p.stem for p in CATALOGUE_DIR.glob("*.yaml")], n=1
+            )
+            hint = (
+                f"; did you mean {near[0]!r}?" if near else " (npmdm reproduce lists the catalogue)"
+            )
+            raise ConfigError(
+                [f"{source}: {where}.config: {s.config}: no such experiment config{hint}"]
+            ) from None
         raw0, lines = load_yaml(path)
         for model, ov in model_overlays(models, configs_dir):
             raw = copy.deepcopy(raw0)

@@ -35,6 +35,10 @@ CASES = {
         "did you mean 'max_saturation_fraction'",
     ),
     "unknown model": ({"models": "[machin]"}, "did you mean 'machine'"),
+    "unknown scenario config": (
+        {"models": "[nominal]", "parameters": ""},
+        "training.0.config: sine_swep: no such experiment config; did you mean 'sine_sweep'?",
+    ),
 }
 
 
@@ -47,7 +51,10 @@ def run_cli(workdir: Path, text: str):
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_bad_tuning_config(workdir, tuning_yaml, case):
     over, message = CASES[case]
-    res = run_cli(workdir, tuning_yaml(**over))
+    text = tuning_yaml(**over)
+    if case == "unknown scenario config":
+        text = text.replace("config: sine_sweep", "config: sine_swep")
+    res = run_cli(workdir, text)
     assert res.exit_code == 2, res.output
     lines = [x for x in res.output.splitlines() if x.strip()]
     assert len(lines) == 1, res.output

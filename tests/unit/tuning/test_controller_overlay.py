@@ -44,3 +44,33 @@ def test_bad_overlays_are_one_line(tmp_path):
     ov = ControllerOverlay(name="o", controller={"preset": "dfmrac"})
     with pytest.raises(ConfigError, match="runs no dfmrac controller"):
         apply_controller_overlay({"controllers": ["pi_sfc"]}, ov, tmp_path / "o.yaml")
+
+
+def test_reproduce_refuses_an_overlay_with_a_model(tmp_path):
+    from typer.testing import CliRunner
+
+    from npmdm_cli.cli import app
+
+    (tmp_path / "o.yaml").write_text(
+        yaml.safe_dump({"name": "o", "controller": {"preset": "dfmrac"}})
+    )
+    res = CliRunner().invoke(app, ["reproduce", "--controller-overlay", str(tmp_path / "o.yaml"),
+                                   "--model", "machine"])  # fmt: skip
+    assert res.exit_code == 2
+    assert "--controller-overlay with --model" in res.output
+
+
+def test_reproduce_applies_the_overlay_to_the_experiments_with_its_preset(tmp_path):
+    from npmdm_cli.thesis.reproduce import _apply_controller_overlay
+
+    ov = {"name": "o", "controller": {"preset": "dfmrac", "gains": [1.0] * 5}}
+    (tmp_path / "o.yaml").write_text(yaml.safe_dump(ov))
+    a, b = tmp_path / "a.yaml", tmp_path / "b.yaml"
+    loaded = {a: ({"controllers": ["pi_sfc", "dfmrac"]}, {}), b: ({"controllers": ["pi_sfc"]}, {})}
+    said = []
+    _apply_controller_overlay(tmp_path / "o.yaml", [a, b], loaded, said.append)
+    assert loaded[a][0]["controllers"][1] == ov["controller"]
+    assert loaded[b][0]["controllers"] == ["pi_sfc"]
+    assert said == ["controller overlay o (tuned): dfmrac tuned in 1 of 2 experiments"]
+    with pytest.raises(ConfigError, match="no experiment selected runs dfmrac"):
+        _apply_controller_overlay(tmp_path / "o.yaml", [b], loaded, said.append)
