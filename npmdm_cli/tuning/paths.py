@@ -101,6 +101,14 @@ def check_parameters(cfg: TuningConfig, source: Path, lines: dict) -> None:
         why = check_path(key) if is_experiment_key(key) else unknown_key(key, keys)
         if why is not None:
             problems.append(f"{where('parameters', key)}: parameters.{key}: {why}")
+    aw_kind = (base.get("anti_windup") or {}).get("kind", "none")
+    for key in cfg.parameters:
+        if key.startswith("anti_windup.gain") and aw_kind != "back_calculation":
+            problems.append(
+                f"{where('parameters', key)}: parameters.{key}: the controller's "
+                f"anti_windup.kind is {aw_kind}, where the gain has no effect (give controller: "
+                "{preset: ..., anti_windup: {kind: back_calculation}})"
+            )
     if problems:
         raise ConfigError(problems)
     for key, spec in cfg.parameters.items():

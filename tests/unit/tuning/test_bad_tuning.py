@@ -34,6 +34,14 @@ CASES = {
         {"constraints": "{max_saturaton_fraction: 0.1}"},
         "did you mean 'max_saturation_fraction'",
     ),
+    "anti-windup gain without back-calculation": (
+        {"parameters": "\n  anti_windup.gain: {bounds: [0.1, 1.9]}"},
+        "anti_windup.kind is none, where the gain has no effect",
+    ),
+    "unknown anti-windup key": (
+        {"parameters": "\n  anti_windup.gian: {bounds: [0.1, 1.9]}"},
+        "unknown key 'gian' in anti_windup (did you mean 'gain'?)",
+    ),
     "unknown model": ({"models": "[machin]"}, "did you mean 'machine'"),
     "unknown scenario config": (
         {"models": "[nominal]", "parameters": ""},
@@ -74,3 +82,18 @@ def test_rows_beyond_the_sweep(workdir, tuning_yaml):
     res = run_cli(workdir, tuning_yaml().replace("rows: [5]", "rows: [99]"))
     assert res.exit_code == 2, res.output
     assert "rows [99]: the sweep has 11 points" in res.output
+
+
+def test_anti_windup_gain_is_tunable_with_back_calculation(workdir, tuning_yaml):
+    from npmdm_cli.tuning.paths import load_tuning, tuned_controller, validate_controller
+
+    text = tuning_yaml(parameters="\n  anti_windup.gain: {bounds: [0.1, 1.9]}").replace(
+        "controller: dfmrac", "controller: {preset: dfmrac, anti_windup: {kind: back_calculation}}"
+    )
+    (workdir / "aw.yaml").write_text(text)
+    cfg, _ = load_tuning(workdir / "aw.yaml")
+    base = {"preset": "dfmrac", "anti_windup": {"kind": "back_calculation"}}
+    ctrl = tuned_controller(base, {"anti_windup.gain": 0.4})
+    assert ctrl["anti_windup"] == {"kind": "back_calculation", "gain": 0.4}
+    assert validate_controller(ctrl) is None
+    assert validate_controller(tuned_controller(base, {"anti_windup.gain": 2.5})) is not None
