@@ -32,7 +32,7 @@ from npmdm_cli.calibration.config import scoped_values
 from npmdm_cli.calibration.objective import BudgetExhausted
 from npmdm_cli.calibration.plans import CATALOGUE_DIR, resolve_config, to_values
 from npmdm_cli.config.loader import ConfigError, load_yaml
-from npmdm_cli.config.overrides import set_path
+from npmdm_cli.config.overrides import PathError, set_path
 from npmdm_cli.study.designs import make_design
 from npmdm_cli.study.matrix import Run, expand
 from npmdm_cli.study.runner import run_matrix
@@ -67,9 +67,9 @@ def scenario_label(config: str, rows: list[int] | None) -> str:
     return stem if rows is None else f"{stem}[{','.join(map(str, rows))}]"
 
 
-def model_overlays(models: list[str], configs_dir: Path) -> list[tuple[str, dict[str, Any]]]:
-    """``(label, overlay values by config stem function)`` of every model; an ensemble is
-    its members. Unknown names: the registry's one line with "did you mean"."""
+def model_overlays(models: list[str], configs_dir: Path) -> list[tuple[str, Any]]:
+    """``(label, overlay)`` of every model (``nominal``: None); an ensemble is its members.
+    Unknown names: the registry's one line with "did you mean"."""
     out: list[tuple[str, Any]] = []
     for name in models:
         if name == NOMINAL:
@@ -107,7 +107,7 @@ def make_cases(cfg: TuningConfig, source: Path, configs_dir: Path = Path("config
                 s.config, [p.stem for p in CATALOGUE_DIR.glob("*.yaml")], n=1
             )
             hint = (
-                f"; did you mean {near[0]!r}?" if near else " (npmdm reproduce lists the catalogue)"
+                f"; did you mean {near[0]!r}?" if near else " (neither a file nor a catalogue stem)"
             )
             raise ConfigError(
                 [f"{source}: {where}.config: {s.config}: no such experiment config{hint}"]
@@ -117,7 +117,10 @@ def make_cases(cfg: TuningConfig, source: Path, configs_dir: Path = Path("config
             raw = copy.deepcopy(raw0)
             _apply_model(raw, ov, path.stem)
             for k, v in s.set.items():
-                set_path(raw, k, v)
+                try:
+                    set_path(raw, k, v)
+                except PathError as exc:
+                    raise ConfigError([f"{source}: {where}.set.{k}: {exc}"]) from None
             weight = getattr(s, "weight", 1.0)
             cases.append(
                 Case(
@@ -184,7 +187,13 @@ class TuneEvaluator:
         self.base = base_controller(self.cfg.controller)
         self.cases = make_cases(self.cfg, self.source, self.configs_dir)
         for c in self.cases:  # the baseline's seeds, for every point (common random numbers)
-            c.seeds = [r.noise_seed for r in case_runs(c, self.base, {})]
+            try:
+                c.seeds = [r.noise_seed for r in case_runs(c, self.base, {})]
+            except ConfigError as exc:
+                why = " ".join(str(exc.problems[0]).split()) if exc.problems else ""
+                raise ConfigError(
+                    [f"{self.source}: {c.group} {c.label} on {c.model} (with its set:): {why}"]
+                ) from None
         shutil.rmtree(self.scratch, ignore_errors=True)
 
     def runs_at(self, values: dict[str, float] | None, groups: tuple[str, ...]) -> list[list[Run]]:

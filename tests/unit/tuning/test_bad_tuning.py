@@ -78,6 +78,14 @@ def test_held_out_must_be_unseen(workdir, tuning_yaml):
     assert "held-out scenarios must be unseen" in res.output
 
 
+def test_a_set_the_experiment_refuses(workdir, tuning_yaml):
+    res = run_cli(workdir, tuning_yaml().replace("{duration_s: 2.0}", "{duration: 2.0}"))
+    assert res.exit_code == 2, res.output
+    lines = [x for x in res.output.splitlines() if x.strip()]
+    assert len(lines) == 1 and "training sine_sweep[5] on nominal" in lines[0]
+    assert "duration: unknown key" in lines[0]
+
+
 def test_rows_beyond_the_sweep(workdir, tuning_yaml):
     res = run_cli(workdir, tuning_yaml().replace("rows: [5]", "rows: [99]"))
     assert res.exit_code == 2, res.output
