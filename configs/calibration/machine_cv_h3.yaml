@@ -15,8 +15,8 @@
 # - one start per fold from the centre of the bounds, 24 evaluations per fold: a budget the
 #   2-core machine can afford for six folds (docs/machine-model.md, "Cross-validation"),
 #   and training on a subset of each sweep's rows (below);
-# - refit_all: false: the fold fits are the parameter sets (folds/<fold>.yaml), no fit on
-#   every fold yet.
+# - refit_all: true: after the folds, one fit on every fold is the model (the overlay);
+#   the fold fits are its parameter sets (folds/<fold>.yaml).
 # looked_at: the placement of dv on the baseline controllers only was chosen after reading
 # the adaptive columns of Tables 4/5 and 8/9 (docs/machine-model.md), so those two folds
 # are left out of this structure's scores.
@@ -52,7 +52,7 @@ cross_validation:
   looked_at: [t45, t89, t1415, t1819]
   starts: 1
   max_evaluations: 24
-  refit_all: false
+  refit_all: true
 objective:
   failed_penalty_log10: 3.0
 optimiser:

@@ -354,6 +354,15 @@ def _scores(ov: Overlay) -> str:
                 f"{split} median x{s['median_factor']:.2f}, "
                 f"{s.get('within_x2', 0)}/{s['n']} cells within x2"
             )
+        elif split == "holdout" and ov.scores.get("cross_validated"):
+            cv = ov.scores["cross_validated"]
+            a, b = cv.get("adaptive") or {}, cv.get("baseline") or {}
+            parts.append(
+                f"cross-validated on {','.join(cv.get('scored_folds', []))}: adaptive "
+                + (f"x{a['median_factor']:.2f}" if "median_factor" in a else "-")
+                + ", baseline "
+                + (f"x{b['median_factor']:.2f}" if "median_factor" in b else "-")
+            )
         else:
             parts.append(f"{split} not scored")
     return ", ".join(parts)
