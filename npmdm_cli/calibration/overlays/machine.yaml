@@ -1,10 +1,11 @@
-# The adopted machine model, fitted by `npmdm calibrate configs/calibration/machine.yaml`
+# The machine model adopted until cross-validation by experiment chose machine_cv_h3
+# (docs/machine-model.md, "Cross-validation by experiment"); fitted by `npmdm calibrate configs/calibration/machine.yaml`
 # (2026-12-18T18:29:54+00:00, as npmdm_fit5). plant: physics; implementation: how the
 # machine's controllers were built (feed-forward offset dv, not physics).
 # Use: npmdm run CONFIG --model machine; npmdm reproduce --model machine.
 # --check compares `objective` (1 %).
 name: machine
-status: adopted
+status: hypothesis
 description: LuGre friction (exponential bristle update), sensor noise and a feed-forward offset of the
   baseline controllers, fitted to Tables 4-9's baseline columns
 fitted_on:

@@ -1,8 +1,10 @@
 # Fitted by `npmdm calibrate configs/calibration/machine_cv_h3.yaml` (2026-12-24T02:17:09.365869+00:00).
 # Use: npmdm run CONFIG --model machine_cv_h3; --check compares `objective` (1 %).
-# status: a new model is a hypothesis until it is reviewed and set `adopted` by hand.
+# status: adopted by hand, on cross-validated scores only: the best adaptive median on the
+# folds no structure looked at (t67, t1617: x1.19; docs/machine-model.md, "Cross-validation
+# by experiment"). Its high-motion folds (t89, t1819) shaped H3 and cannot score it.
 name: machine_cv_h3
-status: hypothesis
+status: adopted
 description: machine_cv plus a position feed-forward offset dp shared by the new controllers (H3 
   with dp fitted)
 fitted_on:

@@ -52,13 +52,16 @@ def test_bad_overlays_are_one_line(tmp_path, text, message):
 
 def test_shipped_models_load_and_one_is_adopted():
     models = registry.shipped()
-    assert set(models) == {"machine", "machine_ensemble", "machine_h3", "thesis_simulation"}
+    assert set(models) == {
+        "machine", "machine_cv_h3", "machine_ensemble", "machine_h3", "thesis_simulation"
+    }  # fmt: skip
     assert registry.is_ensemble(
         models.pop("machine_ensemble")
     )  # tests/unit/calibration/test_ensemble.py
     status = {n: read_overlay(p).status for n, p in models.items()}
     assert status == {
-        "machine": "adopted",
+        "machine": "hypothesis",
+        "machine_cv_h3": "adopted",  # chosen by cross-validation (docs/machine-model.md)
         "machine_h3": "hypothesis",
         "thesis_simulation": "thesis_simulation",
     }
@@ -163,7 +166,9 @@ def test_listing_has_one_line_per_model():
     lines = registry.listing()
     assert len(lines) == len(registry.shipped())
     machine = next(x for x in lines if x.startswith("machine "))
-    assert "adopted" in machine and "train median x1.08" in machine and "holdout" in machine
+    assert "hypothesis" in machine and "train median x1.08" in machine and "holdout" in machine
+    cv = next(x for x in lines if x.startswith("machine_cv_h3 "))
+    assert "adopted" in cv and "cross-validated on t1617,t67: adaptive x1.19" in cv
     assert "Tables 4, 5, 6, 7, 8, 9" in machine
 
 
