@@ -107,10 +107,18 @@ def test_models_lists_each_shipped_model(work):
     proc = run_cli("models", cwd=work)
     assert proc.returncode == 0, proc.stderr
     lines = proc.stdout.strip().splitlines()
-    names = ["machine", "machine_cv_h3", "machine_ensemble", "machine_h3", "thesis_simulation"]
+    names = [
+        "machine",
+        "machine_cv_ensemble",
+        "machine_cv_h3",
+        "machine_ensemble",
+        "machine_h3",
+        "thesis_simulation",
+    ]
     assert [x.split()[0] for x in lines] == names
     assert [x.split()[1] for x in lines] == [
         "hypothesis",
+        "ensemble",
         "adopted",
         "ensemble",
         "hypothesis",
@@ -123,7 +131,7 @@ def test_models_lists_each_shipped_model(work):
 def test_unknown_model_lists_the_available_ones(work):
     line = _one_line_exit_2(run_cli("run", "tiny.yaml", "--model", "machin", cwd=work))
     assert (
-        "unknown model (available: machine, machine_cv_h3, machine_ensemble, machine_h3, thesis_simulation)"
+        "unknown model (available: machine, machine_cv_ensemble, machine_cv_h3, machine_ensemble, machine_h3, thesis_simulation)"
         in line
     )
     assert "did you mean 'machine'?" in line
@@ -174,6 +182,7 @@ def test_models_ship_as_package_data(tmp_path):
     assert done.returncode == 0, done.stderr
     assert sorted(p.name for p in (lib / "npmdm_cli" / "calibration" / "overlays").iterdir()) == [
         "machine.yaml",
+        "machine_cv_ensemble.yaml",
         "machine_cv_h3.yaml",
         "machine_ensemble.yaml",
         "machine_h3.yaml",

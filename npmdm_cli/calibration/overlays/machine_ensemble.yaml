@@ -1,7 +1,8 @@
-# ENSEMBLE, provisional: the two current machine models side by side, so that every
+# ENSEMBLE, provisional (kept: configs/tune/dfmrac_robust.yaml and its figures in
+# docs/tuning.md use it; the ensemble chosen by cross-validation is machine_cv_ensemble):
+# the two machine models of before the cross-validation side by side, so that every
 # predicted cell has a low and a high value (npmdm_cli/thesis/bands.py). The members were
-# NOT chosen by cross-validation; that rule replaces this list once the cross-validated
-# scores of the alternatives exist.
+# NOT chosen by cross-validation.
 # Use: npmdm reproduce --model machine_ensemble (no --check: there is no committed objective).
 name: machine_ensemble
 status: ensemble

@@ -53,8 +53,9 @@ def test_bad_overlays_are_one_line(tmp_path, text, message):
 def test_shipped_models_load_and_one_is_adopted():
     models = registry.shipped()
     assert set(models) == {
-        "machine", "machine_cv_h3", "machine_ensemble", "machine_h3", "thesis_simulation"
+        "machine", "machine_cv_ensemble", "machine_cv_h3", "machine_ensemble", "machine_h3", "thesis_simulation"
     }  # fmt: skip
+    assert registry.is_ensemble(models.pop("machine_cv_ensemble"))
     assert registry.is_ensemble(
         models.pop("machine_ensemble")
     )  # tests/unit/calibration/test_ensemble.py
