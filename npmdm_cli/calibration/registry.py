@@ -317,18 +317,20 @@ def fitted_under(cfg: Any, source: Path) -> dict[str, list[Any]]:
 def listing() -> list[str]:
     """``npmdm models``: one line per shipped model (status, scores, what it was fitted on)."""
     lines = []
-    for name, path in shipped().items():
+    models = shipped()
+    w = max([18, *(len(n) for n in models)])
+    for name, path in models.items():
         try:
             if is_ensemble(path):
                 ens = read_ensemble(path)
                 lines.append(
-                    f"{name:<18} {'ensemble':<17} members {', '.join(ens.members)}; "
+                    f"{name:<{w}} {'ensemble':<17} members {', '.join(ens.members)}; "
                     f"rule: {ens.rule}"
                 )
                 continue
             ov = read_overlay(path)
         except ConfigError as exc:
-            lines.append(f"{name:<18} unreadable: {exc.problems[0]}")
+            lines.append(f"{name:<{w}} unreadable: {exc.problems[0]}")
             continue
         fit = ov.fitted_on
         tables, ctrls = [], []
@@ -339,7 +341,7 @@ def listing() -> list[str]:
         on = f"Tables {', '.join(tables)} ({', '.join(ctrls)})" if tables else "nothing"
         source = Path(fit.calibration.split(" ")[0]).name or "-"
         lines.append(
-            f"{name:<18} {ov.status:<17} {_scores(ov)}; fitted on {on}, {fit.protocol} "
+            f"{name:<{w}} {ov.status:<17} {_scores(ov)}; fitted on {on}, {fit.protocol} "
             f"protocol, {source}"
         )
     return lines
