@@ -21,6 +21,11 @@
 # the adaptive columns of Tables 4/5 and 8/9 (docs/machine-model.md), so those two folds
 # are left out of this structure's scores.
 # Run:   npmdm calibrate configs/calibration/machine_cv_h3.yaml --jobs 2
+# dp applies to every preset of the new laws, the reduced ones (Fig. 42, 57) included: they
+# run the same implementation with fewer features. (The first fit listed only the four full
+# presets; the reduced ones were added, with the fitted value, after the reduced-controllers
+# claim showed them without dp. No training cell has a reduced controller, so the fit and
+# its objective are unchanged.)
 name: machine_cv_h3
 description: machine_cv plus a position feed-forward offset dp shared by the new controllers (H3 with dp fitted)
 protocol: machine_all
@@ -30,7 +35,7 @@ parameters:
   plant.lugre.sigma0_N_per_m: {bounds: [1.0e5, 1.0e7], scale: log}
   sensor.noise_std_m: {bounds: [1.0e-10, 1.0e-9], scale: log}
   plant.friction.static_N: {bounds: [0.0462227339632268, 3.0], scale: log}
-  controller_defaults.new_mrac.feedforward_offset.0: {bounds: [-100.0, 0.0], scale: linear, initial: -50.0, also: [controller_defaults.mrac_un.feedforward_offset.0, controller_defaults.dfmrac.feedforward_offset.0, controller_defaults.dfmrac_un.feedforward_offset.0]}
+  controller_defaults.new_mrac.feedforward_offset.0: {bounds: [-100.0, 0.0], scale: linear, initial: -50.0, also: [controller_defaults.mrac_un.feedforward_offset.0, controller_defaults.dfmrac.feedforward_offset.0, controller_defaults.dfmrac_un.feedforward_offset.0, controller_defaults.new_mrac_reduced.feedforward_offset.0, controller_defaults.dfmrac_reduced.feedforward_offset.0]}
 fixed:
   plant.friction_model: lugre
   plant.lugre.integrator: exponential

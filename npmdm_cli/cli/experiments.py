@@ -204,7 +204,7 @@ def run_cmd(
         stats = experiment_conformal_bands(out_dir, band, record)
         if stats is not None:
             say(f"conformal band at {100 * band['level']:.0f} % (in-sample coverage):")
-            for line in coverage_lines(stats):
+            for line in coverage_lines(stats, "conformal band (in-sample)"):
                 say(line)
             say(f"-> {out_dir / 'band.csv'}, {out_dir / 'bands.json'}")
     say(f"next: npmdm report {out_dir}")

@@ -152,9 +152,12 @@ def coverage(bands: pd.DataFrame) -> dict[str, dict]:
     return out
 
 
-def coverage_lines(stats: dict[str, dict]) -> list[str]:
-    """The terminal (and report) lines of :func:`coverage`, one per group with cells."""
-    lines = [f"  {'band (low..high of the members)':<32} {'cells':>5}  coverage  median width"]
+def coverage_lines(
+    stats: dict[str, dict], band: str = "band (low..high of the members)"
+) -> list[str]:
+    """The terminal (and report) lines of :func:`coverage`, one per group with cells;
+    ``band`` names the band in the header."""
+    lines = [f"  {band:<32} {'cells':>5}  coverage  median width"]
     for name, s in stats.items():
         if not s["n"]:
             continue  # a group this (partial) reproduction did not run

@@ -290,7 +290,7 @@ def reproduce_model(
     if stats is not None:
         echo(f"  conformal band at {100 * band['level']:.0f} % (in-sample coverage below; "
              "out of fold: " + coverage_title(band["out_of_fold_coverage"]) + ")")  # fmt: skip
-        for line in coverage_lines(stats):
+        for line in coverage_lines(stats, "conformal band (in-sample)"):
             echo(line)
     echo(
         f"-> {comp.parent / 'side_by_side.csv'}, {comp.parent / 'claims_side_by_side.csv'} "

@@ -319,6 +319,8 @@ implementation:
   controller_defaults.mrac_un.feedforward_offset.0: -71.90086732598652
   controller_defaults.dfmrac.feedforward_offset.0: -71.90086732598652
   controller_defaults.dfmrac_un.feedforward_offset.0: -71.90086732598652
+  controller_defaults.new_mrac_reduced.feedforward_offset.0: -71.90086732598652
+  controller_defaults.dfmrac_reduced.feedforward_offset.0: -71.90086732598652
 only: {}
 fitted_under:
   dob.kind:
