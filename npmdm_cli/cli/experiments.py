@@ -236,7 +236,8 @@ def reproduce_cmd(
         typer.Option(
             "--results",
             help="folder of the catalogue's results and report (default results/reproduction, "
-            "with --controller-overlay results/reproduction+<its name>)",
+            "with --controller-overlay results/reproduction+<its name>; a --model's runs "
+            "under its models/<model>/)",
         ),
     ] = None,
     model: Annotated[
@@ -249,7 +250,8 @@ def reproduce_cmd(
         Path | None,
         typer.Option(
             "--controller-overlay",
-            help="run a tuned controller (the overlay npmdm tune writes) in place of its preset",
+            help="run a tuned controller (the overlay npmdm tune writes) in place of its preset "
+            "(with --model on the model too)",
         ),
     ] = None,
 ) -> None:
@@ -266,9 +268,6 @@ def reproduce_cmd(
             tables = [int(x) for x in only.replace(" ", "").split(",") if x]
         except ValueError:
             raise UsageError(f"--only {only!r}: expected table numbers like '2,3,13'") from None
-    if controller_overlay is not None and model is not None:
-        raise UsageError("--controller-overlay with --model: run the tuned controller on the "
-                         "model with npmdm run --model --controller-overlay")  # fmt: skip
     if results is None:
         results = Path("results/reproduction")
         if controller_overlay is not None:

@@ -71,6 +71,11 @@ def _preset_of(entry: Any) -> Any:
     return entry if isinstance(entry, str) else (entry or {}).get("preset")
 
 
+def runs_preset(raw: dict | None, preset: str) -> bool:
+    """Whether the experiment mapping ``raw`` has a controller entry of ``preset``."""
+    return any(_preset_of(c) == preset for c in (raw or {}).get("controllers") or [])
+
+
 def apply_controller_overlay(raw: dict, ov: ControllerOverlay, source: Path) -> list[str]:
     """Replace, in the experiment mapping ``raw``, the keys of every controller entry of the
     overlay's preset and set its experiment paths, in place; returns one line per change.

@@ -1,7 +1,9 @@
 """``npmdm reproduce --model NAME``: the catalogue on a calibrated model, beside the nominal.
 
 The model's overlay (a shipped model, :mod:`npmdm_cli.calibration.registry`) is applied to every catalogue config as
-``--set`` overrides. Its runs go to ``results/models/NAME/<experiment>/`` (own
+``--set`` overrides (after a tuned controller of ``--controller-overlay``, which the
+model's runs get as the nominal ones do). Its runs go to
+``results/models/NAME/<experiment>/`` (own
 ``reproduction.csv``, ``claims.csv``); ``results/models/comparison.csv`` holds every
 published cell with one row per model (``model`` = ``nominal`` or ``NAME``) and
 ``results/models/claims.csv`` each claim per model. The same in wide form, for reading
@@ -38,6 +40,12 @@ import pandas as pd
 from npmdm_cli.calibration import registry
 from npmdm_cli.calibration.output import overlay_sets
 from npmdm_cli.calibration.protocol import APPENDIX_A3, CHAPTER5, NEW_COLUMNS, OLD_COLUMNS
+from npmdm_cli.config.controller_overlay import (
+    apply_controller_overlay,
+    read_controller_overlay,
+    runs_preset,
+)
+from npmdm_cli.config.loader import load_yaml
 from npmdm_cli.published import verdicts as V
 from npmdm_cli.published.bands import coverage_lines, coverage_title
 from npmdm_cli.published.evaluation import claims_held
@@ -238,14 +246,25 @@ def _run_model(
     root: Path,
     jobs: int,
     echo: Callable[[str], None],
+    controller_overlay: Path | None = None,
 ) -> int:
     """Run ``paths`` with one overlay into ``root`` (its ``reproduction.csv`` and
-    ``claims.csv``); returns the number of failed runs."""
+    ``claims.csv``); returns the number of failed runs.
+
+    A ``controller_overlay`` replaces its preset in the experiments that run it, before
+    the model's settings, as ``npmdm run --model M --controller-overlay F`` does.
+    """
     record = registry.model_record(overlay, ov)
+    ctrl = None if controller_overlay is None else read_controller_overlay(controller_overlay)
     names, failed = [], 0
     for path in paths:
         sets = overlay_sets(overlay, Path(path).stem)  # keys fitted with `only:` stay scoped
-        raw, base, runs, name = build_runs(path, sets)
+        loaded = None
+        if ctrl is not None:
+            loaded = load_yaml(path)
+            if runs_preset(loaded[0], ctrl.preset()):
+                apply_controller_overlay(loaded[0], ctrl, controller_overlay)
+        raw, base, runs, name = build_runs(path, sets, loaded=loaded)
         for line in registry.setup_warnings(ov, Path(path).stem, registry.setup_of(base, raw)):
             echo(line)
         _, manifest = run_experiment(
@@ -268,15 +287,20 @@ def reproduce_model(
     *,
     jobs: int = 1,
     echo: Callable[[str], None] = print,
+    controller_overlay: Path | None = None,
 ) -> int:
     """Run ``paths`` with the model's overlay (or with each member of an ensemble,
-    :func:`reproduce_ensemble`); returns the number of failed runs."""
+    :func:`reproduce_ensemble`), and a tuned ``controller_overlay`` if given (see
+    :func:`_run_model`); returns the number of failed runs."""
     ensemble = registry.load_ensemble(model, configs_dir)
     if ensemble is not None:
-        return reproduce_ensemble(*ensemble, paths, results_root, jobs=jobs, echo=echo)
+        return reproduce_ensemble(
+            *ensemble, paths, results_root, jobs=jobs, echo=echo,
+            controller_overlay=controller_overlay,
+        )  # fmt: skip
     overlay, ov = registry.load(model, configs_dir)
     root = Path(results_root) / "models" / overlay.stem
-    failed = _run_model(overlay, ov, paths, root, jobs, echo)
+    failed = _run_model(overlay, ov, paths, root, jobs, echo, controller_overlay)
     band = (ov.scores.get("cross_validated") or {}).get("band")
     for stale in ("band.csv", "bands.json"):
         (root / stale).unlink(missing_ok=True)
@@ -322,6 +346,7 @@ def reproduce_ensemble(
     *,
     jobs: int = 1,
     echo: Callable[[str], None] = print,
+    controller_overlay: Path | None = None,
 ) -> int:
     """Run ``paths`` with every member of an ensemble, each under ``models/<member>/``;
     write the band (:func:`npmdm_cli.thesis.bands.write_bands`) and the central value's
@@ -333,7 +358,8 @@ def reproduce_ensemble(
     labels = [label for label, _, _ in members]
     echo(f"ensemble {ens.name}: members {', '.join(labels)} ({ens.rule})")
     failed = sum(
-        _run_model(file, ov, paths, models_dir / label, jobs, echo) for label, file, ov in members
+        _run_model(file, ov, paths, models_dir / label, jobs, echo, controller_overlay)
+        for label, file, ov in members
     )
     long = []
     for label in labels:

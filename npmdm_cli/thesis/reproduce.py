@@ -18,7 +18,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
-from npmdm_cli.config.controller_overlay import apply_controller_overlay, read_controller_overlay
+from npmdm_cli.config.controller_overlay import (
+    apply_controller_overlay,
+    read_controller_overlay,
+    runs_preset,
+)
 from npmdm_cli.config.loader import ConfigError
 from npmdm_cli.report.claims import write_claims
 from npmdm_cli.report.pages import report_catalogue
@@ -63,7 +67,8 @@ def reproduce(
         the prediction band of every published cell (:mod:`npmdm_cli.thesis.bands`).
     controller_overlay : pathlib.Path, optional
         A tuned controller (:mod:`npmdm_cli.config.controller_overlay`) applied to every
-        experiment that runs its preset; the others run as the catalogue gives them.
+        experiment that runs its preset; the others run as the catalogue gives them. With
+        ``model`` the model's runs get it too (``<results>/models/<model>/``).
 
     Raises
     ------
@@ -107,7 +112,15 @@ def reproduce(
         from npmdm_cli.thesis.calibrated import reproduce_model  # late: pandas, --model only
 
         stem = resolve(model, overlay_root).stem
-        failed += reproduce_model(model, paths, overlay_root, results_root, jobs=jobs, echo=echo)
+        failed += reproduce_model(
+            model,
+            paths,
+            overlay_root,
+            results_root,
+            jobs=jobs,
+            echo=echo,
+            controller_overlay=controller_overlay,
+        )
         html = report_catalogue(results_root, names, model=stem)
         echo(f"report (nominal and {stem} side by side): {html}")
     if update_expected or do_check:
@@ -129,10 +142,7 @@ def _apply_controller_overlay(
     hit = []
     for path in paths:
         raw = loaded.get(path, (None,))[0]
-        ctrls = (raw or {}).get("controllers") or []
-        if any(
-            (c if isinstance(c, str) else (c or {}).get("preset")) == ov.preset() for c in ctrls
-        ):
+        if runs_preset(raw, ov.preset()):
             apply_controller_overlay(raw, ov, source)
             hit.append(path.stem)
     if not hit:

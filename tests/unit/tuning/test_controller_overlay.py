@@ -46,20 +46,6 @@ def test_bad_overlays_are_one_line(tmp_path):
         apply_controller_overlay({"controllers": ["pi_sfc"]}, ov, tmp_path / "o.yaml")
 
 
-def test_reproduce_refuses_an_overlay_with_a_model(tmp_path):
-    from typer.testing import CliRunner
-
-    from npmdm_cli.cli import app
-
-    (tmp_path / "o.yaml").write_text(
-        yaml.safe_dump({"name": "o", "controller": {"preset": "dfmrac"}})
-    )
-    res = CliRunner().invoke(app, ["reproduce", "--controller-overlay", str(tmp_path / "o.yaml"),
-                                   "--model", "machine"])  # fmt: skip
-    assert res.exit_code == 2
-    assert "--controller-overlay with --model" in res.output
-
-
 def test_reproduce_applies_the_overlay_to_the_experiments_with_its_preset(tmp_path):
     from npmdm_cli.thesis.reproduce import _apply_controller_overlay
 

@@ -1,0 +1,91 @@
+"""A tuned controller on a machine model through real subprocesses: ``npmdm reproduce
+--controller-overlay F --model M`` and ``npmdm run CONFIG --controller-overlay F --model M``.
+
+A one-config catalogue (Table 3's set-up, shortened), a model that changes the sensor
+noise only, and an overlay whose DFMRAC gains are far from Table 12's: the tuned runs land
+in their own folders, only the DFMRAC rows change, and run and reproduce agree.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+from helpers import run_cli, write_config
+
+TABLE3 = {
+    "name": "table03_noise_sim",
+    "table": "3",
+    "duration_s": 0.05,
+    "dob": {"kind": "none"},
+    "sensor": {"noise_std_m": 1e-9},
+    "controllers": ["old_mrac", "dfmrac"],
+    "reference": {"kind": "sine", "amplitude_m": 1e-7, "frequency_hz": 0.7957747154594768},
+}
+#: Table 12's DFMRAC Gamma is (10, 10, 1e3, 1e2, 1e2); these are a hundred times larger.
+TUNED = {
+    "name": "fast",
+    "status": "tuned",
+    "controller": {"preset": "dfmrac", "gains": [1e3, 1e3, 1e5, 1e4, 1e4]},
+}
+METRICS = ["rmse_nm", "max_error_nm"]
+
+
+@pytest.fixture(scope="module")
+def work(tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("tuned_model")
+    write_config(d / "configs" / "table03_noise_sim.yaml", TABLE3)
+    machine = d / "configs" / "machine"
+    machine.mkdir()
+    (machine / "quiet.yaml").write_text("name: quiet\nplant: {sensor.noise_std_m: 2.0e-10}\n")
+    (d / "fast.yaml").write_text(yaml.safe_dump(TUNED, sort_keys=False))
+    return d
+
+
+def _rows(path: Path) -> pd.DataFrame:
+    frame = pd.read_csv(path)
+    return frame.set_index("controller")[METRICS]
+
+
+@pytest.fixture(scope="module")
+def reproduced(work):
+    proc = run_cli(
+        "reproduce", "--configs", "configs", "--only", "3", "--model", "quiet",
+        "--controller-overlay", "fast.yaml", cwd=work,
+    )  # fmt: skip
+    assert proc.returncode in (0, 1), proc.stderr  # 1: a claim's experiment is missing
+    assert "Traceback" not in proc.stderr
+    return proc
+
+
+def test_reproduce_runs_the_tuned_controller_on_the_model_in_its_own_folder(work, reproduced):
+    root = work / "results" / "reproduction+fast"
+    runs = pd.read_csv(root / "models" / "quiet" / "table03_noise_sim" / "runs.csv")
+    assert set(runs["model"]) == {"quiet"}
+    assert (root / "table03_noise_sim" / "runs.csv").is_file()  # the nominal, tuned too
+    assert (root / "models" / "side_by_side.csv").is_file()
+    assert not (work / "results" / "reproduction").exists()
+    assert "controller overlay fast (tuned): dfmrac tuned in 1 of 1 experiments" in (
+        reproduced.stdout
+    )
+
+
+def test_run_and_reproduce_give_the_tuned_controller_on_the_model_alike(work, reproduced):
+    """Only the DFMRAC rows move against the model's untuned run, and ``run`` with the
+    same model and overlay gives the same numbers as ``reproduce``."""
+    proc = run_cli(
+        "run", "configs/table03_noise_sim.yaml", "--model", "quiet",
+        "--controller-overlay", "fast.yaml", cwd=work,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    tuned = _rows(work / "results" / "table03_noise_sim@quiet+fast" / "runs.csv")
+    proc = run_cli("run", "configs/table03_noise_sim.yaml", "--model", "quiet", cwd=work)
+    assert proc.returncode == 0, proc.stderr
+    plain = _rows(work / "results" / "table03_noise_sim@quiet" / "runs.csv")
+    pd.testing.assert_series_equal(tuned.loc["old_mrac"], plain.loc["old_mrac"])
+    change = (tuned.loc["dfmrac"] / plain.loc["dfmrac"] - 1.0).abs()
+    assert (change > 0.01).all(), (tuned, plain)
+    root = work / "results" / "reproduction+fast" / "models" / "quiet"
+    pd.testing.assert_frame_equal(tuned, _rows(root / "table03_noise_sim" / "runs.csv"))
