@@ -48,6 +48,7 @@ from npmdm_cli.calibration.protocol import PROTOCOLS
 from npmdm_cli.config.loader import ConfigError
 from npmdm_cli.study.experiment import git_provenance, versions
 from npmdm_cli.study.rows import interrupted
+from npmdm_cli.util.signals import interrupting_signal
 
 #: ``--check``: the objective at the committed values may differ by this relative amount.
 CHECK_RTOL = 0.01
@@ -137,17 +138,6 @@ class CalibrationInterrupted(KeyboardInterrupt):
         self.signum, self.json_path = signum, json_path
 
 
-def _signal_number(exc: BaseException | None) -> int:
-    """The signal behind ``exc`` or its chain: SIGINT unless an exception there names one."""
-    seen: set[int] = set()
-    while exc is not None and id(exc) not in seen:
-        if isinstance(exc, KeyboardInterrupt) and getattr(exc, "signum", 0):
-            return exc.signum
-        seen.add(id(exc))
-        exc = exc.__cause__ or exc.__context__
-    return signal.SIGINT
-
-
 def calibrate(
     config: Path,
     *,
@@ -227,7 +217,7 @@ def calibrate(
                 if ev.best is not None:
                     write_json(json_path, {**_document(cfg, config, ev, "interrupted"), **extra})
                 raise CalibrationInterrupted(
-                    _signal_number(exc), json_path if ev.best is not None else None
+                    interrupting_signal(exc), json_path if ev.best is not None else None
                 ) from exc
             raise
         finally:
@@ -300,7 +290,7 @@ def _cross_validate(
         except BaseException as exc:
             if isinstance(exc, KeyboardInterrupt) or interrupted(exc):
                 save()
-                raise CalibrationInterrupted(_signal_number(exc), json_path) from exc
+                raise CalibrationInterrupted(interrupting_signal(exc), json_path) from exc
             raise
         finally:
             for scratch in out_dir.glob("scratch-*"):

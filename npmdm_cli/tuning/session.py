@@ -21,7 +21,7 @@ import yaml
 from npmdm_cli.calibration.optimise import optimise
 from npmdm_cli.calibration.output import write_json
 from npmdm_cli.calibration.plans import initial_values
-from npmdm_cli.calibration.session import CalibrationInterrupted, Progress, _signal_number
+from npmdm_cli.calibration.session import CalibrationInterrupted, Progress
 from npmdm_cli.config.loader import ConfigError
 from npmdm_cli.study.experiment import git_provenance, versions
 from npmdm_cli.study.records import atomic_write_text
@@ -30,6 +30,7 @@ from npmdm_cli.tuning.config import TuningConfig, overlay_path
 from npmdm_cli.tuning.evaluator import TuneEvaluator
 from npmdm_cli.tuning.paths import is_experiment_key, load_tuning, split_values, tuned_controller
 from npmdm_cli.tuning.report import compare, write_report
+from npmdm_cli.util.signals import interrupting_signal
 
 
 class TuningFailed(Exception):
@@ -188,7 +189,7 @@ def tune(
                     write_json(json_path, _document(cfg, config, ev, "interrupted"))
                     write_overlay(cfg, ev, ov_path, "interrupted")
                 raise CalibrationInterrupted(
-                    _signal_number(exc), json_path if ev.best is not None else None
+                    interrupting_signal(exc), json_path if ev.best is not None else None
                 ) from exc
             raise
         finally:
