@@ -10,6 +10,7 @@ As a library (:mod:`npmdm_cli.api`, loaded on first use so ``import npmdm_cli`` 
 
     runs = npmdm.run("configs/sine_sweep.yaml", overrides={"duration_s": 2})
     npmdm.load("results/sine_sweep"), npmdm.presets(), npmdm.reproduce(tables=[2])
+    npmdm.tune("configs/tune/dfmrac_machine.yaml")
 
 Invalid input raises :class:`npmdm_cli.api.NpmdmError` with the command line's message.
 """
@@ -54,7 +55,7 @@ _numba_cache_dir()
 from npmdm_cli.fingerprint import __version__  # noqa: E402
 
 #: The API (:mod:`npmdm_cli.api`), imported on first attribute access.
-_API = ("NpmdmError", "load", "presets", "reproduce", "run")
+_API = ("NpmdmError", "load", "presets", "reproduce", "run", "tune")
 __all__ = [*_API, "__version__"]
 
 

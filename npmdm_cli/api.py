@@ -9,6 +9,7 @@
     again = npmdm.load("results/sine_sweep")
     table = npmdm.presets()
     rows = npmdm.reproduce(tables=[2])
+    tuned = npmdm.tune("configs/tune/dfmrac_machine.yaml", jobs=2)
 
 Each function validates its input as the command line does and raises one exception type,
 :class:`NpmdmError`, whose message is the line(s) the command would print before exiting
@@ -27,7 +28,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     import pandas as pd
 
-__all__ = ["NpmdmError", "load", "presets", "reproduce", "run"]
+__all__ = ["NpmdmError", "load", "presets", "reproduce", "run", "tune"]
 
 
 class NpmdmError(Exception):
@@ -254,4 +255,67 @@ def reproduce(
     frame = pd.read_csv(path) if path.is_file() else pd.DataFrame()
     frame.attrs["exit_code"] = code
     frame.attrs["out"] = str(root)
+    return frame
+
+
+def tune(
+    config: str | Path,
+    *,
+    results: str | Path = "results",
+    jobs: int = 1,
+    budget: int | None = None,
+    scheduler: str | None = None,
+    configs: str | Path = "configs",
+) -> pd.DataFrame:
+    """Tune a controller on machine models, judged on held-out scenarios, as ``npmdm tune``.
+
+    Parameters
+    ----------
+    config : str or pathlib.Path
+        A tuning config (``configs/tune/``; :mod:`npmdm_cli.tuning.config`).
+    results, jobs, budget, scheduler
+        As ``--results``, ``--jobs``, ``--budget`` and ``--scheduler``.
+    configs : str or pathlib.Path
+        Folder whose ``machine/`` holds the models named by the config (beside the
+        shipped ones), as the command's working folder ``configs``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``<results>/<name>/comparison.csv``: baseline (Table 12's controller as the config
+        gives it) against tuned, one row per scenario set, scenario, model and metric;
+        ``frame.attrs["tune"]`` holds ``tune.json`` (tuned parameters, objective per
+        model, scores), ``frame.attrs["overlay"]`` the controller overlay written (what
+        ``run`` and ``reproduce`` accept as ``--controller-overlay``) and
+        ``frame.attrs["out"]`` the results folder.
+
+    Raises
+    ------
+    NpmdmError
+        On an invalid tuning config (unknown path, empty bounds, unknown model, ...), with
+        the lines ``npmdm tune`` prints before exiting with code 2.
+    npmdm_cli.tuning.session.TuningFailed
+        Every evaluated point failed in every training run (the command's exit 1).
+    KeyboardInterrupt
+        :class:`npmdm_cli.calibration.session.CalibrationInterrupted` on Ctrl-C or SIGTERM,
+        after ``tune.json`` and the overlay hold the best point so far.
+    """
+    import pandas as pd
+
+    with _as_npmdm_errors():
+        from npmdm_cli.tuning.config import overlay_path
+        from npmdm_cli.tuning.paths import load_tuning
+        from npmdm_cli.tuning.session import tune as _tune
+
+        source = Path(config)
+        cfg, _ = load_tuning(source)
+        doc = _tune(
+            source, results_root=Path(results), jobs=jobs, scheduler=scheduler,
+            max_evaluations=budget, configs_dir=Path(configs), echo=lambda _line: None,
+        )  # fmt: skip
+    out = Path(results) / cfg.name
+    frame = pd.read_csv(out / "comparison.csv")
+    frame.attrs["tune"] = doc
+    frame.attrs["overlay"] = str(overlay_path(cfg, source, Path(results)))
+    frame.attrs["out"] = str(out)
     return frame
