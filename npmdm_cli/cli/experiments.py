@@ -103,7 +103,7 @@ def run_cmd(
     # late: the command's machinery stays out of `npmdm --help`
     from npmdm_cli.study.experiment import build_runs, check_model_folder, run_experiment
 
-    record = None
+    record, n_model = None, 0
     if model is not None:  # the overlay's settings first, so an explicit --set wins
         from npmdm_cli.calibration import registry  # pandas: --model
         from npmdm_cli.calibration.output import overlay_sets
@@ -121,12 +121,14 @@ def run_cmd(
         ov_path, ov = registry.load(model, Path("configs"))
         before = registry.resolved_dump(config, sets)
         mine = {item.partition("=")[0].strip() for item in sets or []}
-        sets = overlay_sets(ov_path, Path(config).stem) + (sets or [])
+        model_sets = overlay_sets(ov_path, Path(config).stem)
+        sets, n_model = model_sets + (sets or []), len(model_sets)
         record = registry.model_record(ov_path, ov)
     loaded, tuned_lines, tuned_name = None, [], None
     if controller_overlay is not None:  # the tuned controller before any --set
         from npmdm_cli.config.controller_overlay import (
             apply_controller_overlay,
+            experiment_sets,
             read_controller_overlay,
         )
         from npmdm_cli.config.loader import load_yaml
@@ -135,6 +137,8 @@ def run_cmd(
         loaded = load_yaml(config)
         tuned_lines = apply_controller_overlay(loaded[0], ctrl_ov, controller_overlay)
         tuned_name = ctrl_ov.name
+        if n_model:  # the tuned paths over the model's, as tune had them; --set still wins
+            sets = [*sets[:n_model], *experiment_sets(ctrl_ov), *sets[n_model:]]
     raw, base, runs, name = build_runs(config, sets, loaded=loaded)
     for line in tuned_lines:
         say(line)

@@ -22,6 +22,7 @@ Example
 from __future__ import annotations
 
 import copy
+import json
 from pathlib import Path
 from typing import Any, Literal
 
@@ -69,6 +70,15 @@ def read_controller_overlay(path: Path) -> ControllerOverlay:
 
 def _preset_of(entry: Any) -> Any:
     return entry if isinstance(entry, str) else (entry or {}).get("preset")
+
+
+def experiment_sets(ov: ControllerOverlay) -> list[str]:
+    """The overlay's experiment paths as ``--set KEY=VALUE`` items (JSON is YAML flow).
+
+    Given after a machine model's settings, they restore the tuned values where the model
+    sets the same path: ``npmdm tune`` applied the model first and tuned on top of it.
+    """
+    return [f"{key}={json.dumps(value)}" for key, value in ov.experiment.items()]
 
 
 def runs_preset(raw: dict | None, preset: str) -> bool:

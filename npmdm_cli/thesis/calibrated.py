@@ -1,8 +1,8 @@
 """``npmdm reproduce --model NAME``: the catalogue on a calibrated model, beside the nominal.
 
 The model's overlay (a shipped model, :mod:`npmdm_cli.calibration.registry`) is applied to every catalogue config as
-``--set`` overrides (after a tuned controller of ``--controller-overlay``, which the
-model's runs get as the nominal ones do). Its runs go to
+``--set`` overrides (a tuned controller of ``--controller-overlay`` replaces its preset in
+the model's runs too, its experiment paths after the model's). Its runs go to
 ``results/models/NAME/<experiment>/`` (own
 ``reproduction.csv``, ``claims.csv``); ``results/models/comparison.csv`` holds every
 published cell with one row per model (``model`` = ``nominal`` or ``NAME``) and
@@ -42,6 +42,7 @@ from npmdm_cli.calibration.output import overlay_sets
 from npmdm_cli.calibration.protocol import APPENDIX_A3, CHAPTER5, NEW_COLUMNS, OLD_COLUMNS
 from npmdm_cli.config.controller_overlay import (
     apply_controller_overlay,
+    experiment_sets,
     read_controller_overlay,
     runs_preset,
 )
@@ -251,8 +252,9 @@ def _run_model(
     """Run ``paths`` with one overlay into ``root`` (its ``reproduction.csv`` and
     ``claims.csv``); returns the number of failed runs.
 
-    A ``controller_overlay`` replaces its preset in the experiments that run it, before
-    the model's settings, as ``npmdm run --model M --controller-overlay F`` does.
+    A ``controller_overlay`` replaces its preset in the experiments that run it, and its
+    experiment paths win over the model's settings, as ``npmdm tune`` (which tuned them on
+    top of the model) and ``npmdm run --model M --controller-overlay F`` have them.
     """
     record = registry.model_record(overlay, ov)
     ctrl = None if controller_overlay is None else read_controller_overlay(controller_overlay)
@@ -264,6 +266,7 @@ def _run_model(
             loaded = load_yaml(path)
             if runs_preset(loaded[0], ctrl.preset()):
                 apply_controller_overlay(loaded[0], ctrl, controller_overlay)
+                sets += experiment_sets(ctrl)
         raw, base, runs, name = build_runs(path, sets, loaded=loaded)
         for line in registry.setup_warnings(ov, Path(path).stem, registry.setup_of(base, raw)):
             echo(line)

@@ -8,6 +8,7 @@ in their own folders, only the DFMRAC rows change, and run and reproduce agree.
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pandas as pd
@@ -89,3 +90,30 @@ def test_run_and_reproduce_give_the_tuned_controller_on_the_model_alike(work, re
     assert (change > 0.01).all(), (tuned, plain)
     root = work / "results" / "reproduction+fast" / "models" / "quiet"
     pd.testing.assert_frame_equal(tuned, _rows(root / "table03_noise_sim" / "runs.csv"))
+
+
+def test_the_tuned_experiment_paths_win_over_the_model(work):
+    """A model that sets the DOB cutoff, an overlay tuned on it that sets another: the
+    tuned value is what runs (tune applied the model first), in run and in reproduce."""
+    (work / "configs" / "machine" / "dobbed.yaml").write_text(
+        "name: dobbed\nimplementation: {dob.kind: classical, dob.cutoff_rad_s: 500.0}\n"
+    )
+    tuned = {**TUNED, "name": "cut", "experiment": {"dob.cutoff_rad_s": 800.0}}
+    (work / "cut.yaml").write_text(yaml.safe_dump(tuned, sort_keys=False))
+    run = run_cli(
+        "run", "configs/table03_noise_sim.yaml", "--model", "dobbed",
+        "--controller-overlay", "cut.yaml", cwd=work,
+    )  # fmt: skip
+    assert run.returncode == 0, run.stderr
+    rep = run_cli(
+        "reproduce", "--configs", "configs", "--only", "3", "--model", "dobbed",
+        "--controller-overlay", "cut.yaml", cwd=work,
+    )  # fmt: skip
+    assert rep.returncode in (0, 1), rep.stderr
+    for folder in (
+        work / "results" / "table03_noise_sim@dobbed+cut",
+        work / "results" / "reproduction+cut" / "models" / "dobbed" / "table03_noise_sim",
+    ):
+        manifest = json.loads((folder / "manifest.json").read_text())
+        assert manifest["resolved_config"]["dob"]["kind"] == "classical", folder
+        assert manifest["resolved_config"]["dob"]["cutoff_rad_s"] == 800.0, folder
