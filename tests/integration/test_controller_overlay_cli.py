@@ -41,6 +41,10 @@ def work(tmp_path_factory) -> Path:
     machine = d / "configs" / "machine"
     machine.mkdir()
     (machine / "quiet.yaml").write_text("name: quiet\nplant: {sensor.noise_std_m: 2.0e-10}\n")
+    (machine / "loud.yaml").write_text("name: loud\nplant: {sensor.noise_std_m: 4.0e-9}\n")
+    (machine / "duo.yaml").write_text(
+        "name: duo\nstatus: ensemble\nmembers: [quiet, loud]\nrule: a test pair\n"
+    )
     (d / "fast.yaml").write_text(yaml.safe_dump(TUNED, sort_keys=False))
     return d
 
@@ -117,3 +121,21 @@ def test_the_tuned_experiment_paths_win_over_the_model(work):
         manifest = json.loads((folder / "manifest.json").read_text())
         assert manifest["resolved_config"]["dob"]["kind"] == "classical", folder
         assert manifest["resolved_config"]["dob"]["cutoff_rad_s"] == 800.0, folder
+
+
+def test_an_ensemble_runs_every_member_with_the_tuned_controller(work, reproduced):
+    """``--model ENSEMBLE``: each member under ``models/<member>/`` with the tuned DFMRAC
+    (the quiet member's rows are those of ``--model quiet``), then the band."""
+    proc = run_cli(
+        "reproduce", "--configs", "configs", "--only", "3", "--model", "duo",
+        "--controller-overlay", "fast.yaml", "--results", "ens", cwd=work,
+    )  # fmt: skip
+    assert proc.returncode in (0, 1), proc.stderr
+    models = work / "ens" / "models"
+    quiet = work / "results" / "reproduction+fast" / "models" / "quiet"
+    pd.testing.assert_frame_equal(
+        _rows(models / "quiet" / "table03_noise_sim" / "runs.csv"),
+        _rows(quiet / "table03_noise_sim" / "runs.csv"),
+    )
+    assert set(pd.read_csv(models / "loud" / "table03_noise_sim" / "runs.csv")["model"]) == {"loud"}
+    assert (models / "duo" / "band.csv").is_file()
