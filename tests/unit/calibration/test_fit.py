@@ -6,7 +6,7 @@ import json
 import math
 
 import pytest
-from conftest import TRUE_SIGMA
+from conftest import TRUE_SIGMA, calibration_yaml  # at import: tests/unit/tuning has a conftest too
 
 from npmdm_cli.calibration import objective, session
 from npmdm_cli.calibration.plans import runs_for
@@ -187,8 +187,6 @@ def test_fixed_booleans_stay_booleans(workdir):
 def test_batched_jacobian_is_the_sequential_fit(workdir, synthetic_published, monkeypatch):
     """scipy's finite-difference points go through one batch per Jacobian (``workers``);
     the fit's path (every evaluated point and objective) is the one without the batch."""
-    from conftest import calibration_yaml
-
     from npmdm_cli.calibration import optimise
 
     two = (
