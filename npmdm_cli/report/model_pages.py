@@ -223,7 +223,9 @@ def model_blocks(results_root: Path, model: str, row_keys: dict[int, str]) -> li
         ),  # fmt: skip
         ("table", header, rows, {"id": "models", "caption": "Per table: |log10 ratio|"}),
     ]
-    blocks[1:1] = _band_blocks(d / model / "bands.json", model)
+    blocks[1:1] = _fit_blocks(d / model / "fit.json", model) + _band_blocks(
+        d / model / "bands.json", model
+    )
     if claims_path.is_file():
         claims = pd.read_csv(claims_path)
         # an ensemble has no claims of its own (they need traces): its members' are shown
@@ -238,6 +240,41 @@ def model_blocks(results_root: Path, model: str, row_keys: dict[int, str]) -> li
     for t in tasks:
         blocks.append(("img", t.outputs[0], f"{t.outputs[0].stem}: thesis, nominal, {model}"))
     return blocks
+
+
+def _fit_blocks(path: Path, model: str) -> list[tuple]:
+    """Which of the model's cells are a fit and what predicts (``fit.json``)."""
+    if not path.is_file():
+        return []
+    doc = json.loads(path.read_text())
+    if not doc.get("training"):
+        return []
+    text = (
+        f"**Fit, not prediction.** `{model}` was fitted on "
+        + "; ".join(f"`{t}`" for t in doc["training"])
+        + ": its values in those tables and columns are a fit, not a prediction."
+    )
+    cv = doc.get("cross_validated") or {}
+    if cv.get("scored_folds"):
+
+        def f(key: str) -> str:
+            s = cv.get(key) or {}
+            return f"×{s['median_factor']:.2f}" if "median_factor" in s else "not scored"
+
+        looked = ", ".join(cv.get("looked_at") or []) or "none"
+        text += (
+            f" What predicts is its cross-validation by experiment (each experiment group "
+            f"fitted on the others, scored on folds {', '.join(cv['scored_folds'])}; folds its "
+            f"structure was formed on, not scored: {looked}): median factor off the "
+            f"published cells, adaptive {f('adaptive')}, high-motion adaptive "
+            f"{f('high_motion_adaptive')}, baseline {f('baseline')}."
+        )
+    else:
+        text += (
+            " Its other cells are predicted from the same experiments (a hold-out); it has no "
+            "cross-validation by experiment."
+        )
+    return [("p", text)]
 
 
 def _band_blocks(path: Path, model: str) -> list[tuple]:

@@ -31,6 +31,7 @@ calibration's (which pins the nominal seeds): same statistics, slightly differen
 
 from __future__ import annotations
 
+import json
 from collections.abc import Callable
 from pathlib import Path
 
@@ -282,6 +283,25 @@ def _run_model(
     return failed
 
 
+def write_fit_record(root: Path, ov) -> None:
+    """``models/<model>/fit.json``: what the model was fitted on and its cross-validated
+    scores, so that the report can say which cells are a fit and which a prediction."""
+    cv = ov.scores.get("cross_validated") or {}
+    doc = {
+        "name": ov.name,
+        "status": ov.status,
+        "training": list(ov.fitted_on.training),
+        "protocol": ov.fitted_on.protocol,
+        "cross_validated": {
+            k: cv[k]
+            for k in ("scored_folds", "looked_at", "adaptive", "high_motion_adaptive", "baseline")
+            if k in cv
+        },
+    }
+    root.mkdir(parents=True, exist_ok=True)
+    (root / "fit.json").write_text(json.dumps(doc, indent=2) + "\n")
+
+
 def reproduce_model(
     model: str,
     paths: list[Path],
@@ -304,6 +324,7 @@ def reproduce_model(
     overlay, ov = registry.load(model, configs_dir)
     root = Path(results_root) / "models" / overlay.stem
     failed = _run_model(overlay, ov, paths, root, jobs, echo, controller_overlay)
+    write_fit_record(root, ov)
     band = (ov.scores.get("cross_validated") or {}).get("band")
     for stale in ("band.csv", "bands.json"):
         (root / stale).unlink(missing_ok=True)

@@ -120,6 +120,12 @@ def test_signal_while_running_keeps_every_finished_run(tmp_path, signum, jobs) -
 def test_signal_while_reporting_leaves_no_worker(done, tmp_path, signum) -> None:
     exp = tmp_path / "exp"
     shutil.copytree(done, exp)
+    # another test may have reported `done` already: without its figures the report must
+    # draw them again (else it is up to date at once and ends before the signal lands)
+    for drawn in ("plots", "tables"):
+        shutil.rmtree(exp / drawn, ignore_errors=True)
+    for drawn in ("report.html", "report.md"):
+        (exp / drawn).unlink(missing_ok=True)
     with started("report", tmp_path, "--jobs", "2", cwd=tmp_path) as proc:
         wait_until(proc, lambda: (exp / "plots").is_dir(), "reporting")
         o = check(signal_and_wait(proc, signum), CODE[signum], SIGNAL_BOUND_S)

@@ -152,8 +152,13 @@ def test_a_bad_ensemble_is_one_line_exit_2_before_any_run(work, text, message):
 
 BANDED = """name: banded
 plant: {sensor.noise_std_m: 1.0e-9}
+fitted_on:
+  training: ['table03_noise_sim: Tables 3 (dfmrac)']
 scores:
   cross_validated:
+    scored_folds: [t67]
+    looked_at: [t89]
+    adaptive: {n: 4, median_factor: 1.19}
     band:
       kind: conformal
       level: 0.8
@@ -190,6 +195,8 @@ def test_a_cross_validated_model_carries_its_conformal_band(work):
     assert {"low_banded", "high_banded"} <= set(wide.columns)
     report = (work / "results_banded" / "report.md").read_text()
     assert "carries a conformal band at 80 %" in report and "in-sample" in report
+    assert "**Fit, not prediction.** `banded` was fitted on `table03_noise_sim" in report
+    assert "adaptive ×1.19, high-motion adaptive not scored" in report and "not scored: t89" in report
 
 
 def test_run_with_a_cross_validated_model_writes_its_band(work):
