@@ -22,6 +22,13 @@ def tune_cmd(
         int | None, typer.Option("--budget", min=1, help="override optimiser.max_evaluations")
     ] = None,
     results: Annotated[Path, typer.Option("--results", help="results root")] = Path("results"),
+    do_check: Annotated[
+        bool,
+        typer.Option("--check", help="exit 1 if the comparison drifts from configs/tune/expected/"),
+    ] = False,
+    update_expected: Annotated[
+        bool, typer.Option("--update-expected", help="write the expectation from this run")
+    ] = False,
 ) -> None:
     """Tune a controller on machine models, judged on held-out scenarios.
 
@@ -31,11 +38,11 @@ def tune_cmd(
     """
     # late: the command's machinery stays out of `npmdm --help`
     from npmdm_cli.calibration.session import CalibrationInterrupted
-    from npmdm_cli.tuning import session
+    from npmdm_cli.tuning import check, session
 
     try:
-        session.tune(config, results_root=results, jobs=jobs, scheduler=scheduler,
-                     max_evaluations=budget, echo=typer.echo)  # fmt: skip
+        doc = session.tune(config, results_root=results, jobs=jobs, scheduler=scheduler,
+                           max_evaluations=budget, echo=typer.echo)  # fmt: skip
     except session.TuningFailed as exc:
         _fail([f"npmdm: {exc}"], 1)
     except CalibrationInterrupted as exc:  # SIGINT 130, SIGTERM 143
@@ -45,3 +52,8 @@ def tune_cmd(
             else "no evaluation had finished"
         )
         _fail([f"npmdm: interrupted; {where}"], 128 + exc.signum)
+    out_dir = Path(results) / doc["name"]
+    if update_expected:
+        check.update_expected(config, out_dir, echo=typer.echo)
+    if do_check and check.check(config, out_dir, echo=typer.echo):
+        raise typer.Exit(1)

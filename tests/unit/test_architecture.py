@@ -106,6 +106,7 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.cli.experiments", "npmdm_cli.config.loader"): _COMMAND,
     ("npmdm_cli.cli.tune", "npmdm_cli.calibration.session"): _COMMAND,
     ("npmdm_cli.cli.tune", "npmdm_cli.tuning.session"): _COMMAND,
+    ("npmdm_cli.cli.tune", "npmdm_cli.tuning.check"): _COMMAND,
     ("npmdm_cli.cli.experiments", "npmdm_cli.calibration.registry"): _COMMAND,
     ("npmdm_cli.cli.experiments", "npmdm_cli.cli.ensemble"): _COMMAND,
     ("npmdm_cli.cli.experiments", "npmdm_cli.published.bands"): _COMMAND,
