@@ -17,6 +17,8 @@ The kernel reads the code (never the filter's shape); an unknown code ends the r
 
 from __future__ import annotations
 
+import numpy as np
+
 from npmdm_cli.models.estimators import (
     DiscreteFilter,
     classical_dob_ss,
@@ -49,3 +51,15 @@ def dob_filter(
     if kind == "none":
         return discretise(classical_dob_ss(nominal, _PLACEHOLDER_CUTOFF_RAD_S), ts, "bilinear")
     raise ValueError(f"unknown DOB kind {kind!r}; choose from {sorted(DOB_KINDS)}")
+
+
+def rest_gains(f: DiscreteFilter) -> np.ndarray:
+    """The DOB's states at rest per unit input, ``(I - A)^-1 B`` (``(n, 2)``, C order).
+
+    At rest on constant inputs ``[y0, u0]`` the states are ``z = (I - A)^-1 B [y0, u0]``;
+    :func:`npmdm_cli.engine.start.initial_state` starts the DOB there (numpy's solve, once
+    per filter, so the kernel compiles no linear solver).
+    """
+    a = np.asarray(f.A, dtype=np.float64)
+    b = np.asarray(f.B, dtype=np.float64)
+    return np.ascontiguousarray(np.linalg.solve(np.eye(a.shape[0]) - a, b))

@@ -50,7 +50,9 @@ def one_run(batch: Inputs, e_out: np.ndarray, j: int) -> tuple[Inputs, Outputs]:
         Plant(*(a[j] for a in batch.plant)),
         Signals(sig.r[j, :m], sig.rd[j, :m], sig.rdd[j, :m], sig.noise[j, :m]),
         Filters(
-            Filter(*(a[j] for a in batch.filters.dv)), Filter(*(a[j] for a in batch.filters.dob))
+            Filter(*(a[j] for a in batch.filters.dv)),
+            Filter(*(a[j] for a in batch.filters.dob)),
+            batch.filters.dob_rest[j],
         ),
         Nominal(*(a[j] for a in batch.nominal)),
         ReferenceModel(*(a[j] for a in batch.model)),
@@ -150,7 +152,9 @@ def stack(inputs: list[Inputs]) -> tuple[Inputs, np.ndarray, np.ndarray]:
         plant=named(Plant, lambda i: i.plant),
         signals=named(Signals, lambda i: i.signals, n_max),
         filters=Filters(
-            dv=named(Filter, lambda i: i.filters.dv), dob=named(Filter, lambda i: i.filters.dob)
+            dv=named(Filter, lambda i: i.filters.dv),
+            dob=named(Filter, lambda i: i.filters.dob),
+            dob_rest=rows(lambda i: i.filters.dob_rest),
         ),
         nominal=named(Nominal, lambda i: i.nominal),
         model=named(ReferenceModel, lambda i: i.model),

@@ -81,11 +81,13 @@ class Filters(NamedTuple):
     """The differentiator of Eq. (4) (input ``y``; outputs ``[v, a]``) and the DOB.
 
     The DOB's inputs are ``[y, u]``; output 0 is ``u_dob`` (Eq. 32-34), output 1 (SNR-DOB
-    only) the measurement ``y_hat`` the controller gets instead of ``y``.
+    only) the measurement ``y_hat`` the controller gets instead of ``y``. ``dob_rest`` is
+    its states at rest per unit ``[y, u]``, ``(I - A)^-1 B`` (``control.dob.rest_gains``).
     """
 
     dv: Filter
     dob: Filter
+    dob_rest: np.ndarray  # (nzd, 2)
 
 
 class Nominal(NamedTuple):

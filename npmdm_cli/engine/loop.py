@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 from numba import njit
 
@@ -77,7 +78,7 @@ from npmdm_cli.models.plant import rk4_hold  # noqa: E402
 from npmdm_cli.models.plant_setup import P_SIGN  # noqa: E402
 from npmdm_cli.models.sensor import periodic_error  # noqa: E402
 
-__all__ = ["advance", "simulate"]
+__all__ = ["advance", "load_kernel", "simulate"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -93,7 +94,6 @@ def _codes_known(run, plant, law):
     return True
 
 
-@njit(cache=True, error_model="numpy", nogil=True)
 def simulate(inp, out, trace_every):
     """Simulate one run (:class:`~npmdm_cli.engine.inputs.Inputs`) into ``out``.
 
@@ -101,11 +101,19 @@ def simulate(inp, out, trace_every):
     ``r - x1`` with the true ``x1`` when ``run.e_true`` and with the measured ``y``
     otherwise (Eq. 35-36 are then computed by the caller over its window). Traces are kept
     every ``trace_every``-th sample (0: none) while ``out.trace`` has rows. One call of
-    :func:`advance` from :func:`initial_state`.
+    the compiled :func:`advance` from :func:`initial_state` (numpy, once per run: numba
+    compiles the loop alone, not a second copy of it linked into a caller). The loop
+    releases the GIL, so threads run it in parallel.
     """
     st = initial_state(inp)
     status, done = advance(inp, out, trace_every, st)
     return status, done, st.w
+
+
+def load_kernel(inp, out, trace_every) -> None:
+    """Compile :func:`advance` for these arguments' types, or load it from the cache."""
+    args = (inp, out, trace_every, initial_state(inp))
+    advance.compile(tuple(numba.typeof(a) for a in args))
 
 
 @njit(cache=True, error_model="numpy", nogil=True)

@@ -20,7 +20,7 @@ from npmdm_cli.config.references import reference_speed
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control.anti_windup import ANTI_WINDUP_KINDS
 from npmdm_cli.control.design import Design
-from npmdm_cli.control.dob import DOB_KINDS, dob_filter
+from npmdm_cli.control.dob import DOB_KINDS, dob_filter, rest_gains
 from npmdm_cli.control.features import FEATURES
 from npmdm_cli.control.laws import LAWS, ControllerConfig
 from npmdm_cli.control.laws.options import (
@@ -237,10 +237,13 @@ def filters(cfg: ExperimentConfig, nominal: PlantParameters | None = None) -> I.
             differentiator_ss(tau_from_cutoff_hz(est.cutoff_hz)), ts, est.discretisation
         )
         dob = dob_filter(cfg.dob.kind, p_n, cfg.dob.cutoff_rad_s, ts)
-        return I.Filters(dv=_filter(dv), dob=_filter(dob))
+        return I.Filters(dv=_filter(dv), dob=_filter(dob), dob_rest=rest_gains(dob))
 
     f = _FILTERS.get(key, compute)
-    return I.Filters(*(I.Filter(*(np.array(m, copy=True) for m in flt)) for flt in f))
+    return I.Filters(
+        *(I.Filter(*(np.array(m, copy=True) for m in flt)) for flt in (f.dv, f.dob)),
+        dob_rest=f.dob_rest.copy(),
+    )
 
 
 def reference_model(

@@ -14,8 +14,6 @@ from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any
 
-import numba
-
 from npmdm_cli.engine import inputs as I
 from npmdm_cli.study import rows as rows_mod  # looked up at each call: tests patch it
 from npmdm_cli.study.executors.base import POLL_S, Sink, StopFlag, worker_count
@@ -40,13 +38,13 @@ def _load_kernel(r: Run, traces: bool) -> None:
     pool loads it from numba's cache itself (about a second each on a busy machine). Any
     problem is left to the workers, which report it as the run's failure.
     """
-    from npmdm_cli.engine.loop import simulate  # the compiled kernel: loaded on first use
+    from npmdm_cli.engine.loop import load_kernel  # the compiled kernel: loaded on first use
 
     with contextlib.suppress(Exception):
         inp = prepare(r.scenario, r.ctrl, r.noise_seed)
         every = max(1, r.scenario.traces.every) if traces else 0
         out = I.outputs(inp.n_steps, inp.n_features, every)
-        simulate.compile(tuple(numba.typeof(a) for a in (inp.kernel, out, every)))
+        load_kernel(inp.kernel, out, every)
 
 
 def _new_pool(workers: int) -> ProcessPoolExecutor:
