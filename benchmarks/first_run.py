@@ -9,7 +9,8 @@ For each ``--jobs`` value and round, ``npmdm run CONFIG --jobs N`` runs twice in
 interpreters, each into a fresh results folder: *cold*, with ``NUMBA_CACHE_DIR`` an empty
 temporary folder (a fresh clone: the kernel is compiled), then *warm*, on the cache the cold
 run left. It prints the wall and CPU seconds (``getrusage`` of the child) of both and the
-ratio cold / warm (the target is at most 2), and whether the cold run announced the compile
+ratios cold / warm of both (the target is at most 2; on a shared machine the CPU ratio is
+the one to compare), and whether the cold run announced the compile
 on stderr. With ``--baseline`` the same commands run for another checkout, alternating with
 this one, so both see the same load. The load average is printed beside each row.
 """
@@ -74,7 +75,7 @@ def main() -> None:
         trees["baseline"] = args.baseline.resolve()
     tmp = Path(tempfile.mkdtemp(prefix="npmdm-first-run-"))
     print(
-        "tree      jobs  cold wall / CPU   warm wall / CPU   cold/warm wall  says  load",
+        "tree      jobs  cold wall / CPU   warm wall / CPU   cold/warm wall / CPU  says    load",
         flush=True,
     )
     try:
@@ -88,7 +89,8 @@ def main() -> None:
                     print(
                         f"{name:9} {jobs:4}  {r['cold wall']:6.1f} / {r['cold cpu']:5.1f} s"
                         f"   {r['warm wall']:6.1f} / {r['warm cpu']:5.1f} s"
-                        f"   {r['cold wall'] / r['warm wall']:8.2f}x      {says:6}"
+                        f"   {r['cold wall'] / r['warm wall']:8.2f}x / "
+                        f"{r['cold cpu'] / r['warm cpu']:5.2f}x   {says:8}"
                         f"{os.getloadavg()[0]:.1f}",
                         flush=True,
                     )
