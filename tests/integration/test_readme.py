@@ -45,6 +45,11 @@ def _npmdm(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
     )
 
 
+def test_the_readme_is_a_front_door_of_at_most_250_lines():
+    """The rest belongs in docs/ (the README links each page)."""
+    assert len(README.splitlines()) <= 250
+
+
 def test_the_readme_has_the_blocks_these_tests_run():
     assert len(_blocks("python")) >= 1
     assert any("npmdm run configs/" in b for b in _blocks("bash"))
