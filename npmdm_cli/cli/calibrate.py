@@ -54,8 +54,8 @@ def calibrate_cmd(
             max_evaluations=budget, holdout=not no_holdout, echo=typer.echo,
             folds=fold or None,
         )  # fmt: skip
-    except session.CalibrationFailed as exc:  # nothing fitted: exit 1, no overlay
-        _fail([f"npmdm: {exc}"], 1)
+    except session.CalibrationFailed as exc:  # bounds where every point fails: no overlay
+        _fail([f"npmdm: {exc}"], 2)
     except session.CalibrationInterrupted as exc:  # SIGINT 130, SIGTERM 143
         where = (
             f"the best point so far is in {exc.json_path}"

@@ -416,11 +416,11 @@ identifiability: {jacobian: false, profile_points: 0}
 """
 
 
-def test_calibration_where_every_point_fails_is_exit_1_without_overlay(tmp_path):
+def test_calibration_where_every_point_fails_is_exit_2_without_overlay(tmp_path):
     (tmp_path / "c.yaml").write_text(CALIBRATION.replace("SEED", "0"))
     res = npmdm("calibrate", str(tmp_path / "c.yaml"), "--results", str(tmp_path / "r"),
                 "--no-holdout")  # fmt: skip
-    assert res.returncode == 1
+    assert res.returncode == 2  # bounds where nothing runs: the config's error
     line = one_line(res.stderr)
     assert "every one of the 2 evaluated point(s) failed" in line and "no overlay" in line
     assert not list((tmp_path / "r").rglob("*.yaml"))

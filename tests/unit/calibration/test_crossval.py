@@ -248,7 +248,7 @@ def test_crossval_cli_prints_the_table_and_refuses_a_plain_calibration(tmp_path)
     assert "Traceback" not in r.stderr
 
 
-def test_a_fold_whose_every_point_fails_is_exit_1_and_no_overlay(cvdir, published_3_13):
+def test_a_fold_whose_every_point_fails_is_refused_and_no_overlay(cvdir, published_3_13):
     """0.1 mm of noise past a position bound just above the reference: every run diverges."""
     params = "\n  plant.position_bound_m: {bounds: [1.1e-7, 1.2e-7], scale: log}"
     text = cv_yaml(parameters=params) + "fixed:\n  sensor.noise_std_m: 1.0e-4\n"
