@@ -27,11 +27,11 @@ import difflib
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, ValidationError, model_validator
+from pydantic import Field, model_validator
 
 from npmdm_cli.calibration.folds import fold_problem
 from npmdm_cli.calibration.protocol import FOLDS
-from npmdm_cli.config.loader import ConfigError, format_validation_error, load_yaml
+from npmdm_cli.config.loader import ConfigError, load_validated
 from npmdm_cli.config.loader import valid_keys_from_model as _valid_keys_from_model
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.models.parameters import Strict
@@ -417,14 +417,7 @@ def load_calibration(path: Path) -> tuple[CalibrationConfig, dict]:
         The config and the loader's line map (for messages that name a line).
     """
     path = Path(path)
-    if not path.is_file():
-        raise ConfigError([f"{path}: no such calibration config"])
-    raw, lines = load_yaml(path)
-    try:
-        cfg = CalibrationConfig.model_validate(raw)
-    except ValidationError as exc:
-        valid = _valid_keys_from_model(CalibrationConfig)
-        raise ConfigError(format_validation_error(exc, str(path), lines, valid, data=raw)) from None
+    cfg, lines, _ = load_validated(path, CalibrationConfig, "calibration config")
     problems = []
     alsos = [a for p in cfg.parameters.values() for a in p.also]
     for section, keys in (("parameters", cfg.parameters), ("fixed", cfg.fixed), ("also", alsos)):

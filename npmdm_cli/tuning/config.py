@@ -31,15 +31,10 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, ValidationError, model_validator
+from pydantic import Field, model_validator
 
 from npmdm_cli.calibration.config import Bounded, OptimiserConfig
-from npmdm_cli.config.loader import (
-    ConfigError,
-    format_validation_error,
-    load_yaml,
-    valid_keys_from_model,
-)
+from npmdm_cli.config.loader import load_validated
 from npmdm_cli.models.parameters import Strict
 
 Positive = Annotated[float, Field(gt=0)]
@@ -183,15 +178,7 @@ def read_tuning(path: Path) -> tuple[TuningConfig, dict]:
     (TuningConfig, dict)
         The config and the loader's line map (for messages that name a line).
     """
-    path = Path(path)
-    if not path.is_file():
-        raise ConfigError([f"{path}: no such tuning config"])
-    raw, lines = load_yaml(path)
-    try:
-        cfg = TuningConfig.model_validate(raw)
-    except ValidationError as exc:
-        valid = valid_keys_from_model(TuningConfig)
-        raise ConfigError(format_validation_error(exc, str(path), lines, valid, data=raw)) from None
+    cfg, lines, _ = load_validated(path, TuningConfig, "tuning config")
     return cfg, lines
 
 
