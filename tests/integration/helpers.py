@@ -51,6 +51,33 @@ def amplitude_sweep(values: list[float], **top: Any) -> dict[str, Any]:
     return tiny_config(sweep={"product": {"reference.amplitude_m": list(values)}}, **top)
 
 
+#: Table 3's set-up, shortened: the one-config catalogue of the ``--model`` tests.
+TABLE3_TINY: dict[str, Any] = {
+    "name": "table03_noise_sim",
+    "table": "3",
+    "duration_s": 0.05,
+    "dob": {"kind": "none"},
+    "sensor": {"noise_std_m": 1e-9},
+    "controllers": ["old_mrac", "dfmrac"],
+    "reference": {"kind": "sine", "amplitude_m": 1e-7, "frequency_hz": 0.7957747154594768},
+}
+
+
+def tiny_model_catalogue(d: Path, second_member: str = "loud") -> Path:
+    """``d/configs``: :data:`TABLE3_TINY` and two overlays that differ in the sensor noise
+    only (``quiet``, ``loud``), with the ensemble ``duo`` of both (its second member as
+    ``second_member``: a name or ``loud.yaml``)."""
+    write_config(d / "configs" / "table03_noise_sim.yaml", TABLE3_TINY)
+    machine = d / "configs" / "machine"
+    machine.mkdir(parents=True, exist_ok=True)
+    (machine / "quiet.yaml").write_text("name: quiet\nplant: {sensor.noise_std_m: 2.0e-10}\n")
+    (machine / "loud.yaml").write_text("name: loud\nplant: {sensor.noise_std_m: 4.0e-9}\n")
+    (machine / "duo.yaml").write_text(
+        f"name: duo\nstatus: ensemble\nmembers: [quiet, {second_member}]\nrule: a test pair\n"
+    )
+    return d
+
+
 def write_config(path: Path, cfg: dict[str, Any]) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(yaml.safe_dump(cfg, sort_keys=False))

@@ -14,17 +14,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
-from helpers import run_cli, write_config
+from helpers import run_cli, tiny_model_catalogue
 
-TABLE3 = {
-    "name": "table03_noise_sim",
-    "table": "3",
-    "duration_s": 0.05,
-    "dob": {"kind": "none"},
-    "sensor": {"noise_std_m": 1e-9},
-    "controllers": ["old_mrac", "dfmrac"],
-    "reference": {"kind": "sine", "amplitude_m": 1e-7, "frequency_hz": 0.7957747154594768},
-}
 #: Table 12's DFMRAC Gamma is (10, 10, 1e3, 1e2, 1e2); these are a hundred times larger.
 TUNED = {
     "name": "fast",
@@ -36,15 +27,7 @@ METRICS = ["rmse_nm", "max_error_nm"]
 
 @pytest.fixture(scope="module")
 def work(tmp_path_factory) -> Path:
-    d = tmp_path_factory.mktemp("tuned_model")
-    write_config(d / "configs" / "table03_noise_sim.yaml", TABLE3)
-    machine = d / "configs" / "machine"
-    machine.mkdir()
-    (machine / "quiet.yaml").write_text("name: quiet\nplant: {sensor.noise_std_m: 2.0e-10}\n")
-    (machine / "loud.yaml").write_text("name: loud\nplant: {sensor.noise_std_m: 4.0e-9}\n")
-    (machine / "duo.yaml").write_text(
-        "name: duo\nstatus: ensemble\nmembers: [quiet, loud]\nrule: a test pair\n"
-    )
+    d = tiny_model_catalogue(tmp_path_factory.mktemp("tuned_model"))
     (d / "fast.yaml").write_text(yaml.safe_dump(TUNED, sort_keys=False))
     return d
 

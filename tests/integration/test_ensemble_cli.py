@@ -13,31 +13,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from helpers import run_cli, write_config
-
-TABLE3 = {
-    "name": "table03_noise_sim",
-    "table": "3",
-    "duration_s": 0.05,
-    "dob": {"kind": "none"},
-    "sensor": {"noise_std_m": 1e-9},
-    "controllers": ["old_mrac", "dfmrac"],
-    "reference": {"kind": "sine", "amplitude_m": 1e-7, "frequency_hz": 0.7957747154594768},
-}
+from helpers import run_cli, tiny_model_catalogue
 
 
 @pytest.fixture(scope="module")
 def work(tmp_path_factory) -> Path:
-    d = tmp_path_factory.mktemp("ensemble")
-    write_config(d / "configs" / "table03_noise_sim.yaml", TABLE3)
-    machine = d / "configs" / "machine"
-    machine.mkdir()
-    (machine / "quiet.yaml").write_text("name: quiet\nplant: {sensor.noise_std_m: 2.0e-10}\n")
-    (machine / "loud.yaml").write_text("name: loud\nplant: {sensor.noise_std_m: 4.0e-9}\n")
-    (machine / "duo.yaml").write_text(
-        "name: duo\nstatus: ensemble\nmembers: [quiet, loud.yaml]\nrule: a test pair\n"
-    )
-    return d
+    return tiny_model_catalogue(tmp_path_factory.mktemp("ensemble"), "loud.yaml")
 
 
 def _one_line_exit_2(proc) -> str:
@@ -196,7 +177,9 @@ def test_a_cross_validated_model_carries_its_conformal_band(work):
     report = (work / "results_banded" / "report.md").read_text()
     assert "carries a conformal band at 80 %" in report and "in-sample" in report
     assert "**Fit, not prediction.** `banded` was fitted on `table03_noise_sim" in report
-    assert "adaptive ×1.19, high-motion adaptive not scored" in report and "not scored: t89" in report
+    assert (
+        "adaptive ×1.19, high-motion adaptive not scored" in report and "not scored: t89" in report
+    )
 
 
 def test_run_with_a_cross_validated_model_writes_its_band(work):
