@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
@@ -61,7 +62,7 @@ def write_fitted_overlay(
     )
     write_overlay(
         ov_path, ov, f"Fitted by `npmdm calibrate {config}` ({datetime.now(UTC).isoformat()}).\n"
-        f"Use: npmdm run CONFIG --model {ov_path}; --check compares `objective` (1 %).\n"
+        f"Use: npmdm run CONFIG --model {os.path.normpath(ov_path)}; --check compares `objective` (1 %).\n"
         "status: a new model is a hypothesis until it is reviewed and set `adopted` by hand."
     )  # fmt: skip
     return ov_path
