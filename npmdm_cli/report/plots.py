@@ -39,7 +39,7 @@ import pandas as pd
 
 from npmdm_cli.analysis.metrics import METRIC_LABELS
 from npmdm_cli.report.axes import LOG_SPAN, _scaled, axis_quantity, decade_ticks, log_axis
-from npmdm_cli.util.workers import kill_pool, worker_init
+from npmdm_cli.util.workers import kill_pool, signals_held, worker_init
 
 __all__ = ["Task", "comparison_plot", "errors_plot", "identical_to", "render", "run_tasks"]
 
@@ -421,7 +421,9 @@ def run_tasks(tasks: list[Task], jobs: int = 1) -> int:
             initargs=(os.getpid(),),
         )
         try:
-            list(pool.map(_call, [p[0] for p in units], [p[1] for p in units]))
+            with signals_held():  # the first submit forks every worker
+                results = pool.map(_call, [p[0] for p in units], [p[1] for p in units])
+            list(results)
         except BaseException:
             # a signal or a failed figure: the workers are killed, not waited for (the
             # context manager's shutdown would draw every queued figure first)

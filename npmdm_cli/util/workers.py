@@ -11,10 +11,44 @@ import ctypes
 import os
 import signal
 import sys
+import threading
 from concurrent.futures import ProcessPoolExecutor
 
 #: ``prctl`` option: the signal a Linux process gets when its parent dies.
 PR_SET_PDEATHSIG = 1
+#: The signals the CLI turns into exceptions (Ctrl-C, and SIGTERM: ``cli.app``).
+STOP_SIGNALS = frozenset({signal.SIGINT, signal.SIGTERM})
+
+
+@contextlib.contextmanager
+def signals_held():
+    """Hold SIGINT and SIGTERM while worker processes are forked; act on them after.
+
+    A Python signal handler that raises while ``os.fork()`` runs its at-fork hooks (the
+    logging module registers some) has its exception ignored ("Exception ignored in
+    _releaseLock"): the Ctrl-C would be lost and the command would run on. Inside the
+    block both signals only record themselves; as it ends the previous handlers are back
+    and each recorded signal goes to its handler, in ordinary code. (A signal mask would
+    not do: another thread that does not block the signal still lets Python run the
+    handler in the main thread.) Outside the main thread, where handlers cannot be set,
+    it does nothing.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    got: list[int] = []
+    old = {s: signal.signal(s, lambda signum, _frame: got.append(signum)) for s in STOP_SIGNALS}
+    try:
+        yield
+    finally:
+        for s, handler in old.items():
+            signal.signal(s, handler)
+        for s in dict.fromkeys(got):
+            handler = old[s]
+            if callable(handler):
+                handler(s, None)
+            elif handler != signal.SIG_IGN:
+                os.kill(os.getpid(), s)
 
 
 def worker_init(parent: int) -> None:

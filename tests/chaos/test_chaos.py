@@ -124,7 +124,7 @@ def test_signal_while_reporting_leaves_no_worker(done, tmp_path, signum) -> None
     # draw them again (else it is up to date at once and ends before the signal lands)
     for drawn in ("plots", "tables"):
         shutil.rmtree(exp / drawn, ignore_errors=True)
-    for drawn in ("report.html", "report.md"):
+    for drawn in ("report.html", "report.md", ".report-stamp.json"):
         (exp / drawn).unlink(missing_ok=True)
     with started("report", tmp_path, "--jobs", "2", cwd=tmp_path) as proc:
         wait_until(proc, lambda: (exp / "plots").is_dir(), "reporting")

@@ -21,7 +21,7 @@ from npmdm_cli.study.matrix import Run
 from npmdm_cli.study.records import write_record
 from npmdm_cli.study.rows import base_row, failed_row
 from npmdm_cli.study.simulation import prepare
-from npmdm_cli.util.workers import kill_pool, worker_init
+from npmdm_cli.util.workers import kill_pool, signals_held, worker_init
 
 
 def _work(run_: Run, records_dir: str, trace_dir: str | None) -> dict[str, Any]:
@@ -71,7 +71,8 @@ def processes(
     _load_kernel(todo[0], trace_dir is not None)
     pool = _new_pool(workers)
     try:
-        futs = {pool.submit(_work, r, sink.records_dir, trace_dir): r for r in todo}
+        with signals_held():  # the first submit forks every worker
+            futs = {pool.submit(_work, r, sink.records_dir, trace_dir): r for r in todo}
         remaining = set(futs)
         while remaining:
             stop.check()
@@ -93,7 +94,8 @@ def processes(
             while queue and len(live) < workers:
                 r = queue.popleft()
                 one = _new_pool(1)
-                live[one.submit(_work, r, sink.records_dir, trace_dir)] = (r, one)
+                with signals_held():
+                    live[one.submit(_work, r, sink.records_dir, trace_dir)] = (r, one)
             done, _ = wait(live, timeout=POLL_S, return_when=FIRST_COMPLETED)
             for f in done:
                 r, one = live.pop(f)
