@@ -47,7 +47,7 @@ IMPLEMENTATION_SECTIONS = (
 #: The set-up a model's training experiments share (:func:`fitted_under`), checked against
 #: every config it is applied to.
 SETUP_KEYS = ("dob.kind", "sensor.noise_std_m", "sample_time_s", "plant.parameters")
-Value = float | int | str
+Value = bool | float | int | str  # bool first: the smart union would read false as 0.0
 
 
 def part_of(key: str) -> str:

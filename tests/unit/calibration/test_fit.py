@@ -182,6 +182,10 @@ def test_fixed_booleans_stay_booleans(workdir):
     )
     cfg, _ = load_calibration(workdir / "tiny.yaml")
     assert cfg.fixed["controller_defaults.pi_sfc.feedforward"] is False
+    from npmdm_cli.calibration.output import Overlay
+
+    ov = Overlay(name="t", implementation={"controller_defaults.pi_sfc.feedforward": False})
+    assert ov.implementation["controller_defaults.pi_sfc.feedforward"] is False
 
 
 def test_batched_jacobian_is_the_sequential_fit(workdir, synthetic_published, monkeypatch):

@@ -1,4 +1,4 @@
-# Fitted by `npmdm calibrate configs/calibration/machine_cv_ref19.yaml` (2026-12-24T01:59:09.209241+00:00).
+# Fitted by `npmdm calibrate configs/calibration/machine_cv_ref19.yaml` (2026-12-24T03:48:58.190797+00:00).
 # Use: npmdm run CONFIG --model research/calibrations/cv/machine_cv_ref19/t1617.yaml; --check compares `objective` (1 %).
 # status: a new model is a hypothesis until it is reviewed and set `adopted` by hand.
 name: machine_cv_ref19.t1617

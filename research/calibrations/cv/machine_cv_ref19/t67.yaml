@@ -1,4 +1,4 @@
-# Fitted by `npmdm calibrate configs/calibration/machine_cv_ref19.yaml` (2026-12-24T01:57:44.056025+00:00).
+# Fitted by `npmdm calibrate configs/calibration/machine_cv_ref19.yaml` (2026-12-24T03:45:50.238144+00:00).
 # Use: npmdm run CONFIG --model research/calibrations/cv/machine_cv_ref19/t67.yaml; --check compares `objective` (1 %).
 # status: a new model is a hypothesis until it is reviewed and set `adopted` by hand.
 name: machine_cv_ref19.t67

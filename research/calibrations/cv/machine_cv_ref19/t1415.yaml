@@ -1,0 +1,57 @@
+# Fitted by `npmdm calibrate configs/calibration/machine_cv_ref19.yaml` (2026-12-24T03:47:48.864871+00:00).
+# Use: npmdm run CONFIG --model research/calibrations/cv/machine_cv_ref19/t1415.yaml; --check compares `objective` (1 %).
+# status: a new model is a hypothesis until it is reviewed and set `adopted` by hand.
+name: machine_cv_ref19.t1415
+status: hypothesis
+description: machine_cv with the baselines of [19] (no feed-forward, own integral gain) instead of dv
+fitted_on:
+  calibration: configs/calibration/machine_cv_ref19.yaml
+  protocol: machine_all
+  training:
+  - 'sine_sweep: Tables 4, 5 (pi_sfc, old_mrac_machine, new_mrac, mrac_un, dfmrac, dfmrac_un)'
+  - 'table06_07_sine_frequency_100nm: Tables 6, 7 (pi_sfc, old_mrac_machine, new_mrac, mrac_un, dfmrac,
+    dfmrac_un)'
+  - 'table08_09_sine_frequency_1mm: Tables 8, 9 (pi_sfc, old_mrac_machine, new_mrac, mrac_un, dfmrac,
+    dfmrac_un)'
+  - 'table16_17_double_steps: Tables 16, 17 (old_mrac_machine, new_mrac, dfmrac)'
+  - 'table16_17_multi_step: Tables 16, 17 (old_mrac_machine, new_mrac, dfmrac)'
+  - 'table18_19_velocity_sweep: Tables 18, 19 (pi_sfc, old_mrac_machine, new_mrac, mrac_un, dfmrac, dfmrac_un)'
+objective: 0.14378349796147497
+scores:
+  fold: t1415
+  adaptive:
+    n: 16
+    n_missing: 0
+    median_abs_log10: 0.1988786796914998
+    median_factor: 1.5808063787946178
+    within_x1_5: 0.4375
+  high_motion_adaptive:
+    n: 0
+    n_missing: 0
+  baseline:
+    n: 8
+    n_missing: 0
+    median_abs_log10: 0.2146494572812545
+    median_factor: 1.6392660981590688
+    within_x1_5: 0.375
+plant:
+  plant.friction_model: lugre
+  plant.lugre.integrator: exponential
+  plant.lugre.sigma1_N_s_per_m: 393.0923651751264
+  plant.friction.coulomb_N: 0.0462227339632268
+  plant.lugre.sigma0_N_per_m: 1832966.853357476
+  sensor.noise_std_m: 5.516469329662414e-10
+  plant.friction.static_N: 1.1663825969479367
+implementation:
+  controller_defaults.pi_sfc.feedforward: false
+  controller_defaults.old_mrac_machine.feedforward: false
+  controller_defaults.pi_sfc.integral_gain_scale: 0.5281610588224188
+  controller_defaults.old_mrac_machine.integral_gain_scale: 0.5028211127702079
+only: {}
+fitted_under:
+  dob.kind:
+  - classical
+  sample_time_s:
+  - 0.0001
+  plant.parameters:
+  - table10
