@@ -74,6 +74,37 @@ class BudgetExhausted(Exception):
     """The optimiser asked for more evaluations than ``optimiser.max_evaluations``."""
 
 
+class BestSoFar:
+    """The optimiser's side of an evaluator (calibration and tuning alike): the budget, the
+    history and best point, and the two calls scipy makes at unit coordinates.
+
+    The evaluator has ``cfg``, ``budget``, ``n_evals``, ``history``, ``best``, ``on_eval``
+    and ``evaluate(values) -> (evaluation, residuals)``.
+    """
+
+    def _check_budget(self, n: int) -> None:
+        """Raise :class:`BudgetExhausted` before ``n`` more counted evaluations would pass it."""
+        if self.budget is not None and self.n_evals + n > self.budget:
+            raise BudgetExhausted
+
+    def _record(self, ev: Any, entry: dict[str, Any]) -> None:
+        """Count ``ev``, append ``entry`` to the history, keep the best, call ``on_eval``."""
+        self.n_evals += 1
+        self.history.append({"evaluation": self.n_evals, **entry})
+        if self.best is None or ev.objective < self.best.objective:
+            self.best = ev
+        if self.on_eval:
+            self.on_eval(ev, self.best)
+
+    def residuals(self, z: np.ndarray) -> np.ndarray:
+        """Residual vector at unit coordinates ``z`` (what ``least_squares`` calls)."""
+        return self.evaluate(to_values(self.cfg, z))[1]
+
+    def objective(self, z: np.ndarray) -> float:
+        """Objective at unit coordinates ``z`` (what ``differential_evolution`` calls)."""
+        return self.evaluate(to_values(self.cfg, z))[0].objective
+
+
 @dataclass
 class Evaluation:
     """One evaluation: values, objective, cells and wall time."""
@@ -86,7 +117,7 @@ class Evaluation:
 
 
 @dataclass
-class Evaluator:
+class Evaluator(BestSoFar):
     """Builds the training (and hold-out) plans of a calibration and evaluates vectors."""
 
     cfg: CalibrationConfig
@@ -300,8 +331,8 @@ class Evaluator:
         Counted points are checked against the budget before anything runs (all or none)
         and enter the history in order, each with the batch's wall time shared equally.
         """
-        if count and self.budget is not None and self.n_evals + len(points) > self.budget:
-            raise BudgetExhausted
+        if count:
+            self._check_budget(len(points))
         t0 = time.perf_counter()
         batch = self.simulate_many(self.train, points)
         wall = (time.perf_counter() - t0) / max(1, len(points))
@@ -315,28 +346,12 @@ class Evaluator:
         return out
 
     def _record(self, ev: Evaluation) -> None:
-        self.n_evals += 1
-        self.history.append(
+        super()._record(
+            ev,
             {
-                "evaluation": self.n_evals,
                 "parameters": dict(ev.values),
                 "objective": ev.objective,
                 "wall_s": round(ev.wall_s, 3),
                 "failed_runs": ev.n_failed,
-            }
+            },
         )
-        if self.best is None or ev.objective < self.best.objective:
-            self.best = ev
-        if self.on_eval:
-            self.on_eval(ev, self.best)
-
-    def residuals(self, z: np.ndarray) -> np.ndarray:
-        """Residual vector at unit coordinates ``z`` (what ``least_squares`` calls)."""
-        return self.evaluate(to_values(self.cfg, z))[1]
-
-    def objective(self, z: np.ndarray) -> float:
-        """Objective at unit coordinates ``z`` (what ``differential_evolution`` calls)."""
-        return self.evaluate(to_values(self.cfg, z))[0].objective
-
-
-__all__ = ["BudgetExhausted", "CELL_COLUMNS", "Evaluation", "Evaluator"]

@@ -29,8 +29,8 @@ import pandas as pd
 
 from npmdm_cli.calibration import registry
 from npmdm_cli.calibration.config import scoped_values
-from npmdm_cli.calibration.objective import BudgetExhausted
-from npmdm_cli.calibration.plans import CATALOGUE_DIR, resolve_config, to_values
+from npmdm_cli.calibration.objective import BestSoFar
+from npmdm_cli.calibration.plans import CATALOGUE_DIR, resolve_config
 from npmdm_cli.config.loader import ConfigError, load_yaml
 from npmdm_cli.config.overrides import PathError, set_path
 from npmdm_cli.study.designs import make_design
@@ -164,7 +164,7 @@ class TuneEvaluation:
 
 
 @dataclass
-class TuneEvaluator:
+class TuneEvaluator(BestSoFar):
     """Evaluates parameter vectors of a tuning on its training cases."""
 
     cfg: TuningConfig
@@ -316,8 +316,8 @@ class TuneEvaluator:
 
     def evaluate_many(self, points: list[dict[str, float] | None], count: bool = True) -> list:
         """``[(TuneEvaluation, residuals)]`` of the points, simulated as one batch."""
-        if count and self.budget is not None and self.n_evals + len(points) > self.budget:
-            raise BudgetExhausted
+        if count:
+            self._check_budget(len(points))
         t0 = time.perf_counter()
         groups = ("training", "drift") if self.cfg.constraints.weight_growth else ("training",)
         frames = self.simulate_many(points, groups)
@@ -336,22 +336,10 @@ class TuneEvaluator:
         return self.evaluate_many([values], count)[0]
 
     def _record(self, ev: TuneEvaluation) -> None:
-        self.n_evals += 1
-        self.history.append(
-            {"evaluation": self.n_evals, "parameters": dict(ev.values or {}),
-             "objective": ev.objective, "per_model": ev.per_model,
+        super()._record(
+            ev,
+            {"parameters": dict(ev.values or {}), "objective": ev.objective,
+             "per_model": ev.per_model,
              "penalties": {k: v for k, v in ev.penalties.items() if v},
-             "wall_s": round(ev.wall_s, 3), "failed_runs": ev.n_failed}
+             "wall_s": round(ev.wall_s, 3), "failed_runs": ev.n_failed},
         )  # fmt: skip
-        if self.best is None or ev.objective < self.best.objective:
-            self.best = ev
-        if self.on_eval:
-            self.on_eval(ev, self.best)
-
-    def residuals(self, z: np.ndarray) -> np.ndarray:
-        """What ``least_squares`` calls (unit coordinates)."""
-        return self.evaluate(to_values(self.cfg, z))[1]
-
-    def objective(self, z: np.ndarray) -> float:
-        """What ``differential_evolution`` calls (unit coordinates)."""
-        return self.evaluate(to_values(self.cfg, z))[0].objective
