@@ -24,7 +24,7 @@ import numpy as np
 import pandas as pd
 
 from npmdm_cli.calibration.protocol import HIGH_MOTION, NEW_COLUMNS, OLD_COLUMNS, Protocol
-from npmdm_cli.published.bands import band, conformal_halfwidth, coverage
+from npmdm_cli.published.bands import BAND_GROUPS, band, conformal_halfwidth, coverage
 
 
 def fold_of(tables: Iterable, folds: dict[str, tuple]) -> set[str]:
@@ -134,8 +134,6 @@ def cv_scores(predicted: pd.DataFrame, looked_at: Iterable[str] = ()) -> dict[st
     }
 
 
-#: The column groups a conformal half-width is calibrated apart (their errors differ).
-BAND_GROUPS = {"adaptive": NEW_COLUMNS, "baseline": OLD_COLUMNS}
 #: Coverage level of the band a cross-validated model carries (``--model``'s band).
 BAND_LEVEL = 0.8
 
@@ -161,7 +159,7 @@ def conformal_band(
 
     Each scored fold's cells get ``simulated ×/÷ 10**q``, ``q`` the conformal half-width
     (:func:`~npmdm_cli.published.bands.conformal_halfwidth`) of the |log10 ratio| of the
-    *other* scored folds' cells in the same column group (:data:`BAND_GROUPS`): no cell's
+    *other* scored folds' cells in the same column group (:data:`~npmdm_cli.published.bands.BAND_GROUPS`): no cell's
     band is calibrated on its own fold, so the coverage measured on it is a prediction's.
     Folds the structure looked at are not in ``scored`` and calibrate nothing.
 

@@ -39,6 +39,10 @@ GROUPS: tuple[tuple[str, tuple[int, ...] | None, tuple[str, ...] | None], ...] =
 )
 
 
+#: The column groups a conformal band's half-width is calibrated apart (their errors differ).
+BAND_GROUPS: dict[str, tuple[str, ...]] = {"adaptive": NEW, "baseline": OLD}
+
+
 def band(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(low, central, high)`` per row of ``values`` (cells x members).
 
@@ -104,13 +108,13 @@ def band_frame(wide: pd.DataFrame, members: list[str]) -> pd.DataFrame:
 
 def conformal_frame(cells: pd.DataFrame, halfwidth: dict[str, float | None]) -> pd.DataFrame:
     """``band.csv`` of one model with a conformal band: each cell's ``simulated ×/÷ 10**q``,
-    ``q`` the half-width of its column group (``adaptive``: :data:`NEW`, ``baseline``:
-    :data:`OLD`; other columns and a group without a half-width get no band)."""
+    ``q`` the half-width of its column group (:data:`BAND_GROUPS`; other columns and a
+    group without a half-width get no band)."""
     keep = [c for c in [*CELL, "row_value", "published", "simulated"] if c in cells.columns]
     out = cells[keep].copy()
     sim = pd.to_numeric(out["simulated"], errors="coerce").to_numpy(dtype=float)
     q = np.full(len(out), np.nan)
-    for group, columns in (("adaptive", NEW), ("baseline", OLD)):
+    for group, columns in BAND_GROUPS.items():
         v = halfwidth.get(group)
         q[out["controller"].isin(columns).to_numpy()] = np.nan if v is None else v
     factor = 10.0**q

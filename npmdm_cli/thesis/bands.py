@@ -38,18 +38,27 @@ def write_bands(out_dir: Path, wide: pd.DataFrame, members: list[str], record: d
     return stats
 
 
+def _published_cells(results_dir: Path) -> pd.DataFrame | None:
+    """One results folder's published cells with its simulated values (``runs.csv``,
+    ``manifest.json``); None when the experiment names no thesis table."""
+    runs, manifest = load_results(results_dir)
+    tables = parse_tables(manifest.get("table"))
+    if not tables or "preset" not in runs.columns:
+        return None
+    f = compare(runs, tables, list(manifest.get("sweep_keys", [])))
+    return f.assign(experiment=str(manifest.get("experiment", Path(results_dir).name)))
+
+
 def experiment_bands(member_dirs: dict[str, Path], out_dir: Path, record: dict) -> dict | None:
     """``npmdm run CONFIG --model ENSEMBLE``: the band of one experiment from its members'
     results folders (``runs.csv`` and ``manifest.json``), in ``out_dir``'s ``band.csv``
     and ``bands.json``; None (nothing written) when the experiment names no thesis table."""
     wide = None
     for label, d in member_dirs.items():
-        runs, manifest = load_results(d)
-        tables = parse_tables(manifest.get("table"))
-        if not tables or "preset" not in runs.columns:
+        f = _published_cells(d)
+        if f is None:
             return None
-        f = compare(runs, tables, list(manifest.get("sweep_keys", [])))
-        f = f.assign(experiment=str(manifest.get("experiment", d.name))).drop_duplicates(CELL)
+        f = f.drop_duplicates(CELL)
         if wide is None:
             wide = f[[c for c in [*CELL, "row_value", "published"] if c in f.columns]]
         sim = f[[*CELL, "simulated"]].rename(columns={"simulated": f"simulated_{label}"})
@@ -61,13 +70,8 @@ def experiment_conformal_bands(results_dir: Path, band: dict, record: dict) -> d
     """``npmdm run CONFIG --model MODEL`` with a cross-validated model: its conformal band
     (:func:`write_conformal_bands`) of the experiment's published cells, in the results
     folder; None (nothing written) when the experiment names no thesis table."""
-    runs, manifest = load_results(results_dir)
-    tables = parse_tables(manifest.get("table"))
-    if not tables or "preset" not in runs.columns:
-        return None
-    f = compare(runs, tables, list(manifest.get("sweep_keys", [])))
-    f = f.assign(experiment=str(manifest.get("experiment", Path(results_dir).name)))
-    return write_conformal_bands(results_dir, f, band, record)
+    f = _published_cells(results_dir)
+    return None if f is None else write_conformal_bands(results_dir, f, band, record)
 
 
 def write_conformal_bands(out_dir: Path, cells: pd.DataFrame, band: dict, record: dict) -> dict:

@@ -11,7 +11,15 @@ import json
 from pathlib import Path
 
 import pytest
-from helpers import cli_cmd, read_runs, run_cli, subprocess_env, tiny_config, write_config
+from helpers import (
+    TABLE3_TINY,
+    cli_cmd,
+    read_runs,
+    run_cli,
+    subprocess_env,
+    tiny_config,
+    write_config,
+)
 
 from npmdm_cli.calibration.registry import OVERLAYS_DIR
 
@@ -201,16 +209,7 @@ def test_reproduce_with_model_prints_warns_and_records(tmp_path):
     """``reproduce --model machine_h3`` on a one-config catalogue (Table 3's set-up,
     shortened): the changed keys before any run, the DOB warning, the model's own folder."""
     configs = tmp_path / "catalogue"
-    cfg = {
-        "name": "table03_noise_sim",
-        "table": "3",
-        "duration_s": 0.05,
-        "dob": {"kind": "none"},
-        "sensor": {"noise_std_m": 1e-9},
-        "controllers": ["old_mrac", "dfmrac"],
-        "reference": {"kind": "sine", "amplitude_m": 1e-7, "frequency_hz": 0.7957747154594768},
-    }
-    write_config(configs / "table03_noise_sim.yaml", cfg)
+    write_config(configs / "table03_noise_sim.yaml", TABLE3_TINY)
     results = tmp_path / "results"
     proc = run_cli(
         "reproduce", "--configs", configs, "--only", "3", "--results", results,
