@@ -25,6 +25,7 @@ import signal
 from pathlib import Path
 
 from npmdm_cli.report.pages import report_experiment
+from npmdm_cli.util.workers import signals_held
 
 __all__ = ["BackgroundReports"]
 
@@ -94,7 +95,8 @@ class BackgroundReports:
         ctx = multiprocessing.get_context("fork")
         self._conn, child = ctx.Pipe()
         self._proc = ctx.Process(target=_serve, args=(child, jobs, warm), name="npmdm-report")
-        self._proc.start()
+        with signals_held():  # a signal during the fork would be lost (util.workers)
+            self._proc.start()
         child.close()
         with contextlib.suppress(OSError):  # also here: no kill may precede the child's own
             os.setpgid(self._proc.pid, self._proc.pid)
