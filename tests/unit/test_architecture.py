@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import ast
 import contextlib
+import graphlib
 import importlib.util
 import io
 import re
@@ -433,3 +434,19 @@ def test_no_module_is_over_450_lines():
         if (n := len(p.read_text(encoding="utf-8").splitlines())) > 450
     }
     assert not long, long
+
+
+def test_no_import_circle_between_modules(graph) -> None:
+    """No module reaches itself through imports, counting those inside functions and under
+    ``TYPE_CHECKING``, and a package's ``__init__`` and its submodules too (stdlib graphlib
+    finds a cycle, if there is one)."""
+    root = LINT["root_package"]
+    edges = {
+        module: {m for m in graph.find_modules_directly_imported_by(module) if m.startswith(root)}
+        for module in graph.modules
+        if module == root or module.startswith(root + ".")
+    }
+    try:
+        graphlib.TopologicalSorter(edges).prepare()
+    except graphlib.CycleError as exc:
+        pytest.fail(f"import circle: {' -> '.join(exc.args[1])}")

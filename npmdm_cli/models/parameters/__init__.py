@@ -18,6 +18,10 @@ import typing
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+# The table modules are data only (they import nothing of this package: no circle).
+from npmdm_cli.models.parameters import table1, table10
+from npmdm_cli.models.parameters.table11 import TABLE11_Q_LQR, TABLE11_R_LQR
+
 
 def _has_bool(value: object) -> bool:
     """``value`` is a bool, or a list/tuple holding one (``gains: [true, 1]``)."""
@@ -125,10 +129,10 @@ class PlantParameters(Strict):
         return self.motor_constant_N_per_A * self.resistance_coefficient / self.mass_kg
 
 
-# The table modules build their sets from the models above.
-from npmdm_cli.models.parameters.table1 import TABLE1  # noqa: E402
-from npmdm_cli.models.parameters.table10 import TABLE10  # noqa: E402
-from npmdm_cli.models.parameters.table11 import TABLE11_Q_LQR, TABLE11_R_LQR  # noqa: E402
+#: Table 1, the nominal design model (:mod:`.table1`).
+TABLE1 = PlantParameters(**table1.VALUES)
+#: Table 10, the simulated plant (:mod:`.table10`).
+TABLE10 = PlantParameters(**table10.VALUES)
 
 #: The plant parameter sets by name, as a config's ``parameters:`` key gives them.
 PARAMETER_SETS: dict[str, PlantParameters] = {"table1": TABLE1, "table10": TABLE10}

@@ -7,13 +7,13 @@ controllers' friction features have something to use.
 
 from __future__ import annotations
 
-from npmdm_cli.models.parameters import PlantParameters
-
-#: Table 1: mass, stiffness, damping, motor constant and resistance coefficient of Eq. (1)-(2).
-TABLE1 = PlantParameters(
-    mass_kg=1.875,
-    stiffness_N_per_m=299.0,
-    damping_N_s_per_m=10.34,
-    motor_constant_N_per_A=7.0,
-    resistance_coefficient=1.0,
-)
+#: Table 1: mass, stiffness, damping, motor constant and resistance coefficient of Eq. (1)-(2)
+#: (the fields of :class:`~npmdm_cli.models.parameters.PlantParameters`, which validates them
+#: as :data:`~npmdm_cli.models.parameters.TABLE1`).
+VALUES: dict = {
+    "mass_kg": 1.875,
+    "stiffness_N_per_m": 299.0,
+    "damping_N_s_per_m": 10.34,
+    "motor_constant_N_per_A": 7.0,
+    "resistance_coefficient": 1.0,
+}
