@@ -450,3 +450,24 @@ def test_no_import_circle_between_modules(graph) -> None:
         graphlib.TopologicalSorter(edges).prepare()
     except graphlib.CycleError as exc:
         pytest.fail(f"import circle: {' -> '.join(exc.args[1])}")
+
+
+def test_the_readme_package_map_is_the_contract_and_the_tree() -> None:
+    """The README's layer line is the layers contract (bottom to top) and its package table
+    names every subpackage of the tree (and no other)."""
+    text = (ROOT / "README.md").read_text()
+    block = re.search(r"```text\n(util[^`]*)```", text)
+    assert block, "README: the layer line (```text util ... ```) not found"
+    readme_layers = [
+        {name.strip() for name in layer.split("|")}
+        for layer in " ".join(block.group(1).split()).split("<")
+    ]
+    assert readme_layers == [names for names, _ in reversed(_layers())]
+    root = ROOT / LINT["root_package"]
+    packages = {p.name for p in root.iterdir() if (p / "__init__.py").is_file()}
+    table = {
+        name
+        for row in re.findall(r"^\| (`[^|]*) \|", text, flags=re.MULTILINE)
+        for name in re.findall(r"`(\w+)/`", row)
+    }
+    assert table == packages, f"README table {sorted(table ^ packages)}"
