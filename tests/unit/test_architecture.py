@@ -471,3 +471,16 @@ def test_the_readme_package_map_is_the_contract_and_the_tree() -> None:
         for name in re.findall(r"`(\w+)/`", row)
     }
     assert table == packages, f"README table {sorted(table ^ packages)}"
+
+
+def test_docs_architecture_names_every_module() -> None:
+    """docs/architecture.md names every module of the package (as `name` or `name.py`)."""
+    text = (ROOT / "docs" / "architecture.md").read_text()
+    named = {n.removesuffix(".py").rstrip("/") for n in re.findall(r"`([\w/.]+)`", text)}
+    root = ROOT / LINT["root_package"]
+    missing = [
+        str(path.relative_to(root))
+        for path in sorted(root.rglob("*.py"))
+        if path.name != "__init__.py" and path.stem not in named
+    ]
+    assert not missing, f"docs/architecture.md does not name {missing}"
