@@ -39,7 +39,12 @@ from npmdm_cli.study.runner import run_matrix
 from npmdm_cli.tuning import objective as O
 from npmdm_cli.tuning.config import NOMINAL, Scenario, TuningConfig, WeightGrowth
 from npmdm_cli.tuning.margins import lyapunov_ok, nominal_margins
-from npmdm_cli.tuning.paths import base_controller, split_values, tuned_controller
+from npmdm_cli.tuning.paths import (
+    base_controller,
+    is_experiment_key,
+    split_values,
+    tuned_controller,
+)
 
 #: The runs.csv columns the constraints read (written by the anti-windup metrics).
 SATURATION = "saturation_fraction"
@@ -130,6 +135,33 @@ def make_cases(cfg: TuningConfig, source: Path, configs_dir: Path = Path("config
     return cases
 
 
+def _why(exc: Exception) -> str:
+    """The first problem of a ConfigError (or a PathError's text) on one line."""
+    problems = getattr(exc, "problems", None) or [str(exc)]
+    return " ".join(str(problems[0]).split())
+
+
+def _write_out_vector(raw: dict, key: str, scenario: Any) -> None:
+    """Write out the vector an indexed experiment path sets one entry of (``design.q_lqr.0``),
+    from the validated scenario, where the config leaves it to its default (Table 11): an
+    index can only set an entry of a list that is there."""
+    *parents, last = key.split(".")
+    if not last.isdigit():
+        return
+    node: Any = raw
+    for part in parents:
+        if not isinstance(node, dict):
+            return
+        if part not in node:
+            value: Any = scenario
+            for name in parents:
+                value = getattr(value, name, None)
+            if isinstance(value, tuple | list):
+                set_path(raw, ".".join(parents), list(value))
+            return
+        node = node[part]
+
+
 def case_runs(case: Case, controller: dict[str, Any], exp_values: dict[str, Any]) -> list[Run]:
     """The case's runs (its ``rows``) with ``controller`` as the only one and the design
     and DOB values set; seeds pinned once :attr:`Case.seeds` is filled."""
@@ -186,14 +218,27 @@ class TuneEvaluator(BestSoFar):
     def __post_init__(self) -> None:
         self.base = base_controller(self.cfg.controller)
         self.cases = make_cases(self.cfg, self.source, self.configs_dir)
+        exp_keys = [k for k in self.cfg.parameters if is_experiment_key(k)]
         for c in self.cases:  # the baseline's seeds, for every point (common random numbers)
             try:
-                c.seeds = [r.noise_seed for r in case_runs(c, self.base, {})]
+                runs = case_runs(c, self.base, {})
             except ConfigError as exc:
-                why = " ".join(str(exc.problems[0]).split()) if exc.problems else ""
                 raise ConfigError(
-                    [f"{self.source}: {c.group} {c.label} on {c.model} (with its set:): {why}"]
+                    [
+                        f"{self.source}: {c.group} {c.label} on {c.model} (with its set:): {_why(exc)}"
+                    ]
                 ) from None
+            c.seeds = [r.noise_seed for r in runs]
+            for key in exp_keys:
+                _write_out_vector(c.raw, key, runs[0].scenario)
+                for bound in self.cfg.parameters[key].bounds:
+                    try:
+                        case_runs(c, self.base, {key: bound})
+                    except (ConfigError, PathError) as exc:
+                        raise ConfigError(
+                            [f"{self.source}: parameters.{key}: bound {bound:g} in {c.label}: "
+                             f"{_why(exc)}"]
+                        ) from None  # fmt: skip
         shutil.rmtree(self.scratch, ignore_errors=True)
 
     def runs_at(self, values: dict[str, float] | None, groups: tuple[str, ...]) -> list[list[Run]]:

@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.tuning.evaluator import TuneEvaluator, make_cases
 from npmdm_cli.tuning.paths import load_tuning
 
@@ -65,3 +66,26 @@ def test_weight_growth_against_the_baseline(workdir, tuning_yaml):
     assert TuneEvaluator.growth_penalty(fake, drift) == pytest.approx(1.5)
     drift["w_norm_max"] = 7.9
     assert TuneEvaluator.growth_penalty(fake, drift) == 0.0
+
+
+def test_an_index_into_a_default_vector_sets_one_entry(workdir, tuning_yaml):
+    """``design.q_lqr.2`` on scenarios that leave q_lqr to its default (Table 11): the
+    vector is written out first, so the index sets the integrator weight alone."""
+    extra = "\n  design.q_lqr.2: {bounds: [1.0e12, 1.0e14], scale: log}"
+    (workdir / "t.yaml").write_text(tuning_yaml(parameters=extra))
+    cfg, _ = load_tuning(workdir / "t.yaml")
+    ev = TuneEvaluator(cfg, workdir / "t.yaml", workdir / "scratch")
+    (runs,) = [r for r in ev.runs_at({"design.q_lqr.2": 2.0e13}, ("training",)) if r]
+    assert runs[0].scenario.design.q_lqr == (1e8, 1e3, 2.0e13)
+    (base,) = [r for r in ev.runs_at(None, ("training",)) if r]
+    assert base[0].scenario.design.q_lqr == (1e8, 1e3, 4e13)
+
+
+def test_an_experiment_bound_the_schema_refuses_is_one_line(workdir, tuning_yaml):
+    extra = "\n  design.r_lqr: {bounds: [-1.0, 10.0]}"
+    (workdir / "t.yaml").write_text(tuning_yaml(parameters=extra))
+    cfg, _ = load_tuning(workdir / "t.yaml")
+    with pytest.raises(ConfigError) as info:
+        TuneEvaluator(cfg, workdir / "t.yaml", workdir / "scratch")
+    (line,) = info.value.problems
+    assert "parameters.design.r_lqr: bound -1" in line and "\n" not in line
