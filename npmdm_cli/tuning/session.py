@@ -100,7 +100,7 @@ def write_overlay(
         "status": status,
         "description": cfg.description or f"{cfg.preset()} tuned by npmdm tune",
         "controller": tuned_controller(ev.base, ctrl_v),
-        "experiment": exp_v,
+        "experiment": _whole_vectors(exp_v, ev),
         "tuned": {
             "parameters": values,
             "bounds": {k: [*p.bounds, p.scale] for k, p in cfg.parameters.items()},
@@ -118,6 +118,29 @@ def write_overlay(
     path.parent.mkdir(parents=True, exist_ok=True)
     atomic_write_text(path, yaml.safe_dump(_plain(doc), sort_keys=False))
     return path
+
+
+def _whole_vectors(exp_v: dict[str, Any], ev: TuneEvaluator) -> dict[str, Any]:
+    """The experiment values with each indexed entry (``design.q_lqr.2``) written as its whole
+    vector where every scenario had the same one (the overlay then applies to a config that
+    leaves the vector to its default); an entry of vectors that differ stays indexed."""
+    out: dict[str, Any] = {}
+    for key, value in exp_v.items():
+        parent, _, last = key.rpartition(".")
+        if last.isdigit():
+            found = set()
+            for case in ev.cases:
+                node: Any = case.raw
+                for part in parent.split("."):
+                    node = node.get(part) if isinstance(node, dict) else None
+                found.add(tuple(node) if isinstance(node, list | tuple) else None)
+            if len(found) == 1 and None not in found:
+                vector = list(out.get(parent) or found.pop())
+                vector[int(last)] = value
+                out[parent] = vector
+                continue
+        out[key] = value
+    return out
 
 
 def _plain(x: Any) -> Any:

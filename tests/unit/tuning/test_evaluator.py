@@ -89,3 +89,18 @@ def test_an_experiment_bound_the_schema_refuses_is_one_line(workdir, tuning_yaml
         TuneEvaluator(cfg, workdir / "t.yaml", workdir / "scratch")
     (line,) = info.value.problems
     assert "parameters.design.r_lqr: bound -1" in line and "\n" not in line
+
+
+def test_the_overlay_writes_a_tuned_entry_as_its_whole_vector():
+    from npmdm_cli.tuning.session import _whole_vectors
+
+    same = [SimpleNamespace(raw={"design": {"q_lqr": [1e8, 1e3, 4e13]}}) for _ in range(2)]
+    ev = SimpleNamespace(cases=same)
+    values = {"design.q_lqr.0": 5e8, "design.q_lqr.2": 1e15, "dob.cutoff_rad_s": 2e3}
+    assert _whole_vectors(values, ev) == {
+        "design.q_lqr": [5e8, 1e3, 1e15],
+        "dob.cutoff_rad_s": 2e3,
+    }
+    differ = [*same, SimpleNamespace(raw={"design": {"q_lqr": [1e9, 1e3, 4e13]}})]
+    kept = _whole_vectors(values, SimpleNamespace(cases=differ))
+    assert kept == values  # the scenarios' vectors differ: each entry stays indexed
