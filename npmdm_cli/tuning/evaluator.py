@@ -103,8 +103,11 @@ def make_cases(cfg: TuningConfig, source: Path, configs_dir: Path = Path("config
     if cfg.constraints.weight_growth is not None:
         wg = cfg.constraints.weight_growth
         groups.append(("drift", "constraints.weight_growth", wg, [NOMINAL]))
+    labels = [scenario_label(s.config, s.rows) for _, _, s, _ in groups]
     cases = []
-    for group, where, s, models in groups:
+    for (group, where, s, models), label in zip(groups, labels, strict=True):
+        if labels.count(label) > 1 and getattr(s, "set", None):  # the same scenario, set apart
+            label += " (" + ", ".join(f"{k.rsplit('.', 1)[-1]}={v}" for k, v in s.set.items()) + ")"
         try:
             path = resolve_config(s.config, base)
         except ConfigError:
@@ -127,11 +130,7 @@ def make_cases(cfg: TuningConfig, source: Path, configs_dir: Path = Path("config
                 except PathError as exc:
                     raise ConfigError([f"{source}: {where}.set.{k}: {exc}"]) from None
             weight = getattr(s, "weight", 1.0)
-            cases.append(
-                Case(
-                    group, scenario_label(s.config, s.rows), model, path, raw, lines, s.rows, weight
-                )  # fmt: skip
-            )
+            cases.append(Case(group, label, model, path, raw, lines, s.rows, weight))
     return cases
 
 

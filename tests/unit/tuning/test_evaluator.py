@@ -104,3 +104,17 @@ def test_the_overlay_writes_a_tuned_entry_as_its_whole_vector():
     differ = [*same, SimpleNamespace(raw={"design": {"q_lqr": [1e9, 1e3, 4e13]}})]
     kept = _whole_vectors(values, SimpleNamespace(cases=differ))
     assert kept == values  # the scenarios' vectors differ: each entry stays indexed
+
+
+def test_the_same_scenario_under_two_sets_is_labelled_apart(workdir, tuning_yaml):
+    text = tuning_yaml().replace(
+        "held_out:\n",
+        "held_out:\n  - {config: table16_17_double_steps, rows: [0], set: {duration_s: 2.0}}\n",
+    )
+    (workdir / "t.yaml").write_text(text)
+    cfg, _ = load_tuning(workdir / "t.yaml")
+    held = [c.label for c in make_cases(cfg, workdir / "t.yaml") if c.group == "held_out"]
+    assert held == [
+        "table16_17_double_steps[0] (duration_s=2.0)",
+        "table16_17_double_steps[0] (duration_s=3.0)",
+    ]
