@@ -12,8 +12,12 @@ from typing import TypeVar
 
 from pydantic import BaseModel, ValidationError
 
-from npmdm_cli.config.errors import ConfigError, format_path
-from npmdm_cli.config.messages import format_validation_error, valid_keys_from_model
+from npmdm_cli.config.errors import (
+    ConfigError,
+    format_path,
+    format_validation_error,
+    valid_keys_from_model,
+)
 from npmdm_cli.config.overrides import apply_override, parse_scalar, parse_set_option, set_path
 from npmdm_cli.config.yaml import load_yaml
 

@@ -12,7 +12,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, ValidationInfo, WrapValidator, model_validator
 
-from npmdm_cli.config.messages import suggest
+from npmdm_cli.config.errors import suggest
 from npmdm_cli.models.parameters import NonNegative, Positive, Strict
 
 __all__ = [

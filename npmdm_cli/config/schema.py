@@ -219,7 +219,7 @@ class ExperimentConfig(Strict):
                 f"{need:.3g} substeps per sample (limit {MAX_SUBSTEPS}); use a smaller k_atg or "
                 "sign: exact"
             )
-        if self.plant.extended:  # config.machine: the extended plant's own bound
+        if self.plant.extended:  # the machine extensions: the extended plant's own bound
             need = self.plant.extended_substeps(self.sample_time_s, reference_speed(self.reference))
             if need > MAX_SUBSTEPS:
                 raise ValueError(

@@ -154,7 +154,7 @@ class _Builder:
     with its expanded size and height: "billion laughs" stays linear, a self-containing
     alias and a document too deep or too large once expanded are refused, and an error
     under a later alias gets the aliasing key's line through
-    :func:`~npmdm_cli.config.messages.line_for`.
+    :func:`~npmdm_cli.config.errors.line_for`.
     """
 
     def __init__(self, source: str):

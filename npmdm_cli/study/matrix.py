@@ -24,9 +24,15 @@ from typing import Any
 import numpy as np
 from pydantic import ValidationError
 
-from npmdm_cli.config.errors import ConfigError, short_repr, where
+from npmdm_cli.config.errors import (
+    ConfigError,
+    format_validation_error,
+    line_for,
+    short_repr,
+    valid_keys_from_model,
+    where,
+)
 from npmdm_cli.config.limits import MAX_SWEEP_RUNS
-from npmdm_cli.config.messages import format_validation_error, line_for, valid_keys_from_model
 from npmdm_cli.config.overrides import PathError, set_path
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control.laws import ControllerConfig

@@ -123,7 +123,7 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.cli.presets", "rich.console"): _RICH,
     ("npmdm_cli.cli.presets", "rich.table"): _RICH,
     ("npmdm_cli.cli.report", "npmdm_cli.report.pages"): _COMMAND,
-    ("npmdm_cli.config.messages", "pydantic"): _PYDANTIC_ERR,
+    ("npmdm_cli.config.errors", "pydantic"): _PYDANTIC_ERR,
     ("npmdm_cli.config.references", "npmdm_cli.models.references"): _CONFIG_MODELS,
     ("npmdm_cli.config.sections", "npmdm_cli.models.extended_plant"): _NUMBA,
     ("npmdm_cli.control.design", "scipy.linalg"): _SCIPY,

@@ -1,4 +1,4 @@
-"""Tests of npmdm_cli.config.machine: the machine-extension options (issue 9).
+"""Tests of the machine-extension options in npmdm_cli.config.sections (issue 9).
 
 Each option: the default is off (``extended`` False, P_n unchanged, no offset), bad values
 are rejected with the key named, and the dotted-path form of ``feedforward_offset`` that an
@@ -13,7 +13,7 @@ import sys
 import pytest
 from pydantic import ValidationError
 
-from npmdm_cli.config import machine as M
+from npmdm_cli.config import sections as M
 from npmdm_cli.control.laws import options as O
 from npmdm_cli.models.parameters import TABLE1, TABLE10
 
@@ -22,8 +22,8 @@ def test_defaults_are_off():
     ext = M.PlantExtensions()
     assert not ext.extended
     assert ext.extension_problem(TABLE10) is None
-    assert M.SensorExtensions().correlation_time_s == 0.0
-    assert M.SensorExtensions().periodic_error.amplitude_m == 0.0
+    assert M.SensorConfig().correlation_time_s == 0.0
+    assert M.SensorConfig().periodic_error.amplitude_m == 0.0
     assert M.DobNominalConfig().resolve(TABLE1) is TABLE1
     assert O.resolved_feedforward_offset("pi_sfc", None, {}) is None
 
@@ -65,7 +65,7 @@ def test_lugre_sigma2_defaults_to_the_viscous_term():
         (M.TwoMassConfig, {"measured_mass_kg": 0.4}, "stiffness_N_per_m"),
         (M.PeriodicErrorConfig, {"period_m": 0.0}, "period_m"),
         (M.PeriodicErrorConfig, {"amplitude_m": 1e-3}, "amplitude_m"),
-        (M.SensorExtensions, {"correlation_time_s": -1.0}, "correlation_time_s"),
+        (M.SensorConfig, {"correlation_time_s": -1.0}, "correlation_time_s"),
         (M.DobNominalConfig, {"mass_scale": 0.0}, "mass_scale"),
         (M.DobNominalConfig, {"parameters": "table2"}, "parameters"),
         (O.ControllerExtensions, {"feedforward_offset": [1.0, 2.0]}, "feedforward_offset"),
@@ -120,7 +120,7 @@ def test_position_force_limit_matches_the_kernel():
 
 
 def test_config_module_is_numba_free():
-    code = "import sys, npmdm_cli.config.machine; print('numba' in sys.modules)"
+    code = "import sys, npmdm_cli.config.sections; print('numba' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
 
