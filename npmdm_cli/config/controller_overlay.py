@@ -1,22 +1,10 @@
 """Controller overlays: a tuned controller that ``npmdm run --controller-overlay FILE`` applies.
 
-An overlay names one controller mapping (its ``preset`` and the tuned keys, e.g. the
-``gains`` and ``omega`` lists of Table 12 replaced) and the experiment paths tuned with it
-(``design.q_lqr``, ``dob.cutoff_rad_s``, ...). Applied to an experiment config, every
-controller entry of that preset takes the overlay's keys over its own, and the experiment
-paths are set before any ``--set``. ``tuned`` records how the values were found (written
-by ``npmdm tune``: parameters, bounds, scenarios, models, scores, seed); nothing reads it
-back.
-
-Example
--------
-.. code-block:: yaml
-
-    name: dfmrac_nominal
-    status: tuned
-    controller: {preset: dfmrac, gains: [10.0, 10.0, 2400.0, 100.0, 100.0]}
-    experiment: {dob.cutoff_rad_s: 800.0}
-    tuned: {seed: 0, objective: 0.31}
+An overlay names one controller mapping (its ``preset`` and the tuned keys) and the
+experiment paths tuned with it; every controller entry of that preset takes the overlay's
+keys over its own, and the experiment paths are set before any ``--set``. ``tuned`` records
+how the values were found (written by ``npmdm tune``); nothing reads it back. The format and
+an example are in ``docs/tuning.md``.
 """
 
 from __future__ import annotations
@@ -40,9 +28,7 @@ class ControllerOverlay(Strict):
     status: Literal["tuned", "interrupted"] = "tuned"
     description: str = ""
     controller: dict[str, Any] = Field(description="a controller mapping with its preset")
-    experiment: dict[str, Any] = Field(
-        default_factory=dict, description="dotted experiment path -> value (design, dob)"
-    )
+    experiment: dict[str, Any] = Field(default_factory=dict, description="dotted path -> value")
     tuned: dict[str, Any] = Field(default_factory=dict, description="how it was tuned")
 
     def preset(self) -> str:
@@ -56,8 +42,6 @@ def read_controller_overlay(path: Path) -> ControllerOverlay:
     if not path.is_file():
         raise ConfigError([f"--controller-overlay {path}: no such file"])
     raw, lines = load_yaml(path)
-    if not isinstance(raw, dict):
-        raise ConfigError([f"{path}: a controller overlay is a mapping (name, controller, ...)"])
     try:
         ov = ControllerOverlay.model_validate(raw)
     except ValidationError as exc:

@@ -59,13 +59,7 @@ CONTROL_CHARACTERS = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f]")
 
 
 def control_character(text: str) -> tuple[int, int, str] | None:
-    """``(line, column, "U+0007")`` (1-based) of the first :data:`CONTROL_CHARACTERS`, or None.
-
-    Examples
-    --------
-    >>> control_character("a: 1\\nb: \\x1b[31m")
-    (2, 4, 'U+001B')
-    """
+    """``(line, column, "U+0007")`` (1-based) of the first :data:`CONTROL_CHARACTERS`, or None."""
     match = CONTROL_CHARACTERS.search(text)
     if match is None:
         return None
@@ -79,19 +73,9 @@ def run_memory_bytes(duration_s: float, sample_time_s: float, streamed: bool = T
     """Memory one run needs without traces, beyond the loaded interpreter and kernel.
 
     ``8 * ARRAYS_PER_SAMPLE * n`` bytes for ``n = duration_s / sample_time_s`` samples
-    held whole, ``8 * ARRAYS_PER_CHUNK_SAMPLE * CHUNK_SAMPLES`` for a streamed run
-    (``n > STREAM_ABOVE_SAMPLES`` and ``streamed``: no scenario). Within 1.5x of the measured
-    peak (``benchmarks/long_run.py``). Traces are checked when kept
-    (:func:`trace_memory_bytes`).
-
-    Examples
-    --------
-    >>> round(run_memory_bytes(300.0, 1e-4) / 2**20)
-    275
-    >>> round(run_memory_bytes(3600.0, 1e-4) / 2**20)
-    144
-    >>> round(run_memory_bytes(3600.0, 1e-4, streamed=False) / 2**30, 1)
-    3.2
+    held whole (300 s at 10 kHz: 275 MiB), ``8 * ARRAYS_PER_CHUNK_SAMPLE * CHUNK_SAMPLES``
+    (144 MiB) for a streamed run (``n > STREAM_ABOVE_SAMPLES`` and ``streamed``: no
+    scenario). Within 1.5x of the measured peak (``benchmarks/long_run.py``).
     """
     n = duration_s / sample_time_s
     if n > STREAM_ABOVE_SAMPLES and streamed:
@@ -102,13 +86,7 @@ def run_memory_bytes(duration_s: float, sample_time_s: float, streamed: bool = T
 def trace_memory_bytes(
     duration_s: float, sample_time_s: float, n_features: int, trace_every: int
 ) -> float:
-    """Memory of a run's kept traces: ``8 * ceil(n / every) * (TRACE_COLUMNS + 2 n_features)``.
-
-    Examples
-    --------
-    >>> round(trace_memory_bytes(300.0, 1e-4, 6, 100) / 2**20)
-    7
-    """
+    """Memory of a run's kept traces: ``8 * ceil(n / every) * (TRACE_COLUMNS + 2 n_features)``."""
     n = duration_s / sample_time_s
     kept = -(-n // trace_every)
     return 8.0 * kept * (TRACE_COLUMNS + 2 * n_features)
@@ -120,15 +98,7 @@ NAME_RE = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")
 
 
 def name_problem(name: str) -> str | None:
-    """Why ``name`` cannot be a file name, or ``None``.
-
-    Examples
-    --------
-    >>> name_problem("table02_sine_sim") is None
-    True
-    >>> name_problem("..")
-    "'..' is not a name: letters, digits, _ . - only, starting with a letter or digit"
-    """
+    """Why ``name`` cannot be a file name (too long, or not :data:`NAME_RE`), or ``None``."""
     size = len(name.encode("utf-8", "surrogatepass"))
     if size > NAME_MAX_BYTES:
         return f"is {size} bytes long; a file name holds at most {NAME_MAX_BYTES}"

@@ -31,14 +31,8 @@ class PathError(ValueError):
 def parse_scalar(text: str) -> object:
     """One ``--set`` value by the rules of config files: a scalar or a flow list/dict.
 
-    An empty value is ``None``; quote a value to force a string (``'"1e-9"'``). Invalid
-    YAML, a block collection (``a: b``, almost always an unquoted string) or a lone
-    comment (``#3``) is a :class:`ConfigError` ``"cannot parse value ...: ..."``.
-
-    Examples
-    --------
-    >>> parse_scalar("1e-9"), parse_scalar("off"), parse_scalar("TRUE"), parse_scalar("[1, 2]")
-    (1e-09, 'off', True, [1, 2])
+    An empty value is ``None``. Invalid YAML, a block collection (``a: b``, almost always an
+    unquoted string) or a lone comment (``#3``) is a :class:`ConfigError`.
     """
     shown = f"cannot parse value {short_repr(text)}"
     try:
@@ -58,13 +52,6 @@ def parse_set_option(item: str) -> tuple[str, str]:
 
     A :class:`ConfigError` for no ``=`` or no key, a control character, or more than
     :data:`~npmdm_cli.config.limits.MAX_SET_CHARS` characters.
-
-    Examples
-    --------
-    >>> parse_set_option("reference.amplitude_m=1e-6")
-    ('reference.amplitude_m', '1e-6')
-    >>> parse_set_option("label=a=b")
-    ('label', 'a=b')
     """
     shown = clip(item)
     found = limits.control_character(item)
@@ -103,16 +90,9 @@ def _step(container: Any, part: str, where: tuple) -> Any:
 def set_path(data: dict, dotted_key: str, value: Any) -> tuple:
     """Set ``value`` (not copied) at ``dotted_key`` in the raw mapping ``data``, in place.
 
-    Returns the key path set, list indices as non-negative ints. A :class:`PathError` for
-    an empty key or component, a path through a scalar, or a bad or out-of-range index.
-
-    Examples
-    --------
-    >>> cfg = {"controllers": ["pi_sfc", "dfmrac"]}
-    >>> set_path(cfg, "controllers.-1.gains", [1, 2])
-    ('controllers', 1, 'gains')
-    >>> cfg
-    {'controllers': ['pi_sfc', {'preset': 'dfmrac', 'gains': [1, 2]}]}
+    Returns the key path set, list indices as non-negative ints (``controllers.-1.gains``:
+    ``('controllers', 1, 'gains')``). A :class:`PathError` for an empty key or component, a
+    path through a scalar, or a bad or out-of-range index.
     """
     if not dotted_key or not dotted_key.strip():
         raise PathError("empty key")
@@ -153,17 +133,6 @@ def apply_override(
     problems become ``"--set KEY: message"``. The ``lines`` of
     :func:`~npmdm_cli.config.yaml.load_yaml` at and below the key are replaced by the
     ``--set`` text, so that a problem with the value names the argument.
-
-    Examples
-    --------
-    >>> cfg = {"reference": {"amplitude_m": 1e-9}, "controllers": [{"gains": [1]}]}
-    >>> apply_override(cfg, "reference.amplitude_m", "1e-6")
-    ('reference', 'amplitude_m')
-    >>> apply_override(cfg, "controllers.0.gains", "[2, 3]")
-    ('controllers', 0, 'gains')
-    >>> _ = apply_override(cfg, "sim.dt", "5e-4")
-    >>> cfg
-    {'reference': {'amplitude_m': 1e-06}, 'controllers': [{'gains': [2, 3]}], 'sim': {'dt': 0.0005}}
     """
     label = f"--set {clip(dotted_key)}"
     try:

@@ -46,48 +46,33 @@ class StepLimitLaw(Strict):
     """How a step reference's acceleration and jerk limits follow its maximum velocity.
 
     ``a_max = a_ref (v_max / v_ref)^p_a``, ``j_max = j_ref (v_max / v_ref)^p_j``
-    (:func:`~npmdm_cli.models.references.scaled_limits`; ``limits: fixed``: p = 0). Section
-    5.2 leaves these open: hypotheses, tabled in ``docs/machine-model.md`` ("Reference and
-    measurement unknowns").
+    (:func:`~npmdm_cli.models.references.scaled_limits`; ``limits: fixed``: p = 0; the
+    exponents only with ``limits: scaled``, default 2 and 3). Section 5.2 leaves these open:
+    hypotheses, tabled in ``docs/machine-model.md`` ("Reference and measurement unknowns").
     """
 
-    v_ref_m_s: Positive = Field(
-        DEFAULT_V_MAX_M_S, description="speed at which the limits are a_ref and j_ref"
-    )
-    a_ref_m_s2: Positive = Field(
-        DEFAULT_A_MAX_M_S2, description="acceleration limit at v_ref (a hypothesis)"
-    )
-    j_ref_m_s3: Positive = Field(
-        DEFAULT_J_MAX_M_S3,
-        description="jerk limit at v_ref (a hypothesis; profile: trapezoid has none)",
-    )
-    accel_exponent: float | None = Field(
-        None, description="p_a of a ~ v^p_a (a hypothesis); limits: scaled only, default 2"
-    )
-    jerk_exponent: float | None = Field(
-        None, description="p_j of j ~ v^p_j (a hypothesis); limits: scaled only, default 3"
-    )
+    v_ref_m_s: Positive = DEFAULT_V_MAX_M_S
+    a_ref_m_s2: Positive = DEFAULT_A_MAX_M_S2
+    j_ref_m_s3: Positive = DEFAULT_J_MAX_M_S3
+    accel_exponent: float | None = None
+    jerk_exponent: float | None = None
 
 
 class _StepReference(Strict):
-    """The keys the step references share: the limits of their moves (Section 5.2)."""
+    """The keys the step references share: the limits of their moves (Section 5.2).
+
+    Without ``a_max_m_s2`` / ``j_max_m_s3`` the limits are those of :class:`StepLimitLaw`
+    (``scaling``), fixed (the Section 5.2 defaults) or ``scaled`` with ``v_max`` (so that a
+    10 mm step reaches 1-5 mm/s, Figures 53-54). ``profile``: the jerk-limited seven-segment
+    S-curve or the trapezoid (no jerk limit); the thesis says only "smooth" (a hypothesis).
+    """
 
     v_max_m_s: Positive = 1e-3
-    a_max_m_s2: Positive | None = Field(None, description="acceleration limit; default: scaling")
-    j_max_m_s3: Positive | None = Field(None, description="jerk limit; default: scaling")
-    limits: Literal["fixed", "scaled"] = Field(
-        "fixed",
-        description="default a_max/j_max: fixed (Section 5.2 defaults) or scaled with v_max "
-        "(a ~ v^2, j ~ v^3, so that a 10 mm step reaches 1-5 mm/s, Figures 53-54)",
-    )
-    profile: Literal["s_curve", "trapezoid"] = Field(
-        "s_curve",
-        description="jerk-limited seven-segment S-curve, or the acceleration-limited "
-        "trapezoid (no jerk limit); the thesis says only 'smooth' (a hypothesis)",
-    )
-    scaling: StepLimitLaw = Field(
-        StepLimitLaw(), description="a_ref, j_ref and the exponents of the limit law"
-    )
+    a_max_m_s2: Positive | None = None
+    j_max_m_s3: Positive | None = None
+    limits: Literal["fixed", "scaled"] = "fixed"
+    profile: Literal["s_curve", "trapezoid"] = "s_curve"
+    scaling: StepLimitLaw = StepLimitLaw()
 
     def step_limits(self) -> tuple[float, float | None]:
         """``(a_max, j_max)``: the explicit limits, else :class:`StepLimitLaw`'s (``j_max``
@@ -171,19 +156,13 @@ class VelocitySegmentsReference(Strict):
     v_min_m_s: Positive = Field(5.0e-5, description="lowest cruise speed")
     v_max_m_s: Positive = Field(4.0e-3, description="highest cruise speed")
     n_levels: int = Field(14, ge=1, le=1000, description="log-spaced speeds")
-    dwell_s: Positive = Field(
-        1.0, description="cruise time per direction (shorter if the stroke ends)"
-    )
-    stroke_m: tuple[float, float] = Field(
-        (3.75e-3, 5.25e-3), description="(low, high) positions; inside plant.position_bound_m"
-    )
+    dwell_s: Positive = Field(1.0, description="cruise time per direction (at most)")
+    stroke_m: tuple[float, float] = Field((3.75e-3, 5.25e-3), description="(low, high) in m")
     a_max_m_s2: Positive = 0.1
     j_max_m_s3: Positive | None = 5.0
     rest_s: NonNegative = Field(0.2, description="hold after each move")
     start_s: NonNegative = 0.5
-    initial_m: float | None = Field(
-        None, description="position before the first move; default stroke low"
-    )
+    initial_m: float | None = Field(None, description="start position; default stroke low")
 
     def spec(self) -> VelocitySegments:
         """These parameters as the :class:`~npmdm_cli.models.references.VelocitySegments`."""

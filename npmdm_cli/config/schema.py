@@ -38,20 +38,13 @@ DEFAULT_WINDOW_START_S = 1.0
 
 
 class MetricsConfig(Strict):
-    """Evaluation window and which position enters ``e = r - x1`` (Eq. 35-36).
-
-    ``window_s`` is ``[start, end]`` in seconds (end None: to the end of the run). Eq. 35-36
-    define no window, and the thesis does not say over which part of a measured run its
-    tables are computed: the window is a hypothesis, and a calibration can fit its start
-    or end by the dotted path ``metrics.window_s.0`` / ``metrics.window_s.1`` in a config
-    that states its window.
-    """
+    """Evaluation window ``[start, end]`` (s; end None: the run's end) and which position
+    enters ``e = r - x1`` (Eq. 35-36). Eq. 35-36 define no window: it is a hypothesis
+    (``docs/usage.md``, "The metric window"), and a calibration can fit ``metrics.window_s.0``."""
 
     window_s: tuple[NonNegative, NonNegative | None] = (0.0, None)
     position: Literal["measured", "true"] = Field(
-        "measured",
-        description="measured: x1 as the interferometer reads it (the machine's only view, "
-        "and Section 4.2 adds the noise 'to the output'); true: the plant state",
+        "measured", description="measured: x1 as the interferometer reads it; true: the state"
     )
 
     @model_validator(mode="after")
@@ -115,9 +108,7 @@ class TraceConfig(Strict):
 class ExperimentConfig(Strict):
     """One experiment: what a YAML file in ``configs/`` declares."""
 
-    name: str | None = Field(
-        None, description="experiment name, also the results folder (letters, digits, _ . -)"
-    )
+    name: str | None = Field(None, description="experiment name, also the results folder")
     description: str = ""
     table: str | None = Field(None, description="thesis table(s) this experiment reproduces")
     sample_time_s: Positive = Field(1e-4, description="controller sample time (Section 1.4.1)")
@@ -130,9 +121,7 @@ class ExperimentConfig(Strict):
     dob: DobConfig = DobConfig()
     controllers: list[ControllerConfig] = Field(min_length=1)
     controller_defaults: dict[PresetName, ControllerDefaults] = Field(
-        default_factory=dict,
-        description="per preset: options for every controller of that preset "
-        "(feedforward_offset, gain_scale, initial_weights; control.laws.options)",
+        default_factory=dict, description="per preset: options of all its controllers"
     )
     reference: Reference
     metrics: MetricsConfig = MetricsConfig()

@@ -2,10 +2,10 @@
 
 The true plant of Eq. (1)-(3), the design model and weights of Eq. (16)-(19) and (44), the
 interferometer, the differentiator of Eq. (4) and the DOB of Section 1.4.7. The options of
-the machine extensions (the plant's in :class:`PlantExtensions`, the sensor's correlation and
-periodic error, the DOB's nominal model) are each off by default, leaving the thesis's model; their keys are tabled in
-``docs/machine-model.md`` ("Model extensions"), their physics are in
-:mod:`npmdm_cli.models.lugre`, ``actuator``, ``position_force``, ``structure`` and ``sensor``.
+the machine extensions (the plant's :class:`PlantExtensions`, the sensor's correlation and
+periodic error, the DOB's nominal model) are off by default, leaving the thesis's model;
+their keys are tabled in ``docs/machine-model.md`` ("Model extensions"), their physics are
+in :mod:`npmdm_cli.models.lugre`, ``actuator``, ``position_force``, ``structure``, ``sensor``.
 """
 
 from __future__ import annotations
@@ -47,11 +47,9 @@ class LugreConfig(Strict):
 
     sigma0_N_per_m: float = Field(2.0e6, gt=0, le=1e9, description="bristle stiffness")
     sigma1_N_s_per_m: float = Field(1.0e3, ge=0, le=1e6, description="bristle damping")
-    sigma2_N_s_per_m: NonNegative | None = Field(
-        None, description="viscous term; default the plant's friction.viscous_N_s_per_m"
-    )
+    sigma2_N_s_per_m: NonNegative | None = Field(None, description="default: plant viscous term")
     integrator: Literal["rk4", "exponential"] = Field(
-        "rk4", description="rk4: z in the plant's RK4; exponential: exact z step, Strang split"
+        "rk4", description="rk4: z in the plant's RK4; exponential: exact z step (Strang split)"
     )
 
     def values(self, plant: PlantParameters) -> tuple[float, float, float]:
@@ -86,15 +84,11 @@ class TwoMassConfig(Strict):
 class PlantExtensions(Strict):
     """Plant options beyond Eq. (1)-(3); mixed into ``PlantConfig``."""
 
-    friction_model: Literal["stribeck", "lugre"] = Field(
-        "stribeck", description="stribeck: Eq. (3); lugre: dynamic friction with pre-sliding"
-    )
+    friction_model: Literal["stribeck", "lugre"] = Field("stribeck", description="Eq. (3) or LuGre")
     lugre: LugreConfig = LugreConfig()
     actuator: ActuatorConfig = ActuatorConfig()
     position_force_N_per_m_k: list[float] = Field(
-        default_factory=list,
-        max_length=MAX_POSITION_COEFFS,
-        description="F_x(x1) = sum_k a_k x1^k (N) on the stage, a_k in N/m^k; [] = none",
+        default_factory=list, max_length=MAX_POSITION_COEFFS, description="F_x = sum a_k x1^k"
     )
     two_mass: TwoMassConfig | None = None
 
@@ -139,9 +133,7 @@ class PeriodicErrorConfig(Strict):
     """Interferometer periodic error ``A sin(2 pi x / Lambda + phi)`` of the true position."""
 
     amplitude_m: float = Field(0.0, ge=0, le=1e-6, description="A; 0 = none")
-    period_m: float = Field(
-        316.5e-9, gt=0, le=1e-3, description="Lambda; lambda/2 of a He-Ne laser by default"
-    )
+    period_m: float = Field(316.5e-9, gt=0, le=1e-3, description="Lambda; He-Ne lambda/2")
     phase_rad: float = 0.0
 
 
@@ -149,7 +141,7 @@ class DobNominalConfig(Strict):
     """The DOB's nominal model P_n of Eq. (32): a parameter set (default: the design
     model) whose mass, damping, stiffness and input gain ``k_m k_r`` the scales multiply."""
 
-    parameters: Literal["table1", "table10"] | None = None
+    parameters: ParameterSetName | None = None
     mass_scale: Scale = 1.0
     damping_scale: Annotated[float, Field(ge=0, le=1e3)] = 1.0
     stiffness_scale: Scale = 1.0
@@ -220,31 +212,15 @@ class PlantConfig(ModelSpec, PlantExtensions):
     """The simulated ("true") plant, Eq. (1)-(3); default Table 10."""
 
     parameters: ParameterSetName = "table10"
-    sign: Literal["atan", "exact"] = Field(
-        "atan", description="sign(x2) in Eq. (3): exact or (2/pi) atan(k_atg x2)"
-    )
+    sign: Literal["atan", "exact"] = Field("atan", description="sign(x2) in Eq. (3)")
     k_atg: Positive = DEFAULT_K_ATG
-    substeps: int | Literal["auto"] = Field(
-        "auto", description="RK4 substeps per sample; 'auto' picks them from the stiffness"
-    )
+    substeps: int | Literal["auto"] = Field("auto", description="RK4 substeps per sample")
 
     initial_state: tuple[float, float] = (0.0, 0.0)
-    saturation: tuple[float, float] = Field(
-        (-0.4, 0.75), description="control saturation [u_min, u_max] (Section 1.4.1)"
-    )
-    position_bound_m: Positive = Field(
-        0.1, description="|x1| beyond this marks the run failed (diverged)"
-    )
-    external_force_N: float = Field(
-        0.0, description="constant external force on the stage (not in the thesis; for tests)"
-    )
-    input_delay_samples: int = Field(
-        0,
-        ge=0,
-        le=1000,
-        description="samples between the computed control and the actuator (computation, "
-        "D/A, amplifier); the thesis models none",
-    )
+    saturation: tuple[float, float] = Field((-0.4, 0.75), description="[u_min, u_max], 1.4.1")
+    position_bound_m: Positive = Field(0.1, description="|x1| past it: the run diverged")
+    external_force_N: float = Field(0.0, description="constant force on the stage (for tests)")
+    input_delay_samples: int = Field(0, ge=0, le=1000, description="control to actuator")
 
     @field_validator("substeps")
     @classmethod
@@ -282,9 +258,7 @@ class DesignConfig(ModelSpec):
     r_lqr: Positive = TABLE11_R_LQR
     lyapunov_q: tuple[Positive, Positive, Positive] = (1.0, 1.0, 1.0)
     reference_model: Literal["sampled", "continuous"] = Field(
-        "sampled",
-        description="x_m: the nominal loop under the sampled control (default) or the ZOH "
-        "discretisation of the continuous A_m of Eq. (42)",
+        "sampled", description="x_m: the sampled nominal loop, or ZOH of A_m of Eq. (42)"
     )
 
 
@@ -297,24 +271,14 @@ class SensorConfig(Strict):
     periodic_error: PeriodicErrorConfig = PeriodicErrorConfig()
     noise_std_m: NonNegative = Field(0.0, description="noise standard deviation (4.2: 1e-9 m)")
     quantisation_m: NonNegative = Field(0.0, description="resolution, e.g. 5e-12 m; 0 = none")
-    delay_samples: int = Field(
-        0,
-        ge=0,
-        le=1000,
-        description="latency of the reading (interferometer electronics, digital I/O) in "
-        "samples; the thesis models none",
-    )
+    delay_samples: int = Field(0, ge=0, le=1000, description="latency of the reading")
 
 
 class EstimatorConfig(Strict):
     """Velocity estimation by the differentiator of Eq. (4) and the feed-forward derivatives."""
 
-    cutoff_hz: Positive = Field(
-        1000.0, description="1/(2 pi tau); see estimators.tau_from_cutoff_hz"
-    )
-    derivatives: Literal["analytic", "filter"] = Field(
-        "analytic", description="r_dot, r_ddot for the feed-forward (Section 1.4.5)"
-    )
+    cutoff_hz: Positive = Field(1000.0, description="1/(2 pi tau) of Eq. (4)")
+    derivatives: Literal["analytic", "filter"] = Field("analytic", description="r_dot, r_ddot")
     discretisation: Literal["zoh", "bilinear"] = Field(
         "bilinear",
         description="of the differentiator: bilinear (Tustin, default: 0.5 % gain error at "
@@ -322,9 +286,7 @@ class EstimatorConfig(Strict):
         "acceleration output)",
     )
     velocity: Literal["differentiator", "true"] = Field(
-        "differentiator",
-        description="x2 for the controller: Eq. (4) on the measurement, or the true state "
-        "(an ideal sensor, for studies; the machine has none)",
+        "differentiator", description="x2: Eq. (4) on the measurement, or the true state"
     )
 
     @model_validator(mode="after")

@@ -1,11 +1,9 @@
 """Strict YAML: ruamel.yaml's YAML 1.2 parser, a small set of scalar rules, key lines, limits.
 
-ruamel.yaml composes the document into nodes with line marks, refusing nesting deeper than
-:data:`~npmdm_cli.config.limits.MAX_DEPTH` (``max_depth``); one walk here builds them,
-recording the line of every key and list item, reporting every duplicate key and expanding
-``<<`` merges. Plain scalars and explicit tags follow the rules tabled in ``docs/usage.md``
-("The YAML rules": only ``true``/``false`` are booleans, ``010`` is decimal, no hex, dates
-or sexagesimals). The hostile-input limits are those of :mod:`npmdm_cli.config.limits`.
+ruamel.yaml composes the document into nodes with line marks (nesting bounded by its
+``max_depth``); one walk here builds them, recording the line of every key and list item,
+reporting every duplicate key and expanding ``<<`` merges. Scalars follow "The YAML rules"
+of ``docs/usage.md``; the hostile-input limits are :mod:`npmdm_cli.config.limits`.
 """
 
 from __future__ import annotations
@@ -151,10 +149,7 @@ class _Builder:
     """Build Python data from composed nodes: key lines, duplicate keys, expansion limits.
 
     A node reached again through an alias is the same object, built once at its first path
-    with its expanded size and height: "billion laughs" stays linear, a self-containing
-    alias and a document too deep or too large once expanded are refused, and an error
-    under a later alias gets the aliasing key's line through
-    :func:`~npmdm_cli.config.errors.line_for`.
+    with its expanded size and height, so that "billion laughs" stays linear.
     """
 
     def __init__(self, source: str):
@@ -333,17 +328,6 @@ def load_yaml(path: str | Path) -> tuple[dict, dict[tuple, int]]:
     Every problem (unreadable file, YAML syntax, a refused value, an empty or non-mapping
     document, each duplicate key) is a line ``FILE:LINE: KEY.PATH: message`` of one
     :class:`ConfigError`.
-
-    Examples
-    --------
-    >>> import pathlib, tempfile
-    >>> p = pathlib.Path(tempfile.mkdtemp()) / "c.yaml"
-    >>> _ = p.write_text("reference:\\n  amplitude_m: 1e-9\\n  enabled: off\\n")
-    >>> data, lines = load_yaml(p)
-    >>> data
-    {'reference': {'amplitude_m': 1e-09, 'enabled': 'off'}}
-    >>> lines[("reference", "amplitude_m")]
-    2
     """
     source = str(path)
     node, data, lines = compose_and_construct(_read(path, source), source)
