@@ -1,10 +1,8 @@
 """Reading a config: the public entry points of the config layer in one import.
 
-In pipeline order: :mod:`npmdm_cli.config.yaml` (ruamel.yaml's parser with the strict
-scalar rules, key lines, duplicate keys and the hostile-input limits),
-:mod:`npmdm_cli.config.overrides` (``--set KEY=VALUE`` and the one dotted-path setter) and
-:mod:`npmdm_cli.config.messages` (pydantic errors as ``WHERE: key: message`` lines); the
-limits themselves are :mod:`npmdm_cli.config.limits`.
+In pipeline order: :mod:`~npmdm_cli.config.yaml` (strict YAML, key lines, the hostile-input
+limits of :mod:`~npmdm_cli.config.limits`), :mod:`~npmdm_cli.config.overrides` (``--set``)
+and :mod:`~npmdm_cli.config.errors` (pydantic errors as ``WHERE: key: message`` lines).
 """
 
 from pathlib import Path

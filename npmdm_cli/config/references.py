@@ -51,11 +51,11 @@ class StepLimitLaw(Strict):
     hypotheses, tabled in ``docs/machine-model.md`` ("Reference and measurement unknowns").
     """
 
-    v_ref_m_s: Positive = DEFAULT_V_MAX_M_S
-    a_ref_m_s2: Positive = DEFAULT_A_MAX_M_S2
-    j_ref_m_s3: Positive = DEFAULT_J_MAX_M_S3
-    accel_exponent: float | None = None
-    jerk_exponent: float | None = None
+    v_ref_m_s: Positive = Field(DEFAULT_V_MAX_M_S, description="the speed of a_ref, j_ref")
+    a_ref_m_s2: Positive = Field(DEFAULT_A_MAX_M_S2, description="acceleration limit at v_ref")
+    j_ref_m_s3: Positive = Field(DEFAULT_J_MAX_M_S3, description="jerk limit at v_ref")
+    accel_exponent: float | None = Field(None, description="p_a of a ~ v^p_a")
+    jerk_exponent: float | None = Field(None, description="p_j of j ~ v^p_j")
 
 
 class _StepReference(Strict):
@@ -68,11 +68,11 @@ class _StepReference(Strict):
     """
 
     v_max_m_s: Positive = 1e-3
-    a_max_m_s2: Positive | None = None
-    j_max_m_s3: Positive | None = None
-    limits: Literal["fixed", "scaled"] = "fixed"
-    profile: Literal["s_curve", "trapezoid"] = "s_curve"
-    scaling: StepLimitLaw = StepLimitLaw()
+    a_max_m_s2: Positive | None = Field(None, description="acceleration limit; default: scaling")
+    j_max_m_s3: Positive | None = Field(None, description="jerk limit; default: scaling")
+    limits: Literal["fixed", "scaled"] = Field("fixed", description="how scaling sets them")
+    profile: Literal["s_curve", "trapezoid"] = Field("s_curve", description="of each move")
+    scaling: StepLimitLaw = Field(StepLimitLaw(), description="the limit law")
 
     def step_limits(self) -> tuple[float, float | None]:
         """``(a_max, j_max)``: the explicit limits, else :class:`StepLimitLaw`'s (``j_max``

@@ -135,10 +135,8 @@ def _scalar(node: ScalarNode, path: tuple) -> Any:
             return float(_number(text, node))
         if not _FLOAT_RE.match(text):
             raise _Invalid(node, f"{short_repr(text)} is not a number")
-        text = text.replace("_", "").lower()
-        if text.endswith(".inf"):
-            return float("-inf") if text.startswith("-") else float("inf")
-        return float("nan") if text == ".nan" else float(text)
+        text = text.replace("_", "").lower()  # .inf, -.inf, .nan as Python spells them
+        return float(text.replace(".inf", "inf").replace(".nan", "nan"))
     raise _Invalid(node, f"could not determine a constructor for the tag {short_repr(tag)}")
 
 
