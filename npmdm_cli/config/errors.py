@@ -236,10 +236,8 @@ def _humanize(
     if etype in {"model_type", "dataclass_type", "model_attributes_type"}:
         return loc, f"expected a mapping of keys{got}"
 
-    message = str(error.get("msg", etype))
-    for noise in ("Value error, ", "Assertion failed, "):
-        if message.startswith(noise):
-            message = message[len(noise) :]
+    message = str(error.get("msg", etype)).removeprefix("Value error, ")
+    message = message.removeprefix("Assertion failed, ")
     if etype == "value_error":
         moved = _relocate(loc, message, value)
         if moved is not None:

@@ -8,6 +8,7 @@ the loop's sections :mod:`npmdm_cli.config.sections`.
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Literal
 
@@ -188,39 +189,36 @@ class ExperimentConfig(Strict):
                 f"estimator.cutoff_hz: {self.estimator.cutoff_hz:g} Hz is above the Nyquist "
                 f"frequency {nyquist_hz:g} Hz of sample_time_s"
             )
-        if self.dob.cutoff_rad_s > 2 * 3.141592653589793 * nyquist_hz:
+        if self.dob.cutoff_rad_s > 2 * math.pi * nyquist_hz:
             raise ValueError(
                 f"dob.cutoff_rad_s: {self.dob.cutoff_rad_s:g} rad/s is above the Nyquist "
                 f"frequency of sample_time_s"
             )
+        plant = self.plant
         try:
             need = required_substeps(
-                self.plant.resolved(),
-                sign_code(self.plant.sign),
-                self.plant.k_atg,
-                self.sample_time_s,
+                plant.resolved(), sign_code(plant.sign), plant.k_atg, self.sample_time_s
             )
         except (OverflowError, ValueError):
             need = MAX_SUBSTEPS + 1
         if need > MAX_SUBSTEPS:
             raise ValueError(
-                f"plant.k_atg: {self.plant.k_atg:g} makes the friction so stiff that RK4 needs "
+                f"plant.k_atg: {plant.k_atg:g} makes the friction so stiff that RK4 needs "
                 f"{need:.3g} substeps per sample (limit {MAX_SUBSTEPS}); use a smaller k_atg or "
                 "sign: exact"
             )
-        if self.plant.extended:  # the machine extensions: the extended plant's own bound
-            need = self.plant.extended_substeps(self.sample_time_s, reference_speed(self.reference))
+        if plant.extended:  # the machine extensions: the extended plant's own bound
+            need = plant.extended_substeps(self.sample_time_s, reference_speed(self.reference))
             if need > MAX_SUBSTEPS:
                 raise ValueError(
                     f"plant: the machine extensions (lugre, actuator, two_mass) need {need} "
                     f"RK4 substeps per sample (limit {MAX_SUBSTEPS}); soften them"
                 )
-        if isinstance(self.plant.substeps, int):
-            if self.plant.substeps < need:
-                raise ValueError(
-                    f"plant.substeps: {self.plant.substeps} is below the RK4 stability bound "
-                    f"{need} for k_atg={self.plant.k_atg:g} (use 'auto')"
-                )
+        if isinstance(plant.substeps, int) and plant.substeps < need:
+            raise ValueError(
+                f"plant.substeps: {plant.substeps} is below the RK4 stability bound "
+                f"{need} for k_atg={plant.k_atg:g} (use 'auto')"
+            )
         return self
 
     @model_validator(mode="after")
@@ -246,8 +244,7 @@ class ExperimentConfig(Strict):
 
     @model_validator(mode="after")
     def _reference_reachable(self) -> ExperimentConfig:
-        problem = reference_problem(self)
-        if problem is not None:
+        if (problem := reference_problem(self)) is not None:
             raise ValueError(problem)
         return self
 
