@@ -16,6 +16,7 @@ from typing import Any, Literal
 
 from pydantic import Field, ValidationError
 
+from npmdm_cli.config.limits import NAME_RE
 from npmdm_cli.config.loader import ConfigError, format_validation_error, load_yaml
 from npmdm_cli.config.overrides import PathError, set_path
 from npmdm_cli.models.parameters import Strict
@@ -24,7 +25,7 @@ from npmdm_cli.models.parameters import Strict
 class ControllerOverlay(Strict):
     """A tuned controller and the experiment paths tuned with it."""
 
-    name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+    name: str = Field(pattern=f"^{NAME_RE.pattern}$")
     status: Literal["tuned", "interrupted"] = "tuned"
     description: str = ""
     controller: dict[str, Any] = Field(description="a controller mapping with its preset")
