@@ -8,6 +8,7 @@ the loop's sections :mod:`npmdm_cli.config.sections`.
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Literal
 
@@ -38,20 +39,13 @@ DEFAULT_WINDOW_START_S = 1.0
 
 
 class MetricsConfig(Strict):
-    """Evaluation window and which position enters ``e = r - x1`` (Eq. 35-36).
-
-    ``window_s`` is ``[start, end]`` in seconds (end None: to the end of the run). Eq. 35-36
-    define no window, and the thesis does not say over which part of a measured run its
-    tables are computed: the window is a hypothesis, and a calibration can fit its start
-    or end by the dotted path ``metrics.window_s.0`` / ``metrics.window_s.1`` in a config
-    that states its window.
-    """
+    """Evaluation window ``[start, end]`` (s; end None: the run's end) and which position
+    enters ``e = r - x1`` (Eq. 35-36). Eq. 35-36 define no window: it is a hypothesis
+    (``docs/usage.md``, "The metric window"), and a calibration can fit ``metrics.window_s.0``."""
 
     window_s: tuple[NonNegative, NonNegative | None] = (0.0, None)
     position: Literal["measured", "true"] = Field(
-        "measured",
-        description="measured: x1 as the interferometer reads it (the machine's only view, "
-        "and Section 4.2 adds the noise 'to the output'); true: the plant state",
+        "measured", description="measured: x1 as the interferometer reads it; true: the state"
     )
 
     @model_validator(mode="after")
@@ -115,9 +109,7 @@ class TraceConfig(Strict):
 class ExperimentConfig(Strict):
     """One experiment: what a YAML file in ``configs/`` declares."""
 
-    name: str | None = Field(
-        None, description="experiment name, also the results folder (letters, digits, _ . -)"
-    )
+    name: str | None = Field(None, description="experiment name, also the results folder")
     description: str = ""
     table: str | None = Field(None, description="thesis table(s) this experiment reproduces")
     sample_time_s: Positive = Field(1e-4, description="controller sample time (Section 1.4.1)")
@@ -130,9 +122,7 @@ class ExperimentConfig(Strict):
     dob: DobConfig = DobConfig()
     controllers: list[ControllerConfig] = Field(min_length=1)
     controller_defaults: dict[PresetName, ControllerDefaults] = Field(
-        default_factory=dict,
-        description="per preset: options for every controller of that preset "
-        "(feedforward_offset, gain_scale, initial_weights; control.laws.options)",
+        default_factory=dict, description="per preset: options of all its controllers"
     )
     reference: Reference
     metrics: MetricsConfig = MetricsConfig()
@@ -199,39 +189,36 @@ class ExperimentConfig(Strict):
                 f"estimator.cutoff_hz: {self.estimator.cutoff_hz:g} Hz is above the Nyquist "
                 f"frequency {nyquist_hz:g} Hz of sample_time_s"
             )
-        if self.dob.cutoff_rad_s > 2 * 3.141592653589793 * nyquist_hz:
+        if self.dob.cutoff_rad_s > 2 * math.pi * nyquist_hz:
             raise ValueError(
                 f"dob.cutoff_rad_s: {self.dob.cutoff_rad_s:g} rad/s is above the Nyquist "
                 f"frequency of sample_time_s"
             )
+        plant = self.plant
         try:
             need = required_substeps(
-                self.plant.resolved(),
-                sign_code(self.plant.sign),
-                self.plant.k_atg,
-                self.sample_time_s,
+                plant.resolved(), sign_code(plant.sign), plant.k_atg, self.sample_time_s
             )
         except (OverflowError, ValueError):
             need = MAX_SUBSTEPS + 1
         if need > MAX_SUBSTEPS:
             raise ValueError(
-                f"plant.k_atg: {self.plant.k_atg:g} makes the friction so stiff that RK4 needs "
+                f"plant.k_atg: {plant.k_atg:g} makes the friction so stiff that RK4 needs "
                 f"{need:.3g} substeps per sample (limit {MAX_SUBSTEPS}); use a smaller k_atg or "
                 "sign: exact"
             )
-        if self.plant.extended:  # config.machine: the extended plant's own bound
-            need = self.plant.extended_substeps(self.sample_time_s, reference_speed(self.reference))
+        if plant.extended:  # the machine extensions: the extended plant's own bound
+            need = plant.extended_substeps(self.sample_time_s, reference_speed(self.reference))
             if need > MAX_SUBSTEPS:
                 raise ValueError(
                     f"plant: the machine extensions (lugre, actuator, two_mass) need {need} "
                     f"RK4 substeps per sample (limit {MAX_SUBSTEPS}); soften them"
                 )
-        if isinstance(self.plant.substeps, int):
-            if self.plant.substeps < need:
-                raise ValueError(
-                    f"plant.substeps: {self.plant.substeps} is below the RK4 stability bound "
-                    f"{need} for k_atg={self.plant.k_atg:g} (use 'auto')"
-                )
+        if isinstance(plant.substeps, int) and plant.substeps < need:
+            raise ValueError(
+                f"plant.substeps: {plant.substeps} is below the RK4 stability bound "
+                f"{need} for k_atg={plant.k_atg:g} (use 'auto')"
+            )
         return self
 
     @model_validator(mode="after")
@@ -257,8 +244,7 @@ class ExperimentConfig(Strict):
 
     @model_validator(mode="after")
     def _reference_reachable(self) -> ExperimentConfig:
-        problem = reference_problem(self)
-        if problem is not None:
+        if (problem := reference_problem(self)) is not None:
             raise ValueError(problem)
         return self
 

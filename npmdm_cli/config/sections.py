@@ -1,16 +1,19 @@
 """The loop's sections of an experiment config (:class:`~npmdm_cli.config.schema.ExperimentConfig`).
 
 The true plant of Eq. (1)-(3), the design model and weights of Eq. (16)-(19) and (44), the
-interferometer, the differentiator of Eq. (4) and the DOB of Section 1.4.7.
+interferometer, the differentiator of Eq. (4) and the DOB of Section 1.4.7. The options of
+the machine extensions (the plant's :class:`PlantExtensions`, the sensor's correlation and
+periodic error, the DOB's nominal model) are off by default, leaving the thesis's model;
+their keys are tabled in ``docs/machine-model.md`` ("Model extensions"), their physics are
+in :mod:`npmdm_cli.models.lugre`, ``actuator``, ``position_force``, ``structure``, ``sensor``.
 """
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from npmdm_cli.config.machine import DobExtensions, PlantExtensions, SensorExtensions
 from npmdm_cli.control.dob import DOB_KINDS
 from npmdm_cli.models.friction import sign_code
 from npmdm_cli.models.parameters import (
@@ -26,6 +29,139 @@ from npmdm_cli.util.memo import Memo
 
 ParameterSetName = Literal["table1", "table10"]
 DobKind = Literal[tuple(DOB_KINDS)]  # type: ignore[valid-type]
+
+Scale = Annotated[float, Field(gt=0, le=1e3)]
+#: Coefficients a_0 ... a_5 of the position force (``models.position_force.MAX_DEGREE`` + 1;
+#: not imported, to keep the config numba-free; a test checks they agree).
+MAX_POSITION_COEFFS = 6
+
+
+class LugreConfig(Strict):
+    """LuGre bristle parameters (Canudas de Wit et al., IEEE TAC 40(3):419-425, 1995).
+
+    The model is :mod:`npmdm_cli.models.lugre`. Defaults: sigma0 = 2e6 N/m (fits Table 7's
+    100 nm excess), sigma1 = 1e3 N s/m (damping ratio ~0.25 of the 172 Hz bristle mode on
+    1.7 kg), sigma2 = the plant's viscous term, so that the steady state is Eq. (3). Ignored
+    unless ``plant.friction_model`` is ``lugre``.
+    """
+
+    sigma0_N_per_m: float = Field(2.0e6, gt=0, le=1e9, description="bristle stiffness")
+    sigma1_N_s_per_m: float = Field(1.0e3, ge=0, le=1e6, description="bristle damping")
+    sigma2_N_s_per_m: NonNegative | None = Field(None, description="default: plant viscous term")
+    integrator: Literal["rk4", "exponential"] = Field(
+        "rk4", description="rk4: z in the plant's RK4; exponential: exact z step (Strang split)"
+    )
+
+    def values(self, plant: PlantParameters) -> tuple[float, float, float]:
+        """``(sigma0, sigma1, sigma2)`` with sigma2 defaulted to the plant's viscous term."""
+        s2 = self.sigma2_N_s_per_m
+        s2 = plant.friction.viscous_N_s_per_m if s2 is None else s2
+        return self.sigma0_N_per_m, self.sigma1_N_s_per_m, s2
+
+
+class ActuatorConfig(Strict):
+    """Amplifier/coil lag ``tau_a di/dt = u - i`` and force ``gain_scale k_m k_r i``."""
+
+    time_constant_s: float = Field(0.0, ge=0, le=1.0, description="tau_a; 0 = no lag")
+    gain_scale: float = Field(1.0, gt=0, le=10.0, description="actual / nominal k_m k_r")
+
+    @property
+    def active(self) -> bool:
+        return self.time_constant_s > 0.0 or self.gain_scale != 1.0
+
+
+class TwoMassConfig(Strict):
+    """A structural mode: the measured body ``m_2`` hangs on the actuated one by k12, d12."""
+
+    measured_mass_kg: Positive = Field(description="m_2 (kg), less than the plant's mass")
+    stiffness_N_per_m: float = Field(gt=0, le=1e12, description="k12")
+    damping_N_s_per_m: float = Field(0.0, ge=0, le=1e7, description="d12")
+
+    def values(self) -> tuple[float, float, float]:
+        return self.measured_mass_kg, self.stiffness_N_per_m, self.damping_N_s_per_m
+
+
+class PlantExtensions(Strict):
+    """Plant options beyond Eq. (1)-(3); mixed into ``PlantConfig``."""
+
+    friction_model: Literal["stribeck", "lugre"] = Field("stribeck", description="Eq. (3) or LuGre")
+    lugre: LugreConfig = LugreConfig()
+    actuator: ActuatorConfig = ActuatorConfig()
+    position_force_N_per_m_k: list[float] = Field(
+        default_factory=list, max_length=MAX_POSITION_COEFFS, description="F_x = sum a_k x1^k"
+    )
+    two_mass: TwoMassConfig | None = None
+
+    @property
+    def extended(self) -> bool:
+        """Whether the plant needs the extended RK4 step (any plant option on)."""
+        return (
+            self.friction_model == "lugre"
+            or self.actuator.active
+            or any(a != 0.0 for a in self.position_force_N_per_m_k)
+            or self.two_mass is not None
+        )
+
+    def extension_kwargs(self, plant: PlantParameters) -> dict[str, object]:
+        """Keyword arguments of :func:`npmdm_cli.models.extended_plant.pack_extensions`."""
+        return {
+            "lugre": self.lugre.values(plant) if self.friction_model == "lugre" else None,
+            "lugre_integrator": self.lugre.integrator,
+            "actuator_tau_s": self.actuator.time_constant_s,
+            "actuator_gain": self.actuator.gain_scale,
+            "two_mass": self.two_mass.values() if self.two_mass is not None else None,
+            "position_coeffs": tuple(self.position_force_N_per_m_k),
+        }
+
+    def extension_problem(self, plant: PlantParameters) -> str | None:
+        """A cross-field problem with the resolved plant, or None."""
+        fr = plant.friction
+        if self.friction_model == "lugre" and min(fr.coulomb_N, fr.static_N) <= 0.0:
+            return (
+                "plant.friction_model: lugre needs friction.coulomb_N and static_N > 0 "
+                "(g(v) of Eq. 3 divides the bristle rate)"
+            )
+        if self.two_mass is not None and not self.two_mass.measured_mass_kg < plant.mass_kg:
+            return (
+                f"plant.two_mass.measured_mass_kg: {self.two_mass.measured_mass_kg:g} kg must "
+                f"be less than the plant's mass {plant.mass_kg:g} kg"
+            )
+        return None
+
+
+class PeriodicErrorConfig(Strict):
+    """Interferometer periodic error ``A sin(2 pi x / Lambda + phi)`` of the true position."""
+
+    amplitude_m: float = Field(0.0, ge=0, le=1e-6, description="A; 0 = none")
+    period_m: float = Field(316.5e-9, gt=0, le=1e-3, description="Lambda; He-Ne lambda/2")
+    phase_rad: float = 0.0
+
+
+class DobNominalConfig(Strict):
+    """The DOB's nominal model P_n of Eq. (32): a parameter set (default: the design
+    model) whose mass, damping, stiffness and input gain ``k_m k_r`` the scales multiply."""
+
+    parameters: ParameterSetName | None = None
+    mass_scale: Scale = 1.0
+    damping_scale: Annotated[float, Field(ge=0, le=1e3)] = 1.0
+    stiffness_scale: Scale = 1.0
+    gain_scale: Scale = 1.0
+
+    def resolve(self, design: PlantParameters) -> PlantParameters:
+        """P_n's parameters; ``design`` itself (the same object) when nothing is changed."""
+        base = PARAMETER_SETS[self.parameters] if self.parameters is not None else design
+        scales = (self.mass_scale, self.damping_scale, self.stiffness_scale, self.gain_scale)
+        if all(s == 1.0 for s in scales):
+            return base
+        return base.model_copy(
+            update={
+                "mass_kg": base.mass_kg * self.mass_scale,
+                "damping_N_s_per_m": base.damping_N_s_per_m * self.damping_scale,
+                "stiffness_N_per_m": base.stiffness_N_per_m * self.stiffness_scale,
+                "motor_constant_N_per_A": base.motor_constant_N_per_A * self.gain_scale,
+            }
+        )
+
 
 #: Default ``k_atg`` of the atan sign approximation (Section 1.4.2 gives none); see README
 #: "Assumptions" for how it was chosen.
@@ -76,31 +212,15 @@ class PlantConfig(ModelSpec, PlantExtensions):
     """The simulated ("true") plant, Eq. (1)-(3); default Table 10."""
 
     parameters: ParameterSetName = "table10"
-    sign: Literal["atan", "exact"] = Field(
-        "atan", description="sign(x2) in Eq. (3): exact or (2/pi) atan(k_atg x2)"
-    )
+    sign: Literal["atan", "exact"] = Field("atan", description="sign(x2) in Eq. (3)")
     k_atg: Positive = DEFAULT_K_ATG
-    substeps: int | Literal["auto"] = Field(
-        "auto", description="RK4 substeps per sample; 'auto' picks them from the stiffness"
-    )
+    substeps: int | Literal["auto"] = Field("auto", description="RK4 substeps per sample")
 
     initial_state: tuple[float, float] = (0.0, 0.0)
-    saturation: tuple[float, float] = Field(
-        (-0.4, 0.75), description="control saturation [u_min, u_max] (Section 1.4.1)"
-    )
-    position_bound_m: Positive = Field(
-        0.1, description="|x1| beyond this marks the run failed (diverged)"
-    )
-    external_force_N: float = Field(
-        0.0, description="constant external force on the stage (not in the thesis; for tests)"
-    )
-    input_delay_samples: int = Field(
-        0,
-        ge=0,
-        le=1000,
-        description="samples between the computed control and the actuator (computation, "
-        "D/A, amplifier); the thesis models none",
-    )
+    saturation: tuple[float, float] = Field((-0.4, 0.75), description="[u_min, u_max], 1.4.1")
+    position_bound_m: Positive = Field(0.1, description="|x1| past it: the run diverged")
+    external_force_N: float = Field(0.0, description="constant force on the stage (for tests)")
+    input_delay_samples: int = Field(0, ge=0, le=1000, description="control to actuator")
 
     @field_validator("substeps")
     @classmethod
@@ -116,7 +236,7 @@ class PlantConfig(ModelSpec, PlantExtensions):
         lo, hi = self.saturation
         if not lo < hi:
             raise ValueError(f"saturation: low ({lo}) must be < high ({hi})")
-        problem = self.extension_problem(self.resolved())  # config.machine options
+        problem = self.extension_problem(self.resolved())  # the machine extensions
         if problem is not None:
             raise ValueError(problem)
         return self
@@ -138,35 +258,27 @@ class DesignConfig(ModelSpec):
     r_lqr: Positive = TABLE11_R_LQR
     lyapunov_q: tuple[Positive, Positive, Positive] = (1.0, 1.0, 1.0)
     reference_model: Literal["sampled", "continuous"] = Field(
-        "sampled",
-        description="x_m: the nominal loop under the sampled control (default) or the ZOH "
-        "discretisation of the continuous A_m of Eq. (42)",
+        "sampled", description="x_m: the sampled nominal loop, or ZOH of A_m of Eq. (42)"
     )
 
 
-class SensorConfig(SensorExtensions):
+class SensorConfig(Strict):
     """Interferometer: additive Gaussian noise and optional quantisation (Sections 1.4.1, 4.2)."""
 
+    correlation_time_s: float = Field(
+        0.0, ge=0, le=1e3, description="first-order Gauss-Markov noise of the same sigma; 0 = white"
+    )
+    periodic_error: PeriodicErrorConfig = PeriodicErrorConfig()
     noise_std_m: NonNegative = Field(0.0, description="noise standard deviation (4.2: 1e-9 m)")
     quantisation_m: NonNegative = Field(0.0, description="resolution, e.g. 5e-12 m; 0 = none")
-    delay_samples: int = Field(
-        0,
-        ge=0,
-        le=1000,
-        description="latency of the reading (interferometer electronics, digital I/O) in "
-        "samples; the thesis models none",
-    )
+    delay_samples: int = Field(0, ge=0, le=1000, description="latency of the reading")
 
 
 class EstimatorConfig(Strict):
     """Velocity estimation by the differentiator of Eq. (4) and the feed-forward derivatives."""
 
-    cutoff_hz: Positive = Field(
-        1000.0, description="1/(2 pi tau); see estimators.tau_from_cutoff_hz"
-    )
-    derivatives: Literal["analytic", "filter"] = Field(
-        "analytic", description="r_dot, r_ddot for the feed-forward (Section 1.4.5)"
-    )
+    cutoff_hz: Positive = Field(1000.0, description="1/(2 pi tau) of Eq. (4)")
+    derivatives: Literal["analytic", "filter"] = Field("analytic", description="r_dot, r_ddot")
     discretisation: Literal["zoh", "bilinear"] = Field(
         "bilinear",
         description="of the differentiator: bilinear (Tustin, default: 0.5 % gain error at "
@@ -174,9 +286,7 @@ class EstimatorConfig(Strict):
         "acceleration output)",
     )
     velocity: Literal["differentiator", "true"] = Field(
-        "differentiator",
-        description="x2 for the controller: Eq. (4) on the measurement, or the true state "
-        "(an ideal sensor, for studies; the machine has none)",
+        "differentiator", description="x2: Eq. (4) on the measurement, or the true state"
     )
 
     @model_validator(mode="after")
@@ -189,9 +299,10 @@ class EstimatorConfig(Strict):
         return self
 
 
-class DobConfig(DobExtensions):
+class DobConfig(Strict):
     """Disturbance observer: off, the classical DOB (Section 1.4.7, Q of Eq. 33) or the SNR-DOB."""
 
+    nominal: DobNominalConfig = DobNominalConfig()
     kind: DobKind = Field(
         "none",
         description="classical: d_hat = Q (P_n^-1 y - u); snr: the simple noise-reduction DOB "
