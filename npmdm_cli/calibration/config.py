@@ -31,8 +31,9 @@ from pydantic import Field, model_validator
 
 from npmdm_cli.calibration.folds import fold_problem
 from npmdm_cli.calibration.protocol import FOLDS
-from npmdm_cli.config.loader import ConfigError, load_validated
-from npmdm_cli.config.loader import valid_keys_from_model as _valid_keys_from_model
+from npmdm_cli.config.errors import ConfigError
+from npmdm_cli.config.errors import valid_keys_from_model as _valid_keys_from_model
+from npmdm_cli.config.loader import load_validated
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.models.parameters import Strict
 
@@ -381,7 +382,7 @@ def check_path(path: str) -> str | None:
 def unknown_key(path: str, keys: dict[tuple, list[str]]) -> str | None:
     """Why the dotted ``path`` names no value of a schema (None if it does).
 
-    ``keys`` is :func:`npmdm_cli.config.loader.valid_keys_from_model` of the schema; a
+    ``keys`` is :func:`npmdm_cli.config.errors.valid_keys_from_model` of the schema; a
     numeric component indexes a list, an unknown one gets "did you mean".
     """
     parts = path.split(".")

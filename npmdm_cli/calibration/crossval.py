@@ -28,7 +28,8 @@ from npmdm_cli.calibration.optimise import optimise
 from npmdm_cli.calibration.output import cell_records, summarise
 from npmdm_cli.calibration.plans import resolve_config
 from npmdm_cli.calibration.protocol import PROTOCOLS
-from npmdm_cli.config.loader import ConfigError, load_yaml
+from npmdm_cli.config.errors import ConfigError
+from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.published.compare import parse_tables
 
 

@@ -9,7 +9,7 @@ from typing import Any
 
 from npmdm_cli.calibration.config import CalibrationConfig, with_also
 from npmdm_cli.calibration.output import FittedOn, Overlay, read_overlay, split_parts, write_overlay
-from npmdm_cli.config.loader import ConfigError
+from npmdm_cli.config.errors import ConfigError
 
 
 def write_fitted_overlay(

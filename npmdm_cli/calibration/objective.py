@@ -52,7 +52,8 @@ from npmdm_cli.calibration.protocol import (
     published_cells,
     select_cells,
 )
-from npmdm_cli.config.loader import ConfigError, load_yaml
+from npmdm_cli.config.errors import ConfigError
+from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.published.compare import parse_tables
 from npmdm_cli.study.runner import run_matrix
 

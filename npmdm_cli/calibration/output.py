@@ -21,7 +21,8 @@ import yaml
 from pydantic import Field, ValidationError, model_validator
 
 from npmdm_cli.calibration.config import scoped_values
-from npmdm_cli.config.loader import ConfigError, format_validation_error, load_yaml
+from npmdm_cli.config.errors import ConfigError, format_validation_error
+from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.models.parameters import Strict
 from npmdm_cli.study.records import atomic_write_text
 

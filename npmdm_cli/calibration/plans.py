@@ -20,8 +20,9 @@ import numpy as np
 import pandas as pd
 
 from npmdm_cli.calibration.config import CalibrationConfig
-from npmdm_cli.config.loader import ConfigError, load_yaml
+from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.config.overrides import set_path
+from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.published.compare import compare
 from npmdm_cli.study.matrix import Run, expand
 

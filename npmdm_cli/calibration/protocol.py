@@ -37,7 +37,7 @@ from functools import lru_cache
 
 import pandas as pd
 
-from npmdm_cli.config.loader import ConfigError
+from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.published.tables import load_published
 
 NEW_COLUMNS = ("new_mrac", "mrac_un", "dfmrac", "dfmrac_un")

@@ -22,7 +22,8 @@ from typing import Any, Literal
 from pydantic import Field, ValidationError
 
 from npmdm_cli.calibration.output import SETUP_KEYS, Overlay, part_of, read_overlay
-from npmdm_cli.config.loader import ConfigError, format_validation_error, load_yaml
+from npmdm_cli.config.errors import ConfigError, format_validation_error
+from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.models.parameters import Strict
 
 #: Where the shipped models live (package data).

@@ -45,7 +45,7 @@ from npmdm_cli.calibration.output import (
 )
 from npmdm_cli.calibration.plans import initial_values
 from npmdm_cli.calibration.protocol import PROTOCOLS
-from npmdm_cli.config.loader import ConfigError
+from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.study.experiment import git_provenance, versions
 from npmdm_cli.study.rows import interrupted
 from npmdm_cli.util.signals import interrupting_signal

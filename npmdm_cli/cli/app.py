@@ -131,7 +131,7 @@ def guarded(fn):
 
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
-        from npmdm_cli.config.loader import ConfigError  # late: pydantic, not for `--help`
+        from npmdm_cli.config.errors import ConfigError  # late: pydantic, not for `--help`
 
         try:
             return fn(*args, **kwargs)

@@ -51,7 +51,7 @@ def validate_cmd(
 ) -> None:
     """Validate config files (and their whole run matrix)."""
     # late: the command's machinery stays out of `npmdm --help`
-    from npmdm_cli.config.loader import ConfigError
+    from npmdm_cli.config.errors import ConfigError
     from npmdm_cli.study.experiment import build_runs
 
     problems: list[str] = []
@@ -81,7 +81,7 @@ def design_cmd(
 ) -> None:
     """Print the PI-SFC, feed-forward and reference-model design (Section 1.4.4, Appendix A.1)."""
     # late: the command's machinery stays out of `npmdm --help`
-    from npmdm_cli.config.loader import ConfigError
+    from npmdm_cli.config.errors import ConfigError
     from npmdm_cli.control.design import DesignError
     from npmdm_cli.study.designs import make_design
     from npmdm_cli.study.experiment import load_config

@@ -131,7 +131,7 @@ def run_cmd(
             experiment_sets,
             read_controller_overlay,
         )
-        from npmdm_cli.config.loader import load_yaml
+        from npmdm_cli.config.yaml import load_yaml
 
         ctrl_ov = read_controller_overlay(controller_overlay)
         loaded = load_yaml(config)

@@ -16,9 +16,10 @@ from typing import Any, Literal
 
 from pydantic import Field, ValidationError
 
+from npmdm_cli.config.errors import ConfigError, format_validation_error
 from npmdm_cli.config.limits import NAME_RE
-from npmdm_cli.config.loader import ConfigError, format_validation_error, load_yaml
 from npmdm_cli.config.overrides import PathError, set_path
+from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.models.parameters import Strict
 
 

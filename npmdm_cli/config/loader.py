@@ -1,8 +1,8 @@
-"""Reading a config: the public entry points of the config layer in one import.
+"""Reading a config file and validating it as a pydantic model, every problem one line.
 
-In pipeline order: :mod:`~npmdm_cli.config.yaml` (strict YAML, key lines, the hostile-input
-limits of :mod:`~npmdm_cli.config.limits`), :mod:`~npmdm_cli.config.overrides` (``--set``)
-and :mod:`~npmdm_cli.config.errors` (pydantic errors as ``WHERE: key: message`` lines).
+The pieces live in their homes: :mod:`~npmdm_cli.config.yaml` (strict YAML, key lines, the
+hostile-input limits of :mod:`~npmdm_cli.config.limits`), :mod:`~npmdm_cli.config.overrides`
+(``--set``) and :mod:`~npmdm_cli.config.errors` (pydantic errors as ``WHERE: key: message``).
 """
 
 from pathlib import Path
@@ -10,13 +10,7 @@ from typing import TypeVar
 
 from pydantic import BaseModel, ValidationError
 
-from npmdm_cli.config.errors import (
-    ConfigError,
-    format_path,
-    format_validation_error,
-    valid_keys_from_model,
-)
-from npmdm_cli.config.overrides import apply_override, parse_scalar, parse_set_option, set_path
+from npmdm_cli.config.errors import ConfigError, format_validation_error, valid_keys_from_model
 from npmdm_cli.config.yaml import load_yaml
 
 M = TypeVar("M", bound=BaseModel)
@@ -37,17 +31,3 @@ def load_validated(path: Path, model: type[M], what: str) -> tuple[M, dict, dict
     except ValidationError as exc:
         valid = valid_keys_from_model(model)
         raise ConfigError(format_validation_error(exc, str(path), lines, valid, data=raw)) from None
-
-
-__all__ = [
-    "ConfigError",
-    "load_validated",
-    "apply_override",
-    "format_path",
-    "format_validation_error",
-    "load_yaml",
-    "parse_scalar",
-    "parse_set_option",
-    "set_path",
-    "valid_keys_from_model",
-]

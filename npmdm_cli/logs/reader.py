@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from npmdm_cli.config.loader import ConfigError
+from npmdm_cli.config.errors import ConfigError
 
 __all__ = ["POSITION_COLUMNS", "UNITS", "UNIFORM_RTOL", "Log", "LogError", "parse_map", "read_log"]
 

@@ -18,15 +18,10 @@ from typing import TYPE_CHECKING, Any
 from pydantic import ValidationError
 
 from npmdm_cli.config import limits
-from npmdm_cli.config.loader import (
-    ConfigError,
-    apply_override,
-    format_validation_error,
-    load_yaml,
-    parse_set_option,
-    valid_keys_from_model,
-)
+from npmdm_cli.config.errors import ConfigError, format_validation_error, valid_keys_from_model
+from npmdm_cli.config.overrides import apply_override, parse_set_option
 from npmdm_cli.config.schema import ExperimentConfig, experiment_name
+from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.control.design import DesignError
 from npmdm_cli.fingerprint import __version__, library_version
 from npmdm_cli.study import design_check, designs  # by module: tests patch them

@@ -47,7 +47,7 @@ from npmdm_cli.config.controller_overlay import (
     read_controller_overlay,
     runs_preset,
 )
-from npmdm_cli.config.loader import load_yaml
+from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.published import verdicts as V
 from npmdm_cli.published.bands import coverage_lines, coverage_title
 from npmdm_cli.published.evaluation import claims_held

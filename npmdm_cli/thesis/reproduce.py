@@ -23,7 +23,7 @@ from npmdm_cli.config.controller_overlay import (
     read_controller_overlay,
     runs_preset,
 )
-from npmdm_cli.config.loader import ConfigError
+from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.report.claims import write_claims
 from npmdm_cli.report.pages import report_catalogue
 from npmdm_cli.thesis.reproduction import write_reproduction

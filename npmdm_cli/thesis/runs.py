@@ -13,7 +13,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from npmdm_cli.config.loader import load_yaml
+from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.published.compare import parse_tables
 from npmdm_cli.report.background import BackgroundReports
 from npmdm_cli.report.pages import report_experiment

@@ -19,7 +19,7 @@ from typing import Any
 from pydantic import TypeAdapter, ValidationError
 
 from npmdm_cli.calibration.config import check_path, unknown_key
-from npmdm_cli.config.loader import ConfigError, valid_keys_from_model
+from npmdm_cli.config.errors import ConfigError, valid_keys_from_model
 from npmdm_cli.config.overrides import PathError, set_path
 from npmdm_cli.control.laws import MODULES, ControllerConfig, law_of
 from npmdm_cli.control.presets import PRESETS

@@ -19,7 +19,7 @@ import pandas as pd
 
 from npmdm_cli.calibration.plans import locate
 from npmdm_cli.calibration.protocol import published_cells
-from npmdm_cli.config.loader import ConfigError
+from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.published import verdicts as V
 from npmdm_cli.published.compare import parse_tables
 from npmdm_cli.tuning.config import TuningConfig

@@ -22,7 +22,7 @@ from npmdm_cli.calibration.optimise import optimise
 from npmdm_cli.calibration.output import write_json
 from npmdm_cli.calibration.plans import initial_values
 from npmdm_cli.calibration.session import CalibrationInterrupted, Progress
-from npmdm_cli.config.loader import ConfigError
+from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.study.experiment import git_provenance, versions
 from npmdm_cli.study.records import atomic_write_text
 from npmdm_cli.study.rows import interrupted

@@ -23,7 +23,7 @@ from test_cli import (
     write_config,
 )
 
-from npmdm_cli.config.loader import load_yaml
+from npmdm_cli.config.yaml import load_yaml
 
 REPO = Path(__file__).resolve().parents[2]
 CONFIG_FILES = sorted((REPO / "configs").glob("*.yaml"))

@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from npmdm_cli.config.loader import load_yaml
+from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.published.compare import compare
 from npmdm_cli.study.matrix import expand
 from npmdm_cli.study.records import build_frame

@@ -7,7 +7,7 @@ from conftest import calibration_yaml
 
 from npmdm_cli.calibration.config import load_calibration, with_also
 from npmdm_cli.calibration.objective import Evaluator
-from npmdm_cli.config.loader import ConfigError
+from npmdm_cli.config.errors import ConfigError
 
 ALSO = (
     "\n  controller_defaults.new_mrac.gain_scale: {bounds: [0.5, 2.0], scale: log, initial: 1.0,"

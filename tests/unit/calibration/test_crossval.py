@@ -20,7 +20,7 @@ from conftest import EXPERIMENT, calibration_yaml, simulated_published
 from npmdm_cli.calibration import objective, session
 from npmdm_cli.calibration.config import load_calibration
 from npmdm_cli.calibration.folds import cv_scores
-from npmdm_cli.config.loader import ConfigError
+from npmdm_cli.config.errors import ConfigError
 
 UN = EXPERIMENT.replace("name: tiny_noise", "name: tiny_un").replace('table: "3"', 'table: "13"')
 UN = UN.replace("controllers: [old_mrac, new_mrac, dfmrac]", "controllers: [mrac_un, dfmrac_un]")

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from npmdm_cli.calibration import registry
-from npmdm_cli.config.loader import ConfigError
+from npmdm_cli.config.errors import ConfigError
 
 GOOD = "name: duo\nstatus: ensemble\nmembers: [machine, machine_h3]\nrule: a test\n"
 

@@ -145,7 +145,7 @@ def test_fixed_settings_reach_every_run_and_the_overlay(workdir, synthetic_publi
     """`fixed:` is set in every training and hold-out run, written into the overlay, and
     --check refuses an overlay whose fixed value differs from the config's."""
     from npmdm_cli.calibration.config import load_calibration
-    from npmdm_cli.config.loader import ConfigError
+    from npmdm_cli.config.errors import ConfigError
 
     text = (workdir / "tiny.yaml").read_text().replace("max_evaluations: 25", "max_evaluations: 2")
     (workdir / "tiny.yaml").write_text(text + "fixed:\n  plant.k_atg: 250.0\n")

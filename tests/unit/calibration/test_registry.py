@@ -9,7 +9,7 @@ import pytest
 
 from npmdm_cli.calibration import registry
 from npmdm_cli.calibration.output import Overlay, part_of, read_overlay, write_overlay
-from npmdm_cli.config.loader import ConfigError
+from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.study.experiment import check_model_folder
 

@@ -12,7 +12,7 @@ from conftest import calibration_yaml
 
 from npmdm_cli.calibration.config import load_calibration, scoped_values
 from npmdm_cli.calibration.output import Overlay, overlay_sets, summary, write_overlay
-from npmdm_cli.config.loader import ConfigError
+from npmdm_cli.config.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parents[3]
 MACHINE = ROOT / "configs" / "calibration" / "machine.yaml"

@@ -13,16 +13,14 @@ from hypothesis import given
 from hypothesis import strategies as st
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from npmdm_cli.config.loader import (
+from npmdm_cli.config.errors import (
     ConfigError,
-    apply_override,
     format_path,
     format_validation_error,
-    load_yaml,
-    parse_scalar,
-    parse_set_option,
     valid_keys_from_model,
 )
+from npmdm_cli.config.overrides import apply_override, parse_scalar, parse_set_option
+from npmdm_cli.config.yaml import load_yaml
 
 
 def write(tmp_path: Path, text: str, name: str = "cfg.yaml") -> Path:

@@ -62,7 +62,7 @@ def test_refuses_too_few_windows_or_one_direction() -> None:
 
 
 def test_overlay_keys_validate_as_config_overrides() -> None:
-    from npmdm_cli.config.loader import apply_override
+    from npmdm_cli.config.overrides import apply_override
     from npmdm_cli.config.schema import ExperimentConfig
 
     fit = fit_stribeck(V, stribeck_model(TRUE, V))

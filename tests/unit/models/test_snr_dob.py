@@ -23,8 +23,8 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from npmdm_cli.config.loader import load_yaml
 from npmdm_cli.config.schema import ExperimentConfig
+from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.control.dob import DOB_KINDS, DOB_SNR
 from npmdm_cli.engine import codes as K
 from npmdm_cli.models.estimators import SNR_DOB_Y_STATES, discretise_snr_dob, snr_dob_ss

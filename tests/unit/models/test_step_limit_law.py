@@ -17,9 +17,9 @@ from hypothesis import strategies as st
 from pydantic import ValidationError
 from scipy.integrate import cumulative_trapezoid
 
-from npmdm_cli.config.loader import load_yaml
 from npmdm_cli.config.references import DoubleStepReference, MultiStepReference
 from npmdm_cli.config.schema import ExperimentConfig
+from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.models import references as refs
 from npmdm_cli.study.packing import reference_signals
 

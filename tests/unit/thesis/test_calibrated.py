@@ -9,7 +9,8 @@ import pytest
 
 from npmdm_cli.calibration.output import Overlay, overlay_sets, write_overlay
 from npmdm_cli.calibration.registry import resolve as resolve_overlay
-from npmdm_cli.config.loader import ConfigError, apply_override, parse_set_option
+from npmdm_cli.config.errors import ConfigError
+from npmdm_cli.config.overrides import apply_override, parse_set_option
 
 #: The tiny experiment shared with the calibration tests.
 EXPERIMENT = (Path(__file__).resolve().parents[2] / "data" / "tiny_noise.yaml").read_text()

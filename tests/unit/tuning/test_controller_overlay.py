@@ -11,7 +11,7 @@ from npmdm_cli.config.controller_overlay import (
     apply_controller_overlay,
     read_controller_overlay,
 )
-from npmdm_cli.config.loader import ConfigError
+from npmdm_cli.config.errors import ConfigError
 
 
 def test_apply_replaces_the_preset_entries_only(tmp_path):
