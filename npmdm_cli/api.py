@@ -96,6 +96,7 @@ def run(
     overrides: Mapping[str, Any] | Sequence[str] | None = None,
     *,
     model: str | None = None,
+    controller_overlay: str | Path | None = None,
     out: str | Path | None = None,
     jobs: int = 1,
     force: bool = False,
@@ -112,8 +113,12 @@ def run(
     model : str, optional
         A calibrated overlay (``configs/machine/NAME.yaml`` or a path), as ``--model``;
         explicit ``overrides`` win over it. An ensemble is refused (run its members).
+    controller_overlay : str or pathlib.Path, optional
+        A tuned controller written by :func:`tune` (``npmdm tune``), as
+        ``--controller-overlay``: its preset's entries take the tuned values.
     out : str or pathlib.Path, optional
-        Results folder (default ``results/<name>``), as ``--out``.
+        Results folder (default ``results/<name>``, ``@model`` and ``+tuned`` appended as
+        the CLI does), as ``--out``.
     jobs, force, save_traces
         As ``--jobs``, ``--force`` and ``--save-traces``.
 
@@ -133,7 +138,7 @@ def run(
         from npmdm_cli.cli.app import UsageError
         from npmdm_cli.study.experiment import build_runs, run_experiment
 
-        sets = _set_options(overrides)
+        sets, n_model = _set_options(overrides), 0
         if isinstance(config, Mapping):
             raw_in = copy.deepcopy(dict(config))
             path = Path("<dict>")
@@ -153,13 +158,24 @@ def run(
                     f"--model {model}: an ensemble; run each member ({members}) with "
                     "model=MEMBER, or `npmdm run CONFIG --model` for the band"
                 )
-            sets = overlay_sets(where, stem) + sets
+            model_sets = overlay_sets(where, stem)
+            sets, n_model = model_sets + sets, len(model_sets)
+        tuned = ""
+        if controller_overlay is not None:
+            from npmdm_cli.config.controller_overlay import tuned_experiment
+            from npmdm_cli.config.yaml import load_yaml
+
+            if loaded is None:
+                loaded = load_yaml(path)
+            ov, sets, _ = tuned_experiment(loaded[0], sets, n_model, Path(controller_overlay))
+            tuned = f"+{ov.name}"
         raw, base, runs, name = build_runs(path, sets, loaded=loaded)
-        if loaded is not None:
+        if isinstance(config, Mapping):
             name = stem
         if out is not None and str(out) == "":
             raise UsageError("--out: empty path (give a folder)")
-        out_dir = Path(out) if out is not None else Path("results") / name
+        folder = name + (f"@{Path(where).stem}" if model is not None else "") + tuned
+        out_dir = Path(out) if out is not None else Path("results") / folder
         if out_dir.exists() and not out_dir.is_dir():
             raise UsageError(f"--out {out_dir}: exists and is not a directory")
         frame, manifest = run_experiment(
@@ -217,6 +233,7 @@ def reproduce(
     check: bool = False,
     model: str | None = None,
     configs: str | Path | None = None,
+    controller_overlay: str | Path | None = None,
 ) -> pd.DataFrame:
     """Run the catalogue of published experiments, as ``npmdm reproduce``.
 
@@ -224,8 +241,9 @@ def reproduce(
     ----------
     tables : sequence of int, optional
         Thesis tables to reproduce (``--only``); default all.
-    results, jobs, model, configs
-        As ``--results``, ``--jobs``, ``--model`` and ``--configs``.
+    results, jobs, model, configs, controller_overlay
+        As ``--results``, ``--jobs``, ``--model``, ``--configs`` and
+        ``--controller-overlay`` (a tuned controller from :func:`tune`).
     check : bool
         Compare against the committed expectation (``--check``).
 
@@ -250,6 +268,7 @@ def reproduce(
         code = _reproduce(
             Path(configs) if configs is not None else None, root, only=only, jobs=jobs,
             do_check=check, echo=lambda _line: None, show_rows=False, model=model,
+            controller_overlay=Path(controller_overlay) if controller_overlay is not None else None,
         )  # fmt: skip
     path = root / "reproduction.csv"
     frame = pd.read_csv(path) if path.is_file() else pd.DataFrame()

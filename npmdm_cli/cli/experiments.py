@@ -126,19 +126,12 @@ def run_cmd(
         record = registry.model_record(ov_path, ov)
     loaded, tuned_lines, tuned_name = None, [], None
     if controller_overlay is not None:  # the tuned controller before any --set
-        from npmdm_cli.config.controller_overlay import (
-            apply_controller_overlay,
-            experiment_sets,
-            read_controller_overlay,
-        )
+        from npmdm_cli.config.controller_overlay import tuned_experiment
         from npmdm_cli.config.yaml import load_yaml
 
-        ctrl_ov = read_controller_overlay(controller_overlay)
         loaded = load_yaml(config)
-        tuned_lines = apply_controller_overlay(loaded[0], ctrl_ov, controller_overlay)
+        ctrl_ov, sets, tuned_lines = tuned_experiment(loaded[0], sets, n_model, controller_overlay)
         tuned_name = ctrl_ov.name
-        if n_model:  # the tuned paths over the model's, as tune had them; --set still wins
-            sets = [*sets[:n_model], *experiment_sets(ctrl_ov), *sets[n_model:]]
     raw, base, runs, name = build_runs(config, sets, loaded=loaded)
     for line in tuned_lines:
         say(line)

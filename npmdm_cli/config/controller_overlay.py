@@ -103,3 +103,19 @@ def apply_controller_overlay(raw: dict, ov: ControllerOverlay, source: Path) -> 
     lines = [f"controller overlay {ov.name} ({ov.status}): {ov.preset()} {', '.join(tuned)}"]
     lines += [f"  {k} = {v!r}" for k, v in ov.experiment.items()]
     return lines
+
+
+def tuned_experiment(
+    raw: dict, sets: list[str], n_model: int, source: Path
+) -> tuple[ControllerOverlay, list[str], list[str]]:
+    """Apply the overlay file ``source`` to the experiment mapping ``raw`` (in place) as
+    ``run --controller-overlay`` does: ``(overlay, --set items, lines)``.
+
+    ``sets`` are the ``--set`` items, the first ``n_model`` a machine model's: the overlay's
+    experiment paths go after those (``tune`` tuned on top of the model), before the user's.
+    """
+    ov = read_controller_overlay(source)
+    lines = apply_controller_overlay(raw, ov, source)
+    if n_model:
+        sets = [*sets[:n_model], *experiment_sets(ov), *sets[n_model:]]
+    return ov, sets, lines

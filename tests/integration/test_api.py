@@ -109,3 +109,30 @@ def test_run_refuses_an_ensemble_in_one_line():
             model="machine_ensemble",
         )
     assert "\n" not in str(err.value)
+
+
+def test_run_with_a_controller_overlay_is_the_cli_run(tmp_path, monkeypatch):
+    """``controller_overlay=`` gives the tuned controller the CLI's ``--controller-overlay``
+    gives (same metrics), in the CLI's folder ``results/<name>+<overlay>``."""
+    monkeypatch.chdir(tmp_path)
+    dob = {"kind": "classical", "cutoff_rad_s": 1000.0}
+    config = write_config(tmp_path / "c.yaml", tiny_config(name="ov", dob=dob))
+    overlay = {
+        "name": "fast",
+        "controller": {"preset": "dfmrac", "gains": [50.0, 50.0, 2000.0, 100.0, 100.0]},
+        "experiment": {"dob.cutoff_rad_s": 800.0},
+    }
+    write_config(tmp_path / "fast.yaml", overlay)
+    frame = npmdm.run(config, controller_overlay=tmp_path / "fast.yaml")
+    assert Path(frame.attrs["out"]) == Path("results") / "ov+fast"
+    result = cli("run", config, "--controller-overlay", tmp_path / "fast.yaml", "--out", "c")
+    assert result.exit_code == 0, result.output
+    cli_rows = read_runs(tmp_path / "c").set_index("controller")
+    api_rows = frame.set_index("controller")
+    # runs.csv keeps 10 significant digits
+    assert api_rows.loc["dfmrac", "rmse_nm"] == pytest.approx(
+        cli_rows.loc["dfmrac", "rmse_nm"], rel=1e-9
+    )
+    plain = npmdm.run(config, out=tmp_path / "plain").set_index("controller")
+    assert plain.loc["dfmrac", "rmse_nm"] != api_rows.loc["dfmrac", "rmse_nm"]
+    assert plain.loc["pi_sfc", "rmse_nm"] != api_rows.loc["pi_sfc", "rmse_nm"]  # the DOB cutoff

@@ -66,6 +66,8 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.api", "npmdm_cli.cli.app"): _API,
     ("npmdm_cli.api", "npmdm_cli.cli.presets"): _API,
     ("npmdm_cli.api", "npmdm_cli.config.errors"): _API,
+    ("npmdm_cli.api", "npmdm_cli.config.controller_overlay"): _API,
+    ("npmdm_cli.api", "npmdm_cli.config.yaml"): _API,
     ("npmdm_cli.api", "npmdm_cli.study.executors"): _API,
     ("npmdm_cli.api", "npmdm_cli.study.experiment"): _API,
     ("npmdm_cli.api", "npmdm_cli.study.records"): _API,
