@@ -1,5 +1,5 @@
-# Fitted by `npmdm calibrate configs/calibration/machine_cv_gain.yaml` (2026-12-23T23:47:46.142442+00:00).
-# Use: npmdm run CONFIG --model /work/cvruns/machine_cv_gain/folds/t1617.yaml; --check compares `objective` (1 %).
+# Fitted by `npmdm calibrate configs/calibration/machine_cv_gain.yaml` (2026-12-24T04:32:59.508025+00:00).
+# Use: npmdm run CONFIG --model /tmp/cv/machine_cv_gain/folds/t1617.yaml; --check compares `objective` (1 %).
 # status: a new model is a hypothesis until it is reviewed and set `adopted` by hand.
 name: machine_cv_gain.t1617
 status: hypothesis
@@ -15,14 +15,14 @@ fitted_on:
     dfmrac_un)'
   - 'table14_15_sine_amplitudes: Tables 14, 15 (old_mrac_machine, new_mrac, dfmrac)'
   - 'table18_19_velocity_sweep: Tables 18, 19 (pi_sfc, old_mrac_machine, new_mrac, mrac_un, dfmrac, dfmrac_un)'
-objective: 0.1462196398031935
+objective: 0.14621963980453073
 scores:
   fold: t1617
   adaptive:
     n: 12
     n_missing: 0
-    median_abs_log10: 0.4240848779466238
-    median_factor: 2.6551244253226387
+    median_abs_log10: 0.4240848779237122
+    median_factor: 2.655124425182565
     within_x1_5: 0.0
   high_motion_adaptive:
     n: 0
@@ -30,24 +30,24 @@ scores:
   baseline:
     n: 6
     n_missing: 0
-    median_abs_log10: 0.14442266236572515
-    median_factor: 1.394513305501744
+    median_abs_log10: 0.14442266236526474
+    median_factor: 1.3945133055002656
     within_x1_5: 0.6666666666666666
 plant:
   plant.friction_model: lugre
   plant.lugre.integrator: exponential
   plant.lugre.sigma1_N_s_per_m: 393.0923651751264
   plant.friction.coulomb_N: 0.0462227339632268
-  plant.lugre.sigma0_N_per_m: 1467987.6386803426
-  sensor.noise_std_m: 6.601715839272717e-10
-  plant.friction.static_N: 1.3059275588471702
+  plant.lugre.sigma0_N_per_m: 1467987.6386949213
+  sensor.noise_std_m: 6.601715839143618e-10
+  plant.friction.static_N: 1.305927558744627
 implementation:
-  controller_defaults.pi_sfc.feedforward_offset.1: 315.0922899860018
-  controller_defaults.old_mrac_machine.feedforward_offset.1: 321.0974682517166
-  controller_defaults.new_mrac.gain_scale: 1.066144613190078
-  controller_defaults.dfmrac.gain_scale: 2.8270500528091365
-  controller_defaults.mrac_un.gain_scale: 1.066144613190078
-  controller_defaults.dfmrac_un.gain_scale: 2.8270500528091365
+  controller_defaults.pi_sfc.feedforward_offset.1: 315.0922899837089
+  controller_defaults.old_mrac_machine.feedforward_offset.1: 321.097468281261
+  controller_defaults.new_mrac.gain_scale: 1.066144612991143
+  controller_defaults.dfmrac.gain_scale: 2.8270500527058764
+  controller_defaults.mrac_un.gain_scale: 1.066144612991143
+  controller_defaults.dfmrac_un.gain_scale: 2.8270500527058764
 only: {}
 fitted_under:
   dob.kind:
