@@ -22,8 +22,8 @@ r_ddot     12    ``r_ddot`` (Eq. 184)
 =========  ====  =====================================================================
 
 ``sign`` is exact or ``(2/pi) atan(k_atg v)`` (Section 1.4.2). :func:`value` is the kernel's
-dispatch; an unknown code gives NaN, which the kernel turns into ``STATUS_BAD_CODE`` before
-its first sample (it probes every configured code once).
+dispatch; an unknown code gives NaN. The kernel turns a code outside ``0 .. N_FEATURES - 1``
+(:func:`known`) into ``STATUS_BAD_CODE`` before its first sample.
 """
 
 from __future__ import annotations
@@ -57,6 +57,17 @@ FEATURES: dict[str, int] = {
 (F_X1, F_X2, F_ONE, F_BETA4, F_BETA5, F_X1SQ, F_X2SQ, F_X1X2, F_UN, F_XI, F_R, F_RD, F_RDD) = (
     FEATURES.values()
 )
+#: Codes ``0 .. N_FEATURES - 1`` each have a branch in :func:`value`.
+N_FEATURES = len(FEATURES)
+
+
+@kernel_function
+def known(codes):
+    """True if every code of ``codes`` has a branch in :func:`value` (else its NaN)."""
+    for i in range(codes.shape[0]):
+        if codes[i] < 0 or codes[i] >= N_FEATURES:
+            return False
+    return True
 
 
 @kernel_function

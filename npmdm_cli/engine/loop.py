@@ -78,20 +78,7 @@ from npmdm_cli.models.plant import rk4_hold  # noqa: E402
 from npmdm_cli.models.plant_setup import P_SIGN  # noqa: E402
 from npmdm_cli.models.sensor import periodic_error  # noqa: E402
 
-__all__ = ["advance", "load_kernel", "simulate"]
-
-
-@njit(cache=True, error_model="numpy")
-def _codes_known(run, plant, law):
-    """False if a sign mode or a feature code has no kernel branch (probed once)."""
-    for mode in (run.sign, int(plant.pp[P_SIGN])):
-        if mode != SIGN_EXACT and mode != SIGN_ATAN:
-            return False
-    for i in range(law.features.shape[0]):
-        probe = F.value(law.features[i], 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0)
-        if math.isnan(probe):
-            return False
-    return True
+__all__ = ["advance", "compiled_loop", "load_kernel", "simulate"]
 
 
 def simulate(inp, out, trace_every):
@@ -100,23 +87,14 @@ def simulate(inp, out, trace_every):
     Returns ``(status, samples_done, w_final)``. The error stored in ``out.e`` is
     ``r - x1`` with the true ``x1`` when ``run.e_true`` and with the measured ``y``
     otherwise (Eq. 35-36 are then computed by the caller over its window). Traces are kept
-    every ``trace_every``-th sample (0: none) while ``out.trace`` has rows. One call of
-    the compiled :func:`advance` from :func:`initial_state` (numpy, once per run: numba
-    compiles the loop alone, not a second copy of it linked into a caller). The loop
-    releases the GIL, so threads run it in parallel.
+    every ``trace_every``-th sample (0: none) while ``out.trace`` has rows. :func:`advance`
+    from :func:`initial_state` (numpy, once per run); the loop releases the GIL.
     """
     st = initial_state(inp)
     status, done = advance(inp, out, trace_every, st)
     return status, done, st.w
 
 
-def load_kernel(inp, out, trace_every) -> None:
-    """Compile :func:`advance` for these arguments' types, or load it from the cache."""
-    args = (inp, out, trace_every, initial_state(inp))
-    advance.compile(tuple(numba.typeof(a) for a in args))
-
-
-@njit(cache=True, error_model="numpy", nogil=True)
 def advance(inp, out, trace_every, st):
     """Simulate the samples of ``inp.signals`` from the state ``st`` on; ``st`` is updated.
 
@@ -125,6 +103,22 @@ def advance(inp, out, trace_every, st):
     indexed by time (scenario events, delay lines, the derivative-free history, the traces)
     uses the run's sample number ``k``, so consecutive chunks give the samples of one call
     bit for bit. Returns ``(status, samples_done)``, the latter counted from the run's start.
+    """
+    return compiled_loop(inp, out, trace_every, st, st.pe if inp.run["plant_ext"] else None)
+
+
+def load_kernel(inp, out, trace_every) -> None:
+    """Compile the :func:`compiled_loop` :func:`advance` calls for these arguments (or load it)."""
+    st = initial_state(inp)
+    args = (inp, out, trace_every, st, st.pe if inp.run["plant_ext"] else None)
+    compiled_loop.compile(tuple(numba.typeof(a) for a in args))
+
+
+@njit(cache=True, error_model="numpy", nogil=True)
+def compiled_loop(inp, out, trace_every, st, ext_pe):
+    """:func:`advance`'s loop. ``ext_pe`` (``st.pe`` for the extended plant, else None) picks
+    the plant step by its type: numba prunes the other branch, so a run of Eq. (1)-(3) never
+    compiles the extended plant (whose runs get a specialisation of their own).
     """
     run, plant, sig, flt, nom, model, lw = (
         inp.run, inp.plant, inp.signals, inp.filters, inp.nominal, inp.model, inp.law
@@ -162,7 +156,10 @@ def advance(inp, out, trace_every, st):
         filter_y = True
     else:
         return STATUS_BAD_CODE, k0
-    if not _codes_known(run, plant, lw):
+    for mode in (run.sign, int(plant.pp[P_SIGN])):  # the sign modes, the feature codes
+        if mode != SIGN_EXACT and mode != SIGN_ATAN:
+            return STATUS_BAD_CODE, k0
+    if not F.known(features):
         return STATUS_BAD_CODE, k0
     aw = run.anti_windup  # anti-windup of x_I (0: none, the thesis)
     if aw != AW.NONE and aw != AW.CLAMP and aw != AW.BACK_CALCULATION:
@@ -180,7 +177,9 @@ def advance(inp, out, trace_every, st):
     # plant state: [x1, x2] of Eq. (2a), or the extended [x1, v1, z, i, x2, v2]; the sensor
     # reads x[im] (im = 0, or the second mass's X_POS2) and x[im + 1] is its velocity
     x = st.x
-    ext = run.plant_ext
+    ext = ext_pe is not None
+    if run.plant_ext != ext:
+        return STATUS_BAD_CODE, k0
     pe = st.pe  # copies of the plant's: a scenario writes them (engine.scenario)
     im = X_POS2 if ext and plant.pe[E_TWO_MASS] > 0.5 else 0
     pe_amp = run.periodic_amp
@@ -425,10 +424,10 @@ def advance(inp, out, trace_every, st):
             ubuf[slot_u] = u
         else:
             u_act = u
-        if ext:
-            hold_ext(x, u_act, pp, pe, ts, substeps)
-        else:
+        if ext_pe is None:
             rk4_hold(x, u_act, pp, ts, substeps)
+        else:
+            hold_ext(x, u_act, pp, ext_pe, ts, substeps)
         if not (math.isfinite(x[0]) and math.isfinite(x[1]) and math.isfinite(x[im])):
             status = STATUS_NONFINITE
             k += 1

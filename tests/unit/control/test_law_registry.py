@@ -20,6 +20,7 @@ from pydantic import ValidationError
 
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control import dob as D
+from npmdm_cli.control import features as F
 from npmdm_cli.control import laws as L
 from npmdm_cli.control.features import FEATURES
 from npmdm_cli.control.laws import LAW_PARAM_FIELDS, LAWS, MODULES
@@ -124,6 +125,21 @@ def test_every_dob_kind_has_a_kernel_branch(kind):
 def _with_run_field(inputs: S.KernelInputs, **fields) -> S.KernelInputs:
     inputs.kernel = inputs.kernel._replace(run=run_record(inputs.kernel.run, **fields))
     return inputs
+
+
+def test_the_kernel_knows_exactly_the_codes_value_has_a_branch_for():
+    """The kernel checks a feature code's range (features.known): every code in it must have
+    a branch in features.value, and the first one past it none."""
+    value = getattr(F.value, "py_func", F.value)
+    known = getattr(F.known, "py_func", F.known)
+    probe = (0.3, -0.7, 0.2, 1.5, 0.4, -0.1, 2.0, 1e-3, 2.0, 10.0, 0)
+    for code in FEATURES.values():
+        assert math.isfinite(value(code, *probe)), code
+        assert known(np.array([code]))
+    assert F.N_FEATURES == len(FEATURES)
+    for bad in (-1, F.N_FEATURES):
+        assert math.isnan(value(bad, *probe))
+        assert not known(np.array([0, bad]))
 
 
 @pytest.mark.parametrize(
