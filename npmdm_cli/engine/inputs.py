@@ -207,6 +207,10 @@ class State(NamedTuple):
     pe: np.ndarray  # the extensions' parameters as the scenario left them
     scalars: np.ndarray  # (3,) float: x_I, the previous u, the sensor's last reading
     counts: np.ndarray  # (2,) int64: samples done (the next sample's k), trace rows written
+    # work arrays, written before they are read in every sample (allocated once per run)
+    phi: np.ndarray  # (nf,) the regressor phi
+    scratch: np.ndarray  # (nf,) the projection law's update
+    zd_old: np.ndarray  # (nzd,) the DOB states of the sample before
 
 
 def run_record(base: np.void | None = None, **fields: float | int | bool) -> np.void:

@@ -40,7 +40,6 @@ from __future__ import annotations
 import math
 
 import numba
-import numpy as np
 from numba import njit
 
 from npmdm_cli.util.jit import compile_kernel_functions, watch_compiles
@@ -141,7 +140,9 @@ def compiled_loop(inp, out, trace_every, st, ext_pe):
         return STATUS_BAD_SHAPE, k0
     if min(gain.shape[0], omega.shape[0], w_trace.shape[1], phi_trace.shape[1], w.shape[0]) < nf:
         return STATUS_BAD_SHAPE, k0
-    if st.hist.shape[1] < nf or n_sat_out.shape[0] < 1 or w_sq_out.shape[0] < 1:
+    if min(st.hist.shape[1], st.phi.shape[0], st.scratch.shape[0]) < nf:
+        return STATUS_BAD_SHAPE, k0
+    if n_sat_out.shape[0] < 1 or w_sq_out.shape[0] < 1:
         return STATUS_BAD_SHAPE, k0
     # DOB kind (Eq. 32-34; SNR: the controller gets y_hat); unknown codes end the run here
     dob = run.dob
@@ -189,9 +190,9 @@ def compiled_loop(inp, out, trace_every, st, ext_pe):
     zr = st.zr
     nzd = dob_a.shape[0]
     zd = st.zd
-    if zd.shape[0] < nzd:
+    if zd.shape[0] < nzd or st.zd_old.shape[0] < nzd:
         return STATUS_BAD_SHAPE, k0
-    zd_old = np.zeros(nzd)
+    zd_old = st.zd_old
     xm = st.xm
     xi = st.scalars[0]
     u_prev = st.scalars[1]
@@ -230,8 +231,8 @@ def compiled_loop(inp, out, trace_every, st, ext_pe):
     ybuf = st.ybuf
     if ubuf.shape[0] < n_delay or ybuf.shape[0] < n_ydelay:
         return STATUS_BAD_SHAPE, k0
-    phi = np.zeros(nf)
-    scratch = np.zeros(nf)
+    phi = st.phi
+    scratch = st.scratch
     hist = st.hist  # ring buffer of W(t - tau) for the derivative-free law
     status = STATUS_OK
     rec = st.counts[1]

@@ -80,6 +80,6 @@ def initial_state(inp: Inputs) -> State:
     scalars = np.zeros(3)
     scalars[2] = x1  # the sensor's last reading (scenario dropout)
     counts = np.zeros(2, dtype=np.int64)
-    return State(
-        x, zv, zr, zd, xm, w, hist, ubuf, ybuf, plant.pp.copy(), plant.pe.copy(), scalars, counts
-    )
+    pp, pe = plant.pp.copy(), plant.pe.copy()
+    work = (np.zeros(nf), np.zeros(nf), np.zeros(zd.shape[0]))
+    return State(x, zv, zr, zd, xm, w, hist, ubuf, ybuf, pp, pe, scalars, counts, *work)
