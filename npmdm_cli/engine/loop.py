@@ -119,10 +119,10 @@ def compiled_loop(inp, out, trace_every, st, ext_pe):
     the plant step by its type: numba prunes the other branch, so a run of Eq. (1)-(3) never
     compiles the extended plant (whose runs get a specialisation of their own).
     """
-    run, plant, sig, flt, nom, model, lw = (
-        inp.run, inp.plant, inp.signals, inp.filters, inp.nominal, inp.model, inp.law
-    )  # fmt: skip
-    obs_ad, obs_br, obs_by = inp.observer
+    # every field unpacked once: numba's code then has no copy of the whole tuple per access
+    run, plant, sig, flt, nom, model, lw, obs, sc = inp
+    (x, zv, zr, zd, xm, w, hist, ubuf, ybuf, pp, pe, scalars, counts, phi, scratch, zd_old) = st
+    obs_ad, obs_br, obs_by = obs
     r, rd, rdd, noise = sig
     dv_a, dv_b, dv_c, dv_d = flt.dv
     dob_a, dob_b, dob_c, dob_d = flt.dob
@@ -130,17 +130,16 @@ def compiled_loop(inp, out, trace_every, st, ext_pe):
     am_d, bm_d, pb = model
     features, gain, omega, w0 = lw
     e_out, trace, w_trace, phi_trace, n_sat_out, w_sq_out = out
-    k0 = st.counts[0]  # this chunk's first sample
+    k0 = counts[0]  # this chunk's first sample
     m = r.shape[0]
     n = k0 + m
     nf = features.shape[0]
-    w = st.w
     # the loop indexes without bounds checks: every per-sample array must be long enough
     if min(rd.shape[0], rdd.shape[0], noise.shape[0], e_out.shape[0]) < m:
         return STATUS_BAD_SHAPE, k0
     if min(gain.shape[0], omega.shape[0], w_trace.shape[1], phi_trace.shape[1], w.shape[0]) < nf:
         return STATUS_BAD_SHAPE, k0
-    if min(st.hist.shape[1], st.phi.shape[0], st.scratch.shape[0]) < nf:
+    if min(hist.shape[1], phi.shape[0], scratch.shape[0]) < nf:
         return STATUS_BAD_SHAPE, k0
     if n_sat_out.shape[0] < 1 or w_sq_out.shape[0] < 1:
         return STATUS_BAD_SHAPE, k0
@@ -177,25 +176,18 @@ def compiled_loop(inp, out, trace_every, st, ext_pe):
         return STATUS_BAD_CODE, k0
     # plant state: [x1, x2] of Eq. (2a), or the extended [x1, v1, z, i, x2, v2]; the sensor
     # reads x[im] (im = 0, or the second mass's X_POS2) and x[im + 1] is its velocity
-    x = st.x
     ext = ext_pe is not None
     if run.plant_ext != ext:
         return STATUS_BAD_CODE, k0
-    pe = st.pe  # copies of the plant's: a scenario writes them (engine.scenario)
     im = X_POS2 if ext and plant.pe[E_TWO_MASS] > 0.5 else 0
     pe_amp = run.periodic_amp
     pe_period = run.periodic_period
     pe_phase = run.periodic_phase
-    zv = st.zv
-    zr = st.zr
     nzd = dob_a.shape[0]
-    zd = st.zd
-    if zd.shape[0] < nzd or st.zd_old.shape[0] < nzd:
+    if zd.shape[0] < nzd or zd_old.shape[0] < nzd:
         return STATUS_BAD_SHAPE, k0
-    zd_old = st.zd_old
-    xm = st.xm
-    xi = st.scalars[0]
-    u_prev = st.scalars[1]
+    xi = scalars[0]
+    u_prev = scalars[1]
     ts = run.ts
     substeps = run.substeps
     kp = run.k_p
@@ -215,27 +207,20 @@ def compiled_loop(inp, out, trace_every, st, ext_pe):
     win1 = run.win_k1
     n_sat = n_sat_out[0]
     w_sq = w_sq_out[0]
-    pp = st.pp
     # the scenario: scheduled plant changes, sensor dropout (engine.scenario)
-    sc = inp.scenario
     n_ev = sc.idx.shape[0]
     hold = sc.hold
     has_hold = hold.shape[0] > 0
     if has_hold and hold.shape[0] < m:
         return STATUS_BAD_SHAPE, k0
-    y_last = st.scalars[2]
+    y_last = scalars[2]
     # end scenario
     n_delay = run.u_delay  # samples between the computed u and the actuator
-    ubuf = st.ubuf
     n_ydelay = run.y_delay  # samples between the stage position and its reading
-    ybuf = st.ybuf
     if ubuf.shape[0] < n_delay or ybuf.shape[0] < n_ydelay:
         return STATUS_BAD_SHAPE, k0
-    phi = st.phi
-    scratch = st.scratch
-    hist = st.hist  # ring buffer of W(t - tau) for the derivative-free law
     status = STATUS_OK
-    rec = st.counts[1]
+    rec = counts[1]
     k = k0
     while k < n:
         kc = k - k0  # this chunk's index of sample k
@@ -438,11 +423,11 @@ def compiled_loop(inp, out, trace_every, st, ext_pe):
             k += 1
             break
         k += 1
-    st.scalars[0] = xi
-    st.scalars[1] = u_prev
-    st.scalars[2] = y_last
-    st.counts[0] = k
-    st.counts[1] = rec
+    scalars[0] = xi
+    scalars[1] = u_prev
+    scalars[2] = y_last
+    counts[0] = k
+    counts[1] = rec
     n_sat_out[0] = n_sat
     w_sq_out[0] = w_sq
     return status, k
