@@ -135,14 +135,11 @@ def compiled_loop(inp, out, trace_every, st, ext_pe):
     n = k0 + m
     nf = features.shape[0]
     # the loop indexes without bounds checks: every per-sample array must be long enough
-    # (comparisons, not min() of a tuple: numba compiles a min for every tuple length)
-    if rd.shape[0] < m or rdd.shape[0] < m or noise.shape[0] < m or e_out.shape[0] < m:
+    if min(rd.shape[0], rdd.shape[0], noise.shape[0], e_out.shape[0]) < m:
         return STATUS_BAD_SHAPE, k0
-    if gain.shape[0] < nf or omega.shape[0] < nf or w.shape[0] < nf or hist.shape[1] < nf:
+    if min(gain.shape[0], omega.shape[0], w_trace.shape[1], phi_trace.shape[1], w.shape[0]) < nf:
         return STATUS_BAD_SHAPE, k0
-    if w_trace.shape[1] < nf or phi_trace.shape[1] < nf:
-        return STATUS_BAD_SHAPE, k0
-    if phi.shape[0] < nf or scratch.shape[0] < nf:
+    if min(hist.shape[1], phi.shape[0], scratch.shape[0]) < nf:
         return STATUS_BAD_SHAPE, k0
     if n_sat_out.shape[0] < 1 or w_sq_out.shape[0] < 1:
         return STATUS_BAD_SHAPE, k0
