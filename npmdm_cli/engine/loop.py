@@ -40,7 +40,6 @@ from __future__ import annotations
 import math
 
 import numba
-import numpy as np
 from numba import njit
 
 from npmdm_cli.util.jit import compile_kernel_functions, watch_compiles
@@ -78,20 +77,7 @@ from npmdm_cli.models.plant import rk4_hold  # noqa: E402
 from npmdm_cli.models.plant_setup import P_SIGN  # noqa: E402
 from npmdm_cli.models.sensor import periodic_error  # noqa: E402
 
-__all__ = ["advance", "load_kernel", "simulate"]
-
-
-@njit(cache=True, error_model="numpy")
-def _codes_known(run, plant, law):
-    """False if a sign mode or a feature code has no kernel branch (probed once)."""
-    for mode in (run.sign, int(plant.pp[P_SIGN])):
-        if mode != SIGN_EXACT and mode != SIGN_ATAN:
-            return False
-    for i in range(law.features.shape[0]):
-        probe = F.value(law.features[i], 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0)
-        if math.isnan(probe):
-            return False
-    return True
+__all__ = ["advance", "compiled_loop", "load_kernel", "simulate"]
 
 
 def simulate(inp, out, trace_every):
@@ -100,23 +86,14 @@ def simulate(inp, out, trace_every):
     Returns ``(status, samples_done, w_final)``. The error stored in ``out.e`` is
     ``r - x1`` with the true ``x1`` when ``run.e_true`` and with the measured ``y``
     otherwise (Eq. 35-36 are then computed by the caller over its window). Traces are kept
-    every ``trace_every``-th sample (0: none) while ``out.trace`` has rows. One call of
-    the compiled :func:`advance` from :func:`initial_state` (numpy, once per run: numba
-    compiles the loop alone, not a second copy of it linked into a caller). The loop
-    releases the GIL, so threads run it in parallel.
+    every ``trace_every``-th sample (0: none) while ``out.trace`` has rows. :func:`advance`
+    from :func:`initial_state` (numpy, once per run); the loop releases the GIL.
     """
     st = initial_state(inp)
     status, done = advance(inp, out, trace_every, st)
     return status, done, st.w
 
 
-def load_kernel(inp, out, trace_every) -> None:
-    """Compile :func:`advance` for these arguments' types, or load it from the cache."""
-    args = (inp, out, trace_every, initial_state(inp))
-    advance.compile(tuple(numba.typeof(a) for a in args))
-
-
-@njit(cache=True, error_model="numpy", nogil=True)
 def advance(inp, out, trace_every, st):
     """Simulate the samples of ``inp.signals`` from the state ``st`` on; ``st`` is updated.
 
@@ -126,10 +103,26 @@ def advance(inp, out, trace_every, st):
     uses the run's sample number ``k``, so consecutive chunks give the samples of one call
     bit for bit. Returns ``(status, samples_done)``, the latter counted from the run's start.
     """
-    run, plant, sig, flt, nom, model, lw = (
-        inp.run, inp.plant, inp.signals, inp.filters, inp.nominal, inp.model, inp.law
-    )  # fmt: skip
-    obs_ad, obs_br, obs_by = inp.observer
+    return compiled_loop(inp, out, trace_every, st, st.pe if inp.run["plant_ext"] else None)
+
+
+def load_kernel(inp, out, trace_every) -> None:
+    """Compile the :func:`compiled_loop` :func:`advance` calls for these arguments (or load it)."""
+    st = initial_state(inp)
+    args = (inp, out, trace_every, st, st.pe if inp.run["plant_ext"] else None)
+    compiled_loop.compile(tuple(numba.typeof(a) for a in args))
+
+
+@njit(cache=True, error_model="numpy", nogil=True)
+def compiled_loop(inp, out, trace_every, st, ext_pe):
+    """:func:`advance`'s loop. ``ext_pe`` (``st.pe`` for the extended plant, else None) picks
+    the plant step by its type: numba prunes the other branch, so a run of Eq. (1)-(3) never
+    compiles the extended plant (whose runs get a specialisation of their own).
+    """
+    # every field unpacked once: numba's code then has no copy of the whole tuple per access
+    run, plant, sig, flt, nom, model, lw, obs, sc = inp
+    (x, zv, zr, zd, xm, w, hist, ubuf, ybuf, pp, pe, scalars, counts, phi, scratch, zd_old) = st
+    obs_ad, obs_br, obs_by = obs
     r, rd, rdd, noise = sig
     dv_a, dv_b, dv_c, dv_d = flt.dv
     dob_a, dob_b, dob_c, dob_d = flt.dob
@@ -137,17 +130,18 @@ def advance(inp, out, trace_every, st):
     am_d, bm_d, pb = model
     features, gain, omega, w0 = lw
     e_out, trace, w_trace, phi_trace, n_sat_out, w_sq_out = out
-    k0 = st.counts[0]  # this chunk's first sample
+    k0 = counts[0]  # this chunk's first sample
     m = r.shape[0]
     n = k0 + m
     nf = features.shape[0]
-    w = st.w
     # the loop indexes without bounds checks: every per-sample array must be long enough
     if min(rd.shape[0], rdd.shape[0], noise.shape[0], e_out.shape[0]) < m:
         return STATUS_BAD_SHAPE, k0
     if min(gain.shape[0], omega.shape[0], w_trace.shape[1], phi_trace.shape[1], w.shape[0]) < nf:
         return STATUS_BAD_SHAPE, k0
-    if st.hist.shape[1] < nf or n_sat_out.shape[0] < 1 or w_sq_out.shape[0] < 1:
+    if min(hist.shape[1], phi.shape[0], scratch.shape[0]) < nf:
+        return STATUS_BAD_SHAPE, k0
+    if n_sat_out.shape[0] < 1 or w_sq_out.shape[0] < 1:
         return STATUS_BAD_SHAPE, k0
     # DOB kind (Eq. 32-34; SNR: the controller gets y_hat); unknown codes end the run here
     dob = run.dob
@@ -162,7 +156,10 @@ def advance(inp, out, trace_every, st):
         filter_y = True
     else:
         return STATUS_BAD_CODE, k0
-    if not _codes_known(run, plant, lw):
+    for mode in (run.sign, int(plant.pp[P_SIGN])):  # the sign modes, the feature codes
+        if mode != SIGN_EXACT and mode != SIGN_ATAN:
+            return STATUS_BAD_CODE, k0
+    if not F.known(features):
         return STATUS_BAD_CODE, k0
     aw = run.anti_windup  # anti-windup of x_I (0: none, the thesis)
     if aw != AW.NONE and aw != AW.CLAMP and aw != AW.BACK_CALCULATION:
@@ -179,23 +176,18 @@ def advance(inp, out, trace_every, st):
         return STATUS_BAD_CODE, k0
     # plant state: [x1, x2] of Eq. (2a), or the extended [x1, v1, z, i, x2, v2]; the sensor
     # reads x[im] (im = 0, or the second mass's X_POS2) and x[im + 1] is its velocity
-    x = st.x
-    ext = run.plant_ext
-    pe = st.pe  # copies of the plant's: a scenario writes them (engine.scenario)
+    ext = ext_pe is not None
+    if run.plant_ext != ext:
+        return STATUS_BAD_CODE, k0
     im = X_POS2 if ext and plant.pe[E_TWO_MASS] > 0.5 else 0
     pe_amp = run.periodic_amp
     pe_period = run.periodic_period
     pe_phase = run.periodic_phase
-    zv = st.zv
-    zr = st.zr
     nzd = dob_a.shape[0]
-    zd = st.zd
-    if zd.shape[0] < nzd:
+    if zd.shape[0] < nzd or zd_old.shape[0] < nzd:
         return STATUS_BAD_SHAPE, k0
-    zd_old = np.zeros(nzd)
-    xm = st.xm
-    xi = st.scalars[0]
-    u_prev = st.scalars[1]
+    xi = scalars[0]
+    u_prev = scalars[1]
     ts = run.ts
     substeps = run.substeps
     kp = run.k_p
@@ -215,27 +207,20 @@ def advance(inp, out, trace_every, st):
     win1 = run.win_k1
     n_sat = n_sat_out[0]
     w_sq = w_sq_out[0]
-    pp = st.pp
     # the scenario: scheduled plant changes, sensor dropout (engine.scenario)
-    sc = inp.scenario
     n_ev = sc.idx.shape[0]
     hold = sc.hold
     has_hold = hold.shape[0] > 0
     if has_hold and hold.shape[0] < m:
         return STATUS_BAD_SHAPE, k0
-    y_last = st.scalars[2]
+    y_last = scalars[2]
     # end scenario
     n_delay = run.u_delay  # samples between the computed u and the actuator
-    ubuf = st.ubuf
     n_ydelay = run.y_delay  # samples between the stage position and its reading
-    ybuf = st.ybuf
     if ubuf.shape[0] < n_delay or ybuf.shape[0] < n_ydelay:
         return STATUS_BAD_SHAPE, k0
-    phi = np.zeros(nf)
-    scratch = np.zeros(nf)
-    hist = st.hist  # ring buffer of W(t - tau) for the derivative-free law
     status = STATUS_OK
-    rec = st.counts[1]
+    rec = counts[1]
     k = k0
     while k < n:
         kc = k - k0  # this chunk's index of sample k
@@ -425,10 +410,10 @@ def advance(inp, out, trace_every, st):
             ubuf[slot_u] = u
         else:
             u_act = u
-        if ext:
-            hold_ext(x, u_act, pp, pe, ts, substeps)
-        else:
+        if ext_pe is None:
             rk4_hold(x, u_act, pp, ts, substeps)
+        else:
+            hold_ext(x, u_act, pp, ext_pe, ts, substeps)
         if not (math.isfinite(x[0]) and math.isfinite(x[1]) and math.isfinite(x[im])):
             status = STATUS_NONFINITE
             k += 1
@@ -438,11 +423,11 @@ def advance(inp, out, trace_every, st):
             k += 1
             break
         k += 1
-    st.scalars[0] = xi
-    st.scalars[1] = u_prev
-    st.scalars[2] = y_last
-    st.counts[0] = k
-    st.counts[1] = rec
+    scalars[0] = xi
+    scalars[1] = u_prev
+    scalars[2] = y_last
+    counts[0] = k
+    counts[1] = rec
     n_sat_out[0] = n_sat
     w_sq_out[0] = w_sq
     return status, k
