@@ -4,9 +4,16 @@
 when its runs are done. Reporting in the same process leaves a core idle whenever either
 stage cannot use both: the tail of a run matrix (three runs on two cores), the parent's
 tables and pages, the last figure of a pool. :class:`BackgroundReports` hands each
-finished experiment to one long-lived child process that calls
-:func:`npmdm_cli.report.pages.report_experiment` on it (drawing its figures in its own
-worker pool), while the parent goes on with the next experiment's runs.
+finished experiment to one long-lived child process, while the parent goes on with the
+next experiment's runs.
+
+The child reports the experiments as a pipeline (:func:`_serve`): it writes an
+experiment's tables and comparison as soon as it is handed over
+(:func:`npmdm_cli.report.pages.report_stages`), queues its figures in one pool of worker
+processes that lives as long as the child (:class:`_Figures`), and writes its pages once
+they are drawn. So the figures of consecutive experiments follow each other in the pool
+without a gap, the tables and pages of one are written while the figures of another are
+drawn, and the workers are forked once, not once per experiment.
 
 The child is forked before the first run, so it inherits no kernel or executor threads,
 imports the report's modules while the parent starts its first runs (:func:`_warm`), and
@@ -22,12 +29,18 @@ import multiprocessing
 import os
 import pickle
 import signal
+from collections import deque
+from concurrent.futures import Future, ProcessPoolExecutor, wait
 from pathlib import Path
 
-from npmdm_cli.report.pages import report_experiment
-from npmdm_cli.util.workers import signals_held
+from npmdm_cli.report.pages import report_stages
+from npmdm_cli.util.workers import kill_pool, signals_held, worker_init
 
 __all__ = ["BackgroundReports"]
+
+#: How long the child waits for the oldest experiment's figures before it looks for a
+#: newly handed-over experiment again (s).
+POLL_S = 0.02
 
 
 def _warm() -> None:
@@ -43,8 +56,90 @@ def _warm() -> None:
     plots._mpl()
 
 
+def _call(fn, args):
+    return fn(*args)
+
+
+class _Figures:
+    """The child's figure workers: ``jobs`` processes, forked at the first figure."""
+
+    def __init__(self, jobs: int) -> None:
+        self.jobs = jobs
+        self.pool: ProcessPoolExecutor | None = None
+
+    def submit(self, fn, args) -> Future:
+        if self.pool is None:
+            self.pool = ProcessPoolExecutor(
+                self.jobs,
+                mp_context=multiprocessing.get_context("fork"),
+                initializer=worker_init,
+                initargs=(os.getpid(),),
+            )
+            with signals_held():  # the first submit forks every worker (util.workers)
+                return self.pool.submit(_call, fn, args)
+        return self.pool.submit(_call, fn, args)
+
+    def shutdown(self) -> None:
+        """Wait for the workers to exit (every figure is drawn by then)."""
+        if self.pool is not None:
+            self.pool.shutdown(wait=True)
+
+    def kill(self) -> None:
+        """Kill the workers at once, drawing none of the queued figures."""
+        if self.pool is not None:
+            kill_pool(self.pool)
+
+
+class _Report:
+    """One experiment in the child's pipeline: tables written, figures queued."""
+
+    def __init__(self, item: str, figures: _Figures) -> None:
+        self.item, self.futures, self.stale, self.finish = item, [], [], None
+        self.error: BaseException | None = None
+        try:
+            from npmdm_cli.report import plots  # late: pandas, imported by _warm if needed
+
+            tasks, self.finish = report_stages(Path(item))
+            if figures.jobs <= 1:
+                plots.run_tasks(tasks)
+                return
+            self.stale, units = plots.stale_units(tasks)
+            self.futures = [figures.submit(fn, args) for fn, args, _ in units]
+        except Exception as exc:  # noqa: BLE001 - handed to the parent, which raises it
+            self.error = exc
+
+    def drawn(self, timeout: float | None) -> bool:
+        """True once every figure is drawn (or failed); waits up to ``timeout`` s."""
+        return not wait(self.futures, timeout=timeout).not_done
+
+    def done(self) -> tuple[str, object]:
+        """Wait for the figures, write the pages: the message for the parent."""
+        try:
+            if self.error is not None:
+                raise self.error
+            for f in self.futures:
+                f.result()  # a figure's failure
+            from npmdm_cli.report import plots  # late: pandas
+
+            plots.mark_rendered(self.stale)
+            self.finish()
+        except Exception as exc:  # noqa: BLE001 - handed to the parent, which raises it
+            try:
+                pickle.dumps(exc)
+            except Exception:  # noqa: BLE001
+                exc = RuntimeError(f"{type(exc).__name__}: {exc}")
+            return ("error", exc)
+        return ("done", self.item)
+
+
 def _serve(conn, jobs: int, warm: bool) -> None:
-    """The child: report each folder received until None (or the parent is gone)."""
+    """The child: report each folder received, in a pipeline, until None (or the parent
+    is gone).
+
+    A folder handed over is prepared at once (its tables; its figures queued behind those
+    of the folders before it); the oldest folder's pages are written, and the parent told,
+    as soon as its figures are drawn. Replies come in the order the folders came.
+    """
     with contextlib.suppress(OSError):
         os.setpgid(0, 0)
     # the parent decides about interrupts (it kills this process group); a SIGTERM sent
@@ -54,24 +149,29 @@ def _serve(conn, jobs: int, warm: bool) -> None:
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     if warm:
         _warm()
-    while True:
-        try:
-            item = conn.recv()
-        except EOFError:  # the parent died: nothing more to do
-            return
-        if item is None:
-            conn.send(("closed", None))
-            return
-        try:
-            report_experiment(Path(item), jobs=jobs)
-        except Exception as exc:  # noqa: BLE001 - handed to the parent, which raises it
+    figures = _Figures(jobs)
+    pending: deque[_Report] = deque()
+    try:
+        while True:
+            if pending and not conn.poll():
+                if pending[0].drawn(POLL_S):
+                    conn.send(pending.popleft().done())
+                continue
             try:
-                pickle.dumps(exc)
-            except Exception:  # noqa: BLE001
-                exc = RuntimeError(f"{type(exc).__name__}: {exc}")
-            conn.send(("error", exc))
-        else:
-            conn.send(("done", item))
+                item = conn.recv()
+            except EOFError:  # the parent died: nothing more to do
+                figures.kill()
+                return
+            if item is None:
+                while pending:
+                    conn.send(pending.popleft().done())
+                figures.shutdown()
+                conn.send(("closed", None))
+                return
+            pending.append(_Report(item, figures))
+    except BaseException:
+        figures.kill()
+        raise
 
 
 class BackgroundReports:
@@ -83,7 +183,8 @@ class BackgroundReports:
     Parameters
     ----------
     jobs : int
-        Worker processes the child uses for each experiment's figures.
+        Worker processes the child draws the figures in (one pool for every experiment;
+        1: the figures are drawn in the child itself).
     warm : bool, optional
         Import the report's modules at once (:func:`_warm`). Worth it when figures will be
         drawn; when every report is likely reused from its stamp, those imports are not

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import json
 import shutil
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -43,7 +44,13 @@ from npmdm_cli.report.index_page import index_blocks, index_page, provenances
 from npmdm_cli.report.render import write_pages
 from npmdm_cli.report.tables import load_results, write_tables
 
-__all__ = ["experiment_dirs", "report_all", "report_catalogue", "report_experiment"]
+__all__ = [
+    "experiment_dirs",
+    "report_all",
+    "report_catalogue",
+    "report_experiment",
+    "report_stages",
+]
 
 INDEX_STAMP = ".index-stamp.json"
 """The stamp of a results folder's index page (``npmdm report``, ``npmdm reproduce``)."""
@@ -165,6 +172,17 @@ def report_experiment(results_dir: Path, jobs: int = 1) -> list[Path]:
     tasks, state = _prepare(Path(results_dir))
     _run_tasks(tasks, jobs)
     return _finish(state)
+
+
+def report_stages(results_dir: Path) -> tuple[list, Callable[[], list[Path]]]:
+    """:func:`report_experiment` for a caller that draws the figures itself.
+
+    Writes the tables and the comparison now; returns the figure tasks
+    (:class:`npmdm_cli.report.plots.Task`) and ``finish()``, which writes the pages and
+    returns the artefacts once those tasks are rendered.
+    """
+    tasks, state = _prepare(Path(results_dir))
+    return tasks, lambda: _finish(state)
 
 
 def experiment_dirs(results_root: Path) -> list[Path]:

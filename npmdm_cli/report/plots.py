@@ -404,15 +404,28 @@ def render(task: Task) -> bool:
     return run_tasks([task]) == 1
 
 
-def run_tasks(tasks: list[Task], jobs: int = 1) -> int:
-    """Render the tasks that are not fresh (``jobs`` worker processes); returns their number."""
+def stale_units(tasks: list[Task]) -> tuple[list[Task], list[tuple]]:
+    """The stale tasks (their sidecars removed) and their ``(fn, args, cost)`` jobs, longest
+    first: the caller runs every job, then :func:`mark_rendered` the stale tasks."""
     stale = [t for t in tasks if not t.fresh()]
     for t in stale:
         t.sidecar.unlink(missing_ok=True)
     units = [p for t in stale for p in (t.parts or [(t.fn, t.args, t.cost)])]
+    units.sort(key=lambda p: -p[2])  # longest first (LPT): a pool hands them out in order
+    return stale, units
+
+
+def mark_rendered(stale: list[Task]) -> None:
+    """Write the sidecars of rendered tasks (after all of their jobs have run)."""
+    for t in stale:
+        t.sidecar.parent.mkdir(parents=True, exist_ok=True)
+        t.sidecar.write_text(t.digest + "\n")
+
+
+def run_tasks(tasks: list[Task], jobs: int = 1) -> int:
+    """Render the tasks that are not fresh (``jobs`` worker processes); returns their number."""
+    stale, units = stale_units(tasks)
     if jobs > 1 and len(units) > 1:
-        # longest first (LPT): the pool hands out jobs in this order, one at a time
-        units.sort(key=lambda p: -p[2])
         ctx = multiprocessing.get_context("fork")
         pool = ProcessPoolExecutor(
             max_workers=min(jobs, len(units)),
@@ -433,7 +446,5 @@ def run_tasks(tasks: list[Task], jobs: int = 1) -> int:
     else:
         for t in stale:
             t.fn(*t.args)
-    for t in stale:
-        t.sidecar.parent.mkdir(parents=True, exist_ok=True)
-        t.sidecar.write_text(t.digest + "\n")
+    mark_rendered(stale)
     return len(stale)
