@@ -37,7 +37,6 @@ import math
 
 import numpy as np
 from numba import njit
-from scipy.signal import lfilter
 
 TWO_PI = 2.0 * math.pi
 
@@ -58,6 +57,9 @@ def gauss_markov_noise(
     IIR filter ``b0 / (1 - a z^-1)`` with ``b0 = sqrt(1 - a^2) sigma`` and the initial
     condition that makes the first output ``sigma w_0`` (:func:`scipy.signal.lfilter`).
     """
+    from scipy.signal import lfilter  # on use: the kernel imports this module, white noise
+    # needs no scipy.signal (~0.35 CPU-s)
+
     a = ar1_coefficient(sample_time_s, correlation_time_s)
     w = np.asarray(draws, dtype=np.float64)
     if w.size == 0:

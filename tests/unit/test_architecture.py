@@ -59,7 +59,6 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli", "npmdm_cli.api"): _API,
     ("npmdm_cli.analysis.fast", "scipy.fft"): _SCIPY,
     ("npmdm_cli.analysis.fast", "scipy.fft._pocketfft.pypocketfft"): _SCIPY,
-    ("npmdm_cli.analysis.fast", "scipy.signal"): _SCIPY,
     ("npmdm_cli.api", "npmdm_cli.calibration.output"): _API,
     ("npmdm_cli.api", "npmdm_cli.calibration.registry"): _API,
     ("npmdm_cli.api", "npmdm_cli.cli.app"): _API,
@@ -132,7 +131,11 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.logs.commands", "npmdm_cli.identification.segments"): _SCIPY,
     ("npmdm_cli.logs.commands", "npmdm_cli.identification.stribeck"): _SCIPY,
     ("npmdm_cli.logs.commands", "npmdm_cli.report.pages"): _MPL,
-    ("npmdm_cli.models.estimators", "scipy.signal"): _SCIPY,
+    ("npmdm_cli.models.estimators", "scipy.linalg"): _SCIPY,
+    (
+        "npmdm_cli.models.sensor",
+        "scipy.signal",
+    ): "scipy.signal (~0.35-2 s), only for coloured noise",
     ("npmdm_cli.progress", "rich.progress"): "rich.progress (~0.1-0.4 s), only when a bar is shown",
     ("npmdm_cli.published.claims", "pandas"): _PANDAS,
     ("npmdm_cli.published.compare", "pandas"): _PANDAS,
@@ -178,7 +181,7 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     (
         "npmdm_cli.study.packing",
         "npmdm_cli.models.sensor",
-    ): "models.sensor imports scipy.signal (~2 s), only for coloured noise",
+    ): "models.sensor's noise (scipy.signal, ~0.35-2 s), only for coloured noise",
     ("npmdm_cli.study.packing", "scipy.signal"): _SCIPY,
     ("npmdm_cli.study.records", "pandas"): _PANDAS,
     (
