@@ -191,6 +191,7 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.study.simulation", "npmdm_cli.engine.batch"): _ENGINE,
     ("npmdm_cli.study.simulation", "npmdm_cli.engine.loop"): _ENGINE,
     ("npmdm_cli.study.simulation", "npmdm_cli.engine.start"): _ENGINE,
+    ("npmdm_cli.thesis.runs", "pandas"): _PANDAS,
     ("npmdm_cli.thesis.reproduce", "npmdm_cli.calibration.registry"): _PANDAS,
     ("npmdm_cli.thesis.reproduce", "npmdm_cli.thesis.calibrated"): _PANDAS,
     ("npmdm_cli.thesis.reproduce", "npmdm_cli.thesis.check"): _PANDAS,
