@@ -42,27 +42,23 @@ def scratch(name: str, shape: tuple[int, ...]) -> np.ndarray:
 def _psd_window(nperseg: int, fs: float) -> tuple[np.ndarray, np.ndarray]:
     """``(freq_hz, window)``: the Hann window scaled to a density, and the frequencies.
 
-    What the :class:`scipy.signal.ShortTimeFFT` that :func:`scipy.signal.welch` builds for
-    these arguments holds (``get_window("hann", nperseg)``, ``scale_to="psd"``), computed
-    with scipy's own operations (``general_cosine`` of ``nperseg + 1`` points, the last
-    dropped; the factor ``1 / sqrt(sum(w^2) / T)``, ``T = 1 / fs``; ``rfftfreq``), so the
-    scaling is scipy's to the last bit (``tests/unit/analysis/test_metrics.py`` compares
-    them) without importing scipy.signal (~0.35 CPU-s at the first run); read-only.
+    Taken from the :class:`scipy.signal.ShortTimeFFT` that :func:`scipy.signal.welch`
+    builds for these arguments, so the scaling is scipy's to the last bit; read-only.
     """
-    if nperseg <= 1:
-        w = np.ones(nperseg, dtype=np.float64)
-    else:
-        fac = np.linspace(-np.pi, np.pi, nperseg + 1, dtype=np.float64)
-        w = np.zeros(nperseg + 1, dtype=np.float64)
-        for k, a_k in enumerate(np.asarray([0.5, 1.0 - 0.5], dtype=np.float64)):
-            w += a_k * np.cos(k * fac)
-        w = w[:-1]
-    t = 1 / fs
-    win = w * (1 / np.sqrt(sum(w.real**2 + w.imag**2) / t))
-    freq = np.fft.rfftfreq(nperseg, t)
+    from scipy import signal  # imported on use: scipy.signal costs seconds at start-up
+
+    sft = signal.ShortTimeFFT(
+        signal.get_window("hann", nperseg),
+        nperseg - nperseg // 2,
+        fs,
+        fft_mode="onesided",
+        mfft=nperseg,
+        scale_to="psd",
+        phase_shift=None,
+    )
+    freq = sft.f
     freq.setflags(write=False)
-    win.setflags(write=False)
-    return freq, win
+    return freq, sft.win
 
 
 @functools.lru_cache(maxsize=2)

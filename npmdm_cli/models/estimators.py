@@ -2,8 +2,7 @@
 and the simple noise-reduction DOB of the outlook (Chapter 6, Figure 59).
 
 Each filter is built as a continuous state-space realisation and discretised once with
-:func:`scipy.signal.cont2discrete` (:func:`discretise`); the kernel only multiplies small
-matrices.
+:func:`scipy.signal.cont2discrete`; the kernel only multiplies small matrices.
 """
 
 from __future__ import annotations
@@ -181,33 +180,8 @@ def discretise_snr_dob(
 
 
 def discretise(ss: tuple[np.ndarray, ...], sample_time_s: float, method: str) -> DiscreteFilter:
-    """Discretise ``(A, B, C, D)`` as :func:`scipy.signal.cont2discrete` does.
+    """Discretise ``(A, B, C, D)`` with :func:`scipy.signal.cont2discrete`."""
+    from scipy import signal  # imported on use: scipy.signal costs seconds at start-up
 
-    ``method`` "zoh" (the matrix exponential of ``[[A, B], [0, 0]] Ts``) or "bilinear"
-    (Tustin: ``A_d = (I - A Ts/2)^-1 (I + A Ts/2)``, ``B_d = (I - A Ts/2)^-1 B Ts``,
-    ``C_d = C (I - A Ts/2)^-1``, ``D_d = D + C B_d / 2``). The operations are scipy's own
-    (``scipy.signal._lti_conversion``), with :mod:`scipy.linalg`, so the bits are scipy's
-    (``tests/unit/models/test_estimators.py`` compares them) without importing
-    scipy.signal, ~0.35 CPU-s at the first run.
-    """
-    from scipy import linalg  # on use: the design imports it anyway
-
-    a, b, c, d = ss
-    dt = sample_time_s
-    if method == "zoh":
-        em_upper = np.hstack((a, b))
-        em_lower = np.hstack(
-            (np.zeros((b.shape[1], a.shape[0])), np.zeros((b.shape[1], b.shape[1])))
-        )
-        ms = linalg.expm(dt * np.vstack((em_upper, em_lower)))[: a.shape[0], :]
-        ad, bd, cd, dd = ms[:, 0 : a.shape[1]], ms[:, a.shape[1] :], c, d
-    elif method == "bilinear":  # scipy's "gbt" with alpha = 0.5
-        alpha = 0.5
-        ima = np.eye(a.shape[0]) - alpha * dt * a
-        ad = linalg.solve(ima, np.eye(a.shape[0]) + (1.0 - alpha) * dt * a)
-        bd = linalg.solve(ima, dt * b)
-        cd = linalg.solve(ima.transpose(), c.transpose()).transpose()
-        dd = d + alpha * np.dot(c, bd)
-    else:
-        raise ValueError(f"unknown discretisation {method!r} (zoh or bilinear)")
+    ad, bd, cd, dd, _ = signal.cont2discrete(ss, sample_time_s, method=method)
     return DiscreteFilter(np.asarray(ad), np.asarray(bd), np.asarray(cd), np.asarray(dd))

@@ -60,6 +60,7 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli", "npmdm_cli.api"): _API,
     ("npmdm_cli.analysis.fast", "scipy.fft"): _SCIPY,
     ("npmdm_cli.analysis.fast", "scipy.fft._pocketfft.pypocketfft"): _SCIPY,
+    ("npmdm_cli.analysis.fast", "scipy.signal"): _SCIPY,
     ("npmdm_cli.api", "npmdm_cli.calibration.output"): _API,
     ("npmdm_cli.api", "npmdm_cli.calibration.registry"): _API,
     ("npmdm_cli.api", "npmdm_cli.cli.app"): _API,
@@ -134,7 +135,7 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.logs.commands", "npmdm_cli.identification.segments"): _SCIPY,
     ("npmdm_cli.logs.commands", "npmdm_cli.identification.stribeck"): _SCIPY,
     ("npmdm_cli.logs.commands", "npmdm_cli.report.pages"): _MPL,
-    ("npmdm_cli.models.estimators", "scipy.linalg"): _SCIPY,
+    ("npmdm_cli.models.estimators", "scipy.signal"): _SCIPY,
     (
         "npmdm_cli.models.sensor",
         "scipy.signal",

@@ -99,23 +99,3 @@ else:
 def test_probe_sees_a_heavy_import() -> None:
     """The probe itself works: importing the engine does load numba."""
     assert _modules_after("import npmdm_cli.engine.loop")["numba"]
-
-
-RUN = """
-from pathlib import Path
-from npmdm_cli.study.experiment import build_runs, run_experiment
-from npmdm_cli.thesis.runs import catalogue_dir
-for stem in ("table02_sine_sim", "table03_noise_sim", "snr_dob_fig60"):
-    config, out = catalogue_dir() / f"{{stem}}.yaml", Path({out!r}) / stem
-    raw, base, runs, name = build_runs(config, None)
-    run_experiment(config, runs, raw, base, name, out, jobs=2, frame=False, git={{}})
-"""
-
-
-def test_runs_with_white_noise_import_no_scipy_signal(tmp_path: Path) -> None:
-    """The filters (``cont2discrete``'s operations), the PSD window and white noise need no
-    scipy.signal (~0.35 CPU-s before the first run of ``reproduce``); the runs do import
-    numba and scipy.linalg (the kernel and the LQR design)."""
-    seen = _modules_after(RUN.format(out=str(tmp_path)), ("scipy.signal", "numba", "scipy.linalg"))
-    assert seen == {"scipy.signal": False, "numba": True, "scipy.linalg": True}
-    assert len(list(tmp_path.glob("*/runs/*.json"))) == 3 + 3 + 2

@@ -24,7 +24,6 @@ from npmdm_cli.models.estimators import (
     classical_dob_ss,
     differentiator_ss,
     discretise,
-    snr_dob_ss,
     tau_from_cutoff_hz,
 )
 from npmdm_cli.models.parameters import TABLE1, TABLE10
@@ -186,35 +185,6 @@ def test_discretise_zoh_matches_expm():
     np.testing.assert_allclose(f.B, e[:2, 2:], rtol=1e-12, atol=1e-12 * np.abs(e[:2, 2:]).max())
     np.testing.assert_array_equal(f.C, c)
     np.testing.assert_array_equal(f.D, d)
-
-
-def _realisations():
-    yield differentiator_ss(TAU)
-    yield differentiator_ss(1.0 / (2.0 * math.pi * 250.0))
-    for params in (TABLE1, TABLE10):
-        for wc in (100.0, 1000.0, 5000.0):
-            yield classical_dob_ss(params, wc)
-            a, b, c, d = snr_dob_ss(params, wc)
-            yield a, b[:, :1], c, d[:, :1]  # one input path at a time, as discretise_snr_dob
-            yield a, b[:, 1:], c, d[:, 1:]
-
-
-@pytest.mark.parametrize("method", ["zoh", "bilinear"])
-@pytest.mark.parametrize("ts", [TS, 1e-3, 5e-5])
-def test_discretise_is_scipy_cont2discrete_bit_for_bit(method, ts):
-    """Without scipy.signal, the same operations: the same bits as cont2discrete."""
-    for ss in _realisations():
-        f = discretise(ss, ts, method)
-        ref = signal.cont2discrete(ss, ts, method=method)[:4]
-        for got, want in zip((f.A, f.B, f.C, f.D), ref, strict=True):
-            want = np.asarray(want)
-            assert (got.dtype, got.shape) == (want.dtype, want.shape)
-            assert got.tobytes() == want.tobytes()
-
-
-def test_discretise_refuses_an_unknown_method():
-    with pytest.raises(ValueError, match="unknown discretisation 'foh'"):
-        discretise(differentiator_ss(TAU), TS, "foh")
 
 
 # ---- discretised DOB, as the kernel gets it --------------------------------------------------------
