@@ -77,7 +77,10 @@ from npmdm_cli.models.plant import rk4_hold  # noqa: E402
 from npmdm_cli.models.plant_setup import P_SIGN  # noqa: E402
 from npmdm_cli.models.sensor import periodic_error  # noqa: E402
 
-__all__ = ["advance", "compiled_loop", "load_kernel", "simulate"]
+__all__ = ["ROBUST_CODES", "advance", "compiled_loop", "load_kernel", "simulate"]
+
+#: the laws whose code a loop compiles only with ``robust_ws`` (:func:`compiled_loop`)
+ROBUST_CODES = frozenset((sigma.CODE, e_mod.CODE, projection.CODE, dead_zone.CODE))
 
 
 def simulate(inp, out, trace_every):
@@ -103,21 +106,32 @@ def advance(inp, out, trace_every, st):
     uses the run's sample number ``k``, so consecutive chunks give the samples of one call
     bit for bit. Returns ``(status, samples_done)``, the latter counted from the run's start.
     """
-    return compiled_loop(inp, out, trace_every, st, st.pe if inp.run["plant_ext"] else None)
+    return compiled_loop(inp, out, trace_every, st, *_specialisation(inp, st))
+
+
+def _specialisation(inp, st):
+    """:func:`compiled_loop`'s last two arguments: ``ext_pe`` and ``robust_ws``."""
+    run = inp.run
+    return (
+        st.pe if run["plant_ext"] else None,
+        st.scratch if int(run["law"]) in ROBUST_CODES else None,
+    )
 
 
 def load_kernel(inp, out, trace_every) -> None:
     """Compile the :func:`compiled_loop` :func:`advance` calls for these arguments (or load it)."""
     st = initial_state(inp)
-    args = (inp, out, trace_every, st, st.pe if inp.run["plant_ext"] else None)
+    args = (inp, out, trace_every, st, *_specialisation(inp, st))
     compiled_loop.compile(tuple(numba.typeof(a) for a in args))
 
 
 @njit(cache=True, error_model="numpy", nogil=True)
-def compiled_loop(inp, out, trace_every, st, ext_pe):
+def compiled_loop(inp, out, trace_every, st, ext_pe, robust_ws):
     """:func:`advance`'s loop. ``ext_pe`` (``st.pe`` for the extended plant, else None) picks
     the plant step by its type: numba prunes the other branch, so a run of Eq. (1)-(3) never
-    compiles the extended plant (whose runs get a specialisation of their own).
+    compiles the extended plant (whose runs get a specialisation of their own). ``robust_ws``
+    (``st.scratch`` for a run of one of the robust laws, sigma, e-modification, projection
+    and dead zone, else None) does the same for those four laws.
     """
     # every field unpacked once: numba's code then has no copy of the whole tuple per access
     run, plant, sig, flt, nom, model, lw, obs, sc = inp
@@ -342,17 +356,21 @@ def compiled_loop(inp, out, trace_every, st, ext_pe):
         # 7a. integral-type laws (Eq. 62, 86 and the robust variants), one branch per law
         if law == integral.CODE:
             integral.step(w, phi, s, gain, ts)
-        elif law == sigma.CODE:
-            sigma.step(w, phi, s, gain, ts, run.sigma)
-        elif law == e_mod.CODE:
-            e_mod.step(w, phi, s, gain, ts, run.mu)
-        elif law == projection.CODE:
-            projection.step(w, phi, s, gain, ts, run.w_max, run.epsilon, scratch)
-        elif law == dead_zone.CODE:
-            dead_zone.step(w, phi, s, gain, ts, run.e0)
+        elif robust_ws is not None:  # the robust laws: compiled only for their runs
+            if law == sigma.CODE:
+                sigma.step(w, phi, s, gain, ts, run.sigma)
+            elif law == e_mod.CODE:
+                e_mod.step(w, phi, s, gain, ts, run.mu)
+            elif law == projection.CODE:
+                projection.step(w, phi, s, gain, ts, run.w_max, run.epsilon, robust_ws)
+            elif law == dead_zone.CODE:
+                dead_zone.step(w, phi, s, gain, ts, run.e0)
+            elif law != none.CODE and law != derivative_free.CODE:
+                status = STATUS_BAD_CODE  # a law without a kernel branch
+                break
         elif law != none.CODE and law != derivative_free.CODE:
-            status = STATUS_BAD_CODE  # a law without a kernel branch
-            break
+            status = STATUS_BAD_CODE  # a law without a kernel branch, or a robust law's run
+            break  # without its specialisation
         # 7b. controller states: differentiators, DOB, reference model, x_I
         z0 = zv[0]
         z1 = zv[1]
