@@ -130,8 +130,7 @@ def compiled_loop(inp, out, trace_every, st, ext_pe, robust_ws):
     """:func:`advance`'s loop. ``ext_pe`` (``st.pe`` for the extended plant, else None) picks
     the plant step by its type: numba prunes the other branch, so a run of Eq. (1)-(3) never
     compiles the extended plant (whose runs get a specialisation of their own). ``robust_ws``
-    (``st.scratch`` for a run of one of the robust laws, sigma, e-modification, projection
-    and dead zone, else None) does the same for those four laws.
+    (``st.scratch`` for a run of a law in :data:`ROBUST_CODES`, else None) does the same.
     """
     # every field unpacked once: numba's code then has no copy of the whole tuple per access
     run, plant, sig, flt, nom, model, lw, obs, sc = inp

@@ -1,0 +1,51 @@
+"""The loop's specialisations: the extended plant and the robust laws only for their runs."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from npmdm_cli.config.schema import ExperimentConfig
+from npmdm_cli.control.laws import LAWS
+from npmdm_cli.engine import codes as K
+from npmdm_cli.engine import inputs as I
+from npmdm_cli.engine.loop import ROBUST_CODES, _specialisation, compiled_loop
+from npmdm_cli.engine.start import initial_state
+from npmdm_cli.study import simulation as S
+
+
+def _prepared(law: str) -> S.KernelInputs:
+    cfg = ExperimentConfig(
+        duration_s=0.01,
+        sensor={"noise_std_m": 1e-9},
+        controllers=[{"preset": "new_mrac", "law": law}],
+        reference={"kind": "sine", "amplitude_m": 1e-7, "frequency_hz": 5 / (2 * math.pi)},
+    )
+    return S.prepare(cfg, cfg.controllers[0], 0)
+
+
+def test_the_robust_codes_are_the_four_robust_laws():
+    assert ROBUST_CODES == {LAWS[n] for n in ("sigma", "e_mod", "projection", "dead_zone")}
+
+
+@pytest.mark.parametrize("law", sorted(LAWS))
+def test_only_a_robust_law_gets_the_robust_workspace(law):
+    p = _prepared(law)
+    st = initial_state(p.kernel)
+    ext_pe, robust_ws = _specialisation(p.kernel, st)
+    assert ext_pe is None
+    assert (robust_ws is st.scratch) == (LAWS[law] in ROBUST_CODES)
+    assert (robust_ws is None) == (LAWS[law] not in ROBUST_CODES)
+
+
+def test_a_robust_law_in_the_thesis_laws_loop_ends_in_bad_code():
+    """Without ``robust_ws`` the loop has no branch for sigma: it ends the run at once."""
+    p = _prepared("sigma")
+    st = initial_state(p.kernel)
+    out = I.outputs(p.n_steps, p.n_features, 0)
+    status, done = compiled_loop(p.kernel, out, 0, st, None, None)
+    assert status == K.STATUS_BAD_CODE and done == 0
+    st = initial_state(p.kernel)
+    status, done = compiled_loop(p.kernel, out, 0, st, None, st.scratch)
+    assert status == K.STATUS_OK and done == p.n_steps
