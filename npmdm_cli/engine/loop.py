@@ -69,6 +69,7 @@ from npmdm_cli.engine.codes import (  # noqa: E402
     STATUS_NONFINITE,
     STATUS_OK,
 )
+from npmdm_cli.engine.plan import robust_loop  # noqa: E402
 from npmdm_cli.engine.scenario import apply_events  # noqa: E402
 from npmdm_cli.engine.start import initial_state  # noqa: E402
 from npmdm_cli.models.extended_plant import E_TWO_MASS, X_POS2, hold_ext  # noqa: E402
@@ -77,10 +78,7 @@ from npmdm_cli.models.plant import rk4_hold  # noqa: E402
 from npmdm_cli.models.plant_setup import P_SIGN  # noqa: E402
 from npmdm_cli.models.sensor import periodic_error  # noqa: E402
 
-__all__ = ["ROBUST_CODES", "advance", "compiled_loop", "load_kernel", "simulate"]
-
-#: the laws whose code a loop compiles only with ``robust_ws`` (:func:`compiled_loop`)
-ROBUST_CODES = frozenset((sigma.CODE, e_mod.CODE, projection.CODE, dead_zone.CODE))
+__all__ = ["advance", "compiled_loop", "load_kernel", "simulate"]
 
 
 def simulate(inp, out, trace_every):
@@ -114,7 +112,7 @@ def _specialisation(inp, st):
     run = inp.run
     return (
         st.pe if run["plant_ext"] else None,
-        st.scratch if int(run["law"]) in ROBUST_CODES else None,
+        st.scratch if robust_loop(run["law"]) else None,
     )
 
 
@@ -130,7 +128,8 @@ def compiled_loop(inp, out, trace_every, st, ext_pe, robust_ws):
     """:func:`advance`'s loop. ``ext_pe`` (``st.pe`` for the extended plant, else None) picks
     the plant step by its type: numba prunes the other branch, so a run of Eq. (1)-(3) never
     compiles the extended plant (whose runs get a specialisation of their own). ``robust_ws``
-    (``st.scratch`` for a run of a law in :data:`ROBUST_CODES`, else None) does the same.
+    (``st.scratch`` for the robust laws' loop, :func:`npmdm_cli.engine.plan.robust_loop`,
+    else None) does the same for the four robust laws.
     """
     # every field unpacked once: numba's code then has no copy of the whole tuple per access
     run, plant, sig, flt, nom, model, lw, obs, sc = inp

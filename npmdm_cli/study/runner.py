@@ -104,8 +104,11 @@ def run_records(
             on_done(rec)
     if not todo:
         return rows, 0
+    from npmdm_cli.control.laws import LAWS
+    from npmdm_cli.engine.plan import expect
     from npmdm_cli.study import executors as X
 
+    expect(LAWS[r.ctrl.law] for r in todo)  # a matrix with a robust law: one loop for all
     sink = X.Sink(str(records_dir), rows, on_done)
     try:
         _execute(X, todo, jobs, sink, trace_dir, scheduler, executor, save_traces)

@@ -4,13 +4,16 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.control.laws import LAWS
 from npmdm_cli.engine import codes as K
 from npmdm_cli.engine import inputs as I
-from npmdm_cli.engine.loop import ROBUST_CODES, _specialisation, compiled_loop
+from npmdm_cli.engine import plan
+from npmdm_cli.engine.loop import _specialisation, compiled_loop
+from npmdm_cli.engine.plan import ROBUST_CODES
 from npmdm_cli.engine.start import initial_state
 from npmdm_cli.study import simulation as S
 
@@ -29,8 +32,14 @@ def test_the_robust_codes_are_the_four_robust_laws():
     assert ROBUST_CODES == {LAWS[n] for n in ("sigma", "e_mod", "projection", "dead_zone")}
 
 
+@pytest.fixture
+def unplanned(monkeypatch):
+    """No robust law expected (another test's matrix may have expected one)."""
+    monkeypatch.setattr(plan, "_EXPECTED", [False])
+
+
 @pytest.mark.parametrize("law", sorted(LAWS))
-def test_only_a_robust_law_gets_the_robust_workspace(law):
+def test_only_a_robust_law_gets_the_robust_workspace(law, unplanned):
     p = _prepared(law)
     st = initial_state(p.kernel)
     ext_pe, robust_ws = _specialisation(p.kernel, st)
@@ -49,3 +58,29 @@ def test_a_robust_law_in_the_thesis_laws_loop_ends_in_bad_code():
     st = initial_state(p.kernel)
     status, done = compiled_loop(p.kernel, out, 0, st, None, st.scratch)
     assert status == K.STATUS_OK and done == p.n_steps
+
+
+def test_a_matrix_with_a_robust_law_gives_every_run_the_robust_loop(unplanned):
+    """After :func:`plan.expect` with a robust law every run takes that loop (one compile);
+    with thesis laws only, nothing changes."""
+    p = _prepared("integral")
+    st = initial_state(p.kernel)
+    plan.expect([LAWS["integral"], LAWS["derivative_free"]])
+    assert _specialisation(p.kernel, st)[1] is None
+    plan.expect([LAWS["integral"], LAWS["projection"]])
+    assert _specialisation(p.kernel, st)[1] is st.scratch
+    plan.expect([LAWS["integral"]])  # kept for the rest of the process
+    assert _specialisation(p.kernel, st)[1] is st.scratch
+
+
+def test_the_thesis_laws_give_the_same_result_in_either_loop():
+    """The robust branches are not taken by the other laws: the same samples, bit for bit."""
+    for law in ("integral", "derivative_free", "none"):
+        p = _prepared(law)
+        out = [I.outputs(p.n_steps, p.n_features, 1) for _ in range(2)]
+        states = [initial_state(p.kernel) for _ in range(2)]
+        compiled_loop(p.kernel, out[0], 1, states[0], None, None)
+        compiled_loop(p.kernel, out[1], 1, states[1], None, states[1].scratch)
+        np.testing.assert_array_equal(out[0].e, out[1].e)
+        np.testing.assert_array_equal(out[0].trace, out[1].trace)
+        np.testing.assert_array_equal(states[0].w, states[1].w)
