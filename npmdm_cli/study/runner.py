@@ -13,6 +13,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from npmdm_cli.control.laws import LAWS
+from npmdm_cli.engine.plan import expect
 from npmdm_cli.study.matrix import Run
 from npmdm_cli.study.records import (
     StorageError,
@@ -104,8 +106,6 @@ def run_records(
             on_done(rec)
     if not todo:
         return rows, 0
-    from npmdm_cli.control.laws import LAWS
-    from npmdm_cli.engine.plan import expect
     from npmdm_cli.study import executors as X
 
     expect(LAWS[r.ctrl.law] for r in todo)  # a matrix with a robust law: one loop for all
