@@ -136,7 +136,7 @@ def run(
     """
     with _as_npmdm_errors():
         from npmdm_cli.cli.app import UsageError
-        from npmdm_cli.study.experiment import build_runs, run_experiment
+        from npmdm_cli.study.experiment import build_runs, check_model_folder, run_experiment
 
         sets, n_model = _set_options(overrides), 0
         if isinstance(config, Mapping):
@@ -147,19 +147,22 @@ def run(
         else:
             path, loaded = Path(config), None
             stem = path.stem
-        if model is not None:
+        record = None
+        if model is not None:  # as `npmdm run --model`: its settings first, then the overrides
+            from npmdm_cli.calibration import registry
             from npmdm_cli.calibration.output import overlay_sets
-            from npmdm_cli.calibration.registry import is_ensemble, read_ensemble, resolve
 
-            where = resolve(model)
-            if is_ensemble(where):
-                members = ", ".join(map(str, read_ensemble(where).members))
+            where = registry.resolve(model)
+            if registry.is_ensemble(where):
+                members = ", ".join(map(str, registry.read_ensemble(where).members))
                 raise UsageError(
                     f"--model {model}: an ensemble; run each member ({members}) with "
                     "model=MEMBER, or `npmdm run CONFIG --model` for the band"
                 )
-            model_sets = overlay_sets(where, stem)
+            ov_path, ov = registry.load(model, Path("configs"))
+            model_sets = overlay_sets(ov_path, stem)
             sets, n_model = model_sets + sets, len(model_sets)
+            record = registry.model_record(ov_path, ov)
         tuned = ""
         if controller_overlay is not None:
             from npmdm_cli.config.controller_overlay import tuned_experiment
@@ -174,13 +177,14 @@ def run(
             name = stem
         if out is not None and str(out) == "":
             raise UsageError("--out: empty path (give a folder)")
-        folder = name + (f"@{Path(where).stem}" if model is not None else "") + tuned
+        folder = name + (f"@{record['name']}" if record is not None else "") + tuned
         out_dir = Path(out) if out is not None else Path("results") / folder
         if out_dir.exists() and not out_dir.is_dir():
             raise UsageError(f"--out {out_dir}: exists and is not a directory")
+        check_model_folder(out_dir, "nominal" if record is None else record["name"])
         frame, manifest = run_experiment(
             path, runs, raw, base, name, out_dir, jobs=jobs, force=force,
-            save_traces=save_traces, sets=sets,
+            save_traces=save_traces, sets=sets, model=record,
         )  # fmt: skip
     frame.attrs["manifest"] = manifest
     frame.attrs["out"] = str(out_dir)

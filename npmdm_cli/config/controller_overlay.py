@@ -18,7 +18,7 @@ from pydantic import Field, ValidationError
 
 from npmdm_cli.config.errors import ConfigError, format_validation_error
 from npmdm_cli.config.limits import NAME_RE
-from npmdm_cli.config.overrides import PathError, set_path
+from npmdm_cli.config.overrides import PathError, apply_override, parse_set_option, set_path
 from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.models.parameters import Strict
 
@@ -106,15 +106,46 @@ def apply_controller_overlay(raw: dict, ov: ControllerOverlay, source: Path) -> 
 
 
 def tuned_experiment(
-    raw: dict, sets: list[str], n_model: int, source: Path
-) -> tuple[ControllerOverlay, list[str], list[str]]:
+    raw: dict, sets: list[str] | None, n_model: int, source: Path
+) -> tuple[ControllerOverlay, list[str] | None, list[str]]:
     """Apply the overlay file ``source`` to the experiment mapping ``raw`` (in place) as
-    ``run --controller-overlay`` does: ``(overlay, --set items, lines)``.
+    ``run --controller-overlay`` does.
 
-    ``sets`` are the ``--set`` items, the first ``n_model`` a machine model's: the overlay's
-    experiment paths go after those (``tune`` tuned on top of the model), before the user's.
+    Parameters
+    ----------
+    raw : dict
+        The experiment's raw mapping (``load_yaml``), changed in place.
+    sets : list of str or None
+        The ``--set`` items, the first ``n_model`` a machine model's.
+    n_model : int
+        How many of ``sets`` are the model's.
+    source : pathlib.Path
+        The overlay file.
+
+    Returns
+    -------
+    tuple
+        ``(overlay, --set items, lines)``. A user's ``--set controllers=[...]`` (the whole
+        list) is applied to ``raw`` first and leaves the items, so that the overlay tunes the
+        entries of the list chosen; the overlay's experiment paths go after the model's
+        items (``tune`` tuned on top of the model) and before the user's, which still win.
+
+    Raises
+    ------
+    ConfigError
+        An unreadable overlay, an experiment without the overlay's preset, a bad path.
     """
     ov = read_controller_overlay(source)
+    sets = list(sets) if sets is not None else None
+    if sets:
+        keep = sets[:n_model]
+        for item in sets[n_model:]:
+            key, value = parse_set_option(item)
+            if key == "controllers":
+                apply_override(raw, key, value)
+            else:
+                keep.append(item)
+        sets = keep
     lines = apply_controller_overlay(raw, ov, source)
     if n_model:
         sets = [*sets[:n_model], *experiment_sets(ov), *sets[n_model:]]

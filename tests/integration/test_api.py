@@ -136,3 +136,18 @@ def test_run_with_a_controller_overlay_is_the_cli_run(tmp_path, monkeypatch):
     plain = npmdm.run(config, out=tmp_path / "plain").set_index("controller")
     assert plain.loc["dfmrac", "rmse_nm"] != api_rows.loc["dfmrac", "rmse_nm"]
     assert plain.loc["pi_sfc", "rmse_nm"] != api_rows.loc["pi_sfc", "rmse_nm"]  # the DOB cutoff
+
+
+def test_run_on_a_model_records_it_and_keeps_to_its_folder(tmp_path, monkeypatch):
+    """As ``npmdm run --model``: ``results/<name>@<model>``, the model in manifest.json and
+    runs.csv, and a folder of another model refused in one line."""
+    monkeypatch.chdir(tmp_path)
+    config = write_config(tmp_path / "c.yaml", tiny_config(name="m", controllers=["pi_sfc"]))
+    frame = npmdm.run(config, model="machine_cv_h3")
+    assert Path(frame.attrs["out"]) == Path("results") / "m@machine_cv_h3"
+    assert frame.attrs["manifest"]["model"]["name"] == "machine_cv_h3"
+    assert set(read_runs(Path(frame.attrs["out"]))["model"]) == {"machine_cv_h3"}
+    npmdm.run(config, out=tmp_path / "nominal")
+    with pytest.raises(npmdm.NpmdmError, match="model") as err:
+        npmdm.run(config, model="machine_cv_h3", out=tmp_path / "nominal")
+    assert "\n" not in str(err.value)

@@ -60,3 +60,20 @@ def test_reproduce_applies_the_overlay_to_the_experiments_with_its_preset(tmp_pa
     assert said == ["controller overlay o (tuned): dfmrac tuned in 1 of 2 experiments"]
     with pytest.raises(ConfigError, match="no experiment selected runs dfmrac"):
         _apply_controller_overlay(tmp_path / "o.yaml", [b], loaded, said.append)
+
+
+def test_a_whole_controllers_set_is_applied_before_the_overlay(tmp_path):
+    """``--set controllers=[...]`` picks the list; the overlay then tunes its entries (it
+    replaced the tuned entry after the overlay, so Table 12's gains ran)."""
+    from npmdm_cli.config.controller_overlay import tuned_experiment
+
+    ov = {"name": "o", "controller": {"preset": "dfmrac", "gains": [2.0] * 5}}
+    (tmp_path / "o.yaml").write_text(yaml.safe_dump(ov))
+    raw = {"controllers": ["pi_sfc", "new_mrac", "dfmrac"]}
+    user = ['controllers=["dfmrac"]', "duration_s=1.0"]
+    _, sets, _ = tuned_experiment(raw, ["plant.x=1", *user], 1, tmp_path / "o.yaml")
+    assert raw["controllers"] == [ov["controller"]]
+    assert sets == ["plant.x=1", "duration_s=1.0"]
+    raw = {"controllers": ["dfmrac"]}
+    _, sets, _ = tuned_experiment(raw, None, 0, tmp_path / "o.yaml")
+    assert sets is None and raw["controllers"] == [ov["controller"]]
