@@ -57,8 +57,8 @@ def gauss_markov_noise(
     IIR filter ``b0 / (1 - a z^-1)`` with ``b0 = sqrt(1 - a^2) sigma`` and the initial
     condition that makes the first output ``sigma w_0`` (:func:`scipy.signal.lfilter`).
     """
-    from scipy.signal import lfilter  # on use: the kernel imports this module, white noise
-    # needs no scipy.signal (~0.35 CPU-s)
+    from scipy.signal import lfilter  # on use: the kernel imports this module, and white
+    # noise needs no scipy.signal
 
     a = ar1_coefficient(sample_time_s, correlation_time_s)
     w = np.asarray(draws, dtype=np.float64)

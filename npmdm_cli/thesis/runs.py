@@ -139,7 +139,7 @@ def run_catalogue(
         warm = any(not (results_root / _folder(p, loaded) / STAMP).is_file() for p in paths)
         if warm:
             # imported once, before the fork, for both: the child's reports need it, and so
-            # do the runs.csv of the runs computed here (~0.1 CPU-s saved)
+            # do the runs.csv of the runs computed here
             import pandas  # noqa: F401
         # forked before the first run: the child inherits no kernel or executor threads
         reports = BackgroundReports(jobs, warm=warm)

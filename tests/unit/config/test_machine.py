@@ -1,4 +1,4 @@
-"""Tests of the machine-extension options in npmdm_cli.config.sections (issue 9).
+"""Tests of the machine-extension options in npmdm_cli.config.sections.
 
 Each option: the default is off (``extended`` False, P_n unchanged, no offset), bad values
 are rejected with the key named, and the dotted-path form of ``feedforward_offset`` that an

@@ -12,6 +12,7 @@ from npmdm_cli.control.laws import LAWS
 from npmdm_cli.engine import codes as K
 from npmdm_cli.engine import inputs as I
 from npmdm_cli.engine import plan
+from npmdm_cli.engine.codes import STATUS_OK
 from npmdm_cli.engine.loop import _specialisation, compiled_loop
 from npmdm_cli.engine.plan import ROBUST_CODES
 from npmdm_cli.engine.start import initial_state
@@ -79,8 +80,11 @@ def test_the_thesis_laws_give_the_same_result_in_either_loop():
         p = _prepared(law)
         out = [I.outputs(p.n_steps, p.n_features, 1) for _ in range(2)]
         states = [initial_state(p.kernel) for _ in range(2)]
-        compiled_loop(p.kernel, out[0], 1, states[0], None, None)
-        compiled_loop(p.kernel, out[1], 1, states[1], None, states[1].scratch)
+        done = [
+            compiled_loop(p.kernel, out[0], 1, states[0], None, None),
+            compiled_loop(p.kernel, out[1], 1, states[1], None, states[1].scratch),
+        ]
+        assert done[0] == done[1] == (STATUS_OK, p.n_steps), (law, done)  # ran, not refused
         np.testing.assert_array_equal(out[0].e, out[1].e)
         np.testing.assert_array_equal(out[0].trace, out[1].trace)
         np.testing.assert_array_equal(states[0].w, states[1].w)
