@@ -84,7 +84,8 @@ class SweepConfig(Strict):
 
 
 def canonical(value: object) -> str:
-    """A swept value as its run key sees it (``1e-7`` and ``1.0e-7`` are one value)."""
+    """Deterministic JSON (sorted keys, no spaces): a swept value as its run key sees it
+    (``1e-7`` and ``1.0e-7`` are one value), and what run keys hash."""
     return json.dumps(value, sort_keys=True, separators=(",", ":"), default=str)
 
 

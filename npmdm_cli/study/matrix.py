@@ -16,7 +16,6 @@ import copy
 import functools
 import hashlib
 import itertools
-import json
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -34,7 +33,7 @@ from npmdm_cli.config.errors import (
 )
 from npmdm_cli.config.limits import MAX_SWEEP_RUNS
 from npmdm_cli.config.overrides import PathError, set_path
-from npmdm_cli.config.schema import ExperimentConfig
+from npmdm_cli.config.schema import ExperimentConfig, canonical
 from npmdm_cli.control.laws import ControllerConfig
 from npmdm_cli.fingerprint import __version__, source_hash
 
@@ -72,13 +71,9 @@ class Run:
     noise_seed: int
 
 
-def canonical_json(obj: Any) -> str:
-    """Deterministic JSON (sorted keys, no spaces) for hashing."""
-    return json.dumps(obj, sort_keys=True, separators=(",", ":"), default=str)
-
-
 def content_hash(obj: Any) -> str:
-    return hashlib.sha256(canonical_json(obj).encode()).hexdigest()
+    """SHA-256 of :func:`~npmdm_cli.config.schema.canonical` JSON (the run keys' hash)."""
+    return hashlib.sha256(canonical(obj).encode()).hexdigest()
 
 
 def noise_seed(scenario_hash: str, base_seed: int) -> int:

@@ -42,8 +42,9 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, StrictFloat, StrictInt, StrictStr, ValidationError
 
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS
+from npmdm_cli.config.schema import canonical
 from npmdm_cli.fingerprint import library_version, source_hash
-from npmdm_cli.study.matrix import Run, canonical_json
+from npmdm_cli.study.matrix import Run
 from npmdm_cli.util.memo import Memo, per_object
 
 if TYPE_CHECKING:
@@ -163,7 +164,7 @@ def scenario_hash(run_: Run) -> str:
     canonical JSON (sorted keys, no spaces: the whole is the parts joined), the scenario's
     made once for all its controllers (:func:`_scenario_json`).
     """
-    ctrl = canonical_json(run_.ctrl.model_dump(mode="json"))
+    ctrl = canonical(run_.ctrl.model_dump(mode="json"))
     text = '{"controller":' + ctrl + ',"scenario":' + _scenario_json(run_.scenario) + "}"
     return hashlib.sha256(text.encode()).hexdigest()
 
@@ -181,7 +182,7 @@ def _scenario_json(scenario: Any) -> str:
     return per_object(
         _SCENARIO_JSON,
         scenario,
-        lambda s: canonical_json(s.model_dump(mode="json", exclude=_NOT_COMPUTED_FROM)),
+        lambda s: canonical(s.model_dump(mode="json", exclude=_NOT_COMPUTED_FROM)),
     )
 
 
