@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from conftest import calibration_yaml
+from calibration_helpers import calibration_yaml
 
 from npmdm_cli.calibration.config import load_calibration, with_also
 from npmdm_cli.calibration.objective import Evaluator

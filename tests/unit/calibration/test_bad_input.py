@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from conftest import calibration_yaml
+from calibration_helpers import calibration_yaml
 from typer.testing import CliRunner
 
 from npmdm_cli.cli import app

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import EXPERIMENT, calibration_yaml, simulated_published
+from calibration_helpers import EXPERIMENT, calibration_yaml, simulated_published
 
 from npmdm_cli.calibration import objective, session
 from npmdm_cli.calibration.config import load_calibration

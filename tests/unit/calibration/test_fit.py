@@ -6,7 +6,7 @@ import json
 import math
 
 import pytest
-from conftest import TRUE_SIGMA, calibration_yaml  # at import: tests/unit/tuning has a conftest too
+from calibration_helpers import TRUE_SIGMA, calibration_yaml
 
 from npmdm_cli.calibration import objective, session
 from npmdm_cli.calibration.plans import runs_for

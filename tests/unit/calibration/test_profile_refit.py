@@ -12,7 +12,7 @@ import json
 
 import numpy as np
 import pytest
-from conftest import TRUE_SIGMA, calibration_yaml
+from calibration_helpers import TRUE_SIGMA, calibration_yaml
 
 from npmdm_cli.calibration import session
 

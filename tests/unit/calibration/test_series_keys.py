@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import calibration_yaml
+from calibration_helpers import calibration_yaml
 
 from npmdm_cli.calibration.config import load_calibration, scoped_values
 from npmdm_cli.calibration.output import Overlay, overlay_sets, summary, write_overlay
