@@ -45,6 +45,7 @@ from npmdm_cli.tuning.paths import (
     is_experiment_key,
     split_values,
     tuned_controller,
+    value_at,
 )
 
 #: The runs.csv columns the constraints read (written by the anti-windup metrics).
@@ -145,21 +146,14 @@ def _write_out_vector(raw: dict, key: str, scenario: Any) -> None:
     """Write out the vector an indexed experiment path sets one entry of (``design.q_lqr.0``),
     from the validated scenario, where the config leaves it to its default (Table 11): an
     index can only set an entry of a list that is there."""
-    *parents, last = key.split(".")
-    if not last.isdigit():
+    parent, _, last = key.rpartition(".")
+    if not last.isdigit() or value_at(raw, parent) is not None:
         return
-    node: Any = raw
-    for part in parents:
-        if not isinstance(node, dict):
-            return
-        if part not in node:
-            value: Any = scenario
-            for name in parents:
-                value = getattr(value, name, None)
-            if isinstance(value, tuple | list):
-                set_path(raw, ".".join(parents), list(value))
-            return
-        node = node[part]
+    value: Any = scenario
+    for name in parent.split("."):
+        value = getattr(value, name, None)
+    if isinstance(value, tuple | list):
+        set_path(raw, parent, list(value))
 
 
 def case_runs(case: Case, controller: dict[str, Any], exp_values: dict[str, Any]) -> list[Run]:

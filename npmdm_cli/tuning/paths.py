@@ -33,6 +33,19 @@ def is_experiment_key(key: str) -> bool:
     return key.split(".", 1)[0] in EXPERIMENT_SECTIONS
 
 
+def value_at(data: Any, dotted: str) -> Any:
+    """The value at ``dotted`` in a raw mapping (numeric parts index lists), None where
+    there is none."""
+    for part in dotted.split("."):
+        if isinstance(data, dict):
+            data = data.get(part)
+        elif isinstance(data, list) and part.isdigit() and int(part) < len(data):
+            data = data[int(part)]
+        else:
+            return None
+    return data
+
+
 def split_values(values: dict[str, Any]) -> tuple[dict[str, Any], dict[str, Any]]:
     """``(controller paths, experiment paths)`` of a parameter vector."""
     ctrl = {k: v for k, v in values.items() if not is_experiment_key(k)}

@@ -28,7 +28,13 @@ from npmdm_cli.study.records import atomic_write_text
 from npmdm_cli.study.rows import interrupted
 from npmdm_cli.tuning.config import TuningConfig, overlay_path
 from npmdm_cli.tuning.evaluator import TuneEvaluator
-from npmdm_cli.tuning.paths import is_experiment_key, load_tuning, split_values, tuned_controller
+from npmdm_cli.tuning.paths import (
+    is_experiment_key,
+    load_tuning,
+    split_values,
+    tuned_controller,
+    value_at,
+)
 from npmdm_cli.tuning.report import compare, write_report
 from npmdm_cli.util.signals import interrupting_signal
 
@@ -43,23 +49,11 @@ def with_baseline_start(cfg: TuningConfig, base: dict[str, Any]) -> TuningConfig
     params = {}
     for key, p in cfg.parameters.items():
         if p.initial is None and not is_experiment_key(key):
-            v = _get(base, key)
+            v = value_at(base, key)
             if isinstance(v, int | float) and p.bounds[0] <= v <= p.bounds[1]:
                 p = p.model_copy(update={"initial": float(v)})
         params[key] = p
     return cfg.model_copy(update={"parameters": params})
-
-
-def _get(data: Any, dotted: str) -> Any:
-    """The value at ``dotted`` (numeric parts index lists), None where there is none."""
-    for part in dotted.split("."):
-        if isinstance(data, dict):
-            data = data.get(part)
-        elif isinstance(data, list) and part.isdigit() and int(part) < len(data):
-            data = data[int(part)]
-        else:
-            return None
-    return data
 
 
 def _document(cfg: TuningConfig, source: Path, ev: TuneEvaluator, status: str) -> dict:
@@ -130,9 +124,7 @@ def _whole_vectors(exp_v: dict[str, Any], ev: TuneEvaluator) -> dict[str, Any]:
         if last.isdigit():
             found = set()
             for case in ev.cases:
-                node: Any = case.raw
-                for part in parent.split("."):
-                    node = node.get(part) if isinstance(node, dict) else None
+                node = value_at(case.raw, parent)
                 found.add(tuple(node) if isinstance(node, list | tuple) else None)
             if len(found) == 1 and None not in found:
                 vector = list(out.get(parent) or found.pop())
