@@ -176,6 +176,15 @@ def run_cli(*args: Any, cwd: Path, timeout: float = 600) -> subprocess.Completed
     )
 
 
+def run_reproduce(*args: Any, cwd: Path) -> subprocess.CompletedProcess:
+    """``npmdm reproduce ARGS`` in a subprocess that ends without a traceback, in 0 or 1
+    (1: a claim's experiment is missing from a shortened catalogue)."""
+    proc = run_cli("reproduce", *args, cwd=cwd)
+    assert proc.returncode in (0, 1), proc.stderr
+    assert "Traceback" not in proc.stderr
+    return proc
+
+
 @contextlib.contextmanager
 def session_process(args: list[str], cwd: Path) -> Iterator[subprocess.Popen]:
     """A CLI subprocess in its own session (process group); killed whatever happens."""

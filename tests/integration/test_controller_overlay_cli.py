@@ -14,7 +14,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
-from helpers import run_cli, tiny_model_catalogue
+from helpers import run_cli, run_reproduce, tiny_model_catalogue
 
 #: Table 12's DFMRAC Gamma is (10, 10, 1e3, 1e2, 1e2); these are a hundred times larger.
 TUNED = {
@@ -39,12 +39,10 @@ def _rows(path: Path) -> pd.DataFrame:
 
 @pytest.fixture(scope="module")
 def reproduced(work):
-    proc = run_cli(
-        "reproduce", "--configs", "configs", "--only", "3", "--model", "quiet",
+    proc = run_reproduce(
+        "--configs", "configs", "--only", "3", "--model", "quiet",
         "--controller-overlay", "fast.yaml", cwd=work,
     )  # fmt: skip
-    assert proc.returncode in (0, 1), proc.stderr  # 1: a claim's experiment is missing
-    assert "Traceback" not in proc.stderr
     return proc
 
 
@@ -92,11 +90,10 @@ def test_the_tuned_experiment_paths_win_over_the_model(work):
         "--controller-overlay", "cut.yaml", cwd=work,
     )  # fmt: skip
     assert run.returncode == 0, run.stderr
-    rep = run_cli(
-        "reproduce", "--configs", "configs", "--only", "3", "--model", "dobbed",
+    run_reproduce(
+        "--configs", "configs", "--only", "3", "--model", "dobbed",
         "--controller-overlay", "cut.yaml", cwd=work,
     )  # fmt: skip
-    assert rep.returncode in (0, 1), rep.stderr
     for folder in (
         work / "results" / "table03_noise_sim@dobbed+cut",
         work / "results" / "reproduction+cut" / "models" / "dobbed" / "table03_noise_sim",
@@ -109,11 +106,10 @@ def test_the_tuned_experiment_paths_win_over_the_model(work):
 def test_an_ensemble_runs_every_member_with_the_tuned_controller(work, reproduced):
     """``--model ENSEMBLE``: each member under ``models/<member>/`` with the tuned DFMRAC
     (the quiet member's rows are those of ``--model quiet``), then the band."""
-    proc = run_cli(
-        "reproduce", "--configs", "configs", "--only", "3", "--model", "duo",
+    run_reproduce(
+        "--configs", "configs", "--only", "3", "--model", "duo",
         "--controller-overlay", "fast.yaml", "--results", "ens", cwd=work,
     )  # fmt: skip
-    assert proc.returncode in (0, 1), proc.stderr
     models = work / "ens" / "models"
     quiet = work / "results" / "reproduction+fast" / "models" / "quiet"
     pd.testing.assert_frame_equal(

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from helpers import run_cli, tiny_model_catalogue
+from helpers import run_cli, run_reproduce, tiny_model_catalogue
 
 
 @pytest.fixture(scope="module")
@@ -31,12 +31,10 @@ def _one_line_exit_2(proc) -> str:
 
 @pytest.fixture(scope="module")
 def reproduced(work):
-    proc = run_cli(
-        "reproduce", "--configs", "configs", "--only", "3", "--results", "results",
+    proc = run_reproduce(
+        "--configs", "configs", "--only", "3", "--results", "results",
         "--model", "duo", cwd=work,
     )  # fmt: skip
-    assert proc.returncode in (0, 1), proc.stderr  # 1: a claim's experiment is missing
-    assert "Traceback" not in proc.stderr
     return proc
 
 
@@ -155,11 +153,10 @@ def test_a_cross_validated_model_carries_its_conformal_band(work):
     cell of a banded column group ``simulated ×/÷ 10**q``, writes it beside the runs and
     says which coverage predicts (out of fold) and which is in-sample."""
     (work / "configs" / "machine" / "banded.yaml").write_text(BANDED)
-    proc = run_cli(
-        "reproduce", "--configs", "configs", "--only", "3", "--results", "results_banded",
+    proc = run_reproduce(
+        "--configs", "configs", "--only", "3", "--results", "results_banded",
         "--model", "banded", cwd=work,
     )  # fmt: skip
-    assert proc.returncode in (0, 1), proc.stderr
     assert "conformal band at 80 %" in proc.stdout and "out of fold: coverage 3/4" in proc.stdout
     d = work / "results_banded" / "models"
     band = pd.read_csv(d / "banded" / "band.csv")

@@ -16,6 +16,7 @@ from helpers import (
     cli_cmd,
     read_runs,
     run_cli,
+    run_reproduce,
     subprocess_env,
     tiny_config,
     write_config,
@@ -211,12 +212,10 @@ def test_reproduce_with_model_prints_warns_and_records(tmp_path):
     configs = tmp_path / "catalogue"
     write_config(configs / "table03_noise_sim.yaml", TABLE3_TINY)
     results = tmp_path / "results"
-    proc = run_cli(
-        "reproduce", "--configs", configs, "--only", "3", "--results", results,
+    proc = run_reproduce(
+        "--configs", configs, "--only", "3", "--results", results,
         "--model", "machine_h3", cwd=tmp_path,
     )  # fmt: skip
-    assert proc.returncode in (0, 1), proc.stderr  # 1: a claim's experiment is missing
-    assert "Traceback" not in proc.stderr
     out = proc.stdout.splitlines()
     assert out[0].startswith("model machine_h3 (hypothesis; ")
     assert out.index("  plant (physics):") < out.index(
