@@ -136,7 +136,12 @@ def run(
     """
     with _as_npmdm_errors():
         from npmdm_cli.cli.app import UsageError
-        from npmdm_cli.study.experiment import build_runs, check_model_folder, run_experiment
+        from npmdm_cli.study.experiment import (
+            build_runs,
+            check_model_folder,
+            default_out_dir,
+            run_experiment,
+        )
 
         sets, n_model = _set_options(overrides), 0
         if isinstance(config, Mapping):
@@ -163,7 +168,7 @@ def run(
             model_sets = overlay_sets(ov_path, stem)
             sets, n_model = model_sets + sets, len(model_sets)
             record = registry.model_record(ov_path, ov)
-        tuned = ""
+        tuned = None
         if controller_overlay is not None:
             from npmdm_cli.config.controller_overlay import tuned_experiment
             from npmdm_cli.config.yaml import load_yaml
@@ -171,14 +176,13 @@ def run(
             if loaded is None:
                 loaded = load_yaml(path)
             ov, sets, _ = tuned_experiment(loaded[0], sets, n_model, Path(controller_overlay))
-            tuned = f"+{ov.name}"
+            tuned = ov.name
         raw, base, runs, name = build_runs(path, sets, loaded=loaded)
         if isinstance(config, Mapping):
             name = stem
         if out is not None and str(out) == "":
             raise UsageError("--out: empty path (give a folder)")
-        folder = name + (f"@{record['name']}" if record is not None else "") + tuned
-        out_dir = Path(out) if out is not None else Path("results") / folder
+        out_dir = Path(out) if out is not None else default_out_dir(name, record, tuned)
         if out_dir.exists() and not out_dir.is_dir():
             raise UsageError(f"--out {out_dir}: exists and is not a directory")
         check_model_folder(out_dir, "nominal" if record is None else record["name"])

@@ -101,7 +101,12 @@ def run_cmd(
     window out says so in one line first (validate --resolved shows every default).
     """
     # late: the command's machinery stays out of `npmdm --help`
-    from npmdm_cli.study.experiment import build_runs, check_model_folder, run_experiment
+    from npmdm_cli.study.experiment import (
+        build_runs,
+        check_model_folder,
+        default_out_dir,
+        run_experiment,
+    )
 
     record, n_model = None, 0
     if model is not None:  # the overlay's settings first, so an explicit --set wins
@@ -161,9 +166,7 @@ def run_cmd(
         return
     if out == "":
         raise UsageError("--out: empty path (give a folder)")
-    default = name if record is None else f"{name}@{record['name']}"  # a model's own folder
-    default += f"+{tuned_name}" if tuned_name else ""  # and a tuned controller's
-    out_dir = Path(out) if out is not None else Path("results") / default
+    out_dir = Path(out) if out is not None else default_out_dir(name, record, tuned_name)
     if out_dir.exists() and not out_dir.is_dir():
         raise UsageError(f"--out {out_dir}: exists and is not a directory")
     check_model_folder(out_dir, "nominal" if record is None else record["name"])

@@ -151,6 +151,13 @@ def _versions() -> tuple[tuple[str, str], ...]:
     return tuple(out)
 
 
+def default_out_dir(name: str, model: dict | None, tuned: str | None) -> Path:
+    """``results/<name>``, with ``@<model>`` for a machine model's runs (their own folder)
+    and ``+<overlay>`` for a tuned controller's, as ``run`` names them."""
+    folder = name if model is None else f"{name}@{model['name']}"
+    return Path("results") / (folder + (f"+{tuned}" if tuned else ""))
+
+
 def check_model_folder(out_dir: Path, model: str) -> None:
     """Refuse a results folder whose manifest.json names another model than ``model``
     (``nominal`` without ``--model``): one model's runs never overwrite another's."""
