@@ -16,6 +16,8 @@ from multiprocessing import resource_tracker
 from pathlib import Path
 from typing import Any
 
+from npmdm_cli.control.laws import LAWS
+from npmdm_cli.engine.plan import expect
 from npmdm_cli.study.executors.base import (
     CONNECT_TIMEOUT_S,
     POLL_S,
@@ -112,8 +114,12 @@ def _abandon_local_cluster() -> None:
         atexit.unregister(spec.close_clusters)
 
 
+#: Seconds the connect waits beyond the client's own timeout before it gives up on it.
+_GRACE_S = 2.0
+
+
 def _connect(scheduler: str, client_cls, stop: StopFlag | None):
-    """``client_cls(scheduler)`` within :data:`CONNECT_TIMEOUT_S` in all, handshake included.
+    """``client_cls(scheduler)`` within :data:`CONNECT_TIMEOUT_S` (plus a grace), handshake included.
 
     Dask's own timeout covers the TCP connect only: a server that accepts the connection
     and never speaks Dask's protocol (a web dashboard) keeps the constructor waiting for
@@ -138,7 +144,9 @@ def _connect(scheduler: str, client_cls, stop: StopFlag | None):
 
     builder = threading.Thread(target=build, name="npmdm-dask-connect", daemon=True)
     builder.start()
-    deadline = time.monotonic() + CONNECT_TIMEOUT_S
+    # the client's own timeout (a refused connection, retried) must be able to end first:
+    # without the grace a loaded machine reported a refused port as a silent server
+    deadline = time.monotonic() + CONNECT_TIMEOUT_S + _GRACE_S
     try:
         while builder.is_alive() and time.monotonic() < deadline:
             if stop is not None:
@@ -181,7 +189,12 @@ def dask(
 
     try:
         futures = client.map(
-            execute, todo, trace_dir=Path(trace_dir) if trace_dir else None, pure=False, retries=1
+            execute_expecting,
+            todo,
+            trace_dir=Path(trace_dir) if trace_dir else None,
+            laws=tuple(sorted({LAWS[r.ctrl.law] for r in todo})),
+            pure=False,
+            retries=1,
         )
         by_future = dict(zip(futures, todo, strict=True))
         pending = set(futures)
@@ -214,6 +227,17 @@ def dask(
         _close_quietly(client, cluster, wait_s=2.0)
         raise
     _close_quietly(client, cluster)
+
+
+def execute_expecting(r: Run, trace_dir: Path | None, laws: tuple[int, ...]) -> dict[str, Any]:
+    """On a worker: note the matrix's law codes (:func:`~npmdm_cli.engine.plan.expect`),
+    then run ``r``.
+
+    A worker process does not share the client's plan, so without it a worker given runs
+    of a robust and a thesis law would compile both loops.
+    """
+    expect(laws)
+    return execute(r, trace_dir=trace_dir)
 
 
 def _dask_result(fut, stop: StopFlag) -> Any:

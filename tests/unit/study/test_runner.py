@@ -176,3 +176,23 @@ def test_traced_threads_stop_after_the_runs_in_flight_and_record_them(tmp_path, 
     assert 1 <= len(done) < len(many)  # the runs not started were cancelled
     for key in done:  # every recorded run has its trace file
         assert (tmp_path / "traces" / f"{key}.npz").exists()
+
+
+def test_a_dask_worker_takes_the_matrix_plan_before_it_runs(runs, monkeypatch) -> None:
+    """A worker process does not share the client's plan: the task carries the law codes,
+    so a worker given a robust law's runs and a thesis law's compiles one loop."""
+    from npmdm_cli.control.laws import integral, sigma
+    from npmdm_cli.engine import plan
+    from npmdm_cli.study.executors import dask_cluster
+
+    monkeypatch.setattr(plan, "_EXPECTED", [False])
+    seen: list[bool] = []
+    monkeypatch.setattr(
+        dask_cluster,
+        "execute",
+        lambda r, trace_dir=None: seen.append(plan.robust_loop(integral.CODE)) or {},
+    )
+    dask_cluster.execute_expecting(runs[0], None, (integral.CODE,))
+    assert seen == [False]
+    dask_cluster.execute_expecting(runs[0], None, (integral.CODE, sigma.CODE))
+    assert seen == [False, True]
