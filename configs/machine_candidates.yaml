@@ -1,4 +1,4 @@
-# Issue 9: every model-extension candidate on the Chapter-5 sine sweeps (Tables 6-9), so
+# Every model-extension candidate on the Chapter-5 sine sweeps (Tables 6-9), so
 # that each candidate's signature can be seen next to the thesis model ("baseline").
 # Set-up of table06_07_sine_frequency_100nm.yaml and table08_09_sine_frequency_1mm.yaml
 # (Table-10 plant, 1 nm noise, classical DOB, 12 s, metrics from 1 s), at 100 nm and 1 mm.
@@ -9,7 +9,7 @@
 # (d) Table 7's 2-3x excess at 100 nm, 1-2 Hz. Only `feedforward_offset` (not physics: an
 # implementation-mismatch hypothesis) gives (a)-(c); LuGre's pre-sliding spring gives (d).
 name: machine_candidates
-description: Model-extension candidates on the 100 nm and 1 mm sine sweeps (issue 9)
+description: Model-extension candidates on the 100 nm and 1 mm sine sweeps
 table: "6, 7, 8, 9"
 duration_s: 12.0
 plant: {parameters: table10}

@@ -1,8 +1,8 @@
-# Issue 12, item 4: friction growth (wear). At t = 5 s the Coulomb and static friction of
+# Friction growth (wear). At t = 5 s the Coulomb and static friction of
 # Eq. (3) grow by 50 % (F_c 2.5 -> 3.75 N, F_s 5 -> 7.5 N) as a step; the features'
 # v_s and delta and every design stay nominal.
 name: friction_growth
-description: Friction growth, F_c and F_s +50 % at 5 s (issue 12)
+description: Friction growth, F_c and F_s +50 % at 5 s
 duration_s: 10.0
 sample_time_s: 1.0e-4
 # Section 4.2 set-up (Table-10 plant, Table-1 design, 1 nm white noise, no DOB) on a faster

@@ -1,9 +1,9 @@
-# Issue 12, item 4: a payload step. At t = 5 s the moving mass grows by 20 % (1.7 -> 2.04 kg);
+# A payload step. At t = 5 s the moving mass grows by 20 % (1.7 -> 2.04 kg);
 # the controllers keep their nominal design (Table 1). Only the inertia changes here (the
 # vertical axis's weight compensation is assumed to carry the payload's weight; schedule an
 # external_force_N event to model an uncompensated weight).
 name: payload_step
-description: Payload step, mass +20 % at 5 s (issue 12)
+description: Payload step, mass +20 % at 5 s
 duration_s: 10.0
 sample_time_s: 1.0e-4
 # Section 4.2 set-up (Table-10 plant, Table-1 design, 1 nm white noise, no DOB) on a faster

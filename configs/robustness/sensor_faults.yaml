@@ -1,9 +1,9 @@
-# Issue 12, item 4: sensor faults. At t = 4 s a 5 ms burst of 50 nm outliers (random sign,
+# Sensor faults. At t = 4 s a 5 ms burst of 50 nm outliers (random sign,
 # 50 samples, added to the 1 nm noise); at t = 7 s the interferometer drops out for 10
 # samples (1 ms) and the controller gets its last reading. Recovery columns: the burst
 # (peak_error_after_nm, recovery_time_s) and the dropout (event2_*).
 name: sensor_faults
-description: Sensor outlier burst at 4 s and a 10-sample dropout at 7 s (issue 12)
+description: Sensor outlier burst at 4 s and a 10-sample dropout at 7 s
 duration_s: 10.0
 sample_time_s: 1.0e-4
 # Section 4.2 set-up (Table-10 plant, Table-1 design, 1 nm white noise, no DOB) on a faster

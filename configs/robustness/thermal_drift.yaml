@@ -1,8 +1,8 @@
-# Issue 12, item 4: a slow thermal drift of the spring constant (the guiding springs'
+# A slow thermal drift of the spring constant (the guiding springs'
 # stiffness falls with temperature): c goes from 350 N/m down by 10 % as a linear ramp
 # from t = 2 s to t = 14 s. The recovery band is from t = 2 s (the start of the drift).
 name: thermal_drift
-description: Thermal drift, spring constant -10 % over 12 s (issue 12)
+description: Thermal drift, spring constant -10 % over 12 s
 duration_s: 16.0
 sample_time_s: 1.0e-4
 # Section 4.2 set-up (Table-10 plant, Table-1 design, 1 nm white noise, no DOB) on a faster
