@@ -14,12 +14,14 @@ was at least ``X - 20`` points, so a simulated 97.6 % "held" a published 70.4 %.
 claims that are not reductions both columns are the same criterion.
 
 :func:`npmdm_cli.published.evaluation.evaluate` computes them from a results folder;
-:func:`npmdm_cli.report.claims.write_claims` writes ``claims.csv``.
+:func:`npmdm_cli.report.claims.write_claims` writes ``claims.csv``. The claims read from
+published table cells (:attr:`Claim.tables`) can also be computed from simulated values
+given cell by cell (:class:`SimulatedCells`, e.g. a cross-validation's out-of-fold
+predictions), with the same formulas.
 """
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,7 +29,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from npmdm_cli.published.tables import load_published
+from npmdm_cli.published.cell_source import SimulatedCells
+from npmdm_cli.published.cell_source import published as _published
 from npmdm_cli.util.npz import load_npz
 
 if TYPE_CHECKING:
@@ -51,13 +54,29 @@ class Claim:
     """One statement: its text, where the thesis makes it, and how it is computed.
 
     ``needs`` names the catalogue experiments whose results the computation reads; a
-    claim is evaluated only when all of them are under the results root.
+    claim is evaluated only when all of them are under the results root. ``not_cells``
+    says why a claim reads no published table cell (traces, presets or a figure that no
+    table holds); such a claim takes only a results folder.
     """
 
     text: str
     source: str
-    compute: Callable[[Path], dict]
+    compute: Callable[[Path | SimulatedCells], dict]
     needs: tuple[str, ...] = ()
+    not_cells: str = ""
+
+    @property
+    def tables(self) -> tuple[int, ...]:
+        """The published tables whose cells the claim reads (empty: not cell-based)."""
+        return tuple(getattr(self.compute, "tables", ()))
+
+
+def _simulated(source, experiment: str, table: int, metric: str, row_key: str | None):
+    """A table's simulated metric from ``source``: a results folder (its experiment's
+    ``runs.csv``) or :class:`SimulatedCells` (the table's cells)."""
+    if isinstance(source, SimulatedCells):
+        return source.table(table, metric)
+    return _sim_table(Path(source), experiment, metric, row_key)
 
 
 def _sim_table(root: Path, experiment: str, metric: str, row_key: str | None) -> pd.DataFrame:
@@ -72,12 +91,6 @@ def _sim_table(root: Path, experiment: str, metric: str, row_key: str | None) ->
     if row_key is None:
         return runs.groupby("preset")[metric].first().to_frame().T
     return runs.pivot_table(index=row_key, columns="preset", values=metric, aggfunc="first")
-
-
-@functools.cache
-def _published() -> pd.DataFrame:
-    """The published cells, read once per process (only filtered, never modified)."""
-    return load_published()
 
 
 def _pub_table(table: int, metric: str) -> pd.DataFrame:
@@ -104,10 +117,10 @@ def _round_index(t: pd.DataFrame) -> pd.DataFrame:
 def reduction_claim(
     experiment: str, table: int, metric: str, row_key: str, rows, new, ref, claimed: float
 ) -> Callable[[Path], dict]:
-    def compute(root: Path) -> dict:
+    def compute(root: Path | SimulatedCells) -> dict:
         pub = _reduction(_round_index(_pub_table(table, metric)), rows, new, ref)
         sim = _reduction(
-            _round_index(_sim_table(root, experiment, metric, row_key)), rows, new, ref
+            _round_index(_simulated(root, experiment, table, metric, row_key)), rows, new, ref
         )
         if not np.isfinite(sim):
             raise ValueError(f"{experiment}: simulated table has missing cells (failed runs)")
@@ -121,6 +134,7 @@ def reduction_claim(
             "at_least": bool(sim >= claimed - tol),
         }
 
+    compute.tables = (table,)
     return compute
 
 
@@ -138,9 +152,9 @@ def spread_claim(experiment, table, metric, row_key, rows, bound) -> Callable[[P
             raise ValueError(f"{experiment}: simulated table has missing cells (failed runs)")
         return float(spread.max() * 100.0)
 
-    def compute(root: Path) -> dict:
+    def compute(root: Path | SimulatedCells) -> dict:
         pub = stat(_round_index(_pub_table(table, metric)))
-        sim = stat(_round_index(_sim_table(root, experiment, metric, row_key)))
+        sim = stat(_round_index(_simulated(root, experiment, table, metric, row_key)))
         return {
             "published": round(pub, 1),
             "simulated": round(sim, 1),
@@ -148,6 +162,7 @@ def spread_claim(experiment, table, metric, row_key, rows, bound) -> Callable[[P
             "holds": bool(sim <= bound),
         }
 
+    compute.tables = (table,)
     return compute
 
 
@@ -173,9 +188,9 @@ def unknown_input_claim(bound: float) -> Callable[[Path], dict]:
             vals.append((1 - t["dfmrac_un"] / t["dfmrac"]).to_numpy())
         return float(100.0 * np.concatenate(vals).mean())
 
-    def compute(root: Path) -> dict:
+    def compute(root: Path | SimulatedCells) -> dict:
         pub = stat([_pub_table(t, m) for _, t, m, _ in UN_EXPERIMENTS])
-        sim = stat([_sim_table(root, e, m, k) for e, _, m, k in UN_EXPERIMENTS])
+        sim = stat([_simulated(root, e, t, m, k) for e, t, m, k in UN_EXPERIMENTS])
         return {
             "published": round(pub, 1),
             "simulated": round(sim, 1),
@@ -183,6 +198,7 @@ def unknown_input_claim(bound: float) -> Callable[[Path], dict]:
             "holds": bool(sim <= bound),
         }
 
+    compute.tables = tuple(t for _, t, _, _ in UN_EXPERIMENTS)
     return compute
 
 
@@ -374,17 +390,20 @@ CLAIMS: tuple[Claim, ...] = (
         "3.1, 4.1-4.2, 5.1",
         drift_claim,
         ("weight_drift",),
+        "the weight traces of a 300 s run (Figures 11-13, 17-19); no table holds them",
     ),
     Claim(
         "The reduced adaptive controllers perform the same",
         "5.1.1, 5.2.2 (Fig. 42, 57)",
         reduced_claim(10),
         ("reduced_sine_5mm", "reduced_step_5mm_s"),
+        "simulated reduced against full presets (Figures 42, 57); no table has a reduced column",
     ),
     Claim(
         "The SNR-DOB lowers max error and RMSE against the classical DOB",
         "Ch. 6 (Fig. 60)",
         snr_dob_claim,
         ("snr_dob_fig60",),
+        "Fig. 60 is a Chapter 4 simulation, in no machine table and so in no fold",
     ),
 )
