@@ -22,6 +22,7 @@ import numpy as np
 import pandas as pd
 
 from npmdm_cli.calibration.config import CalibrationConfig
+from npmdm_cli.calibration.cv_claims import claims_lines
 from npmdm_cli.calibration.folds import cv_scores, fold_of, fold_protocol
 from npmdm_cli.calibration.objective import Evaluation, Evaluator
 from npmdm_cli.calibration.optimise import optimise
@@ -180,7 +181,8 @@ def predicted_cells(record: dict[str, Any]) -> pd.DataFrame:
 
 
 def score_lines(scores: dict[str, Any]) -> list[str]:
-    """The cross-validated scores in a few lines (a median never without its x1.5 share)."""
+    """The cross-validated scores in a few lines (a median never without its x1.5 share),
+    then the out-of-fold claims (:func:`~npmdm_cli.calibration.cv_claims.claims_lines`)."""
     lines = [
         f"cross-validated over folds {', '.join(scores['scored_folds']) or '(none)'}"
         + (
@@ -217,6 +219,8 @@ def score_lines(scores: dict[str, Any]) -> list[str]:
         lines.append(
             f"  conformal band at {100 * band['level']:.0f} %: {half}; out of fold {where}"
         )
+    if scores.get("claims"):
+        lines += ["  " + line for line in claims_lines(scores["claims"])]
     return lines
 
 

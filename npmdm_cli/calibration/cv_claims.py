@@ -17,6 +17,7 @@ are "not cell-based".
 
 from __future__ import annotations
 
+import os
 from collections.abc import Iterable
 from typing import Any
 
@@ -161,12 +162,36 @@ def claims_lines(rec: dict[str, Any], *, detail: bool = True) -> list[str]:
     return lines
 
 
+def compare_lines(records: dict[str, dict[str, Any]]) -> list[str]:
+    """Structures side by side: per structure the out-of-fold count, then one line per
+    claim with each structure's verdict (``holds``, ``fails``, ``-`` not scorable,
+    ``n/c`` not cell-based)."""
+    short = {HOLDS: "holds", FAILS: "fails", NOT_SCORABLE: "-", NOT_CELLS: "n/c"}
+    names = list(records)
+    lines = [f"claims out of fold ({BAR}):"]
+    for name, rec in records.items():
+        lines.append(
+            f"  {name:<22} {rec['holds']} of {rec['scorable']} scorable hold, "
+            f"{rec['not_scorable']} not scorable, {rec['not_cell_based']} not cell-based"
+        )
+    common = os.path.commonprefix(names) if len(names) > 1 else ""
+    common = common[: common.rfind("_") + 1]  # machine_cv, machine_cv_h3 -> cv, cv_h3
+    label = [n[len(common) :] or n for n in names]
+    width = max([len(n) for n in label] + [5])
+    lines.append("  " + " ".join(f"{n:>{width}}" for n in label) + "  claim")
+    for i, c in enumerate(CLAIMS):
+        marks = " ".join(f"{short[records[n]['claims'][i]['verdict']]:>{width}}" for n in names)
+        lines.append(f"  {marks}  {c.text[:70]}")
+    return lines
+
+
 __all__ = [
     "BAR",
     "COLUMNS",
     "NoOutOfFold",
     "claims_lines",
     "claims_record",
+    "compare_lines",
     "out_of_fold_cells",
     "out_of_fold_claims",
 ]

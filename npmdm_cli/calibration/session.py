@@ -32,6 +32,7 @@ from npmdm_cli.calibration.config import (
     with_also,
 )
 from npmdm_cli.calibration.crossval import FoldFailed, predicted_cells, run_folds, score_lines
+from npmdm_cli.calibration.cv_claims import claims_record
 from npmdm_cli.calibration.fitted import report_lines, write_fitted_overlay
 from npmdm_cli.calibration.folds import band_record, cv_scores
 from npmdm_cli.calibration.objective import Evaluation, Evaluator
@@ -298,6 +299,8 @@ def _cross_validate(
     predicted = predicted_cells(record)
     scores = cv_scores(predicted, cv.looked_at)
     scores["band"] = band_record(predicted, scores["scored_folds"])
+    if len(predicted):  # the claims judged on the out-of-fold predictions
+        scores["claims"] = claims_record(record, cv.looked_at)
     for line in score_lines(scores):
         echo(line)
     return {"folds": record, "cross_validation": scores}

@@ -86,13 +86,15 @@ def crossval_cmd(
         Path | None, typer.Option("--out", help="write crossval.json and band.csv here")
     ] = None,
 ) -> None:
-    """Compare cross-validated machine models: scores per structure and their bands."""
+    """Compare cross-validated machine models: scores per structure, their bands and the
+    claims judged on their out-of-fold predictions."""
     # late: the command's machinery stays out of `npmdm --help`
+    from npmdm_cli.calibration.cv_claims import NoOutOfFold, claims_record, compare_lines
     from npmdm_cli.calibration.folds import compare, conformal_lines
     from npmdm_cli.calibration.output import write_json
     from npmdm_cli.published.bands import coverage_lines
 
-    docs = {}
+    docs, claims = {}, {}
     for path in results:
         path = path / "calibration.json" if path.is_dir() else path
         try:
@@ -106,6 +108,12 @@ def crossval_cmd(
                 ],
                 2,
             )
+        try:
+            claims[str(doc.get("name") or path.parent.name)] = claims_record(
+                doc["folds"], (doc.get("cross_validation") or {}).get("looked_at", [])
+            )
+        except NoOutOfFold as exc:
+            _fail([f"npmdm: {path}: {exc}"], 2)
         docs[str(doc.get("name") or path.parent.name)] = doc
     res = compare(docs, tolerance, level)
     typer.echo(
@@ -134,10 +142,17 @@ def crossval_cmd(
             typer.echo(line)
     for line in conformal_lines(res, level):
         typer.echo(line)
+    for line in compare_lines(claims):
+        typer.echo(line)
     if out is not None:
+        import pandas as pd  # late: as above
+
         out.mkdir(parents=True, exist_ok=True)
         cells = res.pop("band_cells", None)
         if cells is not None:
             cells.to_csv(out / "band.csv", index=False)
+        res["claims"] = claims
         write_json(out / "crossval.json", res)
-        typer.echo(f"-> {out / 'crossval.json'}, {out / 'band.csv'}")
+        rows = [{"structure": n, **c} for n, rec in claims.items() for c in rec["claims"]]
+        pd.DataFrame(rows).to_csv(out / "claims.csv", index=False)
+        typer.echo(f"-> {out / 'crossval.json'}, {out / 'band.csv'}, {out / 'claims.csv'}")
