@@ -45,6 +45,18 @@ class NoOutOfFold(ValueError):
     """A record with no finished fold that kept its predicted cells."""
 
 
+def _tables(name: str, fold: dict[str, Any], cells: pd.DataFrame | None = None) -> tuple:
+    """A fold's held-out tables: its record's ``tables`` (``calibrate`` always writes them),
+    else the standard fold of that name, else (a hand-written record) its cells' tables."""
+    if fold.get("tables"):
+        return tuple(fold["tables"])
+    if name in FOLDS:
+        return FOLDS[name]
+    if cells is None:
+        cells = pd.DataFrame(fold.get("cells") or {"table": []})
+    return tuple(cells["table"].unique())
+
+
 def out_of_fold_cells(folds: dict[str, Any]) -> pd.DataFrame:
     """Every finished fold's predicted cells of its own tables, with a ``fold`` column.
 
@@ -60,7 +72,7 @@ def out_of_fold_cells(folds: dict[str, Any]) -> pd.DataFrame:
         if f.get("status") != "finished" or not f.get("cells"):
             continue
         c = pd.DataFrame(f["cells"])
-        own = c["table"].astype(str).isin([str(t) for t in f.get("tables", ())])
+        own = c["table"].astype(str).isin([str(t) for t in _tables(name, f, c)])
         frames.append(c[own].assign(fold=name))
     if not frames:
         raise NoOutOfFold("no finished fold with out-of-fold predictions (folds.*.cells)")
@@ -83,7 +95,7 @@ def out_of_fold_claims(folds: dict[str, Any], looked_at: Iterable[str] = ()) -> 
     """
     cells = out_of_fold_cells(folds)
     looked = set(looked_at)
-    where = {name: tuple(f.get("tables", ())) for name, f in folds.items()}
+    where = {name: _tables(name, f) for name, f in folds.items()}
     recorded = {t for ts in where.values() for t in ts}
     # a fold that did not run keeps its place if the record's folds are the standard ones
     where |= {k: ts for k, ts in FOLDS.items() if k not in where and not set(ts) & recorded}
