@@ -197,12 +197,19 @@ def compare_lines(records: dict[str, dict[str, Any]]) -> list[str]:
     return lines
 
 
+def claims_table(records: dict[str, dict[str, Any]]) -> pd.DataFrame:
+    """Structures' :func:`claims_record` in long form: ``structure`` then :data:`COLUMNS`."""
+    rows = [{"structure": n, **c} for n, rec in records.items() for c in rec["claims"]]
+    return pd.DataFrame(rows, columns=["structure", *COLUMNS])
+
+
 __all__ = [
     "BAR",
     "COLUMNS",
     "NoOutOfFold",
     "claims_lines",
     "claims_record",
+    "claims_table",
     "compare_lines",
     "out_of_fold_cells",
     "out_of_fold_claims",

@@ -89,7 +89,12 @@ def crossval_cmd(
     """Compare cross-validated machine models: scores per structure, their bands and the
     claims judged on their out-of-fold predictions."""
     # late: the command's machinery stays out of `npmdm --help`
-    from npmdm_cli.calibration.cv_claims import NoOutOfFold, claims_record, compare_lines
+    from npmdm_cli.calibration.cv_claims import (
+        NoOutOfFold,
+        claims_record,
+        claims_table,
+        compare_lines,
+    )
     from npmdm_cli.calibration.folds import compare, conformal_lines
     from npmdm_cli.calibration.output import write_json
     from npmdm_cli.published.bands import coverage_lines
@@ -145,14 +150,11 @@ def crossval_cmd(
     for line in compare_lines(claims):
         typer.echo(line)
     if out is not None:
-        import pandas as pd  # late: as above
-
         out.mkdir(parents=True, exist_ok=True)
         cells = res.pop("band_cells", None)
         if cells is not None:
             cells.to_csv(out / "band.csv", index=False)
         res["claims"] = claims
         write_json(out / "crossval.json", res)
-        rows = [{"structure": n, **c} for n, rec in claims.items() for c in rec["claims"]]
-        pd.DataFrame(rows).to_csv(out / "claims.csv", index=False)
+        claims_table(claims).to_csv(out / "claims.csv", index=False)
         typer.echo(f"-> {out / 'crossval.json'}, {out / 'band.csv'}, {out / 'claims.csv'}")
