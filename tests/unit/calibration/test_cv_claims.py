@@ -172,3 +172,10 @@ def test_crossval_cli_prints_the_claims_and_refuses_a_record_without_predictions
     r = subprocess.run([*cmd, str(tmp_path / "bad.json")], capture_output=True, text=True)
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert r.stderr.count("\n") == 1 and "no finished fold with out-of-fold" in r.stderr
+
+
+def test_every_claim_is_cell_based_or_says_why_not():
+    for c in C.CLAIMS:
+        assert bool(c.tables) != bool(c.not_cells), c.text
+    assert [i for i, c in enumerate(C.CLAIMS) if not c.tables] == [10, 11, 12]
+    assert C.CLAIMS[UN].tables == (4, 5, 6, 7, 8, 9, 18, 19)
