@@ -83,6 +83,9 @@ def test_each_fold_is_fitted_without_it_and_predicts_it(cvdir, published_3_13, m
     # Table 13's columns are MRAC-UN and DFMRAC-UN: adaptive; Table 3's old MRAC is not in
     # the baseline columns of the machine (pi_sfc, old_mrac_machine)
     assert cv["adaptive"]["n"] == 4 + 4
+    # the claims judged out of fold: none reads Table 3 or 13, so none is scorable here
+    claims = cv["claims"]
+    assert (claims["n"], claims["scorable"], claims["not_cell_based"]) == (13, 0, 3)
     saved = json.loads((cvdir / "results" / "tiny" / "calibration.json").read_text())
     assert saved["cross_validation"] == json.loads(json.dumps(cv))
     assert (cvdir / "results" / "tiny" / "folds" / "t3.yaml").is_file()
