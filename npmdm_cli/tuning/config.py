@@ -101,10 +101,24 @@ class WeightGrowth(Strict):
 
 
 class Margins(Strict):
-    """Gain and phase margin of the nominal loop at the plant input (:mod:`.margins`)."""
+    """Gain and phase margin of the loop broken at the plant input (:mod:`.margins`):
+    ``state_feedback``, ``k~' (sI - A~)^-1 B~ e^{-s T_d}``, or ``kernel``, the sampled loop
+    with the differentiator, the DOB of Eq. (32)-(34) and an actuator lag ``lag_s``."""
 
     gain_db: float = Field(6.0, ge=0)
     phase_deg: float = Field(30.0, ge=0, lt=180)
+    loop: Literal["state_feedback", "kernel"] = "state_feedback"
+    lag_s: float | None = Field(
+        None, ge=0, le=1.0, description="tau_a of the loop (kernel); default: the plant's own"
+    )
+
+    @model_validator(mode="after")
+    def _lag_needs_kernel(self) -> Margins:
+        if self.lag_s is not None and self.loop != "kernel":
+            raise ValueError(
+                "lag_s: only the loop 'kernel' has an actuator lag (give loop: kernel)"
+            )
+        return self
 
 
 class Constraints(Strict):

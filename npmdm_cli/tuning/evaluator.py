@@ -39,7 +39,7 @@ from npmdm_cli.study.matrix import Run, expand
 from npmdm_cli.study.runner import run_matrix
 from npmdm_cli.tuning import objective as O
 from npmdm_cli.tuning.config import NOMINAL, Scenario, TuningConfig, WeightGrowth
-from npmdm_cli.tuning.margins import lyapunov_ok, nominal_margins
+from npmdm_cli.tuning.margins import constraint_margins, lyapunov_ok
 from npmdm_cli.tuning.paths import (
     base_controller,
     is_experiment_key,
@@ -304,17 +304,21 @@ class TuneEvaluator(BestSoFar):
             if c.group != "training" or not (con.positive_definite or con.margins):
                 continue
             try:
-                sc = case_runs(c, self.base, exp_v)[0].scenario
+                run = case_runs(c, self.base, exp_v)[0]
+                sc = run.scenario
                 design = make_design(sc)
             except Exception:  # noqa: BLE001 - an impossible design is a violated constraint
                 pen["positive_definite"] = obj.constraint_penalty_log10 * 11.0
                 continue
             if con.positive_definite and not lyapunov_ok(design):
                 pen["positive_definite"] = obj.constraint_penalty_log10 * 11.0
-            if con.margins is not None:
-                m = nominal_margins(sc)
-                gm = O.penalty(m.gain_db, con.margins.gain_db, obj, upper=False)
-                pm = O.penalty(m.phase_deg, con.margins.phase_deg, obj, upper=False)
+            if con.margins is not None:  # an infinite margin (no crossover) holds
+                m = constraint_margins(sc, run.ctrl, con.margins)
+                gm, pm = (
+                    0.0 if v == np.inf else O.penalty(v, lim, obj, upper=False)
+                    for v, lim in ((m.gain_db, con.margins.gain_db),
+                                   (m.phase_deg, con.margins.phase_deg))
+                )  # fmt: skip
                 pen["gain_margin"] = max(pen["gain_margin"], gm)
                 pen["phase_margin"] = max(pen["phase_margin"], pm)
         self._margins[key] = pen
