@@ -135,15 +135,10 @@ def run(
         On an invalid config, override, overlay or results folder.
     """
     with _as_npmdm_errors():
+        from npmdm_cli.calibration.run_setup import prepare_run
         from npmdm_cli.cli.app import UsageError
-        from npmdm_cli.study.experiment import (
-            build_runs,
-            check_model_folder,
-            default_out_dir,
-            run_experiment,
-        )
+        from npmdm_cli.study.experiment import run_experiment
 
-        sets, n_model = _set_options(overrides), 0
         if isinstance(config, Mapping):
             raw_in = copy.deepcopy(dict(config))
             path = Path("<dict>")
@@ -152,10 +147,8 @@ def run(
         else:
             path, loaded = Path(config), None
             stem = path.stem
-        record = None
-        if model is not None:  # as `npmdm run --model`: its settings first, then the overrides
+        if model is not None:  # as `npmdm run --model`: an ensemble is its members' runs
             from npmdm_cli.calibration import registry
-            from npmdm_cli.calibration.output import overlay_sets
 
             where = registry.resolve(model)
             if registry.is_ensemble(where):
@@ -164,31 +157,16 @@ def run(
                     f"--model {model}: an ensemble; run each member ({members}) with "
                     "model=MEMBER, or `npmdm run CONFIG --model` for the band"
                 )
-            ov_path, ov = registry.load(model, Path("configs"))
-            model_sets = overlay_sets(ov_path, stem)
-            sets, n_model = model_sets + sets, len(model_sets)
-            record = registry.model_record(ov_path, ov)
-        tuned = None
-        if controller_overlay is not None:
-            from npmdm_cli.config.controller_overlay import tuned_experiment
-            from npmdm_cli.config.yaml import load_yaml
-
-            if loaded is None:
-                loaded = load_yaml(path)
-            ov, sets, _ = tuned_experiment(loaded[0], sets, n_model, Path(controller_overlay))
-            tuned = ov.name
-        raw, base, runs, name = build_runs(path, sets, loaded=loaded)
+        setup = prepare_run(
+            path, _set_options(overrides), stem=stem, model=model,
+            controller_overlay=controller_overlay, loaded=loaded,
+        )  # fmt: skip
         if isinstance(config, Mapping):
-            name = stem
-        if out is not None and str(out) == "":
-            raise UsageError("--out: empty path (give a folder)")
-        out_dir = Path(out) if out is not None else default_out_dir(name, record, tuned)
-        if out_dir.exists() and not out_dir.is_dir():
-            raise UsageError(f"--out {out_dir}: exists and is not a directory")
-        check_model_folder(out_dir, "nominal" if record is None else record["name"])
+            setup.name = stem
+        out_dir = setup.results_folder(out)
         frame, manifest = run_experiment(
-            path, runs, raw, base, name, out_dir, jobs=jobs, force=force,
-            save_traces=save_traces, sets=sets, model=record,
+            path, setup.runs, setup.raw, setup.base, setup.name, out_dir, jobs=jobs,
+            force=force, save_traces=save_traces, sets=setup.sets, model=setup.record,
         )  # fmt: skip
     frame.attrs["manifest"] = manifest
     frame.attrs["out"] = str(out_dir)

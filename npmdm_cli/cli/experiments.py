@@ -101,17 +101,11 @@ def run_cmd(
     window out says so in one line first (validate --resolved shows every default).
     """
     # late: the command's machinery stays out of `npmdm --help`
-    from npmdm_cli.study.experiment import (
-        build_runs,
-        check_model_folder,
-        default_out_dir,
-        run_experiment,
-    )
+    from npmdm_cli.calibration.run_setup import prepare_run
+    from npmdm_cli.study.experiment import build_runs, run_experiment
 
-    record, n_model = None, 0
-    if model is not None:  # the overlay's settings first, so an explicit --set wins
+    if model is not None:
         from npmdm_cli.calibration import registry  # pandas: --model
-        from npmdm_cli.calibration.output import overlay_sets
 
         ensemble = registry.load_ensemble(model, Path("configs"))
         if ensemble is not None:  # each member as its own run, then the band
@@ -123,22 +117,12 @@ def run_cmd(
 
             run_members(ensemble, build_runs(config, sets)[3], out, one, dry_run)
             return
-        ov_path, ov = registry.load(model, Path("configs"))
         before = registry.resolved_dump(config, sets)
         mine = {item.partition("=")[0].strip() for item in sets or []}
-        model_sets = overlay_sets(ov_path, Path(config).stem)
-        sets, n_model = model_sets + (sets or []), len(model_sets)
-        record = registry.model_record(ov_path, ov)
-    loaded, tuned_lines, tuned_name = None, [], None
-    if controller_overlay is not None:  # the tuned controller before any --set
-        from npmdm_cli.config.controller_overlay import tuned_experiment
-        from npmdm_cli.config.yaml import load_yaml
-
-        loaded = load_yaml(config)
-        ctrl_ov, sets, tuned_lines = tuned_experiment(loaded[0], sets, n_model, controller_overlay)
-        tuned_name = ctrl_ov.name
-    raw, base, runs, name = build_runs(config, sets, loaded=loaded)
-    for line in tuned_lines:
+    setup = prepare_run(config, sets, model=model, controller_overlay=controller_overlay)
+    raw, base, runs, name, sets = setup.raw, setup.base, setup.runs, setup.name, setup.sets
+    record, ov_path, ov = setup.record, setup.model_path, setup.model_overlay
+    for line in setup.tuned_lines:
         say(line)
 
     def describe_model() -> None:
@@ -164,12 +148,7 @@ def run_cmd(
             f"{plural(n_scen, 'scenario')})"
         )
         return
-    if out == "":
-        raise UsageError("--out: empty path (give a folder)")
-    out_dir = Path(out) if out is not None else default_out_dir(name, record, tuned_name)
-    if out_dir.exists() and not out_dir.is_dir():
-        raise UsageError(f"--out {out_dir}: exists and is not a directory")
-    check_model_folder(out_dir, "nominal" if record is None else record["name"])
+    out_dir = setup.results_folder(out)
     describe_model()
     relied = relied_defaults(raw)
     if relied:

@@ -1,0 +1,121 @@
+"""The set-up of ``npmdm run`` and ``npmdm.run()``: one sequence for the CLI and the API.
+
+A run of a config applies, in this order, a machine model's settings (``--model``: its
+overlay as ``--set`` items before the user's, so an explicit ``--set`` wins), a tuned
+controller (``--controller-overlay``, before any ``--set``), then loads, validates and
+expands the config (:func:`npmdm_cli.study.experiment.build_runs`); its results folder is
+checked last (:meth:`RunSetup.results_folder`), after a dry run would have stopped. It lives
+here, above the study, because the machine models are calibration's
+(:mod:`.registry`, :func:`.output.overlay_sets`). An ensemble is the caller's: the CLI runs
+its members, the API refuses it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from npmdm_cli.config.schema import ExperimentConfig
+from npmdm_cli.study.matrix import Run
+
+
+@dataclass
+class RunSetup:
+    """A config ready to run: ``raw``, the validated ``base``, its ``runs`` and ``name``,
+    the ``--set`` items applied, the model's overlay (``model_path``, ``model_overlay``)
+    and manifest ``record`` (None without a model), and the tuned controller's name and
+    the lines that say what it changed (None and [] without one)."""
+
+    raw: dict
+    base: ExperimentConfig
+    runs: list[Run]
+    name: str
+    sets: list[str] | None
+    record: dict[str, Any] | None = None
+    model_path: Path | None = None
+    model_overlay: Any = None
+    tuned: str | None = None
+    tuned_lines: list[str] = field(default_factory=list)
+
+    def results_folder(self, out: str | Path | None) -> Path:
+        """``out``, or the default ``results/<name>[@model][+tuned]``, checked: not an
+        empty path, not a file, and no other model's results
+        (:func:`~npmdm_cli.study.experiment.check_model_folder`).
+
+        Raises :class:`~npmdm_cli.study.records.OutputDirError` (a usage error, exit 2) or
+        :class:`~npmdm_cli.config.errors.ConfigError`.
+        """
+        from npmdm_cli.study.experiment import check_model_folder, default_out_dir
+        from npmdm_cli.study.records import OutputDirError
+
+        if out is not None and str(out) == "":
+            raise OutputDirError("--out: empty path (give a folder)")
+        out_dir = (
+            Path(out) if out is not None else default_out_dir(self.name, self.record, self.tuned)
+        )
+        if out_dir.exists() and not out_dir.is_dir():
+            raise OutputDirError(f"--out {out_dir}: exists and is not a directory")
+        check_model_folder(out_dir, "nominal" if self.record is None else self.record["name"])
+        return out_dir
+
+
+def prepare_run(
+    path: Path,
+    sets: list[str] | None,
+    *,
+    stem: str | None = None,
+    model: str | None = None,
+    controller_overlay: str | Path | None = None,
+    loaded: tuple[dict, dict] | None = None,
+) -> RunSetup:
+    """The model's sets, the controller overlay and :func:`build_runs`, in that order.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The config file (``<dict>`` with ``loaded`` for a mapping).
+    sets : list of str or None
+        The user's ``--set`` items.
+    stem : str, optional
+        The config's name for the model's ``only:`` keys (default ``path.stem``).
+    model : str, optional
+        A single machine model (a name or an overlay file), not an ensemble.
+    controller_overlay : str or pathlib.Path, optional
+        A tuned controller (the overlay ``npmdm tune`` writes).
+    loaded : tuple, optional
+        ``load_yaml(path)`` when the caller has it (a mapping's ``(raw, {})``).
+
+    Raises
+    ------
+    ConfigError
+        On an unknown model, a bad overlay or an invalid config.
+    """
+    from npmdm_cli.study.experiment import build_runs
+
+    stem = Path(path).stem if stem is None else stem
+    record, n_model, model_path, model_ov = None, 0, None, None
+    if model is not None:  # the overlay's settings first, so an explicit --set wins
+        from npmdm_cli.calibration import registry
+        from npmdm_cli.calibration.output import overlay_sets
+
+        model_path, model_ov = registry.load(model, Path("configs"))
+        model_sets = overlay_sets(model_path, stem)
+        sets, n_model = model_sets + (sets or []), len(model_sets)
+        record = registry.model_record(model_path, model_ov)
+    tuned, tuned_lines = None, []
+    if controller_overlay is not None:  # the tuned controller before any --set
+        from npmdm_cli.config.controller_overlay import tuned_experiment
+        from npmdm_cli.config.yaml import load_yaml
+
+        if loaded is None:
+            loaded = load_yaml(path)
+        ctrl_ov, sets, tuned_lines = tuned_experiment(
+            loaded[0], sets, n_model, Path(controller_overlay)
+        )
+        tuned = ctrl_ov.name
+    raw, base, runs, name = build_runs(path, sets, loaded=loaded)
+    return RunSetup(raw, base, runs, name, sets, record, model_path, model_ov, tuned, tuned_lines)
+
+
+__all__ = ["RunSetup", "prepare_run"]
