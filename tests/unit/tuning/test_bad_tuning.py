@@ -42,6 +42,14 @@ CASES = {
         {"parameters": "\n  anti_windup.gian: {bounds: [0.1, 1.9]}"},
         "unknown key 'gian' in anti_windup (did you mean 'gain'?)",
     ),
+    "a lag in the state-feedback loop": (
+        {"constraints": "{margins: {phase_deg: 30.0, lag_s: 4.1e-4}}"},
+        "lag_s: only the loop 'kernel' has an actuator lag (give loop: kernel)",
+    ),
+    "unknown margins loop": (
+        {"constraints": "{margins: {loop: kernal}}"},
+        "constraints.margins.loop",
+    ),
     "unknown model": ({"models": "[machin]"}, "did you mean 'machine'"),
     "unknown scenario config": (
         {"models": "[nominal]", "parameters": ""},
