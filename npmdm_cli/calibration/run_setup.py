@@ -16,8 +16,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from npmdm_cli.config.controller_overlay import tuned_experiment
 from npmdm_cli.config.schema import ExperimentConfig
+from npmdm_cli.config.yaml import load_yaml
+from npmdm_cli.study.experiment import build_runs, check_model_folder, default_out_dir
 from npmdm_cli.study.matrix import Run
+from npmdm_cli.study.records import OutputDirError
 
 
 @dataclass
@@ -46,9 +50,6 @@ class RunSetup:
         Raises :class:`~npmdm_cli.study.records.OutputDirError` (a usage error, exit 2) or
         :class:`~npmdm_cli.config.errors.ConfigError`.
         """
-        from npmdm_cli.study.experiment import check_model_folder, default_out_dir
-        from npmdm_cli.study.records import OutputDirError
-
         if out is not None and str(out) == "":
             raise OutputDirError("--out: empty path (give a folder)")
         out_dir = (
@@ -91,12 +92,10 @@ def prepare_run(
     ConfigError
         On an unknown model, a bad overlay or an invalid config.
     """
-    from npmdm_cli.study.experiment import build_runs
-
     stem = Path(path).stem if stem is None else stem
     record, n_model, model_path, model_ov = None, 0, None, None
     if model is not None:  # the overlay's settings first, so an explicit --set wins
-        from npmdm_cli.calibration import registry
+        from npmdm_cli.calibration import registry  # pandas: only with a model
         from npmdm_cli.calibration.output import overlay_sets
 
         model_path, model_ov = registry.load(model, Path("configs"))
@@ -105,9 +104,6 @@ def prepare_run(
         record = registry.model_record(model_path, model_ov)
     tuned, tuned_lines = None, []
     if controller_overlay is not None:  # the tuned controller before any --set
-        from npmdm_cli.config.controller_overlay import tuned_experiment
-        from npmdm_cli.config.yaml import load_yaml
-
         if loaded is None:
             loaded = load_yaml(path)
         ctrl_ov, sets, tuned_lines = tuned_experiment(

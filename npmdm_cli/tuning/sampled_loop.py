@@ -47,6 +47,8 @@ import numpy as np
 from scipy.linalg import expm
 
 from npmdm_cli.models.plant_setup import state_space
+from npmdm_cli.study.designs import make_design
+from npmdm_cli.study.packing import filters, nominal_inputs
 
 #: DOB kinds with a filter in the loop (``none`` has a placeholder the kernel does not use).
 DOB_IN_LOOP = ("classical", "snr")
@@ -222,9 +224,6 @@ def loop_of(scenario, ctrl=None, *, lag_s: float | None = None) -> SampledLoop:
     DOB (P_n of ``dob.nominal``); the actuator lag ``lag_s`` (default: the plant's own
     ``plant.actuator.time_constant_s``) with the plant's ``actuator.gain_scale``.
     """
-    from npmdm_cli.study.designs import make_design
-    from npmdm_cli.study.packing import filters, nominal_inputs
-
     design = make_design(scenario)
     k = design.k_tilde if ctrl is None else nominal_inputs(scenario, ctrl, design).k_tilde
     plant = scenario.plant

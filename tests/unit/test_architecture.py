@@ -49,6 +49,7 @@ _YAML = "PyYAML, only to print `validate --resolved`"
 _MODEL = "the schema and the study (pydantic, numpy), only when a model or calibration runs"
 _PYDANTIC_ERR = "pydantic's error types, only to format a validation error"
 _CONFIG_MODELS = "the plant models (scipy behind them), only when the option is checked"
+_WITH_MODEL = "the machine models' registry (pandas), only when a run is given --model"
 
 #: ``(importing module, imported module) -> why it is imported inside a function``.
 LATE_IMPORTS: dict[tuple[str, str], str] = {
@@ -61,13 +62,11 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.analysis.fast", "scipy.fft"): _SCIPY,
     ("npmdm_cli.analysis.fast", "scipy.fft._pocketfft.pypocketfft"): _SCIPY,
     ("npmdm_cli.analysis.fast", "scipy.signal"): _SCIPY,
-    ("npmdm_cli.api", "npmdm_cli.calibration.output"): _API,
     ("npmdm_cli.api", "npmdm_cli.calibration.registry"): _API,
+    ("npmdm_cli.api", "npmdm_cli.calibration.run_setup"): _API,
     ("npmdm_cli.api", "npmdm_cli.cli.app"): _API,
     ("npmdm_cli.api", "npmdm_cli.cli.presets"): _API,
     ("npmdm_cli.api", "npmdm_cli.config.errors"): _API,
-    ("npmdm_cli.api", "npmdm_cli.config.controller_overlay"): _API,
-    ("npmdm_cli.api", "npmdm_cli.config.yaml"): _API,
     ("npmdm_cli.api", "npmdm_cli.study.executors"): _API,
     ("npmdm_cli.api", "npmdm_cli.study.experiment"): _API,
     ("npmdm_cli.api", "npmdm_cli.study.records"): _API,
@@ -79,6 +78,8 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.api", "pandas"): _PANDAS,
     ("npmdm_cli.calibration.output", "matplotlib"): _MPL,
     ("npmdm_cli.calibration.output", "matplotlib.pyplot"): _MPL,
+    ("npmdm_cli.calibration.run_setup", "npmdm_cli.calibration.output"): _WITH_MODEL,
+    ("npmdm_cli.calibration.run_setup", "npmdm_cli.calibration.registry"): _WITH_MODEL,
     ("npmdm_cli.calibration.registry", "npmdm_cli.calibration.config"): _MODEL,
     ("npmdm_cli.calibration.registry", "npmdm_cli.calibration.plans"): _MODEL,
     ("npmdm_cli.calibration.registry", "npmdm_cli.config.schema"): _MODEL,
@@ -104,13 +105,12 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.cli.configs", "npmdm_cli.study.matrix"): _COMMAND,
     ("npmdm_cli.cli.configs", "numpy"): _COMMAND,
     ("npmdm_cli.cli.configs", "yaml"): _YAML,
-    ("npmdm_cli.cli.experiments", "npmdm_cli.calibration.output"): _COMMAND,
     ("npmdm_cli.cli.experiments", "npmdm_cli.config.controller_overlay"): _COMMAND,
-    ("npmdm_cli.cli.experiments", "npmdm_cli.config.yaml"): _COMMAND,
     ("npmdm_cli.cli.tune", "npmdm_cli.calibration.session"): _COMMAND,
     ("npmdm_cli.cli.tune", "npmdm_cli.tuning.session"): _COMMAND,
     ("npmdm_cli.cli.tune", "npmdm_cli.tuning.check"): _COMMAND,
     ("npmdm_cli.cli.experiments", "npmdm_cli.calibration.registry"): _COMMAND,
+    ("npmdm_cli.cli.experiments", "npmdm_cli.calibration.run_setup"): _COMMAND,
     ("npmdm_cli.cli.experiments", "npmdm_cli.cli.ensemble"): _COMMAND,
     ("npmdm_cli.cli.experiments", "npmdm_cli.published.bands"): _COMMAND,
     ("npmdm_cli.cli.experiments", "npmdm_cli.thesis.bands"): _COMMAND,
