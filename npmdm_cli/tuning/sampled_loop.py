@@ -35,7 +35,8 @@ matrix (:meth:`SampledLoop.closed_loop`) come from one set of equations; the tes
 against the Nyquist criterion on ``L``.
 
 Not in ``L``: the adaptive term ``u_ad`` (time-varying), friction beyond the plant's
-linear damping, the saturation, the observer of Ch. 6, a second mass, quantisation.
+linear damping, the saturation, quantisation; the observer of Ch. 6 and a second mass are
+refused (:func:`loop_of`).
 """
 
 from __future__ import annotations
@@ -46,6 +47,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import expm
 
+from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.models.plant_setup import state_space
 from npmdm_cli.study.designs import make_design
 from npmdm_cli.study.packing import filters, nominal_inputs
@@ -222,8 +224,18 @@ def loop_of(scenario, ctrl=None, *, lag_s: float | None = None) -> SampledLoop:
     ``k~`` of its design (with the preset's ``integral_gain_scale`` when ``ctrl`` is given,
     as the kernel gets it), ``A, B`` of its simulated plant, its delays, differentiator and
     DOB (P_n of ``dob.nominal``); the actuator lag ``lag_s`` (default: the plant's own
-    ``plant.actuator.time_constant_s``) with the plant's ``actuator.gain_scale``.
+    ``plant.actuator.time_constant_s``) with the plant's ``actuator.gain_scale``. A second
+    mass or an observer, which the loop does not model, is a ConfigError (one line).
     """
+    beyond = [what for what, there in (
+        ("a second mass (plant.two_mass)", scenario.plant.two_mass is not None),
+        ("the observer of Ch. 6", ctrl is not None and ctrl.observer_settings() is not None),
+    ) if there]  # fmt: skip
+    if beyond:
+        raise ConfigError(
+            [f"constraints.margins: loop: kernel: {beyond[0]} is not in the sampled loop "
+             "(use loop: state_feedback)"]
+        )  # fmt: skip
     design = make_design(scenario)
     k = design.k_tilde if ctrl is None else nominal_inputs(scenario, ctrl, design).k_tilde
     plant = scenario.plant

@@ -12,6 +12,7 @@ import pytest
 from scipy import signal
 from scipy.linalg import expm
 
+from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.models.plant_setup import state_space
 from npmdm_cli.study import simulation as S
@@ -152,3 +153,15 @@ def test_the_constraint_picks_its_loop():
     assert new.phase_deg < free.phase_deg < old.phase_deg
     with pytest.raises(ValueError, match="lag_s: only the loop 'kernel'"):
         MarginsSpec(lag_s=1e-4)
+
+
+def test_what_the_loop_does_not_model_is_refused():
+    plant = {"two_mass": {"measured_mass_kg": 0.1, "stiffness_N_per_m": 1e6}}
+    two = ExperimentConfig(duration_s=0.05, plant=plant, controllers=["pi_sfc"],
+                           reference={"kind": "constant"})  # fmt: skip
+    with pytest.raises(ConfigError, match="a second mass"):
+        loop_of(two)
+    obs = ExperimentConfig(duration_s=0.05, reference={"kind": "constant"},
+                           controllers=[{"preset": "pi_sfc", "observer": {"kind": "riccati"}}])  # fmt: skip
+    with pytest.raises(ConfigError, match="the observer of Ch. 6"):
+        loop_of(obs, obs.controllers[0])
