@@ -67,25 +67,46 @@ def user_problems(exc: BaseException) -> list[str] | None:
     return None
 
 
+def _checked_jobs(jobs: object) -> int:
+    """``jobs`` if the CLI's ``--jobs`` would take it, else an :class:`NpmdmError`."""
+    from npmdm_cli.cli.api_terms import jobs_problem
+
+    problem = jobs_problem(jobs)
+    if problem is not None:
+        raise NpmdmError([problem])
+    return jobs  # type: ignore[return-value]
+
+
 @contextlib.contextmanager
 def _as_npmdm_errors() -> Iterator[None]:
+    """Raise the user errors inside as :class:`NpmdmError`, in the API's words."""
+    from npmdm_cli.cli.api_terms import api_wording
+
     try:
         yield
-    except NpmdmError:
-        raise
+    except NpmdmError as exc:
+        raise NpmdmError([api_wording(line) for line in exc.problems]) from None
     except Exception as exc:
         problems = user_problems(exc)
         if problems is None:
             raise
-        raise NpmdmError(problems) from None
+        raise NpmdmError([api_wording(line) for line in problems]) from None
 
 
 def _set_options(overrides: Mapping[str, Any] | Sequence[str] | None) -> list[str]:
-    """``{"a.b": 1}`` or ``["a.b=1"]`` as ``--set`` arguments (values as YAML flow)."""
+    """``{"a.b": 1}`` or ``["a.b=1"]`` as ``--set`` arguments.
+
+    A string value is the text of ``--set KEY=TEXT``, parsed by the CLI's parser
+    (:func:`npmdm_cli.config.overrides.parse_scalar`): ``"[1, 2]"`` is a list, ``"5"`` a
+    number. Any other value is written as JSON, which that parser reads back unchanged.
+    """
     if overrides is None:
         return []
     if isinstance(overrides, Mapping):
-        return [f"{key}={json.dumps(value)}" for key, value in overrides.items()]
+        return [
+            f"{key}={value if isinstance(value, str) else json.dumps(value)}"
+            for key, value in overrides.items()
+        ]
     if isinstance(overrides, str):
         return [overrides]
     return [str(item) for item in overrides]
@@ -134,6 +155,7 @@ def run(
     NpmdmError
         On an invalid config, override, overlay or results folder.
     """
+    jobs = _checked_jobs(jobs)
     with _as_npmdm_errors():
         from npmdm_cli.cli.app import UsageError
         from npmdm_cli.study.experiment import (
@@ -195,42 +217,95 @@ def run(
     return frame
 
 
-def load(results_dir: str | Path) -> pd.DataFrame:
-    """An experiment's results (``npmdm run --out``): ``runs.csv`` as a frame.
+def _load_one(folder: Path) -> pd.DataFrame:
+    import pandas as pd
 
-    ``frame.attrs["manifest"]`` holds ``manifest.json`` (resolved config, metric window,
-    provenance).
+    frame = pd.read_csv(folder / "runs.csv", dtype={"status": str, "reason": str})
+    frame.attrs["manifest"] = json.loads((folder / "manifest.json").read_text())
+    frame.attrs["out"] = str(folder)
+    return frame
+
+
+def load(results_dir: str | Path) -> pd.DataFrame:
+    """Results written by ``npmdm run`` or ``npmdm reproduce``, as one frame.
+
+    Parameters
+    ----------
+    results_dir : str or pathlib.Path
+        An experiment's folder (``npmdm run --out``: ``runs.csv`` and ``manifest.json``),
+        or a results root holding several (``results/``, ``results/reproduction``), as
+        ``npmdm report`` takes them.
+
+    Returns
+    -------
+    pandas.DataFrame
+        An experiment's folder: its ``runs.csv``, with ``frame.attrs["manifest"]``
+        (``manifest.json``: resolved config, metric window, provenance). A results root:
+        every experiment's ``runs.csv`` concatenated, with a first column ``experiment``
+        (the folder below the root, e.g. ``table02_sine_sim``); columns one experiment
+        lacks are empty in its rows, and ``frame.attrs["manifests"]`` maps each
+        experiment to its manifest. ``frame.attrs["out"]`` is the folder read.
 
     Raises
     ------
     NpmdmError
-        If the folder holds no ``runs.csv`` and ``manifest.json``.
+        If the folder holds neither an experiment nor, at any depth, experiments.
     """
     import pandas as pd
 
+    from npmdm_cli.report.pages import experiment_dirs
+
     root = Path(results_dir)
-    runs, manifest = root / "runs.csv", root / "manifest.json"
-    if not runs.is_file() or not manifest.is_file():
+    if (root / "runs.csv").is_file() and (root / "manifest.json").is_file():
+        return _load_one(root)
+    found = [d for d in experiment_dirs(root) if (d / "manifest.json").is_file()]
+    if not found:
         raise NpmdmError(
-            [f"npmdm: {root}: no runs.csv and manifest.json (the --out folder of npmdm run)"]
+            [
+                f"npmdm: {root}: no runs.csv and manifest.json, here or below (the --out "
+                "folder of npmdm run, or a results root such as results/reproduction)"
+            ]
         )
-    frame = pd.read_csv(runs, dtype={"status": str, "reason": str})
-    frame.attrs["manifest"] = json.loads(manifest.read_text())
-    frame.attrs["out"] = str(root)
+    frames = {d.relative_to(root).as_posix(): _load_one(d) for d in found}
+    frame = pd.concat([f.assign(experiment=name) for name, f in frames.items()], ignore_index=True)
+    frame = frame[["experiment", *[c for c in frame.columns if c != "experiment"]]]
+    frame.attrs = {
+        "manifests": {name: f.attrs["manifest"] for name, f in frames.items()},
+        "out": str(root),
+    }
     return frame
 
 
-def presets() -> pd.DataFrame:
-    """The controller presets, as ``npmdm presets``: one row each, indexed by name.
+def presets(name: str | None = None) -> pd.DataFrame | pd.Series:
+    """The controller presets, as ``npmdm presets [NAME]``.
 
-    Columns ``law, features, gains, omega, parameters, observer`` (gains of Table 12;
-    ``parameters`` the law's own, with their defaults).
+    Parameters
+    ----------
+    name : str, optional
+        One preset (``"dfmrac"``); default all.
+
+    Returns
+    -------
+    pandas.DataFrame or pandas.Series
+        All presets: one row each, indexed by name, columns ``law, features, gains, omega,
+        parameters, observer`` (gains of Table 12; ``parameters`` the law's own, with
+        their defaults). With ``name``: that preset's row, a Series with those entries.
+
+    Raises
+    ------
+    NpmdmError
+        For an unknown ``name``, with the CLI's suggestion.
     """
     import pandas as pd
 
-    from npmdm_cli.cli.presets import preset_rows
+    from npmdm_cli.cli.presets import find_preset, preset_rows
 
-    return pd.DataFrame(preset_rows()).set_index("preset")
+    frame = pd.DataFrame(preset_rows()).set_index("preset")
+    if name is None:
+        return frame
+    with _as_npmdm_errors():
+        find_preset(name, preset_rows())
+    return frame.loc[name]
 
 
 def reproduce(
@@ -268,6 +343,7 @@ def reproduce(
     """
     import pandas as pd
 
+    jobs = _checked_jobs(jobs)
     with _as_npmdm_errors():
         from npmdm_cli.thesis.reproduce import reproduce as _reproduce
 
@@ -329,6 +405,7 @@ def tune(
     """
     import pandas as pd
 
+    jobs = _checked_jobs(jobs)
     with _as_npmdm_errors():
         from npmdm_cli.tuning.config import overlay_path
         from npmdm_cli.tuning.paths import load_tuning

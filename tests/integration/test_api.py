@@ -17,6 +17,7 @@ import pytest
 from helpers import cli, read_runs, tiny_config, write_config  # noqa: I001
 
 import npmdm_cli as npmdm
+from npmdm_cli.cli.api_terms import api_wording
 from npmdm_cli.control.presets import PRESETS
 
 REPO = Path(__file__).resolve().parents[2]
@@ -76,8 +77,9 @@ def test_run_raises_the_cli_message(tmp_path, cfg, sets):
     assert result.exit_code == 2
     with pytest.raises(npmdm.NpmdmError) as info:
         npmdm.run(path, overrides=sets, out=tmp_path / "never")
-    assert info.value.problems == result.stderr.strip().splitlines()
-    assert str(info.value) == result.stderr.strip()
+    # the CLI's lines, its `--set KEY` worded `overrides["KEY"]`
+    assert info.value.problems == [api_wording(x) for x in result.stderr.strip().splitlines()]
+    assert ("--set" in result.stderr) == bool(sets) and "--set" not in str(info.value)
     assert not (tmp_path / "never").exists()
 
 
@@ -99,7 +101,8 @@ def test_reproduce_unknown_table_is_the_cli_message(tmp_path):
     assert result.exit_code == 2
     with pytest.raises(npmdm.NpmdmError) as info:
         npmdm.reproduce(tables=[99], results=tmp_path / "r")
-    assert str(info.value) == result.stderr.strip()
+    assert result.stderr.startswith("npmdm: --only: no catalogue config")
+    assert str(info.value) == result.stderr.strip().replace("--only", "tables", 1)
 
 
 def test_run_refuses_an_ensemble_in_one_line():

@@ -1,0 +1,103 @@
+"""The API's arguments checked and parsed as the CLI's options are, in the API's words.
+
+``jobs=0`` is refused as ``--jobs 0`` is; a string in ``overrides`` is parsed as the text of
+``--set KEY=TEXT``; problems name ``overrides["KEY"]`` and ``model=``, not the CLI's flags;
+``presets(NAME)`` is one preset; ``load`` reads a results root of several experiments.
+"""
+
+from __future__ import annotations
+
+import shutil
+
+import pandas as pd
+import pytest
+from helpers import cli, tiny_config, write_config  # noqa: I001
+
+import npmdm_cli as npmdm
+from npmdm_cli.cli.api_terms import JOBS_MINIMUM, api_wording
+
+
+@pytest.mark.parametrize("jobs", [0, -2, 1.5, True])
+def test_jobs_below_one_or_not_an_integer_is_refused_before_anything_runs(tmp_path, jobs):
+    cfg = write_config(tmp_path / "t.yaml", tiny_config())
+    with pytest.raises(npmdm.NpmdmError, match=r"^npmdm: jobs=") as info:
+        npmdm.run(cfg, jobs=jobs, out=tmp_path / "never")
+    assert "\n" not in str(info.value)
+    assert not (tmp_path / "never").exists()
+    with pytest.raises(npmdm.NpmdmError, match="jobs="):
+        npmdm.reproduce(tables=[2], jobs=jobs, results=tmp_path / "r")
+
+
+def test_jobs_zero_has_the_cli_reason():
+    result = cli("run", "configs/sine_sweep.yaml", "--jobs", "0")
+    assert result.exit_code == 2
+    assert JOBS_MINIMUM in " ".join(result.output.split())
+    with pytest.raises(npmdm.NpmdmError, match=JOBS_MINIMUM):
+        npmdm.run("configs/sine_sweep.yaml", jobs=0)
+
+
+def test_a_string_override_is_parsed_as_set_parses_it(tmp_path):
+    """``{"controllers.1.gains": "[1, 2]"}`` is the list ``--set ...=[1, 2]`` gives (here
+    one gain short of dfmrac's five features), not the string "[1, 2]"."""
+    cfg = write_config(tmp_path / "t.yaml", tiny_config())
+    result = cli("validate", cfg, "--set", "controllers.1.gains=[1, 2]")
+    assert result.exit_code == 2
+    with pytest.raises(npmdm.NpmdmError) as info:
+        npmdm.run(cfg, overrides={"controllers.1.gains": "[1, 2]"}, out=tmp_path / "never")
+    assert "valid list" not in str(info.value)
+    assert info.value.problems == [api_wording(x) for x in result.stderr.strip().splitlines()]
+
+
+def test_api_messages_name_the_api_arguments_and_cli_ones_the_flags(tmp_path):
+    cfg = write_config(tmp_path / "t.yaml", tiny_config())
+    result = cli("validate", cfg, "--set", "duration_s=-1")
+    assert ": --set duration_s=-1: duration_s:" in result.stderr
+    with pytest.raises(npmdm.NpmdmError) as info:
+        npmdm.run(cfg, overrides={"duration_s": -1}, out=tmp_path / "never")
+    assert ': overrides["duration_s"]=-1: duration_s:' in str(info.value)
+    with pytest.raises(npmdm.NpmdmError, match=r"^model=no_such_model: unknown model") as info:
+        npmdm.run(cfg, model="no_such_model", out=tmp_path / "never")
+    assert "--model" not in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("line", "expected"),
+    [
+        ("a.yaml: --set k.0=1: k: bad", 'a.yaml: overrides["k.0"]=1: k: bad'),
+        ("npmdm: --out x: exists", "npmdm: out=x: exists"),
+        ("npmdm: --out: empty path", "npmdm: out: empty path"),
+        (
+            "npmdm: --model m: or `npmdm run CONFIG --model`",
+            "npmdm: model=m: or `npmdm run CONFIG --model`",
+        ),
+        ("npmdm: no flag here --set x", "npmdm: no flag here --set x"),
+    ],
+)
+def test_api_wording_translates_only_labels(line, expected):
+    assert api_wording(line) == expected
+
+
+def test_presets_of_a_name_is_its_row():
+    row = npmdm.presets("dfmrac")
+    assert isinstance(row, pd.Series) and row.name == "dfmrac"
+    assert row["gains"] == npmdm.presets().loc["dfmrac", "gains"]
+    with pytest.raises(npmdm.NpmdmError, match="did you mean 'dfmrac'"):
+        npmdm.presets("dfmrak")
+
+
+def test_load_of_a_results_root_concatenates_its_experiments(tmp_path):
+    cfg = write_config(tmp_path / "t.yaml", tiny_config(name="one"))
+    npmdm.run(cfg, out=tmp_path / "root" / "one")
+    shutil.copytree(tmp_path / "root" / "one", tmp_path / "root" / "deep" / "two")
+    frame = npmdm.load(tmp_path / "root")
+    assert frame.columns[0] == "experiment"
+    assert list(frame["experiment"]) == ["deep/two", "deep/two", "one", "one"]
+    assert set(frame.attrs["manifests"]) == {"deep/two", "one"}
+    single = npmdm.load(tmp_path / "root" / "one")
+    assert "experiment" not in single.columns
+    pd.testing.assert_series_equal(
+        frame.loc[frame["experiment"] == "one", "rmse_nm"].reset_index(drop=True),
+        single["rmse_nm"],
+    )
+    with pytest.raises(npmdm.NpmdmError, match="here or below"):
+        npmdm.load(tmp_path / "root" / "one" / "runs")
