@@ -70,7 +70,9 @@ def calibrate_cmd(
 def crossval_cmd(
     results: Annotated[
         list[Path],
-        typer.Argument(help="calibration.json of cross-validations (or their folders)"),
+        typer.Argument(
+            metavar="RESULTS", help="calibration.json of cross-validations (or their folders)"
+        ),
     ],
     tolerance: Annotated[
         float,
@@ -83,7 +85,8 @@ def crossval_cmd(
         typer.Option("--level", min=0.5, max=0.99, help="coverage level of the conformal bands"),
     ] = 0.8,
     out: Annotated[
-        Path | None, typer.Option("--out", help="write crossval.json and band.csv here")
+        Path | None,
+        typer.Option("--out", metavar="DIR", help="write crossval.json and band.csv here"),
     ] = None,
 ) -> None:
     """Compare cross-validated machine models: scores per structure and their bands."""

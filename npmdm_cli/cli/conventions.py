@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import textwrap
 import types
+import typing
 
 from typer._click.core import Context
 from typer._click.formatting import HelpFormatter
@@ -113,16 +114,26 @@ METAVARS = {
     "scheduler": "ADDRESS",
     "only": "TABLES",
     "parameters": "SET",
+    "controller_overlay": "FILE",
+    "benchmarks": "DIR",
 }
+
+
+def _annotation_kinds(param) -> set:
+    """The Python types a parameter's annotation names (``float | None``: float, None)."""
+    annotation = getattr(getattr(param, "type_descriptor", None), "annotation", None)
+    args = typing.get_args(annotation) if typing.get_origin(annotation) is not None else ()
+    return set(args) if args else {annotation}
 
 
 def _words(param) -> str:
     if param.name in METAVARS:
         return METAVARS[param.name]
+    kinds = _annotation_kinds(param)
     kind = getattr(getattr(param, "type", None), "name", "")
-    if kind.startswith("integer"):
+    if int in kinds or kind.startswith("integer"):
         return "N"
-    if kind.startswith("float"):
+    if float in kinds or kind.startswith("float"):
         return "X"
     return (param.name or "value").upper()
 

@@ -229,7 +229,9 @@ def reproduce_cmd(
     ] = False,
     configs: Annotated[
         Path | None,
-        typer.Option("--configs", help="catalogue dir (default: the one shipped with npmdm)"),
+        typer.Option(
+            "--configs", metavar="DIR", help="catalogue dir (default: the one shipped with npmdm)"
+        ),
     ] = None,
     results: Annotated[
         Path | None,

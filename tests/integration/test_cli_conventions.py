@@ -30,7 +30,9 @@ COMMANDS = [
     "run",
     "reproduce",
     "calibrate",
+    "crossval",
     "tune",
+    "models",
     "report",
     "bench",
     "metrics",
@@ -216,6 +218,30 @@ def test_readme_command_list_names_every_command_and_only_real_options():
         shown = help_of(command)
         for option in re.findall(r"(?<![\w-])(--[a-z][a-z-]*|-[hqvj])\b", text):
             assert re.search(rf"(?<![\w-]){re.escape(option)}\b", shown), (command, option)
+
+
+def _synopsis(text: str) -> str:
+    return text.split("```text\n", 1)[1].split("```", 1)[0]
+
+
+def test_docs_usage_synopsis_is_the_readme_s():
+    readme = (REPO / "README.md").read_text().split("## Using it", 1)[1]
+    assert _synopsis((REPO / "docs" / "usage.md").read_text()) == _synopsis(readme)
+
+
+def test_readme_metavars_are_the_help_s():
+    """``--budget N`` in the README is ``--budget N`` in the help, and ``crossval
+    RESULTS...`` its usage line, for every option and argument the synopsis names."""
+    for command, text in _readme_commands().items():
+        shown = " ".join(help_of(command).split())
+        for option, metavar in re.findall(r"(--[a-z][a-z-]*) ([A-Z][A-Z_=]*)\b", text):
+            assert f"{option} {metavar}" in shown, (command, option, metavar)
+        words = text.split()[1 + len(command.split()) :] if command else []
+        usage = shown.split("Usage:", 1)[1].split(" Options", 1)[0]
+        for word in words:
+            if not re.fullmatch(r"\[?[A-Z][A-Z_]*\]?(\.\.\.)?", word):
+                break
+            assert word in usage, (command, word, usage)
 
 
 # ----- presets, validate --resolved, the defaults line ------------------------------------
