@@ -12,13 +12,53 @@ from typing import Annotated
 
 import typer
 
-from npmdm_cli.cli.app import UsageError, app, guarded
+from npmdm_cli.cli.app import UsageError, app, guarded, say
+from npmdm_cli.cli.tables import print_table, wrapped
+
+#: The parts of ``u_ad`` a feature can belong to, as :func:`feature_parts` names them:
+#: ``beta_s`` the matched uncertainty's regressor (``W_s``, Eq. 39), ``u_n`` the nominal
+#: control for the unknown input matrix (Eq. 77), ``x~`` and ``Y~`` the input-matrix terms
+#: ``K_1e^T x~`` and ``K_2e^T Y~`` of the DFMRAC un (Eq. 135, 180, 184).
+PART_LABELS = {
+    "beta_s": "beta_s: W_s (Eq. 39)",
+    "taylor": "Taylor: W (Eq. 187)",
+    "u_n": "u_n: input matrix (Eq. 77)",
+    "x~": "x~: K_1e, input matrix (Eq. 135)",
+    "Y~": "Y~: K_2e, input matrix (Eq. 180)",
+}
+_TAYLOR_ONLY = {"x1_sq", "x2_sq", "x1_x2"}
+
+
+def feature_parts(features: list[str]) -> list[str]:
+    """The part of ``u_ad`` (a :data:`PART_LABELS` key) each feature's gain belongs to.
+
+    ``beta_s`` (Eq. 39) comes first; a repeated ``x1``/``x2`` and ``x_i`` are the extended
+    state ``x~`` of ``K_1e^T x~`` and ``r, r_dot, r_ddot`` the ``Y~`` of ``K_2e^T Y~``
+    (Eq. 180, 184): the DFMRAC un's ``[beta_s; x~; Y~]`` has ``x1`` and ``x2`` twice, once
+    each in ``beta_s`` and in ``x~``.
+    """
+    first = "taylor" if _TAYLOR_ONLY & set(features) else "beta_s"
+    seen: set[str] = set()
+    parts = []
+    for name in features:
+        if name in ("r", "r_dot", "r_ddot"):
+            parts.append("Y~")
+        elif name == "x_i" or (name in seen and name in ("x1", "x2")):
+            parts.append("x~")
+        elif name == "u_n":
+            parts.append("u_n")
+        else:
+            parts.append(first)
+        seen.add(name)
+    return parts
 
 
 def preset_rows() -> list[dict]:
-    """One dict per preset: ``preset, law, features, gains, omega, parameters, observer``.
+    """One dict per preset: ``preset, law, features, parts, gains, omega, parameters,
+    observer``.
 
-    ``gains`` are Gamma (integral laws) or K (derivative-free), one per feature; ``omega``
+    ``gains`` are Gamma (integral laws) or K (derivative-free), one per feature; ``parts``
+    the part of ``u_ad`` each feature's gain belongs to (:func:`feature_parts`); ``omega``
     is the Omega_1 / Xi diagonal of Eq. (103) (derivative-free presets only, else None);
     ``parameters`` maps each of the law's own parameters to its default.
     """
@@ -36,6 +76,7 @@ def preset_rows() -> list[dict]:
                 "preset": name,
                 "law": law,
                 "features": list(features),
+                "parts": feature_parts(list(features)),
                 "gains": list(gains),
                 "omega": list(omega) if omega is not None else None,
                 "parameters": params,
@@ -75,6 +116,59 @@ def _params_text(row: dict) -> str:
     return ", ".join(parts) or "-"
 
 
+def _features_text(row: dict) -> str:
+    """``x1, x2, ...``, grouped by part when there are several (``beta_s: ...; x~: ...``)."""
+    if not row["features"]:
+        return "-"
+    groups: dict[str, list[str]] = {}
+    for feature, part in zip(row["features"], row["parts"], strict=True):
+        groups.setdefault(part, []).append(feature)
+    if len(groups) == 1:
+        return ", ".join(row["features"])
+    return "; ".join(f"{part}: {', '.join(names)}" for part, names in groups.items())
+
+
+def nominal_design_lines() -> list[str]:
+    """What the PI-SFC runs with by default: the LQR weights and the DOB (config defaults)."""
+    from npmdm_cli.config.sections import DesignConfig, DobConfig
+
+    design, dob = DesignConfig(), DobConfig()
+    q = ", ".join(_num(v) for v in design.q_lqr)
+    return [
+        "no adaptive law: u = u_n, the PI-SFC with feed-forward (Eq. 12, 31)",
+        f"nominal design (config design:): model {design.parameters}, LQR Q_lqr = diag({q}), "
+        f"R_lqr = {_num(design.r_lqr)} (Eq. 16-19)",
+        f"DOB (config dob:): kind {dob.kind} by default; dob.kind: classical uses the cutoff "
+        f"{_num(dob.cutoff_rad_s)} rad/s (Eq. 33)",
+    ]
+
+
+def _one_preset(row: dict) -> None:
+    if not row["features"]:
+        typer.echo(f"{row['preset']}: law {row['law']}")
+        for line in nominal_design_lines():
+            typer.echo(wrapped(line))
+        return
+    header = ["feature", "part", "gain"] + (["omega"] if row["omega"] is not None else [])
+    cells = []
+    for index, (feature, part) in enumerate(zip(row["features"], row["parts"], strict=True)):
+        cell = [feature, PART_LABELS[part], _num(row["gains"][index])]
+        if row["omega"] is not None:
+            cell.append(_num(row["omega"][index]))
+        cells.append(cell)
+    print_table(f"{row['preset']}: law {row['law']}", header, cells)
+    for key, value in row["parameters"].items():
+        typer.echo(f"{key} = {value}")
+    if row["observer"]:
+        typer.echo("observer: on (observer-based reference model, Ch. 6)")
+    say(
+        wrapped(
+            f"override in a controller entry, e.g. {{preset: {row['preset']}, gains: [...]}} "
+            "(one gain per feature, in this order)"
+        )
+    )
+
+
 @app.command("presets")
 @guarded
 def presets_cmd(
@@ -83,50 +177,20 @@ def presets_cmd(
     ] = None,
 ) -> None:
     """List the controller presets: law, features, gains (Table 12) and law parameters."""
-    from rich import box
-    from rich.console import Console
-    from rich.table import Table
-
     rows = preset_rows()
-    console = Console(highlight=False)
-    if not console.is_terminal:  # a pipe or a file: wide enough for one line per preset
-        console = Console(highlight=False, width=130)
     if name is not None:
-        row = find_preset(name, rows)
-        table = Table(title=f"{row['preset']}: law {row['law']}", box=box.SIMPLE_HEAD)
-        table.add_column("feature")
-        table.add_column("gain")
-        if row["omega"] is not None:
-            table.add_column("omega")
-        for index, feature in enumerate(row["features"]):
-            cells = [feature, _num(row["gains"][index])]
-            if row["omega"] is not None:
-                cells.append(_num(row["omega"][index]))
-            table.add_row(*cells)
-        console.print(table)
-        for key, value in row["parameters"].items():
-            console.print(f"{key} = {value}")
-        if row["observer"]:
-            console.print("observer: on (observer-based reference model, Ch. 6)")
-        console.print(
-            "override in a controller entry, e.g. "
-            f"{{preset: {row['preset']}, gains: [...]}} (one gain per feature)"
-            if row["features"]
-            else "no adaptive part: the PI-SFC with feed-forward (Eq. 12, 31)"
-        )
+        _one_preset(find_preset(name, rows))
         return
-    table = Table(title="controller presets (gains: Table 12)", box=box.SIMPLE_HEAD)
-    for column in ("preset", "law"):
-        table.add_column(column, no_wrap=True)
-    for column in ("features", "gains", "law parameters"):
-        table.add_column(column, overflow="fold")
-    for row in rows:
-        table.add_row(
+    cells = [
+        [
             row["preset"],
             row["law"],
-            ", ".join(row["features"]) or "-",
+            _features_text(row),
             ", ".join(_num(g) for g in row["gains"]) or "-",
             _params_text(row),
-        )
-    console.print(table)
-    console.print("npmdm presets NAME: one preset, gain by feature")
+        ]
+        for row in rows
+    ]
+    header = ["preset", "law", "features", "gains", "law parameters"]
+    print_table("controller presets (gains: Table 12)", header, cells, whole=2)
+    say("npmdm presets NAME: one preset, gain by feature")

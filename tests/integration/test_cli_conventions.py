@@ -262,7 +262,7 @@ def test_presets_lists_every_preset_with_law_and_gains():
 def test_presets_name_shows_gain_per_feature():
     result = cli("presets", "new_mrac")
     assert result.exit_code == 0, result.output
-    rows = dict(re.findall(r"^\s+(x1|x2|one|beta4|beta5)\s+(\S+)", result.output, re.M))
+    rows = dict(re.findall(r"^(x1|x2|one|beta4|beta5)\s+.*\)\s+(\S+)$", result.output, re.M))
     assert rows == {"x1": "10", "x2": "10", "one": "1e6", "beta4": "100", "beta5": "100"}
 
 

@@ -116,6 +116,9 @@ def test_models_lists_each_shipped_model(work):
     proc = run_cli("models", cwd=work)
     assert proc.returncode == 0, proc.stderr
     lines = proc.stdout.strip().splitlines()
+    assert lines[1].split() == ["model", "status", "fitted", "on", "training", "hold-out"]
+    assert "--model NAME" in lines[-1]
+    lines = lines[2:-1]
     names = [
         "machine",
         "machine_cv_ensemble",
@@ -131,10 +134,11 @@ def test_models_lists_each_shipped_model(work):
         "adopted",
         "ensemble",
         "hypothesis",
-        "thesis_simulation",
+        "simulation",
     ]
-    assert "train median x1.08, 108/108 cells within x2, holdout median x2.34" in lines[0]
-    assert "fitted on Tables 4, 5, 6, 7, 8, 9 (pi_sfc, old_mrac_machine)" in lines[0]
+    assert "x1.08, 108/108 within x2" in lines[0] and "x2.34, 164/366 within x2" in lines[0]
+    assert "Tables 4-9 (pi_sfc, old_mrac_machine), machine protocol" in lines[0]
+    assert "cross-validated on Tables 16/17, Tables 6/7" in lines[2]
 
 
 def test_unknown_model_lists_the_available_ones(work):
