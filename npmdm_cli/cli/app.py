@@ -60,6 +60,13 @@ class UsageError(Exception):
 
 
 def _fail(lines: list[str], code: int = 2) -> None:
+    """Print ``lines`` on stderr and exit with ``code``.
+
+    With ``--debug``, an error being handled (a user error, exit 1 to 3) first prints its
+    traceback: this is the one place that decides, for every command and error type.
+    """
+    if STATE.debug and code < 128 and sys.exc_info()[1] is not None:
+        traceback.print_exc()
     for line in lines:
         typer.echo(line, err=True)
     raise typer.Exit(code)
@@ -138,8 +145,6 @@ def guarded(fn):
         except typer.Exit:
             raise
         except ConfigError as exc:
-            if STATE.debug:
-                traceback.print_exc()
             _fail(exc.problems)
         except UsageError as exc:
             _fail([f"npmdm: {exc}"])
@@ -161,11 +166,7 @@ def guarded(fn):
             if interrupted(exc):  # Ctrl-C inside a numba kernel arrives as SystemError
                 _fail([INTERRUPTED], 128 + signal_number(exc))
             if isinstance(exc, OSError):  # read-only, full or missing: the environment's
-                if STATE.debug:
-                    traceback.print_exc()
                 _fail([_os_error_line(exc)])
-            if STATE.debug:
-                traceback.print_exc()
             _fail([f"npmdm: internal error: {type(exc).__name__}: {exc} (rerun with --debug)"], 3)
 
     return wrapper

@@ -88,6 +88,28 @@ def test_debug_after_the_subcommand_shows_the_traceback_in_a_real_process(tmp_pa
     assert plain.stderr.strip().splitlines()[-1] == after.stderr.strip().splitlines()[-1]
 
 
+@pytest.mark.parametrize(
+    "case",
+    ["config", "no_results", "usage", "unknown_preset", "unreadable"],
+)
+def test_debug_shows_the_traceback_of_every_user_error(tmp_path, case):
+    """``--debug`` prints the traceback before the one line, for config, usage, results
+    and file errors alike; the line and exit code 2 stay as without it."""
+    bad = write_config(tmp_path / "bad.yaml", tiny_config(duration_s=-1.0))
+    args = {
+        "config": ["design", bad],
+        "no_results": ["report", tmp_path / "nosuch"],
+        "usage": ["run", bad, "--out", ""],
+        "unknown_preset": ["presets", "dfmrak"],
+        "unreadable": ["design", tmp_path],
+    }[case]
+    plain, debug = cli(*args), cli(*args, "--debug")
+    assert plain.exit_code == debug.exit_code == 2, plain.output + debug.output
+    assert "Traceback" not in plain.stderr
+    assert "Traceback" in debug.stderr, debug.stderr
+    assert plain.stderr.strip().splitlines()[-1] == debug.stderr.strip().splitlines()[-1]
+
+
 def test_quiet_after_the_subcommand_silences_hints(tmp_path):
     cfg = write_config(tmp_path / "tiny.yaml", tiny_config())
     loud = cli("run", cfg, "--out", tmp_path / "a")
