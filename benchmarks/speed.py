@@ -9,11 +9,16 @@ controller preset at a time. For each preset :func:`bench` measures
   kernel's own input sequence ``u[k]``, so that the friction sees the same velocities). The
   controller's own cost per sample is ``kernel - plant-only``: sensor, differentiator,
   PI-SFC + feed-forward, DOB, adaptive law, reference model, error output and the
-  per-sample divergence checks. ``adaptive`` is ``kernel(preset) - kernel(pi_sfc)``;
+  per-sample divergence checks. ``adaptive`` is ``kernel(preset) - kernel(pi_sfc)``, a
+  difference of two noisy timings: below :func:`adaptive_resolution` it is shown as
+  ``<N`` (N ns the resolution), never as a negative cost;
 * the pure-Python twin of the kernel (``tests/reference/python_loop.py``, same arithmetic);
 * ``scipy.integrate.solve_ivp`` (RK45, rtol 1e-8, max_step Ts) on the continuous-time
   closed loop (``tests/reference/solve_ivp_loop.py``); its speed is counted in controller-sample
-  equivalents of simulated time.
+  equivalents of simulated time. The loop models the integral law and its robust variants
+  as ODEs; a derivative-free law (a delay equation) it runs as the PI-SFC alone, so those
+  rows leave ``x solve_ivp`` empty (``ivp_compares: False``) rather than compare unlike
+  loops, and a preset the loop refuses leaves every solve_ivp column empty.
 
 The baselines are slow, so they run on shorter simulated times and are scaled per sample.
 ``npmdm bench --full`` loads this file from a checkout; ``run_all.py`` imports it.
@@ -63,6 +68,34 @@ def time_kernel(inputs: KernelInputs, repeat: int = 5) -> tuple[float, float]:
         best_k = min(best_k, best_of(lambda: run(inputs), 1))
         best_p = min(best_p, best_of(lambda: simulate_open_loop(x0, u, pp, ts, sub), 1))
     return float(best_k), float(best_p)
+
+
+#: The smallest ``adaptive`` cost told apart from timing noise, relative to the PI-SFC's
+#: ns per sample (best-of timings of one machine vary by a few per cent).
+ADAPTIVE_RESOLUTION = 0.05
+
+
+def adaptive_resolution(pi_ns: float) -> float:
+    """ns per sample below which ``kernel(preset) - kernel(pi_sfc)`` is noise."""
+    return ADAPTIVE_RESOLUTION * pi_ns
+
+
+def set_adaptive(rows: list[dict[str, Any]]) -> None:
+    """Each row's ``adaptive_ns_per_step`` against the ``pi_sfc`` row, in place: never
+    negative, and ``adaptive_resolution_ns`` set where the difference is below it."""
+    pi_ns = rows[[r["controller"] for r in rows].index("pi_sfc")]["ns_per_step"]
+    for r in rows:
+        cost = r["ns_per_step"] - pi_ns
+        below = r["controller"] != "pi_sfc" and cost < adaptive_resolution(pi_ns)
+        r["adaptive_ns_per_step"] = max(cost, 0.0)
+        r["adaptive_resolution_ns"] = adaptive_resolution(pi_ns) if below else None
+
+
+def ivp_compares(ivp: ModuleType, law: str) -> bool:
+    """Whether the solve_ivp loop integrates ``law`` itself (not the PI-SFC in its place)."""
+    from npmdm_cli.control.laws import LAWS
+
+    return law == "none" or LAWS[law] in ivp.ODE_LAWS
 
 
 def _ratio(a: float | None, b: float | None) -> float | None:
@@ -119,6 +152,7 @@ def bench(
             "ivp_solver_steps_per_sample": None,
             "ivp_nfev_per_sample": None,
             "ivp_model": None,
+            "ivp_compares": None,
             "ratio_vs_solve_ivp": None,
         }
         if mods is not None and (presets is None or name in presets):
@@ -126,11 +160,13 @@ def bench(
                 _baselines(mods, cfg, full, python_duration_s, ivp_duration_s, baseline_repeat)
             )
             row["ratio_vs_python"] = _ratio(row["steps_per_s"], row["python_steps_per_s"])
-            row["ratio_vs_solve_ivp"] = _ratio(row["steps_per_s"], row["ivp_steps_per_s"])
+            row["ivp_compares"] = row["ivp_steps_per_s"] is not None and ivp_compares(
+                mods[1], row["law"]
+            )
+            if row["ivp_compares"]:
+                row["ratio_vs_solve_ivp"] = _ratio(row["steps_per_s"], row["ivp_steps_per_s"])
         rows.append(row)
-    pi_ns = rows[[r["controller"] for r in rows].index("pi_sfc")]["ns_per_step"]
-    for r in rows:
-        r["adaptive_ns_per_step"] = r["ns_per_step"] - pi_ns
+    set_adaptive(rows)
     if presets is not None and "pi_sfc" not in presets:
         rows = rows[1:]
     return rows
@@ -150,16 +186,19 @@ def _baselines(
     t_py = best_of(lambda: pl.run(py_in), repeat)
     n_iv = int(round(ivp_duration_s / cfg.sample_time_s))
     iv_in = truncate(inputs, n_iv)
-    atol = iv.pilot_atol(cfg, iv_in, ivp_duration_s)
-    best = None
-    for _ in range(repeat):
-        res = iv.simulate(cfg, iv_in, ivp_duration_s, atol=atol)
-        if best is None or res.wall_s < best.wall_s:
-            best = res
+    python = {"python_samples": n_py, "python_steps_per_s": n_py / t_py}
+    try:
+        atol = iv.pilot_atol(cfg, iv_in, ivp_duration_s)
+        best = None
+        for _ in range(repeat):
+            res = iv.simulate(cfg, iv_in, ivp_duration_s, atol=atol)
+            if best is None or res.wall_s < best.wall_s:
+                best = res
+    except ValueError as exc:  # a preset the loop does not model: say so, time nothing
+        return {**python, "ivp_model": f"not modelled: {exc}"}
     assert best is not None
     return {
-        "python_samples": n_py,
-        "python_steps_per_s": n_py / t_py,
+        **python,
         "ivp_samples": best.samples,
         "ivp_steps_per_s": best.samples / best.wall_s,
         "ivp_solver_steps_per_sample": best.n_steps / best.samples,
@@ -208,10 +247,12 @@ def notes(report: dict[str, Any]) -> list[str]:
         f"of simulated time (best of {s['baseline_repeat']}), scaled per controller sample.",
         "plant ns: plant.simulate_open_loop (same RK4 substeps, driven by the kernel's u[k]); "
         "controller ns = kernel - plant ns (sensor, differentiator, PI-SFC+FF, DOB, adaptive "
-        "law, reference model, outputs, checks); adaptive ns = kernel - kernel(pi_sfc).",
+        "law, reference model, outputs, checks); adaptive ns = kernel - kernel(pi_sfc), "
+        f"'<N' where it is below the resolution N ({ADAPTIVE_RESOLUTION:.0%} of the PI-SFC's).",
         "solve_ivp: RK45, rtol 1e-8, atol 1e-8 x each state's peak, max_step Ts, on the "
         "continuous-time loop; samples/s = simulated time / Ts per wall second. Derivative-free "
-        "laws are delay equations, not ODEs: those rows integrate PI-SFC+FF+DOB only.",
+        "laws are delay equations, not ODEs: the loop integrates PI-SFC+FF+DOB in their place, "
+        "so their 'x solve_ivp' is left empty ('-').",
         f"Machine: {report['cpu_count']} CPUs, load average "
         f"{', '.join(f'{x:.2f}' for x in report['load_average'])} (shared; timings are best-of).",
     ]
@@ -224,6 +265,13 @@ def report_text(report: dict[str, Any]) -> str:
 
 def _f(x: Any, fmt: str) -> str:
     return "-" if x is None else format(x, fmt)
+
+
+def _adaptive(row: dict[str, Any]) -> str:
+    """The adaptive ns cell: the cost, or ``<N`` below the resolution N."""
+    if row.get("adaptive_resolution_ns") is not None:
+        return f"<{row['adaptive_resolution_ns']:.0f}"
+    return _f(row["adaptive_ns_per_step"], ".0f")
 
 
 def table_lines(rows: Sequence[dict[str, Any]], markdown: bool = False) -> list[str]:
@@ -241,7 +289,7 @@ def table_lines(rows: Sequence[dict[str, Any]], markdown: bool = False) -> list[
             _f(r["ns_per_step"], ".0f"),
             _f(r["plant_ns_per_step"], ".0f"),
             _f(r["controller_ns_per_step"], ".0f"),
-            _f(r["adaptive_ns_per_step"], ".0f"),
+            _adaptive(r),
             _f(r["python_steps_per_s"], ".3g"),
             _f(r["ratio_vs_python"], ".1f"),
             _f(r["ivp_steps_per_s"], ".3g"),

@@ -538,12 +538,31 @@ def test_bench_full_json_fields():
     rows = json.loads(res.output)
     assert [r["controller"] for r in rows] == ["pi_sfc", "dfmrac"]
     for r in rows:
-        for key in ("steps_per_s", "ns_per_step", "ratio_vs_python", "ratio_vs_solve_ivp"):
+        for key in ("steps_per_s", "ns_per_step", "ratio_vs_python", "ivp_steps_per_s"):
             assert isinstance(r[key], float) and r[key] > 0, key
+        assert r["adaptive_ns_per_step"] >= 0
         assert r["substeps_per_s"] == pytest.approx(r["steps_per_s"] * r["substeps"])
         assert r["ns_per_step"] == pytest.approx(1e9 / r["steps_per_s"])
         assert r["ratio_vs_python"] == pytest.approx(r["steps_per_s"] / r["python_steps_per_s"])
     assert "PI-SFC" in rows[1]["ivp_model"] and "not an ODE" in rows[1]["ivp_model"]
+    # the loop runs the PI-SFC in the derivative-free law's place: no ratio against it
+    assert rows[0]["ivp_compares"] and rows[0]["ratio_vs_solve_ivp"] > 0
+    assert rows[1]["ivp_compares"] is False and rows[1]["ratio_vs_solve_ivp"] is None
+
+
+def test_adaptive_cost_below_the_resolution_is_marked_not_negative():
+    speed = load_module(BENCH_DIR / "speed.py", "npmdm_benchmarks_speed")
+    rows = [
+        {"controller": "pi_sfc", "ns_per_step": 1000.0},
+        {"controller": "dfmrac", "ns_per_step": 900.0},  # noise: faster than the PI-SFC
+        {"controller": "dfmrac_un", "ns_per_step": 1030.0},  # 30 ns < 5 % of 1000
+        {"controller": "new_mrac", "ns_per_step": 1200.0},
+    ]
+    speed.set_adaptive(rows)
+    assert [r["adaptive_ns_per_step"] for r in rows] == [0.0, 0.0, 30.0, 200.0]
+    assert [speed._adaptive(r) for r in rows] == ["0", "<50", "<50", "200"]
+    assert speed.ivp_compares(IV, "integral") and speed.ivp_compares(IV, "none")
+    assert not speed.ivp_compares(IV, "derivative_free")
 
 
 def _npmdm(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
