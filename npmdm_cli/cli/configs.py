@@ -16,25 +16,11 @@ from npmdm_cli.cli.app import _fail, app, guarded
 from npmdm_cli.progress import plural
 
 
-def resolved_config(cfg) -> dict:
-    """``cfg`` (an :class:`~npmdm_cli.config.schema.ExperimentConfig`) as a plain dict.
-
-    Every default is filled in; a controller's ``features``, ``gains`` and (for the
-    derivative-free law, Eq. 103) ``omega`` are its preset's when the config gives none.
-    """
-    data = cfg.model_dump(mode="json")
-    for entry, ctrl in zip(data["controllers"], cfg.controllers, strict=True):
-        _, features, gains, omega = ctrl.law_features_gains()
-        entry["features"] = list(features)
-        entry["gains"] = list(gains)
-        if "omega" in entry:
-            entry["omega"] = list(omega)
-    return data
-
-
 def resolved_yaml(cfg) -> str:
-    """:func:`resolved_config` as YAML (block style, short lists on one line)."""
+    """:func:`npmdm_cli.study.experiment.resolved_config` as YAML (block style, short lists on one line)."""
     import yaml
+
+    from npmdm_cli.study.experiment import resolved_config
 
     return yaml.safe_dump(resolved_config(cfg), sort_keys=False, default_flow_style=None)
 

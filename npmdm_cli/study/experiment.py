@@ -23,7 +23,7 @@ from npmdm_cli.config.overrides import apply_override, parse_set_option
 from npmdm_cli.config.schema import ExperimentConfig, experiment_name
 from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.control.design import DesignError
-from npmdm_cli.fingerprint import __version__, library_version
+from npmdm_cli.fingerprint import PACKAGE_ROOT, __version__, library_version
 from npmdm_cli.study import design_check, designs  # by module: tests patch them
 from npmdm_cli.study.matrix import Run, content_hash, expand
 
@@ -111,28 +111,68 @@ def build_runs(
     return raw, base, runs, name
 
 
-def git_provenance(directory: Path | None = None) -> dict[str, Any]:
-    """Git revision and dirty flag of the checkout holding ``directory`` (default: cwd).
+def resolved_config(cfg) -> dict:
+    """``cfg`` (an :class:`~npmdm_cli.config.schema.ExperimentConfig`) as a plain dict.
 
-    The working directory, not the installed package, is what a run is made from: the
-    configs and the results live there (None outside a checkout, or without git).
+    Every default is filled in; a controller's ``features``, ``gains`` and (for the
+    derivative-free law, Eq. 103) ``omega`` are its preset's when the config gives none.
     """
-    root = Path.cwd() if directory is None else Path(directory)
+    data = cfg.model_dump(mode="json")
+    for entry, ctrl in zip(data["controllers"], cfg.controllers, strict=True):
+        _, features, gains, omega = ctrl.law_features_gains()
+        entry["features"] = list(features)
+        entry["gains"] = list(gains)
+        if "omega" in entry:
+            entry["omega"] = list(omega)
+    return data
+
+
+#: ``code_source`` of a manifest when the package is not a git checkout's (pip-installed).
+INSTALLED = "installed package, no git"
+
+
+def git_provenance(directory: Path | None = None) -> dict[str, Any]:
+    """Where the running code comes from: the git revision and dirty flag of its checkout.
+
+    The code is the package's own: its revision is that of the checkout whose top level
+    holds ``npmdm_cli/`` (default), whatever the working directory. An installed package
+    (site-packages, even inside another repository) has none: ``git_revision`` and
+    ``git_dirty`` are None and ``code_source`` says :data:`INSTALLED`.
+
+    Parameters
+    ----------
+    directory : pathlib.Path, optional
+        The checkout to ask instead of the package's (tests).
+
+    Returns
+    -------
+    dict
+        ``git_revision``, ``git_dirty`` and ``code_source`` (the checkout's folder, or
+        :data:`INSTALLED`).
+    """
+    root = PACKAGE_ROOT.parent if directory is None else Path(directory).resolve()
+    none = {"git_revision": None, "git_dirty": None, "code_source": INSTALLED}
     try:
         rev = subprocess.run(
-            ["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5
-        )
-        if rev.returncode != 0:
-            return {"git_revision": None, "git_dirty": None}
+            ["git", "-C", str(root), "rev-parse", "--show-toplevel", "HEAD"],
+            capture_output=True, text=True, timeout=5,
+        )  # fmt: skip
+        lines = rev.stdout.split()
+        if rev.returncode != 0 or len(lines) != 2 or Path(lines[0]).resolve() != root:
+            return none
         dirty = subprocess.run(
             ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
             capture_output=True,
             text=True,
             timeout=5,
         )
-        return {"git_revision": rev.stdout.strip(), "git_dirty": bool(dirty.stdout.strip())}
+        return {
+            "git_revision": lines[1],
+            "git_dirty": bool(dirty.stdout.strip()),
+            "code_source": str(root),
+        }
     except (OSError, subprocess.SubprocessError):
-        return {"git_revision": None, "git_dirty": None}
+        return none
 
 
 def versions() -> dict[str, str]:
@@ -251,7 +291,7 @@ def run_experiment(
         "config_path": str(config),
         "config_hash": content_hash(raw),
         "overrides": list(sets or []),
-        "resolved_config": base.model_dump(mode="json"),
+        "resolved_config": resolved_config(base),
         "table": base.table,
         "sweep_keys": list(runs[0].swept) if runs else [],
         "controllers": [c.label for c in base.controllers],

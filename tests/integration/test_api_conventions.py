@@ -101,3 +101,29 @@ def test_load_of_a_results_root_concatenates_its_experiments(tmp_path):
     )
     with pytest.raises(npmdm.NpmdmError, match="here or below"):
         npmdm.load(tmp_path / "root" / "one" / "runs")
+
+
+def test_manifest_records_the_gains_that_ran_and_the_package_s_revision(tmp_path, monkeypatch):
+    """A preset's resolved features, gains and omega (Table 12) are in manifest.json and the
+    API's attrs, not null; the code version is the package checkout's, from any folder."""
+    import json
+    import subprocess
+    from pathlib import Path
+
+    from npmdm_cli.control.presets import PRESETS
+
+    monkeypatch.chdir(tmp_path)  # not a checkout
+    cfg = write_config(tmp_path / "t.yaml", tiny_config())
+    frame = npmdm.run(cfg, out=tmp_path / "p")
+    on_disk = json.loads((tmp_path / "p" / "manifest.json").read_text())
+    for manifest in (frame.attrs["manifest"], on_disk):
+        pi, df = manifest["resolved_config"]["controllers"]
+        _, features, gains, omega = PRESETS["dfmrac"]
+        assert df["features"] == list(features) and df["gains"] == list(gains)
+        assert df["omega"] == list(omega)
+        assert pi["features"] == [] and pi["gains"] == []
+    root = Path(npmdm.__file__).resolve().parents[1]
+    if (root / ".git").exists():
+        head = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"],
+                              capture_output=True, text=True, check=True).stdout.strip()  # fmt: skip
+        assert on_disk["git_revision"] == head and on_disk["code_source"] == str(root)

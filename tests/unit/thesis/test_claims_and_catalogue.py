@@ -82,15 +82,24 @@ def test_progress_lines_with_eta_every_few_seconds():
     assert plural(1, "run") == "1 run" and plural(2, "run") == "2 runs"
 
 
-def test_git_provenance_comes_from_the_working_directory(tmp_path, monkeypatch):
-    from npmdm_cli.study.experiment import git_provenance
+def test_git_provenance_is_the_package_s_checkout_from_any_directory(tmp_path, monkeypatch):
+    import subprocess
 
-    monkeypatch.chdir(tmp_path)  # not a checkout
-    assert git_provenance() == {"git_revision": None, "git_dirty": None}
+    from npmdm_cli.study.experiment import INSTALLED, git_provenance
+
     root = Path(__file__).resolve().parents[3]
+    monkeypatch.chdir(tmp_path)  # not a checkout: the package's own still is
+    found = git_provenance()
     if (root / ".git").exists():
-        monkeypatch.chdir(root)
-        assert isinstance(git_provenance()["git_revision"], str)
+        head = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"],
+                              capture_output=True, text=True, check=True).stdout.strip()  # fmt: skip
+        assert found["git_revision"] == head and found["code_source"] == str(root)
+    not_a_checkout = {"git_revision": None, "git_dirty": None, "code_source": INSTALLED}
+    assert git_provenance(tmp_path) == not_a_checkout
+    # a package installed inside another repository is not that repository's code
+    subprocess.run(["git", "init", "-q", str(tmp_path)], check=True)
+    (tmp_path / "site").mkdir()
+    assert git_provenance(tmp_path / "site") == not_a_checkout
 
 
 def test_claims_are_evaluated_after_the_last_runs_before_the_reports_are_waited_for(
