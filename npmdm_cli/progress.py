@@ -6,10 +6,15 @@ stderr every :data:`LINE_INTERVAL_S` seconds (and one when the last run finishes
 
     sine_sweep: 12/36 runs (33 %), 10 s elapsed, ETA 20 s
 
-The ETA is the elapsed time per finished run times the runs left (reused runs finish at
-once, so the estimate settles after the first computed runs). Time spent compiling the
-kernel (:func:`compile_seconds`) is left out of it: it is paid once, not per run. While a
-progress display is active the first compile of the process says so in one line
+The ETA is the time per finished run times the runs left, with the one-time start-up
+left out: the first run also pays for importing numba and the engine, loading or
+compiling the kernel and building the first design, which the later runs do not. Once
+runs have finished at two moments the pace is measured from the first of them on
+(:meth:`LineProgress.line`), so no start-up cost enters it; before that, from the end of
+the kernel compile if one happened while the display was shown
+(:func:`npmdm_cli.util.jit.last_compile_end`). Compile time after the first finished run
+(another specialisation of the kernel) is left out as well (:func:`compile_seconds`).
+While a progress display is active the first compile of the process says so in one line
 (:func:`npmdm_cli.util.jit.watch_compiles`).
 """
 
@@ -22,7 +27,15 @@ import time
 from collections.abc import Callable, Iterator
 from typing import Any, TextIO
 
-__all__ = ["ANNOUNCING", "LINE_INTERVAL_S", "LineProgress", "compile_seconds", "plural", "progress"]
+__all__ = [
+    "ANNOUNCING",
+    "LINE_INTERVAL_S",
+    "LineProgress",
+    "compile_end",
+    "compile_seconds",
+    "plural",
+    "progress",
+]
 
 #: Progress displays active now; while > 0 the first kernel compile of the process says so
 #: (:mod:`npmdm_cli.util.jit` reads it; the two modules are siblings and import neither).
@@ -34,6 +47,16 @@ def compile_seconds() -> float:
     jit = sys.modules.get("npmdm_cli.util.jit")
     return jit.compile_seconds() if jit is not None else 0.0
 
+
+def compile_end() -> float | None:
+    """``time.monotonic()`` at the end of this process's last kernel compile, or None."""
+    jit = sys.modules.get("npmdm_cli.util.jit")
+    return jit.last_compile_end() if jit is not None else None
+
+
+#: Runs reported within this many seconds of the first finished run are its batch (a
+#: parallel batch reports its runs in a burst): the pace is measured after them.
+SAME_MOMENT_S = 0.05
 
 LINE_INTERVAL_S = 5.0
 """Seconds between two progress lines when stderr is not a terminal."""
@@ -73,6 +96,8 @@ class LineProgress:
     compile_clock : callable, optional
         Seconds spent compiling the kernel so far, left out of the ETA (default
         :func:`compile_seconds`).
+    compile_end : callable, optional
+        The ``clock`` time the last compile ended, or None (default :func:`compile_end`).
     """
 
     def __init__(
@@ -83,12 +108,28 @@ class LineProgress:
         interval_s: float = LINE_INTERVAL_S,
         clock: Callable[[], float] = time.monotonic,
         compile_clock: Callable[[], float] = compile_seconds,
+        compile_end: Callable[[], float | None] = compile_end,
     ) -> None:
         self.label, self.total, self.done = label, total, 0
         self.stream = stream if stream is not None else sys.stderr
         self.interval_s, self.clock, self.compile_clock = interval_s, clock, compile_clock
+        self.compile_end = compile_end
         self.start = self.last = clock()
-        self.compile_start = compile_clock()
+        #: ``(clock, runs done, compile seconds)`` when the first run(s) finished
+        self.first: tuple[float, int, float] | None = None
+
+    def seconds_per_run(self) -> float:
+        """The pace of the runs without the one-time start-up (see the module doc)."""
+        now = self.clock()
+        if self.first is not None and self.done > self.first[1]:
+            t_first, done_first, compiled_first = self.first
+            work = now - t_first - (self.compile_clock() - compiled_first)
+            return max(0.0, work) / (self.done - done_first)
+        begin = self.start
+        ended = self.compile_end()
+        if ended is not None and ended > begin:
+            begin = ended  # imports, cache loads and the compile came before
+        return max(0.0, now - begin) / self.done
 
     def line(self) -> str:
         """The current state as one line (done/total, share, elapsed, ETA)."""
@@ -97,14 +138,15 @@ class LineProgress:
         text = f"{self.label}: {self.done}/{plural(self.total, 'run')} ({share:.0%}), "
         text += f"{_duration(elapsed)} elapsed"
         if 0 < self.done < self.total:
-            work = max(0.0, elapsed - (self.compile_clock() - self.compile_start))
-            text += f", ETA {_duration(work / self.done * (self.total - self.done))}"
+            text += f", ETA {_duration(self.seconds_per_run() * (self.total - self.done))}"
         return text
 
     def advance(self, _row: Any = None) -> None:
         """Count one finished run; write a line if the interval has passed or all are done."""
         self.done += 1
         now = self.clock()
+        if self.first is None or now - self.first[0] <= SAME_MOMENT_S:  # one batch's runs
+            self.first = (self.first[0] if self.first else now, self.done, self.compile_clock())
         if now - self.last >= self.interval_s or self.done == self.total:
             self.last = now
             print(self.line(), file=self.stream, flush=True)

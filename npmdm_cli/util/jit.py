@@ -110,6 +110,7 @@ _WATCH: dict[str, Any] = {
     "depth": 0,  # nesting of numba compiles of npmdm functions (callees compile inside)
     "since": None,  # monotonic start of the outermost compile in progress
     "total": 0.0,  # seconds of finished outermost compiles in this process
+    "ended": None,  # monotonic end of the last outermost compile
 }
 
 
@@ -118,6 +119,12 @@ def compile_seconds() -> float:
     since = _WATCH["since"]
     live = time.monotonic() - since if since is not None else 0.0
     return _WATCH["total"] + live
+
+
+def last_compile_end() -> float | None:
+    """``time.monotonic()`` when the last kernel compile of this process ended (None: none
+    has, or one is in progress)."""
+    return None if _WATCH["since"] is not None else _WATCH["ended"]
 
 
 def estimated_compile_s() -> tuple[float, str]:
@@ -178,7 +185,8 @@ def watch_compiles() -> None:
             _WATCH["depth"] -= 1
             if _WATCH["depth"] > 0 or _WATCH["since"] is None:
                 return
-            took = time.monotonic() - _WATCH["since"]
+            _WATCH["ended"] = time.monotonic()
+            took = _WATCH["ended"] - _WATCH["since"]
             _WATCH["total"] += took
             _WATCH["since"] = None
             if took >= 1.0:  # a kernel, not a small helper compiled later
