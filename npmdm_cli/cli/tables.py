@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import io
 import os
+import sys
+import textwrap
 from collections.abc import Sequence
 
 import typer
@@ -103,9 +105,6 @@ def print_table(
 def wrapped(text: str, indent: str = "  ") -> str:
     """``text`` wrapped at spaces to the output width (continuation lines indented); as
     it is when piped without ``COLUMNS``."""
-    import sys
-    import textwrap
-
     from rich.console import Console
 
     console = Console()
