@@ -78,19 +78,20 @@ def _checked_jobs(jobs: object) -> int:
 
 
 @contextlib.contextmanager
-def _as_npmdm_errors() -> Iterator[None]:
-    """Raise the user errors inside as :class:`NpmdmError`, in the API's words."""
+def _as_npmdm_errors(function: str | None = None) -> Iterator[None]:
+    """Raise the user errors inside as :class:`NpmdmError`, in the API's words (those of
+    ``function``'s arguments: :func:`npmdm_cli.cli.api_terms.api_wording`)."""
     from npmdm_cli.cli.api_terms import api_wording
 
     try:
         yield
     except NpmdmError as exc:
-        raise NpmdmError([api_wording(line) for line in exc.problems]) from None
+        raise NpmdmError([api_wording(line, function) for line in exc.problems]) from None
     except Exception as exc:
         problems = user_problems(exc)
         if problems is None:
             raise
-        raise NpmdmError([api_wording(line) for line in problems]) from None
+        raise NpmdmError([api_wording(line, function) for line in problems]) from None
 
 
 def _set_options(overrides: Mapping[str, Any] | Sequence[str] | None) -> list[str]:
@@ -156,7 +157,7 @@ def run(
         On an invalid config, override, overlay or results folder.
     """
     jobs = _checked_jobs(jobs)
-    with _as_npmdm_errors():
+    with _as_npmdm_errors("run"):
         from npmdm_cli.cli.app import UsageError
         from npmdm_cli.study.experiment import (
             build_runs,
@@ -344,7 +345,7 @@ def reproduce(
     import pandas as pd
 
     jobs = _checked_jobs(jobs)
-    with _as_npmdm_errors():
+    with _as_npmdm_errors("reproduce"):
         from npmdm_cli.thesis.reproduce import reproduce as _reproduce
 
         root = Path(results)
@@ -406,7 +407,7 @@ def tune(
     import pandas as pd
 
     jobs = _checked_jobs(jobs)
-    with _as_npmdm_errors():
+    with _as_npmdm_errors("tune"):
         from npmdm_cli.tuning.config import overlay_path
         from npmdm_cli.tuning.paths import load_tuning
         from npmdm_cli.tuning.session import tune as _tune

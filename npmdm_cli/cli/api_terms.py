@@ -22,6 +22,14 @@ API_NAMES = {
     "--budget": "budget=",
     "--scheduler": "scheduler=",
 }
+#: The options each API function takes (as keyword arguments): only these are reworded in
+#: its messages (``tune``'s ``--model X`` names a model of the tuning config, not an argument).
+FUNCTION_OPTIONS = {
+    "run": ("--set", "--model", "--out", "--controller-overlay", "--jobs"),
+    "reproduce": ("--model", "--results", "--configs", "--only", "--controller-overlay", "--jobs"),
+    "tune": ("--results", "--budget", "--scheduler", "--jobs"),
+}
+
 #: Why ``--jobs 0`` is refused, as the CLI says it (``typer.Option(min=1)``).
 JOBS_MINIMUM = "Input should be greater than or equal to 1"
 
@@ -31,16 +39,21 @@ _CLI_LABEL = re.compile(
 )
 
 
-def api_wording(line: str) -> str:
+def api_wording(line: str, function: str | None = None) -> str:
     """A CLI problem line as the API words it: its ``--set KEY`` is ``overrides["KEY"]``, its
     ``--model X`` ``model=X`` (:data:`API_NAMES`); the rest, hints included, is unchanged.
 
     Only a label that opens the line or follows ``": "`` is translated: a hint such as
-    ```npmdm run CONFIG --model``` keeps the CLI's syntax.
+    ```npmdm run CONFIG --model``` keeps the CLI's syntax. With ``function`` (a
+    :data:`FUNCTION_OPTIONS` key) only the options that function takes are.
     """
+    takes = FUNCTION_OPTIONS.get(function) if function is not None else None
 
     def reworded(match: re.Match) -> str:
         head, after = match.group(1), match.group("after")
+        option = "--set" if match.group("key") is not None else match.group("option")
+        if takes is not None and option not in takes:
+            return match.group(0)
         if match.group("key") is not None:
             return f'{head}overrides["{match.group("key")}"]{after}'
         name = API_NAMES[match.group("option")]

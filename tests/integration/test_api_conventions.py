@@ -127,3 +127,10 @@ def test_manifest_records_the_gains_that_ran_and_the_package_s_revision(tmp_path
         head = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"],
                               capture_output=True, text=True, check=True).stdout.strip()  # fmt: skip
         assert on_disk["git_revision"] == head and on_disk["code_source"] == str(root)
+
+
+def test_only_the_function_s_own_options_are_reworded():
+    line = "npmdm: --model machin: unknown model"
+    assert api_wording(line, "run") == "npmdm: model=machin: unknown model"
+    assert api_wording(line, "tune") == line  # a model of the tuning config, no argument
+    assert api_wording("--only: no table 99", "reproduce") == "tables: no table 99"

@@ -65,7 +65,10 @@ def test_missing_catalogue_folder_names_the_cause(tmp_path):
 def test_progress_lines_with_eta_every_few_seconds():
     now = [0.0]
     out = io.StringIO()
-    p = LineProgress("sine_sweep", 4, stream=out, interval_s=5.0, clock=lambda: now[0])
+    p = LineProgress(
+        "sine_sweep", 4, stream=out, interval_s=5.0, clock=lambda: now[0],
+        compile_clock=lambda: 0.0, compile_end=lambda: None,
+    )  # fmt: skip
     now[0] = 1.0
     p.advance()  # within the interval: silent
     now[0] = 6.0
@@ -76,7 +79,7 @@ def test_progress_lines_with_eta_every_few_seconds():
     p.advance()  # the last one always prints
     lines = out.getvalue().splitlines()
     assert lines == [
-        "sine_sweep: 2/4 runs (50%), 6 s elapsed, ETA 6 s",
+        "sine_sweep: 2/4 runs (50%), 6 s elapsed, ETA 10 s",  # 5 s a run after the first
         "sine_sweep: 4/4 runs (100%), 8 s elapsed",
     ]
     assert plural(1, "run") == "1 run" and plural(2, "run") == "2 runs"
