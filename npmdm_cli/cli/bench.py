@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from npmdm_cli.cli.app import UsageError, app, guarded
+from npmdm_cli.cli.app import UsageError, app, guarded, say
 
 
 @app.command("bench")
@@ -72,7 +72,5 @@ def bench_cmd(
         typer.echo(json.dumps(rows, indent=2, default=float))
         return
     typer.echo(text)
-    if not full:
-        typer.echo(
-            B.NO_SUITE if suite_dir is None else f"baselines: npmdm bench --full ({suite_dir})"
-        )
+    if not full:  # a hint: -q leaves it out
+        say(B.NO_SUITE if suite_dir is None else f"baselines: npmdm bench --full ({suite_dir})")

@@ -587,6 +587,8 @@ def test_thin_bench_runs_the_kernel_without_a_checkout(tmp_path, monkeypatch):
     assert lines[0].split()[:3] == ["controller", "law", "features"]
     assert lines[1].split()[0] == "dfmrac" and len(lines) == 3
     assert lines[-1] == B.NO_SUITE
+    quiet = CliRunner().invoke(app, [*argv, "-q"])
+    assert quiet.exit_code == 0 and B.NO_SUITE not in quiet.output
     full = CliRunner().invoke(app, [*argv, "--full"])
     assert full.exit_code == 2 and B.NO_SUITE in full.output
     assert "Traceback" not in full.output
