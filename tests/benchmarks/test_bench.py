@@ -729,3 +729,24 @@ def test_kernel_variants_patch_every_numba_decorator_of_the_current_kernel(tmp_p
                 assert all(setting in d for d in decorators), (name, setting)
     with pytest.raises(ValueError, match="matches nothing"):
         KV.apply(tmp_path / "baseline", [("no such decorator", "")])
+
+
+def test_a_preset_the_solve_ivp_loop_refuses_leaves_its_columns_empty():
+    """The loop raises on what it does not model (a new law, say): the bench row says so
+    in ``ivp_model`` and times nothing, instead of failing the whole bench."""
+    from types import SimpleNamespace
+
+    from npmdm_cli.study.simulation import prepare
+
+    speed = load_module(BENCH_DIR / "speed.py", "npmdm_benchmarks_speed")
+    cfg = bench_config(0.01)
+    inputs = prepare(cfg, cfg.controllers[0], 1)
+
+    def refuse(*_args, **_kw):
+        raise ValueError("solve_ivp baseline: law 'new_law' is not modelled")
+
+    pl = SimpleNamespace(run=lambda _inputs: None)
+    iv = SimpleNamespace(pilot_atol=refuse, simulate=refuse)
+    row = speed._baselines((pl, iv), cfg, inputs, 0.002, 0.002, 1)
+    assert row["ivp_model"] == "not modelled: solve_ivp baseline: law 'new_law' is not modelled"
+    assert "ivp_steps_per_s" not in row and row["python_steps_per_s"] > 0
