@@ -538,12 +538,31 @@ def test_bench_full_json_fields():
     rows = json.loads(res.output)
     assert [r["controller"] for r in rows] == ["pi_sfc", "dfmrac"]
     for r in rows:
-        for key in ("steps_per_s", "ns_per_step", "ratio_vs_python", "ratio_vs_solve_ivp"):
+        for key in ("steps_per_s", "ns_per_step", "ratio_vs_python", "ivp_steps_per_s"):
             assert isinstance(r[key], float) and r[key] > 0, key
+        assert r["adaptive_ns_per_step"] >= 0
         assert r["substeps_per_s"] == pytest.approx(r["steps_per_s"] * r["substeps"])
         assert r["ns_per_step"] == pytest.approx(1e9 / r["steps_per_s"])
         assert r["ratio_vs_python"] == pytest.approx(r["steps_per_s"] / r["python_steps_per_s"])
     assert "PI-SFC" in rows[1]["ivp_model"] and "not an ODE" in rows[1]["ivp_model"]
+    # the loop runs the PI-SFC in the derivative-free law's place: no ratio against it
+    assert rows[0]["ivp_compares"] and rows[0]["ratio_vs_solve_ivp"] > 0
+    assert rows[1]["ivp_compares"] is False and rows[1]["ratio_vs_solve_ivp"] is None
+
+
+def test_adaptive_cost_below_the_resolution_is_marked_not_negative():
+    speed = load_module(BENCH_DIR / "speed.py", "npmdm_benchmarks_speed")
+    rows = [
+        {"controller": "pi_sfc", "ns_per_step": 1000.0},
+        {"controller": "dfmrac", "ns_per_step": 900.0},  # noise: faster than the PI-SFC
+        {"controller": "dfmrac_un", "ns_per_step": 1030.0},  # 30 ns < 5 % of 1000
+        {"controller": "new_mrac", "ns_per_step": 1200.0},
+    ]
+    speed.set_adaptive(rows)
+    assert [r["adaptive_ns_per_step"] for r in rows] == [0.0, 0.0, 30.0, 200.0]
+    assert [speed._adaptive(r) for r in rows] == ["0", "<50", "<50", "200"]
+    assert speed.ivp_compares(IV, "integral") and speed.ivp_compares(IV, "none")
+    assert not speed.ivp_compares(IV, "derivative_free")
 
 
 def _npmdm(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
@@ -568,6 +587,8 @@ def test_thin_bench_runs_the_kernel_without_a_checkout(tmp_path, monkeypatch):
     assert lines[0].split()[:3] == ["controller", "law", "features"]
     assert lines[1].split()[0] == "dfmrac" and len(lines) == 3
     assert lines[-1] == B.NO_SUITE
+    quiet = CliRunner().invoke(app, [*argv, "-q"])
+    assert quiet.exit_code == 0 and B.NO_SUITE not in quiet.output
     full = CliRunner().invoke(app, [*argv, "--full"])
     assert full.exit_code == 2 and B.NO_SUITE in full.output
     assert "Traceback" not in full.output
@@ -708,3 +729,24 @@ def test_kernel_variants_patch_every_numba_decorator_of_the_current_kernel(tmp_p
                 assert all(setting in d for d in decorators), (name, setting)
     with pytest.raises(ValueError, match="matches nothing"):
         KV.apply(tmp_path / "baseline", [("no such decorator", "")])
+
+
+def test_a_preset_the_solve_ivp_loop_refuses_leaves_its_columns_empty():
+    """The loop raises on what it does not model (a new law, say): the bench row says so
+    in ``ivp_model`` and times nothing, instead of failing the whole bench."""
+    from types import SimpleNamespace
+
+    from npmdm_cli.study.simulation import prepare
+
+    speed = load_module(BENCH_DIR / "speed.py", "npmdm_benchmarks_speed")
+    cfg = bench_config(0.01)
+    inputs = prepare(cfg, cfg.controllers[0], 1)
+
+    def refuse(*_args, **_kw):
+        raise ValueError("solve_ivp baseline: law 'new_law' is not modelled")
+
+    pl = SimpleNamespace(run=lambda _inputs: None)
+    iv = SimpleNamespace(pilot_atol=refuse, simulate=refuse)
+    row = speed._baselines((pl, iv), cfg, inputs, 0.002, 0.002, 1)
+    assert row["ivp_model"] == "not modelled: solve_ivp baseline: law 'new_law' is not modelled"
+    assert "ivp_steps_per_s" not in row and row["python_steps_per_s"] > 0

@@ -30,7 +30,9 @@ COMMANDS = [
     "run",
     "reproduce",
     "calibrate",
+    "crossval",
     "tune",
+    "models",
     "report",
     "bench",
     "metrics",
@@ -84,6 +86,28 @@ def test_debug_after_the_subcommand_shows_the_traceback_in_a_real_process(tmp_pa
     assert "Traceback" not in plain.stderr
     assert "Traceback" in after.stderr and "Traceback" in before.stderr
     assert plain.stderr.strip().splitlines()[-1] == after.stderr.strip().splitlines()[-1]
+
+
+@pytest.mark.parametrize(
+    "case",
+    ["config", "no_results", "usage", "unknown_preset", "unreadable"],
+)
+def test_debug_shows_the_traceback_of_every_user_error(tmp_path, case):
+    """``--debug`` prints the traceback before the one line, for config, usage, results
+    and file errors alike; the line and exit code 2 stay as without it."""
+    bad = write_config(tmp_path / "bad.yaml", tiny_config(duration_s=-1.0))
+    args = {
+        "config": ["design", bad],
+        "no_results": ["report", tmp_path / "nosuch"],
+        "usage": ["run", bad, "--out", ""],
+        "unknown_preset": ["presets", "dfmrak"],
+        "unreadable": ["design", tmp_path],
+    }[case]
+    plain, debug = cli(*args), cli(*args, "--debug")
+    assert plain.exit_code == debug.exit_code == 2, plain.output + debug.output
+    assert "Traceback" not in plain.stderr
+    assert "Traceback" in debug.stderr, debug.stderr
+    assert plain.stderr.strip().splitlines()[-1] == debug.stderr.strip().splitlines()[-1]
 
 
 def test_quiet_after_the_subcommand_silences_hints(tmp_path):
@@ -218,6 +242,30 @@ def test_readme_command_list_names_every_command_and_only_real_options():
             assert re.search(rf"(?<![\w-]){re.escape(option)}\b", shown), (command, option)
 
 
+def _synopsis(text: str) -> str:
+    return text.split("```text\n", 1)[1].split("```", 1)[0]
+
+
+def test_docs_usage_synopsis_is_the_readme_s():
+    readme = (REPO / "README.md").read_text().split("## Using it", 1)[1]
+    assert _synopsis((REPO / "docs" / "usage.md").read_text()) == _synopsis(readme)
+
+
+def test_readme_metavars_are_the_help_s():
+    """``--budget N`` in the README is ``--budget N`` in the help, and ``crossval
+    RESULTS...`` its usage line, for every option and argument the synopsis names."""
+    for command, text in _readme_commands().items():
+        shown = " ".join(help_of(command).split())
+        for option, metavar in re.findall(r"(--[a-z][a-z-]*) ([A-Z][A-Z_=]*)\b", text):
+            assert f"{option} {metavar}" in shown, (command, option, metavar)
+        words = text.split()[1 + len(command.split()) :] if command else []
+        usage = shown.split("Usage:", 1)[1].split(" Options", 1)[0]
+        for word in words:
+            if not re.fullmatch(r"\[?[A-Z][A-Z_]*\]?(\.\.\.)?", word):
+                break
+            assert word in usage, (command, word, usage)
+
+
 # ----- presets, validate --resolved, the defaults line ------------------------------------
 
 
@@ -236,7 +284,7 @@ def test_presets_lists_every_preset_with_law_and_gains():
 def test_presets_name_shows_gain_per_feature():
     result = cli("presets", "new_mrac")
     assert result.exit_code == 0, result.output
-    rows = dict(re.findall(r"^\s+(x1|x2|one|beta4|beta5)\s+(\S+)", result.output, re.M))
+    rows = dict(re.findall(r"^(x1|x2|one|beta4|beta5)\s+.*\)\s+(\S+)$", result.output, re.M))
     assert rows == {"x1": "10", "x2": "10", "one": "1e6", "beta4": "100", "beta5": "100"}
 
 
