@@ -41,21 +41,27 @@ def verdict(holds: object) -> str:
     return NOT_RUN
 
 
-def evaluate(results_root: Path) -> pd.DataFrame:
+def evaluate(results_root: Path, left_out: dict[str, str] | None = None) -> pd.DataFrame:
     """Evaluate the claims whose experiments are under ``results_root``.
 
     A claim lacking one of its experiments (:attr:`Claim.needs`) is not computed: its
-    ``holds`` is empty and its note says "not run: needs ...". A claim whose data is
-    present but incomplete (failed runs, missing traces) is reported in its note.
+    ``holds`` is empty and its note says "not run: needs ...". A claim needing an
+    experiment of ``left_out`` (experiment -> why, :func:`npmdm_cli.published.judged.not_judged`)
+    is not computed either, its note "not judged: <why>". A claim whose data is present but
+    incomplete (failed runs, missing traces) is reported in its note.
     """
     import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     rows = []
+    left_out = left_out or {}
     empty = {"published": "", "simulated": "", "criterion": "", "holds": None, "at_least": None}
     for c in CLAIMS:
         missing = missing_experiments(c, results_root)
+        unjudged = [left_out[e] for e in c.needs if e in left_out]
         if missing:
             out, note = empty, f"{NOT_RUN}: needs {', '.join(missing)}"
+        elif unjudged:
+            out, note = empty, "not judged: " + "; ".join(unjudged)
         else:
             try:
                 out, note = c.compute(Path(results_root)), ""

@@ -16,6 +16,7 @@ import numpy as np
 from npmdm_cli.published import verdicts as V
 from npmdm_cli.published.compare import COLUMNS as COMPARISON_COLUMNS
 from npmdm_cli.published.evaluation import verdict
+from npmdm_cli.published.judged import not_judged
 from npmdm_cli.report import stamp
 from npmdm_cli.report.experiment_page import (
     comparison_table,
@@ -38,15 +39,38 @@ def _tables_text(tables: list[int]) -> str:
     return ", ".join(str(t) for t in tables) if tables else "none"
 
 
-def verdict_blocks(nominal: pd.DataFrame, model: tuple[str, pd.DataFrame] | None = None) -> list:
+def left_out_block(left_out: dict[str, str]) -> list[tuple]:
+    """The experiments the verdict leaves out, one line each ("not judged: ...")."""
+    if not left_out:
+        return []
+    lines = [f"not judged: {why}" for why in left_out.values()]
+    return [
+        ("p", "Left out of the verdict and the claims (their set-up is not the catalogue's):"),
+        ("ul", lines),
+    ]
+
+
+def verdict_blocks(
+    nominal: pd.DataFrame | None,
+    model: tuple[str, pd.DataFrame] | None = None,
+    left_out: dict[str, str] | None = None,
+) -> list:
     """The first screen: which tables reproduce, under the nominal simulation and a model.
 
-    ``nominal`` is the comparison of every experiment (``table, metric, ratio`` ...);
-    ``model`` the name and comparison of a machine model's runs (``reproduce --model``).
-    One row per table and metric with the fractions within x1.25 / x1.5 / x2 beside the
-    median, the verdict and its bar (:mod:`npmdm_cli.published.verdicts`), then one
-    sentence per verdict naming the tables.
+    ``nominal`` is the comparison of every judged experiment (``table, metric, ratio`` ...;
+    None: none is judged); ``model`` the name and comparison of a machine model's runs
+    (``reproduce --model``); ``left_out`` experiment -> why it is not judged
+    (:func:`npmdm_cli.published.judged.not_judged`), listed apart. One row per table and
+    metric with the fractions within x1.25 / x1.5 / x2 beside the median, the verdict and
+    its bar (:mod:`npmdm_cli.published.verdicts`), then one sentence per verdict naming the
+    tables.
     """
+    if nominal is None:
+        return [
+            ("h", 2, "Verdict: which published tables this simulation reproduces"),
+            ("p", "No experiment here is judged against the published tables."),
+            *left_out_block(left_out or {}),
+        ]
     nom = V.table_verdicts(nominal)
     runs = [("nominal", nom)]
     if model is not None:
@@ -78,6 +102,7 @@ def verdict_blocks(nominal: pd.DataFrame, model: tuple[str, pd.DataFrame] | None
             f"reproduced under neither: Tables {_tables_text(sorted(ov['partly'] + ov['neither']))}",
         ]
     blocks.append(("ul", lines))
+    blocks.extend(left_out_block(left_out or {}))
     header = ["table", "metric", "cells"]
     for name, _ in runs:
         header += [f"{name}: median ratio", f"{name}: within x1.25 / x1.5 / x2", f"{name}: verdict"]
@@ -98,11 +123,14 @@ def verdict_blocks(nominal: pd.DataFrame, model: tuple[str, pd.DataFrame] | None
     return blocks
 
 
-def _reproduction_blocks(frames: dict[str, pd.DataFrame]) -> list[tuple]:
-    """The reproduction table (per thesis table and metric), then every cell per table."""
+def _reproduction_blocks(frames: dict[str, pd.DataFrame], left_out: bool = False) -> list[tuple]:
+    """The reproduction table (per thesis table and metric), then every cell per table;
+    ``left_out``: some experiments were not judged (the verdict lists them)."""
     import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     if not frames:
+        if left_out:
+            return [("p", "No experiment here is judged (the verdict says why).")]
         return [("p", "No experiment here names a thesis table (config key `table`).")]
     every = pd.concat([f.assign(experiment=n) for n, f in frames.items()], ignore_index=True)
     rows = []
@@ -181,10 +209,12 @@ def index_page(
     claims: pd.DataFrame,
     title: str,
     model: tuple[str, pd.DataFrame] | None = None,
+    catalogue: Path | None = None,
 ) -> tuple[str, list[tuple]]:
     """The index page ``(title, blocks)``: verdicts, reproduction, claims, then each of
-    ``dirs``; ``model`` (a name and its comparison) adds its verdicts beside the nominal."""
-    title, blocks = index_blocks(results_root, dirs, claims, title, model)
+    ``dirs``; ``model`` (a name and its comparison) adds its verdicts beside the nominal;
+    ``catalogue`` as :func:`index_blocks`."""
+    title, blocks = index_blocks(results_root, dirs, claims, title, model, catalogue)
     frozen = stamp.freeze(blocks, results_root)
     return title, stamp.thaw(frozen, results_root, provenances(dirs))
 
@@ -195,12 +225,18 @@ def index_blocks(
     claims: pd.DataFrame,
     title: str,
     model: tuple[str, pd.DataFrame] | None = None,
+    catalogue: Path | None = None,
 ) -> tuple[str, list[tuple]]:
     """:func:`index_page` with each experiment's provenance line a placeholder
-    (:func:`provenance_mark`): the only text of the page that changes at every call."""
+    (:func:`provenance_mark`): the only text of the page that changes at every call.
+
+    An experiment that :func:`~npmdm_cli.published.judged.not_judged` leaves out (``--set``
+    overrides, a machine model, a config other than the ``catalogue`` folder's) keeps its
+    section but enters neither the verdict nor the reproduction table; both list it apart.
+    """
     import pandas as pd  # late: what is reused from a stamp needs no pandas
 
-    summary_rows, sections, frames = [], [], {}
+    summary_rows, sections, frames, left_out = [], [], {}, {}
     for i, d in enumerate(dirs):
         manifest = json.loads((d / "manifest.json").read_text())
         runs = pd.read_csv(d / "runs.csv", dtype={"status": str})
@@ -220,9 +256,14 @@ def index_blocks(
         if table:
             facts.insert(0, f"Reproduces thesis Table {table}")
         sec.append(("ul", facts))
+        why = not_judged(manifest, catalogue)
+        if why is not None:
+            facts.insert(0, f"Not judged: {why}")
+            left_out[rel] = why
         comparison = read_comparison(d)
         if comparison is not None:
-            frames[name] = comparison
+            if why is None:
+                frames[name] = comparison
             sec.extend(thesis_tables(d, window_text(manifest)))
             sec.append(("p", "Headline: ratio simulated / published (`comparison.csv`)"))
             sec.append(("table", *headline(comparison)))
@@ -240,12 +281,16 @@ def index_blocks(
         ("h", 1, "npmdm results" if title == "npmdm results" else title),
         ("p", f"{len(dirs)} experiment{'' if len(dirs) == 1 else 's'} under `{results_root}`."),
         *(
-            verdict_blocks(pd.concat(list(frames.values()), ignore_index=True), model)
-            if frames
+            verdict_blocks(
+                pd.concat(list(frames.values()), ignore_index=True) if frames else None,
+                model,
+                left_out,
+            )
+            if frames or left_out
             else []
         ),
         ("h", 2, "Reproduction: simulated against published"),
-        *_reproduction_blocks(frames),
+        *_reproduction_blocks(frames, bool(left_out)),
         ("h", 2, "The thesis's claims"),
         *_claims_blocks(claims),
         ("h", 2, "Experiments"),

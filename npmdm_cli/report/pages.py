@@ -37,6 +37,7 @@ from typing import Any
 
 from npmdm_cli.published.compare import row_keys, write_comparison
 from npmdm_cli.published.evaluation import evaluate
+from npmdm_cli.published.judged import not_judged
 from npmdm_cli.report import stamp
 from npmdm_cli.report.claims import inputs_digest
 from npmdm_cli.report.experiment_page import experiment_page, provenance
@@ -227,17 +228,33 @@ def _index_inputs(d: Path) -> dict | None:
     }
 
 
+def left_out(results_root: Path, dirs: list[Path], catalogue: Path | None) -> dict[str, str]:
+    """Folder (relative to ``results_root``) -> why its experiment is not judged
+    (:func:`npmdm_cli.published.judged.not_judged`), for the experiments of ``dirs`` left out."""
+    out = {}
+    for d in dirs:
+        why = not_judged(json.loads((d / "manifest.json").read_text()), catalogue)
+        if why is not None:
+            out[d.relative_to(results_root).as_posix()] = why
+    return out
+
+
 def _index_digest(
-    results_root: Path, dirs: list[Path], title: str, claims: str | None
+    results_root: Path,
+    dirs: list[Path],
+    title: str,
+    claims: str | None,
+    catalogue: Path | None = None,
 ) -> str | None:
     """SHA-256 of the index page's inputs (each experiment's :func:`_index_inputs`, the
-    claims' digest, title, folder and code), None if one cannot be told."""
+    claims' digest, what is not judged, title, folder and code), None if one cannot be told."""
     if claims is None:
         return None
     parts: dict[str, Any] = {
         "root": str(results_root),
         "title": title,
         "claims": claims,
+        "left_out": left_out(results_root, dirs, catalogue),
         "code": stamp.code_digest(*stamp.CODE_PARTS, "published"),
         "dirs": [],
     }
@@ -250,23 +267,29 @@ def _index_digest(
 
 
 def _write_index(
-    results_root: Path, dirs: list[Path], title: str, claims_digest: str | None, claims
+    results_root: Path,
+    dirs: list[Path],
+    title: str,
+    claims_digest: str | None,
+    claims,
+    catalogue: Path | None = None,
 ) -> None:
     """Write the index page; reuse its stamped blocks while :func:`_index_digest` matches.
 
-    ``claims()`` gives the claims frame, called only when the page is rendered.
+    ``claims()`` gives the claims frame, called only when the page is rendered;
+    ``catalogue`` as :func:`npmdm_cli.report.index_page.index_blocks`.
     """
-    digest = _index_digest(results_root, dirs, title, claims_digest)
+    digest = _index_digest(results_root, dirs, title, claims_digest, catalogue)
     cached = stamp.load(results_root / INDEX_STAMP, digest)
     if cached is None:
-        title, blocks = index_blocks(results_root, dirs, claims(), title)
+        title, blocks = index_blocks(results_root, dirs, claims(), title, None, catalogue)
         cached = [title, stamp.freeze(blocks, results_root)]
         stamp.save(results_root / INDEX_STAMP, digest, [], cached)
     title, frozen = cached
     write_pages(results_root, (title, stamp.thaw(frozen, results_root, provenances(dirs))))
 
 
-def report_all(results_root: Path, jobs: int = 1) -> list[Path]:
+def report_all(results_root: Path, jobs: int = 1, catalogue: Path | None = None) -> list[Path]:
     """Report every experiment under ``results_root`` and write its index page.
 
     Parameters
@@ -276,6 +299,10 @@ def report_all(results_root: Path, jobs: int = 1) -> list[Path]:
         ``runs.csv`` is reported, in path order (see :func:`experiment_dirs`).
     jobs : int, optional
         Worker processes drawing the figures of all experiments.
+    catalogue : pathlib.Path, optional
+        The catalogue's configs: only an experiment run as the catalogue gives it enters
+        the verdict and the claims (:func:`npmdm_cli.published.judged.not_judged`; without
+        it, any run with ``--set`` overrides or a machine model is left out).
 
     Returns
     -------
@@ -300,7 +327,14 @@ def report_all(results_root: Path, jobs: int = 1) -> list[Path]:
     _run_tasks([t for tasks, _ in prepared for t in tasks], jobs)
     written = [p for _, state in prepared for p in _finish(state)]
     digest = inputs_digest(results_root)
-    _write_index(results_root, dirs, "npmdm results", digest, lambda: evaluate(results_root))
+    _write_index(
+        results_root,
+        dirs,
+        "npmdm results",
+        digest,
+        lambda: evaluate(results_root, left_out(results_root, dirs, catalogue)),
+        catalogue,
+    )
     return written
 
 

@@ -1,0 +1,135 @@
+"""Which experiments a verdict may judge: only those run as the catalogue gives them.
+
+A published table is held against the experiment that reproduces its set-up (the
+catalogue of ``npmdm reproduce``, the thesis's durations, windows and parameters). A run of
+the same experiment with ``--set`` overrides, a machine model's overlay, or a config that
+no longer resolves to the catalogue's (a shorter duration, another metric window) is
+still reported on its own page, but the verdict and the claims leave it out and say why in
+one line: ``not judged: table02_sine_sim ran with --set duration_s=0.5``.
+
+An experiment is judged when its manifest records no override, the nominal model, and,
+given the catalogue's folder, its resolved config equals the catalogue's (the
+``description`` aside); an experiment that is not in the catalogue is then not judged
+either (its set-up is not one the thesis published).
+"""
+
+from __future__ import annotations
+
+import functools
+from pathlib import Path
+
+__all__ = ["catalogue_reference", "config_differences", "judged_reasons", "not_judged"]
+
+#: Resolved-config fields that change no result (left out of the comparison).
+IGNORED_FIELDS: frozenset[str] = frozenset({"description"})
+
+#: At most this many differing fields are named in a reason.
+MAX_NAMED = 3
+
+
+def _flatten(value, prefix: str = "") -> dict[str, object]:
+    """A nested mapping as dotted keys -> leaves (lists are leaves)."""
+    if not isinstance(value, dict):
+        return {prefix: value}
+    out: dict[str, object] = {}
+    for k, v in value.items():
+        out.update(_flatten(v, f"{prefix}.{k}" if prefix else str(k)))
+    return out
+
+
+def config_differences(resolved: dict, reference: dict) -> list[str]:
+    """``key=value`` of each field of ``resolved`` that differs from ``reference``.
+
+    Examples
+    --------
+    >>> config_differences({"duration_s": 0.5, "plant": {"k": 1}}, {"duration_s": 4.0,
+    ...     "plant": {"k": 1}})
+    ['duration_s=0.5']
+    """
+    mine, theirs = _flatten(resolved), _flatten(reference)
+    out = []
+    for key in sorted(set(mine) | set(theirs)):
+        if key.split(".", 1)[0] in IGNORED_FIELDS:
+            continue
+        if mine.get(key, "<unset>") != theirs.get(key, "<unset>"):
+            out.append(f"{key}={mine.get(key, '<unset>')}")
+    return out
+
+
+@functools.lru_cache(maxsize=64)
+def _reference(path: Path, mtime_ns: int) -> dict | None:
+    # late: the report reads a catalogue config only when it has one to compare
+    from pydantic import ValidationError
+
+    from npmdm_cli.config.schema import ExperimentConfig
+    from npmdm_cli.config.yaml import load_yaml
+
+    try:
+        raw, _ = load_yaml(path)
+        return ExperimentConfig.model_validate(raw).model_dump(mode="json")
+    except (OSError, ValueError, ValidationError):
+        return None
+
+
+def catalogue_reference(catalogue: Path | None, experiment: str) -> dict | None | bool:
+    """The catalogue's resolved config of ``experiment``.
+
+    Returns None when no catalogue is given (nothing to compare), False when the
+    catalogue has no such experiment, else the resolved config (``model_dump(mode="json")``).
+    """
+    if catalogue is None:
+        return None
+    path = Path(catalogue) / f"{experiment}.yaml"
+    if not path.is_file():
+        return False
+    ref = _reference(path.resolve(), path.stat().st_mtime_ns)
+    return False if ref is None else ref
+
+
+def not_judged(manifest: dict, catalogue: Path | None = None) -> str | None:
+    """Why the experiment of ``manifest`` stays out of the verdict, or None if it is judged.
+
+    Parameters
+    ----------
+    manifest : dict
+        The experiment's ``manifest.json``.
+    catalogue : pathlib.Path, optional
+        The folder of the catalogue configs; given, the manifest's resolved config must
+        equal the catalogue's and an experiment not in it is not judged.
+
+    Examples
+    --------
+    >>> not_judged({"experiment": "table02_sine_sim", "overrides": ["duration_s=0.5"]})
+    'table02_sine_sim ran with --set duration_s=0.5'
+    >>> not_judged({"experiment": "table02_sine_sim", "overrides": []}) is None
+    True
+    """
+    name = str(manifest.get("experiment", "?"))
+    model = manifest.get("model")
+    model_name = model.get("name", "nominal") if isinstance(model, dict) else "nominal"
+    if model_name != "nominal":
+        return f"{name} ran under the machine model {model_name}"
+    sets = [str(s) for s in manifest.get("overrides") or []]
+    if sets:
+        return f"{name} ran with " + " ".join(f"--set {s}" for s in sets)
+    ref = catalogue_reference(catalogue, name)
+    if ref is False:
+        return f"{name} is not a catalogue experiment (`npmdm reproduce` runs those)"
+    resolved = manifest.get("resolved_config")
+    if isinstance(ref, dict) and isinstance(resolved, dict):
+        diff = config_differences(resolved, ref)
+        if diff:
+            more = len(diff) - MAX_NAMED
+            named = ", ".join(diff[:MAX_NAMED]) + (f" and {more} more" if more > 0 else "")
+            return f"{name} ran with a config that differs from the catalogue's: {named}"
+    return None
+
+
+def judged_reasons(manifests: dict[str, dict], catalogue: Path | None = None) -> dict[str, str]:
+    """Experiment -> why it is not judged, for those of ``manifests`` left out."""
+    out = {}
+    for name, m in manifests.items():
+        why = not_judged(m, catalogue)
+        if why is not None:
+            out[name] = why
+    return out
