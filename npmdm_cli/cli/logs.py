@@ -45,12 +45,16 @@ def metrics_cmd(
     ] = None,
     label: Annotated[str | None, typer.Option("--label", help="controller label")] = None,
 ) -> None:
-    """Metrics, tables and plots of a measured trace, as for a simulated run."""
+    """Metrics, tables and plots of a measured trace, as for a simulated run.
+
+    A trace exported by export-trace is evaluated over its run's metric window (recorded in
+    its header) unless --start/--end say otherwise; a decimated trace gets a warning.
+    """
     # late: the command's machinery stays out of `npmdm --help`
     from npmdm_cli.logs.commands import metrics_command
 
     for line in metrics_command(log, out, maps, unit, resample, start, end, label):
-        typer.echo(line)
+        typer.echo(line, err=line.startswith("warning:"))
 
 
 @identify_app.command("friction")

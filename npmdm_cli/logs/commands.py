@@ -18,7 +18,7 @@ import pandas as pd
 
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS, error_metrics
 from npmdm_cli.config.schema import DEFAULT_WINDOW_START_S
-from npmdm_cli.logs.export import export_trace
+from npmdm_cli.logs.export import export_trace, trace_header
 from npmdm_cli.logs.reader import LogError, parse_map, read_log
 from npmdm_cli.models.parameters import PARAMETER_SETS
 
@@ -46,11 +46,37 @@ def _window(t: np.ndarray, start: float | None, end: float | None, path: Path) -
     return slice(int(keep[0]), int(keep[-1]) + 1)
 
 
-def window_line(t0: float, t1: float | None, defaulted: bool) -> str:
-    """The printed metric window; says where a default came from."""
+def window_line(t0: float, t1: float | None, defaulted: bool, recorded: bool = False) -> str:
+    """The printed metric window; says where a default came from (``recorded``: the run's,
+    from the exported trace's header)."""
     end = "the end" if t1 is None else f"{t1:g} s"
     why = " (default, as npmdm run: min(1 s, duration/2) to the end; --start/--end)"
+    if recorded:
+        why = " (the run's metrics.window_s, recorded in the trace; --start/--end)"
     return f"metric window: t from {t0:g} s to {end}" + (why if defaulted else "")
+
+
+def recorded_settings(path: Path) -> tuple[tuple[float, float | None] | None, int]:
+    """The run's metric window and the decimation an exported trace's header records
+    (``npmdm export-trace``); ``(None, 1)`` for a log without them."""
+    header = trace_header(path)
+    window = header.get("window_s")
+    every = header.get("trace_every", 1)
+    ok = isinstance(window, list) and len(window) == 2 and isinstance(window[0], int | float)
+    ok = ok and (window[1] is None or isinstance(window[1], int | float))
+    every = int(every) if isinstance(every, int) and every > 0 else 1
+    return ((float(window[0]), None if window[1] is None else float(window[1])) if ok else None,
+            every)  # fmt: skip
+
+
+def decimation_warning(every: int) -> str | None:
+    """One line when a trace keeps only every ``every``-th sample (None when it keeps all)."""
+    if every <= 1:
+        return None
+    return (
+        f"warning: the trace keeps every {every}th sample only: its max error and percentiles "
+        "can be below the run's (npmdm run --set traces.every=1)"
+    )
 
 
 def metrics_command(
@@ -73,6 +99,10 @@ def metrics_command(
     out_dir = Path(out_dir) if out_dir is not None else Path("results") / f"log_{log.path.stem}"
     label = label or "measured"
     e = log.signals["r"] - log.signals["y"]
+    recorded, every = recorded_settings(log.path)
+    from_trace = recorded is not None and start is None and end is None
+    if from_trace:  # the run's window, not the default
+        start, end = recorded
     win = _window(log.t, start, end, log.path)
     metrics = error_metrics(e[win], log.sample_time_s)
     (out_dir / "traces").mkdir(parents=True, exist_ok=True)
@@ -93,6 +123,7 @@ def metrics_command(
         "map": parse_map(maps),
         "resampled": log.resampled,
         "window_s": [float(log.t[win.start]), float(log.t[win.stop - 1])],
+        "trace_every": every,
         "resolved_config": {"description": f"measured log {log.path}",
                             "metrics": {"position": "measured", "window_s": window}},
     }  # fmt: skip
@@ -100,7 +131,11 @@ def metrics_command(
     from npmdm_cli.report.pages import report_experiment
 
     written = report_experiment(out_dir)
-    lines = [window_line(window[0], window[1], start is None and end is None)]
+    defaulted = from_trace or (start is None and end is None)
+    lines = [window_line(window[0], window[1], defaulted, from_trace)]
+    warning = decimation_warning(every)
+    if warning:
+        lines.append(warning)
     lines += [f"{key} = {metrics[key]:.6g}" for key in METRIC_COLUMNS]
     note = " (resampled onto a uniform grid)" if log.resampled else ""
     lines.append(f"{log.path}: {row['samples']} samples at {log.sample_time_s:.6g} s{note}")

@@ -5,10 +5,18 @@ output can stand in for a test-bench log: ``t`` and every one-dimensional signal
 trace (``r, y, x1, x2, v_hat, u, u_n, u_ad, u_dob, e, ...``, see
 ``npmdm_cli.engine.codes.TRACE_COLUMNS``). Position columns (``r``, ``y``, ``x1``, ``e``)
 can be written in um or nm, as a bench export might be.
+
+The run's metric window and the trace's decimation, which the trace keeps as scalars
+(``window_start_s``, ``window_end_s``, ``trace_every``), head the CSV as ``# npmdm KEY:
+VALUE`` lines (JSON values; the reader skips ``#`` lines): ``# npmdm window_s: [1.0,
+null]`` and ``# npmdm trace_every: 10``. :func:`trace_header` reads them back, so that
+``npmdm metrics`` evaluates the exported trace over the run's window.
 """
 
 from __future__ import annotations
 
+import json
+import math
 import zipfile
 import zlib
 from pathlib import Path
@@ -19,10 +27,62 @@ import pandas as pd
 from npmdm_cli.logs.reader import UNITS, LogError
 from npmdm_cli.util.npz import NpzError, load_npz
 
-__all__ = ["SCALED_COLUMNS", "export_trace"]
+__all__ = ["HEADER_PREFIX", "SCALED_COLUMNS", "export_trace", "trace_header"]
 
 SCALED_COLUMNS = ("r", "y", "x1", "e", "x_m1")
 """Trace columns written in the chosen position unit."""
+
+HEADER_PREFIX = "# npmdm "
+"""The start of a header line holding a trace setting."""
+
+
+def _header_lines(data: dict[str, np.ndarray]) -> list[str]:
+    """``# npmdm window_s: [t0, t1]`` and ``# npmdm trace_every: N`` of a trace's scalars."""
+
+    def scalar(name: str) -> float | None:  # a malformed setting is left out, never fatal
+        v = data.get(name)
+        if v is None or v.size != 1 or not np.issubdtype(v.dtype, np.number):
+            return None
+        return float(v.ravel()[0])
+
+    lines = []
+    start, end, every = scalar("window_start_s"), scalar("window_end_s"), scalar("trace_every")
+    if start is not None and math.isfinite(start):
+        window = [start, None if end is None or not math.isfinite(end) else end]
+        lines.append(f"{HEADER_PREFIX}window_s: {json.dumps(window)}")
+    if every is not None and math.isfinite(every) and every >= 1:
+        lines.append(f"{HEADER_PREFIX}trace_every: {int(every)}")
+    return lines
+
+
+def trace_header(path: str | Path, max_lines: int = 50) -> dict:
+    """The ``# npmdm KEY: VALUE`` settings heading a CSV log (none: an empty dict).
+
+    Only the comment lines before the header row are read; a value that is not JSON is
+    skipped (a hand-written comment is no setting).
+
+    Examples
+    --------
+    ``# npmdm window_s: [0.0, null]`` gives ``{"window_s": [0.0, None]}``.
+    """
+    out: dict = {}
+    try:
+        with Path(path).open(encoding="utf-8", errors="replace") as fh:
+            for _, line in zip(range(max_lines), fh, strict=False):
+                if not line.lstrip().startswith("#"):
+                    break
+                if not line.startswith(HEADER_PREFIX):
+                    continue
+                key, sep, value = line[len(HEADER_PREFIX) :].partition(":")
+                if not sep:
+                    continue
+                try:
+                    out[key.strip()] = json.loads(value)
+                except ValueError:
+                    continue
+    except OSError:
+        return {}
+    return out
 
 
 def export_trace(trace: str | Path, out: str | Path, unit: str = "m") -> Path:
@@ -65,5 +125,7 @@ def export_trace(trace: str | Path, out: str | Path, unit: str = "m") -> Path:
         if v.ndim == 1 and len(v) == n and np.issubdtype(v.dtype, np.number)
     }
     out.parent.mkdir(parents=True, exist_ok=True)
-    pd.DataFrame(cols).to_csv(out, index=False, float_format="%.17g")
+    with out.open("w", encoding="utf-8", newline="") as fh:
+        fh.writelines(line + "\n" for line in _header_lines(data))
+        pd.DataFrame(cols).to_csv(fh, index=False, float_format="%.17g", lineterminator="\n")
     return out

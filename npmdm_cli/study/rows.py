@@ -94,6 +94,25 @@ def interrupted(exc: BaseException | None) -> bool:
     return False
 
 
+#: The scalars a trace keeps beside its signals: the run's metric window (end NaN: the
+#: run's end) and the decimation (every ``trace_every``-th sample is kept).
+TRACE_SETTINGS = ("window_start_s", "window_end_s", "trace_every")
+
+
+def trace_settings(window_s: tuple[float, float | None], every: int) -> dict[str, np.ndarray]:
+    """The 0-d arrays of :data:`TRACE_SETTINGS` for a trace file.
+
+    A trace exported to CSV (``npmdm export-trace``) carries them as ``# npmdm`` lines,
+    so that ``npmdm metrics`` evaluates it over the run's window, not a default one.
+    """
+    t0, t1 = window_s
+    return {
+        "window_start_s": np.array(float(t0)),
+        "window_end_s": np.array(np.nan if t1 is None else float(t1)),
+        "trace_every": np.array(int(every)),
+    }
+
+
 def save_trace(trace_dir: Path, key: str, traces: dict[str, np.ndarray]) -> tuple[int, str]:
     """Write ``traces/<key>.npz`` atomically; return its size and SHA-256 for the record.
 
@@ -136,7 +155,8 @@ def execute(run_: Run, trace_dir: Path | None = None) -> dict[str, Any]:
         failed_row(run_, row, exc)
     else:
         if trace_dir is not None and out.traces:
-            size, sha = save_trace(trace_dir, run_.key, out.traces)
+            traces = {**out.traces, **trace_settings(cfg.metrics.window_s, trace_every)}
+            size, sha = save_trace(trace_dir, run_.key, traces)
             row.update(trace_bytes=size, trace_sha256=sha)
     row["wall_s"] = time.perf_counter() - t_wall
     row["noise_seed"] = str(run_.noise_seed)

@@ -77,7 +77,9 @@ def test_metrics_of_a_simulated_log_equal_the_runs(simulated) -> None:
     root = simulated["root"]
     printed = ok(npmdm("metrics", simulated["m"], "--out", root / "metrics_m", cwd=root))
     ok(npmdm("metrics", simulated["um"], "--unit", "um", "--out", root / "metrics_um", cwd=root))
-    assert printed.splitlines()[0].startswith("metric window: t from 1 s to the end (default")
+    assert printed.splitlines()[0].startswith(
+        "metric window: t from 1 s to the end (the run's metrics.window_s, recorded in the trace"
+    )
     manifest = json.loads((root / "metrics_m" / "manifest.json").read_text())
     assert manifest["resolved_config"]["metrics"]["window_s"] == [1.0, None]
     assert "not recorded" not in (root / "metrics_m" / "report.html").read_text()
@@ -96,7 +98,41 @@ def test_metrics_window_options_override_the_default(simulated) -> None:
     whole = ok(npmdm("metrics", simulated["m"], "--start", 0, "--out", root / "whole", cwd=root))
     assert whole.splitlines()[0] == "metric window: t from 0 s to the end"
     got = pd.read_csv(root / "whole" / "runs.csv").iloc[0]
-    assert got["samples"] == len(pd.read_csv(simulated["m"]))
+    assert got["samples"] == len(pd.read_csv(simulated["m"], comment="#"))
+
+
+def test_metrics_of_an_exported_trace_take_the_runs_window(simulated) -> None:
+    """The trace records the run's window and decimation; export-trace writes them as
+    header lines, metrics evaluates over that window and warns of the decimation."""
+    root = simulated["root"]
+    cfg = root / "windowed.yaml"
+    spec = {**SHORT_IDENT, "name": "windowed", "duration_s": 3.0}
+    spec.update(metrics={"window_s": [0.0, None]}, traces={"save": True, "every": 10})
+    cfg.write_text(yaml.safe_dump(spec))
+    ok(npmdm("run", cfg, "--out", root / "windowed", cwd=root))
+    (trace,) = (root / "windowed" / "traces").glob("*.npz")
+    with np.load(trace) as data:
+        assert float(data["window_start_s"]) == 0.0
+        assert np.isnan(float(data["window_end_s"]))
+        assert int(data["trace_every"]) == 10
+    log = root / "windowed.csv"
+    ok(npmdm("export-trace", trace, "--out", log, cwd=root))
+    assert log.read_text().splitlines()[:2] == [
+        "# npmdm window_s: [0.0, null]",
+        "# npmdm trace_every: 10",
+    ]
+    proc = npmdm("metrics", log, "--out", root / "windowed_metrics", cwd=root)
+    printed = ok(proc)
+    assert printed.splitlines()[0].startswith("metric window: t from 0 s to the end (the run's")
+    warning = [line for line in proc.stderr.splitlines() if line.startswith("warning:")]
+    assert len(warning) == 1 and "every 10th sample" in warning[0]
+    got = pd.read_csv(root / "windowed_metrics" / "runs.csv").iloc[0]
+    assert got["samples"] == len(pd.read_csv(log, comment="#"))  # the whole trace
+    run = pd.read_csv(root / "windowed" / "runs.csv").iloc[0]
+    assert got["rmse_nm"] == pytest.approx(run["rmse_nm"], rel=0.05)  # decimated: close
+    # --start still wins over the recorded window
+    later = ok(npmdm("metrics", log, "--start", 1, "--out", root / "later", cwd=root))
+    assert later.splitlines()[0] == "metric window: t from 1 s to the end"
 
 
 def test_identify_a_simulated_log(simulated) -> None:
