@@ -153,11 +153,19 @@ def run_cmd(
 
     if dry_run:
         describe_model()
+        from npmdm_cli.analysis.labels import key_label  # the swept keys with their units
+
         keys = list(runs[0].swept) if runs else []
-        typer.echo("run_key           controller        " + "  ".join(keys))
+        heads = [key_label(k) for k in keys]
+        widths = [
+            max(len(h), *(len(str(r.swept[k])) for r in runs))
+            for h, k in zip(heads, keys, strict=True)
+        ]
+        typer.echo("run_key           controller        " + "  ".join(
+            h.ljust(w) for h, w in zip(heads, widths, strict=True)).rstrip())  # fmt: skip
         for r in runs:
-            vals = "  ".join(f"{r.swept[k]!s}" for k in keys)
-            typer.echo(f"{r.key}  {r.controller:<16}  {vals}")
+            vals = "  ".join(f"{r.swept[k]!s}".ljust(w) for k, w in zip(keys, widths, strict=True))
+            typer.echo(f"{r.key}  {r.controller:<16}  {vals}".rstrip())
         n_scen = len(runs) // len(base.controllers)
         typer.echo(
             f"{plural(len(runs), 'run')} ({plural(len(base.controllers), 'controller')} x "

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from npmdm_cli.analysis.labels import row_header
+from npmdm_cli.analysis.labels import column_name, printed_scale, row_header
 from npmdm_cli.published.tables import load_published
 
 if TYPE_CHECKING:
@@ -148,6 +148,7 @@ def write_thesis_tables(tables_dir: Path, frame: pd.DataFrame) -> list[Path]:
     if frame.empty:
         return written
     tables_dir.mkdir(parents=True, exist_ok=True)
+    headers = table_row_headers(pub)
     for (table, metric), cells in pub.groupby(["table", "metric"], sort=True):
         sim = frame[(frame["table"] == table) & (frame["metric"] == metric)]
         if sim.empty or sim["simulated"].isna().all():
@@ -178,10 +179,29 @@ def write_thesis_tables(tables_dir: Path, frame: pd.DataFrame) -> list[Path]:
         stem = f"table{int(table):02d}_{short}"
         for suffix, t in (("", sim_t), ("_published", pub_t)):
             path = tables_dir / f"{stem}{suffix}.csv"
-            t.index.name = row_header(str(cells["row_key"].iloc[0]))
+            t.index.name = column_name(headers[int(table)])
             t.to_csv(path, float_format="%.6g")
             written.append(path)
     return written
+
+
+def table_row_headers(pub: pd.DataFrame | None = None) -> dict[int, str]:
+    """Published table -> the header of its rows, with the unit they are printed in.
+
+    ``"amplitude (µm)"`` for Table 4 (printed 0.05 ... 5000), ``"frequency (Hz)"`` for
+    Tables 6-9, ``"v max (mm/s)"`` for Tables 18-19, the quantity alone where the labels carry
+    their units (Tables 14-17: "100 nm", "1 mm") and ``"controller"`` for Tables 2, 3, 13
+    (:func:`npmdm_cli.analysis.labels.row_header`). ``pub``: :func:`load_published` if the
+    caller has it.
+    """
+    pub = load_published() if pub is None else pub
+    out = {}
+    for table, cells in pub.groupby("table", sort=True):
+        key = str(cells["row_key"].iloc[0])
+        rows = cells.drop_duplicates("row_label")
+        scale = printed_scale(list(rows["row_label"]), list(rows["row_value"])) if key else None
+        out[int(table)] = row_header(key, scale)
+    return out
 
 
 def row_keys() -> dict[int, str]:

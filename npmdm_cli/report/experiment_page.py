@@ -12,14 +12,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from npmdm_cli.analysis.labels import key_label
+from npmdm_cli.analysis.labels import key_label, metric_label
 from npmdm_cli.analysis.metrics import METRIC_TITLES
 from npmdm_cli.analysis.recovery import RECOVERY_TITLES
 from npmdm_cli.published.compare import COLUMNS as COMPARISON_COLUMNS
-from npmdm_cli.published.compare import markdown as comparison_markdown
+from npmdm_cli.published.compare import row_keys, table_row_headers
 from npmdm_cli.published.verdicts import within
-from npmdm_cli.report.render import parse_md_table
-from npmdm_cli.report.tables import fmt_key, frame_table, window_text
+from npmdm_cli.report.tables import fmt, fmt_key, frame_table, window_text
 
 if TYPE_CHECKING:
     import pandas as pd  # late: what is reused from a stamp needs no pandas
@@ -71,15 +70,36 @@ def read_comparison(results_dir: Path) -> pd.DataFrame | None:
 
 
 def comparison_table(frame: pd.DataFrame) -> tuple[list[str], list[list[str]]]:
-    """compare.markdown's table plus the other swept keys that tell its rows apart."""
-    header, rows = parse_md_table(comparison_markdown(frame))
-    extra = [c for c in frame.columns if c not in COMPARISON_COLUMNS]
-    if extra and len(rows) == len(frame):
-        header = [*header, *extra]
-        rows = [
-            [*row, *(fmt_key(v) for v in values)]
-            for row, values in zip(rows, frame[extra].itertuples(index=False), strict=True)
-        ]
+    """Every cell of a comparison: published, simulated and their ratio, labelled for a
+    reader (the row header with its unit, metrics as "RMSE (nm)", swept keys with units).
+
+    The rows are headed by their table's row header ("amplitude (µm)") when the cells are
+    of tables sharing one, else "row (as printed)"; ``row_value`` (the row's SI value) is
+    headed by its key's label ("amplitude (m)"), and left out when rows are controllers.
+    """
+    tables = sorted({int(t) for t in frame["table"]})
+    heads = {table_row_headers().get(t, "row") for t in tables}
+    keys = {row_keys().get(t, "") for t in tables}
+    row_head = heads.pop() if len(heads) == 1 else "row (as printed)"
+    if row_head == "controller":  # beside the controller column, which is the config's label
+        row_head = "controller (as printed)"
+    key = keys.pop() if len(keys) == 1 else None
+    extra = [c for c in frame.columns if c not in COMPARISON_COLUMNS and c != "row_value"]
+    show_value = "row_value" in frame.columns and key != ""
+    header = ["table", row_head, "controller", "metric", "published (nm)", "simulated (nm)"]
+    header += ["ratio simulated / published"]
+    if show_value:
+        header.append(key_label(key) if key else "row value (SI units)")
+    header += [key_label(c) for c in extra]
+    rows = []
+    for d in frame.to_dict("records"):
+        ratio = float(d["ratio"])
+        row = [str(d["table"]), str(d["row"]), str(d["controller"]), metric_label(d["metric"])]
+        row += [fmt(d["published"]), fmt(d["simulated"])]
+        row.append("–" if not np.isfinite(ratio) else f"{ratio:.2f}")
+        if show_value:
+            row.append(fmt_key(d["row_value"]))
+        rows.append([*row, *(fmt_key(d[c]) for c in extra)])
     return header, rows
 
 
@@ -113,7 +133,7 @@ def headline(frame: pd.DataFrame) -> tuple[list[str], list[list[str]]]:
         [str(c), *(ratio_span(by.get((c, m), empty)) for m in metrics)]
         for c in dict.fromkeys(frame["controller"])
     ]
-    return ["controller", *(f"{m}: simulated / published" for m in metrics)], rows
+    return ["controller", *(f"{metric_label(m)}: simulated / published" for m in metrics)], rows
 
 
 def thesis_tables(results_dir: Path, caption: str) -> list[tuple]:
@@ -121,19 +141,24 @@ def thesis_tables(results_dir: Path, caption: str) -> list[tuple]:
     import pandas as pd  # late: what is reused from a stamp needs no pandas
 
     blocks: list[tuple] = []
+    heads = table_row_headers()
     for path in sorted((results_dir / "tables").glob("table[0-9][0-9]_*.csv")):
         if path.stem.endswith("_published"):
             continue
         t = pd.read_csv(path, index_col=0)
-        num, what = path.stem[5:7], path.stem[8:].replace("_", " ")
+        num, what = int(path.stem[5:7]), path.stem[8:]
+        t.index.name = None
         header, rows = frame_table(t)
-        text = f"Table {int(num)} ({what}, nm), simulated; {caption}"
+        header[0] = heads.get(num, header[0])
+        metric = metric_label("max_error_nm" if what == "max_error" else f"{what}_nm")
+        text = f"Table {num}: {metric}, simulated; {caption}"
         blocks.append(("table", header, rows, {"caption": text}))
     return blocks
 
 
-def _trace_blocks(results_dir: Path, trace_pngs: list[Path]) -> list[tuple]:
-    """The trace figures, one collapsible section per scenario (the first one open)."""
+def _trace_blocks(results_dir: Path, trace_pngs: list[Path], window: str) -> list[tuple]:
+    """The trace figures, one collapsible section per scenario (the first one open), each
+    captioned with the metric ``window`` (:func:`npmdm_cli.report.tables.window_text`)."""
     blocks: list[tuple] = []
     if not trace_pngs:
         blocks.append(("p", "No traces saved (rerun with `npmdm run --save-traces`)."))
@@ -148,7 +173,8 @@ def _trace_blocks(results_dir: Path, trace_pngs: list[Path]) -> list[tuple]:
             blocks.append(("open", f"Scenario: {labels.get(slug, slug)}", i == 0))
             for png in pngs:
                 caption = _FIGURE_CAPTIONS.get(png.name, png.stem)
-                blocks.append(("img", png, f"{labels.get(slug, slug)}: {caption}"))
+                text = f"{labels.get(slug, slug)}: {caption}; {window}"
+                blocks.append(("img", png, text))
             blocks.append(("close",))
     return blocks
 
@@ -216,9 +242,11 @@ def experiment_page(
         blocks.append(("table", *headline(comparison), {"caption": window}))
         blocks.append(("table", *comparison_table(comparison), {"caption": window}))
         if (results_dir / "plots" / "published.png").is_file():
-            blocks.append(("img", results_dir / "plots" / "published.png", f"{name}: vs thesis"))
+            caption = f"{name}: simulated vs thesis; {window}"
+            blocks.append(("img", results_dir / "plots" / "published.png", caption))
     blocks.append(("h", 2, "Error metrics"))
-    blocks.append(("img", results_dir / "plots" / "errors.png", f"{name}: max error and RMSE"))
+    caption = f"{name}: max error and RMSE; {window}"
+    blocks.append(("img", results_dir / "plots" / "errors.png", caption))
     blocks.append(("h", 2, "Time traces"))
-    blocks.extend(_trace_blocks(results_dir, trace_pngs))
+    blocks.extend(_trace_blocks(results_dir, trace_pngs, window))
     return f"npmdm report: {name}", blocks

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from npmdm_cli.analysis.labels import metric_label
 from npmdm_cli.published import verdicts as V
 from npmdm_cli.published.compare import COLUMNS as COMPARISON_COLUMNS
 from npmdm_cli.published.evaluation import verdict
@@ -109,7 +110,7 @@ def verdict_blocks(
     by = {name: t.set_index(["table", "metric"]) for name, t in runs}
     rows = []
     for key in nom.set_index(["table", "metric"]).index:
-        row = [str(key[0]), key[1], str(int(by["nominal"].loc[key, "cells"]))]
+        row = [str(key[0]), metric_label(key[1]), str(int(by["nominal"].loc[key, "cells"]))]
         for name, _ in runs:
             if key not in by[name].index:
                 row += ["–", "–", V.NOT_RUN]
@@ -139,7 +140,7 @@ def _reproduction_blocks(frames: dict[str, pd.DataFrame], left_out: bool = False
         rows.append(
             [
                 str(table),
-                metric,
+                metric_label(metric),
                 ", ".join(dict.fromkeys(g["experiment"])),
                 f"{int(sim.notna().sum())}/{len(g)}",
                 f"{pub.median():.4g}",
@@ -165,7 +166,9 @@ def _reproduction_blocks(frames: dict[str, pd.DataFrame], left_out: bool = False
     ]
     for table, g in every.groupby("table", sort=True):
         blocks.append(("open", f"Table {table}: every cell ({len(g)})", False))
-        blocks.append(("table", *comparison_table(g[COMPARISON_COLUMNS]), {}))
+        cols = [*COMPARISON_COLUMNS, *(["row_value"] if "row_value" in g else [])]
+        caption = "each experiment over its own metric window (its section states it)"
+        blocks.append(("table", *comparison_table(g[cols]), {"caption": caption}))
         blocks.append(("close",))
     return blocks
 
@@ -267,15 +270,19 @@ def index_blocks(
             sec.extend(thesis_tables(d, window_text(manifest)))
             sec.append(("p", "Headline: ratio simulated / published (`comparison.csv`)"))
             sec.append(("table", *headline(comparison)))
-        for png, alt in (("published.png", "vs thesis"), ("errors.png", "max error and RMSE")):
+        window = window_text(manifest)
+        for png, alt in (
+            ("published.png", "simulated vs thesis"),
+            ("errors.png", "max error and RMSE"),
+        ):
             if (d / "plots" / png).is_file():
-                sec.append(("img", d / "plots" / png, f"{name}: {alt}"))
+                sec.append(("img", d / "plots" / png, f"{name}: {alt}; {window}"))
         scenarios = _trace_scenarios(d, manifest)
         if scenarios:
             slug, label = scenarios[0]
             first = d / "plots" / "traces" / slug / "error.png"
             if first.is_file():
-                sec.append(("img", first, f"{name}, {label}: tracking error e(t)"))
+                sec.append(("img", first, f"{name}, {label}: tracking error e(t); {window}"))
         sections.extend(sec)
     blocks: list[tuple] = [
         ("h", 1, "npmdm results" if title == "npmdm results" else title),

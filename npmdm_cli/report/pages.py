@@ -43,7 +43,7 @@ from npmdm_cli.report.claims import inputs_digest
 from npmdm_cli.report.experiment_page import experiment_page, provenance
 from npmdm_cli.report.index_page import index_blocks, index_page, provenances
 from npmdm_cli.report.render import write_pages
-from npmdm_cli.report.tables import load_results, write_tables
+from npmdm_cli.report.tables import load_results, manifest_window, window_span, write_tables
 
 __all__ = [
     "experiment_dirs",
@@ -86,8 +86,10 @@ def _prepare(results_dir: Path) -> tuple[list, dict]:
     plots_dir = results_dir / "plots"
     plots_dir.mkdir(exist_ok=True)
     errors = plots_dir / "errors.png"
-    key = {"tables": {m: t.to_csv() for m, t in tables.items()}, "sweep": sweep_keys, "t": name}
-    tasks = [P.Task([errors], key, P.errors_plot, (tables, sweep_keys, name, errors))]
+    span = f"metric window {window_span(manifest_window(manifest))}"
+    title = f"{name}: max error and RMSE; {span}"
+    key = {"tables": {m: t.to_csv() for m, t in tables.items()}, "sweep": sweep_keys, "t": title}
+    tasks = [P.Task([errors], key, P.errors_plot, (tables, sweep_keys, title, errors))]
     written.append(errors)
     comparison = None
     if "preset" in runs.columns:
@@ -96,8 +98,9 @@ def _prepare(results_dir: Path) -> tuple[list, dict]:
     published = plots_dir / "published.png"
     if comparison is not None and len(comparison) and comparison["simulated"].notna().any():
         rk = row_keys()
-        key = {"frame": comparison.to_csv(), "keys": rk, "t": name}
-        tasks.append(P.Task([published], key, P.comparison_plot, (comparison, rk, published, name)))
+        key = {"frame": comparison.to_csv(), "keys": rk, "t": f"{name} ({span})"}
+        args = (comparison, rk, published, f"{name} ({span})")
+        tasks.append(P.Task([published], key, P.comparison_plot, args))
         written.append(published)
     else:
         published.unlink(missing_ok=True)

@@ -28,8 +28,10 @@ __all__ = [
     "fmt_key",
     "frame_table",
     "load_results",
+    "manifest_window",
     "metric_table",
     "records_mismatch",
+    "window_span",
     "window_text",
     "write_tables",
 ]
@@ -200,15 +202,44 @@ def write_tables(
     return tables, written
 
 
-def window_text(manifest: dict) -> str:
-    """The metric window of an experiment in words, for captions ("t from 1 s to the end")."""
+def manifest_window(manifest: dict) -> tuple[float, float | None] | None:
+    """The metric window ``(t0, t1)`` the manifest's resolved config records (None: none)."""
     cfg = manifest.get("resolved_config") or {}
     window = (cfg.get("metrics") or {}).get("window_s")
     if not window:
+        return None
+    t1 = window[1] if len(window) > 1 else None
+    return float(window[0]), None if t1 is None else float(t1)
+
+
+def window_text(manifest: dict) -> str:
+    """The metric window of an experiment in words, for captions ("t from 1 s to the end")."""
+    window = manifest_window(manifest)
+    if window is None:
         return "metric window: not recorded"
-    t0, t1 = window[0], window[1] if len(window) > 1 else None
-    end = "the end of the run" if t1 is None else f"{float(t1):g} s"
-    return f"metric window: t from {float(t0):g} s to {end}"
+    t0, t1 = window
+    end = "the end of the run" if t1 is None else f"{t1:g} s"
+    return f"metric window: t from {t0:g} s to {end}"
+
+
+def window_span(window) -> str:
+    """A metric window in short, for figure titles: ``"t ≥ 1 s"``, ``"1 s ≤ t ≤ 3 s"``.
+
+    Examples
+    --------
+    >>> window_span((1.0, None))
+    't ≥ 1 s'
+    >>> window_span((0.5, 3.0))
+    '0.5 s ≤ t ≤ 3 s'
+    >>> window_span(None)
+    'not recorded'
+    """
+    if not window:
+        return "not recorded"
+    t0, t1 = float(window[0]), window[1] if len(window) > 1 else None
+    if t1 is None:
+        return f"t \u2265 {t0:g} s"
+    return f"{t0:g} s \u2264 t \u2264 {float(t1):g} s"
 
 
 def fmt(v) -> str:

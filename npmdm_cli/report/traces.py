@@ -47,6 +47,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from npmdm_cli.analysis.labels import key_label
 from npmdm_cli.report.figures import source_hash
 from npmdm_cli.report.figures.common import Trace, scenario_events
 from npmdm_cli.report.figures.control import control_figure
@@ -55,6 +56,7 @@ from npmdm_cli.report.figures.terms import terms_figure
 from npmdm_cli.report.figures.uncertainty import uncertainty_figure
 from npmdm_cli.report.figures.weights import weights_figure
 from npmdm_cli.report.plots import Task, run_tasks
+from npmdm_cli.report.tables import window_span
 from npmdm_cli.util.npz import NpzError, load_npz
 
 __all__ = [
@@ -174,7 +176,9 @@ def trace_scenarios(results_dir: Path) -> list[Scenario]:
     scenarios = [
         Scenario(
             slug=slug,
-            label=", ".join(f"{k} = {_fmt_value(v)}" for k, v in zip(keys, combo, strict=True))
+            label=", ".join(
+                f"{key_label(k)} = {_fmt_value(v)}" for k, v in zip(keys, combo, strict=True)
+            )
             or "all runs",
             values=dict(zip(keys, combo, strict=True)),
             runs=frame,
@@ -225,8 +229,10 @@ def _load_traces(results_dir: Path, scenario: Scenario, controllers: list[str]) 
 # ----- drawing helpers ---------------------------------------------------------------------
 
 
-def _title(experiment: str, scenario: Scenario, what: str) -> str:
-    return f"{experiment}: {what}\n{scenario.label}"
+def _title(experiment: str, scenario: Scenario, what: str, window=None) -> str:
+    """The figure's title: experiment, what it shows, the scenario and the metric window."""
+    span = f"; metric window {window_span(window)}" if window else ""
+    return f"{experiment}: {what}\n{scenario.label}{span}"
 
 
 # ----- entry point -------------------------------------------------------------------------
@@ -283,20 +289,22 @@ def render_figure(results_dir: Path, sc: Scenario, ctx: dict, name: str) -> Path
         return None
     exp, window, events = ctx["experiment"], ctx["window"], ctx["events"]
     if name == "error.png":
-        title = _title(exp, sc, "tracking error")
+        title = _title(exp, sc, "tracking error", window)
         return error_figure(traces, title, ctx["ylabel"], path, window, events)
     if name == "control.png":
-        return control_figure(traces, _title(exp, sc, "control signals"), path, window, events)
+        return control_figure(
+            traces, _title(exp, sc, "control signals", window), path, window, events
+        )
     adaptive = [tr for tr in traces if tr.adaptive]
     if not adaptive:
         return None
     if name == "weights.png":
-        return weights_figure(adaptive, _title(exp, sc, "adaptive weights"), path, window)
+        return weights_figure(adaptive, _title(exp, sc, "adaptive weights", window), path, window)
     if name == "adaptive_terms.png":
-        title = _title(exp, sc, "adaptive terms W_i \u03c6_i (Eq. 186)")
+        title = _title(exp, sc, "adaptive terms W_i \u03c6_i (Eq. 186)", window)
         return terms_figure(adaptive, title, path)
     if name == "uncertainty.png":
-        title = _title(exp, sc, "ideal vs estimated matched uncertainty")
+        title = _title(exp, sc, "ideal vs estimated matched uncertainty", window)
         return uncertainty_figure(adaptive, title, path, window)
     raise ValueError(f"unknown trace figure {name!r}")
 

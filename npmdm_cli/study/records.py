@@ -317,6 +317,8 @@ def verify_record(path: Path, run_: Run, expected_hash: str) -> tuple[dict | Non
 
 LEADING = ["run_key", "controller", "preset", "status", "reason"]
 #: Record-only fields: wall time and bookkeeping differ between reruns, runs.csv must not.
+#: runs.csv's metric window of each run, after the metrics (end empty: the run's end).
+WINDOW_COLUMNS = ("window_start_s", "window_end_s")
 VOLATILE = ("wall_s", "trace_every", "scenario_hash", "digest", "trace_bytes", "trace_sha256")
 
 
@@ -328,16 +330,21 @@ def frame_keys(runs: list[Run], rows: dict[str, dict[str, Any]]) -> list[str]:
 def build_frame(
     runs: list[Run], rows: dict[str, dict[str, Any]], model: str = "nominal"
 ) -> pd.DataFrame:
-    """runs.csv in matrix order: keys and status, swept keys, metrics, bookkeeping, and
-    last the ``model`` the runs used (``nominal`` without ``--model``).
+    """runs.csv in matrix order: keys and status, swept keys, metrics, their window
+    (:data:`WINDOW_COLUMNS`), bookkeeping, and last the ``model`` the runs used
+    (``nominal`` without ``--model``).
 
     A key listed twice in ``runs`` gives one row (at its first position).
     """
     import pandas as pd
 
     swept = list(runs[0].swept) if runs else []
-    frame = pd.DataFrame([rows[k] for k in frame_keys(runs, rows)])
-    cols = LEADING + swept + list(METRIC_COLUMNS)
+    keys = frame_keys(runs, rows)
+    frame = pd.DataFrame([rows[k] for k in keys])
+    windows = {r.key: r.scenario.metrics.window_s for r in runs}  # the metrics' window
+    frame["window_start_s"] = [float(windows[k][0]) for k in keys]
+    frame["window_end_s"] = [np.nan if windows[k][1] is None else windows[k][1] for k in keys]
+    cols = LEADING + swept + list(METRIC_COLUMNS) + list(WINDOW_COLUMNS)
     rest = [c for c in frame.columns if c not in cols and c not in VOLATILE]
     for c in cols:
         if c not in frame.columns:

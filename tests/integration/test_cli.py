@@ -26,6 +26,7 @@ import yaml
 from helpers import assert_no_traceback, cli  # noqa: I001  (tests/integration/helpers.py)
 
 import npmdm_cli
+from npmdm_cli.analysis.labels import key_label
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS
 
 REPO = Path(__file__).resolve().parents[2]
@@ -211,7 +212,8 @@ def test_dry_run_lists_matrix_and_writes_nothing(sweep_run, tmp_path: Path) -> N
     keys = read_runs(out)["run_key"].tolist()
     for key in keys:
         assert key in result.stdout
-    assert SWEEP_KEY in result.stdout
+    header = next(line for line in result.stdout.splitlines() if line.startswith("run_key"))
+    assert key_label(SWEEP_KEY) in header and SWEEP_KEY not in header  # its unit, not its key
     assert "4 runs (2 controllers x 2 scenarios)" in result.stdout
     # a dry run touches no results (no --out: the default results/<name> is not created)
     cwd = os.getcwd()

@@ -118,7 +118,7 @@ def test_report_lists_trace_figures_scenario_by_scenario(results):
     assert results / "comparison.csv" in listed
     scenarios = trace_scenarios(results)
     assert [s.slug for s in scenarios] == SLUGS  # ascending swept value
-    assert [s.label for s in scenarios] == [f"reference.amplitude_m = {a:g}" for a in AMPLITUDES]
+    assert [s.label for s in scenarios] == [f"amplitude (m) = {a:g}" for a in AMPLITUDES]
     assert all(sorted(s.runs["controller"]) == sorted(CONTROLLERS) for s in scenarios)
 
 
@@ -135,7 +135,11 @@ def test_report_md_mentions_controllers_and_links_existing_images(results):
     assert "## Maximum error (nm)" in md and "## RMSE (nm)" in md
     assert "| amplitude (m) | pi_sfc | dfmrac |" in md
     assert "## Simulated against published" in md  # table: "2" -> comparison.csv
-    assert "| table | row | controller | metric | published | simulated | ratio |" in md
+    # Table 2's rows are controllers: the cell table says so, metrics with their unit
+    head = "| table | controller (as printed) | controller | metric | published (nm) |"
+    assert head in md
+    assert "| RMSE (nm) |" in md and "| rmse_nm |" not in md
+    assert "row_value" not in md
     links = _image_links(md)
     assert "plots/errors.png" in links
     for slug in SLUGS:
