@@ -65,8 +65,8 @@ _METRIC_LABELS: dict[str, str] = {
     "max_error_nm": "max error (nm)",
     "rmse_nm": "RMSE (nm)",
     "mean_error_nm": "mean error (nm)",
-    "p95_abs_error_nm": "95th percentile |e| (nm)",
-    "p99_abs_error_nm": "99th percentile |e| (nm)",
+    "p95_abs_error_nm": "95th-percentile abs. error (nm)",
+    "p99_abs_error_nm": "99th-percentile abs. error (nm)",
 }
 
 #: Scale of a printed number to its SI value -> SI prefix (1e-6: the label is in µ-units).

@@ -43,7 +43,13 @@ from npmdm_cli.report.claims import inputs_digest
 from npmdm_cli.report.experiment_page import experiment_page, provenance
 from npmdm_cli.report.index_page import index_blocks, index_page, provenances
 from npmdm_cli.report.render import write_pages
-from npmdm_cli.report.tables import load_results, manifest_window, window_span, write_tables
+from npmdm_cli.report.tables import (
+    load_results,
+    manifest_window,
+    window_span,
+    write_tables,
+    write_tables_readme,
+)
 
 __all__ = [
     "experiment_dirs",
@@ -95,6 +101,7 @@ def _prepare(results_dir: Path) -> tuple[list, dict]:
     if "preset" in runs.columns:
         comparison, more = write_comparison(results_dir, runs, manifest)
         written.extend(more)
+    written.insert(written.index(errors), write_tables_readme(results_dir, manifest, written))
     published = plots_dir / "published.png"
     if comparison is not None and len(comparison) and comparison["simulated"].notna().any():
         rk = row_keys()

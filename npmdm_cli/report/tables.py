@@ -34,6 +34,7 @@ __all__ = [
     "window_span",
     "window_text",
     "write_tables",
+    "write_tables_readme",
 ]
 
 TABLE_METRICS: tuple[str, ...] = (
@@ -267,3 +268,46 @@ def frame_table(table: pd.DataFrame) -> tuple[list[str], list[list[str]]]:
         idx = idx if isinstance(idx, tuple) else (idx,)
         rows.append([*(fmt_key(i) for i in idx), *(fmt(v) for v in values)])
     return header, rows
+
+
+def write_tables_readme(results_dir: Path, manifest: dict, paths: list[Path]) -> Path:
+    """Write ``tables/README.md``: what each CSV of ``paths`` holds, its units and window.
+
+    The CSVs stay plain tables (``pandas.read_csv(path, index_col=0)``): their column names
+    are machine-readable and carry their unit (the swept key's SI suffix,
+    ``reference.amplitude_m``; a thesis table's printed unit, ``amplitude_um``), the cells
+    are in their metric's unit (nm for the errors), and this file states the metric window
+    they were computed over.
+    """
+    from npmdm_cli.analysis.labels import metric_label  # the metrics with their units
+
+    name = str(manifest.get("experiment", results_dir.name))
+    lines = [
+        f"# tables/ of {name}",
+        "",
+        f"Every metric below is over the {window_text(manifest)} "
+        "(`runs.csv`: `window_start_s`, `window_end_s` per run; empty end: the run's end).",
+        "Cells in the unit of their metric (below; nm for the errors); the first column (its "
+        "name carries its unit) is the row: the swept value in SI units, or a thesis "
+        "table's row as printed.",
+        "",
+        "| file | holds |",
+        "|---|---|",
+    ]
+    for p in paths:
+        if p.suffix != ".csv" or p.parent.name != "tables":
+            continue
+        stem = p.stem
+        if stem == "failed":
+            what = "the runs that did not finish ok: run_key, controller, reason"
+        elif stem.startswith("table") and stem[5:7].isdigit():
+            short = stem[8:].removesuffix("_published")
+            metric = metric_label("max_error_nm" if short == "max_error" else f"{short}_nm")
+            how = "as printed in the thesis" if stem.endswith("_published") else "simulated"
+            what = f"Table {int(stem[5:7])}: {metric}, {how}, in the thesis's layout"
+        else:
+            what = f"{metric_label(stem)} per swept value (rows) and controller (columns)"
+        lines.append(f"| `{p.name}` | {what} |")
+    path = results_dir / "tables" / "README.md"
+    atomic_write_text(path, "\n".join(lines) + "\n", False)
+    return path

@@ -169,6 +169,12 @@ def test_run_writes_runs_csv(sweep_run) -> None:
     assert (frame["max_error_nm"] >= frame["p95_abs_error_nm"]).all()
     assert (frame["samples"] == 500).all()  # 0.05 s at 1e-4 s
     assert "4 runs (4 computed, 0 reused, 0 failed)" in result.stdout
+    # the metric window of every run, right after the metrics (end empty: the run's end)
+    t0, t1 = read_manifest(out)["resolved_config"]["metrics"]["window_s"]
+    at = cols.index(METRIC_COLUMNS[-1])
+    assert cols[at + 1 : at + 3] == ["window_start_s", "window_end_s"]
+    assert (frame["window_start_s"] == t0).all()
+    assert frame["window_end_s"].isna().all() if t1 is None else (frame["window_end_s"] == t1).all()
 
 
 def test_run_writes_manifest(sweep_run) -> None:

@@ -72,7 +72,8 @@ def test_report_experiment_one_sweep_key(tmp_path):
     written = report_experiment(d)
 
     expected = [d / "tables" / f"{m}.csv" for m in TABLE_METRICS]
-    expected += [d / "tables" / "failed.csv", d / "plots" / "errors.png"]
+    expected += [d / "tables" / "failed.csv", d / "tables" / "README.md"]
+    expected += [d / "plots" / "errors.png"]
     assert written == expected
     assert all(p.is_file() for p in written)
 
@@ -125,7 +126,7 @@ def test_no_failures_removes_stale_failed_csv(tmp_path):
     written = report_experiment(d)
     assert not (d / "tables" / "failed.csv").exists()
     assert d / "tables" / "failed.csv" not in written
-    assert len(written) == len(TABLE_METRICS) + 1
+    assert len(written) == len(TABLE_METRICS) + 2  # and tables/README.md, errors.png
 
 
 def test_no_sweep_key_single_row_and_bar_chart(tmp_path):
@@ -188,8 +189,8 @@ def test_report_all_two_experiments(tmp_path):
     (tmp_path / "not_an_experiment").mkdir()
     (tmp_path / "README.md").write_text("results\n")
     written = report_all(tmp_path)
-    # a: tables + failed.csv + png; b (no failure): tables + png.
-    assert len(written) == (len(TABLE_METRICS) + 2) + (len(TABLE_METRICS) + 1)
+    # a: tables + failed.csv + README.md + png; b (no failure): tables + README.md + png.
+    assert len(written) == (len(TABLE_METRICS) + 3) + (len(TABLE_METRICS) + 2)
     assert {p.parent.parent.name for p in written} == {"a_sine_amplitude", "b_sine_frequency"}
     assert written[0].parent.parent.name == "a_sine_amplitude"
     for name in ("a_sine_amplitude", "b_sine_frequency"):
