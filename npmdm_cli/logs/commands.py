@@ -56,6 +56,19 @@ def window_line(t0: float, t1: float | None, defaulted: bool, recorded: bool = F
     return f"metric window: t from {t0:g} s to {end}" + (why if defaulted else "")
 
 
+def log_title(path: Path, source) -> tuple[str, str | None]:
+    """The experiment name a log's pages and figures show, and its controller if known.
+
+    An exported trace names its run (``# npmdm source``): ``"table02_sine_sim, old_mrac
+    (exported trace)"`` rather than the file's stem, which is the run key's hash.
+    """
+    if isinstance(source, dict) and source.get("experiment") and source.get("controller"):
+        return f"{source['experiment']}, {source['controller']} (exported trace)", str(
+            source["controller"]
+        )
+    return path.stem, None
+
+
 def recorded_settings(path: Path) -> tuple[tuple[float, float | None] | None, int]:
     """The run's metric window and the decimation an exported trace's header records
     (``npmdm export-trace``); ``(None, 1)`` for a log without them."""
@@ -97,7 +110,8 @@ def metrics_command(
     """
     log = read_log(log_path, ("r", "y"), ("u", "u_ad", "u_dob"), parse_map(maps), unit, resample)
     out_dir = Path(out_dir) if out_dir is not None else Path("results") / f"log_{log.path.stem}"
-    label = label or "measured"
+    title, controller = log_title(log.path, trace_header(log.path).get("source"))
+    label = label or controller or "measured"
     e = log.signals["r"] - log.signals["y"]
     recorded, every = recorded_settings(log.path)
     from_trace = recorded is not None and start is None and end is None
@@ -115,7 +129,7 @@ def metrics_command(
     window = [float(log.t[win.start]) if start is None else float(start),
               None if end is None else float(end)]  # fmt: skip
     manifest = {
-        "experiment": log.path.stem,
+        "experiment": title,
         "sweep_keys": [],
         "controllers": [label],
         "source_log": str(log.path),

@@ -9,7 +9,8 @@ can be written in um or nm, as a bench export might be.
 The run's metric window and the trace's decimation, which the trace keeps as scalars
 (``window_start_s``, ``window_end_s``, ``trace_every``), head the CSV as ``# npmdm KEY:
 VALUE`` lines (JSON values; the reader skips ``#`` lines): ``# npmdm window_s: [1.0,
-null]`` and ``# npmdm trace_every: 10``. :func:`trace_header` reads them back, so that
+null]``, ``# npmdm trace_every: 10`` and, for a trace of an ``npmdm run`` folder, ``# npmdm
+source: {"experiment": ..., "controller": ..., "run_key": ...}``. :func:`trace_header` reads them back, so that
 ``npmdm metrics`` evaluates the exported trace over the run's window.
 """
 
@@ -27,7 +28,7 @@ import pandas as pd
 from npmdm_cli.logs.reader import UNITS, LogError
 from npmdm_cli.util.npz import NpzError, load_npz
 
-__all__ = ["HEADER_PREFIX", "SCALED_COLUMNS", "export_trace", "trace_header"]
+__all__ = ["HEADER_PREFIX", "SCALED_COLUMNS", "export_trace", "trace_header", "trace_source"]
 
 SCALED_COLUMNS = ("r", "y", "x1", "e", "x_m1")
 """Trace columns written in the chosen position unit."""
@@ -36,8 +37,28 @@ HEADER_PREFIX = "# npmdm "
 """The start of a header line holding a trace setting."""
 
 
-def _header_lines(data: dict[str, np.ndarray]) -> list[str]:
-    """``# npmdm window_s: [t0, t1]`` and ``# npmdm trace_every: N`` of a trace's scalars."""
+def trace_source(trace: Path) -> dict | None:
+    """``{"experiment", "controller", "run_key"}`` of a trace under an ``npmdm run`` folder
+    (``<results>/traces/<run_key>.npz``, its manifest and runs.csv beside), else None."""
+    results = trace.parent.parent
+    try:
+        manifest = json.loads((results / "manifest.json").read_text(encoding="utf-8"))
+        runs = pd.read_csv(results / "runs.csv", usecols=["run_key", "controller"], dtype=str)
+    except (OSError, ValueError, KeyError):
+        return None
+    match = runs.loc[runs["run_key"] == trace.stem, "controller"]
+    if not isinstance(manifest, dict) or match.empty:
+        return None
+    return {
+        "experiment": str(manifest.get("experiment", results.name)),
+        "controller": str(match.iloc[0]),
+        "run_key": trace.stem,
+    }
+
+
+def _header_lines(data: dict[str, np.ndarray], source: dict | None = None) -> list[str]:
+    """``# npmdm window_s: [t0, t1]``, ``# npmdm trace_every: N`` of a trace's scalars and
+    ``# npmdm source: {...}`` (:func:`trace_source`)."""
 
     def scalar(name: str) -> float | None:  # a malformed setting is left out, never fatal
         v = data.get(name)
@@ -52,6 +73,8 @@ def _header_lines(data: dict[str, np.ndarray]) -> list[str]:
         lines.append(f"{HEADER_PREFIX}window_s: {json.dumps(window)}")
     if every is not None and math.isfinite(every) and every >= 1:
         lines.append(f"{HEADER_PREFIX}trace_every: {int(every)}")
+    if source:
+        lines.append(f"{HEADER_PREFIX}source: {json.dumps(source)}")
     return lines
 
 
@@ -126,6 +149,6 @@ def export_trace(trace: str | Path, out: str | Path, unit: str = "m") -> Path:
     }
     out.parent.mkdir(parents=True, exist_ok=True)
     with out.open("w", encoding="utf-8", newline="") as fh:
-        fh.writelines(line + "\n" for line in _header_lines(data))
+        fh.writelines(line + "\n" for line in _header_lines(data, trace_source(trace)))
         pd.DataFrame(cols).to_csv(fh, index=False, float_format="%.17g", lineterminator="\n")
     return out

@@ -27,7 +27,7 @@ __all__ = ["config_info", "experiment_page", "headline", "provenance", "read_com
 
 _METRIC_TITLES = tuple(METRIC_TITLES.items())
 _FIGURE_CAPTIONS = {
-    "error.png": "tracking error e(t), metric window shaded",
+    "error.png": "tracking error e(t), shaded over the metric window",
     "weights.png": "adaptive weights |W_i(t)|",
     "control.png": "control signals u, u_n, u_ad, u_dob",
     "adaptive_terms.png": "adaptive terms W_i phi_i",

@@ -117,16 +117,19 @@ def test_metrics_of_an_exported_trace_take_the_runs_window(simulated) -> None:
         assert int(data["trace_every"]) == 10
     log = root / "windowed.csv"
     ok(npmdm("export-trace", trace, "--out", log, cwd=root))
-    assert log.read_text().splitlines()[:2] == [
-        "# npmdm window_s: [0.0, null]",
-        "# npmdm trace_every: 10",
-    ]
+    head = log.read_text().splitlines()[:3]
+    assert head[:2] == ["# npmdm window_s: [0.0, null]", "# npmdm trace_every: 10"]
+    source = {"experiment": "windowed", "controller": "pi_sfc", "run_key": trace.stem}
+    assert head[2] == f"# npmdm source: {json.dumps(source)}"
     proc = npmdm("metrics", log, "--out", root / "windowed_metrics", cwd=root)
     printed = ok(proc)
     assert printed.splitlines()[0].startswith("metric window: t from 0 s to the end (the run's")
     warning = [line for line in proc.stderr.splitlines() if line.startswith("warning:")]
     assert len(warning) == 1 and "every 10th sample" in warning[0]
+    manifest = json.loads((root / "windowed_metrics" / "manifest.json").read_text())
+    assert manifest["experiment"] == "windowed, pi_sfc (exported trace)"  # not the run key
     got = pd.read_csv(root / "windowed_metrics" / "runs.csv").iloc[0]
+    assert got["controller"] == "pi_sfc"
     assert got["samples"] == len(pd.read_csv(log, comment="#"))  # the whole trace
     run = pd.read_csv(root / "windowed" / "runs.csv").iloc[0]
     assert got["rmse_nm"] == pytest.approx(run["rmse_nm"], rel=0.05)  # decimated: close
