@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from npmdm_cli.analysis.labels import metric_label
 from npmdm_cli.analysis.metrics import METRIC_LABELS
 from npmdm_cli.published.bands import coverage, coverage_title
 from npmdm_cli.published.evaluation import claims_held, verdict
@@ -210,7 +211,8 @@ def model_blocks(results_root: Path, model: str, row_keys: dict[int, str]) -> li
     wide = pd.read_csv(wide_path, dtype={"row": str})
     rows = []
     for (table, metric), g in wide.groupby(["table", "metric"], sort=True):
-        rows.append([str(table), metric, str(len(g)), *(_span(g[f"ratio_{m}"]) for m in models)])
+        cells = [_span(g[f"ratio_{m}"]) for m in models]
+        rows.append([str(table), metric_label(metric), str(len(g)), *cells])
     header = ["table", "metric", "cells"]
     header += [f"{m}: median / worst abs log10 ratio (within x1.25/x2)" for m in models]
     blocks: list[tuple] = [
