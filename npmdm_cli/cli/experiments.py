@@ -7,6 +7,7 @@ from typing import Annotated
 
 import typer
 
+from npmdm_cli.analysis.labels import key_label
 from npmdm_cli.cli.app import STATE, UsageError, app, guarded, run_progress, say
 from npmdm_cli.progress import plural
 
@@ -153,8 +154,6 @@ def run_cmd(
 
     if dry_run:
         describe_model()
-        from npmdm_cli.analysis.labels import key_label  # the swept keys with their units
-
         keys = list(runs[0].swept) if runs else []
         heads = [key_label(k) for k in keys]
         widths = [

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from npmdm_cli.analysis.labels import key_label
+from npmdm_cli.analysis.labels import key_label, metric_label
 from npmdm_cli.analysis.recovery import RECOVERY_COLUMNS
 from npmdm_cli.study.records import MAX_RECORD_BYTES, atomic_write_text, read_bounded, record_path
 
@@ -279,8 +279,6 @@ def write_tables_readme(results_dir: Path, manifest: dict, paths: list[Path]) ->
     are in their metric's unit (nm for the errors), and this file states the metric window
     they were computed over.
     """
-    from npmdm_cli.analysis.labels import metric_label  # the metrics with their units
-
     name = str(manifest.get("experiment", results_dir.name))
     lines = [
         f"# tables/ of {name}",

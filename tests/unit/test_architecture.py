@@ -49,6 +49,10 @@ _YAML = "PyYAML, only to print `validate --resolved`"
 _MODEL = "the schema and the study (pydantic, numpy), only when a model or calibration runs"
 _PYDANTIC_ERR = "pydantic's error types, only to format a validation error"
 _CONFIG_MODELS = "the plant models (scipy behind them), only when the option is checked"
+_JUDGED = (
+    "the schema (pydantic, the models), only to resolve a catalogue config a manifest is "
+    "compared with: a page reused from its stamp needs neither"
+)
 
 #: ``(importing module, imported module) -> why it is imported inside a function``.
 LATE_IMPORTS: dict[tuple[str, str], str] = {
@@ -126,6 +130,10 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.cli.presets", "rich.console"): _RICH,
     ("npmdm_cli.cli.presets", "rich.table"): _RICH,
     ("npmdm_cli.cli.report", "npmdm_cli.report.pages"): _COMMAND,
+    ("npmdm_cli.cli.report", "npmdm_cli.thesis.runs"): _COMMAND,
+    ("npmdm_cli.published.judged", "pydantic"): _JUDGED,
+    ("npmdm_cli.published.judged", "npmdm_cli.config.schema"): _JUDGED,
+    ("npmdm_cli.published.judged", "npmdm_cli.config.yaml"): _JUDGED,
     ("npmdm_cli.config.errors", "pydantic"): _PYDANTIC_ERR,
     ("npmdm_cli.config.references", "npmdm_cli.models.references"): _CONFIG_MODELS,
     ("npmdm_cli.config.sections", "npmdm_cli.models.extended_plant"): _NUMBA,
