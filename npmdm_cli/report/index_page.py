@@ -120,7 +120,10 @@ def verdict_blocks(
             med = "–" if not np.isfinite(r["median_ratio"]) else f"{r['median_ratio']:.3g}"
             row += [med, fr, r["verdict"]]
         rows.append(row)
-    blocks.append(("table", header, rows, {"id": "verdicts", "caption": "Verdict per table"}))
+    caption = (
+        "Verdict per table; each experiment over its own metric window (its section states it)"
+    )
+    blocks.append(("table", header, rows, {"id": "verdicts", "caption": caption}))
     return blocks
 
 
@@ -269,7 +272,7 @@ def index_blocks(
                 frames[name] = comparison
             sec.extend(thesis_tables(d, window_text(manifest)))
             sec.append(("p", "Headline: ratio simulated / published (`comparison.csv`)"))
-            sec.append(("table", *headline(comparison)))
+            sec.append(("table", *headline(comparison), {"caption": window_text(manifest)}))
         window = window_text(manifest)
         for png, alt in (
             ("published.png", "simulated vs thesis"),
