@@ -74,8 +74,9 @@ def comparison_table(frame: pd.DataFrame) -> tuple[list[str], list[list[str]]]:
     reader (the row header with its unit, metrics as "RMSE (nm)", swept keys with units).
 
     The rows are headed by their table's row header ("amplitude (µm)") when the cells are
-    of tables sharing one, else "row (as printed)"; ``row_value`` (the row's SI value) is
-    headed by its key's label ("amplitude (m)"), and left out when rows are controllers.
+    of tables sharing one, else "row (as printed)"; ``row_value`` (the row's SI value, as
+    the run set it) is headed by its key's label ("amplitude (m) as run"), and left out
+    when rows are controllers.
     """
     tables = sorted({int(t) for t in frame["table"]})
     heads = {table_row_headers().get(t, "row") for t in tables}
@@ -89,7 +90,7 @@ def comparison_table(frame: pd.DataFrame) -> tuple[list[str], list[list[str]]]:
     header = ["table", row_head, "controller", "metric", "published (nm)", "simulated (nm)"]
     header += ["ratio simulated / published"]
     if show_value:
-        header.append(key_label(key) if key else "row value (SI units)")
+        header.append(f"{key_label(key)} as run" if key else "row value as run (SI units)")
     header += [key_label(c) for c in extra]
     rows = []
     for d in frame.to_dict("records"):

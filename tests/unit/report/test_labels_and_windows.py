@@ -69,6 +69,7 @@ def test_thesis_table_rows_have_units_and_windows(tmp_path):
     assert "| amplitude |" not in md and "(rmse, nm)" not in md
     assert "row_value" not in md and "| rmse_nm |" not in md and "max_error_nm:" not in md
     assert "| table | amplitude (µm) | controller | metric |" in simulated
+    assert "| amplitude (m) as run |" in simulated  # the SI value the run set
     # figure captions state the window
     for caption in ("simulated vs thesis", "max error and RMSE"):
         assert f"sine: {caption}; metric window: t from 1 s to the end of the run" in md
