@@ -18,7 +18,7 @@ from __future__ import annotations
 import functools
 from pathlib import Path
 
-__all__ = ["catalogue_reference", "config_differences", "judged_reasons", "not_judged"]
+__all__ = ["catalogue_reference", "config_differences", "not_judged"]
 
 #: Resolved-config fields that change no result (left out of the comparison).
 IGNORED_FIELDS: frozenset[str] = frozenset({"description"})
@@ -123,13 +123,3 @@ def not_judged(manifest: dict, catalogue: Path | None = None) -> str | None:
             named = ", ".join(diff[:MAX_NAMED]) + (f" and {more} more" if more > 0 else "")
             return f"{name} ran with a config that differs from the catalogue's: {named}"
     return None
-
-
-def judged_reasons(manifests: dict[str, dict], catalogue: Path | None = None) -> dict[str, str]:
-    """Experiment -> why it is not judged, for those of ``manifests`` left out."""
-    out = {}
-    for name, m in manifests.items():
-        why = not_judged(m, catalogue)
-        if why is not None:
-            out[name] = why
-    return out
