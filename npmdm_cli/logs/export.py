@@ -33,6 +33,9 @@ __all__ = ["HEADER_PREFIX", "SCALED_COLUMNS", "export_trace", "trace_header", "t
 SCALED_COLUMNS = ("r", "y", "x1", "e", "x_m1")
 """Trace columns written in the chosen position unit."""
 
+MAX_SOURCE_BYTES = 64 << 20
+"""Largest manifest.json or runs.csv read to name a trace's run (:func:`trace_source`)."""
+
 HEADER_PREFIX = "# npmdm "
 """The start of a header line holding a trace setting."""
 
@@ -41,7 +44,10 @@ def trace_source(trace: Path) -> dict | None:
     """``{"experiment", "controller", "run_key"}`` of a trace under an ``npmdm run`` folder
     (``<results>/traces/<run_key>.npz``, its manifest and runs.csv beside), else None."""
     results = trace.parent.parent
-    try:
+    files = (results / "manifest.json", results / "runs.csv")
+    try:  # regular files of a sane size only: a FIFO or a huge file in their place is not read
+        if not all(f.is_file() and f.stat().st_size <= MAX_SOURCE_BYTES for f in files):
+            return None
         manifest = json.loads((results / "manifest.json").read_text(encoding="utf-8"))
         runs = pd.read_csv(results / "runs.csv", usecols=["run_key", "controller"], dtype=str)
     except (OSError, ValueError, KeyError):

@@ -38,3 +38,22 @@ def test_decimation_warning():
     assert decimation_warning(1) is None
     line = decimation_warning(10)
     assert line.startswith("warning:") and "every 10th sample" in line and "\n" not in line
+
+
+def test_trace_source_names_the_run_and_reads_no_fifo(tmp_path):
+    import json
+    import os
+
+    from npmdm_cli.logs.export import trace_source
+
+    run = tmp_path / "run"
+    (run / "traces").mkdir(parents=True)
+    _trace(run / "traces" / "abc.npz", (1.0, None), 1)
+    (run / "manifest.json").write_text(json.dumps({"experiment": "sine"}))
+    (run / "runs.csv").write_text("run_key,controller\nabc,dfmrac\n")
+    want = {"experiment": "sine", "controller": "dfmrac", "run_key": "abc"}
+    assert trace_source(run / "traces" / "abc.npz") == want
+    assert trace_source(run / "traces" / "other.npz") is None  # not in runs.csv
+    (run / "manifest.json").unlink()
+    os.mkfifo(run / "manifest.json")
+    assert trace_source(run / "traces" / "abc.npz") is None  # never blocks on a FIFO
