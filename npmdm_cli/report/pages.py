@@ -37,12 +37,19 @@ from typing import Any
 
 from npmdm_cli.published.compare import row_keys, write_comparison
 from npmdm_cli.published.evaluation import evaluate
+from npmdm_cli.published.judged import not_judged
 from npmdm_cli.report import stamp
 from npmdm_cli.report.claims import inputs_digest
 from npmdm_cli.report.experiment_page import experiment_page, provenance
 from npmdm_cli.report.index_page import index_blocks, index_page, provenances
 from npmdm_cli.report.render import write_pages
-from npmdm_cli.report.tables import load_results, write_tables
+from npmdm_cli.report.tables import (
+    load_results,
+    manifest_window,
+    window_span,
+    write_tables,
+    write_tables_readme,
+)
 
 __all__ = [
     "experiment_dirs",
@@ -85,18 +92,22 @@ def _prepare(results_dir: Path) -> tuple[list, dict]:
     plots_dir = results_dir / "plots"
     plots_dir.mkdir(exist_ok=True)
     errors = plots_dir / "errors.png"
-    key = {"tables": {m: t.to_csv() for m, t in tables.items()}, "sweep": sweep_keys, "t": name}
-    tasks = [P.Task([errors], key, P.errors_plot, (tables, sweep_keys, name, errors))]
+    span = f"metric window {window_span(manifest_window(manifest))}"
+    title = f"{name}: max error and RMSE; {span}"
+    key = {"tables": {m: t.to_csv() for m, t in tables.items()}, "sweep": sweep_keys, "t": title}
+    tasks = [P.Task([errors], key, P.errors_plot, (tables, sweep_keys, title, errors))]
     written.append(errors)
     comparison = None
     if "preset" in runs.columns:
         comparison, more = write_comparison(results_dir, runs, manifest)
         written.extend(more)
+    written.insert(written.index(errors), write_tables_readme(results_dir, manifest, written))
     published = plots_dir / "published.png"
     if comparison is not None and len(comparison) and comparison["simulated"].notna().any():
         rk = row_keys()
-        key = {"frame": comparison.to_csv(), "keys": rk, "t": name}
-        tasks.append(P.Task([published], key, P.comparison_plot, (comparison, rk, published, name)))
+        key = {"frame": comparison.to_csv(), "keys": rk, "t": f"{name} ({span})"}
+        args = (comparison, rk, published, f"{name} ({span})")
+        tasks.append(P.Task([published], key, P.comparison_plot, args))
         written.append(published)
     else:
         published.unlink(missing_ok=True)
@@ -227,17 +238,33 @@ def _index_inputs(d: Path) -> dict | None:
     }
 
 
+def left_out(results_root: Path, dirs: list[Path], catalogue: Path | None) -> dict[str, str]:
+    """Folder (relative to ``results_root``) -> why its experiment is not judged
+    (:func:`npmdm_cli.published.judged.not_judged`), for the experiments of ``dirs`` left out."""
+    out = {}
+    for d in dirs:
+        why = not_judged(json.loads((d / "manifest.json").read_text()), catalogue)
+        if why is not None:
+            out[d.relative_to(results_root).as_posix()] = why
+    return out
+
+
 def _index_digest(
-    results_root: Path, dirs: list[Path], title: str, claims: str | None
+    results_root: Path,
+    dirs: list[Path],
+    title: str,
+    claims: str | None,
+    catalogue: Path | None = None,
 ) -> str | None:
     """SHA-256 of the index page's inputs (each experiment's :func:`_index_inputs`, the
-    claims' digest, title, folder and code), None if one cannot be told."""
+    claims' digest, what is not judged, title, folder and code), None if one cannot be told."""
     if claims is None:
         return None
     parts: dict[str, Any] = {
         "root": str(results_root),
         "title": title,
         "claims": claims,
+        "left_out": left_out(results_root, dirs, catalogue),
         "code": stamp.code_digest(*stamp.CODE_PARTS, "published"),
         "dirs": [],
     }
@@ -250,23 +277,29 @@ def _index_digest(
 
 
 def _write_index(
-    results_root: Path, dirs: list[Path], title: str, claims_digest: str | None, claims
+    results_root: Path,
+    dirs: list[Path],
+    title: str,
+    claims_digest: str | None,
+    claims,
+    catalogue: Path | None = None,
 ) -> None:
     """Write the index page; reuse its stamped blocks while :func:`_index_digest` matches.
 
-    ``claims()`` gives the claims frame, called only when the page is rendered.
+    ``claims()`` gives the claims frame, called only when the page is rendered;
+    ``catalogue`` as :func:`npmdm_cli.report.index_page.index_blocks`.
     """
-    digest = _index_digest(results_root, dirs, title, claims_digest)
+    digest = _index_digest(results_root, dirs, title, claims_digest, catalogue)
     cached = stamp.load(results_root / INDEX_STAMP, digest)
     if cached is None:
-        title, blocks = index_blocks(results_root, dirs, claims(), title)
+        title, blocks = index_blocks(results_root, dirs, claims(), title, None, catalogue)
         cached = [title, stamp.freeze(blocks, results_root)]
         stamp.save(results_root / INDEX_STAMP, digest, [], cached)
     title, frozen = cached
     write_pages(results_root, (title, stamp.thaw(frozen, results_root, provenances(dirs))))
 
 
-def report_all(results_root: Path, jobs: int = 1) -> list[Path]:
+def report_all(results_root: Path, jobs: int = 1, catalogue: Path | None = None) -> list[Path]:
     """Report every experiment under ``results_root`` and write its index page.
 
     Parameters
@@ -276,6 +309,10 @@ def report_all(results_root: Path, jobs: int = 1) -> list[Path]:
         ``runs.csv`` is reported, in path order (see :func:`experiment_dirs`).
     jobs : int, optional
         Worker processes drawing the figures of all experiments.
+    catalogue : pathlib.Path, optional
+        The catalogue's configs: only an experiment run as the catalogue gives it enters
+        the verdict and the claims (:func:`npmdm_cli.published.judged.not_judged`; without
+        it, any run with ``--set`` overrides or a machine model is left out).
 
     Returns
     -------
@@ -300,7 +337,14 @@ def report_all(results_root: Path, jobs: int = 1) -> list[Path]:
     _run_tasks([t for tasks, _ in prepared for t in tasks], jobs)
     written = [p for _, state in prepared for p in _finish(state)]
     digest = inputs_digest(results_root)
-    _write_index(results_root, dirs, "npmdm results", digest, lambda: evaluate(results_root))
+    _write_index(
+        results_root,
+        dirs,
+        "npmdm results",
+        digest,
+        lambda: evaluate(results_root, left_out(results_root, dirs, catalogue)),
+        catalogue,
+    )
     return written
 
 

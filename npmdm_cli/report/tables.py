@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from npmdm_cli.analysis.labels import key_label
+from npmdm_cli.analysis.labels import key_label, metric_label
 from npmdm_cli.analysis.recovery import RECOVERY_COLUMNS
 from npmdm_cli.study.records import MAX_RECORD_BYTES, atomic_write_text, read_bounded, record_path
 
@@ -28,10 +28,13 @@ __all__ = [
     "fmt_key",
     "frame_table",
     "load_results",
+    "manifest_window",
     "metric_table",
     "records_mismatch",
+    "window_span",
     "window_text",
     "write_tables",
+    "write_tables_readme",
 ]
 
 TABLE_METRICS: tuple[str, ...] = (
@@ -200,15 +203,44 @@ def write_tables(
     return tables, written
 
 
-def window_text(manifest: dict) -> str:
-    """The metric window of an experiment in words, for captions ("t from 1 s to the end")."""
+def manifest_window(manifest: dict) -> tuple[float, float | None] | None:
+    """The metric window ``(t0, t1)`` the manifest's resolved config records (None: none)."""
     cfg = manifest.get("resolved_config") or {}
     window = (cfg.get("metrics") or {}).get("window_s")
     if not window:
+        return None
+    t1 = window[1] if len(window) > 1 else None
+    return float(window[0]), None if t1 is None else float(t1)
+
+
+def window_text(manifest: dict) -> str:
+    """The metric window of an experiment in words, for captions ("t from 1 s to the end")."""
+    window = manifest_window(manifest)
+    if window is None:
         return "metric window: not recorded"
-    t0, t1 = window[0], window[1] if len(window) > 1 else None
-    end = "the end of the run" if t1 is None else f"{float(t1):g} s"
-    return f"metric window: t from {float(t0):g} s to {end}"
+    t0, t1 = window
+    end = "the end of the run" if t1 is None else f"{t1:g} s"
+    return f"metric window: t from {t0:g} s to {end}"
+
+
+def window_span(window) -> str:
+    """A metric window in short, for figure titles: ``"t ≥ 1 s"``, ``"1 s ≤ t ≤ 3 s"``.
+
+    Examples
+    --------
+    >>> window_span((1.0, None))
+    't ≥ 1 s'
+    >>> window_span((0.5, 3.0))
+    '0.5 s ≤ t ≤ 3 s'
+    >>> window_span(None)
+    'not recorded'
+    """
+    if not window:
+        return "not recorded"
+    t0, t1 = float(window[0]), window[1] if len(window) > 1 else None
+    if t1 is None:
+        return f"t \u2265 {t0:g} s"
+    return f"{t0:g} s \u2264 t \u2264 {float(t1):g} s"
 
 
 def fmt(v) -> str:
@@ -236,3 +268,44 @@ def frame_table(table: pd.DataFrame) -> tuple[list[str], list[list[str]]]:
         idx = idx if isinstance(idx, tuple) else (idx,)
         rows.append([*(fmt_key(i) for i in idx), *(fmt(v) for v in values)])
     return header, rows
+
+
+def write_tables_readme(results_dir: Path, manifest: dict, paths: list[Path]) -> Path:
+    """Write ``tables/README.md``: what each CSV of ``paths`` holds, its units and window.
+
+    The CSVs stay plain tables (``pandas.read_csv(path, index_col=0)``): their column names
+    are machine-readable and carry their unit (the swept key's SI suffix,
+    ``reference.amplitude_m``; a thesis table's printed unit, ``amplitude_um``), the cells
+    are in their metric's unit (nm for the errors), and this file states the metric window
+    they were computed over.
+    """
+    name = str(manifest.get("experiment", results_dir.name))
+    lines = [
+        f"# tables/ of {name}",
+        "",
+        f"Every metric below is over the {window_text(manifest)} "
+        "(`runs.csv`: `window_start_s`, `window_end_s` per run; empty end: the run's end).",
+        "Cells in the unit of their metric (below; nm for the errors); the first column (its "
+        "name carries its unit) is the row: the swept value in SI units, or a thesis "
+        "table's row as printed.",
+        "",
+        "| file | holds |",
+        "|---|---|",
+    ]
+    for p in paths:
+        if p.suffix != ".csv" or p.parent.name != "tables":
+            continue
+        stem = p.stem
+        if stem == "failed":
+            what = "the runs that did not finish ok: run_key, controller, reason"
+        elif stem.startswith("table") and stem[5:7].isdigit():
+            short = stem[8:].removesuffix("_published")
+            metric = metric_label("max_error_nm" if short == "max_error" else f"{short}_nm")
+            how = "as printed in the thesis" if stem.endswith("_published") else "simulated"
+            what = f"Table {int(stem[5:7])}: {metric}, {how}, in the thesis's layout"
+        else:
+            what = f"{metric_label(stem)} per swept value (rows) and controller (columns)"
+        lines.append(f"| `{p.name}` | {what} |")
+    path = results_dir / "tables" / "README.md"
+    atomic_write_text(path, "\n".join(lines) + "\n", False)
+    return path

@@ -26,6 +26,7 @@ import yaml
 from helpers import assert_no_traceback, cli  # noqa: I001  (tests/integration/helpers.py)
 
 import npmdm_cli
+from npmdm_cli.analysis.labels import key_label
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS
 
 REPO = Path(__file__).resolve().parents[2]
@@ -168,6 +169,12 @@ def test_run_writes_runs_csv(sweep_run) -> None:
     assert (frame["max_error_nm"] >= frame["p95_abs_error_nm"]).all()
     assert (frame["samples"] == 500).all()  # 0.05 s at 1e-4 s
     assert "4 runs (4 computed, 0 reused, 0 failed)" in result.stdout
+    # the metric window of every run, right after the metrics (end empty: the run's end)
+    t0, t1 = read_manifest(out)["resolved_config"]["metrics"]["window_s"]
+    at = cols.index(METRIC_COLUMNS[-1])
+    assert cols[at + 1 : at + 3] == ["window_start_s", "window_end_s"]
+    assert (frame["window_start_s"] == t0).all()
+    assert frame["window_end_s"].isna().all() if t1 is None else (frame["window_end_s"] == t1).all()
 
 
 def test_run_writes_manifest(sweep_run) -> None:
@@ -211,7 +218,8 @@ def test_dry_run_lists_matrix_and_writes_nothing(sweep_run, tmp_path: Path) -> N
     keys = read_runs(out)["run_key"].tolist()
     for key in keys:
         assert key in result.stdout
-    assert SWEEP_KEY in result.stdout
+    header = next(line for line in result.stdout.splitlines() if line.startswith("run_key"))
+    assert key_label(SWEEP_KEY) in header and SWEEP_KEY not in header  # its unit, not its key
     assert "4 runs (2 controllers x 2 scenarios)" in result.stdout
     # a dry run touches no results (no --out: the default results/<name> is not created)
     cwd = os.getcwd()
