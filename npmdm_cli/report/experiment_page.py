@@ -44,12 +44,16 @@ def config_info(manifest: dict) -> tuple[str | None, str | None]:
 
 
 def provenance(manifest: dict) -> str:
-    """One line: npmdm version, git revision (dirty or not), start and finish times."""
+    """One line: npmdm version, git revision (dirty or not) or where the code came from,
+    start and finish times."""
     rev = manifest.get("git_revision")
     dirty = manifest.get("git_dirty")
-    git = "unknown" if not rev else str(rev)[:12] + (" (dirty)" if dirty else "")
+    if rev:
+        git = f"git {str(rev)[:12]}" + (" (dirty)" if dirty else "")
+    else:  # an installed package says so (code_source); an older manifest recorded nothing
+        git = str(manifest.get("code_source") or "git unknown")
     return (
-        f"npmdm {manifest.get('npmdm', 'unknown')}, git {git}, "
+        f"npmdm {manifest.get('npmdm', 'unknown')}, {git}, "
         f"started {manifest.get('started', 'unknown')}, "
         f"finished {manifest.get('finished', 'unknown')}"
     )

@@ -73,6 +73,7 @@ VOLATILE: frozenset[str] = frozenset(
         "scheduler",
         "git_revision",
         "git_dirty",
+        "code_source",
         "npmdm",
     }
 )

@@ -95,3 +95,15 @@ def test_figure_titles_state_the_window(tmp_path):
     titles = [t.args[2] if t.fn.__name__ == "errors_plot" else t.args[3] for t in tasks]
     assert titles[0] == "sine: max error and RMSE; metric window t \u2265 1 s"
     assert titles[1] == "sine (metric window t \u2265 1 s)"  # published.png's suptitle head
+
+
+def test_provenance_names_an_installed_package_instead_of_an_unknown_revision() -> None:
+    from npmdm_cli.report.experiment_page import provenance
+    from npmdm_cli.study.experiment import INSTALLED
+
+    base = {"npmdm": "0.1.0", "started": "s", "finished": "f"}
+    line = provenance({**base, "git_revision": "0123456789abcdef", "git_dirty": True})
+    assert "git 0123456789ab (dirty)" in line
+    line = provenance({**base, "git_revision": None, "code_source": INSTALLED})
+    assert INSTALLED in line and "unknown" not in line
+    assert "git unknown" in provenance(base)  # a manifest from before code_source
