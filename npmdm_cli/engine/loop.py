@@ -123,15 +123,18 @@ def load_kernel(inp, out, trace_every) -> None:
     compiled_loop.compile(tuple(numba.typeof(a) for a in args))
 
 
-@njit(cache=True, error_model="numpy", nogil=True)
+@njit(cache=True, error_model="numpy", nogil=True, _nrt=False)
 def compiled_loop(inp, out, trace_every, st, ext_pe, robust_ws):
     """:func:`advance`'s loop. ``ext_pe`` (``st.pe`` for the extended plant, else None) picks
     the plant step by its type: numba prunes the other branch, so a run of Eq. (1)-(3) never
     compiles the extended plant (whose runs get a specialisation of their own). ``robust_ws``
     (``st.scratch`` for the robust laws' loop, :func:`npmdm_cli.engine.plan.robust_loop`,
-    else None) does the same for the four robust laws.
+    else None) does the same for the four robust laws. Compiled without numba's reference
+    counting (``_nrt=False``): the loop allocates nothing (its work arrays come with ``st``)
+    and borrows every array from its caller for the call, so numba emits no incref and decref
+    per copy of an array or a tuple of them (a seventh of the compile).
     """
-    # every field unpacked once: numba's code then has no copy of the whole tuple per access
+    # every field unpacked once: no copy of the whole tuple per access
     run, plant, sig, flt, nom, model, lw, obs, sc = inp
     (x, zv, zr, zd, xm, w, hist, ubuf, ybuf, pp, pe, scalars, counts, phi, scratch, zd_old) = st
     obs_ad, obs_br, obs_by = obs
@@ -213,8 +216,7 @@ def compiled_loop(inp, out, trace_every, st, ext_pe, robust_ws):
     fsign = run.sign
     e_true = run.e_true
     v_true = run.v_true
-    lo = plant.u_lim[0]
-    hi = plant.u_lim[1]
+    lo, hi = plant.u_lim[0], plant.u_lim[1]
     win0 = run.win_k0
     win1 = run.win_k1
     n_sat = n_sat_out[0]
@@ -226,7 +228,6 @@ def compiled_loop(inp, out, trace_every, st, ext_pe, robust_ws):
     if has_hold and hold.shape[0] < m:
         return STATUS_BAD_SHAPE, k0
     y_last = scalars[2]
-    # end scenario
     n_delay = run.u_delay  # samples between the computed u and the actuator
     n_ydelay = run.y_delay  # samples between the stage position and its reading
     if ubuf.shape[0] < n_delay or ybuf.shape[0] < n_ydelay:

@@ -88,3 +88,14 @@ def test_the_thesis_laws_give_the_same_result_in_either_loop():
         np.testing.assert_array_equal(out[0].e, out[1].e)
         np.testing.assert_array_equal(out[0].trace, out[1].trace)
         np.testing.assert_array_equal(states[0].w, states[1].w)
+
+
+def test_the_loop_is_compiled_without_reference_counting():
+    """``_nrt=False``: no incref/decref per array copy in the loop's code (its compile)."""
+    assert compiled_loop.targetoptions["_nrt"] is False
+    inp = _prepared("integral").kernel
+    st = initial_state(inp)
+    out = I.outputs(inp.signals.r.shape[0], inp.law.features.shape[0], 0)
+    status, done = compiled_loop(inp, out, 0, st, *_specialisation(inp, st))
+    assert status == STATUS_OK and done == inp.signals.r.shape[0]
+    assert np.isfinite(out.e).all()
