@@ -1,9 +1,9 @@
 """The compiled sampled-data loop: plant, sensor, estimators, nominal, adaptive and DOB control.
 
-One call of :func:`simulate` runs one experiment at the controller's sample time ``Ts``;
-it is :func:`npmdm_cli.engine.start.initial_state` and one :func:`advance`. A long run calls :func:`advance` once
-per chunk of samples with the same :class:`~npmdm_cli.engine.inputs.State`, which carries
-everything one sample leaves to the next (the same samples, bit for bit, in constant memory).
+One call of :func:`simulate` (one run at the controller's sample time ``Ts``) is the numpy
+:func:`~npmdm_cli.engine.start.initial_state`, then :func:`advance`; a long run calls it per
+chunk of samples with one :class:`~npmdm_cli.engine.inputs.State`, which carries what each
+sample leaves to the next (the samples of one call, bit for bit, in constant memory).
 Per sample ``k`` (time ``t_k = k Ts``) it
 
 1. measures ``y_k = x1 + n_k`` (Gaussian noise drawn by the caller), optionally quantised;
@@ -69,7 +69,7 @@ from npmdm_cli.engine.codes import (  # noqa: E402
     STATUS_NONFINITE,
     STATUS_OK,
 )
-from npmdm_cli.engine.plan import robust_loop  # noqa: E402
+from npmdm_cli.engine.plan import full_loop  # noqa: E402
 from npmdm_cli.engine.scenario import apply_events  # noqa: E402
 from npmdm_cli.engine.start import initial_state  # noqa: E402
 from npmdm_cli.models.extended_plant import E_TWO_MASS, X_POS2, hold_ext  # noqa: E402
@@ -108,12 +108,11 @@ def advance(inp, out, trace_every, st):
 
 
 def _specialisation(inp, st):
-    """:func:`compiled_loop`'s last two arguments: ``ext_pe`` and ``robust_ws``."""
-    run = inp.run
-    return (
-        st.pe if run["plant_ext"] else None,
-        st.scratch if robust_loop(run["law"]) else None,
-    )
+    """:func:`compiled_loop`'s last two arguments: ``ext_pe`` and ``full_ws``."""
+    run, sc = inp.run, inp.scenario
+    events = sc.idx.shape[0] > 0 or sc.hold.shape[0] > 0
+    full = full_loop(run["law"], events, run["observer"] != O.OBSERVER_NONE)
+    return st.pe if run["plant_ext"] else None, st.scratch if full else None
 
 
 def load_kernel(inp, out, trace_every) -> None:
@@ -124,15 +123,16 @@ def load_kernel(inp, out, trace_every) -> None:
 
 
 @njit(cache=True, error_model="numpy", nogil=True, _nrt=False)
-def compiled_loop(inp, out, trace_every, st, ext_pe, robust_ws):
+def compiled_loop(inp, out, trace_every, st, ext_pe, full_ws):
     """:func:`advance`'s loop. ``ext_pe`` (``st.pe`` for the extended plant, else None) picks
     the plant step by its type: numba prunes the other branch, so a run of Eq. (1)-(3) never
-    compiles the extended plant (whose runs get a specialisation of their own). ``robust_ws``
-    (``st.scratch`` for the robust laws' loop, :func:`npmdm_cli.engine.plan.robust_loop`,
-    else None) does the same for the four robust laws. Compiled without numba's reference
-    counting (``_nrt=False``): the loop allocates nothing (its work arrays come with ``st``)
-    and borrows every array from its caller for the call, so numba emits no incref and decref
-    per copy of an array or a tuple of them (a seventh of the compile).
+    compiles the extended plant (its runs get a specialisation of their own). ``full_ws``
+    (``st.scratch`` for :func:`npmdm_cli.engine.plan.full_loop`'s runs, else None) does the
+    same for the robust laws, the scenario's events and dropout and the observer (given None,
+    a run that needs them ends in ``STATUS_BAD_CODE``). Without numba's reference counting
+    (``_nrt=False``): the loop allocates nothing (its work arrays come with ``st``) and
+    borrows every array from its caller, so numba emits no incref and decref per copy of an
+    array or a tuple of them (a seventh of the compile).
     """
     # every field unpacked once: no copy of the whole tuple per access
     run, plant, sig, flt, nom, model, lw, obs, sc = inp
@@ -195,9 +195,7 @@ def compiled_loop(inp, out, trace_every, st, ext_pe, robust_ws):
     if run.plant_ext != ext:
         return STATUS_BAD_CODE, k0
     im = X_POS2 if ext and plant.pe[E_TWO_MASS] > 0.5 else 0
-    pe_amp = run.periodic_amp
-    pe_period = run.periodic_period
-    pe_phase = run.periodic_phase
+    pe_amp, pe_period, pe_phase = run.periodic_amp, run.periodic_period, run.periodic_phase
     nzd = dob_a.shape[0]
     if zd.shape[0] < nzd or zd_old.shape[0] < nzd:
         return STATUS_BAD_SHAPE, k0
@@ -217,8 +215,7 @@ def compiled_loop(inp, out, trace_every, st, ext_pe, robust_ws):
     e_true = run.e_true
     v_true = run.v_true
     lo, hi = plant.u_lim[0], plant.u_lim[1]
-    win0 = run.win_k0
-    win1 = run.win_k1
+    win0, win1 = run.win_k0, run.win_k1
     n_sat = n_sat_out[0]
     w_sq = w_sq_out[0]
     # the scenario: scheduled plant changes, sensor dropout (engine.scenario)
@@ -232,12 +229,14 @@ def compiled_loop(inp, out, trace_every, st, ext_pe, robust_ws):
     n_ydelay = run.y_delay  # samples between the stage position and its reading
     if ubuf.shape[0] < n_delay or ybuf.shape[0] < n_ydelay:
         return STATUS_BAD_SHAPE, k0
+    if full_ws is None and (n_ev > 0 or has_hold or use_obs):
+        return STATUS_BAD_CODE, k0  # the run's events, dropout or observer: the full loop
     status = STATUS_OK
     rec = counts[1]
     k = k0
     while k < n:
         kc = k - k0  # this chunk's index of sample k
-        if n_ev > 0:  # scenario: the plant's parameters for [t_k, t_k + Ts]
+        if full_ws is not None and n_ev > 0:  # scenario: the plant for [t_k, t_k + Ts]
             apply_events(pp, pe, sc, k)
         # 1. sensor
         if n_ydelay > 0:
@@ -251,7 +250,7 @@ def compiled_loop(inp, out, trace_every, st, ext_pe, robust_ws):
             y += periodic_error(xr, pe_amp, pe_period, pe_phase)
         if q > 0.0:
             y = q * math.floor(y / q + 0.5)
-        if has_hold:  # scenario dropout: the sensor repeats its last reading
+        if full_ws is not None and has_hold:  # dropout: the sensor repeats its last reading
             if hold[kc] != 0:
                 y = y_last
             else:
@@ -270,7 +269,7 @@ def compiled_loop(inp, out, trace_every, st, ext_pe, robust_ws):
             v = dv_c[0, 0] * zv[0] + dv_c[0, 1] * zv[1] + dv_d[0, 0] * y
         yc = y  # with the observer v = x^_2 (so v - x_m2 = 0 in s); with code 1 all of x^
         xic = xi
-        if use_obs:
+        if full_ws is not None and use_obs:
             v = xm[1]
             if obs_full:
                 yc = xm[0]
@@ -355,13 +354,13 @@ def compiled_loop(inp, out, trace_every, st, ext_pe, robust_ws):
         # 7a. integral-type laws (Eq. 62, 86 and the robust variants), one branch per law
         if law == integral.CODE:
             integral.step(w, phi, s, gain, ts)
-        elif robust_ws is not None:  # the robust laws: compiled only for their runs
+        elif full_ws is not None:  # the robust laws: compiled only for the full loop
             if law == sigma.CODE:
                 sigma.step(w, phi, s, gain, ts, run.sigma)
             elif law == e_mod.CODE:
                 e_mod.step(w, phi, s, gain, ts, run.mu)
             elif law == projection.CODE:
-                projection.step(w, phi, s, gain, ts, run.w_max, run.epsilon, robust_ws)
+                projection.step(w, phi, s, gain, ts, run.w_max, run.epsilon, full_ws)
             elif law == dead_zone.CODE:
                 dead_zone.step(w, phi, s, gain, ts, run.e0)
             elif law != none.CODE and law != derivative_free.CODE:
@@ -390,7 +389,7 @@ def compiled_loop(inp, out, trace_every, st, ext_pe, robust_ws):
                 acc += dob_b[i, 0] * ym
                 acc += dob_b[i, 1] * u
                 zd[i] = acc
-        if use_obs:  # x^+ = Ad x^ + Br [r, r_dot, r_ddot] + By [y, x_I]
+        if full_ws is not None and use_obs:  # x^+ = Ad x^ + Br [r, rd, rdd] + By [y, x_I]
             m0 = xm[0]
             m1 = xm[1]
             m2 = xm[2]

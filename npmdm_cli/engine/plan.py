@@ -1,12 +1,15 @@
 """Which specialisation of the compiled loop a run takes (:func:`npmdm_cli.engine.loop.advance`).
 
-The loop of the thesis's laws is compiled without the four robust laws (sigma,
-e-modification, projection, dead zone: :data:`ROBUST_CODES`); a run of one of them takes the
-loop with them. A matrix that mixes the two kinds would compile both loops; the runner says
-beforehand which laws its runs use (:func:`expect`), and once a robust law is expected every
-run of this process takes the loop with them: one compile. The results are the same in
-either loop, bit for bit (the robust branches are not taken by the other laws). Light: the
-runner calls it without loading numba.
+The thesis's loop is compiled without the code its runs never execute: the four robust laws
+(sigma, e-modification, projection, dead zone: :data:`ROBUST_CODES`), the scenario's
+scheduled plant changes and sensor dropout, and the observer-based reference model (Ch. 6).
+A run that uses any of them takes the full loop (:func:`full_loop`). A matrix that mixes
+robust and thesis laws would compile both loops; the runner says beforehand which laws its
+runs use (:func:`expect`), and once a robust law is expected every run of this process takes
+the full loop: one compile. (A scenario's events are the same for every run of a matrix
+unless swept; a matrix that mixes observer and differentiator runs compiles both loops.)
+The results are the same in either loop, bit for bit (the full loop's extra branches are not
+taken by the other runs). Light: the runner calls it without loading numba.
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ from collections.abc import Iterable
 
 from npmdm_cli.control.laws import dead_zone, e_mod, projection, sigma
 
-__all__ = ["ROBUST_CODES", "expect", "robust_loop"]
+__all__ = ["ROBUST_CODES", "expect", "full_loop", "robust_loop"]
 
 #: the laws whose code a loop compiles only for their runs (or after :func:`expect`)
 ROBUST_CODES = frozenset((sigma.CODE, e_mod.CODE, projection.CODE, dead_zone.CODE))
@@ -31,3 +34,10 @@ def expect(laws: Iterable[int]) -> None:
 def robust_loop(law: int) -> bool:
     """True when a run of law code ``law`` takes the loop with the robust laws."""
     return _EXPECTED[0] or int(law) in ROBUST_CODES
+
+
+def full_loop(law: int, events: bool, observer: bool) -> bool:
+    """True when a run takes the full loop: law code ``law`` takes the robust laws' loop
+    (:func:`robust_loop`), or the run has scenario events or a dropout (``events``), or the
+    observer-based reference model (``observer``)."""
+    return robust_loop(law) or bool(events) or bool(observer)

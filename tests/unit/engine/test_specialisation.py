@@ -1,4 +1,5 @@
-"""The loop's specialisations: the extended plant and the robust laws only for their runs."""
+"""The loop's specialisations: the extended plant, and the full loop (robust laws, scenario
+events and dropout, observer), each compiled only for the runs that use it."""
 
 from __future__ import annotations
 
@@ -19,12 +20,13 @@ from npmdm_cli.engine.start import initial_state
 from npmdm_cli.study import simulation as S
 
 
-def _prepared(law: str) -> S.KernelInputs:
+def _prepared(law: str, preset: str = "new_mrac", **extra) -> S.KernelInputs:
     cfg = ExperimentConfig(
         duration_s=0.01,
         sensor={"noise_std_m": 1e-9},
-        controllers=[{"preset": "new_mrac", "law": law}],
+        controllers=[{"preset": preset, "law": law}],
         reference={"kind": "sine", "amplitude_m": 1e-7, "frequency_hz": 5 / (2 * math.pi)},
+        **extra,
     )
     return S.prepare(cfg, cfg.controllers[0], 0)
 
@@ -43,14 +45,14 @@ def unplanned(monkeypatch):
 def test_only_a_robust_law_gets_the_robust_workspace(law, unplanned):
     p = _prepared(law)
     st = initial_state(p.kernel)
-    ext_pe, robust_ws = _specialisation(p.kernel, st)
+    ext_pe, full_ws = _specialisation(p.kernel, st)
     assert ext_pe is None
-    assert (robust_ws is st.scratch) == (LAWS[law] in ROBUST_CODES)
-    assert (robust_ws is None) == (LAWS[law] not in ROBUST_CODES)
+    assert (full_ws is st.scratch) == (LAWS[law] in ROBUST_CODES)
+    assert (full_ws is None) == (LAWS[law] not in ROBUST_CODES)
 
 
 def test_a_robust_law_in_the_thesis_laws_loop_ends_in_bad_code():
-    """Without ``robust_ws`` the loop has no branch for sigma: it ends the run at once."""
+    """Without ``full_ws`` the loop has no branch for sigma: it ends the run at once."""
     p = _prepared("sigma")
     st = initial_state(p.kernel)
     out = I.outputs(p.n_steps, p.n_features, 0)
@@ -75,7 +77,7 @@ def test_a_matrix_with_a_robust_law_gives_every_run_the_robust_loop(unplanned):
 
 
 def test_the_thesis_laws_give_the_same_result_in_either_loop():
-    """The robust branches are not taken by the other laws: the same samples, bit for bit."""
+    """The full loop's branches are not taken by the other runs: the same samples, bit for bit."""
     for law in ("integral", "derivative_free", "none"):
         p = _prepared(law)
         out = [I.outputs(p.n_steps, p.n_features, 1) for _ in range(2)]
@@ -99,3 +101,37 @@ def test_the_loop_is_compiled_without_reference_counting():
     status, done = compiled_loop(inp, out, 0, st, *_specialisation(inp, st))
     assert status == STATUS_OK and done == inp.signals.r.shape[0]
     assert np.isfinite(out.e).all()
+
+
+#: runs that need the full loop without a robust law: scenario events, a dropout, the observer
+_FULL_RUNS = {
+    "events": dict(
+        scenario={
+            "events": [{"kind": "plant", "parameter": "mass_kg", "at_s": 0.005, "factor": 1.5}]
+        }
+    ),
+    "dropout": dict(scenario={"events": [{"kind": "dropout", "at_s": 0.004, "samples": 5}]}),
+    "observer": dict(preset="of_mrac"),
+}
+
+
+@pytest.mark.parametrize("kind", sorted(_FULL_RUNS))
+def test_events_dropout_and_observer_take_the_full_loop(kind, unplanned):
+    """Given None, such a run ends at once in ``STATUS_BAD_CODE``; its own loop runs it."""
+    extra = dict(_FULL_RUNS[kind])
+    p = _prepared("integral", extra.pop("preset", "new_mrac"), **extra)
+    st = initial_state(p.kernel)
+    assert _specialisation(p.kernel, st) == (None, st.scratch)
+    out = I.outputs(p.n_steps, p.n_features, 0)
+    status, done = compiled_loop(p.kernel, out, 0, st, None, None)
+    assert status == K.STATUS_BAD_CODE and done == 0
+    st = initial_state(p.kernel)
+    status, done = compiled_loop(p.kernel, out, 0, st, *_specialisation(p.kernel, st))
+    assert status == K.STATUS_OK and done == p.n_steps
+
+
+def test_the_full_loop_is_for_a_robust_law_events_or_the_observer(unplanned):
+    assert not plan.full_loop(LAWS["integral"], False, False)
+    assert plan.full_loop(LAWS["integral"], True, False)
+    assert plan.full_loop(LAWS["integral"], False, True)
+    assert plan.full_loop(LAWS["sigma"], False, False)
