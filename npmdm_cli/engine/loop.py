@@ -110,8 +110,7 @@ def advance(inp, out, trace_every, st):
 def _specialisation(inp, st):
     """:func:`compiled_loop`'s last two arguments: ``ext_pe`` and ``full_ws``."""
     run, sc = inp.run, inp.scenario
-    events = sc.idx.shape[0] > 0 or sc.hold.shape[0] > 0
-    full = full_loop(run["law"], events, run["observer"] != O.OBSERVER_NONE)
+    full = full_loop(run["law"], sc.idx.shape[0] > 0 or sc.hold.shape[0] > 0)
     return st.pe if run["plant_ext"] else None, st.scratch if full else None
 
 
@@ -128,8 +127,8 @@ def compiled_loop(inp, out, trace_every, st, ext_pe, full_ws):
     the plant step by its type: numba prunes the other branch, so a run of Eq. (1)-(3) never
     compiles the extended plant (its runs get a specialisation of their own). ``full_ws``
     (``st.scratch`` for :func:`npmdm_cli.engine.plan.full_loop`'s runs, else None) does the
-    same for the robust laws, the scenario's events and dropout and the observer (given None,
-    a run that needs them ends in ``STATUS_BAD_CODE``). Without numba's reference counting
+    same for the robust laws and the scenario's events and dropout (given None, a run that
+    needs them ends in ``STATUS_BAD_CODE``). Without numba's reference counting
     (``_nrt=False``): the loop allocates nothing (its work arrays come with ``st``) and
     borrows every array from its caller, so numba emits no incref and decref per copy of an
     array or a tuple of them (a seventh of the compile).
@@ -229,8 +228,8 @@ def compiled_loop(inp, out, trace_every, st, ext_pe, full_ws):
     n_ydelay = run.y_delay  # samples between the stage position and its reading
     if ubuf.shape[0] < n_delay or ybuf.shape[0] < n_ydelay:
         return STATUS_BAD_SHAPE, k0
-    if full_ws is None and (n_ev > 0 or has_hold or use_obs):
-        return STATUS_BAD_CODE, k0  # the run's events, dropout or observer: the full loop
+    if full_ws is None and (n_ev > 0 or has_hold):
+        return STATUS_BAD_CODE, k0  # the run's events or dropout: the full loop
     status = STATUS_OK
     rec = counts[1]
     k = k0
@@ -269,7 +268,7 @@ def compiled_loop(inp, out, trace_every, st, ext_pe, full_ws):
             v = dv_c[0, 0] * zv[0] + dv_c[0, 1] * zv[1] + dv_d[0, 0] * y
         yc = y  # with the observer v = x^_2 (so v - x_m2 = 0 in s); with code 1 all of x^
         xic = xi
-        if full_ws is not None and use_obs:
+        if use_obs:
             v = xm[1]
             if obs_full:
                 yc = xm[0]
@@ -389,7 +388,7 @@ def compiled_loop(inp, out, trace_every, st, ext_pe, full_ws):
                 acc += dob_b[i, 0] * ym
                 acc += dob_b[i, 1] * u
                 zd[i] = acc
-        if full_ws is not None and use_obs:  # x^+ = Ad x^ + Br [r, rd, rdd] + By [y, x_I]
+        if use_obs:  # x^+ = Ad x^ + Br [r, rd, rdd] + By [y, x_I]
             m0 = xm[0]
             m1 = xm[1]
             m2 = xm[2]

@@ -1,13 +1,13 @@
 """Which specialisation of the compiled loop a run takes (:func:`npmdm_cli.engine.loop.advance`).
 
 The thesis's loop is compiled without the code its runs never execute: the four robust laws
-(sigma, e-modification, projection, dead zone: :data:`ROBUST_CODES`), the scenario's
-scheduled plant changes and sensor dropout, and the observer-based reference model (Ch. 6).
-A run that uses any of them takes the full loop (:func:`full_loop`). A matrix that mixes
-robust and thesis laws would compile both loops; the runner says beforehand which laws its
-runs use (:func:`expect`), and once a robust law is expected every run of this process takes
-the full loop: one compile. (A scenario's events are the same for every run of a matrix
-unless swept; a matrix that mixes observer and differentiator runs compiles both loops.)
+(sigma, e-modification, projection, dead zone: :data:`ROBUST_CODES`) and the scenario's
+scheduled plant changes and sensor dropout. A run that uses any of them takes the full loop
+(:func:`full_loop`). A matrix that mixes robust and thesis laws would compile both loops;
+the runner says beforehand which laws its runs use (:func:`expect`), and once a robust law
+is expected every run of this process takes the full loop: one compile. A scenario's events
+are the same for every run of a matrix unless swept. (The observer stays in both loops: its
+branches cost no measurable compile, and observer and differentiator runs share matrices.)
 The results are the same in either loop, bit for bit (the full loop's extra branches are not
 taken by the other runs). Light: the runner calls it without loading numba.
 """
@@ -36,8 +36,7 @@ def robust_loop(law: int) -> bool:
     return _EXPECTED[0] or int(law) in ROBUST_CODES
 
 
-def full_loop(law: int, events: bool, observer: bool) -> bool:
+def full_loop(law: int, events: bool) -> bool:
     """True when a run takes the full loop: law code ``law`` takes the robust laws' loop
-    (:func:`robust_loop`), or the run has scenario events or a dropout (``events``), or the
-    observer-based reference model (``observer``)."""
-    return robust_loop(law) or bool(events) or bool(observer)
+    (:func:`robust_loop`), or the run has scenario events or a dropout (``events``)."""
+    return robust_loop(law) or bool(events)

@@ -1,5 +1,5 @@
 """The loop's specialisations: the extended plant, and the full loop (robust laws, scenario
-events and dropout, observer), each compiled only for the runs that use it."""
+events and dropout), each compiled only for the runs that use it."""
 
 from __future__ import annotations
 
@@ -20,7 +20,7 @@ from npmdm_cli.engine.start import initial_state
 from npmdm_cli.study import simulation as S
 
 
-def _prepared(law: str, preset: str = "new_mrac", **extra) -> S.KernelInputs:
+def _prepared(law: str, preset: str = "new_mrac", **extra: object) -> S.KernelInputs:
     cfg = ExperimentConfig(
         duration_s=0.01,
         sensor={"noise_std_m": 1e-9},
@@ -103,23 +103,17 @@ def test_the_loop_is_compiled_without_reference_counting():
     assert np.isfinite(out.e).all()
 
 
-#: runs that need the full loop without a robust law: scenario events, a dropout, the observer
+#: runs that need the full loop without a robust law: scenario events, a dropout
 _FULL_RUNS = {
-    "events": dict(
-        scenario={
-            "events": [{"kind": "plant", "parameter": "mass_kg", "at_s": 0.005, "factor": 1.5}]
-        }
-    ),
-    "dropout": dict(scenario={"events": [{"kind": "dropout", "at_s": 0.004, "samples": 5}]}),
-    "observer": dict(preset="of_mrac"),
+    "events": [{"kind": "plant", "parameter": "mass_kg", "at_s": 0.005, "factor": 1.5}],
+    "dropout": [{"kind": "dropout", "at_s": 0.004, "samples": 5}],
 }
 
 
 @pytest.mark.parametrize("kind", sorted(_FULL_RUNS))
-def test_events_dropout_and_observer_take_the_full_loop(kind, unplanned):
+def test_events_and_dropout_take_the_full_loop(kind, unplanned):
     """Given None, such a run ends at once in ``STATUS_BAD_CODE``; its own loop runs it."""
-    extra = dict(_FULL_RUNS[kind])
-    p = _prepared("integral", extra.pop("preset", "new_mrac"), **extra)
+    p = _prepared("integral", scenario={"events": _FULL_RUNS[kind]})
     st = initial_state(p.kernel)
     assert _specialisation(p.kernel, st) == (None, st.scratch)
     out = I.outputs(p.n_steps, p.n_features, 0)
@@ -130,8 +124,16 @@ def test_events_dropout_and_observer_take_the_full_loop(kind, unplanned):
     assert status == K.STATUS_OK and done == p.n_steps
 
 
-def test_the_full_loop_is_for_a_robust_law_events_or_the_observer(unplanned):
-    assert not plan.full_loop(LAWS["integral"], False, False)
-    assert plan.full_loop(LAWS["integral"], True, False)
-    assert plan.full_loop(LAWS["integral"], False, True)
-    assert plan.full_loop(LAWS["sigma"], False, False)
+def test_an_observer_run_takes_the_thesis_loop(unplanned):
+    """The observer is in both loops: a matrix of observer and differentiator runs compiles one."""
+    p = _prepared("integral", "of_mrac")
+    st = initial_state(p.kernel)
+    assert _specialisation(p.kernel, st) == (None, None)
+    out = I.outputs(p.n_steps, p.n_features, 0)
+    assert compiled_loop(p.kernel, out, 0, st, None, None) == (K.STATUS_OK, p.n_steps)
+
+
+def test_the_full_loop_is_for_a_robust_law_or_events(unplanned):
+    assert not plan.full_loop(LAWS["integral"], False)
+    assert plan.full_loop(LAWS["integral"], True)
+    assert plan.full_loop(LAWS["sigma"], False)
