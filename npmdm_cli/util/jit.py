@@ -100,7 +100,7 @@ def compile_kernel_functions(jit: Callable[[Callable[..., Any]], Any] | None = N
 #: Seconds a cold compile of the kernel takes on the 2-core development machine when it is
 #: quiet (``benchmarks/first_run.py``, docs/speed.md), the estimate until this machine has
 #: measured its own.
-DEFAULT_COMPILE_S = 4.0
+DEFAULT_COMPILE_S = 3.0
 #: Where the last measured compile time is kept (under the user's npmdm cache folder).
 COMPILE_RECORD = "compile-seconds.json"
 
