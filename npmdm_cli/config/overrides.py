@@ -3,7 +3,8 @@
 :func:`set_path` is the only code that writes a value at a dotted key path: ``--set``
 (:func:`apply_override`) and the sweep expansion (:func:`npmdm_cli.study.matrix.expand`)
 both call it, so a key means the same on the command line and in ``sweep:``. The path
-rules are those of ``docs/usage.md`` ("``--set KEY=VALUE``").
+rules are those of ``docs/usage.md`` ("``--set KEY=VALUE``"); an index into a list the
+mapping leaves to its default writes that default out first (:func:`default_list`).
 """
 
 from __future__ import annotations
@@ -11,17 +12,29 @@ from __future__ import annotations
 import re
 from typing import Any
 
+from pydantic import ValidationError
 from ruamel.yaml.nodes import MappingNode, SequenceNode
 
 from npmdm_cli.config import limits
 from npmdm_cli.config.errors import ConfigError, clip, format_path, matches, short_repr
+from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.config.yaml import compose_and_construct
 
-__all__ = ["PathError", "apply_override", "parse_scalar", "parse_set_option", "set_path"]
+__all__ = [
+    "PathError",
+    "apply_override",
+    "default_list",
+    "parse_scalar",
+    "parse_set_option",
+    "set_path",
+]
 
 #: Mappings whose keys are dotted paths: ``--set sweep.product.a.b=[..]`` sets key ``a.b``.
 DOTTED_KEY_MAPPINGS = {("sweep", "product"), ("sweep", "zip")}
-_INDEX = re.compile(r"-?[0-9]+")
+#: A list index in a dotted path (``-1``: the last item).
+INDEX = re.compile(r"-?[0-9]+")
+#: A controller's lists that default to its preset's, by their place in ``law_features_gains``.
+_PRESET_LISTS = {"features": 1, "gains": 2, "omega": 3}
 
 
 class PathError(ValueError):
@@ -74,7 +87,7 @@ def _describe(value: object) -> str:
 def _step(container: Any, part: str, where: tuple) -> Any:
     """The key or index ``part`` names in ``container`` (a list or a mapping)."""
     if isinstance(container, list):
-        if not _INDEX.fullmatch(part):
+        if not INDEX.fullmatch(part):
             raise PathError(f"{format_path(where)} is a list; {part!r} is not an index")
         index = int(part)
         if not -len(container) <= index < len(container):
@@ -82,17 +95,46 @@ def _step(container: Any, part: str, where: tuple) -> Any:
                 f"index {index} is out of range for {format_path(where)} (length {len(container)})"
             )
         return index % len(container)
-    if _INDEX.fullmatch(part) and part not in container and int(part) in container:
+    if INDEX.fullmatch(part) and part not in container and int(part) in container:
         return int(part)
     return part
+
+
+def default_list(data: dict, path: tuple) -> list | None:
+    """The list an experiment mapping ``data`` leaves at key ``path`` to its default, or None.
+
+    ``data`` is validated as it stands (None if it is not valid) and the list read from the
+    result: the schema's default (``design.q_lqr``: Table 11), the default a validator fills
+    in (``metrics.window_s``) or a controller's preset's (``controllers.0.gains``).
+    """
+    try:
+        node: Any = ExperimentConfig.model_validate(data)
+    except ValidationError:
+        return None
+    for part in path:
+        if isinstance(node, dict):
+            node = node.get(part)
+        elif isinstance(node, list | tuple):
+            node = node[part] if isinstance(part, int) and part < len(node) else None
+        elif (
+            getattr(node, part, None) is None
+            and part in _PRESET_LISTS
+            and part in getattr(type(node), "model_fields", {})
+            and hasattr(node, "law_features_gains")
+        ):
+            node = node.law_features_gains()[_PRESET_LISTS[part]]
+        else:
+            node = getattr(node, part, None)
+    return list(node) if isinstance(node, list | tuple) else None
 
 
 def set_path(data: dict, dotted_key: str, value: Any) -> tuple:
     """Set ``value`` (not copied) at ``dotted_key`` in the raw mapping ``data``, in place.
 
     Returns the key path set, list indices as non-negative ints (``controllers.-1.gains``:
-    ``('controllers', 1, 'gains')``). A :class:`PathError` for an empty key or component, a
-    path through a scalar, or a bad or out-of-range index.
+    ``('controllers', 1, 'gains')``). An index into a list ``data`` leaves to its default
+    (:func:`default_list`) sets an item of the default. A :class:`PathError` for an empty key
+    or component, a path through a scalar, or a bad or out-of-range index.
     """
     if not dotted_key or not dotted_key.strip():
         raise PathError("empty key")
@@ -111,15 +153,18 @@ def set_path(data: dict, dotted_key: str, value: Any) -> tuple:
             container[key] = value
             return path + (key,)
         child = container[key] if isinstance(container, list) else container.get(key)
+        if child is None and INDEX.fullmatch(parts[depth + 1]):
+            child = default_list(data, path + (key,))
         if child is None:
-            child = container[key] = {}
+            child = {}
         elif isinstance(child, str) and matches(("controllers", "*"), path + (key,)):
-            child = container[key] = {"preset": child}  # the shorthand the schema expands
+            child = {"preset": child}  # the shorthand the schema expands
         if not isinstance(child, (dict, list)):
             raise PathError(
                 f"cannot set {parts[depth + 1]!r} inside {format_path(path + (key,))}, "
                 f"which is {_describe(child)}"
             )
+        container[key] = child
         container, path = child, path + (key,)
     raise AssertionError("unreachable")  # pragma: no cover
 

@@ -45,7 +45,6 @@ from npmdm_cli.tuning.paths import (
     is_experiment_key,
     split_values,
     tuned_controller,
-    value_at,
 )
 
 #: The runs.csv columns the constraints read (written by the anti-windup metrics).
@@ -142,20 +141,6 @@ def _why(exc: Exception) -> str:
     return " ".join(str(problems[0]).split())
 
 
-def _write_out_vector(raw: dict, key: str, scenario: Any) -> None:
-    """Write out the vector an indexed experiment path sets one entry of (``design.q_lqr.0``),
-    from the validated scenario, where the config leaves it to its default (Table 11): an
-    index can only set an entry of a list that is there."""
-    parent, _, last = key.rpartition(".")
-    if not last.isdigit() or value_at(raw, parent) is not None:
-        return
-    value: Any = scenario
-    for name in parent.split("."):
-        value = getattr(value, name, None)
-    if isinstance(value, tuple | list):
-        set_path(raw, parent, list(value))
-
-
 def case_runs(case: Case, controller: dict[str, Any], exp_values: dict[str, Any]) -> list[Run]:
     """The case's runs (its ``rows``) with ``controller`` as the only one and the design
     and DOB values set; seeds pinned once :attr:`Case.seeds` is filled."""
@@ -224,7 +209,6 @@ class TuneEvaluator(BestSoFar):
                 ) from None
             c.seeds = [r.noise_seed for r in runs]
             for key in exp_keys:
-                _write_out_vector(c.raw, key, runs[0].scenario)
                 for bound in self.cfg.parameters[key].bounds:
                     try:
                         case_runs(c, self.base, {key: bound})
