@@ -18,7 +18,13 @@ from pydantic import Field, ValidationError
 
 from npmdm_cli.config.errors import ConfigError, format_validation_error
 from npmdm_cli.config.limits import NAME_RE
-from npmdm_cli.config.overrides import PathError, apply_override, parse_set_option, set_path
+from npmdm_cli.config.overrides import (
+    INDEX,
+    PathError,
+    apply_override,
+    parse_set_option,
+    set_path,
+)
 from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.models.parameters import Strict
 
@@ -105,6 +111,12 @@ def apply_controller_overlay(raw: dict, ov: ControllerOverlay, source: Path) -> 
     return lines
 
 
+def _picks_controllers(key: str) -> bool:
+    """Whether ``--set KEY`` chooses the controllers (the list, or one whole entry)."""
+    head, _, index = key.partition(".")
+    return head == "controllers" and (not index or INDEX.fullmatch(index) is not None)
+
+
 def tuned_experiment(
     raw: dict, sets: list[str] | None, n_model: int, source: Path
 ) -> tuple[ControllerOverlay, list[str] | None, list[str]]:
@@ -126,8 +138,9 @@ def tuned_experiment(
     -------
     tuple
         ``(overlay, --set items, lines)``. A user's ``--set controllers=[...]`` (the whole
-        list) is applied to ``raw`` first and leaves the items, so that the overlay tunes the
-        entries of the list chosen; the overlay's experiment paths go after the model's
+        list) or ``--set controllers.N=...`` (one whole entry) is applied to ``raw`` first,
+        in the order given, and leaves the items, so that the overlay tunes the entries
+        chosen that run its preset; the overlay's experiment paths go after the model's
         items (``tune`` tuned on top of the model) and before the user's, which still win.
 
     Raises
@@ -141,7 +154,7 @@ def tuned_experiment(
         keep = sets[:n_model]
         for item in sets[n_model:]:
             key, value = parse_set_option(item)
-            if key == "controllers":
+            if _picks_controllers(key):
                 apply_override(raw, key, value)
             else:
                 keep.append(item)
