@@ -36,10 +36,18 @@ class SineReference(Strict):
     phase_rad: float = 0.0
     offset_m: float = 0.0
 
+    def extremes(self) -> tuple[str, list[float]]:
+        """``(key, positions)``: the positions where the reference rests or turns."""
+        key = "amplitude_m" if self.amplitude_m >= abs(self.offset_m) else "offset_m"
+        return key, [self.offset_m + self.amplitude_m, self.offset_m - self.amplitude_m]
+
 
 class ConstantReference(Strict):
     kind: Literal["constant"]
     value_m: float = 0.0
+
+    def extremes(self) -> tuple[str, list[float]]:
+        return "value_m", [self.value_m]
 
 
 class StepLimitLaw(Strict):
@@ -135,6 +143,9 @@ class MultiStepReference(_StepReference):
         """These parameters as the :class:`~npmdm_cli.models.references.MultiStep`."""
         return self._moves(self.waypoints_m, self.dwell_s, self.initial_m)
 
+    def extremes(self) -> tuple[str, list[float]]:
+        return "waypoints_m", [self.initial_m, *self.waypoints_m]
+
 
 class DoubleStepReference(_StepReference):
     """0 -> height -> 0 as a smooth profile (Section 5.2, Figures 48-50)."""
@@ -147,6 +158,9 @@ class DoubleStepReference(_StepReference):
     def spec(self) -> MultiStep:
         """This double step as the :class:`~npmdm_cli.models.references.MultiStep` it is."""
         return self._moves([self.height_m, 0.0], self.dwell_s, 0.0)
+
+    def extremes(self) -> tuple[str, list[float]]:
+        return "height_m", [0.0, self.height_m]
 
 
 class VelocitySegmentsReference(Strict):
@@ -169,6 +183,10 @@ class VelocitySegmentsReference(Strict):
         from npmdm_cli.models.references import VelocitySegments
 
         return VelocitySegments(**self.model_dump(exclude={"kind"}))
+
+    def extremes(self) -> tuple[str, list[float]]:
+        """The stroke's ends, between which it moves, and ``initial_m``, where it starts."""
+        return "stroke_m", [*self.stroke_m, *([] if self.initial_m is None else [self.initial_m])]
 
     @model_validator(mode="after")
     def _feasible(self) -> VelocitySegmentsReference:
@@ -194,29 +212,9 @@ Reference = Annotated[
 
 def reference_speed(ref: Any) -> float:
     """Largest |r_dot| (m/s): ``2 pi f A`` of a sine, ``v_max`` of a step profile, else 0."""
-    if ref.kind == "sine":
+    if isinstance(ref, SineReference):
         return 2.0 * math.pi * ref.frequency_hz * ref.amplitude_m
-    if ref.kind in ("multi_step", "double_step"):
-        return float(ref.v_max_m_s)
-    return 0.0
-
-
-def _extremes(ref: Any) -> tuple[str, list[float]]:
-    """``(key, positions)``: the positions where the reference rests or turns."""
-    if ref.kind == "sine":
-        key = "amplitude_m" if ref.amplitude_m >= abs(ref.offset_m) else "offset_m"
-        return key, [ref.offset_m + ref.amplitude_m, ref.offset_m - ref.amplitude_m]
-    if ref.kind == "constant":
-        return "value_m", [ref.value_m]
-    if ref.kind == "multi_step":
-        return "waypoints_m", [ref.initial_m, *ref.waypoints_m]
-    if ref.kind == "double_step":
-        return "height_m", [0.0, ref.height_m]
-    if ref.kind == "velocity_segments":  # moves between the stroke's ends, from initial_m
-        start = [] if ref.initial_m is None else [ref.initial_m]
-        return "stroke_m", [*ref.stroke_m, *start]
-    # a new reference kind needs its rule here (not a user error: no ValueError)
-    raise NotImplementedError(f"config.references: no rule for reference kind {ref.kind!r}")
+    return float(ref.v_max_m_s) if isinstance(ref, _StepReference) else 0.0
 
 
 def reference_problem(cfg: Any) -> str | None:
@@ -230,12 +228,12 @@ def reference_problem(cfg: Any) -> str | None:
     """
     ref, plant = cfg.reference, cfg.plant
     nyquist_hz = 0.5 / cfg.sample_time_s
-    if ref.kind == "sine" and ref.frequency_hz >= nyquist_hz:
+    if isinstance(ref, SineReference) and ref.frequency_hz >= nyquist_hz:
         return (
             f"reference.frequency_hz: {ref.frequency_hz:g} Hz is at or above the Nyquist "
             f"frequency {nyquist_hz:g} Hz of sample_time_s {cfg.sample_time_s:g} s"
         )
-    if ref.kind in ("multi_step", "double_step") and "scaling" in ref.model_fields_set:
+    if isinstance(ref, _StepReference) and "scaling" in ref.model_fields_set:
         moves, _ = ref.spec().schedule()
         t0, _, _, last = moves[-1]
         if t0 + last.duration > cfg.duration_s:
@@ -243,7 +241,7 @@ def reference_problem(cfg: Any) -> str | None:
                 f"reference: its last move ends at {t0 + last.duration:.4g} s, after duration_s "
                 f"{cfg.duration_s:g} s (slower limits of reference.scaling need a longer run)"
             )
-    key, positions = _extremes(ref)
+    key, positions = ref.extremes()
     far = max(positions, key=abs)
     if abs(far) > plant.position_bound_m:
         return (
@@ -253,7 +251,7 @@ def reference_problem(cfg: Any) -> str | None:
     p, f_ext = plant.resolved(), plant.external_force_N
     low, high = actuator_range_N(p, plant.saturation)
     forces = [holding_force_N(p, f_ext, x) for x in positions]
-    if ref.kind == "sine":
+    if isinstance(ref, SineReference):
         swing = sine_force_swing_N(p, ref.amplitude_m, ref.frequency_hz)
         centre = holding_force_N(p, f_ext, ref.offset_m)
         forces = [centre - swing, centre + swing]
