@@ -25,6 +25,7 @@ from npmdm_cli.config.overrides import (
     parse_set_option,
     set_path,
 )
+from npmdm_cli.config.schema import controller_mapping
 from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.models.parameters import Strict
 
@@ -61,7 +62,7 @@ def read_controller_overlay(path: Path) -> ControllerOverlay:
 
 
 def _preset_of(entry: Any) -> Any:
-    return entry if isinstance(entry, str) else (entry or {}).get("preset")
+    return (controller_mapping(entry) or {}).get("preset")
 
 
 def experiment_sets(ov: ControllerOverlay) -> list[str]:
@@ -96,7 +97,7 @@ def apply_controller_overlay(raw: dict, ov: ControllerOverlay, source: Path) -> 
              f"(it runs {have})"]
         )  # fmt: skip
     for i in hits:
-        entry = {"preset": ctrls[i]} if isinstance(ctrls[i], str) else dict(ctrls[i])
+        entry = dict(controller_mapping(ctrls[i]))
         entry.update(copy.deepcopy(ov.controller))
         ctrls[i] = entry
     raw["controllers"] = ctrls

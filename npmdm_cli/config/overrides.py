@@ -17,7 +17,7 @@ from ruamel.yaml.nodes import MappingNode, SequenceNode
 
 from npmdm_cli.config import limits
 from npmdm_cli.config.errors import ConfigError, clip, format_path, matches, short_repr
-from npmdm_cli.config.schema import ExperimentConfig
+from npmdm_cli.config.schema import ExperimentConfig, controller_mapping
 from npmdm_cli.config.yaml import compose_and_construct
 
 __all__ = [
@@ -158,7 +158,7 @@ def set_path(data: dict, dotted_key: str, value: Any) -> tuple:
         if child is None:
             child = {}
         elif isinstance(child, str) and matches(("controllers", "*"), path + (key,)):
-            child = {"preset": child}  # the shorthand the schema expands
+            child = controller_mapping(child)
         if not isinstance(child, (dict, list)):
             raise PathError(
                 f"cannot set {parts[depth + 1]!r} inside {format_path(path + (key,))}, "

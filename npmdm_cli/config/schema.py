@@ -156,9 +156,7 @@ class ExperimentConfig(Strict):
     @field_validator("controllers", mode="before")
     @classmethod
     def _names_to_presets(cls, v: object) -> object:
-        if isinstance(v, list):
-            return [{"preset": x} if isinstance(x, str) else x for x in v]
-        return v
+        return [controller_mapping(x) for x in v] if isinstance(v, list) else v
 
     @model_validator(mode="after")
     def _cross(self) -> ExperimentConfig:
@@ -250,6 +248,11 @@ class ExperimentConfig(Strict):
         return self
 
 
+def controller_mapping(entry: object) -> object:
+    """A controller entry given by its preset's name (``dfmrac``) as ``{preset: dfmrac}``."""
+    return {"preset": entry} if isinstance(entry, str) else entry
+
+
 def experiment_name(raw: dict, path: str | Path) -> str:
     """The experiment's ``name:``, else the file stem, held to the same rule
     (:func:`limits.name_problem`: a stem ``..`` would name ``results/`` itself)."""
@@ -271,5 +274,6 @@ __all__ = [
     "SweepConfig",
     "TraceConfig",
     "canonical",
+    "controller_mapping",
     "experiment_name",
 ]
