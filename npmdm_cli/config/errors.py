@@ -23,19 +23,6 @@ from npmdm_cli.config.limits import REPR_LIMIT
 if TYPE_CHECKING:  # pragma: no cover
     import pydantic
 
-__all__ = [
-    "ConfigError",
-    "clip",
-    "format_path",
-    "format_validation_error",
-    "line_for",
-    "matches",
-    "problem",
-    "short_repr",
-    "suggest",
-    "valid_keys_from_model",
-    "where",
-]
 
 ROOT = "<root>"
 #: Problems listed at most; the rest are counted in one last line.

@@ -20,15 +20,6 @@ from npmdm_cli.config.errors import ConfigError, clip, format_path, matches, sho
 from npmdm_cli.config.schema import ExperimentConfig, controller_mapping
 from npmdm_cli.config.yaml import compose_and_construct
 
-__all__ = [
-    "PathError",
-    "apply_override",
-    "default_list",
-    "parse_scalar",
-    "parse_set_option",
-    "set_path",
-]
-
 #: Mappings whose keys are dotted paths: ``--set sweep.product.a.b=[..]`` sets key ``a.b``.
 DOTTED_KEY_MAPPINGS = {("sweep", "product"), ("sweep", "zip")}
 #: A list index in a dotted path (``-1``: the last item).

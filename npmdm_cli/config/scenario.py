@@ -15,17 +15,6 @@ from pydantic import Field, ValidationInfo, WrapValidator, model_validator
 from npmdm_cli.config.errors import suggest
 from npmdm_cli.models.parameters import NonNegative, Positive, Strict
 
-__all__ = [
-    "PARAMETERS",
-    "DropoutEvent",
-    "OutlierBurst",
-    "ParameterEvent",
-    "RecoveryBand",
-    "ScenarioConfig",
-    "ScenarioField",
-    "nominal_value",
-]
-
 #: Schedulable plant parameters (dotted keys of ``plant:``) and whether they must stay > 0
 #: (True), >= 0 (False) or may take any sign (None).
 PARAMETERS: dict[str, bool | None] = {

@@ -265,15 +265,3 @@ def experiment_name(raw: dict, path: str | Path) -> str:
         message = f"no 'name:' given and the file stem {why} (give the config a name)"
         raise ConfigError.at(str(path), None, message, ("name",))
     return stem
-
-
-__all__ = [
-    "DEFAULT_WINDOW_START_S",
-    "ExperimentConfig",
-    "MetricsConfig",
-    "SweepConfig",
-    "TraceConfig",
-    "canonical",
-    "controller_mapping",
-    "experiment_name",
-]

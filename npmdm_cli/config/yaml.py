@@ -23,8 +23,6 @@ from ruamel.yaml.resolver import BaseResolver
 from npmdm_cli.config import limits
 from npmdm_cli.config.errors import ConfigError, problem, short_repr
 
-__all__ = ["compose_and_construct", "load_yaml"]
-
 _TAG = "tag:yaml.org,2002:"
 _DIGITS = r"[0-9]+(?:_[0-9]+)*"
 _EXPONENT = r"[eE][-+]?[0-9]+"
