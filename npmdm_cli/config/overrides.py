@@ -107,15 +107,11 @@ def default_list(data: dict, path: tuple) -> list | None:
             node = node.get(part)
         elif isinstance(node, list | tuple):
             node = node[part] if isinstance(part, int) and part < len(node) else None
-        elif (
-            getattr(node, part, None) is None
-            and part in _PRESET_LISTS
-            and part in getattr(type(node), "model_fields", {})
-            and hasattr(node, "law_features_gains")
-        ):
-            node = node.law_features_gains()[_PRESET_LISTS[part]]
         else:
-            node = getattr(node, part, None)
+            value = getattr(node, part, None)
+            if value is None and part in _PRESET_LISTS and hasattr(node, "law_features_gains"):
+                value = node.law_features_gains()[_PRESET_LISTS[part]]
+            node = value
     return list(node) if isinstance(node, list | tuple) else None
 
 

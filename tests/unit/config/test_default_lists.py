@@ -44,6 +44,13 @@ def test_an_index_into_a_presets_gains_sets_one_gain():
     assert ExperimentConfig.model_validate(raw).controllers[1].gains == [*gains[:-1], 7.0]
 
 
+def test_an_index_into_the_derivative_free_laws_omega():
+    raw = copy.deepcopy(BASE)
+    set_path(raw, "controllers.1.omega.0", 0.5)
+    omega = ExperimentConfig.model_validate(raw).controllers[1].law_features_gains()[3]
+    assert omega == (0.5, *PRESETS["dfmrac"][3][1:])
+
+
 def test_the_filled_in_window_and_a_written_list_are_the_configs():
     raw = copy.deepcopy(BASE)
     set_path(raw, "metrics.window_s.1", 1.5)  # the default window is [min(1, T/2), None]
