@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, ValidationInfo, WrapValidator, model_validator
+from pydantic import AfterValidator, Field, ValidationInfo, model_validator
 
 from npmdm_cli.config.errors import suggest
 from npmdm_cli.models.parameters import NonNegative, Positive, Strict
@@ -162,9 +162,8 @@ def _overlap_problem(events: list[Any]) -> str | None:
     return None
 
 
-def _check(value: Any, handler: Any, info: ValidationInfo) -> ScenarioConfig | None:
-    """Validate the section, then against the fields validated before it (``info.data``)."""
-    sc = handler(value)
+def _check(sc: ScenarioConfig | None, info: ValidationInfo) -> ScenarioConfig | None:
+    """The validated section against the fields validated before it (``info.data``)."""
     if sc is None:
         return None
     problem = _overlap_problem(sc.events)
@@ -177,4 +176,4 @@ def _check(value: Any, handler: Any, info: ValidationInfo) -> ScenarioConfig | N
 
 #: The type of ``ExperimentConfig.scenario`` (declared after duration_s, sample_time_s and
 #: plant, so that ``info.data`` holds them).
-ScenarioField = Annotated[ScenarioConfig | None, WrapValidator(_check)]
+ScenarioField = Annotated[ScenarioConfig | None, AfterValidator(_check)]
