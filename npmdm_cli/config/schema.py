@@ -71,13 +71,13 @@ class SweepConfig(Strict):
                 raise ValueError(f"{key}: cannot be swept")
         for key, values in self.product.items():
             _no_repeats(f"product.{key}", [canonical(v) for v in values])
-        if len({len(v) for v in self.zip.values()}) == 1:
+        lengths = {len(v) for v in self.zip.values()}
+        if len(lengths) == 1:
             rows = [canonical(row) for row in zip(*self.zip.values(), strict=True)]
             _no_repeats(f"zip.{next(iter(self.zip))}", rows)
         both = set(self.product) & set(self.zip)
         if both:
             raise ValueError(f"keys both in product and zip: {sorted(both)}")
-        lengths = {len(v) for v in self.zip.values()}
         if len(lengths) > 1:
             raise ValueError(f"zip lists must have equal lengths, got {sorted(lengths)}")
         return self
