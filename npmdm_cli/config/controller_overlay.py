@@ -18,7 +18,14 @@ from pydantic import Field, ValidationError
 
 from npmdm_cli.config.errors import ConfigError, format_validation_error
 from npmdm_cli.config.limits import NAME_RE
-from npmdm_cli.config.overrides import PathError, apply_override, parse_set_option, set_path
+from npmdm_cli.config.overrides import (
+    INDEX,
+    PathError,
+    apply_override,
+    parse_set_option,
+    set_path,
+)
+from npmdm_cli.config.schema import controller_mapping
 from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.models.parameters import Strict
 
@@ -55,7 +62,7 @@ def read_controller_overlay(path: Path) -> ControllerOverlay:
 
 
 def _preset_of(entry: Any) -> Any:
-    return entry if isinstance(entry, str) else (entry or {}).get("preset")
+    return (controller_mapping(entry) or {}).get("preset")
 
 
 def experiment_sets(ov: ControllerOverlay) -> list[str]:
@@ -90,7 +97,7 @@ def apply_controller_overlay(raw: dict, ov: ControllerOverlay, source: Path) -> 
              f"(it runs {have})"]
         )  # fmt: skip
     for i in hits:
-        entry = {"preset": ctrls[i]} if isinstance(ctrls[i], str) else dict(ctrls[i])
+        entry = dict(controller_mapping(ctrls[i]))
         entry.update(copy.deepcopy(ov.controller))
         ctrls[i] = entry
     raw["controllers"] = ctrls
@@ -103,6 +110,12 @@ def apply_controller_overlay(raw: dict, ov: ControllerOverlay, source: Path) -> 
     lines = [f"controller overlay {ov.name} ({ov.status}): {ov.preset()} {', '.join(tuned)}"]
     lines += [f"  {k} = {v!r}" for k, v in ov.experiment.items()]
     return lines
+
+
+def _picks_controllers(key: str) -> bool:
+    """Whether ``--set KEY`` chooses the controllers (the list, or one whole entry)."""
+    head, _, index = key.partition(".")
+    return head == "controllers" and (not index or INDEX.fullmatch(index) is not None)
 
 
 def tuned_experiment(
@@ -126,8 +139,9 @@ def tuned_experiment(
     -------
     tuple
         ``(overlay, --set items, lines)``. A user's ``--set controllers=[...]`` (the whole
-        list) is applied to ``raw`` first and leaves the items, so that the overlay tunes the
-        entries of the list chosen; the overlay's experiment paths go after the model's
+        list) or ``--set controllers.N=...`` (one whole entry) is applied to ``raw`` first,
+        in the order given, and leaves the items, so that the overlay tunes the entries
+        chosen that run its preset; the overlay's experiment paths go after the model's
         items (``tune`` tuned on top of the model) and before the user's, which still win.
 
     Raises
@@ -141,7 +155,7 @@ def tuned_experiment(
         keep = sets[:n_model]
         for item in sets[n_model:]:
             key, value = parse_set_option(item)
-            if key == "controllers":
+            if _picks_controllers(key):
                 apply_override(raw, key, value)
             else:
                 keep.append(item)

@@ -10,21 +10,10 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, ValidationInfo, WrapValidator, model_validator
+from pydantic import AfterValidator, Field, ValidationInfo, model_validator
 
 from npmdm_cli.config.errors import suggest
 from npmdm_cli.models.parameters import NonNegative, Positive, Strict
-
-__all__ = [
-    "PARAMETERS",
-    "DropoutEvent",
-    "OutlierBurst",
-    "ParameterEvent",
-    "RecoveryBand",
-    "ScenarioConfig",
-    "ScenarioField",
-    "nominal_value",
-]
 
 #: Schedulable plant parameters (dotted keys of ``plant:``) and whether they must stay > 0
 #: (True), >= 0 (False) or may take any sign (None).
@@ -173,9 +162,8 @@ def _overlap_problem(events: list[Any]) -> str | None:
     return None
 
 
-def _check(value: Any, handler: Any, info: ValidationInfo) -> ScenarioConfig | None:
-    """Validate the section, then against the fields validated before it (``info.data``)."""
-    sc = handler(value)
+def _check(sc: ScenarioConfig | None, info: ValidationInfo) -> ScenarioConfig | None:
+    """The validated section against the fields validated before it (``info.data``)."""
     if sc is None:
         return None
     problem = _overlap_problem(sc.events)
@@ -188,4 +176,4 @@ def _check(value: Any, handler: Any, info: ValidationInfo) -> ScenarioConfig | N
 
 #: The type of ``ExperimentConfig.scenario`` (declared after duration_s, sample_time_s and
 #: plant, so that ``info.data`` holds them).
-ScenarioField = Annotated[ScenarioConfig | None, WrapValidator(_check)]
+ScenarioField = Annotated[ScenarioConfig | None, AfterValidator(_check)]

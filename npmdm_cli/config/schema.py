@@ -71,13 +71,13 @@ class SweepConfig(Strict):
                 raise ValueError(f"{key}: cannot be swept")
         for key, values in self.product.items():
             _no_repeats(f"product.{key}", [canonical(v) for v in values])
-        if len({len(v) for v in self.zip.values()}) == 1:
+        lengths = {len(v) for v in self.zip.values()}
+        if len(lengths) == 1:
             rows = [canonical(row) for row in zip(*self.zip.values(), strict=True)]
             _no_repeats(f"zip.{next(iter(self.zip))}", rows)
         both = set(self.product) & set(self.zip)
         if both:
             raise ValueError(f"keys both in product and zip: {sorted(both)}")
-        lengths = {len(v) for v in self.zip.values()}
         if len(lengths) > 1:
             raise ValueError(f"zip lists must have equal lengths, got {sorted(lengths)}")
         return self
@@ -156,9 +156,7 @@ class ExperimentConfig(Strict):
     @field_validator("controllers", mode="before")
     @classmethod
     def _names_to_presets(cls, v: object) -> object:
-        if isinstance(v, list):
-            return [{"preset": x} if isinstance(x, str) else x for x in v]
-        return v
+        return [controller_mapping(x) for x in v] if isinstance(v, list) else v
 
     @model_validator(mode="after")
     def _cross(self) -> ExperimentConfig:
@@ -250,6 +248,11 @@ class ExperimentConfig(Strict):
         return self
 
 
+def controller_mapping(entry: object) -> object:
+    """A controller entry given by its preset's name (``dfmrac``) as ``{preset: dfmrac}``."""
+    return {"preset": entry} if isinstance(entry, str) else entry
+
+
 def experiment_name(raw: dict, path: str | Path) -> str:
     """The experiment's ``name:``, else the file stem, held to the same rule
     (:func:`limits.name_problem`: a stem ``..`` would name ``results/`` itself)."""
@@ -262,14 +265,3 @@ def experiment_name(raw: dict, path: str | Path) -> str:
         message = f"no 'name:' given and the file stem {why} (give the config a name)"
         raise ConfigError.at(str(path), None, message, ("name",))
     return stem
-
-
-__all__ = [
-    "DEFAULT_WINDOW_START_S",
-    "ExperimentConfig",
-    "MetricsConfig",
-    "SweepConfig",
-    "TraceConfig",
-    "canonical",
-    "experiment_name",
-]
