@@ -177,7 +177,9 @@ def test_signal_while_calibrating_names_the_kept_point(tmp_path, signum) -> None
 
 
 def test_closed_pipe_is_quiet(tmp_path) -> None:
-    cfg = write_config(tmp_path / "c.yaml", sweep(400))
+    # 3000 runs list ~146 kB, more than a pipe holds (64 kB): the command must still be
+    # writing when the reader goes (400 runs, 19 kB, could all be written first: exit 0)
+    cfg = write_config(tmp_path / "c.yaml", sweep(3000))
     with started("run", cfg, "--dry-run", cwd=tmp_path) as proc:
         t0 = time.monotonic()
         proc.stdout.readline()
