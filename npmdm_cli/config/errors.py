@@ -167,8 +167,12 @@ def _relocate(loc: tuple, message: str, value: object) -> tuple[tuple, str] | No
         if isinstance(node, dict):
             # the longest run of components that is one key: sweep keys are dotted paths
             size = next((n for n in range(len(parts), 0, -1) if ".".join(parts[:n]) in node), 0)
-            if not size:
+            if not size and (loc or path):
                 return None
+            if not size:  # a top-level section the config leaves to its default: no value
+                where = loc + tuple(path) + tuple(parts)
+                key = ".".join(map(str, where))
+                return where, f"{match.group(2)} ({key} is not in the config: its default)"
             key = ".".join(parts[:size])
             node, parts = node[key], parts[size:]
             path.append(key)
@@ -178,6 +182,10 @@ def _relocate(loc: tuple, message: str, value: object) -> tuple[tuple, str] | No
         else:
             return None
     return loc + tuple(path), f"{match.group(2)} (got {short_repr(node)})"
+
+
+#: An unknown key's message that names the key meant (see :func:`_humanize`).
+_MEANT = re.compile(r"unknown key \(did you mean '([^']+)'\?\)$")
 
 
 def _humanize(
@@ -269,9 +277,17 @@ def format_validation_error(
         if error["type"] == "missing" and loc and isinstance(loc[-1], str):
             missing_keys.setdefault(loc[:-1], []).append(loc[-1])
 
+    humanized = [_humanize(error, loc, valid_keys, missing_keys) for error, loc in located]
+    # a missing key that an unknown key's "did you mean" names is the same mistake: one line
+    meant = {
+        loc[:-1] + (m.group(1),)
+        for loc, message in humanized
+        if (m := _MEANT.match(message)) and loc
+    }
     found: dict[str, tuple[int, float]] = {}  # each distinct line, in order of the errors
-    for error, loc in located:
-        loc, message = _humanize(error, loc, valid_keys, missing_keys)
+    for (error, _), (loc, message) in zip(located, humanized, strict=True):
+        if error["type"] == "missing" and loc in meant:
+            continue
         line = line_for(loc, lines)
         found.setdefault(problem(source, line, loc, message), _order(line))
     return sorted(found, key=found.__getitem__)

@@ -18,7 +18,12 @@ from typing import TYPE_CHECKING, Any
 from pydantic import ValidationError
 
 from npmdm_cli.config import limits
-from npmdm_cli.config.errors import ConfigError, format_validation_error, valid_keys_from_model
+from npmdm_cli.config.errors import (
+    ConfigError,
+    clip,
+    format_validation_error,
+    valid_keys_from_model,
+)
 from npmdm_cli.config.overrides import apply_override, parse_set_option
 from npmdm_cli.config.schema import ExperimentConfig, experiment_name
 from npmdm_cli.config.yaml import load_yaml
@@ -45,6 +50,21 @@ def load_config(
         apply_override(raw, key, value, lines)  # a problem there names the --set argument
     name = experiment_name(raw, path)
     return raw, lines, name
+
+
+def _not_swept(raw: dict, key: str, path: Path) -> None:
+    """Refuse a ``--set`` of a key the sweep sets in every run (its value would never run)."""
+    sweep = raw.get("sweep")
+    if not isinstance(sweep, dict):
+        return
+    for part in ("product", "zip"):
+        swept = sweep.get(part)
+        for k in swept if isinstance(swept, dict) else ():
+            if key == k or key.startswith(f"{k}."):
+                raise ConfigError(
+                    f"{path}: --set {clip(key)}: {k} is swept (sweep.{part}), so every run "
+                    f"takes the sweep's value; change sweep.{part}.{k} instead"
+                )
 
 
 def _valid_keys() -> dict:
@@ -90,6 +110,10 @@ def build_runs(
         raise ConfigError(
             format_validation_error(exc, str(path), lines, _valid_keys(), data=raw)
         ) from None
+    keys = [parse_set_option(item)[0] for item in sets or []]
+    if not any(k == "sweep" or k.startswith("sweep.") for k in keys):  # else: both were set
+        for key in keys:  # after validation: a bad value is named first
+            _not_swept(raw, key, path)
     runs = expand(raw, str(path), lines, experiment=name)
     seen: set[str] = set()
     for r in runs:

@@ -22,6 +22,19 @@ PresetName = Literal[tuple(PRESETS)]  # type: ignore[valid-type]
 FeatureName = Literal[tuple(FEATURES)]  # type: ignore[valid-type]
 
 
+def one_per_feature(value: object, info: ValidationInfo, what: str) -> object:
+    """``value`` unchanged unless it is a single number where a list per feature is due:
+    then the error names the preset's features and where to read its values."""
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        preset = info.data.get("preset")
+        features = list(PRESETS[preset][1]) if preset in PRESETS else []
+        raise ValueError(
+            f"expected a list of {len(features)} {what}, one per feature {features}; "
+            f"the preset's: npmdm presets {preset}"
+        )
+    return value
+
+
 class LawConfig(ControllerExtensions, ControllerObserver):
     """One controller: a preset (Table 12) with optional overrides of its features and gains."""
 
@@ -71,14 +84,7 @@ class LawConfig(ControllerExtensions, ControllerObserver):
     @classmethod
     def _gains_list(cls, value: object, info: ValidationInfo) -> object:
         """A single number is a likely slip: name the list the preset expects."""
-        if isinstance(value, int | float) and not isinstance(value, bool):
-            preset = info.data.get("preset")
-            features = list(PRESETS[preset][1]) if preset in PRESETS else []
-            raise ValueError(
-                f"expected a list of {len(features)} gains, one per feature {features}; "
-                f"the preset's: npmdm presets {preset}"
-            )
-        return value
+        return one_per_feature(value, info, "gains")
 
     @model_validator(mode="after")
     def _shapes(self) -> LawConfig:

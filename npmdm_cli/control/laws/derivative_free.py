@@ -14,9 +14,9 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, ValidationInfo, field_validator, model_validator
 
-from npmdm_cli.control.laws.base import LawConfig
+from npmdm_cli.control.laws.base import LawConfig, one_per_feature
 from npmdm_cli.util.jit import kernel_function
 
 NAME = "derivative_free"
@@ -36,6 +36,11 @@ class Config(LawConfig):
 
     def omega_override(self) -> tuple[float, ...] | None:
         return tuple(self.omega) if self.omega is not None else None
+
+    @field_validator("omega", mode="before")
+    @classmethod
+    def _omega_list(cls, value: object, info: ValidationInfo) -> object:
+        return one_per_feature(value, info, "omega values")
 
     @model_validator(mode="after")
     def _omega_shape(self) -> Config:

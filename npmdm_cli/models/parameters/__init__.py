@@ -14,6 +14,7 @@ names. The *design* model (what the controller designer believes) defaults to
 from __future__ import annotations
 
 import difflib
+import re
 import typing
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
@@ -21,6 +22,9 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 # The table modules are data only (they import nothing of this package: no circle).
 from npmdm_cli.models.parameters import table1, table10
 from npmdm_cli.models.parameters.table11 import TABLE11_Q_LQR, TABLE11_R_LQR
+
+#: A number with a unit after it (``1mm``, ``5 s``, ``2kHz``): the config takes plain numbers.
+_WITH_UNIT = re.compile(r"^\s*[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?\s*[A-Za-zµ%/]+\s*$")
 
 
 def _has_bool(value: object) -> bool:
@@ -94,7 +98,13 @@ class Strict(BaseModel):
                         if _takes_bool(field.annotation)
                         else "a valid number"
                     )
-                    raise ValueError(f"{name}: expected {what}, got a string")
+                    hint = (
+                        "; write a plain number in the unit the key's name ends with "
+                        "(amplitude_m: 1e-3 for 1 mm)"
+                        if isinstance(value, str) and _WITH_UNIT.match(value)
+                        else ""
+                    )
+                    raise ValueError(f"{name}: expected {what}, got a string{hint}")
         return data
 
 

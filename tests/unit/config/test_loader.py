@@ -686,10 +686,8 @@ def validation_lines(path: Path, model=Experiment, **kwargs) -> list[str]:
 def test_unknown_key_with_suggestion_from_missing_sibling(tmp_path):
     path = write(tmp_path, "seed: 1\nreference:\n  amplitud_m: 1e-9\n")
     out = validation_lines(path)
-    assert out == [
-        f"{path}:2: reference.amplitude_m: required key missing",
-        f"{path}:3: reference.amplitud_m: unknown key (did you mean 'amplitude_m'?)",
-    ]
+    # one mistake, one line: the missing key is the one the unknown key was meant to be
+    assert out == [f"{path}:3: reference.amplitud_m: unknown key (did you mean 'amplitude_m'?)"]
 
 
 def test_unknown_key_with_suggestion_from_valid_keys(tmp_path):
@@ -757,7 +755,7 @@ def test_list_items_are_located(tmp_path):
 def test_every_line_names_source_line_and_key(tmp_path):
     path = write(tmp_path, "seed: x\nreference:\n  amplitud_m: 1\ncontrolers: []\n")
     out = validation_lines(path, valid_keys=valid_keys_from_model(Experiment))
-    assert len(out) == 4
+    assert len(out) == 3  # 'controllers: required key missing' is the misspelt key's
     for line in out:
         assert line.startswith(f"{path}:")
         assert "https://" not in line
