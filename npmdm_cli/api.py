@@ -97,17 +97,16 @@ def _as_npmdm_errors(function: str | None = None) -> Iterator[None]:
 def _set_options(overrides: Mapping[str, Any] | Sequence[str] | None) -> list[str]:
     """``{"a.b": 1}`` or ``["a.b=1"]`` as ``--set`` arguments.
 
-    A string value is the text of ``--set KEY=TEXT``, parsed by the CLI's parser
-    (:func:`npmdm_cli.config.overrides.parse_scalar`): ``"[1, 2]"`` is a list, ``"5"`` a
-    number. Any other value is written as JSON, which that parser reads back unchanged.
+    A mapping's values are Python values, written as JSON, which the CLI's parser
+    (:func:`npmdm_cli.config.overrides.parse_scalar`) reads back unchanged: a string stays
+    a string (``{"metrics.position": "true"}``), a list is a list
+    (``{"controllers.1.gains": [1, 2]}``). The list form is the CLI's text
+    (``["controllers.1.gains=[1, 2]"]``), parsed as ``--set`` parses it.
     """
     if overrides is None:
         return []
     if isinstance(overrides, Mapping):
-        return [
-            f"{key}={value if isinstance(value, str) else json.dumps(value)}"
-            for key, value in overrides.items()
-        ]
+        return [f"{key}={json.dumps(value)}" for key, value in overrides.items()]
     if isinstance(overrides, str):
         return [overrides]
     return [str(item) for item in overrides]

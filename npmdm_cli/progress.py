@@ -78,6 +78,10 @@ def _duration(seconds: float) -> str:
     return f"{hours} h {minutes:02d} min"
 
 
+#: The key of a row :func:`~npmdm_cli.study.runner.run_records` read back instead of computing.
+REUSED = "_reused"
+
+
 class LineProgress:
     """Plain-text progress: one line per :data:`LINE_INTERVAL_S` seconds, and at the end.
 
@@ -115,6 +119,8 @@ class LineProgress:
         self.interval_s, self.clock, self.compile_clock = interval_s, clock, compile_clock
         self.compile_end = compile_end
         self.start = self.last = clock()
+        self.t0 = self.start  # the elapsed time counts from here
+        self.reused = 0  # rows read back, not computed (counted as done, not in the pace)
         #: ``(clock, runs done, compile seconds)`` when the first run(s) finished
         self.first: tuple[float, int, float] | None = None
 
@@ -129,23 +135,30 @@ class LineProgress:
         ended = self.compile_end()
         if ended is not None and ended > begin:
             begin = ended  # imports, cache loads and the compile came before
-        return max(0.0, now - begin) / self.done
+        return max(0.0, now - begin) / max(1, self.done - self.reused)
 
     def line(self) -> str:
         """The current state as one line (done/total, share, elapsed, ETA)."""
-        elapsed = self.clock() - self.start
+        elapsed = self.clock() - self.t0
         share = self.done / self.total if self.total else 1.0
         text = f"{self.label}: {self.done}/{plural(self.total, 'run')} ({share:.0%}), "
         text += f"{_duration(elapsed)} elapsed"
-        if 0 < self.done < self.total:
+        if self.reused < self.done < self.total:
             text += f", ETA {_duration(self.seconds_per_run() * (self.total - self.done))}"
         return text
 
     def advance(self, _row: Any = None) -> None:
-        """Count one finished run; write a line if the interval has passed or all are done."""
+        """Count one finished run; write a line if the interval has passed or all are done.
+
+        A row marked :data:`REUSED` (a record read back, not computed) counts as done but
+        stays out of the pace.
+        """
         self.done += 1
         now = self.clock()
-        if self.first is None or now - self.first[0] <= SAME_MOMENT_S:  # one batch's runs
+        if isinstance(_row, dict) and _row.get(REUSED):
+            self.reused += 1
+            self.start = now  # the pace starts after the records were read
+        elif self.first is None or now - self.first[0] <= SAME_MOMENT_S:  # one batch's runs
             self.first = (self.first[0] if self.first else now, self.done, self.compile_clock())
         if now - self.last >= self.interval_s or self.done == self.total:
             self.last = now

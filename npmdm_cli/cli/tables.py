@@ -81,9 +81,10 @@ def table_text(
         color_system=None,
         force_terminal=False,
         soft_wrap=False,
+        markup=False,  # a name like '[x1, x2]' or 'w=[b]' is text, not rich markup
     )
     if title:
-        console.print(title, soft_wrap=True)
+        console.print(title, soft_wrap=True, markup=False)
     console.print(table)
     lines = [line.rstrip() for line in buffer.getvalue().splitlines()]
     return "\n".join(lines).rstrip("\n") + "\n"

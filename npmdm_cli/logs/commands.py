@@ -105,15 +105,19 @@ def metrics_command(
     """Metrics, tables and plots of a measured log; returns the lines to print.
 
     The error is ``e = r - y`` (Eq. 35-36 on the measured position, as the machine sees
-    it); the window ``[start, end]`` is in the log's own time, by default that of
+    it), or, for a trace of ``npmdm export-trace``, the run's own ``e`` column (``r - x1``
+    under ``metrics.position: "true"``); the window ``[start, end]`` is in the log's own time, by default that of
     ``npmdm run`` (:func:`default_window_start` to the end), and is printed and recorded.
     """
-    log = read_log(log_path, ("r", "y"), ("u", "u_ad", "u_dob"), parse_map(maps), unit, resample)
+    optional = ("u", "u_ad", "u_dob", "e")
+    log = read_log(log_path, ("r", "y"), optional, parse_map(maps), unit, resample)
     out_dir = Path(out_dir) if out_dir is not None else Path("results") / f"log_{log.path.stem}"
     title, controller = log_title(log.path, trace_header(log.path).get("source"))
     label = label or controller or "measured"
-    e = log.signals["r"] - log.signals["y"]
     recorded, every = recorded_settings(log.path)
+    # an exported trace carries the run's own error (r - x1 under metrics.position "true")
+    e = log.signals["e"] if recorded is not None and "e" in log.signals else None
+    e = log.signals["r"] - log.signals["y"] if e is None else e
     from_trace = recorded is not None and start is None and end is None
     if from_trace:  # the run's window, not the default
         start, end = recorded

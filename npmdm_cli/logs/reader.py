@@ -34,8 +34,8 @@ __all__ = ["POSITION_COLUMNS", "UNITS", "UNIFORM_RTOL", "Log", "LogError", "pars
 
 UNITS = {"m": 1.0, "um": 1e-6, "nm": 1e-9}
 """Position units accepted by ``--unit`` and their factor to metres."""
-POSITION_COLUMNS = ("r", "y", "x")
-"""Canonical columns that hold positions (scaled by the unit)."""
+POSITION_COLUMNS = ("r", "y", "x", "e")
+"""Canonical columns that hold positions or position errors (scaled by the unit)."""
 UNIFORM_RTOL = 0.01
 """Largest ``|dt - median(dt)| / median(dt)`` of a log read as uniformly sampled."""
 ALIASES = {"y": ("x",)}

@@ -18,6 +18,8 @@ from __future__ import annotations
 import functools
 from pathlib import Path
 
+from npmdm_cli.config.errors import short_repr
+
 __all__ = ["catalogue_reference", "config_differences", "not_judged"]
 
 #: Resolved-config fields that change no result (left out of the comparison).
@@ -28,7 +30,10 @@ MAX_NAMED = 3
 
 
 def _flatten(value, prefix: str = "") -> dict[str, object]:
-    """A nested mapping as dotted keys -> leaves (lists are leaves)."""
+    """A nested mapping as dotted keys -> leaves; a list of mappings by index (a
+    controller's entry), a list of numbers is one leaf (a gain vector)."""
+    if isinstance(value, list) and any(isinstance(v, dict) for v in value):
+        value = {str(i): v for i, v in enumerate(value)}
     if not isinstance(value, dict):
         return {prefix: value}
     out: dict[str, object] = {}
@@ -52,7 +57,7 @@ def config_differences(resolved: dict, reference: dict) -> list[str]:
         if key.split(".", 1)[0] in IGNORED_FIELDS:
             continue
         if mine.get(key, "<unset>") != theirs.get(key, "<unset>"):
-            out.append(f"{key}={mine.get(key, '<unset>')}")
+            out.append(f"{key}={short_repr(mine.get(key, '<unset>'))}")
     return out
 
 
@@ -63,10 +68,11 @@ def _reference(path: Path, mtime_ns: int) -> dict | None:
 
     from npmdm_cli.config.schema import ExperimentConfig
     from npmdm_cli.config.yaml import load_yaml
+    from npmdm_cli.study.experiment import resolved_config  # what a manifest records
 
     try:
         raw, _ = load_yaml(path)
-        return ExperimentConfig.model_validate(raw).model_dump(mode="json")
+        return resolved_config(ExperimentConfig.model_validate(raw))
     except (OSError, ValueError, ValidationError):
         return None
 
@@ -75,7 +81,8 @@ def catalogue_reference(catalogue: Path | None, experiment: str) -> dict | None 
     """The catalogue's resolved config of ``experiment``.
 
     Returns None when no catalogue is given (nothing to compare), False when the
-    catalogue has no such experiment, else the resolved config (``model_dump(mode="json")``).
+    catalogue has no such experiment, else the resolved config, as ``run`` records it
+    (:func:`npmdm_cli.study.experiment.resolved_config`).
     """
     if catalogue is None:
         return None

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any
 
 from npmdm_cli.control.laws import LAWS
 from npmdm_cli.engine.plan import expect
+from npmdm_cli.progress import REUSED
 from npmdm_cli.study.matrix import Run
 from npmdm_cli.study.records import (
     StorageError,
@@ -102,8 +103,8 @@ def run_records(
     else:
         rows, todo = reusable(runs, out_dir, save_traces)
     if on_done:
-        for rec in rows.values():
-            on_done(rec)
+        for rec in rows.values():  # marked, so that a progress pace leaves them out
+            on_done({**rec, REUSED: True})
     if not todo:
         return rows, 0
     from npmdm_cli.study import executors as X

@@ -36,16 +36,20 @@ def test_jobs_zero_has_the_cli_reason():
         npmdm.run("configs/sine_sweep.yaml", jobs=0)
 
 
-def test_a_string_override_is_parsed_as_set_parses_it(tmp_path):
-    """``{"controllers.1.gains": "[1, 2]"}`` is the list ``--set ...=[1, 2]`` gives (here
-    one gain short of dfmrac's five features), not the string "[1, 2]"."""
+def test_overrides_take_python_values_and_the_list_form_cli_text(tmp_path):
+    """A mapping's values are Python values: a list is a list (here one gain short of
+    dfmrac's five features, so the error is the CLI's), a string stays a string; the list
+    form ``["KEY=TEXT"]`` is parsed as ``--set`` parses it."""
     cfg = write_config(tmp_path / "t.yaml", tiny_config())
     result = cli("validate", cfg, "--set", "controllers.1.gains=[1, 2]")
     assert result.exit_code == 2
-    with pytest.raises(npmdm.NpmdmError) as info:
-        npmdm.run(cfg, overrides={"controllers.1.gains": "[1, 2]"}, out=tmp_path / "never")
-    assert "valid list" not in str(info.value)
-    assert info.value.problems == [api_wording(x) for x in result.stderr.strip().splitlines()]
+    for overrides in ({"controllers.1.gains": [1, 2]}, ["controllers.1.gains=[1, 2]"]):
+        with pytest.raises(npmdm.NpmdmError) as info:
+            npmdm.run(cfg, overrides=overrides, out=tmp_path / "never")
+        assert "valid list" not in str(info.value)
+        assert info.value.problems == [api_wording(x) for x in result.stderr.strip().splitlines()]
+    frame = npmdm.run(cfg, overrides={"metrics.position": "true"}, out=tmp_path / "o")
+    assert frame.attrs["manifest"]["resolved_config"]["metrics"]["position"] == "true"
 
 
 def test_api_messages_name_the_api_arguments_and_cli_ones_the_flags(tmp_path):

@@ -116,3 +116,10 @@ def test_models_has_a_header_and_human_folds_and_no_status_that_repeats_the_name
     assert "t1617" not in result.output and "Tables 16/17" in result.output
     sim = next(line for line in lines if line.startswith("thesis_simulation"))
     assert sim.split()[1] == "simulation"
+
+
+def test_brackets_in_a_cell_are_text_not_markup() -> None:
+    from npmdm_cli.cli.tables import table_text
+
+    text = table_text("[title]", ["a", "b"], [["[x1, x2, one]", "w=[b] and [bold]z"]], width=None)
+    assert "[x1, x2, one]" in text and "w=[b] and [bold]z" in text and "[title]" in text

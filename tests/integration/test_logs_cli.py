@@ -232,3 +232,24 @@ def test_identify_refuses_a_log_without_segments_and_a_missing_file(tmp_path) ->
     refused(npmdm("identify", "friction", "still.csv", cwd=tmp_path), "no constant-velocity")
     refused(npmdm("identify", "friction", "nope.csv", cwd=tmp_path), "nope.csv", "no such file")
     refused(npmdm("export-trace", "nope.npz", cwd=tmp_path), "nope.npz")
+
+
+def test_metrics_of_an_exported_trace_use_the_runs_error_under_true_position(simulated) -> None:
+    """With metrics.position "true" the run's error is r - x1, not r - y: the trace's own
+    e column, so metrics of the exported trace equal the run's."""
+    root = simulated["root"]
+    cfg = root / "true_pos.yaml"
+    spec = {**SHORT_IDENT, "name": "true_pos", "duration_s": 2.0}
+    spec.update(metrics={"window_s": [0.5, None], "position": "true"})
+    spec.update(sensor={"noise_std_m": 5e-9})  # r - y then differs from r - x1
+    spec.update(traces={"save": True, "every": 1})
+    cfg.write_text(yaml.safe_dump(spec))
+    ok(npmdm("run", cfg, "--out", root / "true_pos", cwd=root))
+    (trace,) = (root / "true_pos" / "traces").glob("*.npz")
+    log = root / "true_pos.csv"
+    ok(npmdm("export-trace", trace, "--out", log, cwd=root))
+    ok(npmdm("metrics", log, "--out", root / "true_pos_metrics", cwd=root))
+    got = pd.read_csv(root / "true_pos_metrics" / "runs.csv").iloc[0]
+    run = pd.read_csv(root / "true_pos" / "runs.csv").iloc[0]
+    for key in ("rmse_nm", "max_error_nm"):
+        assert got[key] == pytest.approx(run[key], rel=1e-6), key

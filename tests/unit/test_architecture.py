@@ -141,6 +141,7 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.published.judged", "pydantic"): _JUDGED,
     ("npmdm_cli.published.judged", "npmdm_cli.config.schema"): _JUDGED,
     ("npmdm_cli.published.judged", "npmdm_cli.config.yaml"): _JUDGED,
+    ("npmdm_cli.published.judged", "npmdm_cli.study.experiment"): _JUDGED,
     ("npmdm_cli.config.errors", "pydantic"): _PYDANTIC_ERR,
     ("npmdm_cli.config.references", "npmdm_cli.models.references"): _CONFIG_MODELS,
     ("npmdm_cli.config.sections", "npmdm_cli.models.extended_plant"): _NUMBA,

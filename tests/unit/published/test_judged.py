@@ -13,6 +13,7 @@ from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.published.judged import config_differences, not_judged
 from npmdm_cli.report.pages import report_all
+from npmdm_cli.study.experiment import resolved_config
 from npmdm_cli.thesis.runs import catalogue_dir
 
 CONTROLLERS = ["old_mrac", "new_mrac", "dfmrac"]
@@ -21,7 +22,7 @@ CONTROLLERS = ["old_mrac", "new_mrac", "dfmrac"]
 def _resolved(**changes) -> dict:
     raw, _ = load_yaml(catalogue_dir() / "table02_sine_sim.yaml")
     raw.update(changes)
-    return ExperimentConfig.model_validate(raw).model_dump(mode="json")
+    return resolved_config(ExperimentConfig.model_validate(raw))  # as `run` records it
 
 
 def _table02(root: Path, folder: str, rmse_nm: float, **manifest) -> Path:
@@ -106,3 +107,18 @@ def test_claim_on_a_left_out_experiment_is_not_judged(tmp_path):
     drift = claims[claims["claim"].str.contains("drift")].iloc[0]
     assert drift["note"] == f"not judged: {why}"
     assert pd.isna(drift["holds"])
+
+
+def test_a_catalogue_experiment_as_run_records_it_is_judged(tmp_path):
+    """Through `run` itself: its manifest against the catalogue's own config."""
+    from npmdm_cli.study.experiment import build_runs, run_experiment
+
+    path = catalogue_dir() / "table02_sine_sim.yaml"
+    raw, base, runs, name = build_runs(path, None)
+    short = [r for r in runs][:1]
+    _, manifest = run_experiment(path, short, raw, base, name, tmp_path / "o", sets=[])
+    assert not_judged(manifest, catalogue_dir()) is None
+    raw2, base2, runs2, _ = build_runs(path, ["controllers.1.gains=[1, 2, 3, 4, 5]"])
+    _, manifest2 = run_experiment(path, runs2[:1], raw2, base2, name, tmp_path / "p", sets=[])
+    reason = not_judged(manifest2, catalogue_dir())
+    assert reason is not None and "controllers.1.gains=" in reason and len(reason) < 300

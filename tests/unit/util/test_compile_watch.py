@@ -107,3 +107,21 @@ def test_the_estimate_is_the_last_measured_compile(tmp_path, monkeypatch) -> Non
     assert jit.estimated_compile_s() == (12.3, "measured")
     (tmp_path / "npmdm" / jit.COMPILE_RECORD).write_text("not json")
     assert jit.estimated_compile_s() == (jit.DEFAULT_COMPILE_S, "default")
+
+
+def test_reused_runs_stay_out_of_the_pace() -> None:
+    """30 runs, 10 reused at once, the first computed one 5 s later (imports and its
+    design), then 0.1 s per run: after the second computed run the ETA is that pace."""
+    from npmdm_cli.progress import REUSED
+
+    p, now, out = _fake(30, compile_end=None)
+    for _ in range(10):
+        p.advance({"run_key": "r", REUSED: True})
+    now[0] = 5.0
+    p.advance({"run_key": "c"})
+    for k in range(12, 17):
+        now[0] = 5.0 + 0.1 * (k - 11)
+        p.advance({"run_key": "c"})
+    lines = out.getvalue().splitlines()
+    assert lines[9] == "six: 10/30 runs (33%), 0 s elapsed"  # no ETA from records read back
+    assert lines[15] == "six: 16/30 runs (53%), 6 s elapsed, ETA 1 s"  # 14 x 0.1 s
