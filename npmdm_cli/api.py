@@ -189,6 +189,7 @@ def run(
         frame, manifest = run_experiment(
             path, setup.runs, setup.raw, setup.base, setup.name, out_dir, jobs=jobs,
             force=force, save_traces=save_traces, sets=setup.sets, model=setup.record,
+            controller_overlay=setup.tuned,
         )  # fmt: skip
     frame.attrs["manifest"] = manifest
     frame.attrs["out"] = str(out_dir)

@@ -175,6 +175,7 @@ def run_cmd(
             on_done=advance,
             scheduler=scheduler,
             model=record,
+            controller_overlay=setup.tuned,
         )
     n_failed = manifest["n_failed"]
     typer.echo(

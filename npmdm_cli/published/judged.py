@@ -116,6 +116,9 @@ def not_judged(manifest: dict, catalogue: Path | None = None) -> str | None:
     model_name = model.get("name", "nominal") if isinstance(model, dict) else "nominal"
     if model_name != "nominal":
         return f"{name} ran under the machine model {model_name}"
+    tuned = manifest.get("controller_overlay")
+    if tuned:
+        return f"{name} ran with the tuned controller {tuned} (--controller-overlay)"
     sets = [str(s) for s in manifest.get("overrides") or []]
     if sets:
         return f"{name} ran with " + " ".join(f"--set {s}" for s in sets)

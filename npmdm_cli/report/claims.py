@@ -13,12 +13,29 @@ from pathlib import Path
 
 from npmdm_cli.published.claims import CLAIMS
 from npmdm_cli.published.evaluation import evaluate
+from npmdm_cli.published.judged import not_judged
 from npmdm_cli.published.tables import DATA_PATH
 from npmdm_cli.report import stamp
 from npmdm_cli.study.records import atomic_write_text
 
 STAMP = ".claims-stamp.json"
 """The claims' stamp in a results folder."""
+
+
+def left_out(results_root: Path) -> dict[str, str]:
+    """The experiments a claim needs whose manifest says they may not be judged (a tuned
+    controller, ``--set``, a machine model: :func:`~npmdm_cli.published.judged.not_judged`),
+    each with why."""
+    out = {}
+    for name in sorted({e for c in CLAIMS for e in c.needs}):
+        path = Path(results_root) / name / "manifest.json"
+        try:
+            why = not_judged(json.loads(path.read_text()))
+        except (OSError, ValueError):
+            continue  # no manifest: the claim says what is missing
+        if why:
+            out[name] = why
+    return out
 
 
 def inputs_digest(results_root: Path) -> str:
@@ -37,9 +54,13 @@ def inputs_digest(results_root: Path) -> str:
         "root": str(root),
         "runs": {e: stamp.file_sha(root / e / "runs.csv") for e in needs},
         "traces": stamp.trace_files(root / "weight_drift" / "traces"),
+        "left_out": left_out(root),
         "published": stamp.file_sha(Path(str(DATA_PATH))),
         "code": stamp.code_digest(
-            "published/claims.py", "published/evaluation.py", "published/tables.py"
+            "published/claims.py",
+            "published/evaluation.py",
+            "published/tables.py",
+            "published/judged.py",
         ),
     }
     return stamp.digest_of(parts)
@@ -57,7 +78,7 @@ def write_claims(results_root: Path) -> Path:
     digest = inputs_digest(root)
     if stamp.load(root / STAMP, digest) is not None:
         return path
-    frame = evaluate(root)
+    frame = evaluate(root, left_out(root))
     atomic_write_text(path, frame.to_csv(index=False), False)
     atomic_write_text(as_json, json.dumps(frame.to_dict("records"), indent=2, default=str), False)
     stamp.save(root / STAMP, digest, [path, as_json], {})

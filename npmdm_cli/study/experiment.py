@@ -282,6 +282,7 @@ def run_experiment(
     frame: bool = True,
     git: dict[str, Any] | None = None,
     model: dict[str, Any] | None = None,
+    controller_overlay: str | None = None,
 ) -> tuple[pd.DataFrame | None, dict[str, Any]]:
     """Run a matrix into ``out_dir``; write runs.csv and manifest.json; return both.
 
@@ -290,6 +291,8 @@ def run_experiment(
     :func:`git_provenance` if the caller has it (one call for many experiments).
     ``model`` is the machine model's record (:func:`npmdm_cli.calibration.registry.model_record`;
     None: nominal), kept in manifest.json and named in runs.csv's ``model`` column.
+    ``controller_overlay`` names the tuned controller applied (``--controller-overlay``),
+    kept as the manifest's ``controller_overlay``: a verdict does not judge such runs.
 
     Raises
     ------
@@ -321,6 +324,7 @@ def run_experiment(
         "controllers": [c.label for c in base.controllers],
         "n_runs": len(runs),
         "model": model or {"name": "nominal"},
+        **({"controller_overlay": controller_overlay} if controller_overlay else {}),
         "started": datetime.now(UTC).isoformat(),
         **versions(),
         **(git_provenance() if git is None else git),

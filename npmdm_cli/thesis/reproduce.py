@@ -85,8 +85,9 @@ def reproduce(
     expected_dir = expected_dir or configs_dir / "expected"
     loaded: dict[Path, tuple[dict, dict]] = {}
     paths = select(configs_dir, only, loaded)
+    tuned: dict[Path, str] = {}
     if controller_overlay is not None:
-        _apply_controller_overlay(controller_overlay, paths, loaded, echo)
+        tuned = _apply_controller_overlay(controller_overlay, paths, loaded, echo)
     results_root.mkdir(parents=True, exist_ok=True)
     # the claims need only runs.csv and traces: evaluated while the last reports are drawn
     claims: list[Path] = []
@@ -98,6 +99,7 @@ def reproduce(
         progress,
         loaded,
         after_runs=lambda: claims.append(write_claims(results_root)),
+        tuned=tuned,
     )
     claims_path = claims[0]
     reproduced, lines = write_reproduction(
@@ -106,6 +108,10 @@ def reproduce(
     html = report_catalogue(results_root, names)
     for line in lines["rows" if (bool(only) if show_rows is None else show_rows) else "summary"]:
         echo(line)
+    if tuned:
+        stems = ", ".join(sorted(p.stem for p in tuned))
+        echo(f"note: {stems} ran with the tuned controller {next(iter(tuned.values()))}: the "
+             "lines above judge it, not Table 12's; the report and the claims leave them out")  # fmt: skip
     echo(f"-> {results_root / 'reproduction.csv'}, {results_root / 'claims.csv'}")
     echo(f"report: {html}")
     if model is not None:
@@ -136,8 +142,9 @@ def reproduce(
 
 def _apply_controller_overlay(
     source: Path, paths: list[Path], loaded: dict[Path, tuple[dict, dict]], echo
-) -> None:
-    """Apply the tuned controller to the loaded experiments that run its preset."""
+) -> dict[Path, str]:
+    """Apply the tuned controller to the loaded experiments that run its preset; the
+    overlay's name by each experiment it changed (their verdicts leave them out)."""
     ov = read_controller_overlay(source)
     hit = []
     for path in paths:
@@ -150,4 +157,5 @@ def _apply_controller_overlay(
             [f"--controller-overlay {source}: no experiment selected runs {ov.preset()}"]
         )
     echo(f"controller overlay {ov.name} ({ov.status}): {ov.preset()} tuned in {len(hit)} of "
-         f"{len(paths)} experiments")  # fmt: skip
+         f"{len(paths)} experiments (not judged against the thesis's tables)")  # fmt: skip
+    return {path: ov.name for path in paths if path.stem in hit}

@@ -121,6 +121,7 @@ def run_catalogue(
     progress: Callable | None,
     loaded: dict[Path, tuple[dict, dict]] | None = None,
     after_runs: Callable[[], Any] | None = None,
+    tuned: dict[Path, str] | None = None,
 ) -> tuple[list[str], int]:
     """Run (or reuse) and report each catalogue config; the experiment names and failures.
 
@@ -170,6 +171,7 @@ def run_catalogue(
                     on_done=advance,
                     frame=False,
                     git=git,
+                    controller_overlay=(tuned or {}).get(path),
                 )
             report(results_root / name)
             failed += manifest["n_failed"]

@@ -122,3 +122,21 @@ def test_a_catalogue_experiment_as_run_records_it_is_judged(tmp_path):
     _, manifest2 = run_experiment(path, runs2[:1], raw2, base2, name, tmp_path / "p", sets=[])
     reason = not_judged(manifest2, catalogue_dir())
     assert reason is not None and "controllers.1.gains=" in reason and len(reason) < 300
+
+
+def test_a_tuned_controller_is_not_judged_and_the_claims_leave_it_out(tmp_path):
+    from npmdm_cli.report.claims import left_out
+
+    base = {"experiment": "sine_sweep", "overrides": [], "resolved_config": {}}
+    assert not_judged(base) is None
+    tuned = {**base, "controller_overlay": "dfmrac_tuned"}
+    assert not_judged(tuned) == (
+        "sine_sweep ran with the tuned controller dfmrac_tuned (--controller-overlay)"
+    )
+    (tmp_path / "sine_sweep").mkdir()
+    (tmp_path / "sine_sweep" / "manifest.json").write_text(json.dumps(tuned))
+    (tmp_path / "weight_drift").mkdir()
+    (tmp_path / "weight_drift" / "manifest.json").write_text(
+        json.dumps({**base, "experiment": "weight_drift"})
+    )
+    assert left_out(tmp_path) == {"sine_sweep": not_judged(tuned)}
