@@ -122,8 +122,15 @@ def crossval_cmd(
             )
         except NoOutOfFold as exc:
             _fail([f"npmdm: {path}: {exc}"], 2)
+        except (KeyError, AttributeError, TypeError, ValueError) as exc:  # a malformed record
+            why = f"{exc.__class__.__name__}: {exc}"[:120]
+            _fail([f"npmdm: {path}: not a cross-validation record npmdm wrote ({why})"], 2)
         docs[str(doc.get("name") or path.parent.name)] = doc
-    res = compare(docs, tolerance, level)
+    try:
+        res = compare(docs, tolerance, level)
+    except (KeyError, AttributeError, TypeError, ValueError) as exc:
+        why = f"{exc.__class__.__name__}: {exc}"[:120]
+        _fail([f"npmdm: crossval: a record is not one npmdm wrote ({why})"], 2)
     typer.echo(
         f"common folds (finished by all, looked at by none): {', '.join(res['common_folds']) or '(none)'}"
     )

@@ -35,8 +35,9 @@ matrix (:meth:`SampledLoop.closed_loop`) come from one set of equations; the tes
 against the Nyquist criterion on ``L``.
 
 Not in ``L``: the adaptive term ``u_ad`` (time-varying), friction beyond the plant's
-linear damping, the saturation, quantisation; the observer of Ch. 6 and a second mass are
-refused (:func:`loop_of`).
+linear damping, the saturation, quantisation; the observer of Ch. 6, a second mass and
+the position force (whose linear term is a stiffness the loop lacks) are refused
+(:func:`loop_of`).
 """
 
 from __future__ import annotations
@@ -225,10 +226,13 @@ def loop_of(scenario, ctrl=None, *, lag_s: float | None = None) -> SampledLoop:
     as the kernel gets it), ``A, B`` of its simulated plant, its delays, differentiator and
     DOB (P_n of ``dob.nominal``); the actuator lag ``lag_s`` (default: the plant's own
     ``plant.actuator.time_constant_s``) with the plant's ``actuator.gain_scale``. A second
-    mass or an observer, which the loop does not model, is a ConfigError (one line).
+    mass, a position force or an observer, which the loop does not model, is a
+    ConfigError (one line).
     """
     beyond = [what for what, there in (
         ("a second mass (plant.two_mass)", scenario.plant.two_mass is not None),
+        ("the position force (plant.position_force_N_per_m_k)",
+         any(a != 0 for a in scenario.plant.position_force_N_per_m_k or ())),
         ("the observer of Ch. 6", ctrl is not None and ctrl.observer_settings() is not None),
     ) if there]  # fmt: skip
     if beyond:

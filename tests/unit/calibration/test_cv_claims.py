@@ -172,6 +172,11 @@ def test_crossval_cli_prints_the_claims_and_refuses_a_record_without_predictions
     r = subprocess.run([*cmd, str(tmp_path / "bad.json")], capture_output=True, text=True)
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert r.stderr.count("\n") == 1 and "no finished fold with out-of-fold" in r.stderr
+    for folds in ([1, 2], {"t45": {"cells": {"table": [4]}, "status": "done"}}):  # malformed
+        (tmp_path / "bad.json").write_text(json.dumps({**doc, "folds": folds}))
+        r = subprocess.run([*cmd, str(tmp_path / "bad.json")], capture_output=True, text=True)
+        assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+        assert r.stderr.count("\n") == 1
 
 
 def test_every_claim_is_cell_based_or_says_why_not():

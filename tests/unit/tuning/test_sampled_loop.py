@@ -165,3 +165,7 @@ def test_what_the_loop_does_not_model_is_refused():
                            controllers=[{"preset": "pi_sfc", "observer": {"kind": "riccati"}}])  # fmt: skip
     with pytest.raises(ConfigError, match="the observer of Ch. 6"):
         loop_of(obs, obs.controllers[0])
+    force = ExperimentConfig(duration_s=0.05, plant={"position_force_N_per_m_k": [0.0, -1e3]},
+                             controllers=["pi_sfc"], reference={"kind": "constant"})  # fmt: skip
+    with pytest.raises(ConfigError, match="the position force"):
+        loop_of(force)
