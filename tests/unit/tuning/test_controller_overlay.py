@@ -57,7 +57,10 @@ def test_reproduce_applies_the_overlay_to_the_experiments_with_its_preset(tmp_pa
     _apply_controller_overlay(tmp_path / "o.yaml", [a, b], loaded, said.append)
     assert loaded[a][0]["controllers"][1] == ov["controller"]
     assert loaded[b][0]["controllers"] == ["pi_sfc"]
-    assert said == ["controller overlay o (tuned): dfmrac tuned in 1 of 2 experiments"]
+    assert said == [
+        "controller overlay o (tuned): dfmrac tuned in 1 of 2 experiments "
+        "(not judged against the thesis's tables)"
+    ]
     with pytest.raises(ConfigError, match="no experiment selected runs dfmrac"):
         _apply_controller_overlay(tmp_path / "o.yaml", [b], loaded, said.append)
 
