@@ -53,11 +53,8 @@ def key_label(key: str) -> str:
     """
     if not key:
         return key
-    name = key.rsplit(".", 1)[-1]
-    for suffix, unit in UNIT_SUFFIXES:
-        if name.endswith(suffix) and len(name) > len(suffix):
-            return f"{name[: -len(suffix)].replace('_', ' ')} ({unit})"
-    return key.replace(".", " ")
+    quantity, unit = _key_unit(key)
+    return f"{quantity} ({unit})" if unit else quantity
 
 
 #: Metric column -> its label with unit, for table headers and captions.
@@ -95,7 +92,7 @@ def _key_unit(key: str) -> tuple[str, str | None]:
     for suffix, unit in UNIT_SUFFIXES:
         if name.endswith(suffix) and len(name) > len(suffix):
             return name[: -len(suffix)].replace("_", " "), unit
-    return key_label(key), None
+    return key.replace(".", " "), None
 
 
 def printed_scale(labels, values) -> float | None:
