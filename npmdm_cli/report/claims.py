@@ -22,30 +22,35 @@ STAMP = ".claims-stamp.json"
 """The claims' stamp in a results folder."""
 
 
-def left_out(results_root: Path) -> dict[str, str]:
-    """The experiments a claim needs whose manifest says they may not be judged (a tuned
-    controller, ``--set``, a machine model: :func:`~npmdm_cli.published.judged.not_judged`),
-    each with why."""
+def left_out(
+    results_root: Path, dirs: list[Path] | None = None, catalogue: Path | None = None
+) -> dict[str, str]:
+    """Folder (relative to ``results_root``) -> why its experiment is not judged
+    (:func:`npmdm_cli.published.judged.not_judged` of its manifest, against ``catalogue``
+    if given), for the experiments of ``dirs`` left out: a tuned controller, ``--set``, a
+    machine model. ``dirs`` defaults to the folders of the experiments a claim needs that
+    have a manifest (one not run leaves its claim saying what is missing)."""
+    root = Path(results_root)
+    if dirs is None:
+        needs = sorted({e for c in CLAIMS for e in c.needs})
+        dirs = [root / e for e in needs if (root / e / "manifest.json").is_file()]
     out = {}
-    for name in sorted({e for c in CLAIMS for e in c.needs}):
-        path = Path(results_root) / name / "manifest.json"
-        try:
-            why = not_judged(json.loads(path.read_text()))
-        except (OSError, ValueError):
-            continue  # no manifest: the claim says what is missing
-        if why:
-            out[name] = why
+    for d in dirs:
+        why = not_judged(json.loads((d / "manifest.json").read_text()), catalogue)
+        if why is not None:
+            out[d.relative_to(root).as_posix()] = why
     return out
 
 
-def inputs_digest(results_root: Path) -> str:
+def inputs_digest(results_root: Path, left: dict[str, str] | None = None) -> str:
     """SHA-256 of everything :func:`~npmdm_cli.published.evaluation.evaluate` reads under
     ``results_root``.
 
     The ``runs.csv`` of every experiment a claim needs (or its absence), the name, size and
     modification time of the weight-drift traces, the published data, the source of
     :mod:`npmdm_cli.published`, the library versions, and the folder's name (the notes of
-    claims not evaluated quote paths).
+    claims not evaluated quote paths). ``left`` is :func:`left_out` of the folder when the
+    caller has it.
     """
 
     root = Path(results_root)
@@ -54,7 +59,7 @@ def inputs_digest(results_root: Path) -> str:
         "root": str(root),
         "runs": {e: stamp.file_sha(root / e / "runs.csv") for e in needs},
         "traces": stamp.trace_files(root / "weight_drift" / "traces"),
-        "left_out": left_out(root),
+        "left_out": left_out(root) if left is None else left,
         "published": stamp.file_sha(Path(str(DATA_PATH))),
         "code": stamp.code_digest(
             "published/claims.py",
@@ -75,10 +80,11 @@ def write_claims(results_root: Path) -> Path:
 
     root = Path(results_root)
     path, as_json = root / "claims.csv", root / "claims.json"
-    digest = inputs_digest(root)
+    left = left_out(root)
+    digest = inputs_digest(root, left)
     if stamp.load(root / STAMP, digest) is not None:
         return path
-    frame = evaluate(root, left_out(root))
+    frame = evaluate(root, left)
     atomic_write_text(path, frame.to_csv(index=False), False)
     atomic_write_text(as_json, json.dumps(frame.to_dict("records"), indent=2, default=str), False)
     stamp.save(root / STAMP, digest, [path, as_json], {})

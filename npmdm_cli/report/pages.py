@@ -37,9 +37,8 @@ from typing import Any
 
 from npmdm_cli.published.compare import row_keys, write_comparison
 from npmdm_cli.published.evaluation import evaluate
-from npmdm_cli.published.judged import not_judged
 from npmdm_cli.report import stamp
-from npmdm_cli.report.claims import inputs_digest
+from npmdm_cli.report.claims import inputs_digest, left_out
 from npmdm_cli.report.experiment_page import experiment_page, provenance
 from npmdm_cli.report.index_page import index_blocks, index_page, provenances
 from npmdm_cli.report.render import write_pages
@@ -236,17 +235,6 @@ def _index_inputs(d: Path) -> dict | None:
         "scenarios": scenarios,
         "first_trace": first_trace,
     }
-
-
-def left_out(results_root: Path, dirs: list[Path], catalogue: Path | None) -> dict[str, str]:
-    """Folder (relative to ``results_root``) -> why its experiment is not judged
-    (:func:`npmdm_cli.published.judged.not_judged`), for the experiments of ``dirs`` left out."""
-    out = {}
-    for d in dirs:
-        why = not_judged(json.loads((d / "manifest.json").read_text()), catalogue)
-        if why is not None:
-            out[d.relative_to(results_root).as_posix()] = why
-    return out
 
 
 def _index_digest(
