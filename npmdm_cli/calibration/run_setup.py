@@ -16,7 +16,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from npmdm_cli.config.controller_overlay import tuned_experiment
+from npmdm_cli.config.controller_overlay import (
+    ControllerOverlay,
+    apply_controller_overlay,
+    experiment_sets,
+    read_controller_overlay,
+)
+from npmdm_cli.config.overrides import INDEX, apply_override, parse_set_option
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.study.experiment import build_runs, check_model_folder, default_out_dir
@@ -114,4 +120,58 @@ def prepare_run(
     return RunSetup(raw, base, runs, name, sets, record, model_path, model_ov, tuned, tuned_lines)
 
 
-__all__ = ["RunSetup", "prepare_run"]
+def _picks_controllers(key: str) -> bool:
+    """Whether ``--set KEY`` chooses the controllers (the list, or one whole entry)."""
+    head, _, index = key.partition(".")
+    return head == "controllers" and (not index or INDEX.fullmatch(index) is not None)
+
+
+def tuned_experiment(
+    raw: dict, sets: list[str] | None, n_model: int, source: Path
+) -> tuple[ControllerOverlay, list[str] | None, list[str]]:
+    """Apply the overlay file ``source`` to the experiment mapping ``raw`` (in place) as
+    ``run --controller-overlay`` does.
+
+    Parameters
+    ----------
+    raw : dict
+        The experiment's raw mapping (``load_yaml``), changed in place.
+    sets : list of str or None
+        The ``--set`` items, the first ``n_model`` a machine model's.
+    n_model : int
+        How many of ``sets`` are the model's.
+    source : pathlib.Path
+        The overlay file.
+
+    Returns
+    -------
+    tuple
+        ``(overlay, --set items, lines)``. A user's ``--set controllers=[...]`` (the whole
+        list) or ``--set controllers.N=...`` (one whole entry) is applied to ``raw`` first,
+        in the order given, and leaves the items, so that the overlay tunes the entries
+        chosen that run its preset; the overlay's experiment paths go after the model's
+        items (``tune`` tuned on top of the model) and before the user's, which still win.
+
+    Raises
+    ------
+    ConfigError
+        An unreadable overlay, an experiment without the overlay's preset, a bad path.
+    """
+    ov = read_controller_overlay(source)
+    sets = list(sets) if sets is not None else None
+    if sets:
+        keep = sets[:n_model]
+        for item in sets[n_model:]:
+            key, value = parse_set_option(item)
+            if _picks_controllers(key):
+                apply_override(raw, key, value)
+            else:
+                keep.append(item)
+        sets = keep
+    lines = apply_controller_overlay(raw, ov, source)
+    if n_model:
+        sets = [*sets[:n_model], *experiment_sets(ov), *sets[n_model:]]
+    return ov, sets, lines
+
+
+__all__ = ["RunSetup", "prepare_run", "tuned_experiment"]

@@ -2,9 +2,10 @@
 
 An overlay names one controller mapping (its ``preset`` and the tuned keys) and the
 experiment paths tuned with it; every controller entry of that preset takes the overlay's
-keys over its own, and the experiment paths are set before any ``--set``. ``tuned`` records
-how the values were found (written by ``npmdm tune``); nothing reads it back. The format and
-an example are in ``docs/tuning.md``.
+keys over its own, and the experiment paths are set before any ``--set`` (their order with a
+machine model's settings: :func:`npmdm_cli.calibration.run_setup.tuned_experiment`).
+``tuned`` records how the values were found (written by ``npmdm tune``); nothing reads it
+back. The format and an example are in ``docs/tuning.md``.
 """
 
 from __future__ import annotations
@@ -19,10 +20,7 @@ from pydantic import Field, ValidationError
 from npmdm_cli.config.errors import ConfigError, format_validation_error
 from npmdm_cli.config.limits import NAME_RE
 from npmdm_cli.config.overrides import (
-    INDEX,
     PathError,
-    apply_override,
-    parse_set_option,
     set_path,
 )
 from npmdm_cli.config.schema import controller_mapping
@@ -110,57 +108,3 @@ def apply_controller_overlay(raw: dict, ov: ControllerOverlay, source: Path) -> 
     lines = [f"controller overlay {ov.name} ({ov.status}): {ov.preset()} {', '.join(tuned)}"]
     lines += [f"  {k} = {v!r}" for k, v in ov.experiment.items()]
     return lines
-
-
-def _picks_controllers(key: str) -> bool:
-    """Whether ``--set KEY`` chooses the controllers (the list, or one whole entry)."""
-    head, _, index = key.partition(".")
-    return head == "controllers" and (not index or INDEX.fullmatch(index) is not None)
-
-
-def tuned_experiment(
-    raw: dict, sets: list[str] | None, n_model: int, source: Path
-) -> tuple[ControllerOverlay, list[str] | None, list[str]]:
-    """Apply the overlay file ``source`` to the experiment mapping ``raw`` (in place) as
-    ``run --controller-overlay`` does.
-
-    Parameters
-    ----------
-    raw : dict
-        The experiment's raw mapping (``load_yaml``), changed in place.
-    sets : list of str or None
-        The ``--set`` items, the first ``n_model`` a machine model's.
-    n_model : int
-        How many of ``sets`` are the model's.
-    source : pathlib.Path
-        The overlay file.
-
-    Returns
-    -------
-    tuple
-        ``(overlay, --set items, lines)``. A user's ``--set controllers=[...]`` (the whole
-        list) or ``--set controllers.N=...`` (one whole entry) is applied to ``raw`` first,
-        in the order given, and leaves the items, so that the overlay tunes the entries
-        chosen that run its preset; the overlay's experiment paths go after the model's
-        items (``tune`` tuned on top of the model) and before the user's, which still win.
-
-    Raises
-    ------
-    ConfigError
-        An unreadable overlay, an experiment without the overlay's preset, a bad path.
-    """
-    ov = read_controller_overlay(source)
-    sets = list(sets) if sets is not None else None
-    if sets:
-        keep = sets[:n_model]
-        for item in sets[n_model:]:
-            key, value = parse_set_option(item)
-            if _picks_controllers(key):
-                apply_override(raw, key, value)
-            else:
-                keep.append(item)
-        sets = keep
-    lines = apply_controller_overlay(raw, ov, source)
-    if n_model:
-        sets = [*sets[:n_model], *experiment_sets(ov), *sets[n_model:]]
-    return ov, sets, lines

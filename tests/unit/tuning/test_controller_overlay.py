@@ -68,7 +68,7 @@ def test_reproduce_applies_the_overlay_to_the_experiments_with_its_preset(tmp_pa
 def test_a_whole_controllers_set_is_applied_before_the_overlay(tmp_path):
     """``--set controllers=[...]`` picks the list; the overlay then tunes its entries (it
     replaced the tuned entry after the overlay, so Table 12's gains ran)."""
-    from npmdm_cli.config.controller_overlay import tuned_experiment
+    from npmdm_cli.calibration.run_setup import tuned_experiment
 
     ov = {"name": "o", "controller": {"preset": "dfmrac", "gains": [2.0] * 5}}
     (tmp_path / "o.yaml").write_text(yaml.safe_dump(ov))

@@ -7,7 +7,7 @@ from __future__ import annotations
 import pytest
 import yaml
 
-from npmdm_cli.config.controller_overlay import tuned_experiment
+from npmdm_cli.calibration.run_setup import tuned_experiment
 from npmdm_cli.config.errors import ConfigError
 
 TUNED = {"preset": "dfmrac", "gains": [2.0] * 5}
