@@ -16,7 +16,7 @@
 # 32 evaluations (1.9 min) to a local optimum (objective 0.0119: sigma0 = 1.3e5 N/m, F_s =
 # 0.64 N unidentified), twice fit4's objective; the best start is kept, by the training
 # objective alone.
-# The earlier fits (npmdm_fit ... npmdm_fit4) are in git history: docs/calibration.md.
+# The earlier fits (npmdm_fit ... npmdm_fit4) are in git history: research/calibration-history.md.
 # Run:   npmdm calibrate configs/calibration/machine.yaml --jobs 2
 # Check: npmdm calibrate configs/calibration/machine.yaml --check --jobs 2
 name: machine

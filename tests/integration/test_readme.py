@@ -120,3 +120,21 @@ def test_the_config_example_validates_and_takes_the_override(tmp_path):
 @pytest.mark.parametrize("page", re.findall(r"\]\((docs/[^)#]+)\)", README))
 def test_every_docs_link_exists(page):
     assert (REPO / page).is_file(), page
+
+
+def _relative_links(page: Path) -> list[str]:
+    """The targets of the page's relative markdown links, without their #anchors."""
+    targets = (m.split("#")[0] for m in re.findall(r"\]\(([^)\s]+)\)", page.read_text()))
+    return [t for t in targets if t and not re.match(r"[a-z]+:", t)]
+
+
+@pytest.mark.parametrize(
+    "page",
+    ["README.md", *(str(p.relative_to(REPO)) for p in sorted(REPO.glob("docs/*.md"))),
+     *(str(p.relative_to(REPO)) for p in sorted(REPO.glob("research/*.md")))],
+)  # fmt: skip
+def test_every_relative_link_of_the_docs_and_the_research_record_resolves(page):
+    missing = [
+        t for t in _relative_links(REPO / page) if not (REPO / page).parent.joinpath(t).exists()
+    ]
+    assert not missing, f"{page} links to missing {missing}"

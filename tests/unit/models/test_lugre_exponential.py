@@ -32,7 +32,7 @@ from npmdm_cli.models.plant_setup import pack
 from npmdm_cli.study.packing import substeps_for
 from npmdm_cli.study.simulation import prepare, run
 
-# npmdm_fit4's committed LuGre and friction values (its overlay is in git: docs/calibration.md)
+# npmdm_fit4's committed LuGre and friction values (its overlay is in git: research/calibration-history.md)
 S0, S1, S2 = 2941307.328413924, 393.0923651751264, 1.0
 FC, FS = 0.0462227339632268, 0.062116235578938014
 PLANT = TABLE10.model_copy(
