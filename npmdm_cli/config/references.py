@@ -1,220 +1,24 @@
-"""The ``reference`` section: a union of the kinds on ``kind``, and whether the plant can follow it.
+"""Whether the plant can follow the ``reference`` section: an experiment-level check.
 
-Each kind's signal is a function of :mod:`npmdm_cli.models.references` (sine, constant, the
-jerk-limited steps of Section 5.2, the velocity segments of the friction identification).
+The kinds of the section and their signals are :mod:`npmdm_cli.models.references.kinds`;
+the checks here read the rest of the experiment (``plant``, ``sample_time_s``,
+``duration_s``).
 """
 
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Annotated, Any, Literal
+from typing import Any
 
-from pydantic import Field, model_validator
-
-from npmdm_cli.models.parameters import NonNegative, Positive, Strict
 from npmdm_cli.models.reach import actuator_range_N, holding_force_N, sine_force_swing_N
-from npmdm_cli.models.references.moves import (
-    DEFAULT_A_MAX_M_S2,
-    DEFAULT_ACCEL_EXPONENT,
-    DEFAULT_J_MAX_M_S3,
-    DEFAULT_JERK_EXPONENT,
-    DEFAULT_V_MAX_M_S,
-    check_limits,
-    scaled_limits,
-)
-
-if TYPE_CHECKING:
-    from npmdm_cli.models.references import MultiStep, VelocitySegments
-
-
-class SineReference(Strict):
-    """``r = A sin(2 pi f t + phi) + offset``."""
-
-    kind: Literal["sine"]
-    amplitude_m: NonNegative
-    frequency_hz: Positive
-    phase_rad: float = 0.0
-    offset_m: float = 0.0
-
-    def extremes(self) -> tuple[str, list[float]]:
-        """``(key, positions)``: the positions where the reference rests or turns."""
-        key = "amplitude_m" if self.amplitude_m >= abs(self.offset_m) else "offset_m"
-        return key, [self.offset_m + self.amplitude_m, self.offset_m - self.amplitude_m]
-
-
-class ConstantReference(Strict):
-    kind: Literal["constant"]
-    value_m: float = 0.0
-
-    def extremes(self) -> tuple[str, list[float]]:
-        return "value_m", [self.value_m]
-
-
-class StepLimitLaw(Strict):
-    """How a step reference's acceleration and jerk limits follow its maximum velocity.
-
-    ``a_max = a_ref (v_max / v_ref)^p_a``, ``j_max = j_ref (v_max / v_ref)^p_j``
-    (:func:`~npmdm_cli.models.references.scaled_limits`; ``limits: fixed``: p = 0; the
-    exponents only with ``limits: scaled``, default 2 and 3). Section 5.2 leaves these open:
-    hypotheses, tabled in ``docs/machine-model.md`` ("Reference and measurement unknowns").
-    """
-
-    v_ref_m_s: Positive = Field(DEFAULT_V_MAX_M_S, description="the speed of a_ref, j_ref")
-    a_ref_m_s2: Positive = Field(DEFAULT_A_MAX_M_S2, description="acceleration limit at v_ref")
-    j_ref_m_s3: Positive = Field(DEFAULT_J_MAX_M_S3, description="jerk limit at v_ref")
-    accel_exponent: float | None = Field(None, description="p_a of a ~ v^p_a")
-    jerk_exponent: float | None = Field(None, description="p_j of j ~ v^p_j")
-
-
-class _StepReference(Strict):
-    """The keys the step references share: the limits of their moves (Section 5.2).
-
-    Without ``a_max_m_s2`` / ``j_max_m_s3`` the limits are those of :class:`StepLimitLaw`
-    (``scaling``), fixed (the Section 5.2 defaults) or ``scaled`` with ``v_max`` (so that a
-    10 mm step reaches 1-5 mm/s, Figures 53-54). ``profile``: the jerk-limited seven-segment
-    S-curve or the trapezoid (no jerk limit); the thesis says only "smooth" (a hypothesis).
-    """
-
-    v_max_m_s: Positive = 1e-3
-    a_max_m_s2: Positive | None = Field(None, description="acceleration limit; default: scaling")
-    j_max_m_s3: Positive | None = Field(None, description="jerk limit; default: scaling")
-    limits: Literal["fixed", "scaled"] = Field("fixed", description="how scaling sets them")
-    profile: Literal["s_curve", "trapezoid"] = Field("s_curve", description="of each move")
-    scaling: StepLimitLaw = Field(StepLimitLaw(), description="the limit law")
-
-    def step_limits(self) -> tuple[float, float | None]:
-        """``(a_max, j_max)``: the explicit limits, else :class:`StepLimitLaw`'s (``j_max``
-        None for ``profile: trapezoid``); a ValueError for a limit that is not finite > 0."""
-        law = self.scaling
-        if self.limits == "scaled":
-            p_a = DEFAULT_ACCEL_EXPONENT if law.accel_exponent is None else law.accel_exponent
-            p_j = DEFAULT_JERK_EXPONENT if law.jerk_exponent is None else law.jerk_exponent
-            a_law, j_law = scaled_limits(
-                self.v_max_m_s, law.v_ref_m_s, law.a_ref_m_s2, law.j_ref_m_s3, p_a, p_j
-            )
-        else:
-            a_law, j_law = law.a_ref_m_s2, law.j_ref_m_s3
-        a_max = self.a_max_m_s2 if self.a_max_m_s2 is not None else a_law
-        j_max = self.j_max_m_s3 if self.j_max_m_s3 is not None else j_law
-        if self.profile == "trapezoid":
-            j_max = None
-        check_limits(self.v_max_m_s, a_max, j_max)
-        return a_max, j_max
-
-    def _moves(self, waypoints: list[float], dwell: Any, initial: float) -> MultiStep:
-        from npmdm_cli.models.references import MultiStep
-
-        limits = self.step_limits()
-        return MultiStep(waypoints, dwell, self.v_max_m_s, *limits, self.start_s, initial)
-
-    @model_validator(mode="after")
-    def _law(self) -> _StepReference:
-        law = self.scaling
-        given = [k for k in ("accel_exponent", "jerk_exponent") if getattr(law, k) is not None]
-        if given and self.limits != "scaled":
-            raise ValueError(
-                f"scaling.{given[0]}: the limits scale with v_max only with limits: scaled"
-            )
-        if self.profile == "trapezoid" and self.j_max_m_s3 is not None:
-            raise ValueError("j_max_m_s3: profile trapezoid has no jerk limit")
-        self.step_limits()  # ValueError: a law whose limit overflows or vanishes
-        return self
-
-
-class MultiStepReference(_StepReference):
-    """Smooth moves through waypoints with dwell times (Section 5.2, Figure 51); the thesis
-    gives neither (hypotheses a calibration can fit, ``reference.waypoints_m.0``)."""
-
-    kind: Literal["multi_step"]
-    waypoints_m: list[float] = Field(min_length=1)
-    dwell_s: NonNegative | list[NonNegative] = 1.0
-    start_s: NonNegative = 0.0
-    initial_m: float = 0.0
-
-    @model_validator(mode="after")
-    def _dwell_per_waypoint(self) -> MultiStepReference:
-        if isinstance(self.dwell_s, list) and len(self.dwell_s) != len(self.waypoints_m):
-            raise ValueError(
-                f"dwell_s: {len(self.dwell_s)} values for {len(self.waypoints_m)} waypoints"
-            )
-        return self
-
-    def spec(self) -> MultiStep:
-        """These parameters as the :class:`~npmdm_cli.models.references.MultiStep`."""
-        return self._moves(self.waypoints_m, self.dwell_s, self.initial_m)
-
-    def extremes(self) -> tuple[str, list[float]]:
-        return "waypoints_m", [self.initial_m, *self.waypoints_m]
-
-
-class DoubleStepReference(_StepReference):
-    """0 -> height -> 0 as a smooth profile (Section 5.2, Figures 48-50)."""
-
-    kind: Literal["double_step"]
-    height_m: float
-    dwell_s: NonNegative = 1.0
-    start_s: NonNegative = 0.0
-
-    def spec(self) -> MultiStep:
-        """This double step as the :class:`~npmdm_cli.models.references.MultiStep` it is."""
-        return self._moves([self.height_m, 0.0], self.dwell_s, 0.0)
-
-    def extremes(self) -> tuple[str, list[float]]:
-        return "height_m", [0.0, self.height_m]
-
-
-class VelocitySegmentsReference(Strict):
-    """Constant-velocity segments both ways over log-spaced speeds (friction identification)."""
-
-    kind: Literal["velocity_segments"]
-    v_min_m_s: Positive = Field(5.0e-5, description="lowest cruise speed")
-    v_max_m_s: Positive = Field(4.0e-3, description="highest cruise speed")
-    n_levels: int = Field(14, ge=1, le=1000, description="log-spaced speeds")
-    dwell_s: Positive = Field(1.0, description="cruise time per direction (at most)")
-    stroke_m: tuple[float, float] = Field((3.75e-3, 5.25e-3), description="(low, high) in m")
-    a_max_m_s2: Positive = 0.1
-    j_max_m_s3: Positive | None = 5.0
-    rest_s: NonNegative = Field(0.2, description="hold after each move")
-    start_s: NonNegative = 0.5
-    initial_m: float | None = Field(None, description="start position; default stroke low")
-
-    def spec(self) -> VelocitySegments:
-        """These parameters as the :class:`~npmdm_cli.models.references.VelocitySegments`."""
-        from npmdm_cli.models.references import VelocitySegments
-
-        return VelocitySegments(**self.model_dump(exclude={"kind"}))
-
-    def extremes(self) -> tuple[str, list[float]]:
-        """The stroke's ends, between which it moves, and ``initial_m``, where it starts."""
-        return "stroke_m", [*self.stroke_m, *([] if self.initial_m is None else [self.initial_m])]
-
-    @model_validator(mode="after")
-    def _feasible(self) -> VelocitySegmentsReference:
-        from npmdm_cli.models.references import velocity_segments_duration
-
-        if self.v_min_m_s > self.v_max_m_s:
-            raise ValueError(
-                f"v_min_m_s ({self.v_min_m_s}) must be <= v_max_m_s ({self.v_max_m_s})"
-            )
-        velocity_segments_duration(self.spec())  # ValueError: a stroke too short to cruise
-        return self
-
-
-Reference = Annotated[
-    SineReference
-    | ConstantReference
-    | MultiStepReference
-    | DoubleStepReference
-    | VelocitySegmentsReference,
-    Field(discriminator="kind"),
-]
+from npmdm_cli.models.references.kinds import SineReference, StepReference
 
 
 def reference_speed(ref: Any) -> float:
     """Largest |r_dot| (m/s): ``2 pi f A`` of a sine, ``v_max`` of a step profile, else 0."""
     if isinstance(ref, SineReference):
         return 2.0 * math.pi * ref.frequency_hz * ref.amplitude_m
-    return float(ref.v_max_m_s) if isinstance(ref, _StepReference) else 0.0
+    return float(ref.v_max_m_s) if isinstance(ref, StepReference) else 0.0
 
 
 def reference_problem(cfg: Any) -> str | None:
@@ -233,7 +37,7 @@ def reference_problem(cfg: Any) -> str | None:
             f"reference.frequency_hz: {ref.frequency_hz:g} Hz is at or above the Nyquist "
             f"frequency {nyquist_hz:g} Hz of sample_time_s {cfg.sample_time_s:g} s"
         )
-    if isinstance(ref, _StepReference) and "scaling" in ref.model_fields_set:
+    if isinstance(ref, StepReference) and "scaling" in ref.model_fields_set:
         moves, _ = ref.spec().schedule()
         t0, _, _, last = moves[-1]
         if t0 + last.duration > cfg.duration_s:

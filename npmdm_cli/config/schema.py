@@ -1,8 +1,9 @@
 """Experiment configuration: strict, immutable pydantic models of the YAML files in ``configs/``.
 
 A controller is :data:`npmdm_cli.control.laws.ControllerConfig`, a union on the law whose
-members live in the law modules; the reference union is :mod:`npmdm_cli.config.references`,
-the loop's sections :mod:`npmdm_cli.config.sections`.
+members live in the law modules; the reference union is
+:data:`npmdm_cli.models.references.kinds.Reference` (whether the plant can follow it,
+:mod:`npmdm_cli.config.references`), the loop's sections :mod:`npmdm_cli.config.sections`.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from pydantic import Field, field_validator, model_validator
 
 from npmdm_cli.config import limits
 from npmdm_cli.config.errors import ConfigError
-from npmdm_cli.config.references import Reference, reference_problem, reference_speed
+from npmdm_cli.config.references import reference_problem, reference_speed
 from npmdm_cli.config.scenario import ScenarioField
 from npmdm_cli.config.sections import (
     MAX_SUBSTEPS,
@@ -32,6 +33,7 @@ from npmdm_cli.control.laws.options import ControllerDefaults
 from npmdm_cli.models.friction import sign_code
 from npmdm_cli.models.parameters import NonNegative, Positive, Strict
 from npmdm_cli.models.plant_setup import required_substeps
+from npmdm_cli.models.references.kinds import Reference
 
 #: Without ``metrics.window_s`` the metrics start at ``min(1 s, duration_s / 2)``: the start
 #: transient (the integrator and the adaptive weights settling from rest) is left out.

@@ -69,7 +69,7 @@ def reference_signals(cfg: ExperimentConfig, t: np.ndarray) -> tuple[np.ndarray,
             t, ref.v_min_m_s, ref.v_max_m_s, ref.n_levels, ref.dwell_s, ref.stroke_m,
             ref.a_max_m_s2, ref.j_max_m_s3, ref.rest_s, ref.start_s, ref.initial_m,
         )  # fmt: skip
-    return refs.multi_step(t, ref.spec())  # the limits of config.references.StepLimitLaw
+    return refs.multi_step(t, ref.spec())  # the limits of models.references.kinds.StepLimitLaw
 
 
 def substeps_for(cfg: ExperimentConfig, true: PlantParameters | None = None) -> int:

@@ -48,7 +48,6 @@ _COMMAND = "a command's machinery, imported when the command runs: `npmdm --help
 _YAML = "PyYAML, only to print `validate --resolved`"
 _MODEL = "the schema and the study (pydantic, numpy), only when a model or calibration runs"
 _PYDANTIC_ERR = "pydantic's error types, only to format a validation error"
-_CONFIG_MODELS = "the plant models (scipy behind them), only when the option is checked"
 _WITH_MODEL = "the machine models' registry (pandas), only when a run is given --model"
 _JUDGED = (
     "the schema (pydantic, the models), only to resolve a catalogue config a manifest is "
@@ -143,7 +142,6 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.published.judged", "npmdm_cli.config.yaml"): _JUDGED,
     ("npmdm_cli.published.judged", "npmdm_cli.study.experiment"): _JUDGED,
     ("npmdm_cli.config.errors", "pydantic"): _PYDANTIC_ERR,
-    ("npmdm_cli.config.references", "npmdm_cli.models.references"): _CONFIG_MODELS,
     ("npmdm_cli.config.sections", "npmdm_cli.models.extended_plant"): _NUMBA,
     ("npmdm_cli.control.design", "scipy.linalg"): _SCIPY,
     ("npmdm_cli.control.observer", "scipy.signal"): _SCIPY,

@@ -79,7 +79,7 @@ def test_invalid_schedules_raise(kw, message) -> None:
 def test_schema_rejects_an_infeasible_stroke() -> None:
     from pydantic import ValidationError
 
-    from npmdm_cli.config.references import VelocitySegmentsReference
+    from npmdm_cli.models.references.kinds import VelocitySegmentsReference
 
     ok = VelocitySegmentsReference(kind="velocity_segments")
     assert ok.n_levels == 14

@@ -1,4 +1,4 @@
-"""The step references' limit law and profile shape (config.references.StepLimitLaw).
+"""The step references' limit law and profile shape (models.references.kinds.StepLimitLaw).
 
 The profile is checked against an independent computation (the acceleration integrated
 twice with scipy's cumulative trapezoid), and by property: it reaches every waypoint, its
@@ -17,10 +17,10 @@ from hypothesis import strategies as st
 from pydantic import ValidationError
 from scipy.integrate import cumulative_trapezoid
 
-from npmdm_cli.config.references import DoubleStepReference, MultiStepReference
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.models import references as refs
+from npmdm_cli.models.references.kinds import DoubleStepReference, MultiStepReference
 from npmdm_cli.study.packing import reference_signals
 
 CONFIGS = Path(__file__).resolve().parents[3] / "configs"
