@@ -26,7 +26,9 @@ below are chosen to reproduce those statements (see the comments on
 :data:`DEFAULT_A_MAX_M_S2` and :data:`DEFAULT_J_MAX_M_S3`).
 
 One module per kind: :mod:`~.periodic` (sine, constant), :mod:`~.steps` (multi-step,
-double step), :mod:`~.segments` (velocity segments), on the moves of :mod:`~.moves`.
+double step), :mod:`~.segments` (velocity segments), on the moves of :mod:`~.moves`. Their
+parameters as the ``reference`` section of a config: the pydantic kinds of :mod:`~.kinds`
+(not imported here; it builds on these modules).
 
 Here a step is a time-optimal rest-to-rest move bounded by v_max, a_max and, optionally,
 jerk j_max: a seven-segment S-curve (jerk-limited) or a three-segment trapezoid

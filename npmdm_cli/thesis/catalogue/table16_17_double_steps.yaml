@@ -1,7 +1,7 @@
 # Double steps of 10 um and 1 mm with v_max = 1 mm/s, Section 5.2 (Tables 16 and 17 rows
-# 1-2, Figures 48-50). Profile: jerk-limited, the default limits of references.py chosen to
-# meet Section 5.2's peak velocities (10 um: < 0.05 mm/s; 1 mm: < 0.75 mm/s). Start after
-# 0.5 s, dwell 2 s at the top and at the end; 10 s covers both heights.
+# 1-2, Figures 48-50). Profile: jerk-limited, the default limits of models/references/moves.py
+# chosen to meet Section 5.2's peak velocities (10 um: < 0.05 mm/s; 1 mm: < 0.75 mm/s). Start
+# after 0.5 s, dwell 2 s at the top and at the end; 10 s covers both heights.
 name: table16_17_double_steps
 description: Double steps of 10 um and 1 mm at v_max = 1 mm/s (Section 5.2)
 table: "16, 17"
