@@ -108,10 +108,6 @@ def reproduce(
     html = report_catalogue(results_root, names)
     for line in lines["rows" if (bool(only) if show_rows is None else show_rows) else "summary"]:
         echo(line)
-    if tuned:
-        stems = ", ".join(sorted(p.stem for p in tuned))
-        echo(f"note: {stems} ran with the tuned controller {next(iter(tuned.values()))}: the "
-             "lines above judge it, not Table 12's; the report and the claims leave them out")  # fmt: skip
     echo(f"-> {results_root / 'reproduction.csv'}, {results_root / 'claims.csv'}")
     echo(f"report: {html}")
     if model is not None:

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 from npmdm_cli.published import verdicts as V
 from npmdm_cli.published.evaluation import verdict
 from npmdm_cli.report import stamp
+from npmdm_cli.report.claims import left_out
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -72,15 +73,25 @@ def claim_rows(claims: pd.DataFrame) -> list[str]:
     return lines
 
 
-def echo_lines(reproduced: pd.DataFrame, claims: pd.DataFrame) -> dict[str, list[str]]:
+def echo_lines(
+    reproduced: pd.DataFrame, claims: pd.DataFrame, left: dict[str, str] | None = None
+) -> dict[str, list[str]]:
     """What is printed: the published-vs-simulated rows (``"rows"``) or the per-table
-    summary (``"summary"``), each followed by the claims."""
-    head = ["published vs simulated (ratio = simulated / published):"]
+    summary (``"summary"``), each followed by the claims; first a ``not judged:`` line
+    for each experiment of ``left`` (experiment -> why), which neither holds."""
+    head = [f"not judged: {why}" for why in (left or {}).values()]
+    head.append("published vs simulated (ratio = simulated / published):")
     tail = ["claims:", *claim_rows(claims)]
+    if reproduced.empty and left:
+        head.append("  none: every experiment run is left out (above)")
     return {
         "rows": [*head, *comparison_rows(reproduced), *summary_rows(reproduced), *tail],
         "summary": [*head, *summary_rows(reproduced), *tail],
     }
+
+
+def _has_manifest(results_root: Path, name: str) -> bool:
+    return (results_root / name / "manifest.json").is_file()
 
 
 STAMP = ".reproduce-stamp.json"
@@ -95,11 +106,18 @@ def write_reproduction(
 
     Both follow from the experiments' ``comparison.csv``, ``claims.csv`` and this code:
     while the stamp (:data:`STAMP`) matches them and ``reproduction.csv`` is unchanged,
-    nothing is read or written (and pandas is not imported) unless ``need_frame``.
+    nothing is read or written (and pandas is not imported) unless ``need_frame``. An
+    experiment that did not run as the catalogue gives it (a tuned controller: its manifest,
+    :func:`npmdm_cli.report.claims.left_out`) is left out of both, as the report and the
+    claims leave it out, and named in a ``not judged:`` line.
     """
-
+    left = left_out(
+        results_root, [results_root / n for n in names if _has_manifest(results_root, n)]
+    )
+    names = [n for n in names if n not in left]
     parts = {
         "names": names,
+        "left": left,
         "comparisons": [stamp.file_sha(results_root / n / "comparison.csv") for n in names],
         "claims": stamp.file_sha(claims_path),
         "code": stamp.code_digest(
@@ -115,6 +133,6 @@ def write_reproduction(
 
     reproduced = gather(results_root, names)
     reproduced.to_csv(out, index=False, float_format="%.6g")
-    lines = echo_lines(reproduced, pd.read_csv(claims_path))
+    lines = echo_lines(reproduced, pd.read_csv(claims_path), left)
     stamp.save(results_root / STAMP, digest, [out], lines)
     return reproduced, lines
