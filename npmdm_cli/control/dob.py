@@ -17,7 +17,10 @@ The kernel reads the code (never the filter's shape); an unknown code ends the r
 
 from __future__ import annotations
 
+from typing import Annotated
+
 import numpy as np
+from pydantic import Field
 
 from npmdm_cli.models.estimators import (
     DiscreteFilter,
@@ -26,7 +29,7 @@ from npmdm_cli.models.estimators import (
     discretise_snr_dob,
     snr_dob_ss,
 )
-from npmdm_cli.models.parameters import PlantParameters
+from npmdm_cli.models.parameters import PARAMETER_SETS, ParameterSetName, PlantParameters, Strict
 
 #: DOB kind as written in configs -> kernel code.
 DOB_KINDS: dict[str, int] = {"none": 0, "classical": 1, "snr": 2}
@@ -63,3 +66,32 @@ def rest_gains(f: DiscreteFilter) -> np.ndarray:
     a = np.asarray(f.A, dtype=np.float64)
     b = np.asarray(f.B, dtype=np.float64)
     return np.ascontiguousarray(np.linalg.solve(np.eye(a.shape[0]) - a, b))
+
+
+Scale = Annotated[float, Field(gt=0, le=1e3)]
+
+
+class DobNominalConfig(Strict):
+    """The DOB's nominal model P_n of Eq. (32): a parameter set (default: the design
+    model) whose mass, damping, stiffness and input gain ``k_m k_r`` the scales multiply."""
+
+    parameters: ParameterSetName | None = None
+    mass_scale: Scale = 1.0
+    damping_scale: Annotated[float, Field(ge=0, le=1e3)] = 1.0
+    stiffness_scale: Scale = 1.0
+    gain_scale: Scale = 1.0
+
+    def resolve(self, design: PlantParameters) -> PlantParameters:
+        """P_n's parameters; ``design`` itself (the same object) when nothing is changed."""
+        base = PARAMETER_SETS[self.parameters] if self.parameters is not None else design
+        scales = (self.mass_scale, self.damping_scale, self.stiffness_scale, self.gain_scale)
+        if all(s == 1.0 for s in scales):
+            return base
+        return base.model_copy(
+            update={
+                "mass_kg": base.mass_kg * self.mass_scale,
+                "damping_N_s_per_m": base.damping_N_s_per_m * self.damping_scale,
+                "stiffness_N_per_m": base.stiffness_N_per_m * self.stiffness_scale,
+                "motor_constant_N_per_A": base.motor_constant_N_per_A * self.gain_scale,
+            }
+        )

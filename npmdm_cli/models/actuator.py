@@ -25,10 +25,13 @@ the DOB). So: no to (a)-(e).
 
 from __future__ import annotations
 
-from numba import njit
+from pydantic import Field
+
+from npmdm_cli.models.parameters import Strict
+from npmdm_cli.util.jit import kernel_function
 
 
-@njit(cache=True)
+@kernel_function(inline=False)
 def amplifier_rate(i: float, u: float, tau_s: float) -> float:
     """``di/dt = (u - i) / tau_a``; 0 when the lag is off (``tau_a = 0``)."""
     if tau_s > 0.0:
@@ -36,7 +39,7 @@ def amplifier_rate(i: float, u: float, tau_s: float) -> float:
     return 0.0
 
 
-@njit(cache=True)
+@kernel_function(inline=False)
 def amplifier_output(i: float, u: float, tau_s: float) -> float:
     """The amplifier's output driving the coil: the lag state ``i``, or ``u`` without lag."""
     if tau_s > 0.0:
@@ -49,4 +52,15 @@ def lag_rate(tau_s: float) -> float:
     return 1.0 / tau_s if tau_s > 0.0 else 0.0
 
 
-__all__ = ["amplifier_output", "amplifier_rate", "lag_rate"]
+class ActuatorConfig(Strict):
+    """Amplifier/coil lag ``tau_a di/dt = u - i`` and force ``gain_scale k_m k_r i``."""
+
+    time_constant_s: float = Field(0.0, ge=0, le=1.0, description="tau_a; 0 = no lag")
+    gain_scale: float = Field(1.0, gt=0, le=10.0, description="actual / nominal k_m k_r")
+
+    @property
+    def active(self) -> bool:
+        return self.time_constant_s > 0.0 or self.gain_scale != 1.0
+
+
+__all__ = ["ActuatorConfig", "amplifier_output", "amplifier_rate", "lag_rate"]

@@ -65,22 +65,22 @@ systems with friction", IEEE Trans. Automatic Control 40(3):419-425, 1995, Eq. (
 from __future__ import annotations
 
 import math
+from typing import Literal
 
-from numba import njit
+from pydantic import Field
 
 from npmdm_cli.models.friction import stribeck_shape
-from npmdm_cli.util.jit import compile_kernel_functions
+from npmdm_cli.models.parameters import NonNegative, PlantParameters, Strict
+from npmdm_cli.util.jit import kernel_function
 
-compile_kernel_functions()  # stribeck_shape (Eq. 3) is a kernel function: compile it first
 
-
-@njit(cache=True)
+@kernel_function(inline=False)
 def stribeck_level(v: float, coulomb: float, static: float, v_s: float, delta: float) -> float:
     """``g(v) = F_c + (F_s - F_c) exp(-|v/v_s|^delta)`` (N): the magnitude of Eq. (3)."""
     return coulomb + (static - coulomb) * stribeck_shape(v, v_s, delta)
 
 
-@njit(cache=True)
+@kernel_function(inline=False)
 def bristle_rate(
     v: float, z: float, sigma0: float, coulomb: float, static: float, v_s: float, delta: float
 ) -> float:
@@ -88,7 +88,7 @@ def bristle_rate(
     return v - sigma0 * abs(v) * z / stribeck_level(v, coulomb, static, v_s, delta)
 
 
-@njit(cache=True)
+@kernel_function(inline=False)
 def bristle_exponential(
     v: float,
     z: float,
@@ -111,7 +111,7 @@ def bristle_exponential(
     return z - (z_ss - z) * math.expm1(-sigma0 * abs(v) * tau / g)
 
 
-@njit(cache=True)
+@kernel_function(inline=False)
 def lugre_force(
     v: float, z: float, zdot: float, sigma0: float, sigma1: float, sigma2: float
 ) -> float:
@@ -161,7 +161,31 @@ def stiffness_rate(
     return max(sliding, damp, spring)
 
 
+class LugreConfig(Strict):
+    """LuGre bristle parameters (Canudas de Wit et al., IEEE TAC 40(3):419-425, 1995).
+
+    The model is this module's. Defaults: sigma0 = 2e6 N/m (fits Table 7's 100 nm excess),
+    sigma1 = 1e3 N s/m (damping ratio ~0.25 of the 172 Hz bristle mode on 1.7 kg), sigma2 =
+    the plant's viscous term, so that the steady state is Eq. (3). Ignored unless
+    ``plant.friction_model`` is ``lugre``.
+    """
+
+    sigma0_N_per_m: float = Field(2.0e6, gt=0, le=1e9, description="bristle stiffness")
+    sigma1_N_s_per_m: float = Field(1.0e3, ge=0, le=1e6, description="bristle damping")
+    sigma2_N_s_per_m: NonNegative | None = Field(None, description="default: plant viscous term")
+    integrator: Literal["rk4", "exponential"] = Field(
+        "rk4", description="rk4: z in the plant's RK4; exponential: exact z step (Strang split)"
+    )
+
+    def values(self, plant: PlantParameters) -> tuple[float, float, float]:
+        """``(sigma0, sigma1, sigma2)`` with sigma2 defaulted to the plant's viscous term."""
+        s2 = self.sigma2_N_s_per_m
+        s2 = plant.friction.viscous_N_s_per_m if s2 is None else s2
+        return self.sigma0_N_per_m, self.sigma1_N_s_per_m, s2
+
+
 __all__ = [
+    "LugreConfig",
     "bristle_exponential",
     "bristle_rate",
     "lugre_force",

@@ -17,13 +17,14 @@ as that bristle spring.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from npmdm_cli.util.jit import kernel_function
 
 #: Highest degree the kernel carries (coefficients a_0 ... a_5).
 MAX_DEGREE = 5
 
 
-@njit(cache=True)
+@kernel_function(inline=False)
 def polynomial_force(x: float, coeffs: np.ndarray, start: int, n_coeffs: int) -> float:
     """``sum_k coeffs[start + k] x^k`` for ``k < n_coeffs`` by Horner's rule (N)."""
     f = 0.0

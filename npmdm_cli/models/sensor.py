@@ -36,7 +36,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from pydantic import Field
+
+from npmdm_cli.models.parameters import Strict
+from npmdm_cli.util.jit import kernel_function
 
 TWO_PI = 2.0 * math.pi
 
@@ -70,10 +73,18 @@ def gauss_markov_noise(
     return np.ascontiguousarray(out)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel_function(inline=False)
 def periodic_error(x: float, amplitude_m: float, period_m: float, phase_rad: float) -> float:
     """``A_pe sin(2 pi x / Lambda + phi)`` (m) at the true position ``x``."""
     return amplitude_m * math.sin(TWO_PI * x / period_m + phase_rad)
 
 
-__all__ = ["ar1_coefficient", "gauss_markov_noise", "periodic_error"]
+class PeriodicErrorConfig(Strict):
+    """Interferometer periodic error ``A sin(2 pi x / Lambda + phi)`` of the true position."""
+
+    amplitude_m: float = Field(0.0, ge=0, le=1e-6, description="A; 0 = none")
+    period_m: float = Field(316.5e-9, gt=0, le=1e-3, description="Lambda; He-Ne lambda/2")
+    phase_rad: float = 0.0
+
+
+__all__ = ["PeriodicErrorConfig", "ar1_coefficient", "gauss_markov_noise", "periodic_error"]

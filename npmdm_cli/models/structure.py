@@ -28,10 +28,13 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from pydantic import Field
+
+from npmdm_cli.models.parameters import Positive, Strict
+from npmdm_cli.util.jit import kernel_function
 
 
-@njit(cache=True)
+@kernel_function(inline=False)
 def coupling_force(x1: float, v1: float, x2: float, v2: float, k12: float, d12: float) -> float:
     """``k12 (x1 - x2) + d12 (v1 - v2)`` (N): the force body 1 exerts on body 2."""
     return k12 * (x1 - x2) + d12 * (v1 - v2)
@@ -42,4 +45,15 @@ def mode_frequency_hz(m1: float, m2: float, k12: float) -> float:
     return math.sqrt(k12 * (1.0 / m1 + 1.0 / m2)) / (2.0 * math.pi)
 
 
-__all__ = ["coupling_force", "mode_frequency_hz"]
+class TwoMassConfig(Strict):
+    """A structural mode: the measured body ``m_2`` hangs on the actuated one by k12, d12."""
+
+    measured_mass_kg: Positive = Field(description="m_2 (kg), less than the plant's mass")
+    stiffness_N_per_m: float = Field(gt=0, le=1e12, description="k12")
+    damping_N_s_per_m: float = Field(0.0, ge=0, le=1e7, description="d12")
+
+    def values(self) -> tuple[float, float, float]:
+        return self.measured_mass_kg, self.stiffness_N_per_m, self.damping_N_s_per_m
+
+
+__all__ = ["TwoMassConfig", "coupling_force", "mode_frequency_hz"]

@@ -146,9 +146,12 @@ TABLE10 = PlantParameters(**table10.VALUES)
 
 #: The plant parameter sets by name, as a config's ``parameters:`` key gives them.
 PARAMETER_SETS: dict[str, PlantParameters] = {"table1": TABLE1, "table10": TABLE10}
+#: A config's ``parameters:`` key: the name of one of :data:`PARAMETER_SETS`.
+ParameterSetName = typing.Literal["table1", "table10"]
 
 __all__ = [
     "PARAMETER_SETS",
+    "ParameterSetName",
     "TABLE1",
     "TABLE10",
     "TABLE11_Q_LQR",
