@@ -4,8 +4,10 @@ The true plant of Eq. (1)-(3), the design model and weights of Eq. (16)-(19) and
 interferometer, the differentiator of Eq. (4) and the DOB of Section 1.4.7. The options of
 the machine extensions (the plant's :class:`PlantExtensions`, the sensor's correlation and
 periodic error, the DOB's nominal model) are off by default, leaving the thesis's model;
-their keys are tabled in ``docs/machine-model.md`` ("Model extensions"), their physics are
-in :mod:`npmdm_cli.models.lugre`, ``actuator``, ``position_force``, ``structure``, ``sensor``.
+their keys are tabled in ``docs/machine-model.md`` ("Model extensions"). Each option class
+lives next to its physics, whose kernel functions stay numba-free until the engine loads:
+:mod:`npmdm_cli.models.lugre`, ``actuator``, ``structure``, ``sensor``, the coefficient bound
+of ``position_force`` and the DOB's nominal model in :mod:`npmdm_cli.control.dob`.
 """
 
 from __future__ import annotations

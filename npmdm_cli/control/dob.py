@@ -12,7 +12,8 @@ snr         2     the simple noise-reduction DOB of the outlook (Ch. 6, Fig. 59,
 ==========  ====  ========================================================================
 
 The kernel reads the code (never the filter's shape); an unknown code ends the run with
-``STATUS_BAD_CODE`` before its first sample.
+``STATUS_BAD_CODE`` before its first sample. The nominal model ``P_n`` of Eq. (32) is
+:class:`DobNominalConfig` (``dob.nominal``).
 """
 
 from __future__ import annotations

@@ -56,6 +56,10 @@ limits the step. :func:`npmdm_cli.models.extended_plant.strang_hold_ext` compose
 RK4 for the mechanical states (Strang splitting); :func:`stiffness_rate` then leaves ``a``
 out.
 
+The options (``plant.lugre``) are :class:`LugreConfig`; the functions marked as kernel
+functions (:func:`npmdm_cli.util.jit.kernel_function`) are plain Python until the engine
+compiles them, so that the configuration imports this module without numba.
+
 References
 ----------
 C. Canudas de Wit, H. Olsson, K. J. Åström, P. Lischinsky, "A new model for control of
