@@ -4,9 +4,8 @@ A law's or feature's update step lives in the module that documents it (``contro
 ``control/features.py``), and so do the friction of Eq. (3) (``models/friction.py``) and
 the machine extensions (``models/lugre.py``, ``actuator.py``, ``structure.py``,
 ``sensor.py``, ``position_force.py``), but the configuration imports those modules and
-must not import numba. :func:`kernel_function`
-therefore only records the function; a numba module (the engine,
-:mod:`npmdm_cli.engine.loop`, and the compiled plant models) calls
+must not import numba. :func:`kernel_function` therefore only records the function; a
+numba module (the engine, :mod:`npmdm_cli.engine.loop`, and the compiled plant models) calls
 :func:`compile_kernel_functions` before it compiles its own functions, which replaces every
 recorded function by its ``numba.njit`` compilation: in its module, and in every module that
 had already imported it by name. The loop thus calls compiled code and a config validation
