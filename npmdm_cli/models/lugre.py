@@ -168,10 +168,10 @@ def stiffness_rate(
 class LugreConfig(Strict):
     """LuGre bristle parameters (Canudas de Wit et al., IEEE TAC 40(3):419-425, 1995).
 
-    The model is this module's. Defaults: sigma0 = 2e6 N/m (fits Table 7's 100 nm excess),
-    sigma1 = 1e3 N s/m (damping ratio ~0.25 of the 172 Hz bristle mode on 1.7 kg), sigma2 =
-    the plant's viscous term, so that the steady state is Eq. (3). Ignored unless
-    ``plant.friction_model`` is ``lugre``.
+    The model is :mod:`npmdm_cli.models.lugre`. Defaults: sigma0 = 2e6 N/m (fits Table 7's
+    100 nm excess), sigma1 = 1e3 N s/m (damping ratio ~0.25 of the 172 Hz bristle mode on
+    1.7 kg), sigma2 = the plant's viscous term, so that the steady state is Eq. (3). Ignored
+    unless ``plant.friction_model`` is ``lugre``.
     """
 
     sigma0_N_per_m: float = Field(2.0e6, gt=0, le=1e9, description="bristle stiffness")
