@@ -1,6 +1,6 @@
 # The machine model adopted until cross-validation by experiment chose machine_cv_h3
 # (docs/machine-model.md, "Cross-validation by experiment"); fitted by `npmdm calibrate configs/calibration/machine.yaml`
-# (2026-12-18T18:29:54+00:00, as npmdm_fit5). plant: physics; implementation: how the
+# (2026-12-18T18:29:54+00:00). plant: physics; implementation: how the
 # machine's controllers were built (feed-forward offset dv, not physics).
 # Use: npmdm run CONFIG --model machine; npmdm reproduce --model machine.
 # --check compares `objective` (1 %).
