@@ -1,7 +1,7 @@
 """Which specialisation of the compiled loop a run takes (:func:`npmdm_cli.engine.loop.advance`).
 
-The thesis's loop is compiled without the code its runs never execute: the four robust laws
-(sigma, e-modification, projection, dead zone: :data:`ROBUST_CODES`) and the scenario's
+The thesis's loop is compiled without the code its runs never execute: the robust laws
+(each law module with ``ROBUST = True``: :data:`ROBUST_CODES`) and the scenario's
 scheduled plant changes and sensor dropout. A run that uses any of them takes the full loop
 (:func:`full_loop`). A matrix that mixes robust and thesis laws would compile both loops;
 the runner says beforehand which laws its runs use (:func:`expect`), and once a robust law
@@ -16,12 +16,13 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-from npmdm_cli.control.laws import dead_zone, e_mod, projection, sigma
+from npmdm_cli.control.laws import MODULES
 
 __all__ = ["ROBUST_CODES", "expect", "full_loop", "robust_loop"]
 
-#: the laws whose code a loop compiles only for their runs (or after :func:`expect`)
-ROBUST_CODES = frozenset((sigma.CODE, e_mod.CODE, projection.CODE, dead_zone.CODE))
+#: the laws whose code a loop compiles only for their runs (or after :func:`expect`): the
+#: codes of the registered law modules with ``ROBUST = True``
+ROBUST_CODES = frozenset(m.CODE for m in MODULES if m.ROBUST)
 
 _EXPECTED = [False]  # a robust law is expected in this process (kept once set)
 

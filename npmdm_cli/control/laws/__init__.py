@@ -16,10 +16,12 @@ dead_zone          6     ``W_dot = Gamma phi s`` only while ``|s| > e0``      ``
 law fields, the table above (checked by a test) and the tests' references are built from it
 or checked against it.
 
-Adding a law touches three places in the package: its module (``NAME``, ``CODE``, the
-``Config`` schema with only its parameters in ``KERNEL_PARAMS``, the ``@kernel_function``
-step, the docstring with equations and references), its line in :data:`MODULES` below, and
-its branch in :func:`npmdm_cli.engine.loop.simulate`; and its branch in the tests'
+Adding a law touches three places in the package: its module (``NAME``, ``CODE``,
+``ROBUST`` (True: its branch is compiled only into the full loop,
+:mod:`npmdm_cli.engine.plan`), the ``Config`` schema with only its parameters in
+``KERNEL_PARAMS``, the ``@kernel_function`` step, the docstring with equations and
+references), its line in :data:`MODULES` below, and its branch in
+:func:`npmdm_cli.engine.loop.compiled_loop`; and its branch in the tests'
 references, the pure-Python twin and the ``solve_ivp`` loop.
 ``tests/unit/control/test_law_registry.py`` fails when a registered law has no kernel
 branch or a parameter that changes nothing, ``tests/benchmarks/test_bench.py`` when the

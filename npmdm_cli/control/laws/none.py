@@ -11,6 +11,8 @@ from npmdm_cli.control.laws.base import LawConfig
 
 NAME = "none"
 CODE = 0
+#: the loop compiles this law only for the runs that use it (:mod:`npmdm_cli.engine.plan`)
+ROBUST = False
 
 
 class Config(LawConfig):

@@ -3,7 +3,8 @@
 Iterates the registries (``control.laws.MODULES``, ``control.features.FEATURES``,
 ``control.dob.DOB_KINDS``): each runs a tiny simulation with status ok, each law parameter
 changes the result, and a code without a kernel branch ends in ``STATUS_BAD_CODE``. The
-law table of ``control.laws`` and the README's preset and law lists are the registries'.
+law table of ``control.laws``, the README's preset and law lists and docs/architecture.md's
+law list are the registries'.
 """
 
 from __future__ import annotations
@@ -214,7 +215,8 @@ def test_run_record_copies_its_base():
     assert new["n_steps"] == 3 and rec["n_steps"] != 3
 
 
-README = Path(__file__).resolve().parents[3] / "README.md"
+REPO = Path(__file__).resolve().parents[3]
+README = REPO / "README.md"
 
 
 def _law_table_rows(doc: str) -> list[tuple[str, int, str]]:
@@ -236,14 +238,21 @@ def test_the_law_table_of_the_laws_package_is_the_registry():
     ]
 
 
-def test_the_readme_lists_every_preset_and_law_of_the_registry():
-    """The README's preset list and its package map's law list, in registry order."""
+def test_the_readme_lists_every_preset_of_the_registry():
+    """The README's preset list, in registry order."""
     text = README.read_text()
     listed = re.search(r"Controllers are presets \(`([^`]*)`", text)
     assert listed, "README: 'Controllers are presets (`...`' not found"
     assert re.split(r",\s*", listed.group(1).strip()) == list(PRESETS)
+
+
+@pytest.mark.parametrize("doc", ["README.md", "docs/architecture.md"])
+def test_the_package_maps_list_every_law_of_the_registry(doc):
+    """The package map's law list in the README and in docs/architecture.md, in registry
+    order."""
+    text = (REPO / doc).read_text()
     laws = re.search(r"`laws/` \(one module per law: ([^;]*);", text)
-    assert laws, "README: the package map's `laws/` entry not found"
+    assert laws, f"{doc}: the package map's `laws/` entry not found"
     assert re.findall(r"`(\w+)`", laws.group(1)) == [m.NAME for m in MODULES]
 
 

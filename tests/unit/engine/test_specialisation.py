@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from npmdm_cli.config.schema import ExperimentConfig
-from npmdm_cli.control.laws import LAWS
+from npmdm_cli.control.laws import LAWS, MODULES
 from npmdm_cli.engine import codes as K
 from npmdm_cli.engine import inputs as I
 from npmdm_cli.engine import plan
@@ -31,8 +31,21 @@ def _prepared(law: str, preset: str = "new_mrac", **extra: object) -> S.KernelIn
     return S.prepare(cfg, cfg.controllers[0], 0)
 
 
-def test_the_robust_codes_are_the_four_robust_laws():
-    assert ROBUST_CODES == {LAWS[n] for n in ("sigma", "e_mod", "projection", "dead_zone")}
+@pytest.mark.parametrize("module", MODULES, ids=[m.NAME for m in MODULES])
+def test_a_law_marked_robust_is_compiled_only_into_the_full_loop(module):
+    """A law module's ``ROBUST`` says which loop holds its branch: without ``full_ws`` a
+    robust law's run ends at once in bad code, any other law's run goes to the end; and
+    :data:`ROBUST_CODES` holds the codes of the marked laws."""
+    assert isinstance(module.ROBUST, bool)
+    assert (module.CODE in ROBUST_CODES) == module.ROBUST
+    p = _prepared(module.NAME)
+    st = initial_state(p.kernel)
+    out = I.outputs(p.n_steps, p.n_features, 0)
+    status, done = compiled_loop(p.kernel, out, 0, st, None, None)
+    if module.ROBUST:
+        assert status == K.STATUS_BAD_CODE and done == 0
+    else:
+        assert status == STATUS_OK and done == p.n_steps
 
 
 @pytest.fixture
