@@ -238,7 +238,8 @@ def read_overlay(path: Path) -> Overlay:
     """Load and validate an overlay; every problem is one line of a ConfigError.
 
     A top-level key the schema does not know (e.g. a model value outside ``plant:`` and
-    ``implementation:``, or the old flat ``set:``) is refused before validation.
+    ``implementation:``, or a ``set:`` list of ``--set`` items) is refused before
+    validation, with the line that names it.
     """
     raw, lines = load_yaml(path)
     if not isinstance(raw, dict):

@@ -47,8 +47,8 @@ ARRAYS_PER_SAMPLE = 12
 #: The same for a streamed run's chunk: its signals, the reference's temporaries, e and the
 #: streamed metrics' work arrays and spectra (``benchmarks/long_run.py``).
 ARRAYS_PER_CHUNK_SAMPLE = 18
-#: Most samples in one run (27.8 h at 10 kHz). A streamed run's memory no longer bounds its
-#: length, its time does: at the warm kernel's ~1e6 samples per second this is ~15-30 min.
+#: Most samples in one run (27.8 h at 10 kHz). A streamed run's length is bounded by its
+#: time, not its memory: at the warm kernel's ~1e6 samples per second this is ~15-30 min.
 MAX_RUN_SAMPLES = 10**9
 #: Trace columns kept per saved sample beside the 2 x n_features weight and feature
 #: columns; at least ``engine.loop.N_TRACE`` (a test holds them together).

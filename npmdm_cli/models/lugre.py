@@ -51,8 +51,8 @@ the bristle equation is linear in ``z``: ``dz/dt = -a (z - z_ss)`` with the rela
 written with ``expm1`` (no cancellation when ``a tau`` is small; ``v = 0``: ``dz/dt = 0``,
 ``z`` is frozen). ``z+`` is a convex combination of ``z`` and ``z_ss``, so the bound
 ``|z| <= F_s / sigma0`` of Canudas de Wit et al. (1995, Property 1) holds exactly for any
-``tau``: the sliding rate ``a`` (10^6 1/s at 25 mm/s with sigma0 = 2.9e6 N/m) no longer
-limits the step. :func:`npmdm_cli.models.extended_plant.strang_hold_ext` composes it with
+``tau``: the sliding rate ``a`` (10^6 1/s at 25 mm/s with sigma0 = 2.9e6 N/m) does not
+limit the step, as it would an explicit one. :func:`npmdm_cli.models.extended_plant.strang_hold_ext` composes it with
 RK4 for the mechanical states (Strang splitting); :func:`stiffness_rate` then leaves ``a``
 out.
 

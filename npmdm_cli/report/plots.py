@@ -93,9 +93,7 @@ def coincide_label(name: str, table: pd.DataFrame, same: dict[str, str]) -> str:
     return f"{name} (= {same[name]})" if exact else f"{name} (\u2248 {same[name]}, < 0.1 %)"
 
 
-# ----- errors.png --------------------------------------------------------------------------
-
-
+# errors.png
 def errors_plot(
     tables: dict[str, pd.DataFrame], sweep_keys: list[str], title: str, path: Path
 ) -> Path:
@@ -189,9 +187,7 @@ def _bar_axes(ax, tables: dict[str, pd.DataFrame]):
     return ax.figure.legend(loc="outside right upper", fontsize="small")
 
 
-# ----- published.png -----------------------------------------------------------------------
-
-
+# published.png
 def comparison_plot(frame: pd.DataFrame, row_keys: dict[int, str], path: Path, title: str) -> Path:
     """Published values beside the simulated ones, per metric, over the ratio of the two.
 
@@ -356,9 +352,7 @@ def _comparison_bars(ax, sub: pd.DataFrame) -> None:
     ax.set_xlabel("controller")
 
 
-# ----- cache and parallel rendering ----------------------------------------------------------
-
-
+# cache and parallel rendering
 @dataclass
 class Task:
     """One rendering job: ``fn(*args)`` writes ``outputs``; ``key`` describes its inputs.

@@ -97,9 +97,6 @@ class Scenario:
     runs: pd.DataFrame = field(repr=False)
 
 
-# ----- scenarios ---------------------------------------------------------------------------
-
-
 def _fmt_value(v: object) -> str:
     if isinstance(v, bool | np.bool_):
         return str(v)
@@ -226,16 +223,10 @@ def _load_traces(results_dir: Path, scenario: Scenario, controllers: list[str]) 
     return traces
 
 
-# ----- drawing helpers ---------------------------------------------------------------------
-
-
 def _title(experiment: str, scenario: Scenario, what: str, window=None) -> str:
     """The figure's title: experiment, what it shows, the scenario and the metric window."""
     span = f"; metric window {window_span(window)}" if window else ""
     return f"{experiment}: {what}\n{scenario.label}{span}"
-
-
-# ----- entry point -------------------------------------------------------------------------
 
 
 def _context(results_dir: Path) -> dict:

@@ -96,7 +96,7 @@ def compile_kernel_functions(jit: Callable[[Callable[..., Any]], Any] | None = N
                 names[name] = COMPILED[value]
 
 
-# --- the first compile: announced once, timed, and left out of the progress ETA -------------
+# the first compile: announced once, timed, and left out of the progress ETA
 
 #: Seconds a cold compile of the kernel takes on the 2-core development machine when it is
 #: quiet (``benchmarks/first_run.py``, docs/speed.md), the estimate until this machine has

@@ -40,8 +40,7 @@ __all__ = [
     "resolved_feedforward_offset",
 ]
 
-# ---- feed-forward offset -------------------------------------------------------------------
-
+# feed-forward offset
 FeedforwardOffset = tuple[float, float, float]
 
 
@@ -60,8 +59,7 @@ def _offset_from_mapping(value: object) -> object:
     return tuple(out)
 
 
-# ---- anti-windup of the nominal integrator ------------------------------------------------
-
+# anti-windup of the nominal integrator
 AntiWindupKind = Literal[tuple(ANTI_WINDUP_KINDS)]  # type: ignore[valid-type]
 
 
@@ -185,8 +183,7 @@ def resolved_law_defaults(
     return (entry.gain_scale or 1.0), entry.initial_weights
 
 
-# ---- observer (output feedback) -----------------------------------------------------------
-
+# observer (output feedback)
 NonNegative = Annotated[float, Field(ge=0, le=1e12)]
 Positive = Annotated[float, Field(gt=0, le=1e12)]
 
