@@ -43,7 +43,12 @@ NO_SUITE = (
 #: The suite's entry point in ``benchmarks/`` and the references it times, relative to
 #: the checkout's root.
 SUITE_FILE = "speed.py"
-REFERENCE_FILES = ("tests/reference/python_loop.py", "tests/reference/solve_ivp_loop.py")
+REFERENCE_FILES = (
+    "tests/reference/python_loop.py",
+    "tests/reference/python_parts.py",
+    "tests/reference/solve_ivp_loop.py",
+    "tests/reference/solve_ivp_laws.py",
+)
 
 
 def bench_config(duration_s: float = 2.0) -> ExperimentConfig:

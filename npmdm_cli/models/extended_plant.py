@@ -252,7 +252,7 @@ def strang_hold_ext(s, u, pp, pe, dt, substeps):
 
     The two half steps ``phi_A(h/2)`` of consecutive substeps are not merged into one
     ``phi_A(h)`` (exact in exact arithmetic): the state after each sample is a full
-    Strang step, and the plain-Python twin (``tests/reference/python_loop.py``) repeats it.
+    Strang step, and the plain-Python twin (``tests/reference/python_parts.py``) repeats it.
     """
     h = dt / substeps
     hh = 0.5 * h

@@ -44,6 +44,7 @@ BENCH_DIR = ROOT / "benchmarks"
 REFERENCE = ROOT / "tests" / "reference"
 # the module names benchmarks/speed.py gives them: one copy when both load them
 PL = load_module(REFERENCE / "python_loop.py", "npmdm_reference_python_loop")
+PC = load_module(REFERENCE / "python_parts.py", "npmdm_reference_python_parts")  # its codes
 IV = load_module(REFERENCE / "solve_ivp_loop.py", "npmdm_reference_solve_ivp_loop")
 
 
@@ -61,23 +62,23 @@ def _same_statistics(twin, out, inputs) -> None:
 
 def test_python_loop_codes_match_the_kernel():
     for n in [n for n in dir(K) if n.startswith("STATUS_") and n != "STATUS_REASONS"]:
-        assert getattr(PL, n) == getattr(K, n), n
-    assert PL.N_TRACE == K.N_TRACE
+        assert getattr(PC, n) == getattr(K, n), n
+    assert PC.N_TRACE == K.N_TRACE
     for n in [n for n in dir(F) if n.startswith("F_")]:
-        assert getattr(PL, n) == getattr(F, n), n
+        assert getattr(PC, n) == getattr(F, n), n
     for name, code in LAWS.items():
-        assert getattr(PL, f"LAW_{name.upper()}") == code, name
+        assert getattr(PC, f"LAW_{name.upper()}") == code, name
     for name, code in D.DOB_KINDS.items():
-        assert getattr(PL, f"DOB_{name.upper()}") == code, name
+        assert getattr(PC, f"DOB_{name.upper()}") == code, name
     for n in [n for n in dir(P) if n.startswith("P_")]:
-        assert getattr(PL, n) == getattr(P, n), n
+        assert getattr(PC, n) == getattr(P, n), n
     for n in [n for n in dir(XP) if n.startswith(("E_", "X_POS2", "N_EXT_PARAMS"))]:
-        assert getattr(PL, n) == getattr(XP, n), n
+        assert getattr(PC, n) == getattr(XP, n), n
 
 
 def _twin_codes(prefix: str) -> dict[str, int]:
     """The twin's copy of a registry: ``{name: code}`` of its ``PREFIX_NAME`` constants."""
-    return {n[len(prefix) :].lower(): getattr(PL, n) for n in dir(PL) if n.startswith(prefix)}
+    return {n[len(prefix) :].lower(): getattr(PC, n) for n in dir(PC) if n.startswith(prefix)}
 
 
 @pytest.mark.parametrize(

@@ -9,7 +9,7 @@ continuous-time original of the kernel's sampled one:
 * the integral state ``x_I' = r - y``;
 * the classical DOB, Eq. (32)-(34), inputs ``[y, u]`` (states ``zd1, zd2``);
 * PI-SFC with feed-forward, Eq. (31), ``u = sat(u_n - u_ad - u_dob)``;
-* for the integral law and its robust variants (:data:`ODE_LAWS`) the
+* for the integral law and its robust variants (``ODE_LAWS`` of ``solve_ivp_laws.py``) the
   reference model ``x_m' = A_m x_m + B [r, r', r'']`` and ``W' = Gamma (phi s - leak)``
   as ODE states. With the controller's observer on (``control.observer``), the continuous
   observer ``x^' = A~ x^ + B~ u_n + R~ r + L_v ([y, x_I] - C x^)`` takes the reference
@@ -18,10 +18,11 @@ continuous-time original of the kernel's sampled one:
   and the features, and ``s = (y - x^_1) (P B~)_1 + (x_I - x^_3) (P B~)_3``. The
   derivative-free law ``W(t) = Omega W(t - tau) + K phi s`` is a delay (difference)
   equation, not an ODE: for those presets the continuous loop is PI-SFC only
-  (:data:`PI_SFC_LAWS`), and the result says so (``model``).
+  (``PI_SFC_LAWS``), and the result says so (``model``).
 
 What it does not model it refuses with a :class:`ValueError` instead of running something
-else: a law in neither table (a newly registered one until it gets its branch here), the
+else: a law in neither table (a newly registered one until it gets its branch in
+``solve_ivp_laws.py``, which holds the laws and the features), the
 SNR DOB, the machine extensions of the plant, quantisation and sample delays, a reference
 other than a sine.
 
@@ -32,7 +33,7 @@ puts a jump in the right-hand side every sample; ``"none"`` drops it).
 The reference must be a sine (the benchmark's workload); derivatives are analytic.
 
 Not part of the package: the tests and ``benchmarks/speed.py`` load this file from the
-checkout.
+checkout (and it loads ``solve_ivp_laws.py`` from beside it).
 """
 
 from __future__ import annotations
@@ -40,35 +41,12 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from npmdm_cli.control.features import (
-    F_BETA4,
-    F_BETA5,
-    F_ONE,
-    F_R,
-    F_RD,
-    F_RDD,
-    F_UN,
-    F_X1,
-    F_X1SQ,
-    F_X1X2,
-    F_X2,
-    F_X2SQ,
-    F_XI,
-)
-from npmdm_cli.control.laws import (
-    LAWS,
-    dead_zone,
-    derivative_free,
-    e_mod,
-    integral,
-    none,
-    projection,
-    sigma,
-)
+from npmdm_cli.bench import load_module
 from npmdm_cli.models.estimators import classical_dob_ss, differentiator_ss, tau_from_cutoff_hz
 from npmdm_cli.models.friction import stribeck_force
 from npmdm_cli.models.plant_setup import (
@@ -87,29 +65,15 @@ from npmdm_cli.models.plant_setup import (
     P_VS,
 )
 
-#: Laws whose update is an ODE, as the loop's model names them: their weights are states.
-ODE_LAWS: dict[int, str] = {
-    integral.CODE: "integral",
-    sigma.CODE: "sigma",
-    e_mod.CODE: "e-mod",
-    projection.CODE: "projection",
-    dead_zone.CODE: "dead-zone",
-}
-#: Laws run as PI-SFC alone, with what the model then says.
-PI_SFC_LAWS: dict[int, str] = {
-    none.CODE: "",
-    derivative_free.CODE: " (derivative-free law is not an ODE)",
-}
-
-
-def check_law(law: int) -> None:
-    """Refuse a law code this loop does not model (a new law needs its branch here)."""
-    if law not in ODE_LAWS and law not in PI_SFC_LAWS:
-        names = {c: n for n, c in LAWS.items()}
-        raise ValueError(
-            f"solve_ivp baseline: law {names.get(law, law)!r} is not modelled "
-            f"(ODE laws: {sorted(ODE_LAWS.values())}; PI-SFC only: none, derivative_free)"
-        )
+# loaded from beside this file (no package), then imported by the name it is registered as
+load_module(Path(__file__).with_name("solve_ivp_laws.py"), "npmdm_reference_solve_ivp_laws")
+from npmdm_reference_solve_ivp_laws import (  # noqa: E402
+    ODE_LAWS,
+    PI_SFC_LAWS,
+    check_law,
+    feature_vector,
+    weight_rates,
+)
 
 
 @dataclass
@@ -124,12 +88,6 @@ class IvpResult:
     message: str
 
 
-def _sign(v: float, mode: int, katg: float) -> float:
-    if mode == 0:
-        return 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
-    return 0.6366197723675814 * math.atan(katg * v)
-
-
 def _plant_terms(pp):
     """``(m, c, d, k_m k_r, F_ext, F_c, F_s, sigma, v_s, delta, sign, k_atg)`` of ``pp``."""
     return (
@@ -139,7 +97,7 @@ def _plant_terms(pp):
 
 
 def _scenario_schedule(k_in, ts):
-    """``pp(t)`` of the scenario's plant events (issue 12) in continuous time, or None.
+    """``pp(t)`` of the scenario's plant events in continuous time, or None.
 
     A step at ``t0 = k0 Ts``; a ramp linear in ``t`` from ``t0`` to ``t0 + n_ramp Ts`` (the
     kernel holds the ramp's value over each sample). Dropouts and ``pe`` events (the
@@ -194,7 +152,7 @@ def build_rhs(cfg, inputs, noise: str = "linear"):
     )
     pp = [float(v) for v in k_in.plant.pp]
     m, c, d, g_u, f_ext, fc, fs, sig, vs_p, de_p, sgn_p, katg_p = _plant_terms(pp)
-    params_at = _scenario_schedule(k_in, ts)  # issue 12: None without plant events
+    params_at = _scenario_schedule(k_in, ts)  # None without plant events
     lo, hi = (float(v) for v in k_in.plant.u_lim)
     k0, k1, k2 = (float(v) for v in k_in.nominal.k_tilde)
     f0, f1, f2 = (float(v) for v in k_in.nominal.kf_tilde)
@@ -210,7 +168,7 @@ def build_rhs(cfg, inputs, noise: str = "linear"):
     law = int(run["law"])
     check_law(law)
     adaptive = law in ODE_LAWS
-    obs_d = inputs.observer if int(run["observer"]) else None  # -- observer
+    obs_d = inputs.observer if int(run["observer"]) else None  # the observer
     if obs_d is not None:
         lv = [[float(x) for x in row] for row in obs_d.L_v]
         obs_full = int(run["observer"]) == 1  # control.observer.OBSERVER_RICCATI
@@ -249,39 +207,6 @@ def build_rhs(cfg, inputs, noise: str = "linear"):
             return nv[k]
         return nv[k] + (q - k) * (nv[k + 1] - nv[k])
 
-    def features(y, v, xi, un, r, rd, rdd):
-        phi = []
-        for code in feats:
-            if code == F_X1:
-                phi.append(y)
-            elif code == F_X2:
-                phi.append(v)
-            elif code == F_ONE:
-                phi.append(1.0)
-            elif code == F_BETA4:
-                phi.append((1.0 - math.exp(-(abs(v / vs) ** de))) * _sign(v, fsign, katg))
-            elif code == F_BETA5:
-                phi.append(math.exp(-(abs(v / vs) ** de)) * _sign(v, fsign, katg))
-            elif code == F_X1SQ:
-                phi.append(y * y)
-            elif code == F_X2SQ:
-                phi.append(v * v)
-            elif code == F_X1X2:
-                phi.append(y * v)
-            elif code == F_UN:
-                phi.append(un)
-            elif code == F_XI:
-                phi.append(xi)
-            elif code == F_R:
-                phi.append(r)
-            elif code == F_RD:
-                phi.append(rd)
-            elif code == F_RDD:
-                phi.append(rdd)
-            else:
-                raise ValueError(f"solve_ivp baseline: no branch for feature code {code}")
-        return phi
-
     def rhs(t, state):
         s_ = state.tolist()
         x1, x2, z1, z2, xi, q1, q2 = s_[:7]
@@ -294,7 +219,7 @@ def build_rhs(cfg, inputs, noise: str = "linear"):
         v = z2
         yc, xic = y, xi
         out_obs = []
-        if obs_d is not None:  # -- observer: x^ for v (and [y, x_I] with feedback estimate)
+        if obs_d is not None:  # the observer: x^ for v (and [y, x_I] with feedback estimate)
             h1, h2, h3 = s_[7:10]
             v = h2
             if obs_full:
@@ -313,21 +238,10 @@ def build_rhs(cfg, inputs, noise: str = "linear"):
             m0, m1, m2 = s_[7:10]
             w = s_[10:]
             s = (y - m0) * pb0 + (v - m1) * pb1 + (xi - m2) * pb2
-            phi = features(yc, v, xic, un, r, rd, rdd)
+            phi = feature_vector(feats, yc, v, xic, un, r, rd, rdd, vs, de, katg, fsign)
             for i in range(nf):
                 uad += w[i] * phi[i]
-            if law == integral.CODE:
-                dw = [gain[i] * phi[i] * s for i in range(nf)]
-            elif law == sigma.CODE:
-                dw = [gain[i] * (phi[i] * s - sigma_leak * w[i]) for i in range(nf)]
-            elif law == e_mod.CODE:
-                dw = [gain[i] * (phi[i] * s - mu * abs(s) * w[i]) for i in range(nf)]
-            elif law == projection.CODE:
-                dw = _projection(w, [p * s for p in phi], gain, wmax, eps)
-            elif law == dead_zone.CODE:
-                dw = [gain[i] * phi[i] * s if abs(s) > e0 else 0.0 for i in range(nf)]
-            else:
-                raise ValueError(f"solve_ivp baseline: no branch for law code {law}")
+            dw = weight_rates(law, w, phi, s, gain, sigma_leak, mu, wmax, eps, e0)
             dm = [
                 am[i][0] * m0
                 + am[i][1] * m1
@@ -369,21 +283,6 @@ def build_rhs(cfg, inputs, noise: str = "linear"):
     if obs_d is not None:
         model += ", Riccati observer for x_m and [y, v, x_I]"
     return rhs, np.array(x0), model
-
-
-def _projection(w, y, gamma, wmax, eps):
-    n = len(w)
-    ww = sum(x * x for x in w)
-    f = ((1.0 + eps) * ww - wmax * wmax) / (eps * wmax * wmax)
-    scale = 2.0 * (1.0 + eps) / (eps * wmax * wmax)
-    gy = sum(scale * w[i] * gamma[i] * y[i] for i in range(n))
-    gg = sum(scale * w[i] * gamma[i] * scale * w[i] for i in range(n))
-    out = [gamma[i] * y[i] for i in range(n)]
-    if f > 0.0 and gy > 0.0 and gg > 0.0:
-        c = f * gy / gg
-        for i in range(n):
-            out[i] -= c * gamma[i] * scale * w[i]
-    return out
 
 
 def pilot_atol(
