@@ -34,6 +34,7 @@ class Mutant:
 
 
 ADAPTIVE = "tests/unit/control/test_adaptive.py"
+LYAPUNOV = "tests/unit/control/test_adaptive_lyapunov.py"
 FEATURES = "tests/unit/control/test_features.py"
 ESTIMATORS = "tests/unit/models/test_estimators.py"
 PLANT = "tests/unit/models/test_plant.py"
@@ -56,7 +57,7 @@ MUTANTS: tuple[Mutant, ...] = (
         "engine/loop.py",
         "un += kf_tilde[0] * rk + kf_tilde[1] * rdk + kf_tilde[2] * rddk",
         "un += kf_tilde[0] * rk + kf_tilde[1] * rdk",
-        (f"{ADAPTIVE}::test_weights_converge_to_eq39", f"{TWIN}[new_mrac]"),
+        (f"{LYAPUNOV}::test_weights_converge_to_eq39", f"{TWIN}[new_mrac]"),
         jit=True,
     ),
     Mutant(
@@ -65,7 +66,7 @@ MUTANTS: tuple[Mutant, ...] = (
         "engine/loop.py",
         "un += kf_tilde[0] * rk + kf_tilde[1] * rdk + kf_tilde[2] * rddk",
         "un += kf_tilde[0] * rk + kf_tilde[2] * rddk",
-        (f"{ADAPTIVE}::test_weights_converge_to_eq39", f"{TWIN}[new_mrac]"),
+        (f"{LYAPUNOV}::test_weights_converge_to_eq39", f"{TWIN}[new_mrac]"),
         jit=True,
         full=True,
     ),
@@ -75,7 +76,7 @@ MUTANTS: tuple[Mutant, ...] = (
         "engine/loop.py",
         "s = (y - xm[0]) * pb[0] + (v - xm[1]) * pb[1] + (xi - xm[2]) * pb[2]",
         "s = -((y - xm[0]) * pb[0] + (v - xm[1]) * pb[1] + (xi - xm[2]) * pb[2])",
-        (f"{ADAPTIVE}::test_lyapunov_function_does_not_rise[stiffness_damping]",),
+        (f"{LYAPUNOV}::test_lyapunov_function_does_not_rise[stiffness_damping]",),
         jit=True,
     ),
     # -- the laws (control/laws/*)
@@ -268,7 +269,7 @@ MUTANTS: tuple[Mutant, ...] = (
         "study/packing.py",
         "am[2] = [-ts, 0.0, 1.0]",
         "am[2] = [ts, 0.0, 1.0]",
-        (f"{ADAPTIVE}::test_package_reference_model_is_the_sampled_loop",),
+        (f"{LYAPUNOV}::test_package_reference_model_is_the_sampled_loop",),
     ),
     # -- sensor, metrics, claims
     Mutant(

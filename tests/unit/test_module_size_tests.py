@@ -23,7 +23,6 @@ TO_SPLIT: dict[str, int] = {
     "tests/integration/test_cli.py": 921,
     "tests/integration/test_robustness.py": 769,
     "tests/unit/config/test_loader.py": 840,
-    "tests/unit/control/test_adaptive.py": 592,
 }
 
 
