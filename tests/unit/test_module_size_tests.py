@@ -18,7 +18,6 @@ EXCLUDED = {"tests/unit/test_architecture.py"}
 #: split along its sections; the list only shrinks (a listed module at or under the limit
 #: fails, so that it leaves the list).
 TO_SPLIT: dict[str, int] = {
-    "tests/benchmarks/test_bench.py": 753,
     "tests/chaos/test_storage_integrity.py": 460,
     "tests/integration/test_cli.py": 921,
     "tests/integration/test_robustness.py": 769,

@@ -25,7 +25,8 @@ references), its line in :data:`MODULES` below, and its branch in
 references, the pure-Python twin and the ``solve_ivp`` loop.
 ``tests/unit/control/test_law_registry.py`` fails when a registered law has no kernel
 branch or a parameter that changes nothing, ``tests/benchmarks/test_bench.py`` when the
-twin does not follow it bit for bit or the ``solve_ivp`` loop does not say what it models.
+twin does not follow it bit for bit, ``tests/benchmarks/test_solve_ivp_loop.py`` when the
+``solve_ivp`` loop does not say what it models.
 """
 
 from __future__ import annotations
