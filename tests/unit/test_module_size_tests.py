@@ -21,7 +21,6 @@ TO_SPLIT: dict[str, int] = {
     "tests/chaos/test_storage_integrity.py": 460,
     "tests/integration/test_cli.py": 921,
     "tests/integration/test_robustness.py": 769,
-    "tests/unit/config/test_loader.py": 840,
 }
 
 
