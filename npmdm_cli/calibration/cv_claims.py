@@ -4,9 +4,11 @@ A cross-validation's ``calibration.json`` keeps, per fold, every published cell 
 fold as predicted by the fit on the other folds (:mod:`npmdm_cli.calibration.crossval`).
 :func:`out_of_fold_claims` computes each claim of :data:`~npmdm_cli.published.claims.CLAIMS`
 that reads published table cells (:attr:`~npmdm_cli.published.claims.Claim.tables`) from
-those predictions, with the claim's own formula and criterion (two-sided: a reduction
-holds within :data:`~npmdm_cli.published.claims.TOLERANCE_POINTS` points of the published
-one, as in-sample; :class:`~npmdm_cli.published.cell_source.SimulatedCells`).
+those predictions, with the claim's own formula and criterion (two-sided, as in-sample: a
+reduction holds within :data:`~npmdm_cli.published.claims.TOLERANCE_POINTS` points of the
+published one, a bound claim when the predicted and the published value both meet the
+bound, :func:`~npmdm_cli.published.claims.bound_verdict`;
+:class:`~npmdm_cli.published.cell_source.SimulatedCells`).
 
 A claim is scorable for a structure only if every fold its cells lie in has a finished
 fit and none of them is a fold the structure was formed by looking at
@@ -34,7 +36,8 @@ NOT_SCORABLE, NOT_CELLS = "not scorable", "not cell-based"
 
 BAR = (
     f"two-sided as in-sample: a reduction holds within +-{TOLERANCE_POINTS:.0f} points of the "
-    "published one; a 'no significant difference' claim under its bound"
+    "published one; a bound claim ('no significant difference') when the predicted and the "
+    "published value both meet the bound"
 )
 
 COLUMNS = ["claim", "source", "tables", "folds", "verdict", "published", "simulated",

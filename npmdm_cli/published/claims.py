@@ -1,17 +1,20 @@
 """The thesis's conclusions as checkable statements with numbers (:data:`CLAIMS`).
 
 Each claim computes one statistic twice: from the published tables (``published``) and from
-the simulated runs (``simulated``), with the same formula, and says whether the simulated
-value meets a stated criterion (``holds``). Nothing here is tuned to make a claim hold; the
+the simulated runs (``simulated``), with the same formula, and says whether the simulation
+agrees with the thesis on it (``holds``). Nothing here is tuned to make a claim hold; the
 criterion is fixed before looking at the simulation and is two-sided: a claimed reduction
 holds if the simulated reduction is within :data:`TOLERANCE_POINTS` (20) percentage points
-of the reduction computed from the published tables, above or below; a claim of "no
-significant difference" holds if the relative difference stays below the stated bound.
+of the reduction computed from the published tables, above or below; a bound claim ("no
+significant difference", "no significant improvement") holds if the simulated *and* the
+published value both meet the stated bound (:func:`bound_verdict`): a simulation that meets
+a bar the thesis's own tables miss does not agree with them.
 
 ``at_least`` keeps the earlier one-sided criterion beside it, so that the change can be
 seen: a claimed reduction of ``~X %`` (the thesis's text) held if the simulated reduction
-was at least ``X - 20`` points, so a simulated 97.6 % "held" a published 70.4 %. For the
-claims that are not reductions both columns are the same criterion.
+was at least ``X - 20`` points, so a simulated 97.6 % "held" a published 70.4 %; a bound
+claim held if the simulated value met the bound, whatever the published one. For the
+claims with no published number both columns are the same criterion.
 
 :func:`npmdm_cli.published.evaluation.evaluate` computes them from a results folder;
 :func:`npmdm_cli.report.claims.write_claims` writes ``claims.csv``. The claims read from
@@ -43,6 +46,23 @@ TOLERANCE_POINTS = 20.0
 def within_points(simulated: float, published: float, tol: float = TOLERANCE_POINTS) -> bool:
     """A reduction claim's two-sided criterion: ``|simulated - published| <= tol`` points."""
     return bool(abs(simulated - published) <= tol + 1e-9)  # 1e-9: the edges inside
+
+
+def bound_verdict(what: str, simulated: float, published: float, bound: float) -> dict:
+    """A bound claim's verdicts and criterion: ``what <= bound`` (in %).
+
+    ``holds`` (two-sided) requires the simulated *and* the published value to meet the
+    bound: the simulation agrees with the thesis's own data on the claim; ``at_least``
+    (one-sided) only the simulated one. The criterion names the bar and says whether the
+    published value meets it.
+    """
+    sim_ok, pub_ok = bool(simulated <= bound), bool(published <= bound)
+    return {
+        "criterion": f"{what} <= {bound:.0f} %, simulated and published "
+        f"(published {published:.1f} % {'meets' if pub_ok else 'misses'} it)",
+        "holds": sim_ok and pub_ok,
+        "at_least": sim_ok,
+    }
 
 
 NEW = ("new_mrac", "mrac_un", "dfmrac", "dfmrac_un")
@@ -158,8 +178,7 @@ def spread_claim(experiment, table, metric, row_key, rows, bound) -> Callable[[P
         return {
             "published": round(pub, 1),
             "simulated": round(sim, 1),
-            "criterion": f"largest spread between controllers <= {bound:.0f} %",
-            "holds": bool(sim <= bound),
+            **bound_verdict("largest spread between controllers", sim, pub, bound),
         }
 
     compute.tables = (table,)
@@ -178,25 +197,49 @@ UN_EXPERIMENTS = (
 )
 
 
+#: The unknown-input-matrix laws and the laws they extend (Ch. 4).
+UN_PAIRS = (("mrac_un", "new_mrac"), ("dfmrac_un", "dfmrac"))
+
+#: Largest relative difference ``|un / base - 1|`` below which two laws' cells are the same
+#: figure: the published tables print three to four significant digits.
+INDISTINGUISHABLE = 1e-3
+
+
+def un_gap(tables: list[pd.DataFrame]) -> float:
+    """Largest ``|un / base - 1|`` over every cell of ``tables`` and :data:`UN_PAIRS`."""
+    gaps = [np.abs(t[un] / t[base] - 1.0).to_numpy(dtype=float) for t in tables
+            for un, base in UN_PAIRS]  # fmt: skip
+    return float(np.nanmax(np.concatenate(gaps)))
+
+
+def un_gap_text(simulated: float, published: float) -> str:
+    """How far the simulated 'un' laws are from their base laws, beside the published gap;
+    below :data:`INDISTINGUISHABLE` the simulation cannot tell them apart."""
+    if simulated <= INDISTINGUISHABLE:
+        how = f"at most {simulated:.2g} relative: the simulation cannot tell them apart"
+    else:
+        how = f"up to {simulated:.2g} relative"
+    return (
+        f"simulated: the un laws differ from their base laws by {how} "
+        f"(published: up to {published:.2g})"
+    )
+
+
 def unknown_input_claim(bound: float) -> Callable[[Path], dict]:
-    """Mean improvement of MRAC un over new MRAC and DFMRAC un over DFMRAC, in %."""
+    """Mean improvement of MRAC un over new MRAC and DFMRAC un over DFMRAC, in %, and how
+    far apart the simulated laws are (:func:`un_gap`)."""
 
     def stat(tables: list[pd.DataFrame]) -> float:
-        vals = []
-        for t in tables:
-            vals.append((1 - t["mrac_un"] / t["new_mrac"]).to_numpy())
-            vals.append((1 - t["dfmrac_un"] / t["dfmrac"]).to_numpy())
+        vals = [(1 - t[un] / t[base]).to_numpy() for t in tables for un, base in UN_PAIRS]
         return float(100.0 * np.concatenate(vals).mean())
 
     def compute(root: Path | SimulatedCells) -> dict:
-        pub = stat([_pub_table(t, m) for _, t, m, _ in UN_EXPERIMENTS])
-        sim = stat([_simulated(root, e, t, m, k) for e, t, m, k in UN_EXPERIMENTS])
-        return {
-            "published": round(pub, 1),
-            "simulated": round(sim, 1),
-            "criterion": f"mean improvement of the 'un' extensions <= {bound:.0f} %",
-            "holds": bool(sim <= bound),
-        }
+        pubs = [_pub_table(t, m) for _, t, m, _ in UN_EXPERIMENTS]
+        sims = [_simulated(root, e, t, m, k) for e, t, m, k in UN_EXPERIMENTS]
+        pub, sim = stat(pubs), stat(sims)
+        out = bound_verdict("mean improvement of the 'un' extensions", sim, pub, bound)
+        out["criterion"] += "; " + un_gap_text(un_gap(sims), un_gap(pubs))
+        return {"published": round(pub, 1), "simulated": round(sim, 1), **out}
 
     compute.tables = tuple(t for _, t, _, _ in UN_EXPERIMENTS)
     return compute
@@ -238,7 +281,8 @@ def reduced_claim(bound: float) -> Callable[[Path], dict]:
         return {
             "published": "performance not affected (Figures 42, 57)",
             "simulated": round(worst, 2),
-            "criterion": f"largest relative difference reduced vs full <= {bound:.0f} %",
+            "criterion": f"largest relative difference reduced vs full <= {bound:.0f} %, "
+            "simulated (published: Figures 42, 57 say so, with no number to check)",
             "holds": bool(worst <= bound),
         }
 

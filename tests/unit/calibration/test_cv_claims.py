@@ -184,3 +184,21 @@ def test_every_claim_is_cell_based_or_says_why_not():
         assert bool(c.tables) != bool(c.not_cells), c.text
     assert [i for i, c in enumerate(C.CLAIMS) if not c.tables] == [10, 11, 12]
     assert C.CLAIMS[UN].tables == (4, 5, 6, 7, 8, 9, 18, 19)
+
+
+def test_a_bound_claim_fails_out_of_fold_where_the_published_cells_miss_the_bar():
+    """Every Table 4 controller predicted at PI-SFC's published value: the predicted spread
+    up to 1 um is 0 %, under the 60 % bar, but the published 66.4 % is not: the prediction
+    does not agree with the thesis's cells on the claim (one-sided it held)."""
+    pub = published()
+    pi = pub[(pub["table"] == 4) & (pub["controller"] == "pi_sfc")]
+    pi = pi.set_index(["row_label", "metric"])["value"]
+    folds = record()
+    for c in folds["t45"]["cells"]:
+        if c["table"] == 4:
+            c["simulated"] = float(pi[(c["row"], c["metric"])])
+    t = V.out_of_fold_claims(folds)
+    assert t.loc[SPREAD, "simulated"] == 0.0 and t.loc[SPREAD, "published"] == 66.4
+    assert t.loc[SPREAD, "verdict"] == V.FAILS
+    assert "(published 66.4 % misses it)" in t.loc[SPREAD, "criterion"]
+    assert "both meet the bound" in V.BAR
