@@ -31,6 +31,7 @@ from npmdm_cli.calibration.plans import resolve_config
 from npmdm_cli.calibration.protocol import PROTOCOLS
 from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.config.yaml import load_yaml
+from npmdm_cli.published.bands import band_lines
 from npmdm_cli.published.compare import parse_tables
 
 
@@ -182,7 +183,8 @@ def predicted_cells(record: dict[str, Any]) -> pd.DataFrame:
 
 def score_lines(scores: dict[str, Any]) -> list[str]:
     """The cross-validated scores in a few lines (a median never without its x1.5 share),
-    then the out-of-fold claims (:func:`~npmdm_cli.calibration.cv_claims.claims_lines`)."""
+    the conformal band (:func:`~npmdm_cli.published.bands.band_lines`: its pooled q, the
+    coverage of the leave-one-fold-out bands, per fold), then the out-of-fold claims (:func:`~npmdm_cli.calibration.cv_claims.claims_lines`)."""
     lines = [
         f"cross-validated over folds {', '.join(scores['scored_folds']) or '(none)'}"
         + (
@@ -206,19 +208,7 @@ def score_lines(scores: dict[str, Any]) -> list[str]:
             lines.append(f"  {label}: {s['n']} cells, none with a value")
     band = scores.get("band")
     if band:
-        q = band["halfwidth_log10"]
-        cov = band["out_of_fold_coverage"]["overall"]
-        half = ", ".join(
-            f"{g} x/÷ {10**v:.3g}" if v is not None else f"{g} none" for g, v in q.items()
-        )
-        where = (
-            f"{cov['inside']}/{cov['n']} = {100 * cov['coverage']:.0f} % inside"
-            if cov["n"]
-            else "no cell"
-        )
-        lines.append(
-            f"  conformal band at {100 * band['level']:.0f} %: {half}; out of fold {where}"
-        )
+        lines += ["  " + line for line in band_lines(band)]
     if scores.get("claims"):
         lines += ["  " + line for line in claims_lines(scores["claims"])]
     return lines

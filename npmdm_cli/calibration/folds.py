@@ -24,7 +24,17 @@ import numpy as np
 import pandas as pd
 
 from npmdm_cli.calibration.protocol import HIGH_MOTION, NEW_COLUMNS, OLD_COLUMNS, Protocol
-from npmdm_cli.published.bands import BAND_GROUPS, band, conformal_halfwidth, coverage
+from npmdm_cli.published.bands import (
+    BAND_GROUPS,
+    LEAVE_ONE_FOLD_OUT,
+    POOLED,
+    band,
+    conformal_halfwidth,
+    coverage,
+    fold_band_lines,
+    inside,
+    times,
+)
 
 
 def fold_of(tables: Iterable, folds: dict[str, tuple]) -> set[str]:
@@ -140,16 +150,39 @@ BAND_LEVEL = 0.8
 
 def band_record(predicted: pd.DataFrame, scored: Iterable[str], level: float = BAND_LEVEL):
     """The conformal band a cross-validated model carries into its overlay: ``level``,
-    per column group the half-width from every scored fold (None: no finite band), and
-    the cross-conformal coverage measured on the scored folds (:func:`conformal_band`)."""
+    per column group the half-width pooled over every scored fold (None: no finite band;
+    the band a new prediction gets, itself scored on no fold), the coverage of the
+    leave-one-fold-out bands on the scored folds (:func:`conformal_band`) and, per scored
+    fold, the half-width its cells got and their coverage (:func:`fold_bands`)."""
     cells, q = conformal_band(predicted, scored, level)
     return {
         "kind": "conformal",
         "level": level,
         "halfwidth_log10": {g: (v if np.isfinite(v) else None) for g, v in q.items()},
         "out_of_fold_coverage": coverage(cells),
+        "per_fold": fold_bands(cells),
         "scored_folds": sorted(set(scored)),
     }
+
+
+def fold_bands(cells: pd.DataFrame) -> dict[str, dict[str, dict]]:
+    """Per scored fold and column group (:data:`~npmdm_cli.published.bands.BAND_GROUPS`) of
+    :func:`conformal_band`'s cells: the half-width its cells got (from the other folds'
+    cells; None if not finite), the published cells ``n`` and those ``inside`` the band."""
+    published = pd.to_numeric(cells["published"], errors="coerce")
+    out: dict[str, dict[str, dict]] = {}
+    for fold, g in cells[np.isfinite(published)].groupby("fold", sort=True):
+        out[str(fold)] = {}
+        for group, columns in BAND_GROUPS.items():
+            c = g[g["controller"].isin(columns)]
+            q = pd.to_numeric(c["halfwidth_log10"], errors="coerce").to_numpy(dtype=float)
+            q = q[np.isfinite(q)]
+            out[str(fold)][group] = {
+                "halfwidth_log10": float(q.max()) if q.size else None,
+                "n": int(len(c)),
+                "inside": int(inside(c["low"], c["published"], c["high"]).sum()),
+            }
+    return out
 
 
 def conformal_band(
@@ -249,6 +282,7 @@ def compare(
                 "level": level,
                 "halfwidth_log10": halfwidth,
                 "coverage": coverage(cells),
+                "per_fold": fold_bands(cells),
             }
     med = {
         n: s["common"].get("adaptive", {}).get("median_abs_log10", np.inf)
@@ -275,19 +309,23 @@ def compare(
 
 
 def conformal_lines(res: dict[str, Any], level: float) -> list[str]:
-    """The terminal lines of each structure's conformal band (:func:`compare`)."""
+    """The terminal lines of each structure's conformal band (:func:`compare`): the pooled
+    half-widths it carries, the coverage and width of its leave-one-fold-out bands, and
+    per scored fold the half-width its cells got and their coverage ``k/n``."""
 
     def pct(c: dict) -> str:
         return f"{c['inside']}/{c['n']} = {100 * c['coverage']:.0f} %" if c["n"] else "-"
 
-    def times(q: float) -> str:
-        return f"x{10**q:.2f}" if np.isfinite(q) else "-"
+    def x(q: float) -> str:
+        return times(q).replace("x/÷", "x")
 
     lines = [
-        f"conformal band at {100 * level:.0f} % (simulated x/÷ 10^q, q from the other scored "
-        "folds' cells of the same column group; scored folds only):",
-        f"  {'structure':<20} {'q adaptive':>10} {'q baseline':>10}  {'coverage':<15} "
+        f"conformal band at {100 * level:.0f} % (simulated x/÷ 10^q per column group; scored "
+        f"folds only): q {POOLED}; coverage and width of {LEAVE_ONE_FOLD_OUT}, the band that "
+        "was scored out of fold, and per fold its q and coverage:",
+        f"  {'structure':<20} {'q pooled':>10} {'q pooled':>10}  {'coverage':<15} "
         f"{'adaptive':<15} {'high-motion':<13} {'baseline':<13} {'width':>7}",
+        f"  {'':<20} {'adaptive':>10} {'baseline':>10}",
     ]
     for name, s in res["structures"].items():
         c = s.get("conformal")
@@ -296,9 +334,10 @@ def conformal_lines(res: dict[str, Any], level: float) -> list[str]:
         q, cov = c["halfwidth_log10"], c["coverage"]
         width = cov["overall"]["median_width"]
         lines.append(
-            f"  {name:<20} {times(q['adaptive']):>10} {times(q['baseline']):>10}  "
+            f"  {name:<20} {x(q['adaptive']):>10} {x(q['baseline']):>10}  "
             f"{pct(cov['overall']):<15} {pct(cov['adaptive']):<15} "
             f"{pct(cov['high-motion adaptive']):<13} {pct(cov['baseline']):<13} "
             f"{'-' if width is None else f'x{width:.2f}':>7}"
         )
+        lines += [f"    {line}" for line in fold_band_lines(c.get("per_fold") or {})]
     return lines

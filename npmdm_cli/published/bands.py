@@ -15,7 +15,10 @@ as outside) and its **median width** ``high / low``, per :data:`GROUPS` (:func:`
 A **conformal** band (:func:`conformal_halfwidth`) is ``simulated ×/÷ 10**q`` with ``q``
 taken from the out-of-fold errors of cross-validation
 (:func:`npmdm_cli.calibration.folds.conformal_band`): its width is set by how far the model
-missed on experiments it did not see, not by how much its members disagree.
+missed on experiments it did not see, not by how much its members disagree. The ``q`` a
+model carries is pooled over every scored fold (:data:`POOLED`); its out-of-fold coverage is
+that of the leave-one-fold-out bands (:data:`LEAVE_ONE_FOLD_OUT`), each fold's ``q`` from
+the other folds, so :func:`band_lines` states both and the ``q`` and coverage per fold.
 """
 
 from __future__ import annotations
@@ -41,6 +44,64 @@ GROUPS: tuple[tuple[str, tuple[int, ...] | None, tuple[str, ...] | None], ...] =
 
 #: The column groups a conformal band's half-width is calibrated apart (their errors differ).
 BAND_GROUPS: dict[str, tuple[str, ...]] = {"adaptive": NEW, "baseline": OLD}
+
+
+#: What a cross-validated model's half-width ``q`` is: the band a new prediction gets.
+POOLED = "pooled (all folds' residuals; not itself scored out of fold)"
+#: What its out-of-fold coverage was measured on.
+LEAVE_ONE_FOLD_OUT = "the leave-one-fold-out bands (each fold's q from the other folds' cells)"
+
+
+def times(q: float | None) -> str:
+    """``x/÷1.38`` for a half-width ``q`` (log10), ``-`` for none or an infinite one."""
+    return f"x/÷{10**q:.2f}" if q is not None and np.isfinite(q) else "-"
+
+
+def _inside(c: dict) -> str:
+    return f"{c['inside']}/{c['n']}" if c.get("n") else "no cell"
+
+
+def fold_band_lines(per_fold: dict[str, dict[str, dict]]) -> list[str]:
+    """One line per scored fold: per column group the ``q`` its cells got (from the other
+    folds) and how many of them it covered, ``k/n``
+    (:func:`npmdm_cli.calibration.folds.fold_bands`)."""
+    return [
+        f"{fold}: "
+        + ", ".join(f"{g} {times(c['halfwidth_log10'])} {_inside(c)}" for g, c in groups.items())
+        for fold, groups in per_fold.items()
+    ]
+
+
+def band_lines(band: dict) -> list[str]:
+    """A cross-validated model's conformal band in words
+    (:func:`npmdm_cli.calibration.folds.band_record`): the pooled ``q`` it carries, then the
+    out-of-fold coverage with what it was measured on, overall and per fold."""
+    q = band.get("halfwidth_log10") or {}
+    oof = (band.get("out_of_fold_coverage") or {}).get("overall") or {}
+    groups = band.get("out_of_fold_coverage") or {}
+    lines = [
+        f"conformal band at {100 * band['level']:.0f} %, q {POOLED}: "
+        + ", ".join(f"{g} {times(v)}" for g, v in q.items())
+    ]
+    if oof.get("n"):
+        width = oof.get("median_width")
+        lines.append(
+            f"out of fold, measured on {LEAVE_ONE_FOLD_OUT}: {_inside(oof)} = "
+            f"{100 * oof['coverage']:.0f} % inside"
+            + ("" if width is None else f", median width x{width:.2f}")
+            + " ("
+            + ", ".join(f"{g} {_inside(groups[g])}" for g in BAND_GROUPS if g in groups)
+            + ")"
+        )
+    else:
+        lines.append("out of fold: no cell scored")
+    per_fold = band.get("per_fold")
+    lines += (
+        [f"  {line}" for line in fold_band_lines(per_fold)]
+        if per_fold
+        else ["  per fold: not in this record"]
+    )
+    return lines
 
 
 def band(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -207,20 +207,17 @@ INDISTINGUISHABLE = 1e-3
 
 def un_gap(tables: list[pd.DataFrame]) -> float:
     """Largest ``|un / base - 1|`` over every cell of ``tables`` and :data:`UN_PAIRS`."""
-    gaps = [np.abs(t[un] / t[base] - 1.0).to_numpy(dtype=float) for t in tables
-            for un, base in UN_PAIRS]  # fmt: skip
+    gaps = [np.abs(t[u] / t[b] - 1.0).to_numpy(float) for t in tables for u, b in UN_PAIRS]
     return float(np.nanmax(np.concatenate(gaps)))
 
 
 def un_gap_text(simulated: float, published: float) -> str:
     """How far the simulated 'un' laws are from their base laws, beside the published gap;
     below :data:`INDISTINGUISHABLE` the simulation cannot tell them apart."""
+    how = f"up to {simulated:.2g} relative"
     if simulated <= INDISTINGUISHABLE:
         how = f"at most {simulated:.2g} relative: the simulation cannot tell them apart"
-    else:
-        how = f"up to {simulated:.2g} relative"
-    return (
-        f"simulated: the un laws differ from their base laws by {how} "
+    return f"simulated: the un laws differ from their base laws by {how} " + (
         f"(published: up to {published:.2g})"
     )
 

@@ -29,7 +29,14 @@ import pandas as pd
 
 from npmdm_cli.analysis.labels import metric_label
 from npmdm_cli.analysis.metrics import METRIC_LABELS
-from npmdm_cli.published.bands import coverage, coverage_title
+from npmdm_cli.published.bands import (
+    LEAVE_ONE_FOLD_OUT,
+    POOLED,
+    coverage,
+    coverage_title,
+    fold_band_lines,
+    times,
+)
 from npmdm_cli.published.evaluation import claims_held, verdict
 from npmdm_cli.report import plots as P
 from npmdm_cli.report.axes import LOG_SPAN, axis_quantity, decade_ticks, log_axis
@@ -294,15 +301,8 @@ def _band_blocks(path: Path, model: str) -> list[tuple]:
                      width, str(g["no_band"])])  # fmt: skip
     files = f"(`models/{model}/band.csv`, `models/{model}/bands.json`)"
     if doc.get("kind") == "conformal":
-        oof = doc.get("out_of_fold") or {}
-        text = (
-            f"`{model}` carries a conformal band at {100 * doc['level']:.0f} % {files}: each "
-            f"cell is simulated ×/÷ 10^q, q per column group from the cross-validation's "
-            f"out-of-fold errors on folds {', '.join(doc.get('scored_folds') or [])}. "
-            f"Out of fold (the coverage that predicts): "
-            f"{coverage_title(oof) if oof else 'not recorded'}. The table below is "
-            f"in-sample: the model was fitted on these cells, so it flatters the band."
-        )
+        text = f"`{model}` carries a conformal band at {100 * doc['level']:.0f} % {files}. "
+        text += _conformal_text(doc)
     else:
         text = (
             f"`{model}` is an ensemble of {', '.join(doc['members'])} ({rule}). Its value is "
@@ -313,6 +313,53 @@ def _band_blocks(path: Path, model: str) -> list[tuple]:
     header = ["cells", "n", "inside (coverage)", "median band width high/low", "without band"]
     caption = "Prediction bands: " + coverage_title(doc["groups"])
     return [("p", text), ("table", header, rows, {"id": "bands", "caption": caption})]
+
+
+def _pct(c: dict) -> str:
+    return f"{c['inside']}/{c['n']} = {100 * c['coverage']:.0f} %"
+
+
+def _conformal_text(doc: dict) -> str:
+    """A cross-validated model's band (``bands.json``): the pooled half-widths it carries,
+    the coverage of the leave-one-fold-out bands (overall and per fold), and the in-sample
+    coverage of the table below, each number with what it was measured on."""
+    q = ", ".join(f"{g} {times(v).replace('x/÷', '×/÷')}"
+                  for g, v in (doc.get("halfwidth_log10") or {}).items())  # fmt: skip
+    text = (
+        f"Each cell is simulated ×/÷ 10^q, q per column group ({q}) from the "
+        f"cross-validation's out-of-fold errors on folds "
+        f"{', '.join(doc.get('scored_folds') or [])}, {POOLED}."
+    )
+    oof = (doc.get("out_of_fold") or {}).get("overall") or {}
+    if oof.get("n"):
+        text += (
+            f" What was scored out of fold is {LEAVE_ONE_FOLD_OUT}: "
+            f"{coverage_title(doc['out_of_fold'])}"
+        )
+        per_fold = doc.get("per_fold")
+        text += (
+            "; per fold (q its cells got, cells inside) "
+            + "; ".join(fold_band_lines(per_fold)).replace("x/÷", "×/÷")
+            + "."
+            if per_fold
+            else "; per fold: not recorded."
+        )
+    else:
+        text += " Out of fold: not recorded."
+    ins = (doc.get("groups") or {}).get("overall") or {}
+    if ins.get("n"):
+        high = doc["groups"].get("high-motion adaptive") or {}
+        text += (
+            f" The table below is in-sample (the model was fitted on these cells, banded "
+            f"with the pooled q): coverage {_pct(ins)}"
+            + (f" (high-motion adaptive {_pct(high)})" if high.get("n") else "")
+        )
+        if oof.get("n"):
+            a, b = ins["coverage"], oof["coverage"]
+            rel = "below" if a < b else "above" if a > b else "equal to"
+            text += f", {rel} the {100 * b:.0f} % out of fold"
+        text += "."
+    return text
 
 
 def _verdict(holds) -> str:

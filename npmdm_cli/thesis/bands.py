@@ -13,7 +13,14 @@ from pathlib import Path
 
 import pandas as pd
 
-from npmdm_cli.published.bands import CELL, band_frame, conformal_frame, coverage
+from npmdm_cli.published.bands import (
+    CELL,
+    LEAVE_ONE_FOLD_OUT,
+    POOLED,
+    band_frame,
+    conformal_frame,
+    coverage,
+)
 from npmdm_cli.published.compare import compare, parse_tables
 from npmdm_cli.report.tables import load_results
 
@@ -79,8 +86,10 @@ def write_conformal_bands(out_dir: Path, cells: pd.DataFrame, band: dict, record
     every cell ``simulated ×/÷ 10**q`` with the half-widths ``band`` carries
     (:func:`npmdm_cli.calibration.folds.band_record`); returns the coverage on ``cells``.
 
-    The model was fitted on these cells, so this coverage is in-sample; the one that
-    predicts is ``band["out_of_fold_coverage"]``, written beside it.
+    The model was fitted on these cells, so this coverage is in-sample. The half-widths
+    are pooled over every scored fold and were themselves scored on no fold; what was
+    scored out of fold is the leave-one-fold-out bands (``band["out_of_fold_coverage"]``,
+    and per fold its half-width and coverage, ``band["per_fold"]``), written beside it.
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -92,12 +101,15 @@ def write_conformal_bands(out_dir: Path, cells: pd.DataFrame, band: dict, record
         "kind": "conformal",
         "level": band["level"],
         "halfwidth_log10": band["halfwidth_log10"],
+        "halfwidth_is": POOLED,
         "band": "simulated x/÷ 10**q, q per column group from the cross-validation's "
         "out-of-fold errors (split conformal)",
         "coverage": "share of published cells with low <= published <= high",
         "groups": stats,
         "groups_are": "in-sample: the model was fitted on every fold",
         "out_of_fold": band.get("out_of_fold_coverage"),
+        "out_of_fold_is": f"coverage of {LEAVE_ONE_FOLD_OUT}, not of the pooled q",
+        "per_fold": band.get("per_fold"),
         "scored_folds": band.get("scored_folds"),
     }
     (out_dir / "bands.json").write_text(json.dumps(doc, indent=2) + "\n")
