@@ -301,6 +301,25 @@ scores:
           coverage: 0.5
           no_band: 0
           median_width: 2.373316535801041
+      per_fold:
+        t1617:
+          adaptive:
+            halfwidth_log10: 0.12823639327274164
+            n: 12
+            inside: 3
+          baseline:
+            halfwidth_log10: 0.3983430111986806
+            n: 6
+            inside: 6
+        t67:
+          adaptive:
+            halfwidth_log10: 0.3586382860762404
+            n: 64
+            inside: 64
+          baseline:
+            halfwidth_log10: 0.18767783256925705
+            n: 32
+            inside: 13
       scored_folds:
       - t1617
       - t67
