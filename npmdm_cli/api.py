@@ -13,7 +13,8 @@
 
 Each function validates its input as the command line does and raises one exception type,
 :class:`NpmdmError`, whose message is the line(s) the command would print before exiting
-with code 2. Every import happens inside the functions, so ``import npmdm_cli`` stays cheap.
+with code 2. Apart from the configuration's error type (standard library only), every import
+happens inside the functions, so ``import npmdm_cli`` stays cheap.
 """
 
 from __future__ import annotations
@@ -24,6 +25,8 @@ import json
 from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
+
+from npmdm_cli.config.errors import ConfigError
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -51,8 +54,6 @@ def user_problems(exc: BaseException) -> list[str] | None:
     The same mapping as :func:`npmdm_cli.cli.app.guarded`: a config error prints its
     problems, the other user errors one ``npmdm: ...`` line.
     """
-    from npmdm_cli.config.errors import ConfigError
-
     if isinstance(exc, NpmdmError):
         return exc.problems
     if isinstance(exc, ConfigError):

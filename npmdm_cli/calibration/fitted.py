@@ -9,6 +9,7 @@ from typing import Any
 
 from npmdm_cli.calibration.config import CalibrationConfig, with_also
 from npmdm_cli.calibration.output import FittedOn, Overlay, read_overlay, split_parts, write_overlay
+from npmdm_cli.calibration.registry import fitted_under
 from npmdm_cli.config.errors import ConfigError
 
 
@@ -29,8 +30,6 @@ def write_fitted_overlay(
     ``name`` and ``training`` (experiment configs) default to the calibration's own: a
     fold's overlay gives its name and the experiments its fit saw.
     """
-    from npmdm_cli.calibration.registry import fitted_under
-
     ov_path = path
     name = name or cfg.name
     plant, implementation = split_parts({**cfg.fixed, **with_also(cfg, values)})

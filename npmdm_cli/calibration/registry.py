@@ -21,10 +21,14 @@ from typing import Any, Literal
 
 from pydantic import Field, ValidationError
 
+from npmdm_cli.calibration.config import param_path, scoped_values
 from npmdm_cli.calibration.output import SETUP_KEYS, Overlay, part_of, read_overlay
+from npmdm_cli.calibration.plans import resolve_config
 from npmdm_cli.config.errors import ConfigError, format_validation_error
+from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.models.parameters import Strict
+from npmdm_cli.study.experiment import build_runs, load_config
 
 #: Where the shipped models live (package data).
 OVERLAYS_DIR = Path(__file__).resolve().with_name("overlays")
@@ -219,8 +223,6 @@ def _lookup(doc: Any, key: str) -> tuple[bool, Any]:
 
 def applied(ov: Overlay, config: str | None) -> dict[str, Any]:
     """The values the model sets in experiment ``config`` (its file stem), by config path."""
-    from npmdm_cli.calibration.config import scoped_values
-
     return scoped_values(ov.values, dict(ov.only), config)
 
 
@@ -296,10 +298,6 @@ def setup_warnings(
 def fitted_under(cfg: Any, source: Path) -> dict[str, list[Any]]:
     """The set-up of a calibration's training experiments (:data:`SETUP_KEYS` -> values),
     with its fixed values applied; a key fitted in an experiment is the model's own there."""
-    from npmdm_cli.calibration.config import param_path
-    from npmdm_cli.calibration.plans import resolve_config
-    from npmdm_cli.study.experiment import build_runs
-
     out: dict[str, list[Any]] = {k: [] for k in SETUP_KEYS}
     fixed = [f"{k}={v!r}" for k, v in cfg.fixed.items()]
     for spec in cfg.experiments:
@@ -374,11 +372,6 @@ def _scores(ov: Overlay) -> str:
 def resolved_dump(path: Path, sets: list[str] | None) -> dict | None:
     """The config at ``path`` with ``sets``, validated and dumped (None if it is invalid:
     the run itself then says why)."""
-    from pydantic import ValidationError
-
-    from npmdm_cli.config.schema import ExperimentConfig
-    from npmdm_cli.study.experiment import load_config
-
     try:
         raw, _, _ = load_config(path, sets)
         return ExperimentConfig.model_validate(raw).model_dump(mode="json")

@@ -22,6 +22,7 @@ from typing import Annotated
 import typer
 
 from npmdm_cli.cli.conventions import CONTEXT_SETTINGS, NpmdmGroup
+from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.fingerprint import __version__
 from npmdm_cli.progress import progress
 
@@ -138,8 +139,6 @@ def guarded(fn):
 
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
-        from npmdm_cli.config.errors import ConfigError  # late: pydantic, not for `--help`
-
         try:
             return fn(*args, **kwargs)
         except typer.Exit:

@@ -9,6 +9,7 @@ from typing import Annotated
 import typer
 
 from npmdm_cli.cli.app import UsageError, app, guarded, say
+from npmdm_cli.control.presets import PRESETS
 
 
 @app.command("bench")
@@ -50,7 +51,6 @@ def bench_cmd(
     """
     # late: the command's machinery stays out of `npmdm --help`
     from npmdm_cli import bench as B
-    from npmdm_cli.control.presets import PRESETS
 
     unknown = [p for p in preset or [] if p not in PRESETS]
     if unknown:

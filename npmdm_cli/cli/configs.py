@@ -13,6 +13,7 @@ from typing import Annotated
 import typer
 
 from npmdm_cli.cli.app import _fail, app, guarded
+from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.progress import plural
 
 
@@ -37,7 +38,6 @@ def validate_cmd(
 ) -> None:
     """Validate config files (and their whole run matrix)."""
     # late: the command's machinery stays out of `npmdm --help`
-    from npmdm_cli.config.errors import ConfigError
     from npmdm_cli.study.experiment import build_runs
 
     problems: list[str] = []
@@ -67,7 +67,6 @@ def design_cmd(
 ) -> None:
     """Print the PI-SFC, feed-forward and reference-model design (Section 1.4.4, Appendix A.1)."""
     # late: the command's machinery stays out of `npmdm --help`
-    from npmdm_cli.config.errors import ConfigError
     from npmdm_cli.control.design import DesignError
     from npmdm_cli.study.designs import make_design
     from npmdm_cli.study.experiment import load_config

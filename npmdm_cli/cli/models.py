@@ -11,6 +11,7 @@ from typing import Any
 
 from npmdm_cli.cli.app import app, guarded, say
 from npmdm_cli.cli.tables import print_table
+from npmdm_cli.config.errors import ConfigError
 
 #: An overlay's ``status`` as the table shows it.
 STATUS_TEXT = {
@@ -85,7 +86,6 @@ def model_rows() -> list[list[str]]:
     """``[model, status, fitted on, training, hold-out]`` per shipped model."""
     from npmdm_cli.calibration.output import read_overlay
     from npmdm_cli.calibration.registry import is_ensemble, read_ensemble, shipped
-    from npmdm_cli.config.errors import ConfigError
 
     rows = []
     for name, path in shipped().items():

@@ -14,6 +14,7 @@ import typer
 
 from npmdm_cli.cli.app import UsageError, app, guarded, say
 from npmdm_cli.cli.tables import print_table, wrapped
+from npmdm_cli.control.presets import PRESETS
 
 #: The parts of ``u_ad`` a feature can belong to, as :func:`feature_parts` names them:
 #: ``beta_s`` the matched uncertainty's regressor (``W_s``, Eq. 39), ``u_n`` the nominal
@@ -64,7 +65,6 @@ def preset_rows() -> list[dict]:
     """
     from npmdm_cli.control.laws import MODULES
     from npmdm_cli.control.laws.options import OBSERVER_PRESETS
-    from npmdm_cli.control.presets import PRESETS
 
     configs = {m.NAME: m.Config for m in MODULES}
     rows = []

@@ -36,6 +36,7 @@ from npmdm_cli.models.extended_plant import pack_extensions
 from npmdm_cli.models.friction import sign_code
 from npmdm_cli.models.parameters import PlantParameters
 from npmdm_cli.models.plant_setup import pack, required_substeps, state_space
+from npmdm_cli.models.sensor import ar1_coefficient, gauss_markov_noise
 from npmdm_cli.study.scenario import scenario_states
 from npmdm_cli.util.memo import Memo, json_key
 
@@ -138,8 +139,6 @@ def _reference_arrays(cfg: ExperimentConfig, ts: float, n: int) -> tuple[np.ndar
 
 def _noise(seed: int, n: int, std: float, ts: float, tau_c: float) -> np.ndarray:
     if std > 0 and tau_c > 0:
-        from npmdm_cli.models.sensor import gauss_markov_noise  # imports scipy.signal
-
         draws = np.random.default_rng(seed).standard_normal(n)
         return gauss_markov_noise(draws, std, ts, tau_c)
     if std > 0:
@@ -188,8 +187,6 @@ class SignalChunks:
         if tau_c <= 0:
             return draws * std
         from scipy.signal import lfilter  # as models.sensor (scipy.signal loads on use)
-
-        from npmdm_cli.models.sensor import ar1_coefficient
 
         a = ar1_coefficient(self.ts, tau_c)
         b0 = math.sqrt(1.0 - a * a) * std

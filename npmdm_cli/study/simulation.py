@@ -28,7 +28,10 @@ from npmdm_cli.control.design import Design
 from npmdm_cli.control.laws import ControllerConfig
 from npmdm_cli.control.observer import ObserverDesign
 from npmdm_cli.engine import inputs as I
+from npmdm_cli.engine.batch import simulate_batch, stack
 from npmdm_cli.engine.codes import N_TRACE, STATUS_OK, STATUS_REASONS, TRACE_COLUMNS
+from npmdm_cli.engine.loop import advance, simulate
+from npmdm_cli.engine.start import initial_state
 from npmdm_cli.models.friction import stribeck_force_array
 from npmdm_cli.models.parameters import PlantParameters
 from npmdm_cli.models.plant_setup import P_DELTA, P_FC, P_FORCE, P_FS, P_KATG, P_SIGMA, P_SIGN, P_VS
@@ -250,8 +253,6 @@ def run(inputs: KernelInputs, trace_every: int = 0) -> RunOutput:
             )
     if inputs.chunks is not None:
         return _run_streamed(inputs, trace_every)
-    from npmdm_cli.engine.loop import simulate
-
     out = I.outputs(inputs.n_steps, inputs.n_features, trace_every)
     status, done, w = simulate(inputs.kernel, out, trace_every)
     traces: dict[str, np.ndarray] = {}
@@ -277,9 +278,6 @@ def _run_streamed(inputs: KernelInputs, trace_every: int) -> RunOutput:
     The same samples as one kernel call on the whole signals (``advance`` carries the
     state); after a divergence every metric is NaN, as the whole-record path makes them.
     """
-    from npmdm_cli.engine.loop import advance
-    from npmdm_cli.engine.start import initial_state
-
     chunks, (ts, window) = inputs.chunks, inputs.window
     n = inputs.n_steps
     sl = window_slice(n, ts, window)
@@ -342,8 +340,6 @@ def batch_args(inputs: list[KernelInputs]) -> tuple[I.Inputs, np.ndarray, np.nda
     Signals are padded to the longest run, regressors to the largest feature count; all
     runs must share the filter shapes (the DOB kind).
     """
-    from npmdm_cli.engine.batch import stack
-
     return stack([i.kernel for i in inputs])
 
 
@@ -352,8 +348,6 @@ def run_batch(inputs: list[KernelInputs]) -> list[RunOutput]:
 
     Gives the same error signals as :func:`run` on each input, bit for bit.
     """
-    from npmdm_cli.engine.batch import simulate_batch
-
     whole = [i for i in inputs if i.chunks is None]
     streamed_outs = {id(i): run(i) for i in inputs if i.chunks is not None}  # one at a time
     if not whole:

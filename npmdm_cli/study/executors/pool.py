@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from npmdm_cli.engine import inputs as I
+from npmdm_cli.engine.loop import load_kernel
 from npmdm_cli.study import rows as rows_mod  # looked up at each call: tests patch it
 from npmdm_cli.study.executors.base import POLL_S, Sink, StopFlag, worker_count
 from npmdm_cli.study.matrix import Run
@@ -38,8 +39,6 @@ def _load_kernel(r: Run, traces: bool) -> None:
     pool loads it from numba's cache itself (about a second each on a busy machine). Any
     problem is left to the workers, which report it as the run's failure.
     """
-    from npmdm_cli.engine.loop import load_kernel  # the compiled kernel: loaded on first use
-
     with contextlib.suppress(Exception):
         inp = prepare(r.scenario, r.ctrl, r.noise_seed)
         every = max(1, r.scenario.traces.every) if traces else 0
