@@ -59,7 +59,7 @@ def user_problems(exc: BaseException) -> list[str] | None:
     if isinstance(exc, ConfigError):
         return list(exc.problems)
     from npmdm_cli.cli.app import UsageError
-    from npmdm_cli.study.executors import SchedulerError
+    from npmdm_cli.study.executors.base import SchedulerError
     from npmdm_cli.study.records import OutputDirError
     from npmdm_cli.thesis.runs import CatalogueError
 

@@ -226,7 +226,6 @@ def score_lines(scores: dict[str, Any]) -> list[str]:
 
 __all__ = [
     "FoldFailed",
-    "cv_scores",
     "fold_configs",
     "fold_setup",
     "predicted_cells",

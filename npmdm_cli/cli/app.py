@@ -96,7 +96,7 @@ def install_signal_handlers() -> None:
     KeyboardInterrupt: every ``finally`` and pool shutdown then runs on both signals.
 
     Sweeps replace both handlers by a flag while they run
-    (:func:`npmdm_cli.study.executors.deferred_signals`).
+    (:func:`npmdm_cli.study.executors.base.deferred_signals`).
     """
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGTERM, _raise_terminated)
@@ -153,7 +153,7 @@ def guarded(fn):
             quiet_broken_pipe()
         except Exception as exc:  # noqa: BLE001
             # imported only on failure: they pull in numpy/pandas, which start-up avoids
-            from npmdm_cli.study.executors import SchedulerError
+            from npmdm_cli.study.executors.base import SchedulerError
             from npmdm_cli.study.records import ENVIRONMENT_ERRNOS, OutputDirError, storage_error
 
             if isinstance(exc, (OutputDirError, SchedulerError)):  # StorageError: 1 or 2

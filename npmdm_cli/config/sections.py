@@ -22,14 +22,13 @@ from npmdm_cli.models.friction import sign_code
 from npmdm_cli.models.lugre import LugreConfig
 from npmdm_cli.models.parameters import (
     PARAMETER_SETS,
-    TABLE11_Q_LQR,
-    TABLE11_R_LQR,
     NonNegative,
     ParameterSetName,
     PlantParameters,
     Positive,
     Strict,
 )
+from npmdm_cli.models.parameters.table11 import TABLE11_Q_LQR, TABLE11_R_LQR
 from npmdm_cli.models.position_force import MAX_DEGREE
 from npmdm_cli.models.sensor import PeriodicErrorConfig
 from npmdm_cli.models.structure import TwoMassConfig

@@ -4,7 +4,7 @@ The thesis (Section 1.4.2, Appendix A.1) only *guesses* the Stribeck parameters 
 and asks, in Chapter 6, for "identification techniques to obtain the real parameters of
 the friction model" and to "validate if the Stribeck friction model considered for this
 system is suitable or not". This package answers both from a log of constant-velocity
-segments (:func:`npmdm_cli.models.references.velocity_segments`):
+segments (:func:`npmdm_cli.models.references.segments.velocity_segments`):
 
 * :mod:`~npmdm_cli.identification.segments` finds the constant-velocity windows of a log
   and their steady-state friction force (Eq. 1 with ``z_ddot = 0``);
@@ -13,15 +13,3 @@ segments (:func:`npmdm_cli.models.references.velocity_segments`):
   and R^2 (how well a static Stribeck curve fits), and the overlay of identified values;
 * :mod:`~npmdm_cli.identification.experiment` simulates a config's identification run.
 """
-
-from npmdm_cli.identification.segments import SegmentOptions, SteadyForces, steady_forces
-from npmdm_cli.identification.stribeck import FrictionFit, fit_stribeck, stribeck_model
-
-__all__ = [
-    "FrictionFit",
-    "SegmentOptions",
-    "SteadyForces",
-    "fit_stribeck",
-    "steady_forces",
-    "stribeck_model",
-]

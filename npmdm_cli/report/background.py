@@ -34,6 +34,7 @@ from concurrent.futures import Future, ProcessPoolExecutor, wait
 from pathlib import Path
 
 from npmdm_cli.report.pages import report_stages
+from npmdm_cli.study.executors.base import Interrupted
 from npmdm_cli.util.workers import kill_pool, signals_held, worker_init
 
 __all__ = ["BackgroundReports"]
@@ -217,10 +218,6 @@ class BackgroundReports:
                 self._proc.join(5)
                 code = self._proc.exitcode
                 if code is not None and -code in (signal.SIGINT, signal.SIGTERM):
-                    # late: the executors' package loads the engine (numba), which a reused
-                    # reproduce never needs
-                    from npmdm_cli.study.executors.base import Interrupted
-
                     raise Interrupted(-code) from None  # the report was signalled, not broken
                 raise RuntimeError(
                     f"the report process ended unexpectedly (exit code {self._proc.exitcode})"

@@ -30,12 +30,14 @@ from npmdm_cli.control.laws.options import (
 )
 from npmdm_cli.control.observer import OBSERVER_KINDS, ObserverDesign
 from npmdm_cli.engine import inputs as I
-from npmdm_cli.models import references as refs
 from npmdm_cli.models.estimators import differentiator_ss, discretise, tau_from_cutoff_hz
 from npmdm_cli.models.extended_plant import pack_extensions
 from npmdm_cli.models.friction import sign_code
 from npmdm_cli.models.parameters import PlantParameters
 from npmdm_cli.models.plant_setup import pack, required_substeps, state_space
+from npmdm_cli.models.references.periodic import UnitSine, constant, scaled_sine, sine, unit_sine
+from npmdm_cli.models.references.segments import velocity_segments
+from npmdm_cli.models.references.steps import multi_step
 from npmdm_cli.models.sensor import ar1_coefficient, gauss_markov_noise
 from npmdm_cli.study.scenario import scenario_states
 from npmdm_cli.util.memo import Memo, json_key
@@ -62,15 +64,15 @@ def reference_signals(cfg: ExperimentConfig, t: np.ndarray) -> tuple[np.ndarray,
     """``r, r_dot, r_ddot`` at the sample times ``t`` (analytic)."""
     ref = cfg.reference
     if ref.kind == "sine":
-        return refs.sine(t, ref.amplitude_m, ref.frequency_hz, ref.phase_rad, ref.offset_m)
+        return sine(t, ref.amplitude_m, ref.frequency_hz, ref.phase_rad, ref.offset_m)
     if ref.kind == "constant":
-        return refs.constant(t, ref.value_m)
+        return constant(t, ref.value_m)
     if ref.kind == "velocity_segments":
-        return refs.velocity_segments(
+        return velocity_segments(
             t, ref.v_min_m_s, ref.v_max_m_s, ref.n_levels, ref.dwell_s, ref.stroke_m,
             ref.a_max_m_s2, ref.j_max_m_s3, ref.rest_s, ref.start_s, ref.initial_m,
         )  # fmt: skip
-    return refs.multi_step(t, ref.spec())  # the limits of models.references.kinds.StepLimitLaw
+    return multi_step(t, ref.spec())  # the limits of models.references.kinds.StepLimitLaw
 
 
 def substeps_for(cfg: ExperimentConfig, true: PlantParameters | None = None) -> int:
@@ -121,17 +123,15 @@ _REFERENCE_MODELS: Memo[tuple[np.ndarray, np.ndarray]] = Memo(16)
 
 
 #: The amplitude-free sin/cos of the sine references, shared by a sweep over the amplitude.
-_UNIT_SINES: Memo[refs.UnitSine] = Memo(2)
+_UNIT_SINES: Memo[UnitSine] = Memo(2)
 
 
 def _reference_arrays(cfg: ExperimentConfig, ts: float, n: int) -> tuple[np.ndarray, ...]:
     ref = cfg.reference
     if ref.kind == "sine":  # sin and cos once per frequency, phase and length: same numbers
         f, phase = ref.frequency_hz, ref.phase_rad
-        unit = _UNIT_SINES.get(
-            (f, phase, ts, n), lambda: refs.unit_sine(np.arange(n) * ts, f, phase)
-        )
-        profile = refs.scaled_sine(unit, ref.amplitude_m, ref.offset_m)
+        unit = _UNIT_SINES.get((f, phase, ts, n), lambda: unit_sine(np.arange(n) * ts, f, phase))
+        profile = scaled_sine(unit, ref.amplitude_m, ref.offset_m)
     else:
         profile = reference_signals(cfg, np.arange(n) * ts)
     return tuple(np.ascontiguousarray(a, dtype=np.float64) for a in profile)
@@ -170,8 +170,8 @@ class SignalChunks:
         t = np.arange(k0, k1) * self.ts
         ref = self.cfg.reference
         if ref.kind == "sine":  # as _reference_arrays: unit sine, then scaled
-            unit = refs.unit_sine(t, ref.frequency_hz, ref.phase_rad)
-            profile = refs.scaled_sine(unit, ref.amplitude_m, ref.offset_m)
+            unit = unit_sine(t, ref.frequency_hz, ref.phase_rad)
+            profile = scaled_sine(unit, ref.amplitude_m, ref.offset_m)
         else:
             profile = reference_signals(self.cfg, t)
         r, rd, rdd = (np.ascontiguousarray(a, dtype=np.float64) for a in profile)

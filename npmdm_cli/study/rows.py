@@ -14,9 +14,10 @@ import numpy as np
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS, error_metrics
 from npmdm_cli.engine import codes as K  # not loop: numba and scipy.signal load on use
 from npmdm_cli.study.matrix import Run
+from npmdm_cli.study.packing import window_slice
 from npmdm_cli.study.records import StorageError, scenario_hash, storage_error
 from npmdm_cli.study.scenario import scenario_recovery
-from npmdm_cli.study.simulation import RunOutput, nominal_error, prepare, run, window_slice
+from npmdm_cli.study.simulation import RunOutput, nominal_error, prepare, run
 from npmdm_cli.study.traces import trace_digest
 
 

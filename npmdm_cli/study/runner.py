@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 from npmdm_cli.control.laws import LAWS
 from npmdm_cli.engine.plan import expect
 from npmdm_cli.progress import REUSED
+from npmdm_cli.study.executors.base import Sink, deferred_signals
 from npmdm_cli.study.matrix import Run
 from npmdm_cli.study.records import (
     StorageError,
@@ -107,12 +108,10 @@ def run_records(
             on_done({**rec, REUSED: True})
     if not todo:
         return rows, 0
-    from npmdm_cli.study import executors as X
-
     expect(LAWS[r.ctrl.law] for r in todo)  # a matrix with a robust law: one loop for all
-    sink = X.Sink(str(records_dir), rows, on_done)
+    sink = Sink(str(records_dir), rows, on_done)
     try:
-        _execute(X, todo, jobs, sink, trace_dir, scheduler, executor, save_traces)
+        _execute(todo, jobs, sink, trace_dir, scheduler, executor, save_traces)
     except StorageError as exc:
         kept = sum(1 for k in rows if record_path(records_dir, k).is_file())
         if kept:
@@ -123,19 +122,22 @@ def run_records(
     return rows, len(todo)
 
 
-def _execute(X, todo, jobs, sink, trace_dir, scheduler, executor, save_traces) -> None:
+def _execute(todo, jobs, sink, trace_dir, scheduler, executor, save_traces) -> None:
     """Hand ``todo`` to the executor :func:`run_matrix` describes."""
-    with X.deferred_signals() as stop:
+    # late: the executors import the engine's numba code; validate and reused runs need none
+    from npmdm_cli.study.executors import dask_cluster, local, pool
+
+    with deferred_signals() as stop:
         if scheduler is not None:
-            X.dask(todo, jobs, scheduler, sink, trace_dir, stop)
+            dask_cluster.dask(todo, jobs, scheduler, sink, trace_dir, stop)
         elif jobs > 1 and len(todo) > 1 and executor == "threads" and save_traces:
-            X.traced_threads(todo, jobs, sink, str(trace_dir), stop)
+            local.traced_threads(todo, jobs, sink, str(trace_dir), stop)
         elif jobs > 1 and len(todo) > 1 and executor == "threads":
-            X.threads(todo, jobs, sink, stop)
+            local.threads(todo, jobs, sink, stop)
         elif jobs <= 1 or len(todo) <= 1:
-            X.serial(todo, sink, trace_dir, stop)
+            local.serial(todo, sink, trace_dir, stop)
         else:
-            X.processes(todo, jobs, sink, trace_dir, stop)
+            pool.processes(todo, jobs, sink, trace_dir, stop)
 
 
 def run_matrix(

@@ -63,7 +63,6 @@ __all__ = [
     "run_batch",
     "run_statistics",
     "streamed",
-    "window_slice",
 ]
 
 #: Runs longer than this (samples; 419 s at 10 kHz) are streamed in chunks. Every shipped

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from npmdm_cli.control.design import Design, DesignError, extended_system
+from npmdm_cli.control.design import Design, extended_system
 from npmdm_cli.study.designs import make_design
 from npmdm_cli.tuning.sampled_loop import loop_of
 
@@ -154,5 +154,13 @@ def lyapunov_ok(design: Design) -> bool:
         return False
 
 
-__all__ = ["DesignError", "Margins", "constraint_margins", "kernel_margins", "loop_margins", "loop_response",
-           "lyapunov_ok", "nominal_margins", "response_margins"]  # fmt: skip
+__all__ = [
+    "Margins",
+    "constraint_margins",
+    "kernel_margins",
+    "loop_margins",
+    "loop_response",
+    "lyapunov_ok",
+    "nominal_margins",
+    "response_margins",
+]

@@ -41,7 +41,7 @@ _SCIPY = "scipy (~0.2-2 s); the configuration and validate must not load it"
 _PANDAS = "pandas (~0.5 s), only to write or read tables"
 _MPL = "matplotlib (~0.5 s), only to draw figures"
 _RUN_ONLY = "the record models and metrics (~30 ms): validate needs neither"
-_ENGINE = "the compiled kernel (numba, its machine code loaded from the cache): only to simulate"
+_EXECUTORS = "the executors import the engine's numba code; validate and reused runs need none"
 _RICH = "rich (~0.1 s), only to draw a table or a live display"
 _API = "the library API loads the CLI's machinery on first call: `import npmdm_cli` stays cheap"
 _COMMAND = "a command's machinery, imported when the command runs: `npmdm --help` stays light"
@@ -71,7 +71,7 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.api", "npmdm_cli.cli.app"): _API,
     ("npmdm_cli.api", "npmdm_cli.cli.presets"): _API,
     ("npmdm_cli.api", "npmdm_cli.report.pages"): _API,
-    ("npmdm_cli.api", "npmdm_cli.study.executors"): _API,
+    ("npmdm_cli.api", "npmdm_cli.study.executors.base"): _API,
     ("npmdm_cli.api", "npmdm_cli.study.experiment"): _API,
     ("npmdm_cli.api", "npmdm_cli.study.records"): _API,
     ("npmdm_cli.api", "npmdm_cli.thesis.reproduce"): _API,
@@ -86,7 +86,7 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.calibration.run_setup", "npmdm_cli.calibration.registry"): _WITH_MODEL,
     ("npmdm_cli.calibration.session", "rich.console"): _RICH,
     ("npmdm_cli.calibration.session", "rich.live"): _RICH,
-    ("npmdm_cli.cli.app", "npmdm_cli.study.executors"): _COMMAND,
+    ("npmdm_cli.cli.app", "npmdm_cli.study.executors.base"): _COMMAND,
     ("npmdm_cli.cli.app", "npmdm_cli.study.records"): _COMMAND,
     ("npmdm_cli.cli.app", "npmdm_cli.study.rows"): _COMMAND,
     ("npmdm_cli.cli.bench", "npmdm_cli.bench"): _COMMAND,
@@ -151,7 +151,6 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.published.verdicts", "pandas"): _PANDAS,
     ("npmdm_cli.report.axes", "matplotlib.ticker"): _MPL,
     ("npmdm_cli.report.background", "npmdm_cli.report.plots"): _PANDAS,
-    ("npmdm_cli.report.background", "npmdm_cli.study.executors.base"): _ENGINE,
     ("npmdm_cli.report.background", "npmdm_cli.report.traces"): _MPL,
     ("npmdm_cli.report.experiment_page", "npmdm_cli.report.traces"): _MPL,
     ("npmdm_cli.report.experiment_page", "pandas"): _PANDAS,
@@ -186,10 +185,9 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.study.experiment", "npmdm_cli.study.runner"): _RUN_ONLY,
     ("npmdm_cli.study.packing", "scipy.signal"): _SCIPY,
     ("npmdm_cli.study.records", "pandas"): _PANDAS,
-    (
-        "npmdm_cli.study.runner",
-        "npmdm_cli.study.executors",
-    ): "the executors import the engine's numba code; validate and reused runs need none",
+    ("npmdm_cli.study.runner", "npmdm_cli.study.executors.dask_cluster"): _EXECUTORS,
+    ("npmdm_cli.study.runner", "npmdm_cli.study.executors.local"): _EXECUTORS,
+    ("npmdm_cli.study.runner", "npmdm_cli.study.executors.pool"): _EXECUTORS,
     ("npmdm_cli.thesis.runs", "pandas"): _PANDAS,
     ("npmdm_cli.thesis.reproduce", "npmdm_cli.calibration.registry"): _PANDAS,
     ("npmdm_cli.thesis.reproduce", "npmdm_cli.thesis.calibrated"): _PANDAS,

@@ -21,7 +21,6 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 # The table modules are data only (they import nothing of this package: no circle).
 from npmdm_cli.models.parameters import table1, table10
-from npmdm_cli.models.parameters.table11 import TABLE11_Q_LQR, TABLE11_R_LQR
 
 #: A number with a unit after it (``1mm``, ``5 s``, ``2kHz``): the config takes plain numbers.
 _WITH_UNIT = re.compile(r"^\s*[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?\s*[A-Za-zµ%/]+\s*$")
@@ -154,8 +153,6 @@ __all__ = [
     "ParameterSetName",
     "TABLE1",
     "TABLE10",
-    "TABLE11_Q_LQR",
-    "TABLE11_R_LQR",
     "PlantParameters",
     "Strict",
     "StribeckFriction",

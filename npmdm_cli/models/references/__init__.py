@@ -8,12 +8,14 @@ of the PI-SFC with feed-forward, Equation (28). The thesis obtains them on the m
 with the second-order differentiating filter of Section 1.4.3; in simulation they are
 exact.
 
-* :func:`sine` - the sine references of Section 5.1 (:func:`unit_sine` and
-  :func:`scaled_sine` split it for sweeps over the amplitude).
-* :func:`constant` - a set point.
-* :func:`multi_step`, :func:`double_step` - the step references of Section 5.2.
-* :func:`velocity_segments` - constant-velocity runs in both directions over a log-spaced
-  velocity range, the friction-identification experiment the outlook asks for (Chapter 6).
+* :func:`~.periodic.sine` - the sine references of Section 5.1 (:func:`~.periodic.unit_sine`
+  and :func:`~.periodic.scaled_sine` split it for sweeps over the amplitude).
+* :func:`~.periodic.constant` - a set point.
+* :func:`~.steps.multi_step`, :func:`~.steps.double_step` - the step references of
+  Section 5.2.
+* :func:`~.segments.velocity_segments` - constant-velocity runs in both directions over a
+  log-spaced velocity range, the friction-identification experiment the outlook asks for
+  (Chapter 6).
 
 Section 5.2 ("Step reference tests") describes the steps as having "a smooth behaviour
 between the stationary points", with a transition time set by a maximum velocity. With
@@ -23,64 +25,14 @@ reaches 1 mm/s and cruises from about 10 s to 11.5 s (Figure 81). Figures 53-54 
 maximum velocity from 1 to 5 mm/s for a fixed 10 mm step, and all of these velocities are
 reached. The thesis does not state the acceleration or jerk of its generator; the defaults
 below are chosen to reproduce those statements (see the comments on
-:data:`DEFAULT_A_MAX_M_S2` and :data:`DEFAULT_J_MAX_M_S3`).
+:data:`~.moves.DEFAULT_A_MAX_M_S2` and :data:`~.moves.DEFAULT_J_MAX_M_S3`).
 
 One module per kind: :mod:`~.periodic` (sine, constant), :mod:`~.steps` (multi-step,
 double step), :mod:`~.segments` (velocity segments), on the moves of :mod:`~.moves`. Their
-parameters as the ``reference`` section of a config: the pydantic kinds of :mod:`~.kinds`
-(not imported here; it builds on these modules).
+parameters as the ``reference`` section of a config: the pydantic kinds of :mod:`~.kinds`,
+which build on these modules. Callers import each from its module.
 
 Here a step is a time-optimal rest-to-rest move bounded by v_max, a_max and, optionally,
 jerk j_max: a seven-segment S-curve (jerk-limited) or a three-segment trapezoid
 (acceleration-limited, ``j_max=None``).
 """
-
-from __future__ import annotations
-
-from npmdm_cli.models.references.moves import (
-    DEFAULT_A_MAX_M_S2,
-    DEFAULT_ACCEL_EXPONENT,
-    DEFAULT_J_MAX_M_S3,
-    DEFAULT_JERK_EXPONENT,
-    DEFAULT_V_MAX_M_S,
-    Profile,
-    move_duration,
-    scaled_limits,
-)
-from npmdm_cli.models.references.periodic import UnitSine, constant, scaled_sine, sine, unit_sine
-from npmdm_cli.models.references.segments import (
-    VelocitySegments,
-    velocity_levels,
-    velocity_segments,
-    velocity_segments_duration,
-)
-from npmdm_cli.models.references.steps import (
-    MultiStep,
-    double_step,
-    multi_step,
-    multi_step_duration,
-)
-
-__all__ = [
-    "DEFAULT_ACCEL_EXPONENT",
-    "DEFAULT_A_MAX_M_S2",
-    "DEFAULT_JERK_EXPONENT",
-    "DEFAULT_J_MAX_M_S3",
-    "DEFAULT_V_MAX_M_S",
-    "MultiStep",
-    "Profile",
-    "UnitSine",
-    "VelocitySegments",
-    "constant",
-    "double_step",
-    "move_duration",
-    "multi_step",
-    "multi_step_duration",
-    "scaled_limits",
-    "scaled_sine",
-    "sine",
-    "unit_sine",
-    "velocity_levels",
-    "velocity_segments",
-    "velocity_segments_duration",
-]

@@ -66,7 +66,7 @@ class StepLimitLaw(Strict):
     """How a step reference's acceleration and jerk limits follow its maximum velocity.
 
     ``a_max = a_ref (v_max / v_ref)^p_a``, ``j_max = j_ref (v_max / v_ref)^p_j``
-    (:func:`~npmdm_cli.models.references.scaled_limits`; ``limits: fixed``: p = 0; the
+    (:func:`~npmdm_cli.models.references.moves.scaled_limits`; ``limits: fixed``: p = 0; the
     exponents only with ``limits: scaled``, default 2 and 3). Section 5.2 leaves these open:
     hypotheses, tabled in ``docs/machine-model.md`` ("Reference and measurement unknowns").
     """
@@ -150,7 +150,7 @@ class MultiStepReference(StepReference):
         return self
 
     def spec(self) -> MultiStep:
-        """These parameters as the :class:`~npmdm_cli.models.references.MultiStep`."""
+        """These parameters as the :class:`~npmdm_cli.models.references.steps.MultiStep`."""
         return self._moves(self.waypoints_m, self.dwell_s, self.initial_m)
 
     def extremes(self) -> tuple[str, list[float]]:
@@ -166,7 +166,7 @@ class DoubleStepReference(StepReference):
     start_s: NonNegative = 0.0
 
     def spec(self) -> MultiStep:
-        """This double step as the :class:`~npmdm_cli.models.references.MultiStep` it is."""
+        """This double step as the :class:`~npmdm_cli.models.references.steps.MultiStep` it is."""
         return self._moves([self.height_m, 0.0], self.dwell_s, 0.0)
 
     def extremes(self) -> tuple[str, list[float]]:
@@ -189,7 +189,7 @@ class VelocitySegmentsReference(Strict):
     initial_m: float | None = Field(None, description="start position; default stroke low")
 
     def spec(self) -> VelocitySegments:
-        """These parameters as the :class:`~npmdm_cli.models.references.VelocitySegments`."""
+        """These parameters as the :class:`~npmdm_cli.models.references.segments.VelocitySegments`."""
         return VelocitySegments(**self.model_dump(exclude={"kind"}))
 
     def extremes(self) -> tuple[str, list[float]]:

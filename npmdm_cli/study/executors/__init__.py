@@ -20,39 +20,6 @@ raised. Pool workers ignore SIGINT (the parent decides) and die with their paren
 
 The executors live in one module each: :mod:`.base` (the shared flag, worker count and
 sink), :mod:`.local` (serial, numba threads, Python threads for traced runs), :mod:`.pool`
-(process pool) and :mod:`.dask_cluster` (Dask); this package is their interface, which
-:func:`npmdm_cli.study.runner.run_records` chooses from.
+(process pool) and :mod:`.dask_cluster` (Dask); :func:`npmdm_cli.study.runner.run_records`
+chooses from them. Callers import each from its module.
 """
-
-from __future__ import annotations
-
-from npmdm_cli.study.executors.base import (
-    CONNECT_TIMEOUT_S,
-    POLL_S,
-    Interrupted,
-    SchedulerError,
-    Sink,
-    StopFlag,
-    deferred_signals,
-    worker_count,
-)
-from npmdm_cli.study.executors.dask_cluster import dask
-from npmdm_cli.study.executors.local import cost_chunks, serial, threads, traced_threads
-from npmdm_cli.study.executors.pool import processes
-
-__all__ = [
-    "CONNECT_TIMEOUT_S",
-    "POLL_S",
-    "Interrupted",
-    "SchedulerError",
-    "Sink",
-    "StopFlag",
-    "cost_chunks",
-    "dask",
-    "deferred_signals",
-    "processes",
-    "serial",
-    "threads",
-    "traced_threads",
-    "worker_count",
-]

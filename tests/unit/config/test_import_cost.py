@@ -24,7 +24,7 @@ SOLVER = ("scipy.linalg",)
 
 VALIDATE = """
 from pathlib import Path
-from npmdm_cli.cli import validate_cmd
+from npmdm_cli.cli.configs import validate_cmd
 validate_cmd([Path({config!r})], None)
 """
 

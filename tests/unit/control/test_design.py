@@ -26,7 +26,8 @@ from hypothesis import strategies as st
 
 from npmdm_cli.control import design as design_mod
 from npmdm_cli.control.design import DesignError, design_controller, extended_system
-from npmdm_cli.models.parameters import TABLE1, TABLE10, TABLE11_Q_LQR, TABLE11_R_LQR
+from npmdm_cli.models.parameters import TABLE1, TABLE10
+from npmdm_cli.models.parameters.table11 import TABLE11_Q_LQR, TABLE11_R_LQR
 from npmdm_cli.models.plant_setup import state_space
 
 RTOL = 5e-3  # 0.5 %, see the module docstring
@@ -94,7 +95,7 @@ def _close(ours, printed, rtol=RTOL, half_ulp=None):
 
 
 def test_table11_weights_in_parameters():
-    """parameters.TABLE11_* carry Eq. (18)-(19) exactly."""
+    """parameters.table11.TABLE11_* carry Eq. (18)-(19) exactly."""
     assert TABLE11_Q_LQR == (1e8, 1e3, 4e13)
     assert TABLE11_R_LQR == 10.0
 

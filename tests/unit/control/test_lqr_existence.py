@@ -22,7 +22,8 @@ from npmdm_cli.control.design import (
     lqr_solution_certain,
     lqr_weights,
 )
-from npmdm_cli.models.parameters import TABLE1, TABLE10, TABLE11_Q_LQR, TABLE11_R_LQR
+from npmdm_cli.models.parameters import TABLE1, TABLE10
+from npmdm_cli.models.parameters.table11 import TABLE11_Q_LQR, TABLE11_R_LQR
 
 
 def _scipy_stabilising(a, b, q, r) -> bool:

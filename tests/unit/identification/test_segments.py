@@ -7,7 +7,11 @@ import pytest
 
 from npmdm_cli.identification.segments import SegmentOptions, steady_forces
 from npmdm_cli.identification.stribeck import stribeck_model
-from npmdm_cli.models import references as ref
+from npmdm_cli.models.references.segments import (
+    velocity_levels,
+    velocity_segments,
+    velocity_segments_duration,
+)
 
 TRUE = np.array([2.5, 5.0, 0.2, 0.2, 1.0, 0.0])
 G, C, D = 9.0, 350.0, 15.0  # k_m k_r, c, d of Table 10
@@ -18,8 +22,8 @@ def analytic_log(noise_m: float = 0.0, seed: int = 0):
     """y follows the reference exactly and u is the effort Eq. (1) needs (plus m r_ddot)."""
     ts = 1e-4
     args = (2e-4, 3e-3, 5, 0.6, (3.75e-3, 5.25e-3), 0.1, 5.0, 0.1)
-    t = np.arange(0.0, ref.velocity_segments_duration(*args) + 0.2, ts)
-    r, rd, rdd = ref.velocity_segments(t, *args)
+    t = np.arange(0.0, velocity_segments_duration(*args) + 0.2, ts)
+    r, rd, rdd = velocity_segments(t, *args)
     force = 1.7 * rdd + C * r + D * rd + np.where(rd != 0, stribeck_model(TRUE, rd), 0.0)
     y = r + np.random.default_rng(seed).normal(0.0, noise_m, t.size) if noise_m else r
     return t, r, y, force / G, rd
@@ -36,7 +40,7 @@ def test_windows_and_forces_of_an_exact_log(use_r) -> None:
     assert sf.stiffness_fitted and sf.stiffness_N_per_m == pytest.approx(C, rel=1e-6)
     want = stribeck_model(TRUE, used["velocity_m_s"].to_numpy())
     np.testing.assert_allclose(used["force_N"], want, rtol=0, atol=1e-6)
-    levels = ref.velocity_levels(2e-4, 3e-3, 5)
+    levels = velocity_levels(2e-4, 3e-3, 5)
     np.testing.assert_allclose(np.sort(np.abs(used["velocity_m_s"]))[::2], levels, rtol=1e-6)
 
 

@@ -5,7 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from npmdm_cli.models import references as ref
+from npmdm_cli.models.references.segments import (
+    velocity_levels,
+    velocity_segments,
+    velocity_segments_duration,
+)
 
 LEVELS = dict(v_min_m_s=1e-4, v_max_m_s=5e-3, n_levels=5, dwell_s=0.5)
 STROKE = (3.75e-3, 5.25e-3)
@@ -14,20 +18,20 @@ LIMITS = dict(a_max_m_s2=0.1, j_max_m_s3=5.0, rest_s=0.1, start_s=0.2)
 
 def profile(n_per_s: int = 20_000, **kw):
     args = {**LEVELS, "stroke_m": STROKE, **LIMITS, **kw}
-    end = ref.velocity_segments_duration(**args)
+    end = velocity_segments_duration(**args)
     t = np.linspace(0.0, end + 0.5, int((end + 0.5) * n_per_s) + 1)
-    return t, ref.velocity_segments(t, **args), end
+    return t, velocity_segments(t, **args), end
 
 
 def test_levels_are_log_spaced() -> None:
-    v = ref.velocity_levels(1e-5, 1e-2, 4)
+    v = velocity_levels(1e-5, 1e-2, 4)
     np.testing.assert_allclose(v, [1e-5, 1e-4, 1e-3, 1e-2], rtol=1e-12)
 
 
 def test_every_level_cruises_both_ways_inside_the_stroke() -> None:
     t, (r, rd, _), _ = profile()
     assert r.min() >= STROKE[0] - 1e-15 and r.max() <= STROKE[1] + 1e-15
-    speeds = ref.velocity_levels(LEVELS["v_min_m_s"], LEVELS["v_max_m_s"], LEVELS["n_levels"])
+    speeds = velocity_levels(LEVELS["v_min_m_s"], LEVELS["v_max_m_s"], LEVELS["n_levels"])
     for v in speeds:
         for sgn in (1.0, -1.0):
             cruise = np.isclose(rd, sgn * v, rtol=1e-9, atol=0.0)
@@ -73,7 +77,7 @@ def test_approach_move_from_another_initial_position() -> None:
 def test_invalid_schedules_raise(kw, message) -> None:
     args = {**LEVELS, "stroke_m": STROKE, **LIMITS, **kw}
     with pytest.raises(ValueError, match=message):
-        ref.velocity_segments(np.linspace(0, 1, 11), **args)
+        velocity_segments(np.linspace(0, 1, 11), **args)
 
 
 def test_schema_rejects_an_infeasible_stroke() -> None:

@@ -9,13 +9,12 @@ from npmdm_cli.models.parameters import (
     PARAMETER_SETS,
     TABLE1,
     TABLE10,
-    TABLE11_Q_LQR,
-    TABLE11_R_LQR,
     parameter_set,
     table1,
     table10,
     table11,
 )
+from npmdm_cli.models.parameters.table11 import TABLE11_Q_LQR, TABLE11_R_LQR
 
 
 def test_table1_values():

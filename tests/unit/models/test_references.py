@@ -9,10 +9,18 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from npmdm_cli.models import references as ref
+from npmdm_cli.models.references.moves import (
+    DEFAULT_A_MAX_M_S2,
+    DEFAULT_J_MAX_M_S3,
+    DEFAULT_V_MAX_M_S,
+    move_duration,
+    scaled_limits,
+)
+from npmdm_cli.models.references.periodic import constant, scaled_sine, sine, unit_sine
+from npmdm_cli.models.references.steps import double_step, multi_step, multi_step_duration
 
 EPS = np.finfo(float).eps
-A0, J0, V0 = ref.DEFAULT_A_MAX_M_S2, ref.DEFAULT_J_MAX_M_S3, ref.DEFAULT_V_MAX_M_S
+A0, J0, V0 = DEFAULT_A_MAX_M_S2, DEFAULT_J_MAX_M_S3, DEFAULT_V_MAX_M_S
 
 
 def log_uniform(lo: float, hi: float) -> st.SearchStrategy[float]:
@@ -34,9 +42,9 @@ def central(y: np.ndarray, dt: float) -> np.ndarray:
 
 def single_move(d, v, a, j, n=20001, pre=0.1, post=0.1, initial=0.0):
     """Sample one move starting at t=0 on a uniform grid that straddles both ends."""
-    T = ref.move_duration(d, v, a, j)
+    T = move_duration(d, v, a, j)
     t = np.linspace(-pre * T, (1.0 + post) * T, n)
-    return T, t, ref.multi_step(t, [initial + d], 0.0, v, a, j, initial_m=initial)
+    return T, t, multi_step(t, [initial + d], 0.0, v, a, j, initial_m=initial)
 
 
 # --------------------------------------------------------------------------- sine, constant
@@ -51,7 +59,7 @@ def single_move(d, v, a, j, n=20001, pre=0.1, post=0.1, initial=0.0):
 def test_sine_derivatives_match_finite_differences(amp, f, phase, offset):
     t = np.linspace(0.0, 2.0 / f, 4001)
     dt = t[1] - t[0]
-    r, rd, rdd = ref.sine(t, amp, f, phase, offset)
+    r, rd, rdd = sine(t, amp, f, phase, offset)
     w = 2.0 * math.pi * f
     # central-difference truncation error <= dt^2/6 max|r'''|, plus rounding.
     tol_v = amp * w**3 * dt**2 / 6.0 + 10.0 * EPS * (abs(offset) + amp) / dt
@@ -62,7 +70,7 @@ def test_sine_derivatives_match_finite_differences(amp, f, phase, offset):
 
 def test_sine_values():
     t = np.array([0.0, 0.25, 0.5])
-    r, rd, rdd = ref.sine(t, 2.0, 1.0, 0.0, 1.0)
+    r, rd, rdd = sine(t, 2.0, 1.0, 0.0, 1.0)
     np.testing.assert_allclose(r, [1.0, 3.0, 1.0], atol=1e-12)
     np.testing.assert_allclose(rd, [4.0 * math.pi, 0.0, -4.0 * math.pi], atol=1e-12)
     np.testing.assert_allclose(rdd, [0.0, -8.0 * math.pi**2, 0.0], atol=1e-12)
@@ -73,22 +81,22 @@ def test_sine_from_its_unit_sine_is_the_closed_form_bit_for_bit():
     """A sweep shares :func:`unit_sine` over its amplitudes (``study.packing``): each
     amplitude's :func:`scaled_sine` equals the closed form evaluated from scratch."""
     t = np.arange(150_000) * 1e-4
-    unit = ref.unit_sine(t, 0.2, 0.3)
+    unit = unit_sine(t, 0.2, 0.3)
     for amp, offset in ((5e-8, 0.0), (5e-3, 1e-4), (1e-6, -2e-6)):
         w = 2.0 * math.pi * 0.2
         arg = w * t + 0.3
         want = (offset + amp * np.sin(arg), amp * w * np.cos(arg), -amp * w * w * np.sin(arg))
-        got = ref.scaled_sine(unit, amp, offset)
+        got = scaled_sine(unit, amp, offset)
         for x, y in zip(got, want, strict=True):
             assert x.tobytes() == y.tobytes()
-        direct = ref.sine(t, amp, 0.2, 0.3, offset)
+        direct = sine(t, amp, 0.2, 0.3, offset)
         assert all(x.tobytes() == y.tobytes() for x, y in zip(direct, want, strict=True))
-    assert ref.scaled_sine(unit, 1.0)[0] is not unit.sin  # new arrays: the unit stays shared
+    assert scaled_sine(unit, 1.0)[0] is not unit.sin  # new arrays: the unit stays shared
 
 
 def test_constant():
     t = np.linspace(0.0, 1.0, 7)
-    r, rd, rdd = ref.constant(t, -2.5e-3)
+    r, rd, rdd = constant(t, -2.5e-3)
     assert np.all(r == -2.5e-3) and not rd.any() and not rdd.any()
     assert all(x.dtype == np.float64 and x.shape == t.shape for x in (r, rd, rdd))
 
@@ -157,11 +165,11 @@ def test_velocity_and_acceleration_are_continuous(d, v, a, j):
 @settings(max_examples=150, deadline=None)
 @given(d=distances, v=v_maxs, a=a_maxs, j=j_maxs)
 def test_move_duration_is_when_the_profile_arrives(d, v, a, j):
-    T = ref.move_duration(d, v, a, j)
+    T = move_duration(d, v, a, j)
     assert T > 0.0
-    assert ref.move_duration(-d, v, a, j) == T
+    assert move_duration(-d, v, a, j) == T
     t = np.array([0.5 * T, T * (1.0 - 1e-3), T * (1.0 - 1e-9), T, 1.5 * T])
-    r, rd, _ = ref.multi_step(t, [d], 0.0, v, a, j)
+    r, rd, _ = multi_step(t, [d], 0.0, v, a, j)
     s = math.copysign(1.0, d)
     assert s * (d - r[0]) > 0.0 and s * (d - r[1]) > 0.0  # still moving before T
     assert s * rd[0] > 0.0 and s * rd[1] > 0.0
@@ -173,12 +181,12 @@ def test_move_duration_is_when_the_profile_arrives(d, v, a, j):
 @settings(max_examples=100, deadline=None)
 @given(d=distances, v=v_maxs, a=a_maxs, j=st.none() | log_uniform(1e-4, 1e2))
 def test_faster_limits_never_slow_a_move(d, v, a, j):
-    T = ref.move_duration(d, v, a, j)
-    assert ref.move_duration(d, 2.0 * v, a, j) <= T * (1.0 + 1e-12)
-    assert ref.move_duration(d, v, 2.0 * a, j) <= T * (1.0 + 1e-12)
+    T = move_duration(d, v, a, j)
+    assert move_duration(d, 2.0 * v, a, j) <= T * (1.0 + 1e-12)
+    assert move_duration(d, v, 2.0 * a, j) <= T * (1.0 + 1e-12)
     if j is not None:
-        assert ref.move_duration(d, v, a, 2.0 * j) <= T * (1.0 + 1e-12)
-        assert ref.move_duration(d, v, a, None) <= T * (1.0 + 1e-12)
+        assert move_duration(d, v, a, 2.0 * j) <= T * (1.0 + 1e-12)
+        assert move_duration(d, v, a, None) <= T * (1.0 + 1e-12)
 
 
 @pytest.mark.parametrize(
@@ -197,13 +205,13 @@ def test_faster_limits_never_slow_a_move(d, v, a, j):
     ],
 )
 def test_move_duration_closed_forms(d, v, a, j, expected):
-    assert ref.move_duration(d, v, a, j) == pytest.approx(expected, rel=1e-12)
+    assert move_duration(d, v, a, j) == pytest.approx(expected, rel=1e-12)
 
 
 def test_zero_distance_move():
-    assert ref.move_duration(0.0, 1e-3, 1e-3, 1e-3) == 0.0
+    assert move_duration(0.0, 1e-3, 1e-3, 1e-3) == 0.0
     t = np.linspace(0.0, 2.0, 11)
-    r, rd, rdd = ref.multi_step(t, [1e-3, 1e-3], 0.5, 1e-3, 1e-3, initial_m=1e-3)
+    r, rd, rdd = multi_step(t, [1e-3, 1e-3], 0.5, 1e-3, 1e-3, initial_m=1e-3)
     assert np.all(r == 1e-3) and not rd.any() and not rdd.any()
 
 
@@ -220,14 +228,14 @@ def test_multi_step_schedule_and_holds():
     # Thesis Figure 51: start at 1 mm (not at absolute zero) and visit negative positions.
     waypoints, dwells, start = [3e-3, -1e-3, 0.5e-3, -2e-3], [1.0, 0.5, 2.0, 1.5], 0.7
     kw = dict(v_max_m_s=V0, a_max_m_s2=A0, j_max_m_s3=J0, start_s=start, initial_m=1e-3)
-    t_end = ref.multi_step_duration(waypoints, dwells, **kw)
+    t_end = multi_step_duration(waypoints, dwells, **kw)
     t = np.linspace(0.0, t_end + 1.0, 50001)
-    r, rd, rdd = ref.multi_step(t, waypoints, dwells, **kw)
+    r, rd, rdd = multi_step(t, waypoints, dwells, **kw)
 
     assert np.all(r[t < start] == 1e-3)
     t0, p0 = start, 1e-3
     for p1, dwell in zip(waypoints, dwells, strict=True):
-        T = ref.move_duration(p1 - p0, V0, A0, J0)
+        T = move_duration(p1 - p0, V0, A0, J0)
         hold = (t >= t0 + T) & (t < t0 + T + dwell)
         assert hold.any()
         assert np.all(r[hold] == p1) and not rd[hold].any() and not rdd[hold].any()
@@ -241,8 +249,8 @@ def test_multi_step_schedule_and_holds():
 
 def test_scalar_dwell_equals_repeated_dwell():
     t = np.linspace(0.0, 30.0, 3001)
-    a = ref.multi_step(t, [1e-3, -1e-3, 0.0], 0.8, V0, A0, J0, start_s=0.3)
-    b = ref.multi_step(t, [1e-3, -1e-3, 0.0], [0.8, 0.8, 0.8], V0, A0, J0, start_s=0.3)
+    a = multi_step(t, [1e-3, -1e-3, 0.0], 0.8, V0, A0, J0, start_s=0.3)
+    b = multi_step(t, [1e-3, -1e-3, 0.0], [0.8, 0.8, 0.8], V0, A0, J0, start_s=0.3)
     for x, y in zip(a, b, strict=True):
         np.testing.assert_array_equal(x, y)
 
@@ -251,22 +259,22 @@ def test_zero_dwell_chains_moves_smoothly():
     # Back-to-back moves with no dwell stay continuous across the junction.
     t = np.linspace(0.0, 12.0, 120001)
     dt = t[1] - t[0]
-    r, rd, rdd = ref.multi_step(t, [1e-3, 2e-3], 0.0, V0, A0, J0)
+    r, rd, rdd = multi_step(t, [1e-3, 2e-3], 0.0, V0, A0, J0)
     assert np.max(np.abs(np.diff(rd))) <= A0 * dt * (1 + 1e-6)
     assert np.max(np.abs(np.diff(rdd))) <= J0 * dt * (1 + 1e-6)
 
 
 def test_double_step_is_multi_step_up_and_down():
     t = np.linspace(-1.0, 20.0, 4001)
-    a = ref.double_step(t, 1e-3, [1.0, 2.0], V0, A0, J0, start_s=0.5)
-    b = ref.multi_step(t, [1e-3, 0.0], [1.0, 2.0], V0, A0, J0, start_s=0.5, initial_m=0.0)
+    a = double_step(t, 1e-3, [1.0, 2.0], V0, A0, J0, start_s=0.5)
+    b = multi_step(t, [1e-3, 0.0], [1.0, 2.0], V0, A0, J0, start_s=0.5, initial_m=0.0)
     for x, y in zip(a, b, strict=True):
         np.testing.assert_array_equal(x, y)
     assert a[0].max() == 1e-3 and a[0][-1] == 0.0 and a[0][0] == 0.0
 
 
 def test_accepts_any_array_like_time():
-    r, rd, rdd = ref.double_step([0.0, 1.0, 2.0], 1e-5, 1.0, V0, A0, J0)
+    r, rd, rdd = double_step([0.0, 1.0, 2.0], 1e-5, 1.0, V0, A0, J0)
     assert r.shape == (3,) and r.dtype == np.float64
 
 
@@ -275,9 +283,9 @@ def test_accepts_any_array_like_time():
 
 def peak_velocity(height_m: float, v_max: float = V0, a=A0, j=J0) -> tuple[float, float]:
     """Peak |velocity| of a double step and how long it stays within 1e-9 of the peak."""
-    t_end = ref.multi_step_duration([height_m, 0.0], 1.0, v_max, a, j)
+    t_end = multi_step_duration([height_m, 0.0], 1.0, v_max, a, j)
     t = np.linspace(0.0, t_end, 400001)
-    _, rd, _ = ref.double_step(t, height_m, 1.0, v_max, a, j)
+    _, rd, _ = double_step(t, height_m, 1.0, v_max, a, j)
     vmax = np.max(np.abs(rd))
     plateau = np.count_nonzero(rd >= vmax * (1 - 1e-9)) * (t[1] - t[0])
     return vmax, plateau
@@ -309,24 +317,24 @@ def test_default_profile_is_jerk_limited_because_a_trapezoid_cannot_match_the_th
 @pytest.mark.parametrize("v_max", [1e-3, 1.5e-3, 2e-3, 2.5e-3, 3e-3, 3.5e-3, 4e-3, 4.5e-3, 5e-3])
 def test_thesis_velocity_sweep_10mm_reaches_each_v_max(v_max):
     # Figures 53-54 / Table 18: a 10 mm step at 1-5 mm/s reaches each maximum velocity.
-    a, j = ref.scaled_limits(v_max)
+    a, j = scaled_limits(v_max)
     vmax, plateau = peak_velocity(10e-3, v_max, a, j)
     assert vmax == pytest.approx(v_max, rel=1e-12)
     assert plateau > 0.0
     # Faster steps have shorter transition times (Figure 53).
-    assert ref.move_duration(10e-3, v_max, a, j) < ref.move_duration(
-        10e-3, 0.9 * v_max, *ref.scaled_limits(0.9 * v_max)
+    assert move_duration(10e-3, v_max, a, j) < move_duration(
+        10e-3, 0.9 * v_max, *scaled_limits(0.9 * v_max)
     )
 
 
 def test_scaled_limits_time_compresses_the_profile():
-    a, j = ref.scaled_limits(3.0 * V0)
+    a, j = scaled_limits(3.0 * V0)
     assert a == pytest.approx(9.0 * A0) and j == pytest.approx(27.0 * J0)
-    assert ref.scaled_limits(V0) == (A0, J0)
-    assert ref.scaled_limits(2 * V0, j_ref_m_s3=None)[1] is None
+    assert scaled_limits(V0) == (A0, J0)
+    assert scaled_limits(2 * V0, j_ref_m_s3=None)[1] is None
     # Distance to reach v_max is unchanged; a long move is shortened by exactly k.
-    T1 = ref.move_duration(1e-2, V0, A0, J0) - 1e-2 / V0
-    T3 = ref.move_duration(1e-2, 3 * V0, a, j) - 1e-2 / (3 * V0)
+    T1 = move_duration(1e-2, V0, A0, J0) - 1e-2 / V0
+    T3 = move_duration(1e-2, 3 * V0, a, j) - 1e-2 / (3 * V0)
     assert T3 == pytest.approx(T1 / 3.0, rel=1e-12)
 
 
@@ -353,13 +361,13 @@ def test_invalid_limits_raise(changes, match):
     kw = GOOD | changes
     t = np.linspace(0.0, 1.0, 5)
     with pytest.raises(ValueError, match=match):
-        ref.multi_step(t, [1e-3], 0.1, **kw)
+        multi_step(t, [1e-3], 0.1, **kw)
     with pytest.raises(ValueError, match=match):
-        ref.multi_step_duration([1e-3], 0.1, **kw)
+        multi_step_duration([1e-3], 0.1, **kw)
     with pytest.raises(ValueError, match=match):
-        ref.double_step(t, 1e-3, 0.1, **kw)
+        double_step(t, 1e-3, 0.1, **kw)
     with pytest.raises(ValueError, match=match):
-        ref.move_duration(1e-3, **kw)
+        move_duration(1e-3, **kw)
 
 
 @pytest.mark.parametrize(
@@ -376,13 +384,13 @@ def test_invalid_limits_raise(changes, match):
 def test_invalid_schedule_raises(waypoints, dwell, match):
     t = np.linspace(0.0, 1.0, 5)
     with pytest.raises(ValueError, match=match):
-        ref.multi_step(t, waypoints, dwell, **GOOD)
+        multi_step(t, waypoints, dwell, **GOOD)
     with pytest.raises(ValueError, match=match):
-        ref.multi_step_duration(waypoints, dwell, **GOOD)
+        multi_step_duration(waypoints, dwell, **GOOD)
 
 
 def test_invalid_distance_and_scaling_raise():
     with pytest.raises(ValueError, match="distance"):
-        ref.move_duration(math.nan, **GOOD)
+        move_duration(math.nan, **GOOD)
     with pytest.raises(ValueError, match="v_max"):
-        ref.scaled_limits(0.0)
+        scaled_limits(0.0)

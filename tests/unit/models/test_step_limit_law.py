@@ -19,12 +19,18 @@ from scipy.integrate import cumulative_trapezoid
 
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.config.yaml import load_yaml
-from npmdm_cli.models import references as refs
 from npmdm_cli.models.references.kinds import DoubleStepReference, MultiStepReference
+from npmdm_cli.models.references.moves import (
+    DEFAULT_A_MAX_M_S2,
+    DEFAULT_J_MAX_M_S3,
+    DEFAULT_V_MAX_M_S,
+    scaled_limits,
+)
+from npmdm_cli.models.references.steps import double_step, multi_step
 from npmdm_cli.study.packing import reference_signals
 
 CONFIGS = Path(__file__).resolve().parents[3] / "configs"
-A0, J0, V0 = refs.DEFAULT_A_MAX_M_S2, refs.DEFAULT_J_MAX_M_S3, refs.DEFAULT_V_MAX_M_S
+A0, J0, V0 = DEFAULT_A_MAX_M_S2, DEFAULT_J_MAX_M_S3, DEFAULT_V_MAX_M_S
 
 
 def log_uniform(lo: float, hi: float) -> st.SearchStrategy[float]:
@@ -41,20 +47,20 @@ def sampled(ref: MultiStepReference, dt: float = 1.0e-4, tail_s: float = 0.5):
     """``t, r, rd, rdd`` over the whole reference and a tail."""
     _, end = ref.spec().schedule()
     t = np.arange(int(math.ceil((end + tail_s) / dt))) * dt
-    return (t, *refs.multi_step(t, ref.spec()))
+    return (t, *multi_step(t, ref.spec()))
 
 
 # --------------------------------------------------------------------------- the law
 
 
 def test_scaled_limits_is_the_power_law():
-    a, j = refs.scaled_limits(3e-3, 1e-3, 2e-3, 4e-3, 0.8, 1.7)
+    a, j = scaled_limits(3e-3, 1e-3, 2e-3, 4e-3, 0.8, 1.7)
     assert a == pytest.approx(2e-3 * 3.0**0.8, rel=1e-15)
     assert j == pytest.approx(4e-3 * 3.0**1.7, rel=1e-15)
 
 
 def test_zero_exponents_are_the_fixed_limits():
-    assert refs.scaled_limits(4e-3, V0, A0, J0, 0.0, 0.0) == (A0, J0)
+    assert scaled_limits(4e-3, V0, A0, J0, 0.0, 0.0) == (A0, J0)
 
 
 @pytest.mark.parametrize("v", [1e-3, 1.5e-3, 2.5e-3, 5e-3])
@@ -162,7 +168,7 @@ def test_profile_reaches_the_height_within_its_limits(law, v, height, profile):
     moves, _ = ref.spec().schedule()
     t0, _, _, up = moves[0]
     t = np.linspace(0.0, t0 + up.duration + 0.1, 20001)
-    r, rd, rdd = refs.multi_step(t, ref.spec())
+    r, rd, rdd = multi_step(t, ref.spec())
     arrived = (t >= t0 + up.duration) & (t < t0 + up.duration + 0.1)
     np.testing.assert_array_equal(r[arrived], d)  # holds the height exactly
     assert np.abs(rd).max() <= v * (1.0 + 1e-12)
@@ -191,11 +197,11 @@ def test_shipped_step_configs_keep_todays_profile_bit_for_bit(name):
     a = ref.a_max_m_s2 if ref.a_max_m_s2 is not None else a
     j = ref.j_max_m_s3 if ref.j_max_m_s3 is not None else j
     if ref.kind == "multi_step":
-        old = refs.multi_step(
+        old = multi_step(
             t, ref.waypoints_m, ref.dwell_s, ref.v_max_m_s, a, j, ref.start_s, ref.initial_m
         )
     else:
-        old = refs.double_step(t, ref.height_m, ref.dwell_s, ref.v_max_m_s, a, j, ref.start_s)
+        old = double_step(t, ref.height_m, ref.dwell_s, ref.v_max_m_s, a, j, ref.start_s)
     for new, before in zip(reference_signals(cfg, t), old, strict=True):
         np.testing.assert_array_equal(new, before)
 

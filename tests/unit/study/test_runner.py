@@ -10,8 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from npmdm_cli.study import executors as X
 from npmdm_cli.study import runner
+from npmdm_cli.study.executors import base as X
+from npmdm_cli.study.executors.local import cost_chunks
 from npmdm_cli.study.matrix import expand
 
 CFG = {
@@ -88,7 +89,7 @@ def test_serial_stops_after_the_run_in_flight_and_records_it(tmp_path, runs, mon
 
 def test_cost_chunks_are_short_first_and_of_one_dob_kind(runs) -> None:
     long = expand({**CFG, "duration_s": 0.05, "dob": {"kind": "classical"}}, "l.yaml")
-    chunks = X.cost_chunks(long + runs, 2)
+    chunks = cost_chunks(long + runs, 2)
     assert all(len(c) <= 2 for c in chunks)
     assert sorted(r.key for c in chunks for r in c) == sorted(r.key for r in long + runs)
     for c in chunks:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from npmdm_cli.study.simulation import window_slice
+from npmdm_cli.study.packing import window_slice
 
 TS = 1e-4
 
