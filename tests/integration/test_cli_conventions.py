@@ -137,6 +137,21 @@ def test_dash_h_in_a_real_process():
     assert proc.returncode == 0 and "Usage:" in proc.stdout and "--jobs N" in proc.stdout
 
 
+@pytest.mark.parametrize("module", ["npmdm_cli", "npmdm_cli.cli"])
+def test_python_dash_m_is_the_npmdm_command(module, tmp_path):
+    """``python -m npmdm_cli`` (and ``python -m npmdm_cli.cli``) runs ``npmdm``: its help
+    exits 0, a user error prints one line and exits 2."""
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    run = [sys.executable, "-m", module]
+    kw = {"capture_output": True, "text": True, "cwd": tmp_path, "env": env, "timeout": 300}
+    proc = subprocess.run([*run, "--help"], **kw)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.startswith("Usage:") and "validate" in proc.stdout
+    proc = subprocess.run([*run, "validate", "missing.yaml"], **kw)
+    assert proc.returncode == 2 and len(proc.stderr.splitlines()) == 1, proc.stderr
+    assert "missing.yaml" in proc.stderr
+
+
 # ----- readable help ----------------------------------------------------------------------
 
 

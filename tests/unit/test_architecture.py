@@ -339,11 +339,15 @@ def test_the_graph_sees_imports_inside_functions_and_type_checking(graph) -> Non
     )
 
 
+def _layers_contract() -> dict:
+    (contract,) = [c for c in LINT["contracts"] if c["type"] == "layers"]
+    return contract
+
+
 def _layers() -> list[tuple[set[str], bool]]:
     """The layers contract's layers, top first: ``(packages, independent)``."""
-    (contract,) = [c for c in LINT["contracts"] if c["type"] == "layers"]
     out = []
-    for line in contract["layers"]:
+    for line in _layers_contract()["layers"]:
         sep = "|" if "|" in line else ":"
         out.append(({s.strip().strip("()") for s in line.split(sep)}, sep == "|"))
     return out
@@ -356,7 +360,8 @@ PENDING_LAYER_BREAKS: set[tuple[str, str]] = set()
 def test_no_direct_import_runs_up_the_layers(graph) -> None:
     """Each direct import between two packages goes down the layers (or between ``:``
     siblings); the same check as the layers contract, edge by edge, with the pending list."""
-    level = {}
+    # what the contract leaves out of its layers (``__main__``) sits above them all
+    level = {name: (-1, False) for name in _layers_contract().get("exhaustive_ignores", [])}
     for i, (names, independent) in enumerate(_layers()):
         for name in names:
             level[name] = (i, independent)
