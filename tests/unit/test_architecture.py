@@ -23,17 +23,15 @@ import importlib.util
 import io
 import re
 import sys
-import tomllib
 from pathlib import Path
 
 import grimp
 import pytest
+from import_contracts import LINT, ROOT, layers, layers_contract
 from importlinter import configuration
 from importlinter.application.use_cases import lint_imports
 
-ROOT = Path(__file__).resolve().parents[2]
 PACKAGE = ROOT / "npmdm_cli"
-LINT = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["importlinter"]
 MISSING = "REASON?"
 
 _NUMBA = "numba (~1 s); the configuration and validate must not load it"
@@ -339,20 +337,6 @@ def test_the_graph_sees_imports_inside_functions_and_type_checking(graph) -> Non
     )
 
 
-def _layers_contract() -> dict:
-    (contract,) = [c for c in LINT["contracts"] if c["type"] == "layers"]
-    return contract
-
-
-def _layers() -> list[tuple[set[str], bool]]:
-    """The layers contract's layers, top first: ``(packages, independent)``."""
-    out = []
-    for line in _layers_contract()["layers"]:
-        sep = "|" if "|" in line else ":"
-        out.append(({s.strip().strip("()") for s in line.split(sep)}, sep == "|"))
-    return out
-
-
 #: Direct imports against the layers that are known and waiting to be moved (none).
 PENDING_LAYER_BREAKS: set[tuple[str, str]] = set()
 
@@ -361,8 +345,8 @@ def test_no_direct_import_runs_up_the_layers(graph) -> None:
     """Each direct import between two packages goes down the layers (or between ``:``
     siblings); the same check as the layers contract, edge by edge, with the pending list."""
     # what the contract leaves out of its layers (``__main__``) sits above them all
-    level = {name: (-1, False) for name in _layers_contract().get("exhaustive_ignores", [])}
-    for i, (names, independent) in enumerate(_layers()):
+    level = {name: (-1, False) for name in layers_contract().get("exhaustive_ignores", [])}
+    for i, (names, independent) in enumerate(layers()):
         for name in names:
             level[name] = (i, independent)
     root = LINT["root_package"]
@@ -430,17 +414,6 @@ if __name__ == "__main__":
     print(_regenerate())
 
 
-def test_no_module_is_over_450_lines():
-    """Small modules named for what they hold: none over 450 lines."""
-    root = Path(__file__).resolve().parents[2] / "npmdm_cli"
-    long = {
-        str(p.relative_to(root)): n
-        for p in root.rglob("*.py")
-        if (n := len(p.read_text(encoding="utf-8").splitlines())) > 450
-    }
-    assert not long, long
-
-
 def test_no_import_circle_between_modules(graph) -> None:
     """No module reaches itself through imports, counting those inside functions and under
     ``TYPE_CHECKING``, and a package's ``__init__`` and its submodules too (stdlib graphlib
@@ -455,37 +428,3 @@ def test_no_import_circle_between_modules(graph) -> None:
         graphlib.TopologicalSorter(edges).prepare()
     except graphlib.CycleError as exc:
         pytest.fail(f"import circle: {' -> '.join(exc.args[1])}")
-
-
-def test_the_readme_package_map_is_the_contract_and_the_tree() -> None:
-    """The README's layer line is the layers contract (bottom to top) and its package table
-    names every subpackage of the tree (and no other)."""
-    text = (ROOT / "README.md").read_text()
-    block = re.search(r"```text\n(util[^`]*)```", text)
-    assert block, "README: the layer line (```text util ... ```) not found"
-    readme_layers = [
-        {name.strip() for name in layer.split("|")}
-        for layer in " ".join(block.group(1).split()).split("<")
-    ]
-    assert readme_layers == [names for names, _ in reversed(_layers())]
-    root = ROOT / LINT["root_package"]
-    packages = {p.name for p in root.iterdir() if (p / "__init__.py").is_file()}
-    table = {
-        name
-        for row in re.findall(r"^\| (`[^|]*) \|", text, flags=re.MULTILINE)
-        for name in re.findall(r"`(\w+)/`", row)
-    }
-    assert table == packages, f"README table {sorted(table ^ packages)}"
-
-
-def test_docs_architecture_names_every_module() -> None:
-    """docs/architecture.md names every module of the package (as `name` or `name.py`)."""
-    text = (ROOT / "docs" / "architecture.md").read_text()
-    named = {n.removesuffix(".py").rstrip("/") for n in re.findall(r"`([\w/.]+)`", text)}
-    root = ROOT / LINT["root_package"]
-    missing = [
-        str(path.relative_to(root))
-        for path in sorted(root.rglob("*.py"))
-        if path.name != "__init__.py" and path.stem not in named
-    ]
-    assert not missing, f"docs/architecture.md does not name {missing}"
