@@ -189,7 +189,8 @@ class VelocitySegmentsReference(Strict):
     initial_m: float | None = Field(None, description="start position; default stroke low")
 
     def spec(self) -> VelocitySegments:
-        """These parameters as the :class:`~npmdm_cli.models.references.segments.VelocitySegments`."""
+        """These parameters as the
+        :class:`~npmdm_cli.models.references.segments.VelocitySegments`."""
         return VelocitySegments(**self.model_dump(exclude={"kind"}))
 
     def extremes(self) -> tuple[str, list[float]]:
