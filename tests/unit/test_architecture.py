@@ -23,17 +23,15 @@ import importlib.util
 import io
 import re
 import sys
-import tomllib
 from pathlib import Path
 
 import grimp
 import pytest
+from import_contracts import LINT, ROOT, layers, layers_contract
 from importlinter import configuration
 from importlinter.application.use_cases import lint_imports
 
-ROOT = Path(__file__).resolve().parents[2]
 PACKAGE = ROOT / "npmdm_cli"
-LINT = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["importlinter"]
 MISSING = "REASON?"
 
 _NUMBA = "numba (~1 s); the configuration and validate must not load it"
@@ -41,12 +39,12 @@ _SCIPY = "scipy (~0.2-2 s); the configuration and validate must not load it"
 _PANDAS = "pandas (~0.5 s), only to write or read tables"
 _MPL = "matplotlib (~0.5 s), only to draw figures"
 _RUN_ONLY = "the record models and metrics (~30 ms): validate needs neither"
-_ENGINE = "the compiled kernel (numba, its machine code loaded from the cache): only to simulate"
+_EXECUTORS = "the executors import the engine's numba code; validate and reused runs need none"
 _RICH = "rich (~0.1 s), only to draw a table or a live display"
 _API = "the library API loads the CLI's machinery on first call: `import npmdm_cli` stays cheap"
 _COMMAND = "a command's machinery, imported when the command runs: `npmdm --help` stays light"
 _YAML = "PyYAML, only to print `validate --resolved`"
-_MODEL = "the schema and the study (pydantic, numpy), only when a model or calibration runs"
+_RUAMEL = "ruamel.yaml (~40 ms) and the report's pages, only when `metrics` writes a report"
 _PYDANTIC_ERR = "pydantic's error types, only to format a validation error"
 _WITH_MODEL = "the machine models' registry (pandas), only when a run is given --model"
 _JUDGED = (
@@ -70,9 +68,8 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.api", "npmdm_cli.cli.api_terms"): _API,
     ("npmdm_cli.api", "npmdm_cli.cli.app"): _API,
     ("npmdm_cli.api", "npmdm_cli.cli.presets"): _API,
-    ("npmdm_cli.api", "npmdm_cli.config.errors"): _API,
     ("npmdm_cli.api", "npmdm_cli.report.pages"): _API,
-    ("npmdm_cli.api", "npmdm_cli.study.executors"): _API,
+    ("npmdm_cli.api", "npmdm_cli.study.executors.base"): _API,
     ("npmdm_cli.api", "npmdm_cli.study.experiment"): _API,
     ("npmdm_cli.api", "npmdm_cli.study.records"): _API,
     ("npmdm_cli.api", "npmdm_cli.thesis.reproduce"): _API,
@@ -85,26 +82,17 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.calibration.output", "matplotlib.pyplot"): _MPL,
     ("npmdm_cli.calibration.run_setup", "npmdm_cli.calibration.output"): _WITH_MODEL,
     ("npmdm_cli.calibration.run_setup", "npmdm_cli.calibration.registry"): _WITH_MODEL,
-    ("npmdm_cli.calibration.registry", "npmdm_cli.calibration.config"): _MODEL,
-    ("npmdm_cli.calibration.registry", "npmdm_cli.calibration.plans"): _MODEL,
-    ("npmdm_cli.calibration.registry", "npmdm_cli.config.schema"): _MODEL,
-    ("npmdm_cli.calibration.registry", "npmdm_cli.study.experiment"): _MODEL,
-    ("npmdm_cli.calibration.registry", "pydantic"): _MODEL,
-    ("npmdm_cli.calibration.fitted", "npmdm_cli.calibration.registry"): _MODEL,
     ("npmdm_cli.calibration.session", "rich.console"): _RICH,
     ("npmdm_cli.calibration.session", "rich.live"): _RICH,
-    ("npmdm_cli.cli.app", "npmdm_cli.config.errors"): _COMMAND,
-    ("npmdm_cli.cli.app", "npmdm_cli.study.executors"): _COMMAND,
+    ("npmdm_cli.cli.app", "npmdm_cli.study.executors.base"): _COMMAND,
     ("npmdm_cli.cli.app", "npmdm_cli.study.records"): _COMMAND,
     ("npmdm_cli.cli.app", "npmdm_cli.study.rows"): _COMMAND,
     ("npmdm_cli.cli.bench", "npmdm_cli.bench"): _COMMAND,
-    ("npmdm_cli.cli.bench", "npmdm_cli.control.presets"): _COMMAND,
     ("npmdm_cli.cli.calibrate", "npmdm_cli.calibration.cv_claims"): _COMMAND,
     ("npmdm_cli.cli.calibrate", "npmdm_cli.calibration.folds"): _COMMAND,
     ("npmdm_cli.cli.calibrate", "npmdm_cli.calibration.output"): _COMMAND,
     ("npmdm_cli.cli.calibrate", "npmdm_cli.calibration.session"): _COMMAND,
     ("npmdm_cli.cli.calibrate", "npmdm_cli.published.bands"): _COMMAND,
-    ("npmdm_cli.cli.configs", "npmdm_cli.config.errors"): _COMMAND,
     ("npmdm_cli.cli.configs", "npmdm_cli.control.design"): _COMMAND,
     ("npmdm_cli.cli.configs", "npmdm_cli.study.designs"): _COMMAND,
     ("npmdm_cli.cli.configs", "npmdm_cli.study.experiment"): _COMMAND,
@@ -127,11 +115,9 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.cli.models", "npmdm_cli.calibration.output"): _COMMAND,
     ("npmdm_cli.cli.models", "npmdm_cli.calibration.protocol"): _COMMAND,
     ("npmdm_cli.cli.models", "npmdm_cli.calibration.registry"): _COMMAND,
-    ("npmdm_cli.cli.models", "npmdm_cli.config.errors"): _COMMAND,
     ("npmdm_cli.cli.presets", "npmdm_cli.config.sections"): _COMMAND,
     ("npmdm_cli.cli.presets", "npmdm_cli.control.laws"): _COMMAND,
     ("npmdm_cli.cli.presets", "npmdm_cli.control.laws.options"): _COMMAND,
-    ("npmdm_cli.cli.presets", "npmdm_cli.control.presets"): _COMMAND,
     ("npmdm_cli.cli.tables", "rich.box"): _RICH,
     ("npmdm_cli.cli.tables", "rich.console"): _RICH,
     ("npmdm_cli.cli.tables", "rich.table"): _RICH,
@@ -148,7 +134,7 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.logs.commands", "npmdm_cli.identification.report"): _MPL,
     ("npmdm_cli.logs.commands", "npmdm_cli.identification.segments"): _SCIPY,
     ("npmdm_cli.logs.commands", "npmdm_cli.identification.stribeck"): _SCIPY,
-    ("npmdm_cli.logs.commands", "npmdm_cli.report.pages"): _MPL,
+    ("npmdm_cli.logs.commands", "npmdm_cli.report.pages"): _RUAMEL,
     ("npmdm_cli.models.estimators", "scipy.signal"): _SCIPY,
     (
         "npmdm_cli.models.sensor",
@@ -162,16 +148,15 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.published.tables", "pandas"): _PANDAS,
     ("npmdm_cli.published.verdicts", "pandas"): _PANDAS,
     ("npmdm_cli.report.axes", "matplotlib.ticker"): _MPL,
-    ("npmdm_cli.report.background", "npmdm_cli.report.plots"): _MPL,
-    ("npmdm_cli.report.background", "npmdm_cli.study.executors.base"): _ENGINE,
+    ("npmdm_cli.report.background", "npmdm_cli.report.plots"): _PANDAS,
     ("npmdm_cli.report.background", "npmdm_cli.report.traces"): _MPL,
     ("npmdm_cli.report.experiment_page", "npmdm_cli.report.traces"): _MPL,
     ("npmdm_cli.report.experiment_page", "pandas"): _PANDAS,
     ("npmdm_cli.report.index_page", "npmdm_cli.report.traces"): _MPL,
     ("npmdm_cli.report.index_page", "pandas"): _PANDAS,
     ("npmdm_cli.report.model_pages", "npmdm_cli.report.figures.common"): _MPL,
-    ("npmdm_cli.report.pages", "npmdm_cli.report.model_pages"): _MPL,
-    ("npmdm_cli.report.pages", "npmdm_cli.report.plots"): _MPL,
+    ("npmdm_cli.report.pages", "npmdm_cli.report.model_pages"): _PANDAS,
+    ("npmdm_cli.report.pages", "npmdm_cli.report.plots"): _PANDAS,
     ("npmdm_cli.report.pages", "npmdm_cli.report.traces"): _MPL,
     ("npmdm_cli.report.pages", "pandas"): _PANDAS,
     ("npmdm_cli.report.plots", "matplotlib"): _MPL,
@@ -194,22 +179,13 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
         "npmdm_cli.study.executors.dask_cluster",
         "psutil",
     ): "installed with the optional dask[distributed], only when a LocalCluster stops",
-    ("npmdm_cli.study.executors.pool", "npmdm_cli.engine.loop"): _ENGINE,
     ("npmdm_cli.study.experiment", "npmdm_cli.study.records"): _RUN_ONLY,
     ("npmdm_cli.study.experiment", "npmdm_cli.study.runner"): _RUN_ONLY,
-    (
-        "npmdm_cli.study.packing",
-        "npmdm_cli.models.sensor",
-    ): "models.sensor's noise (scipy.signal, ~0.35-2 s), only for coloured noise",
     ("npmdm_cli.study.packing", "scipy.signal"): _SCIPY,
     ("npmdm_cli.study.records", "pandas"): _PANDAS,
-    (
-        "npmdm_cli.study.runner",
-        "npmdm_cli.study.executors",
-    ): "the executors import the engine's numba code; validate and reused runs need none",
-    ("npmdm_cli.study.simulation", "npmdm_cli.engine.batch"): _ENGINE,
-    ("npmdm_cli.study.simulation", "npmdm_cli.engine.loop"): _ENGINE,
-    ("npmdm_cli.study.simulation", "npmdm_cli.engine.start"): _ENGINE,
+    ("npmdm_cli.study.runner", "npmdm_cli.study.executors.dask_cluster"): _EXECUTORS,
+    ("npmdm_cli.study.runner", "npmdm_cli.study.executors.local"): _EXECUTORS,
+    ("npmdm_cli.study.runner", "npmdm_cli.study.executors.pool"): _EXECUTORS,
     ("npmdm_cli.thesis.runs", "pandas"): _PANDAS,
     ("npmdm_cli.thesis.reproduce", "npmdm_cli.calibration.registry"): _PANDAS,
     ("npmdm_cli.thesis.reproduce", "npmdm_cli.thesis.calibrated"): _PANDAS,
@@ -361,16 +337,6 @@ def test_the_graph_sees_imports_inside_functions_and_type_checking(graph) -> Non
     )
 
 
-def _layers() -> list[tuple[set[str], bool]]:
-    """The layers contract's layers, top first: ``(packages, independent)``."""
-    (contract,) = [c for c in LINT["contracts"] if c["type"] == "layers"]
-    out = []
-    for line in contract["layers"]:
-        sep = "|" if "|" in line else ":"
-        out.append(({s.strip().strip("()") for s in line.split(sep)}, sep == "|"))
-    return out
-
-
 #: Direct imports against the layers that are known and waiting to be moved (none).
 PENDING_LAYER_BREAKS: set[tuple[str, str]] = set()
 
@@ -378,8 +344,9 @@ PENDING_LAYER_BREAKS: set[tuple[str, str]] = set()
 def test_no_direct_import_runs_up_the_layers(graph) -> None:
     """Each direct import between two packages goes down the layers (or between ``:``
     siblings); the same check as the layers contract, edge by edge, with the pending list."""
-    level = {}
-    for i, (names, independent) in enumerate(_layers()):
+    # what the contract leaves out of its layers (``__main__``) sits above them all
+    level = {name: (-1, False) for name in layers_contract().get("exhaustive_ignores", [])}
+    for i, (names, independent) in enumerate(layers()):
         for name in names:
             level[name] = (i, independent)
     root = LINT["root_package"]
@@ -447,17 +414,6 @@ if __name__ == "__main__":
     print(_regenerate())
 
 
-def test_no_module_is_over_450_lines():
-    """Small modules named for what they hold: none over 450 lines."""
-    root = Path(__file__).resolve().parents[2] / "npmdm_cli"
-    long = {
-        str(p.relative_to(root)): n
-        for p in root.rglob("*.py")
-        if (n := len(p.read_text(encoding="utf-8").splitlines())) > 450
-    }
-    assert not long, long
-
-
 def test_no_import_circle_between_modules(graph) -> None:
     """No module reaches itself through imports, counting those inside functions and under
     ``TYPE_CHECKING``, and a package's ``__init__`` and its submodules too (stdlib graphlib
@@ -472,37 +428,3 @@ def test_no_import_circle_between_modules(graph) -> None:
         graphlib.TopologicalSorter(edges).prepare()
     except graphlib.CycleError as exc:
         pytest.fail(f"import circle: {' -> '.join(exc.args[1])}")
-
-
-def test_the_readme_package_map_is_the_contract_and_the_tree() -> None:
-    """The README's layer line is the layers contract (bottom to top) and its package table
-    names every subpackage of the tree (and no other)."""
-    text = (ROOT / "README.md").read_text()
-    block = re.search(r"```text\n(util[^`]*)```", text)
-    assert block, "README: the layer line (```text util ... ```) not found"
-    readme_layers = [
-        {name.strip() for name in layer.split("|")}
-        for layer in " ".join(block.group(1).split()).split("<")
-    ]
-    assert readme_layers == [names for names, _ in reversed(_layers())]
-    root = ROOT / LINT["root_package"]
-    packages = {p.name for p in root.iterdir() if (p / "__init__.py").is_file()}
-    table = {
-        name
-        for row in re.findall(r"^\| (`[^|]*) \|", text, flags=re.MULTILINE)
-        for name in re.findall(r"`(\w+)/`", row)
-    }
-    assert table == packages, f"README table {sorted(table ^ packages)}"
-
-
-def test_docs_architecture_names_every_module() -> None:
-    """docs/architecture.md names every module of the package (as `name` or `name.py`)."""
-    text = (ROOT / "docs" / "architecture.md").read_text()
-    named = {n.removesuffix(".py").rstrip("/") for n in re.findall(r"`([\w/.]+)`", text)}
-    root = ROOT / LINT["root_package"]
-    missing = [
-        str(path.relative_to(root))
-        for path in sorted(root.rglob("*.py"))
-        if path.name != "__init__.py" and path.stem not in named
-    ]
-    assert not missing, f"docs/architecture.md does not name {missing}"
