@@ -12,7 +12,7 @@ its signals are made :data:`CHUNK_SAMPLES` at a time (:class:`~npmdm_cli.study.p
 the kernel resumes its state chunk after chunk (:func:`npmdm_cli.engine.loop.advance`) and
 the metrics over the window are accumulated as the error comes
 (:class:`~npmdm_cli.analysis.metrics.StreamingMetrics`), so its memory does not grow with
-its duration (traces, when kept, do). Shorter runs hold their whole error, as before.
+its duration (traces, when kept, do). Shorter runs hold their whole error.
 """
 
 from __future__ import annotations
