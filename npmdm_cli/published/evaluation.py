@@ -23,14 +23,27 @@ earlier one-sided one (:mod:`npmdm_cli.published.claims`)."""
 NOT_RUN = "not run"
 """The note of a claim whose experiments are not under the results root."""
 
+NOT_JUDGED = "not judged"
+"""The verdict (and the note's start) of a claim needing an experiment that did not run as
+the catalogue gives it (:func:`npmdm_cli.published.judged.not_judged`)."""
+
 
 def missing_experiments(claim: Claim, results_root: Path) -> list[str]:
     """The experiments ``claim`` needs that have no ``runs.csv`` under ``results_root``."""
     return [e for e in claim.needs if not (Path(results_root) / e / "runs.csv").is_file()]
 
 
-def verdict(holds: object) -> str:
-    """``True`` -> "holds", ``False`` -> "does not hold", anything else -> "not run"."""
+def verdict(holds: object, note: object = "") -> str:
+    """``True`` -> "holds", ``False`` -> "does not hold", anything else -> "not run", or
+    "not judged" when the claim's ``note`` says so (:func:`evaluate`).
+
+    Examples
+    --------
+    >>> verdict(True), verdict(None), verdict(None, "not judged: t ran with --set a=1")
+    ('holds', 'not run', 'not judged')
+    """
+    if isinstance(note, str) and note.startswith(f"{NOT_JUDGED}:"):
+        return NOT_JUDGED
     if holds is None or (isinstance(holds, float) and np.isnan(holds)):
         return NOT_RUN
     text = str(holds).strip().lower()
@@ -61,7 +74,7 @@ def evaluate(results_root: Path, left_out: dict[str, str] | None = None) -> pd.D
         if missing:
             out, note = empty, f"{NOT_RUN}: needs {', '.join(missing)}"
         elif unjudged:
-            out, note = empty, "not judged: " + "; ".join(unjudged)
+            out, note = empty, f"{NOT_JUDGED}: " + "; ".join(unjudged)
         else:
             try:
                 out, note = c.compute(Path(results_root)), ""

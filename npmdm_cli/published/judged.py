@@ -11,6 +11,13 @@ An experiment is judged when its manifest records no override, the nominal model
 given the catalogue's folder, its resolved config equals the catalogue's (the
 ``description`` aside); an experiment that is not in the catalogue is then not judged
 either (its set-up is not one the thesis published).
+
+The runs of ``npmdm reproduce --model M`` (``models/M/``) are judged under that model: the
+caller names the model it expects, and an experiment is then judged when its manifest
+records that model, no override beyond the model's own (:func:`model_sets`, the model's
+values put in as ``--set``) and, given the catalogue, the catalogue's config with the
+model's values. A run under any other model, with a tuned controller or with a ``--set`` of
+its own stays out, as under the nominal model.
 """
 
 from __future__ import annotations
@@ -20,7 +27,7 @@ from pathlib import Path
 
 from npmdm_cli.config.errors import short_repr
 
-__all__ = ["catalogue_reference", "config_differences", "not_judged"]
+__all__ = ["catalogue_reference", "config_differences", "model_sets", "not_judged"]
 
 #: Resolved-config fields that change no result (left out of the comparison).
 IGNORED_FIELDS: frozenset[str] = frozenset({"description"})
@@ -62,23 +69,30 @@ def config_differences(resolved: dict, reference: dict) -> list[str]:
 
 
 @functools.lru_cache(maxsize=64)
-def _reference(path: Path, mtime_ns: int) -> dict | None:
+def _reference(path: Path, mtime_ns: int, sets: tuple[str, ...] = ()) -> dict | None:
     # late: the report reads a catalogue config only when it has one to compare
     from pydantic import ValidationError
 
+    from npmdm_cli.config.errors import ConfigError
+    from npmdm_cli.config.overrides import apply_override, parse_set_option
     from npmdm_cli.config.schema import ExperimentConfig
     from npmdm_cli.config.yaml import load_yaml
     from npmdm_cli.study.experiment import resolved_config  # what a manifest records
 
     try:
         raw, _ = load_yaml(path)
+        for item in sets:
+            apply_override(raw, *parse_set_option(item))
         return resolved_config(ExperimentConfig.model_validate(raw))
-    except (OSError, ValueError, ValidationError):
+    except (OSError, ValueError, ValidationError, ConfigError):
         return None
 
 
-def catalogue_reference(catalogue: Path | None, experiment: str) -> dict | None | bool:
-    """The catalogue's resolved config of ``experiment``.
+def catalogue_reference(
+    catalogue: Path | None, experiment: str, sets: list[str] | None = None
+) -> dict | None | bool:
+    """The catalogue's resolved config of ``experiment`` (with the ``--set`` items ``sets``,
+    a model's values, applied).
 
     Returns None when no catalogue is given (nothing to compare), False when the
     catalogue has no such experiment, else the resolved config, as ``run`` records it
@@ -89,11 +103,41 @@ def catalogue_reference(catalogue: Path | None, experiment: str) -> dict | None 
     path = Path(catalogue) / f"{experiment}.yaml"
     if not path.is_file():
         return False
-    ref = _reference(path.resolve(), path.stat().st_mtime_ns)
+    ref = _reference(path.resolve(), path.stat().st_mtime_ns, tuple(sets or ()))
     return False if ref is None else ref
 
 
-def not_judged(manifest: dict, catalogue: Path | None = None) -> str | None:
+def model_sets(model: dict, experiment: str) -> list[str]:
+    """The ``--set KEY=VALUE`` items a machine model puts into ``experiment``.
+
+    ``model`` is the model as a manifest records it (``plant``, ``implementation`` and
+    ``only``, :func:`npmdm_cli.calibration.registry.model_record`). The items are those of
+    :func:`npmdm_cli.calibration.output.overlay_sets`: a key with ``only`` applies only in
+    the experiments listed, a tagged key ``PATH@TAG`` (always with ``only``) sets ``PATH``
+    there in place of the plain key, and each value is written as its ``repr``.
+
+    Examples
+    --------
+    >>> m = {"plant": {"a": 1.0, "b@x": 2.0}, "implementation": {}, "only": {"b@x": ["e"]}}
+    >>> model_sets(m, "e"), model_sets(m, "f")
+    (['a=1.0', 'b=2.0'], ['a=1.0'])
+    """
+    values = {**(model.get("plant") or {}), **(model.get("implementation") or {})}
+    only = model.get("only") or {}
+    plain, tagged = {}, {}
+    for key, value in values.items():
+        scope = only.get(key)
+        if "@" in key:
+            if scope and experiment in scope:
+                tagged[key.split("@", 1)[0]] = value
+        elif scope is None or experiment in scope:
+            plain[key] = value
+    return [f"{k}={v!r}" for k, v in {**plain, **tagged}.items()]
+
+
+def not_judged(
+    manifest: dict, catalogue: Path | None = None, expected_model: str | None = None
+) -> str | None:
     """Why the experiment of ``manifest`` stays out of the verdict, or None if it is judged.
 
     Parameters
@@ -102,7 +146,12 @@ def not_judged(manifest: dict, catalogue: Path | None = None) -> str | None:
         The experiment's ``manifest.json``.
     catalogue : pathlib.Path, optional
         The folder of the catalogue configs; given, the manifest's resolved config must
-        equal the catalogue's and an experiment not in it is not judged.
+        equal the catalogue's (with the expected model's values) and an experiment not in
+        it is not judged.
+    expected_model : str, optional
+        The model the verdict is under (``reproduce --model M`` judges ``models/M/`` under
+        ``M``); default the nominal one. The model's own overrides (:func:`model_sets`) are
+        then no ``--set`` of the run's.
 
     Examples
     --------
@@ -110,19 +159,26 @@ def not_judged(manifest: dict, catalogue: Path | None = None) -> str | None:
     'table02_sine_sim ran with --set duration_s=0.5'
     >>> not_judged({"experiment": "table02_sine_sim", "overrides": []}) is None
     True
+    >>> m = {"experiment": "t", "overrides": ["a=1.0"], "model": {"name": "m", "plant": {"a": 1.0}}}
+    >>> not_judged(m), not_judged(m, expected_model="m")
+    ('t ran under the machine model m', None)
     """
     name = str(manifest.get("experiment", "?"))
     model = manifest.get("model")
-    model_name = model.get("name", "nominal") if isinstance(model, dict) else "nominal"
-    if model_name != "nominal":
-        return f"{name} ran under the machine model {model_name}"
+    model = model if isinstance(model, dict) else {}
+    model_name = str(model.get("name", "nominal"))
+    expected = expected_model or "nominal"
+    if model_name != expected:
+        ran = "the nominal model" if model_name == "nominal" else f"the machine model {model_name}"
+        return f"{name} ran under {ran}" + ("" if expected == "nominal" else f", not {expected}")
     tuned = manifest.get("controller_overlay")
     if tuned:
         return f"{name} ran with the tuned controller {tuned} (--controller-overlay)"
-    sets = [str(s) for s in manifest.get("overrides") or []]
+    own = model_sets(model, name) if model else []
+    sets = [str(s) for s in manifest.get("overrides") or [] if str(s) not in own]
     if sets:
         return f"{name} ran with " + " ".join(f"--set {s}" for s in sets)
-    ref = catalogue_reference(catalogue, name)
+    ref = catalogue_reference(catalogue, name, own)
     if ref is False:
         return f"{name} is not a catalogue experiment (`npmdm reproduce` runs those)"
     resolved = manifest.get("resolved_config")

@@ -23,20 +23,24 @@ STAMP = ".claims-stamp.json"
 
 
 def left_out(
-    results_root: Path, dirs: list[Path] | None = None, catalogue: Path | None = None
+    results_root: Path,
+    dirs: list[Path] | None = None,
+    catalogue: Path | None = None,
+    expected_model: str | None = None,
 ) -> dict[str, str]:
     """Folder (relative to ``results_root``) -> why its experiment is not judged
     (:func:`npmdm_cli.published.judged.not_judged` of its manifest, against ``catalogue``
-    if given), for the experiments of ``dirs`` left out: a tuned controller, ``--set``, a
-    machine model. ``dirs`` defaults to the folders of the experiments a claim needs that
-    have a manifest (one not run leaves its claim saying what is missing)."""
+    if given, under ``expected_model``, default the nominal one), for the experiments of
+    ``dirs`` left out: a tuned controller, ``--set``, another model than the one expected.
+    ``dirs`` defaults to the folders of the experiments a claim needs that have a manifest
+    (one not run leaves its claim saying what is missing)."""
     root = Path(results_root)
     if dirs is None:
         needs = sorted({e for c in CLAIMS for e in c.needs})
         dirs = [root / e for e in needs if (root / e / "manifest.json").is_file()]
     out = {}
     for d in dirs:
-        why = not_judged(json.loads((d / "manifest.json").read_text()), catalogue)
+        why = not_judged(json.loads((d / "manifest.json").read_text()), catalogue, expected_model)
         if why is not None:
             out[d.relative_to(root).as_posix()] = why
     return out
@@ -71,16 +75,18 @@ def inputs_digest(results_root: Path, left: dict[str, str] | None = None) -> str
     return stamp.digest_of(parts)
 
 
-def write_claims(results_root: Path) -> Path:
+def write_claims(results_root: Path, model: str | None = None) -> Path:
     """Evaluate the claims into ``claims.csv`` and ``claims.json``; returns the csv's path.
 
-    Nothing is evaluated when the stamp matches :func:`inputs_digest` and both files are
-    unchanged since they were written.
+    ``model`` is the model the folder's runs are judged under (``models/M/`` of
+    ``reproduce --model M``; default the nominal one, :func:`left_out`). Nothing is
+    evaluated when the stamp matches :func:`inputs_digest` and both files are unchanged
+    since they were written.
     """
 
     root = Path(results_root)
     path, as_json = root / "claims.csv", root / "claims.json"
-    left = left_out(root)
+    left = left_out(root, expected_model=model)
     digest = inputs_digest(root, left)
     if stamp.load(root / STAMP, digest) is not None:
         return path

@@ -28,6 +28,7 @@ from npmdm_cli.report.experiment_page import (
     read_comparison,
     thesis_tables,
 )
+from npmdm_cli.report.fit_record import fit_records, fitted_text, in_sample_mark
 from npmdm_cli.report.tables import window_text
 
 if TYPE_CHECKING:
@@ -55,16 +56,19 @@ def verdict_blocks(
     nominal: pd.DataFrame | None,
     model: tuple[str, pd.DataFrame] | None = None,
     left_out: dict[str, str] | None = None,
+    fit: list[dict] | None = None,
 ) -> list:
     """The first screen: which tables reproduce, under the nominal simulation and a model.
 
     ``nominal`` is the comparison of every judged experiment (``table, metric, ratio`` ...;
     None: none is judged); ``model`` the name and comparison of a machine model's runs
     (``reproduce --model``); ``left_out`` experiment -> why it is not judged
-    (:func:`npmdm_cli.published.judged.not_judged`), listed apart. One row per table and
-    metric with the fractions within x1.25 / x1.5 / x2 beside the median, the verdict and
-    its bar (:mod:`npmdm_cli.published.verdicts`), then one sentence per verdict naming the
-    tables.
+    (:func:`npmdm_cli.published.judged.not_judged`), listed apart; ``fit`` the model's fit
+    records (:func:`npmdm_cli.report.fit_record.fit_records`): each sentence under the model
+    carries the in-sample mark of its tables (:func:`~npmdm_cli.report.fit_record.in_sample_mark`)
+    and the model is described by what it was fitted on. One row per table and metric with
+    the fractions within x1.25 / x1.5 / x2 beside the median, the verdict and its bar
+    (:mod:`npmdm_cli.published.verdicts`), then one sentence per verdict naming the tables.
     """
     if nominal is None:
         return [
@@ -77,6 +81,10 @@ def verdict_blocks(
     if model is not None:
         runs.append((model[0], V.table_verdicts(model[1])))
     levels = {name: V.table_level(t) for name, t in runs}
+
+    def mark(name: str, tables: list) -> str:
+        return "" if model is None or name == "nominal" else in_sample_mark(fit, model[1], tables)
+
     lines = []
     for name, level in levels.items():
         under = "the nominal simulation" if name == "nominal" else f"the model {name}"
@@ -84,22 +92,19 @@ def verdict_blocks(
             tables = [t for t, v in level.items() if v == verdict_word]
             lines.append(
                 f"{verdict_word.capitalize()} under {under}: Tables {_tables_text(tables)}"
+                + mark(name, tables)
             )
     blocks: list[tuple] = [
         ("h", 2, "Verdict: which published tables this simulation reproduces"),
         ("p", f"Bars, fixed before any result was looked at: {V.bars_text()}."),
-        (
-            "p",
-            "The nominal simulation is the thesis's model as printed (Tables 1, 10-12, no "
-            "machine model); a machine model (`npmdm models`, `npmdm reproduce --model NAME`) "
-            "adds what was fitted to the machine's baseline columns.",
-        ),
+        ("p", _models_text(model[0] if model is not None else None, fit)),
     ]
     if model is not None:
         ov = V.overview(levels["nominal"], levels[model[0]])
         lines += [
             f"reproduced under the nominal simulation: Tables {_tables_text(ov['nominal'])}",
-            f"reproduced under {model[0]}: Tables {_tables_text(ov['model'])}",
+            f"reproduced under {model[0]}: Tables {_tables_text(ov['model'])}"
+            + mark(model[0], ov["model"]),
             f"reproduced under neither: Tables {_tables_text(sorted(ov['partly'] + ov['neither']))}",
         ]
     blocks.append(("ul", lines))
@@ -125,6 +130,20 @@ def verdict_blocks(
     )
     blocks.append(("table", header, rows, {"id": "verdicts", "caption": caption}))
     return blocks
+
+
+def _models_text(model: str | None, fit: list[dict] | None) -> str:
+    """What the nominal simulation is, and what the machine model adds (as its record says)."""
+    text = (
+        "The nominal simulation is the thesis's model as printed (Tables 1, 10-12, no "
+        "machine model); a machine model (`npmdm models`, `npmdm reproduce --model NAME`) "
+    )
+    if model is None:
+        return text + "adds values fitted to published machine cells (its record says which)."
+    on = fitted_text(fit or [])
+    if not on:
+        return text + f"adds values fitted to published cells (`{model}` records none)."
+    return text + f"adds values fitted to published cells: `{model}` was fitted on {on}."
 
 
 def _reproduction_blocks(frames: dict[str, pd.DataFrame], left_out: bool = False) -> list[tuple]:
@@ -184,13 +203,13 @@ def _claims_blocks(claims: pd.DataFrame) -> list[tuple]:
     rows = []
     claims = claims.astype(object).where(claims.notna(), "")
     for r in claims.itertuples(index=False):
-        v = verdict(r.holds if r.holds != "" else None)
+        v = verdict(r.holds if r.holds != "" else None, r.note)
         old = getattr(r, "at_least", r.holds)
         old = verdict(old if old != "" else None)
         rows.append(
             [r.claim, r.source, str(r.published), str(r.simulated), r.criterion, v, old, r.note]
         )
-    n_run = sum(row[5] != "not run" for row in rows)
+    n_run = sum(row[5] not in ("not run", "not judged") for row in rows)
     n_hold = sum(row[5] == "holds" for row in rows)
     caption = f"{n_run} of {len(rows)} claims evaluated, {n_hold} hold"
     return [("table", header, rows, {"id": "claims", "caption": caption})]
@@ -295,6 +314,7 @@ def index_blocks(
                 pd.concat(list(frames.values()), ignore_index=True) if frames else None,
                 model,
                 left_out,
+                fit_records(Path(results_root) / "models", model[0]) if model else None,
             )
             if frames or left_out
             else []

@@ -236,7 +236,7 @@ def model_blocks(results_root: Path, model: str, row_keys: dict[int, str]) -> li
         crow = []
         for r in claims.astype(object).where(claims.notna(), "").to_dict("records"):
             crow.append([r["claim"], str(r["published"]), r["criterion"],
-                         *(f"{r[f'simulated_{m}']} ({_verdict(r[f'holds_{m}'])})" for m in cm)])  # fmt: skip
+                         *(f"{r[f'simulated_{m}']} ({_verdict(r[f'holds_{m}'], r.get(f'note_{m}', ''))})" for m in cm)])  # fmt: skip
         blocks.append(("table", ["claim", "published", "criterion", *cm], crow,
                        {"id": "model-claims", "caption": "Claims per model; " + ", ".join(counts)}))  # fmt: skip
     for t in tasks:
@@ -315,5 +315,7 @@ def _band_blocks(path: Path, model: str) -> list[tuple]:
     return [("p", text), ("table", header, rows, {"id": "bands", "caption": caption})]
 
 
-def _verdict(holds) -> str:
-    return verdict(holds if holds != "" else None)
+def _verdict(holds, note: str = "") -> str:
+    """The claim's verdict; not judged: with the reason (its ``note``)."""
+    v = verdict(holds if holds != "" else None, note)
+    return note if v == "not judged" else v

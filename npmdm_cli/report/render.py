@@ -39,7 +39,12 @@ figcaption{color:#555;font-size:.9em}code{background:#f3f3f3;padding:0 .25em;bor
 details{margin:.6em 0}summary{cursor:pointer;font-weight:600;font-size:1.05em}
 ul{padding-left:1.4em}
 """
-_VERDICT_CLASS = {"holds": "holds", "does not hold": "fails", "not run": "notrun"}
+_VERDICT_CLASS = {
+    "holds": "holds",
+    "does not hold": "fails",
+    "not run": "notrun",
+    "not judged": "notrun",
+}
 
 
 def parse_md_table(text: str) -> tuple[list[str], list[list[str]]]:

@@ -40,7 +40,13 @@ import pandas as pd
 
 from npmdm_cli.calibration import registry
 from npmdm_cli.calibration.output import overlay_sets
-from npmdm_cli.calibration.protocol import APPENDIX_A3, CHAPTER5, NEW_COLUMNS, OLD_COLUMNS
+from npmdm_cli.calibration.protocol import (
+    APPENDIX_A3,
+    CHAPTER5,
+    FOLDS,
+    NEW_COLUMNS,
+    OLD_COLUMNS,
+)
 from npmdm_cli.config.controller_overlay import (
     apply_controller_overlay,
     experiment_sets,
@@ -51,7 +57,8 @@ from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.published import verdicts as V
 from npmdm_cli.published.bands import coverage_lines, coverage_title
 from npmdm_cli.published.evaluation import claims_held
-from npmdm_cli.report.claims import write_claims
+from npmdm_cli.report.claims import left_out, write_claims
+from npmdm_cli.report.fit_record import fit_records, in_sample_mark
 from npmdm_cli.report.pages import report_experiment
 from npmdm_cli.study.experiment import build_runs, run_experiment
 from npmdm_cli.thesis.bands import write_bands, write_conformal_bands
@@ -77,18 +84,21 @@ def wide_comparison(long: pd.DataFrame, models: list[str]) -> pd.DataFrame:
 
 
 def wide_claims(long: pd.DataFrame, models: list[str]) -> pd.DataFrame:
-    """One row per claim: ``published``, ``criterion``, ``simulated_<m>``, ``holds_<m>``."""
+    """One row per claim: ``published``, ``criterion``, ``simulated_<m>``, ``holds_<m>``
+    (and ``at_least_<m>``, ``note_<m>`` where ``long`` has them: why a claim was not run
+    or not judged)."""
     first = long[long["model"] == models[0]]
     out = first[["claim", "source", "published", "criterion"]].reset_index(drop=True)
+    extra = [c for c in ("at_least", "note") if c in long]
     for m in models:
-        cols = ["claim", "simulated", "holds", *(["at_least"] if "at_least" in long else [])]
-        sub = long[long["model"] == m][cols]
+        sub = long[long["model"] == m][["claim", "simulated", "holds", *extra]]
         out = out.merge(
             sub.rename(
                 columns={
                     "simulated": f"simulated_{m}",
                     "holds": f"holds_{m}",
                     "at_least": f"at_least_{m}",
+                    "note": f"note_{m}",
                 }
             ),
             on="claim",
@@ -165,11 +175,29 @@ MACHINE_GROUPS: tuple[tuple[str, tuple[int, ...], tuple[str, ...] | None], ...] 
 )
 
 
+def group_label(name: str, tables: tuple[int, ...], ran: list[int]) -> str:
+    """The group's name with the tables that ran in place of its own, when a partial
+    reproduction (``--only``) ran fewer.
+
+    Examples
+    --------
+    >>> group_label("baseline columns, Tables 4-9", (4, 5, 6, 7, 8, 9), [8, 9])
+    'baseline columns, Tables 8, 9'
+    >>> group_label("Tables 14-19", (14, 15, 16, 17, 18, 19), [14, 15, 16, 17, 18, 19])
+    'Tables 14-19'
+    """
+    if not ran or set(ran) == set(tables):
+        return name
+    head = name.rpartition("Tables ")[0]
+    return f"{head}Table{'s' if len(ran) > 1 else ''} {', '.join(map(str, ran))}"
+
+
 def group_errors(wide: pd.DataFrame, ratio_column: str) -> pd.DataFrame:
     """Per :data:`MACHINE_GROUPS` group: cells, median and worst |log10| of ``ratio_column``,
     and the share of the cells within x1.5.
 
-    ``wide`` is ``models/side_by_side.csv`` (one row per published cell).
+    ``wide`` is ``models/side_by_side.csv`` (one row per published cell); ``label`` is the
+    group's name with the tables of ``wide`` it holds (:func:`group_label`).
     """
     table = pd.to_numeric(wide["table"], errors="coerce")
     rows = []
@@ -179,9 +207,11 @@ def group_errors(wide: pd.DataFrame, ratio_column: str) -> pd.DataFrame:
             sel &= wide["controller"].isin(ctrls)
         r = pd.to_numeric(wide.loc[sel, ratio_column], errors="coerce").to_numpy(dtype=float)
         a = np.abs(np.log10(r[np.isfinite(r) & (r > 0)]))
+        ran = sorted({int(t) for t in table[sel].dropna()})
         rows.append(
             {
                 "group": name,
+                "label": group_label(name, tables, ran),
                 "n": int(sel.sum()),
                 "median_abs_log10": float(np.median(a)) if a.size else float("nan"),
                 "worst_abs_log10": float(np.max(a)) if a.size else float("nan"),
@@ -208,8 +238,10 @@ def summary_lines(out: Path, model: str) -> list[str]:
             V.table_level(V.table_verdicts(wide.assign(ratio=wide[f"ratio_{model}"]))),
         )
         names = {"nominal": "the nominal simulation", "model": model}
+        records = fit_records(out, model)
         for k in ("nominal", "model"):
-            lines.append(f"  reproduced under {names[k]}: Tables {_tables(ov[k])}")
+            mark = in_sample_mark(records, wide, ov[k]) if k == "model" else ""
+            lines.append(f"  reproduced under {names[k]}: Tables {_tables(ov[k])}{mark}")
         lines.append(
             f"  reproduced under neither: Tables {_tables(sorted(ov['partly'] + ov['neither']))}"
         )
@@ -219,7 +251,7 @@ def summary_lines(out: Path, model: str) -> list[str]:
             if a["n"] == 0:
                 continue  # a group this (partial) reproduction did not run
             lines.append(
-                f"  {a['group']:<30} {a['n']:>5}  {a['median_abs_log10']:.3f} / "
+                f"  {a['label']:<30} {a['n']:>5}  {a['median_abs_log10']:.3f} / "
                 f"{a['worst_abs_log10']:.3f} ({V.percent(a['within_x1.5'])} within x1.5)  "
                 f"{b['median_abs_log10']:.3f} / {b['worst_abs_log10']:.3f} "
                 f"({V.percent(b['within_x1.5'])} within x1.5)"
@@ -250,12 +282,15 @@ def _run_model(
     echo: Callable[[str], None],
     controller_overlay: Path | None = None,
 ) -> int:
-    """Run ``paths`` with one overlay into ``root`` (its ``reproduction.csv`` and
-    ``claims.csv``); returns the number of failed runs.
+    """Run ``paths`` with one overlay into ``root`` (its ``reproduction.csv``,
+    ``claims.csv`` and ``fit.json``); returns the number of failed runs.
 
     A ``controller_overlay`` replaces its preset in the experiments that run it, and its
     experiment paths win over the model's settings, as ``npmdm tune`` (which tuned them on
-    top of the model) and ``npmdm run --model M --controller-overlay F`` have them.
+    top of the model) and ``npmdm run --model M --controller-overlay F`` have them. The
+    runs are judged under the model (:func:`npmdm_cli.published.judged.not_judged` with
+    ``expected_model``): an experiment run otherwise (a tuned controller) is left out of
+    ``reproduction.csv`` and the claims, with a ``not judged:`` line.
     """
     record = registry.model_record(overlay, ov)
     ctrl = None if controller_overlay is None else read_controller_overlay(controller_overlay)
@@ -278,19 +313,28 @@ def _run_model(
         failed += manifest["n_failed"]
         names.append(name)
         echo(f"{root.name}/{name}: {len(runs)} runs ({manifest['n_failed']} failed)")
-    gather(root, names).to_csv(root / "reproduction.csv", index=False, float_format="%.6g")
-    write_claims(root)
+    left = left_out(root, [root / n for n in names], expected_model=ov.name)
+    for why in left.values():
+        echo(f"not judged: {why}")
+    judged = [n for n in names if n not in left]
+    gather(root, judged).to_csv(root / "reproduction.csv", index=False, float_format="%.6g")
+    write_claims(root, ov.name)
+    write_fit_record(root, ov)
     return failed
 
 
 def write_fit_record(root: Path, ov) -> None:
-    """``models/<model>/fit.json``: what the model was fitted on and its cross-validated
-    scores, so that the report can say which cells are a fit and which a prediction."""
+    """``models/<model>/fit.json``: what the model was fitted on, the tables of the folds
+    its structure was chosen on (``looked_at_tables``) and its cross-validated scores, so
+    that the report can say which cells are a fit and which a prediction
+    (:mod:`npmdm_cli.report.fit_record`)."""
     cv = ov.scores.get("cross_validated") or {}
+    looked = [t for f in cv.get("looked_at") or [] for t in FOLDS.get(f, ())]
     doc = {
         "name": ov.name,
         "status": ov.status,
         "training": list(ov.fitted_on.training),
+        "looked_at_tables": sorted(set(looked)),
         "protocol": ov.fitted_on.protocol,
         "cross_validated": {
             k: cv[k]
@@ -324,7 +368,6 @@ def reproduce_model(
     overlay, ov = registry.load(model, configs_dir)
     root = Path(results_root) / "models" / overlay.stem
     failed = _run_model(overlay, ov, paths, root, jobs, echo, controller_overlay)
-    write_fit_record(root, ov)
     band = (ov.scores.get("cross_validated") or {}).get("band")
     for stale in ("band.csv", "bands.json"):
         (root / stale).unlink(missing_ok=True)

@@ -62,14 +62,26 @@ def comparison_rows(reproduced: pd.DataFrame) -> list[str]:
 
 def claim_rows(claims: pd.DataFrame) -> list[str]:
     """One line per claim: the two-sided verdict, the earlier one-sided one ("at least")
-    where it differs, then the claim (and why it was not run)."""
+    where it differs, then the claim, its bar (``criterion``), and why it was not run or
+    not judged (:func:`npmdm_cli.published.evaluation.verdict`).
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> claim_rows(pd.DataFrame([{"claim": "A beats B", "criterion": "A < B", "holds": True,
+    ...                           "note": ""}]))
+    ['  holds         A beats B [bar: A < B]']
+    """
     lines = []
     for r in claims.itertuples(index=False):
-        v = verdict(r.holds)
-        note = f" ({r.note})" if v == "not run" and r.note else ""
+        note = r.note if isinstance(r.note, str) else ""
+        v = verdict(r.holds, note)
+        why = note.removeprefix(f"{v}: ") if v in ("not run", "not judged") else ""
         old = verdict(getattr(r, "at_least", r.holds))
         was = f" [one-sided 'at least': {old}]" if old != v and old != "not run" else ""
-        lines.append(f"  {v:<13} {r.claim}{note}{was}")
+        crit = getattr(r, "criterion", "")
+        bar = f" [bar: {crit}]" if isinstance(crit, str) and crit else ""
+        lines.append(f"  {v:<13} {r.claim}{bar}{f' ({why})' if why else ''}{was}")
     return lines
 
 
