@@ -17,10 +17,29 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-__all__ = ["fit_records", "fitted_cells", "fitted_text", "in_sample_mark"]
+__all__ = ["fit_records", "fitted_cells", "fitted_text", "in_sample_mark", "table_list"]
 
 #: What a verdict says when the model has no record of its training cells.
 UNRECORDED = "(in-sample: the model was fitted on the catalogue's published cells)"
+
+
+def table_list(tables) -> str:
+    """Table numbers as the thesis's pairs and runs read: "4-9", "8/9", "2, 13, fig60".
+
+    Examples
+    --------
+    >>> table_list([4, 5, 6, 7, 8, 9]), table_list(["8", "9"]), table_list([2, 13, "fig60"])
+    ('4-9', '8/9', '2, 13, fig60')
+    """
+    parts: list[list[str]] = []
+    for t in (str(t) for t in tables):
+        last = parts[-1][-1] if parts else ""
+        if t.isdigit() and last.isdigit() and int(t) == int(last) + 1:
+            parts[-1].append(t)
+        else:
+            parts.append([t])
+    sep = {1: "", 2: "/"}
+    return ", ".join(p[0] + sep.get(len(p), "-") + p[-1] if len(p) > 1 else p[0] for p in parts)
 
 
 def fit_records(models_dir: Path, model: str) -> list[dict]:
@@ -77,7 +96,7 @@ def fitted_text(records: list[dict]) -> str:
             groups[-1][0].append(t)
         else:
             groups.append(([t], ctrls))
-    return "; ".join(f"Tables {', '.join(ts)} ({', '.join(cs)})" for ts, cs in groups)
+    return "; ".join(f"Tables {table_list(ts)} ({', '.join(cs)})" for ts, cs in groups)
 
 
 def in_sample_mark(records: list[dict] | None, cells, tables) -> str:
@@ -114,5 +133,5 @@ def in_sample_mark(records: list[dict] | None, cells, tables) -> str:
     looked = {str(t) for rec in records for t in rec.get("looked_at_tables") or []}
     seen = [t for t in tables if t in looked]
     if seen:
-        return f" (its structure was chosen after looking at Tables {', '.join(seen)})"
+        return f" (its structure was chosen after looking at Tables {table_list(seen)})"
     return ""

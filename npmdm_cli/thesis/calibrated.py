@@ -58,7 +58,7 @@ from npmdm_cli.published import verdicts as V
 from npmdm_cli.published.bands import coverage_lines, coverage_title
 from npmdm_cli.published.evaluation import claims_held
 from npmdm_cli.report.claims import left_out, write_claims
-from npmdm_cli.report.fit_record import fit_records, in_sample_mark
+from npmdm_cli.report.fit_record import fit_records, in_sample_mark, table_list
 from npmdm_cli.report.pages import report_experiment
 from npmdm_cli.study.experiment import build_runs, run_experiment
 from npmdm_cli.thesis.bands import write_bands, write_conformal_bands
@@ -182,14 +182,14 @@ def group_label(name: str, tables: tuple[int, ...], ran: list[int]) -> str:
     Examples
     --------
     >>> group_label("baseline columns, Tables 4-9", (4, 5, 6, 7, 8, 9), [8, 9])
-    'baseline columns, Tables 8, 9'
+    'baseline columns, Tables 8/9'
     >>> group_label("Tables 14-19", (14, 15, 16, 17, 18, 19), [14, 15, 16, 17, 18, 19])
     'Tables 14-19'
     """
     if not ran or set(ran) == set(tables):
         return name
     head = name.rpartition("Tables ")[0]
-    return f"{head}Table{'s' if len(ran) > 1 else ''} {', '.join(map(str, ran))}"
+    return f"{head}Table{'s' if len(ran) > 1 else ''} {table_list(ran)}"
 
 
 def group_errors(wide: pd.DataFrame, ratio_column: str) -> pd.DataFrame:

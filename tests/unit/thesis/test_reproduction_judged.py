@@ -54,3 +54,25 @@ def test_nothing_judged_says_so(tmp_path):
         "published vs simulated (ratio = simulated / published):",
     ]
     assert "  none: every experiment run is left out (above)" in lines["summary"]
+
+
+def test_each_claim_line_carries_its_bar_and_a_left_out_claim_says_not_judged():
+    import pandas as pd
+
+    from npmdm_cli.thesis.reproduction import claim_rows
+
+    claims = pd.DataFrame(
+        [
+            {"claim": "A beats B", "criterion": "A < 0.8 B", "holds": True, "at_least": True,
+             "note": ""},
+            {"claim": "C beats D", "criterion": "", "holds": None, "at_least": None,
+             "note": "not judged: t89 ran with --set duration_s=2.0"},
+            {"claim": "E beats F", "criterion": "", "holds": None, "at_least": None,
+             "note": "not run: needs t1819"},
+        ]
+    )  # fmt: skip
+    assert claim_rows(claims) == [
+        "  holds         A beats B [bar: A < 0.8 B]",
+        "  not judged    C beats D (t89 ran with --set duration_s=2.0)",
+        "  not run       E beats F (needs t1819)",
+    ]

@@ -1,0 +1,104 @@
+"""Verdicts under a model say when they are in-sample, and the model is described by its
+record (what it was fitted on), on the CLI and in the report."""
+
+from __future__ import annotations
+
+import json
+
+import pandas as pd
+
+from npmdm_cli.report.fit_record import (
+    UNRECORDED,
+    fit_records,
+    fitted_text,
+    in_sample_mark,
+)
+from npmdm_cli.report.index_page import verdict_blocks
+from npmdm_cli.report.model_pages import _verdict
+from npmdm_cli.thesis.calibrated import group_errors, summary_lines
+
+BASELINE = "t89: Tables 8, 9 (pi_sfc, old_mrac_machine)"
+ALL = "t89: Tables 8, 9 (pi_sfc, old_mrac_machine, dfmrac)"
+
+
+def _cells(ratio: float = 1.0) -> pd.DataFrame:
+    """Tables 8 and 9, three controllers, one row: every ratio ``ratio``."""
+    rows = [
+        {"experiment": "t89", "table": t, "row": "1", "controller": c, "metric": m,
+         "published": 10.0, "simulated": 10.0 * ratio, "ratio": ratio}
+        for t, m in ((8, "max_error_nm"), (9, "rmse_nm"))
+        for c in ("pi_sfc", "old_mrac_machine", "dfmrac")
+    ]  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def test_the_mark_follows_the_cells_the_record_fitted():
+    cells = _cells()
+    assert in_sample_mark([{"training": [ALL]}], cells, [8]) == (
+        " (in-sample: the model was fitted on these cells)"
+    )
+    assert in_sample_mark([{"training": [BASELINE]}], cells, [8, 9]) == (
+        " (partly in-sample: the model was fitted on 4 of these 6 cells)"
+    )
+    other = [{"training": ["other: Tables 8 (dfmrac)"], "looked_at_tables": [9]}]
+    assert in_sample_mark(other, cells, [8]) == ""  # another experiment's cells
+    assert in_sample_mark(other, cells, [9]) == (
+        " (its structure was chosen after looking at Tables 9)"
+    )
+    assert in_sample_mark(None, cells, [8]) == f" {UNRECORDED}"
+    assert in_sample_mark([{"training": [ALL]}], cells, []) == ""
+
+
+def test_an_ensemble_stands_on_its_members_records(tmp_path):
+    for name, training in (("a", [BASELINE]), ("b", ["t1415: Tables 14, 15 (new_mrac)"])):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "fit.json").write_text(json.dumps({"training": training}))
+    (tmp_path / "ens").mkdir()
+    (tmp_path / "ens" / "bands.json").write_text(json.dumps({"members": ["a", "b"]}))
+    records = fit_records(tmp_path, "ens")
+    assert len(records) == 2
+    assert fitted_text(records) == (
+        "Tables 8/9 (pi_sfc, old_mrac_machine); Tables 14/15 (new_mrac)"
+    )
+    assert fit_records(tmp_path, "none") == []
+
+
+def test_the_report_marks_every_verdict_under_the_model_and_describes_it():
+    cells = _cells()
+    blocks = verdict_blocks(cells, ("m", cells), fit=[{"training": [ALL]}])
+    text = json.dumps(blocks)
+    assert "Reproduced under the model m: Tables 8, 9 (in-sample: the model was fitted on " \
+        "these cells)" in text  # fmt: skip
+    assert "reproduced under m: Tables 8, 9 (in-sample: the model was fitted on these" in text
+    assert 'Reproduced under the nominal simulation: Tables 8, 9"' in text  # no mark
+    assert "`m` was fitted on Tables 8/9 (pi_sfc, old_mrac_machine, dfmrac)" in text
+    assert "baseline columns" not in text
+    without = json.dumps(verdict_blocks(cells, ("m", cells), fit=[]))
+    assert f"Tables 8, 9 {UNRECORDED}" in without
+    assert "(`m` records none)" in without
+
+
+def test_the_cli_marks_the_model_and_names_the_tables_that_ran(tmp_path):
+    cells = _cells()
+    wide = cells.drop(columns=["simulated", "ratio"]).assign(
+        simulated_nominal=10.0, ratio_nominal=1.0, simulated_m=10.0, ratio_m=1.0
+    )
+    wide.to_csv(tmp_path / "side_by_side.csv", index=False)
+    (tmp_path / "m").mkdir()
+    (tmp_path / "m" / "fit.json").write_text(json.dumps({"training": [ALL]}))
+    lines = summary_lines(tmp_path, "m")
+    assert "  reproduced under m: Tables 8, 9 (in-sample: the model was fitted on these " \
+        "cells)" in lines  # fmt: skip
+    assert "  reproduced under the nominal simulation: Tables 8, 9" in lines
+    groups = [line.split("  ")[1] for line in lines if line.startswith("  baseline columns")]
+    assert groups == ["baseline columns, Tables 8/9"]  # not "Tables 4-9": only 8/9 ran
+    g = group_errors(wide, "ratio_m").set_index("group")
+    assert g.loc["baseline columns, Tables 4-9", "label"] == "baseline columns, Tables 8/9"
+    assert g.loc["adaptive columns, Tables 8/9", "label"] == "adaptive columns, Tables 8/9"
+
+
+def test_a_claim_left_out_under_a_model_says_not_judged_with_its_reason():
+    why = "not judged: t89 ran with --set duration_s=2.0"
+    assert _verdict("", why) == why
+    assert _verdict("", "not run: needs t89") == "not run"
+    assert _verdict(True, "") == "holds"
