@@ -17,7 +17,7 @@ from npmdm_cli.analysis.labels import metric_label
 from npmdm_cli.published import verdicts as V
 from npmdm_cli.published.compare import COLUMNS as COMPARISON_COLUMNS
 from npmdm_cli.published.evaluation import verdict
-from npmdm_cli.published.judged import not_judged
+from npmdm_cli.published.judged import fit_records, fitted_text, in_sample_mark, not_judged
 from npmdm_cli.report import stamp
 from npmdm_cli.report.experiment_page import (
     comparison_table,
@@ -28,7 +28,6 @@ from npmdm_cli.report.experiment_page import (
     read_comparison,
     thesis_tables,
 )
-from npmdm_cli.report.fit_record import fit_records, fitted_text, in_sample_mark
 from npmdm_cli.report.tables import window_text
 
 if TYPE_CHECKING:
@@ -64,8 +63,8 @@ def verdict_blocks(
     None: none is judged); ``model`` the name and comparison of a machine model's runs
     (``reproduce --model``); ``left_out`` experiment -> why it is not judged
     (:func:`npmdm_cli.published.judged.not_judged`), listed apart; ``fit`` the model's fit
-    records (:func:`npmdm_cli.report.fit_record.fit_records`): each sentence under the model
-    carries the in-sample mark of its tables (:func:`~npmdm_cli.report.fit_record.in_sample_mark`)
+    records (:func:`npmdm_cli.published.judged.fit_records`): each sentence under the model
+    carries the in-sample mark of its tables (:func:`~npmdm_cli.published.judged.in_sample_mark`)
     and the model is described by what it was fitted on. One row per table and metric with
     the fractions within x1.25 / x1.5 / x2 beside the median, the verdict and its bar
     (:mod:`npmdm_cli.published.verdicts`), then one sentence per verdict naming the tables.

@@ -38,15 +38,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from npmdm_cli.calibration import registry
+from npmdm_cli.calibration import protocol, registry
 from npmdm_cli.calibration.output import overlay_sets
-from npmdm_cli.calibration.protocol import (
-    APPENDIX_A3,
-    CHAPTER5,
-    FOLDS,
-    NEW_COLUMNS,
-    OLD_COLUMNS,
-)
+from npmdm_cli.calibration.protocol import APPENDIX_A3, CHAPTER5, NEW_COLUMNS, OLD_COLUMNS
 from npmdm_cli.config.controller_overlay import (
     apply_controller_overlay,
     experiment_sets,
@@ -57,8 +51,8 @@ from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.published import verdicts as V
 from npmdm_cli.published.bands import coverage_lines, coverage_title
 from npmdm_cli.published.evaluation import claims_held
+from npmdm_cli.published.judged import fit_records, in_sample_mark, table_list
 from npmdm_cli.report.claims import left_out, write_claims
-from npmdm_cli.report.fit_record import fit_records, in_sample_mark, table_list
 from npmdm_cli.report.pages import report_experiment
 from npmdm_cli.study.experiment import build_runs, run_experiment
 from npmdm_cli.thesis.bands import write_bands, write_conformal_bands
@@ -327,9 +321,9 @@ def write_fit_record(root: Path, ov) -> None:
     """``models/<model>/fit.json``: what the model was fitted on, the tables of the folds
     its structure was chosen on (``looked_at_tables``) and its cross-validated scores, so
     that the report can say which cells are a fit and which a prediction
-    (:mod:`npmdm_cli.report.fit_record`)."""
+    (:mod:`npmdm_cli.published.judged`)."""
     cv = ov.scores.get("cross_validated") or {}
-    looked = [t for f in cv.get("looked_at") or [] for t in FOLDS.get(f, ())]
+    looked = [t for f in cv.get("looked_at") or [] for t in protocol.FOLDS.get(f, ())]
     doc = {
         "name": ov.name,
         "status": ov.status,

@@ -139,6 +139,7 @@ LATE_IMPORTS: dict[tuple[str, str], str] = {
     ("npmdm_cli.cli.report", "npmdm_cli.thesis.runs"): _COMMAND,
     ("npmdm_cli.published.judged", "pydantic"): _JUDGED,
     ("npmdm_cli.published.judged", "npmdm_cli.config.schema"): _JUDGED,
+    ("npmdm_cli.published.judged", "npmdm_cli.config.overrides"): _JUDGED,
     ("npmdm_cli.published.judged", "npmdm_cli.config.yaml"): _JUDGED,
     ("npmdm_cli.published.judged", "npmdm_cli.study.experiment"): _JUDGED,
     ("npmdm_cli.config.errors", "pydantic"): _PYDANTIC_ERR,

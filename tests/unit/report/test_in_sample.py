@@ -7,7 +7,7 @@ import json
 
 import pandas as pd
 
-from npmdm_cli.report.fit_record import (
+from npmdm_cli.published.judged import (
     UNRECORDED,
     fit_records,
     fitted_text,
