@@ -90,3 +90,10 @@ def claims_held(claims: pd.DataFrame, column: str = "holds") -> tuple[int, int]:
     h = claims[column]
     run = h.notna()
     return int(h[run].astype(str).str.lower().isin(["true", "1", "1.0"]).sum()), int(run.sum())
+
+
+def evaluated_tables(claims: pd.DataFrame, column: str = "holds") -> list[int]:
+    """The published tables of the claims a ``holds`` column evaluated (:attr:`Claim.tables`)."""
+    tables = {c.text: c.tables for c in CLAIMS}
+    done = claims.loc[claims[column].notna(), "claim"]
+    return sorted({t for text in done for t in tables.get(text, ())})

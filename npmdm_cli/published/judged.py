@@ -290,9 +290,9 @@ def fitted_text(records: list[dict]) -> str:
     return "; ".join(f"Tables {table_list(ts)} ({', '.join(cs)})" for ts, cs in groups)
 
 
-def in_sample_mark(records: list[dict] | None, cells, tables) -> str:
+def in_sample_mark(records: list[dict] | None, cells, tables, what: str = "cells") -> str:
     """The in-sample mark of a verdict under a model on ``tables`` (" (in-sample: ...)", or
-    "" when none of their cells was fitted or looked at).
+    "" when none of their cells was fitted or looked at); ``what`` names the cells.
 
     ``cells`` is the model's comparison (``experiment``, ``table``, ``controller`` per
     published cell); ``records`` :func:`fit_records` (None or empty: the model's training
@@ -318,9 +318,9 @@ def in_sample_mark(records: list[dict] | None, cells, tables) -> str:
     keys = list(zip(sel["experiment"], sel["table"].astype(str), sel["controller"], strict=True))
     n_fit = sum(k in fitted for k in keys)
     if keys and n_fit == len(keys):
-        return " (in-sample: the model was fitted on these cells)"
+        return f" (in-sample: the model was fitted on these {what})"
     if n_fit:
-        return f" (partly in-sample: the model was fitted on {n_fit} of these {len(keys)} cells)"
+        return f" (partly in-sample: the model was fitted on {n_fit} of these {len(keys)} {what})"
     looked = {str(t) for rec in records for t in rec.get("looked_at_tables") or []}
     seen = [t for t in tables if t in looked]
     if seen:

@@ -50,7 +50,7 @@ from npmdm_cli.config.controller_overlay import (
 from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.published import verdicts as V
 from npmdm_cli.published.bands import coverage_lines, coverage_title
-from npmdm_cli.published.evaluation import claims_held
+from npmdm_cli.published.evaluation import claims_held, evaluated_tables
 from npmdm_cli.published.judged import fit_records, in_sample_mark, table_list
 from npmdm_cli.report.claims import left_out, write_claims
 from npmdm_cli.report.pages import report_experiment
@@ -177,8 +177,6 @@ def group_label(name: str, tables: tuple[int, ...], ran: list[int]) -> str:
     --------
     >>> group_label("baseline columns, Tables 4-9", (4, 5, 6, 7, 8, 9), [8, 9])
     'baseline columns, Tables 8/9'
-    >>> group_label("Tables 14-19", (14, 15, 16, 17, 18, 19), [14, 15, 16, 17, 18, 19])
-    'Tables 14-19'
     """
     if not ran or set(ran) == set(tables):
         return name
@@ -218,7 +216,7 @@ def group_errors(wide: pd.DataFrame, ratio_column: str) -> pd.DataFrame:
 def summary_lines(out: Path, model: str) -> list[str]:
     """Per thesis table the verdict of each model (fractions beside the median), the tables
     reproduced under each and under neither, the groups of cells, and the claims."""
-    lines = []
+    lines, wide = [], None
     wide_path, claims_path = out / "side_by_side.csv", out / "claims_side_by_side.csv"
     if wide_path.is_file():
         wide = pd.read_csv(wide_path, dtype={"row": str})
@@ -259,6 +257,9 @@ def summary_lines(out: Path, model: str) -> list[str]:
             if f"at_least_{m}" in claims.columns:
                 old, _ = claims_held(claims, f"at_least_{m}")
                 line += f" (one-sided 'at least': {old})"
+            if m != "nominal" and wide is not None:  # the claims' tables under the model
+                tables = evaluated_tables(claims, f"holds_{m}")
+                line += in_sample_mark(fit_records(out, m), wide, tables, "cells of their tables")
             lines.append(line)
     return lines
 

@@ -86,10 +86,19 @@ def test_the_cli_marks_the_model_and_names_the_tables_that_ran(tmp_path):
     wide.to_csv(tmp_path / "side_by_side.csv", index=False)
     (tmp_path / "m").mkdir()
     (tmp_path / "m" / "fit.json").write_text(json.dumps({"training": [ALL]}))
+    from npmdm_cli.published.claims import CLAIMS
+
+    t8 = next(c.text for c in CLAIMS if c.tables == (8,))
+    pd.DataFrame({"claim": [t8], "holds_nominal": [False], "holds_m": [True]}).to_csv(
+        tmp_path / "claims_side_by_side.csv", index=False
+    )
     lines = summary_lines(tmp_path, "m")
     assert "  reproduced under m: Tables 8, 9 (in-sample: the model was fitted on these " \
         "cells)" in lines  # fmt: skip
     assert "  reproduced under the nominal simulation: Tables 8, 9" in lines
+    assert "  claims holding (two-sided), nominal: 0 of 1 evaluated" in lines
+    assert "  claims holding (two-sided), m: 1 of 1 evaluated (in-sample: the model was fitted " \
+        "on these cells of their tables)" in lines  # fmt: skip
     groups = [line.split("  ")[1] for line in lines if line.startswith("  baseline columns")]
     assert groups == ["baseline columns, Tables 8/9"]  # not "Tables 4-9": only 8/9 ran
     g = group_errors(wide, "ratio_m").set_index("group")
