@@ -292,18 +292,17 @@ def _run_model(
     names, failed = [], 0
     for path in paths:
         sets = overlay_sets(overlay, Path(path).stem)  # keys fitted with `only:` stay scoped
-        loaded = None
+        loaded, tuned = None, None  # a tuned experiment's manifest names it (not judged)
         if ctrl is not None:
             loaded = load_yaml(path)
             if runs_preset(loaded[0], ctrl.preset()):
                 apply_controller_overlay(loaded[0], ctrl, controller_overlay)
-                sets += experiment_sets(ctrl)
+                sets, tuned = sets + experiment_sets(ctrl), ctrl.name
         raw, base, runs, name = build_runs(path, sets, loaded=loaded)
         for line in registry.setup_warnings(ov, Path(path).stem, registry.setup_of(base, raw)):
             echo(line)
-        _, manifest = run_experiment(
-            path, runs, raw, base, name, root / name, jobs=jobs, sets=sets, model=record
-        )
+        _, manifest = run_experiment(path, runs, raw, base, name, root / name, jobs=jobs,
+                                     sets=sets, model=record, controller_overlay=tuned)  # fmt: skip
         report_experiment(root / name)
         failed += manifest["n_failed"]
         names.append(name)

@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from npmdm_cli.published import verdicts as V
+from npmdm_cli.published.compare import COLUMNS as COMPARISON_COLUMNS
 from npmdm_cli.published.evaluation import verdict
 from npmdm_cli.report import stamp
 from npmdm_cli.report.claims import left_out
@@ -19,7 +20,8 @@ if TYPE_CHECKING:
 
 
 def gather(results_root: Path, names: list[str]) -> pd.DataFrame:
-    """The ``comparison.csv`` of each experiment in ``names``, one frame with "experiment"."""
+    """The ``comparison.csv`` of each experiment in ``names``, one frame with "experiment"
+    (none: an empty frame with the columns, so that its csv reads back)."""
     import pandas as pd  # late: a stamped reproduction needs no pandas
 
     frames = []
@@ -30,7 +32,9 @@ def gather(results_root: Path, names: list[str]) -> pd.DataFrame:
             if len(f):
                 f.insert(0, "experiment", name)
                 frames.append(f)
-    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+    if not frames:
+        return pd.DataFrame(columns=["experiment", *COMPARISON_COLUMNS, "row_value"])
+    return pd.concat(frames, ignore_index=True)
 
 
 def summary_rows(reproduced: pd.DataFrame) -> list[str]:

@@ -76,3 +76,13 @@ def test_each_claim_line_carries_its_bar_and_a_left_out_claim_says_not_judged():
         "  not judged    C beats D (t89 ran with --set duration_s=2.0)",
         "  not run       E beats F (needs t1819)",
     ]
+
+
+def test_nothing_judged_still_writes_a_reproduction_that_reads_back(tmp_path):
+    import pandas as pd
+
+    _experiment(tmp_path, "table02_sine_sim", controller_overlay="mytuned")
+    (tmp_path / "claims.csv").write_text(CLAIMS)
+    write_reproduction(tmp_path, ["table02_sine_sim"], tmp_path / "claims.csv", True)
+    back = pd.read_csv(tmp_path / "reproduction.csv")
+    assert back.empty and {"experiment", "table", "ratio"} <= set(back.columns)
