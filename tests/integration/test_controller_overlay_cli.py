@@ -56,6 +56,13 @@ def test_reproduce_runs_the_tuned_controller_on_the_model_in_its_own_folder(work
     assert "controller overlay fast (tuned): dfmrac tuned in 1 of 1 experiments" in (
         reproduced.stdout
     )
+    # judged neither under the nominal model nor under quiet (its manifest names the overlay)
+    why = "not judged: table03_noise_sim ran with the tuned controller fast (--controller-overlay)"
+    assert reproduced.stdout.count(why) == 2
+    model = json.loads(
+        (root / "models" / "quiet" / "table03_noise_sim" / "manifest.json").read_text()
+    )
+    assert model["controller_overlay"] == "fast"
 
 
 def test_run_and_reproduce_give_the_tuned_controller_on_the_model_alike(work, reproduced):
