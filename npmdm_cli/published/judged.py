@@ -272,8 +272,9 @@ def fitted_cells(records: list[dict]) -> set[tuple[str, str, str]]:
 
 
 def fitted_text(records: list[dict]) -> str:
-    """The published cells the records fitted, per table: "Tables 4, 5 (pi_sfc,
-    old_mrac_machine); Tables 14, 15 (new_mrac)"; empty without a training entry."""
+    """The published cells the records fitted, tables with the same columns together:
+    "Tables 4-9 (pi_sfc, old_mrac_machine); Tables 14/15 (new_mrac)"; empty without a
+    training entry."""
     by: dict[str, list[str]] = {}
     for rec in records:
         for text in rec.get("training") or []:
