@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from npmdm_cli.published import verdicts as V
+from npmdm_cli.published.compare import COLUMNS as COMPARISON_COLUMNS
 from npmdm_cli.published.evaluation import verdict
 from npmdm_cli.report import stamp
 from npmdm_cli.report.claims import left_out
@@ -19,7 +20,8 @@ if TYPE_CHECKING:
 
 
 def gather(results_root: Path, names: list[str]) -> pd.DataFrame:
-    """The ``comparison.csv`` of each experiment in ``names``, one frame with "experiment"."""
+    """The ``comparison.csv`` of each experiment in ``names``, one frame with "experiment"
+    (none: an empty frame with the columns, so that its csv reads back)."""
     import pandas as pd  # late: a stamped reproduction needs no pandas
 
     frames = []
@@ -30,7 +32,9 @@ def gather(results_root: Path, names: list[str]) -> pd.DataFrame:
             if len(f):
                 f.insert(0, "experiment", name)
                 frames.append(f)
-    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+    if not frames:
+        return pd.DataFrame(columns=["experiment", *COMPARISON_COLUMNS, "row_value"])
+    return pd.concat(frames, ignore_index=True)
 
 
 def summary_rows(reproduced: pd.DataFrame) -> list[str]:
@@ -62,14 +66,26 @@ def comparison_rows(reproduced: pd.DataFrame) -> list[str]:
 
 def claim_rows(claims: pd.DataFrame) -> list[str]:
     """One line per claim: the two-sided verdict, the earlier one-sided one ("at least")
-    where it differs, then the claim (and why it was not run)."""
+    where it differs, then the claim, its bar (``criterion``), and why it was not run or
+    not judged (:func:`npmdm_cli.published.evaluation.verdict`).
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> claim_rows(pd.DataFrame([{"claim": "A beats B", "criterion": "A < B", "holds": True,
+    ...                           "note": ""}]))
+    ['  holds         A beats B [bar: A < B]']
+    """
     lines = []
     for r in claims.itertuples(index=False):
-        v = verdict(r.holds)
-        note = f" ({r.note})" if v == "not run" and r.note else ""
+        note = r.note if isinstance(r.note, str) else ""
+        v = verdict(r.holds, note)
+        why = note.removeprefix(f"{v}: ") if v in ("not run", "not judged") else ""
         old = verdict(getattr(r, "at_least", r.holds))
         was = f" [one-sided 'at least': {old}]" if old != v and old != "not run" else ""
-        lines.append(f"  {v:<13} {r.claim}{note}{was}")
+        crit = getattr(r, "criterion", "")
+        bar = f" [bar: {crit}]" if isinstance(crit, str) and crit else ""
+        lines.append(f"  {v:<13} {r.claim}{bar}{f' ({why})' if why else ''}{was}")
     return lines
 
 
