@@ -49,7 +49,7 @@ from npmdm_cli.config.controller_overlay import (
 )
 from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.published import verdicts as V
-from npmdm_cli.published.bands import coverage_lines, coverage_title
+from npmdm_cli.published.bands import band_lines, coverage_lines
 from npmdm_cli.published.evaluation import claims_held, evaluated_tables
 from npmdm_cli.published.judged import fit_records, in_sample_mark, table_list
 from npmdm_cli.report.claims import left_out, write_claims
@@ -373,9 +373,9 @@ def reproduce_model(
     for line in summary_lines(comp.parent, overlay.stem):
         echo(line)
     if stats is not None:
-        echo(f"  conformal band at {100 * band['level']:.0f} % (in-sample coverage below; "
-             "out of fold: " + coverage_title(band["out_of_fold_coverage"]) + ")")  # fmt: skip
-        for line in coverage_lines(stats, "conformal band (in-sample)"):
+        for line in band_lines(band):  # pooled q; leave-one-fold-out coverage, per fold
+            echo(f"  {line}")
+        for line in coverage_lines(stats, "in-sample (pooled q, fitted cells)"):
             echo(line)
     echo(
         f"-> {comp.parent / 'side_by_side.csv'}, {comp.parent / 'claims_side_by_side.csv'} "

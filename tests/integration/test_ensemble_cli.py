@@ -157,7 +157,9 @@ def test_a_cross_validated_model_carries_its_conformal_band(work):
         "--configs", "configs", "--only", "3", "--results", "results_banded",
         "--model", "banded", cwd=work,
     )  # fmt: skip
-    assert "conformal band at 80 %" in proc.stdout and "out of fold: coverage 3/4" in proc.stdout
+    assert "conformal band at 80 %, q pooled" in proc.stdout
+    assert "out of fold, measured on the leave-one-fold-out bands" in proc.stdout
+    assert "3/4 = 75 % inside" in proc.stdout
     d = work / "results_banded" / "models"
     band = pd.read_csv(d / "banded" / "band.csv")
     ad = band[band["controller"] == "dfmrac"]
