@@ -135,6 +135,25 @@ def summary_line(row) -> str:
     )
 
 
+def verdict_cell(row) -> str:
+    """A table's verdict in a few words with the shares of cells its bars count, e.g.
+    ``"partly (67 % within ×1.5, 95 % within ×2, median ×1.03)"`` (the README's "What
+    reproduces" table).
+
+    A reproduced table shows its share within x1.5 (the bar it met), a not reproduced one its
+    share within x2 (the bar it missed), a partly reproduced one both (the bar it met and the
+    one it missed).
+    """
+    if row["verdict"] == NOT_RUN:
+        return NOT_RUN
+    factors = {REPRODUCED: [BARS[0]], PARTLY: list(BARS)}.get(row["verdict"], [BARS[-1]])
+    shares = ", ".join(
+        f"{100 * row[f'within_x{b.factor:g}']:.0f} % within ×{b.factor:g}" for b in factors
+    )
+    word = {REPRODUCED: "**reproduced**", PARTLY: "partly"}.get(row["verdict"], row["verdict"])
+    return f"{word} ({shares}, median ×{row['median_ratio']:.3g})"
+
+
 def summary_lines(reproduced: pd.DataFrame) -> list[str]:
     """:func:`summary_line` for every table and metric of a reproduction."""
     return [summary_line(r) for _, r in table_verdicts(reproduced).iterrows()]

@@ -138,3 +138,26 @@ def test_every_relative_link_of_the_docs_and_the_research_record_resolves(page):
         t for t in _relative_links(REPO / page) if not (REPO / page).parent.joinpath(t).exists()
     ]
     assert not missing, f"{page} links to missing {missing}"
+
+
+def test_the_nominal_column_of_what_reproduces_is_the_committed_expectation():
+    """README "What reproduces": each nominal cell is the verdict of the catalogue's committed
+    expectation (what `npmdm reproduce --check` holds the runs to), so the table cannot drift
+    from what the code computes. The model columns come from `npmdm reproduce --model M`."""
+    import pandas as pd
+
+    from npmdm_cli.published.verdicts import table_verdicts, verdict_cell
+
+    expected = REPO / "npmdm_cli" / "thesis" / "catalogue" / "expected" / "reproduction.csv"
+    verdicts = table_verdicts(pd.read_csv(expected, dtype={"row": str}))
+    metric = {"max_error_nm": "max error", "rmse_nm": "RMSE"}
+    rows = {
+        (int(r["table"]), metric[r["metric"]]): (int(r["cells"]), verdict_cell(r))
+        for _, r in verdicts.iterrows()
+    }
+    shown = {}
+    for line in README.splitlines():
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if len(cells) == 7 and cells[0].isdigit():
+            shown[(int(cells[0]), cells[1])] = (int(cells[2]), cells[3])
+    assert shown == rows

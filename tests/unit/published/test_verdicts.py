@@ -81,3 +81,14 @@ def test_table_level_takes_the_weakest_metric_and_overview_sorts_tables():
     assert level == {2: V.PARTLY, 4: V.REPRODUCED, 8: V.NOT_REPRODUCED}
     ov = V.overview(level, {2: V.REPRODUCED, 4: V.NOT_REPRODUCED, 8: V.NOT_REPRODUCED})
     assert ov == {"nominal": [4], "model": [2], "partly": [], "neither": [8]}
+
+
+def test_a_verdict_cell_shows_the_shares_its_bars_count():
+    from npmdm_cli.published.verdicts import judge, verdict_cell
+
+    assert verdict_cell(judge([1.0] * 9 + [3.0])) == "**reproduced** (90 % within ×1.5, median ×1)"
+    assert verdict_cell(judge([1.0] * 6 + [1.8] * 4)) == (
+        "partly (60 % within ×1.5, 100 % within ×2, median ×1)"
+    )
+    assert verdict_cell(judge([10.0] * 9 + [1.0])) == "not reproduced (10 % within ×2, median ×10)"
+    assert verdict_cell(judge([])) == "not run"
