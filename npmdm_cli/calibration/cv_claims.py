@@ -5,9 +5,9 @@ fold as predicted by the fit on the other folds (:mod:`npmdm_cli.calibration.cro
 :func:`out_of_fold_claims` computes each claim of :data:`~npmdm_cli.published.claims.CLAIMS`
 that reads published table cells (:attr:`~npmdm_cli.published.claims.Claim.tables`) from
 those predictions, with the claim's own formula and criterion (two-sided, as in-sample: a
-reduction holds within :data:`~npmdm_cli.published.claims.TOLERANCE_POINTS` points of the
-published one, a bound claim when the predicted and the published value both meet the
-bound, :func:`~npmdm_cli.published.claims.bound_verdict`;
+reduction or a bound claim's spread holds within
+:data:`~npmdm_cli.published.claims.TOLERANCE_POINTS` points of the published one,
+:func:`~npmdm_cli.published.claims.bound_verdict`;
 :class:`~npmdm_cli.published.cell_source.SimulatedCells`).
 
 A claim is scorable for a structure only if every fold its cells lie in has a finished
@@ -35,9 +35,9 @@ HOLDS, FAILS = "holds", "does not hold"
 NOT_SCORABLE, NOT_CELLS = "not scorable", "not cell-based"
 
 BAR = (
-    f"two-sided as in-sample: a reduction holds within +-{TOLERANCE_POINTS:.0f} points of the "
-    "published one; a bound claim ('no significant difference') when the predicted and the "
-    "published value both meet the bound"
+    f"two-sided as in-sample: a claim holds when its predicted statistic (a reduction, or a "
+    f"bound claim's spread or improvement) is within +-{TOLERANCE_POINTS:.0f} points of the "
+    "published one"
 )
 
 COLUMNS = ["claim", "source", "tables", "folds", "verdict", "published", "simulated",

@@ -3,18 +3,15 @@
 Each claim computes one statistic twice: from the published tables (``published``) and from
 the simulated runs (``simulated``), with the same formula, and says whether the simulation
 agrees with the thesis on it (``holds``). Nothing here is tuned to make a claim hold; the
-criterion is fixed before looking at the simulation and is two-sided: a claimed reduction
-holds if the simulated reduction is within :data:`TOLERANCE_POINTS` (20) percentage points
-of the reduction computed from the published tables, above or below; a bound claim ("no
-significant difference", "no significant improvement") holds if the simulated *and* the
-published value both meet the stated bound (:func:`bound_verdict`): a simulation that meets
-a bar the thesis's own tables miss does not agree with them.
+criterion is fixed before looking at the simulation and is two-sided: the simulated
+statistic is within :data:`TOLERANCE_POINTS` (20) percentage points of the one computed from
+the published tables, above or below, for a claimed reduction and for a bound claim ("no
+significant difference": :func:`bound_verdict`) alike. A claim with no published number
+(reduced controllers, weight drift, SNR-DOB) is judged on its text's criterion, in both columns.
 
-``at_least`` keeps the earlier one-sided criterion beside it, so that the change can be
-seen: a claimed reduction of ``~X %`` (the thesis's text) held if the simulated reduction
-was at least ``X - 20`` points, so a simulated 97.6 % "held" a published 70.4 %; a bound
-claim held if the simulated value met the bound, whatever the published one. For the
-claims with no published number both columns are the same criterion.
+``at_least`` is the one-sided criterion beside it: a claimed reduction of ``~X %`` (the
+thesis's text) at least ``X - 20`` points, so a simulated 97.6 % meets it for a published
+70.4 %; a bound claim's text bar on the simulated value, whatever the published one.
 
 :func:`npmdm_cli.published.evaluation.evaluate` computes them from a results folder;
 :func:`npmdm_cli.report.claims.write_claims` writes ``claims.csv``. The claims read from
@@ -49,19 +46,22 @@ def within_points(simulated: float, published: float, tol: float = TOLERANCE_POI
 
 
 def bound_verdict(what: str, simulated: float, published: float, bound: float) -> dict:
-    """A bound claim's verdicts and criterion: ``what <= bound`` (in %).
+    """A bound claim's verdicts and criterion: the thesis says ``what <= bound`` (in %).
 
-    ``holds`` (two-sided) requires the simulated *and* the published value to meet the
-    bound: the simulation agrees with the thesis's own data on the claim; ``at_least``
-    (one-sided) only the simulated one. The criterion names the bar and says whether the
-    published value meets it.
+    ``holds`` (two-sided) is the reductions' rule: the simulated statistic within
+    :data:`TOLERANCE_POINTS` of the published one, so the simulation reproduces the thesis's
+    own figure (a published figure past the bar can be reproduced, and then the claim's text
+    is not what the tables show); ``at_least`` (one-sided) is the text's bar on the simulated
+    value. The criterion names both and says whether the published value meets the bar.
     """
-    sim_ok, pub_ok = bool(simulated <= bound), bool(published <= bound)
+    lo, hi = published - TOLERANCE_POINTS, published + TOLERANCE_POINTS
+    pub_ok = bool(published <= bound)
     return {
-        "criterion": f"{what} <= {bound:.0f} %, simulated and published "
-        f"(published {published:.1f} % {'meets' if pub_ok else 'misses'} it)",
-        "holds": sim_ok and pub_ok,
-        "at_least": sim_ok,
+        "criterion": f"{what}: simulated within +-{TOLERANCE_POINTS:.0f} points of the published "
+        f"{published:.1f} % ({lo:.1f} to {hi:.1f} %); text: <= {bound:.0f} %, which the "
+        f"published value {'meets' if pub_ok else 'misses'}",
+        "holds": within_points(simulated, published),
+        "at_least": bool(simulated <= bound),
     }
 
 

@@ -75,6 +75,12 @@ def reproduce(
     npmdm_cli.thesis.runs.CatalogueError
         See :func:`~npmdm_cli.thesis.runs.select`.
     """
+    if controller_overlay is not None and (do_check or update_expected):
+        what = "checked against" if do_check else "written into"
+        raise ConfigError(
+            [f"--controller-overlay {controller_overlay}: a tuned run cannot be {what} the "
+             "catalogue's expectation (its experiments are not judged)"]
+        )  # fmt: skip
     # overlays (--model) live in the configs folder given, else in ./configs
     overlay_root = Path("configs") if configs_dir is None else Path(configs_dir)
     configs_dir = catalogue_dir() if configs_dir is None else Path(configs_dir)

@@ -300,8 +300,8 @@ MUTANTS: tuple[Mutant, ...] = (
         "CLAIM_UN",
         "unknown-input claim compares dfmrac_un with new MRAC",
         "published/claims.py",
-        'vals.append((1 - t["dfmrac_un"] / t["dfmrac"]).to_numpy())',
-        'vals.append((1 - t["dfmrac_un"] / t["new_mrac"]).to_numpy())',
+        'UN_PAIRS = (("mrac_un", "new_mrac"), ("dfmrac_un", "dfmrac"))',
+        'UN_PAIRS = (("mrac_un", "new_mrac"), ("dfmrac_un", "new_mrac"))',
         ("tests/unit/published/test_claim_figures.py",),
     ),
     Mutant(

@@ -54,11 +54,11 @@ def test_published_cells_as_predictions_give_the_published_figures():
         assert t.loc[i, "simulated"] == t.loc[i, "published"], C.CLAIMS[i].text
     v = list(t["verdict"])
     assert [v[i] for i in REDUCTIONS] == [V.HOLDS] * len(REDUCTIONS)
-    assert v[SPREAD] == V.FAILS and v[UN] == V.HOLDS
+    assert v[SPREAD] == V.HOLDS and v[UN] == V.HOLDS  # the published figures reproduced
     assert v[10:] == [V.NOT_CELLS] * 3
     rec = V.claims_record(record())
     assert (rec["holds"], rec["scorable"], rec["not_scorable"], rec["not_cell_based"]) == (
-        9, 10, 0, 3
+        10, 10, 0, 3
     )  # fmt: skip
     assert "+-20 points" in rec["bar"]
 
@@ -186,10 +186,10 @@ def test_every_claim_is_cell_based_or_says_why_not():
     assert C.CLAIMS[UN].tables == (4, 5, 6, 7, 8, 9, 18, 19)
 
 
-def test_a_bound_claim_fails_out_of_fold_where_the_published_cells_miss_the_bar():
+def test_a_bound_claim_fails_out_of_fold_when_it_misses_the_published_figure():
     """Every Table 4 controller predicted at PI-SFC's published value: the predicted spread
-    up to 1 um is 0 %, under the 60 % bar, but the published 66.4 % is not: the prediction
-    does not agree with the thesis's cells on the claim (one-sided it held)."""
+    up to 1 um is 0 %, under the text's 60 % bar, but more than 20 points from the published
+    66.4 %: the prediction does not reproduce the thesis's cells (one-sided it held)."""
     pub = published()
     pi = pub[(pub["table"] == 4) & (pub["controller"] == "pi_sfc")]
     pi = pi.set_index(["row_label", "metric"])["value"]
@@ -200,5 +200,5 @@ def test_a_bound_claim_fails_out_of_fold_where_the_published_cells_miss_the_bar(
     t = V.out_of_fold_claims(folds)
     assert t.loc[SPREAD, "simulated"] == 0.0 and t.loc[SPREAD, "published"] == 66.4
     assert t.loc[SPREAD, "verdict"] == V.FAILS
-    assert "(published 66.4 % misses it)" in t.loc[SPREAD, "criterion"]
-    assert "both meet the bound" in V.BAR
+    assert "which the published value misses" in t.loc[SPREAD, "criterion"]
+    assert "within +-20 points of the published one" in V.BAR

@@ -1,6 +1,7 @@
-"""Bound claims ("no significant difference", "no significant improvement") are two-sided:
-they hold only when the simulated *and* the published value meet the bound; the 'un' claim
-says how far apart the simulated 'un' laws and their base laws are.
+"""Bound claims ("no significant difference", "no significant improvement") are two-sided by
+the reductions' rule: the simulated statistic within 20 points of the published one; the
+text's bar is the one-sided ``at_least``. The 'un' claim says how far apart the simulated
+'un' laws and their base laws are.
 
 The simulated cells are the published ones, rescaled per controller, given cell by cell
 (:class:`~npmdm_cli.published.cell_source.SimulatedCells`).
@@ -44,22 +45,23 @@ AS_BASE = {"mrac_un": "new_mrac", "dfmrac_un": "dfmrac"}
 @pytest.mark.parametrize(
     ("simulated", "published", "holds", "at_least", "says"),
     [
-        (0.8, 66.4, False, True, "published 66.4 % misses it"),  # Table 4 up to 1 um, nominal
-        (66.4, 66.4, False, False, "published 66.4 % misses it"),
-        (0.0, 2.1, True, True, "published 2.1 % meets it"),
-        (70.0, 2.1, False, False, "published 2.1 % meets it"),
-        (60.0, 60.0, True, True, "published 60.0 % meets it"),  # the edge is inside
+        (0.8, 66.4, False, True, "which the published value misses"),  # Table 4, nominal
+        (66.4, 66.4, True, False, "which the published value misses"),  # reproduces the table
+        (46.4, 66.4, True, True, "(46.4 to 86.4 %)"),  # the edge is inside
+        (0.0, 2.1, True, True, "which the published value meets"),
+        (70.0, 2.1, False, False, "which the published value meets"),
+        (60.0, 60.0, True, True, "which the published value meets"),
     ],
 )
-def test_bound_verdict_needs_the_published_value_to_meet_the_bar(
+def test_bound_verdict_is_two_sided_on_the_published_figure(
     simulated, published, holds, at_least, says
 ):
     out = C.bound_verdict("largest spread between controllers", simulated, published, 60)
     assert (out["holds"], out["at_least"]) == (holds, at_least)
     assert out["criterion"].startswith(
-        "largest spread between controllers <= 60 %, simulated and published"
+        "largest spread between controllers: simulated within +-20 points of the published"
     )
-    assert says in out["criterion"]
+    assert "text: <= 60 %" in out["criterion"] and says in out["criterion"]
 
 
 def test_spread_claim_does_not_hold_where_the_published_tables_miss_the_bar():
@@ -70,7 +72,7 @@ def test_spread_claim_does_not_hold_where_the_published_tables_miss_the_bar():
     out = C.CLAIMS[SPREAD].compute(flat)
     assert (out["published"], out["simulated"]) == (66.4, 0.0)
     assert out["holds"] is False and out["at_least"] is True
-    assert "(published 66.4 % misses it)" in out["criterion"]
+    assert "which the published value misses" in out["criterion"]
 
 
 def test_un_claim_says_when_the_simulation_cannot_tell_the_laws_apart():
@@ -78,7 +80,7 @@ def test_un_claim_says_when_the_simulation_cannot_tell_the_laws_apart():
     simulation cannot tell them apart, with the gap computed; 10 % better: no such note."""
     out = C.CLAIMS[UN].compute(cells(UN_TABLES, AS_BASE, 1 + 2e-5))
     assert out["holds"] is True and out["published"] == 2.1
-    assert "(published 2.1 % meets it)" in out["criterion"]
+    assert "which the published value meets" in out["criterion"]
     assert "differ from their base laws by at most 2e-05 relative: the simulation cannot " \
         "tell them apart" in out["criterion"]  # fmt: skip
     gap = C.un_gap([pd.DataFrame({"mrac_un": [1.0, 3.3], "new_mrac": [1.0, 3.0],
@@ -94,11 +96,15 @@ def test_un_claim_says_when_the_simulation_cannot_tell_the_laws_apart():
 
 
 def test_un_claim_is_two_sided_too():
-    """At a 1 % bound the published 2.1 % misses it: a simulated 0 % meets it one-sided."""
+    """At a 1 % bound the published 2.1 % misses the text's bar: a simulated 0 % meets it
+    one-sided and reproduces the published figure (within 20 points) two-sided; a simulated
+    30 % improvement meets neither."""
     out = C.unknown_input_claim(1)(cells(UN_TABLES, AS_BASE))
     assert out["published"] == 2.1 and out["simulated"] == 0.0
-    assert out["holds"] is False and out["at_least"] is True
-    assert "(published 2.1 % misses it)" in out["criterion"]
+    assert out["holds"] is True and out["at_least"] is True
+    assert "which the published value misses" in out["criterion"]
+    out = C.unknown_input_claim(1)(cells(UN_TABLES, AS_BASE, 0.7))
+    assert out["holds"] is False and out["at_least"] is False
 
 
 def test_reduced_claim_names_its_published_side(tmp_path):

@@ -80,3 +80,17 @@ def test_a_whole_controllers_set_is_applied_before_the_overlay(tmp_path):
     raw = {"controllers": ["dfmrac"]}
     _, sets, _ = tuned_experiment(raw, None, 0, tmp_path / "o.yaml")
     assert sets is None and raw["controllers"] == [ov["controller"]]
+
+
+@pytest.mark.parametrize(("flag", "what"), [("do_check", "checked against"),
+                                            ("update_expected", "written into")])  # fmt: skip
+def test_reproduce_refuses_to_check_or_update_the_expectation_with_a_tuned_controller(
+    tmp_path, flag, what
+):
+    """A tuned controller's experiments are not judged: --update-expected would drop their
+    rows from the catalogue's expectation, --check would compare nothing."""
+    from npmdm_cli.thesis.reproduce import reproduce
+
+    with pytest.raises(ConfigError, match=f"a tuned run cannot be {what} the catalogue"):
+        reproduce(None, tmp_path / "r", controller_overlay=tmp_path / "o.yaml", **{flag: True})
+    assert not (tmp_path / "r").exists()
