@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from test_cli import (
+from cli_helpers import (  # tests/integration/cli_helpers.py
     assert_config_error,
     assert_ok,
     cli,
@@ -52,7 +52,7 @@ def shortening_overrides(path: Path) -> tuple[list[str], int]:
     """``--set`` items that cut a config to 0.05 s and one scenario; and its controller count.
 
     Sweeps are replaced as whole mappings (``sweep.product={...}``): ``--set
-    sweep.product.KEY=[v]`` does not work for dotted KEYs (see test_cli's xfail).
+    sweep.product.KEY=[v]`` does not work for dotted KEYs (see the regressions in test_cli_config_errors.py).
     """
     raw, _ = load_yaml(path)
     sets = [f"duration_s={SHORT_DURATION}"]
@@ -294,7 +294,7 @@ def test_mutation_in_file_is_rejected(
     first = result.stderr.strip().splitlines()[0]
     if bad is not DELETE and not key.startswith("sweep.") and ": <root>: " not in first:
         # the key is in the file, so its line (or its parent's) is given; cross-field
-        # errors of the top-level model have none yet (see test_cli's xfail)
+        # errors of the top-level model have none yet (see the regressions in test_cli_config_errors.py)
         assert re.match(rf"{re.escape(str(path))}:\d+: ", first), first
 
 
