@@ -1,4 +1,5 @@
-"""The chaos suite's warm interpreter (:mod:`zygote`), one per session."""
+"""The chaos suite's warm interpreter (:mod:`zygote`), one per session, and the finished
+experiment the storage and hostile-input cases start from."""
 
 from __future__ import annotations
 
@@ -11,7 +12,8 @@ import tempfile
 from pathlib import Path
 
 import pytest
-from chaos_helpers import ZYGOTE, env  # tests/chaos/chaos_helpers.py
+from chaos_helpers import ZYGOTE, env, records  # tests/chaos/chaos_helpers.py
+from hostile_helpers import CONFIG, npmdm  # tests/chaos/hostile_helpers.py
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -47,3 +49,15 @@ def zygote():
         with contextlib.suppress(OSError):
             os.unlink(path)
             os.rmdir(folder)
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory) -> Path:
+    """A finished experiment with traces: 4 records, 4 traces, runs.csv."""
+    root = tmp_path_factory.mktemp("chaos")
+    (root / "chaos.yaml").write_text(CONFIG)
+    res = npmdm("-q", "run", str(root / "chaos.yaml"), "--out", str(root / "done"),
+                "--save-traces")  # fmt: skip
+    assert res.returncode == 0, res.stderr
+    assert len(records(root / "done")) == 4
+    return root

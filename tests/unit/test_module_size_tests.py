@@ -14,14 +14,6 @@ ROOT = Path(__file__).resolve().parents[2]
 MAX_LINES = 450
 #: Not checked here (see the module docstring).
 EXCLUDED = {"tests/unit/test_architecture.py"}
-#: Test modules still over the limit, with the line count none may exceed: each is to be
-#: split along its sections; the list only shrinks (a listed module at or under the limit
-#: fails, so that it leaves the list).
-TO_SPLIT: dict[str, int] = {
-    "tests/chaos/test_storage_integrity.py": 460,
-    "tests/integration/test_cli.py": 921,
-    "tests/integration/test_robustness.py": 769,
-}
 
 
 def _line_counts() -> dict[str, int]:
@@ -35,17 +27,5 @@ def _line_counts() -> dict[str, int]:
 
 def test_no_test_or_benchmark_module_is_over_450_lines():
     counts = _line_counts()
-    long = {
-        path: n
-        for path, n in counts.items()
-        if n > MAX_LINES and path not in EXCLUDED and path not in TO_SPLIT
-    }
+    long = {path: n for path, n in counts.items() if n > MAX_LINES and path not in EXCLUDED}
     assert not long, f"over {MAX_LINES} lines: {long}"
-
-
-def test_a_module_left_to_split_does_not_grow_and_leaves_the_list_once_split():
-    counts = _line_counts()
-    for path, ceiling in TO_SPLIT.items():
-        assert path in counts, f"{path}: gone; remove it from TO_SPLIT"
-        assert counts[path] <= ceiling, f"{path}: {counts[path]} lines, more than {ceiling}"
-        assert counts[path] > MAX_LINES, f"{path}: {counts[path]} lines; remove it from TO_SPLIT"
