@@ -51,8 +51,8 @@ def _short_value(key: str, value: Any) -> Any:
 def shortening_overrides(path: Path) -> tuple[list[str], int]:
     """``--set`` items that cut a config to 0.05 s and one scenario; and its controller count.
 
-    Sweeps are replaced as whole mappings (``sweep.product={...}``): ``--set
-    sweep.product.KEY=[v]`` does not work for dotted KEYs (see the regressions in test_cli_config_errors.py).
+    Sweeps are replaced as whole mappings (``sweep.product={...}``), one item per kind, so
+    that every axis of the config is cut to its first value.
     """
     raw, _ = load_yaml(path)
     sets = [f"duration_s={SHORT_DURATION}"]
@@ -293,8 +293,8 @@ def test_mutation_in_file_is_rejected(
     assert _names_key(result.stderr, shown), f"{shown!r} not named in:\n{result.stderr}"
     first = result.stderr.strip().splitlines()[0]
     if bad is not DELETE and not key.startswith("sweep.") and ": <root>: " not in first:
-        # the key is in the file, so its line (or its parent's) is given; cross-field
-        # errors of the top-level model have none yet (see the regressions in test_cli_config_errors.py)
+        # the key is in the file, so its line (or its parent's) is given; a cross-field
+        # error of the top-level model names <root> and no line
         assert re.match(rf"{re.escape(str(path))}:\d+: ", first), first
 
 
