@@ -12,7 +12,7 @@ test that failed first (the killing test) and the wall time. Exit code 0 when ev
 is killed, 1 when one survives, 2 when a mutant's snippet is not found in the source (the
 message names the mutant) or a test fails on the unmutated tree.
 
-Each worker owns one copy (``npmdm_cli``, ``tests``, ``benchmarks``, ``configs``,
+Each worker owns one copy (:data:`COPIED`: the package, tests, benchmarks, configs, research,
 ``pyproject.toml``) with its own ``XDG_CACHE_HOME`` and ``NUMBA_CACHE_DIR``; a mutant of
 compiled code (``jit``) gets an empty numba cache of its own, so the kernel is compiled from
 the mutated source. ``full`` mutants (minutes each) run only with ``--full``.
@@ -37,7 +37,9 @@ from pathlib import Path
 from tests.mutation.mutants import DEFERRED, MUTANTS, Mutant
 
 ROOT = Path(__file__).resolve().parents[2]
-COPIED = ("npmdm_cli", "tests", "benchmarks", "configs", "pyproject.toml")
+#: What a worker copies: the package, the tests and what they read (the shipped band is checked
+#: against its cross-validation record in research/calibrations).
+COPIED = ("npmdm_cli", "tests", "benchmarks", "configs", "research", "pyproject.toml")
 TIMEOUT_S = 900
 RUNNING: set[subprocess.Popen] = set()  # the pytest children, ended with the check
 
