@@ -8,5 +8,5 @@ name: machine_ensemble
 status: ensemble
 description: 'machine and machine_h3 side by side: the band low..high of their predictions'
 members: [machine, machine_h3]
-rule: 'provisional: the two current models (machine and its hypothesis H3), not yet chosen by
+rule: 'the hold-out era''s model (machine) and its hypothesis H3, not chosen by
   cross-validation'
