@@ -61,7 +61,7 @@ from npmdm_cli.models.position_force import MAX_DEGREE, polynomial_force
 from npmdm_cli.models.structure import coupling_force
 from npmdm_cli.util.jit import compile_kernel_functions
 
-compile_kernel_functions()  # the friction of Eq. (3) is made of kernel functions
+compile_kernel_functions()  # Eq. (3)'s friction and the extension functions are kernel functions
 
 #: Extended state layout.
 X_POS, X_VEL, X_Z, X_I, X_POS2, X_VEL2 = range(6)

@@ -18,7 +18,7 @@ if TYPE_CHECKING:
 
 COLUMNS = ["claim", "source", "published", "simulated", "criterion", "holds", "at_least", "note"]
 """The columns of ``claims.csv``: ``holds`` is the two-sided verdict, ``at_least`` the
-earlier one-sided one (:mod:`npmdm_cli.published.claims`)."""
+one-sided 'at least' criterion's, the text's bar alone (:mod:`npmdm_cli.published.claims`)."""
 
 NOT_RUN = "not run"
 """The note of a claim whose experiments are not under the results root."""

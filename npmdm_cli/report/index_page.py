@@ -195,8 +195,8 @@ def _reproduction_blocks(frames: dict[str, pd.DataFrame], left_out: bool = False
 
 
 def _claims_blocks(claims: pd.DataFrame) -> list[tuple]:
-    """The claims table with each verdict (two-sided) beside the earlier one-sided one, and
-    the count evaluated and holding."""
+    """The claims table with each verdict (two-sided) beside the one-sided 'at least'
+    criterion's (the text's bar alone), and the count evaluated and holding."""
     header = ["claim", "source", "published", "simulated", "criterion", "verdict"]
     header += ["one-sided 'at least'", "note"]
     rows = []
@@ -204,7 +204,7 @@ def _claims_blocks(claims: pd.DataFrame) -> list[tuple]:
     for r in claims.itertuples(index=False):
         v = verdict(r.holds if r.holds != "" else None, r.note)
         old = getattr(r, "at_least", r.holds)
-        old = verdict(old if old != "" else None)
+        old = verdict(old if old != "" else None, r.note)
         rows.append(
             [r.claim, r.source, str(r.published), str(r.simulated), r.criterion, v, old, r.note]
         )

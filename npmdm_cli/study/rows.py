@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from npmdm_cli.analysis.metrics import METRIC_COLUMNS, error_metrics
-from npmdm_cli.engine import codes as K  # not loop: numba and scipy.signal load on use
+from npmdm_cli.engine import codes as K  # the status codes
 from npmdm_cli.study.matrix import Run
 from npmdm_cli.study.packing import window_slice
 from npmdm_cli.study.records import StorageError, scenario_hash, storage_error

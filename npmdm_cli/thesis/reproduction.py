@@ -65,9 +65,9 @@ def comparison_rows(reproduced: pd.DataFrame) -> list[str]:
 
 
 def claim_rows(claims: pd.DataFrame) -> list[str]:
-    """One line per claim: the two-sided verdict, the earlier one-sided one ("at least")
-    where it differs, then the claim, its bar (``criterion``), and why it was not run or
-    not judged (:func:`npmdm_cli.published.evaluation.verdict`).
+    """One line per claim: the two-sided verdict, the one-sided 'at least' criterion's (the
+    text's bar alone) where it differs, then the claim, its bar (``criterion``), and why it
+    was not run or not judged (:func:`npmdm_cli.published.evaluation.verdict`).
 
     Examples
     --------
@@ -81,11 +81,13 @@ def claim_rows(claims: pd.DataFrame) -> list[str]:
         note = r.note if isinstance(r.note, str) else ""
         v = verdict(r.holds, note)
         why = note.removeprefix(f"{v}: ") if v in ("not run", "not judged") else ""
-        old = verdict(getattr(r, "at_least", r.holds))
-        was = f" [one-sided 'at least': {old}]" if old != v and old != "not run" else ""
+        one_sided = verdict(getattr(r, "at_least", r.holds), note)
+        at_least = (
+            f" [one-sided 'at least': {one_sided}]" if one_sided not in (v, "not run") else ""
+        )
         crit = getattr(r, "criterion", "")
         bar = f" [bar: {crit}]" if isinstance(crit, str) and crit else ""
-        lines.append(f"  {v:<13} {r.claim}{bar}{f' ({why})' if why else ''}{was}")
+        lines.append(f"  {v:<13} {r.claim}{bar}{f' ({why})' if why else ''}{at_least}")
     return lines
 
 

@@ -21,7 +21,8 @@ from npmdm_cli.util.jit import kernel_function
 
 NAME = "derivative_free"
 CODE = 2
-#: the loop compiles this law only for the runs that use it (:mod:`npmdm_cli.engine.plan`)
+#: False: the law is compiled into every loop; True: the loop compiles it only for the runs
+#: that use it (:mod:`npmdm_cli.engine.plan`)
 ROBUST = False
 
 

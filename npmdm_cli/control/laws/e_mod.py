@@ -18,7 +18,7 @@ from npmdm_cli.util.jit import kernel_function
 
 NAME = "e_mod"
 CODE = 4
-#: the loop compiles this law only for the runs that use it (:mod:`npmdm_cli.engine.plan`)
+#: True: the loop compiles this law only for the runs that use it (:mod:`npmdm_cli.engine.plan`)
 ROBUST = True
 
 

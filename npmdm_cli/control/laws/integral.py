@@ -17,7 +17,8 @@ from npmdm_cli.util.jit import kernel_function
 
 NAME = "integral"
 CODE = 1
-#: the loop compiles this law only for the runs that use it (:mod:`npmdm_cli.engine.plan`)
+#: False: the law is compiled into every loop; True: the loop compiles it only for the runs
+#: that use it (:mod:`npmdm_cli.engine.plan`)
 ROBUST = False
 
 

@@ -11,7 +11,8 @@ from npmdm_cli.control.laws.base import LawConfig
 
 NAME = "none"
 CODE = 0
-#: the loop compiles this law only for the runs that use it (:mod:`npmdm_cli.engine.plan`)
+#: False: the law is compiled into every loop; True: the loop compiles it only for the runs
+#: that use it (:mod:`npmdm_cli.engine.plan`)
 ROBUST = False
 
 

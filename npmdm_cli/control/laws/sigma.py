@@ -19,7 +19,7 @@ from npmdm_cli.util.jit import kernel_function
 
 NAME = "sigma"
 CODE = 3
-#: the loop compiles this law only for the runs that use it (:mod:`npmdm_cli.engine.plan`)
+#: True: the loop compiles this law only for the runs that use it (:mod:`npmdm_cli.engine.plan`)
 ROBUST = True
 
 

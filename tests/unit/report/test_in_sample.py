@@ -111,3 +111,15 @@ def test_a_claim_left_out_under_a_model_says_not_judged_with_its_reason():
     assert _verdict("", why) == why
     assert _verdict("", "not run: needs t89") == "not run"
     assert _verdict(True, "") == "holds"
+
+
+def test_the_claims_table_says_not_judged_in_both_verdict_columns():
+    from npmdm_cli.report.index_page import _claims_blocks
+
+    why = "not judged: t89 ran with --set duration_s=2.0"
+    claims = pd.DataFrame([{"claim": "A beats B", "source": "Table 8", "published": 1.0,
+                            "simulated": None, "criterion": "A < B", "holds": None,
+                            "at_least": None, "note": why}])  # fmt: skip
+    [(_, header, rows, _)] = _claims_blocks(claims)
+    row = dict(zip(header, rows[0], strict=True))
+    assert (row["verdict"], row["one-sided 'at least'"]) == ("not judged", "not judged")
