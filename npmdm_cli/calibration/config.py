@@ -34,6 +34,7 @@ from npmdm_cli.calibration.protocol import FOLDS
 from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.config.errors import valid_keys_from_model as _valid_keys_from_model
 from npmdm_cli.config.loader import load_validated
+from npmdm_cli.config.overrides import param_path
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.models.parameters import Strict
 
@@ -327,36 +328,6 @@ def with_also(cfg: CalibrationConfig, values: dict[str, Any]) -> dict[str, Any]:
         if key in values:
             out.update((p, values[key]) for p in paths)
     return out
-
-
-def param_path(key: str) -> str:
-    """The config path a parameter key sets: the key without its ``@TAG`` suffix."""
-    return key.split("@", 1)[0]
-
-
-def scoped_values(
-    values: dict[str, Any],
-    only: dict[str, list[str] | None],
-    config: str | None,
-    scope_plain: bool = True,
-) -> dict[str, Any]:
-    """The values that apply to experiment ``config``, keyed by config path.
-
-    A plain key applies where its ``only`` lists ``config`` (or it has no ``only``; with
-    ``scope_plain`` False or ``config`` None, everywhere). A tagged key ``PATH@TAG``
-    applies only where its ``only`` lists ``config``, and then replaces the plain ``PATH``:
-    e.g. a velocity feed-forward mismatch per test series (Tables 4/5 and 8/9 were measured
-    on different days).
-    """
-    plain, tagged = {}, {}
-    for k, v in values.items():
-        scope = only.get(k)
-        if "@" in k:
-            if config is not None and scope and config in scope:
-                tagged[param_path(k)] = v
-        elif config is None or not scope_plain or scope is None or config in scope:
-            plain[k] = v
-    return {**plain, **tagged}
 
 
 def _valid_keys() -> dict[tuple, list[str]]:

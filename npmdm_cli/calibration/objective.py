@@ -32,8 +32,6 @@ from npmdm_cli.calibration.config import (
     CalibrationConfig,
     FitExperiment,
     also_paths,
-    param_path,
-    scoped_values,
 )
 from npmdm_cli.calibration.plans import (
     Plan,
@@ -53,6 +51,7 @@ from npmdm_cli.calibration.protocol import (
     select_cells,
 )
 from npmdm_cli.config.errors import ConfigError
+from npmdm_cli.config.overrides import param_path, scoped_values
 from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.published.compare import parse_tables
 from npmdm_cli.study.runner import run_matrix
@@ -196,7 +195,7 @@ class Evaluator(BestSoFar):
 
         Training plans get the keys whose ``only`` names them; hold-out plans (no label)
         get every plain key, and a tagged key ``PATH@TAG`` where its ``only`` names the
-        hold-out experiment's config stem (:func:`scoped_values`).
+        hold-out experiment's config stem (:func:`npmdm_cli.config.overrides.scoped_values`).
         """
         only = {k: p_.only for k, p_ in self.cfg.parameters.items()}
         if p.label:

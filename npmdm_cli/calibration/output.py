@@ -20,8 +20,8 @@ import pandas as pd
 import yaml
 from pydantic import Field, ValidationError, model_validator
 
-from npmdm_cli.calibration.config import scoped_values
 from npmdm_cli.config.errors import ConfigError, format_validation_error
+from npmdm_cli.config.overrides import scoped_values
 from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.models.parameters import Strict
 from npmdm_cli.study.records import atomic_write_text
@@ -264,7 +264,7 @@ def overlay_sets(path: Path, config: str | None = None) -> list[str]:
     ``config`` is the experiment's config name (its file stem): a key fitted with ``only:``
     applies only to the configs listed there (e.g. the thesis simulation's noise level is
     not put into the noise-free Table 2), and a tagged key ``PATH@TAG`` replaces ``PATH``
-    there (:func:`npmdm_cli.calibration.config.scoped_values`). Without ``config`` every
+    there (:func:`npmdm_cli.config.overrides.scoped_values`). Without ``config`` every
     plain key applies.
     """
     ov = read_overlay(path)

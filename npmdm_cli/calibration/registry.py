@@ -21,10 +21,10 @@ from typing import Any, Literal
 
 from pydantic import Field, ValidationError
 
-from npmdm_cli.calibration.config import param_path, scoped_values
 from npmdm_cli.calibration.output import SETUP_KEYS, Overlay, part_of, read_overlay
 from npmdm_cli.calibration.plans import resolve_config
 from npmdm_cli.config.errors import ConfigError, format_validation_error
+from npmdm_cli.config.overrides import param_path, scoped_values
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.models.parameters import Strict

@@ -5,6 +5,10 @@
 both call it, so a key means the same on the command line and in ``sweep:``. The path
 rules are those of ``docs/usage.md`` ("``--set KEY=VALUE``"); an index into a list the
 mapping leaves to its default writes that default out first (:func:`default_list`).
+Which of a machine model's values an experiment takes, a key scoped to some experiments
+(the overlay's ``only``) or tagged per test series (``PATH@TAG``), is :func:`scoped_values`:
+the one rule of the calibration, of the ``--set`` items a model puts into a run and of the
+verdict's reading of them back from a manifest.
 """
 
 from __future__ import annotations
@@ -180,3 +184,42 @@ def apply_override(
             del lines[known]
         lines[path] = f"{label}={clip(raw_value)}"
     return path
+
+
+def param_path(key: str) -> str:
+    """The config path a parameter key sets: the key without its ``@TAG`` suffix."""
+    return key.split("@", 1)[0]
+
+
+def scoped_values(
+    values: dict[str, Any],
+    only: dict[str, list[str] | None],
+    config: str | None,
+    scope_plain: bool = True,
+) -> dict[str, Any]:
+    """The values that apply to experiment ``config``, keyed by config path.
+
+    A plain key applies where its ``only`` lists ``config`` (or it has no ``only``; with
+    ``scope_plain`` False or ``config`` None, everywhere). A tagged key ``PATH@TAG``
+    applies only where its ``only`` lists ``config``, and then replaces the plain ``PATH``:
+    e.g. a velocity feed-forward mismatch per test series (Tables 4/5 and 8/9 were measured
+    on different days). A machine model's ``--set`` items in an experiment are these values
+    (:func:`npmdm_cli.calibration.output.overlay_sets`,
+    :func:`npmdm_cli.published.judged.model_sets`).
+
+    Examples
+    --------
+    >>> scoped_values({"a": 1.0, "b": 2.0, "b@x": 3.0}, {"b@x": ["e"]}, "e")
+    {'a': 1.0, 'b': 3.0}
+    >>> scoped_values({"a": 1.0, "b": 2.0, "b@x": 3.0}, {"b@x": ["e"]}, "f")
+    {'a': 1.0, 'b': 2.0}
+    """
+    plain, tagged = {}, {}
+    for k, v in values.items():
+        scope = only.get(k)
+        if "@" in k:
+            if config is not None and scope and config in scope:
+                tagged[param_path(k)] = v
+        elif config is None or not scope_plain or scope is None or config in scope:
+            plain[k] = v
+    return {**plain, **tagged}

@@ -133,7 +133,8 @@ def model_sets(model: dict, experiment: str) -> list[str]:
     ``only``, :func:`npmdm_cli.calibration.registry.model_record`). The items are those of
     :func:`npmdm_cli.calibration.output.overlay_sets`: a key with ``only`` applies only in
     the experiments listed, a tagged key ``PATH@TAG`` (always with ``only``) sets ``PATH``
-    there in place of the plain key, and each value is written as its ``repr``.
+    there in place of the plain key (:func:`npmdm_cli.config.overrides.scoped_values`), and
+    each value is written as its ``repr``.
 
     Examples
     --------
@@ -141,17 +142,11 @@ def model_sets(model: dict, experiment: str) -> list[str]:
     >>> model_sets(m, "e"), model_sets(m, "f")
     (['a=1.0', 'b=2.0'], ['a=1.0'])
     """
+    from npmdm_cli.config.overrides import scoped_values  # late: pydantic, as _reference
+
     values = {**(model.get("plant") or {}), **(model.get("implementation") or {})}
-    only = model.get("only") or {}
-    plain, tagged = {}, {}
-    for key, value in values.items():
-        scope = only.get(key)
-        if "@" in key:
-            if scope and experiment in scope:
-                tagged[key.split("@", 1)[0]] = value
-        elif scope is None or experiment in scope:
-            plain[key] = value
-    return [f"{k}={v!r}" for k, v in {**plain, **tagged}.items()]
+    scoped = scoped_values(values, model.get("only") or {}, experiment)
+    return [f"{k}={v!r}" for k, v in scoped.items()]
 
 
 def not_judged(

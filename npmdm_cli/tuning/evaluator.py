@@ -28,11 +28,10 @@ import numpy as np
 import pandas as pd
 
 from npmdm_cli.calibration import registry
-from npmdm_cli.calibration.config import scoped_values
 from npmdm_cli.calibration.objective import BestSoFar
 from npmdm_cli.calibration.plans import CATALOGUE_DIR, resolve_config
 from npmdm_cli.config.errors import ConfigError
-from npmdm_cli.config.overrides import PathError, set_path
+from npmdm_cli.config.overrides import PathError, scoped_values, set_path
 from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.study.designs import make_design
 from npmdm_cli.study.matrix import Run, expand

@@ -10,9 +10,10 @@ import pandas as pd
 import pytest
 from calibration_helpers import calibration_yaml
 
-from npmdm_cli.calibration.config import load_calibration, scoped_values
+from npmdm_cli.calibration.config import load_calibration
 from npmdm_cli.calibration.output import Overlay, overlay_sets, summary, write_overlay
 from npmdm_cli.config.errors import ConfigError
+from npmdm_cli.config.overrides import scoped_values
 
 ROOT = Path(__file__).resolve().parents[3]
 MACHINE = ROOT / "configs" / "calibration" / "machine.yaml"
