@@ -46,39 +46,13 @@ def score_text(scores: dict[str, Any], split: str) -> str:
     return "not scored"
 
 
-def table_ranges(tables: list[str]) -> str:
-    """``4, 5, 6, 7, 8, 9, 14, fig60`` as ``4-9, 14, fig60``: runs of consecutive tables."""
-    parts: list[str] = []
-    run: list[int] = []
-
-    def close() -> None:
-        if run:
-            parts.append(f"{run[0]}-{run[-1]}" if len(run) > 2 else ", ".join(map(str, run)))
-            run.clear()
-
-    for table in tables:
-        if table.isdigit() and run and int(table) == run[-1] + 1:
-            run.append(int(table))
-            continue
-        close()
-        if table.isdigit():
-            run.append(int(table))
-        else:
-            parts.append(table)
-    close()
-    return ", ".join(parts)
-
-
 def fitted_text(training: list[str], protocol: str) -> str:
     """``Tables 4-9 (pi_sfc, old_mrac_machine), machine protocol`` from an overlay's
-    ``fitted_on.training`` entries (``"config: Tables 4, 5 (pi_sfc, old_mrac_machine)"``)."""
-    tables: list[str] = []
-    controllers: list[str] = []
-    for entry in training:
-        head, _, rest = entry.partition(" (")
-        tables += [t for t in head.partition("Tables ")[2].split(", ") if t and t not in tables]
-        controllers += [c for c in rest.rstrip(")").split(", ") if c and c not in controllers]
-    on = f"Tables {table_ranges(tables)} ({', '.join(controllers)})" if tables else "nothing"
+    ``fitted_on.training`` entries, in the report's words
+    (:func:`npmdm_cli.published.judged.fitted_text`: tables with the same columns together)."""
+    from npmdm_cli.published.judged import fitted_text as cells_text
+
+    on = cells_text([{"training": list(training)}]) or "nothing"
     return f"{on}, {protocol} protocol" if protocol else on
 
 

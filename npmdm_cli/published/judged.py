@@ -268,8 +268,14 @@ def fitted_cells(records: list[dict]) -> set[tuple[str, str, str]]:
 
 def fitted_text(records: list[dict]) -> str:
     """The published cells the records fitted, tables with the same columns together:
-    "Tables 4-9 (pi_sfc, old_mrac_machine); Tables 14/15 (new_mrac)"; empty without a
-    training entry."""
+    "Tables 4-9 (pi_sfc, old_mrac_machine); Table 13 (mrac_un)"; empty without a training
+    entry (``npmdm models`` and the report both describe a fit by it).
+
+    Examples
+    --------
+    >>> fitted_text([{"training": ["a: Tables 4, 5 (pi_sfc)", "b: Tables 13 (mrac_un)"]}])
+    'Tables 4/5 (pi_sfc); Table 13 (mrac_un)'
+    """
     by: dict[str, list[str]] = {}
     for rec in records:
         for text in rec.get("training") or []:
@@ -283,7 +289,10 @@ def fitted_text(records: list[dict]) -> str:
             groups[-1][0].append(t)
         else:
             groups.append(([t], ctrls))
-    return "; ".join(f"Tables {table_list(ts)} ({', '.join(cs)})" for ts, cs in groups)
+    return "; ".join(
+        f"{'Table' if len(ts) == 1 else 'Tables'} {table_list(ts)} ({', '.join(cs)})"
+        for ts, cs in groups
+    )
 
 
 def in_sample_mark(records: list[dict] | None, cells, tables, what: str = "cells") -> str:

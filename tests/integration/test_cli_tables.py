@@ -13,7 +13,7 @@ import re
 import pytest
 from helpers import cli  # noqa: I001
 
-from npmdm_cli.cli.models import table_ranges
+from npmdm_cli.cli.models import fitted_text
 from npmdm_cli.cli.presets import feature_parts
 from npmdm_cli.cli.tables import table_text
 from npmdm_cli.control.presets import PRESETS
@@ -98,14 +98,17 @@ def test_table_text_keeps_name_columns_whole_and_wraps_the_rest():
 
 
 @pytest.mark.parametrize(
-    ("tables", "text"),
+    ("training", "text"),
     [
-        (["4", "5", "6", "7", "8", "9", "14", "15"], "4-9, 14, 15"),
-        (["2", "3", "13", "fig60"], "2, 3, 13, fig60"),
+        (["a: Tables 4, 5 (pi_sfc)", "b: Tables 6, 7 (pi_sfc)", "c: Tables 14, 15 (pi_sfc)"],
+         "Tables 4-7, 14/15 (pi_sfc), p protocol"),
+        (["a: Tables 2 (old_mrac)", "b: Tables 13 (mrac_un)"],
+         "Table 2 (old_mrac); Table 13 (mrac_un), p protocol"),
     ],
-)
-def test_table_ranges(tables, text):
-    assert table_ranges(tables) == text
+)  # fmt: skip
+def test_models_describes_a_fit_in_the_reports_words(training, text):
+    """Tables in the thesis's pairs ("14/15"), one group per set of columns, as the report."""
+    assert fitted_text(training, "p") == text
 
 
 def test_models_has_a_header_and_human_folds_and_no_status_that_repeats_the_name():

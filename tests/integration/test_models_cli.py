@@ -139,6 +139,9 @@ def test_models_lists_each_shipped_model(work):
     assert "x1.08, 108/108 within x2" in lines[0] and "x2.34, 164/366 within x2" in lines[0]
     assert "Tables 4-9 (pi_sfc, old_mrac_machine), machine protocol" in lines[0]
     assert "cross-validated on Tables 16/17, Tables 6/7" in lines[2]
+    # the report's words for the same fit: one group per set of columns, pairs as "18/19"
+    assert "Tables 14-17 (old_mrac_machine, new_mrac, dfmrac); Tables 18/19 (pi_sfc" in lines[2]
+    assert "Tables 2/3 (old_mrac, new_mrac, dfmrac); Table 13 (mrac_un, dfmrac_un)" in lines[5]
 
 
 def test_unknown_model_lists_the_available_ones(work):
