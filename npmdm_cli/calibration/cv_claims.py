@@ -137,7 +137,11 @@ def out_of_fold_claims(folds: dict[str, Any], looked_at: Iterable[str] = ()) -> 
         elif out is None:
             row.update(verdict=NOT_SCORABLE, note=why)
         else:
-            row.update(holds=bool(out["holds"]), verdict=HOLDS if out["holds"] else FAILS, note="")
+            row.update(
+                holds=bool(out["holds"]),
+                verdict=HOLDS if out["holds"] else FAILS,
+                note=out.get("note", ""),
+            )
         rows.append(row)
     return pd.DataFrame(rows, columns=COLUMNS)
 

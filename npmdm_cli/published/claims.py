@@ -206,25 +206,30 @@ INDISTINGUISHABLE = 1e-3
 
 
 def un_gap(tables: list[pd.DataFrame]) -> float:
-    """Largest ``|un / base - 1|`` over every cell of ``tables`` and :data:`UN_PAIRS`."""
-    gaps = [np.abs(t[u] / t[b] - 1.0).to_numpy(float) for t in tables for u, b in UN_PAIRS]
-    return float(np.nanmax(np.concatenate(gaps)))
+    """Largest ``|un / base - 1|`` over the cells of ``tables`` and :data:`UN_PAIRS` where it
+    is finite (a base cell of 0 or a failed run's NaN left out); NaN if there is none."""
+    ratios = [(t[u] / t[b]).to_numpy(float) for t in tables for u, b in UN_PAIRS]
+    gaps = np.abs(np.concatenate(ratios) - 1.0)
+    gaps = gaps[np.isfinite(gaps)]
+    return float(gaps.max()) if gaps.size else float("nan")
 
 
 def un_gap_text(simulated: float, published: float) -> str:
-    """How far the simulated 'un' laws are from their base laws, beside the published gap;
-    below :data:`INDISTINGUISHABLE` the simulation cannot tell them apart."""
-    how = f"up to {simulated:.2g} relative"
-    if simulated <= INDISTINGUISHABLE:
-        how = f"at most {simulated:.2g} relative: the simulation cannot tell them apart"
-    return f"simulated: the un laws differ from their base laws by {how} " + (
-        f"(published: up to {published:.2g})"
-    )
+    """The 'un' claim's note (it depends on the simulation, the criterion does not): how far
+    the simulated 'un' laws are from their base laws, beside the published gap; below
+    :data:`INDISTINGUISHABLE` the simulation cannot tell them apart."""
+    how = f"by up to {simulated:.2g} relative"
+    if not np.isfinite(simulated):
+        how = "by a gap not computed (no finite pair of cells)"
+    elif simulated <= INDISTINGUISHABLE:
+        how = f"by at most {simulated:.2g} relative: the simulation cannot tell them apart"
+    pub = f"(published: up to {published:.2g})"
+    return f"simulated: the un laws differ from their base laws {how} {pub}"
 
 
 def unknown_input_claim(bound: float) -> Callable[[Path], dict]:
-    """Mean improvement of MRAC un over new MRAC and DFMRAC un over DFMRAC, in %, and how
-    far apart the simulated laws are (:func:`un_gap`)."""
+    """Mean improvement of MRAC un over new MRAC and DFMRAC un over DFMRAC, in %; its note:
+    how far apart the simulated laws are (:func:`un_gap`)."""
 
     def stat(tables: list[pd.DataFrame]) -> float:
         vals = [(1 - t[un] / t[base]).to_numpy() for t in tables for un, base in UN_PAIRS]
@@ -235,7 +240,7 @@ def unknown_input_claim(bound: float) -> Callable[[Path], dict]:
         sims = [_simulated(root, e, t, m, k) for e, t, m, k in UN_EXPERIMENTS]
         pub, sim = stat(pubs), stat(sims)
         out = bound_verdict("mean improvement of the 'un' extensions", sim, pub, bound)
-        out["criterion"] += "; " + un_gap_text(un_gap(sims), un_gap(pubs))
+        out["note"] = un_gap_text(un_gap(sims), un_gap(pubs))
         return {"published": round(pub, 1), "simulated": round(sim, 1), **out}
 
     compute.tables = tuple(t for _, t, _, _ in UN_EXPERIMENTS)
@@ -314,6 +319,9 @@ def _all(v):
     return np.ones(len(v), dtype=bool)
 
 
+#: The experiment of Tables 8/9.
+F89 = "table08_09_sine_frequency_1mm"
+
 CLAIMS: tuple[Claim, ...] = (
     Claim(
         "Sine >= 100 um at 0.2 Hz: new adaptive controllers ~70 % less max error than PI-SFC/old MRAC",
@@ -340,45 +348,20 @@ CLAIMS: tuple[Claim, ...] = (
     Claim(
         "Sine 1 mm, 0.25-2 Hz: ~95 % less max error than PI-SFC/old MRAC",
         "5.1.2, Table 8",
-        reduction_claim(
-            "table08_09_sine_frequency_1mm",
-            8,
-            "max_error_nm",
-            "reference.frequency_hz",
-            _all,
-            NEW,
-            OLD,
-            95,
-        ),
+        reduction_claim(F89, 8, "max_error_nm", "reference.frequency_hz", _all, NEW, OLD, 95),
         ("table08_09_sine_frequency_1mm",),
     ),
     Claim(
         "Sine 1 mm, 0.25-2 Hz: ~95 % less RMSE than PI-SFC/old MRAC",
         "5.1.2, Table 9",
-        reduction_claim(
-            "table08_09_sine_frequency_1mm",
-            9,
-            "rmse_nm",
-            "reference.frequency_hz",
-            _all,
-            NEW,
-            OLD,
-            95,
-        ),
+        reduction_claim(F89, 9, "rmse_nm", "reference.frequency_hz", _all, NEW, OLD, 95),
         ("table08_09_sine_frequency_1mm",),
     ),
     Claim(
         "Sine 1 mm: DFMRAC ~30 % less max error than new MRAC",
         "5.1.2, Table 8",
         reduction_claim(
-            "table08_09_sine_frequency_1mm",
-            8,
-            "max_error_nm",
-            "reference.frequency_hz",
-            _all,
-            ("dfmrac",),
-            ("new_mrac",),
-            30,
+            F89, 8, "max_error_nm", "reference.frequency_hz", _all, ("dfmrac",), ("new_mrac",), 30
         ),
         ("table08_09_sine_frequency_1mm",),
     ),
@@ -386,14 +369,7 @@ CLAIMS: tuple[Claim, ...] = (
         "Sine 1 mm: DFMRAC ~60 % less RMSE than new MRAC",
         "5.1.2, Table 9",
         reduction_claim(
-            "table08_09_sine_frequency_1mm",
-            9,
-            "rmse_nm",
-            "reference.frequency_hz",
-            _all,
-            ("dfmrac",),
-            ("new_mrac",),
-            60,
+            F89, 9, "rmse_nm", "reference.frequency_hz", _all, ("dfmrac",), ("new_mrac",), 60
         ),
         ("table08_09_sine_frequency_1mm",),
     ),

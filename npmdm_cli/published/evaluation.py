@@ -61,7 +61,8 @@ def evaluate(results_root: Path, left_out: dict[str, str] | None = None) -> pd.D
     ``holds`` is empty and its note says "not run: needs ...". A claim needing an
     experiment of ``left_out`` (experiment -> why, :func:`npmdm_cli.published.judged.not_judged`)
     is not computed either, its note "not judged: <why>". A claim whose data is present but
-    incomplete (failed runs, missing traces) is reported in its note.
+    incomplete (failed runs, missing traces) is reported in its note; a computed claim's
+    note is what its simulation shows beside the verdict (the 'un' laws' gap).
     """
     import pandas as pd  # late: what is reused from a stamp needs no pandas
 
@@ -77,7 +78,8 @@ def evaluate(results_root: Path, left_out: dict[str, str] | None = None) -> pd.D
             out, note = empty, f"{NOT_JUDGED}: " + "; ".join(unjudged)
         else:
             try:
-                out, note = c.compute(Path(results_root)), ""
+                out = dict(c.compute(Path(results_root)))
+                note = out.pop("note", "")  # what the simulation shows beside the verdict
                 out.setdefault("at_least", out["holds"])  # the same criterion both ways
             except (FileNotFoundError, KeyError, ValueError) as exc:
                 out, note = empty, f"not evaluated: {type(exc).__name__}: {exc}"

@@ -363,6 +363,9 @@ def _conformal_text(doc: dict) -> str:
 
 
 def _verdict(holds, note: str = "") -> str:
-    """The claim's verdict; not judged: with the reason (its ``note``)."""
+    """The claim's verdict; not judged: with the reason (its ``note``); evaluated, with what
+    its simulation shows (a computed claim's note)."""
     v = verdict(holds if holds != "" else None, note)
-    return note if v == "not judged" else v
+    if v == "not judged":
+        return note
+    return f"{v}; {note}" if note and v != "not run" else v

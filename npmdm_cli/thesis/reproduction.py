@@ -80,7 +80,7 @@ def claim_rows(claims: pd.DataFrame) -> list[str]:
     for r in claims.itertuples(index=False):
         note = r.note if isinstance(r.note, str) else ""
         v = verdict(r.holds, note)
-        why = note.removeprefix(f"{v}: ") if v in ("not run", "not judged") else ""
+        why = note.removeprefix(f"{v}: ")  # why not run or not judged; or what it shows
         one_sided = verdict(getattr(r, "at_least", r.holds), note)
         at_least = (
             f" [one-sided 'at least': {one_sided}]" if one_sided not in (v, "not run") else ""

@@ -9,6 +9,7 @@ The simulated cells are the published ones, rescaled per controller, given cell 
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -76,23 +77,39 @@ def test_spread_claim_does_not_hold_where_the_published_tables_miss_the_bar():
 
 
 def test_un_claim_says_when_the_simulation_cannot_tell_the_laws_apart():
-    """'un' laws 2e-5 above their base laws: the claim holds and its criterion says the
-    simulation cannot tell them apart, with the gap computed; 10 % better: no such note."""
+    """'un' laws 2e-5 above their base laws: the claim holds and its note says the
+    simulation cannot tell them apart, with the gap computed; 10 % better: no such note.
+    The criterion is the same whatever the simulation (it is fixed before looking at it),
+    so the nominal's and a model's claims share it (claims_side_by_side.csv)."""
     out = C.CLAIMS[UN].compute(cells(UN_TABLES, AS_BASE, 1 + 2e-5))
     assert out["holds"] is True and out["published"] == 2.1
     assert "which the published value meets" in out["criterion"]
     assert "differ from their base laws by at most 2e-05 relative: the simulation cannot " \
-        "tell them apart" in out["criterion"]  # fmt: skip
+        "tell them apart" in out["note"]  # fmt: skip
     gap = C.un_gap([pd.DataFrame({"mrac_un": [1.0, 3.3], "new_mrac": [1.0, 3.0],
                                   "dfmrac_un": [2.0, 2.0], "dfmrac": [2.0, 2.0]})])  # fmt: skip
     assert gap == pytest.approx(0.1)
-    out = C.CLAIMS[UN].compute(cells(UN_TABLES, AS_BASE, 0.9))
-    assert out["simulated"] == pytest.approx(10.0, abs=0.05)
-    assert "by up to 0.1 relative" in out["criterion"]
-    assert "cannot tell" not in out["criterion"]
+    other = C.CLAIMS[UN].compute(cells(UN_TABLES, AS_BASE, 0.9))
+    assert other["simulated"] == pytest.approx(10.0, abs=0.05)
+    assert "by up to 0.1 relative" in other["note"]
+    assert "cannot tell" not in other["note"]
+    assert other["criterion"] == out["criterion"]
+    assert "simulated: the un laws" not in out["criterion"]
     # the published side: the thesis's 'un' cells differ from their base laws by more
-    published_gap = float(out["criterion"].rsplit("published: up to ", 1)[1].rstrip(")"))
+    published_gap = float(other["note"].rsplit("published: up to ", 1)[1].rstrip(")"))
     assert published_gap > C.INDISTINGUISHABLE
+
+
+def test_un_gap_leaves_out_a_zero_base_cell_and_a_failed_run():
+    """A base cell of 0 (inf) or a failed run (NaN) is no gap: the largest finite one is
+    said, or "not computed" when there is none, never "up to nan"."""
+    t = pd.DataFrame({"mrac_un": [1.0, 1.1, np.nan], "new_mrac": [0.0, 1.0, 1.0],
+                      "dfmrac_un": [2.0, 2.0, 2.0], "dfmrac": [2.0, 2.0, 2.0]})  # fmt: skip
+    assert C.un_gap([t]) == pytest.approx(0.1)
+    assert np.isnan(C.un_gap([t.iloc[[0, 2]].assign(dfmrac=0.0)]))
+    text = C.un_gap_text(C.un_gap([t.iloc[[0, 2]].assign(dfmrac=0.0)]), 0.29)
+    assert "not computed" in text and "nan" not in text and "inf" not in text
+    assert "up to 0.1 relative" in C.un_gap_text(C.un_gap([t]), 0.29)
 
 
 def test_un_claim_is_two_sided_too():

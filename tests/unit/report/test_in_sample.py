@@ -111,6 +111,8 @@ def test_a_claim_left_out_under_a_model_says_not_judged_with_its_reason():
     assert _verdict("", why) == why
     assert _verdict("", "not run: needs t89") == "not run"
     assert _verdict(True, "") == "holds"
+    # a computed claim's note is the model's own (the 'un' laws' gap), beside its verdict
+    assert _verdict(True, "simulated: 1e-05 apart") == "holds; simulated: 1e-05 apart"
 
 
 def test_the_claims_table_says_not_judged_in_both_verdict_columns():

@@ -69,12 +69,15 @@ def test_each_claim_line_carries_its_bar_and_a_left_out_claim_says_not_judged():
              "note": "not judged: t89 ran with --set duration_s=2.0"},
             {"claim": "E beats F", "criterion": "", "holds": None, "at_least": None,
              "note": "not run: needs t1819"},
+            {"claim": "G as H", "criterion": "G ~ H", "holds": True, "at_least": True,
+             "note": "simulated: G and H differ by 1e-05"},
         ]
     )  # fmt: skip
     assert claim_rows(claims) == [
         "  holds         A beats B [bar: A < 0.8 B]",
         "  not judged    C beats D (t89 ran with --set duration_s=2.0)",
         "  not run       E beats F (needs t1819)",
+        "  holds         G as H [bar: G ~ H] (simulated: G and H differ by 1e-05)",
     ]
 
 
