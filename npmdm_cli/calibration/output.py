@@ -57,11 +57,15 @@ def part_of(key: str) -> str:
 
 
 class FittedOn(Strict):
-    """What a model was fitted on: calibration config, protocol, training cells."""
+    """What a model was fitted on: calibration config, protocol, training cells, and the
+    published tables its structure was chosen after looking at (``looked_at_tables``: a
+    hypothesis formed on them, whose cells there are no clean test of it; a
+    cross-validation's looked-at folds are its ``scores.cross_validated.looked_at``)."""
 
     calibration: str = ""
     protocol: str = ""
     training: list[str] = []
+    looked_at_tables: list[str] = []
 
 
 class Overlay(Strict):

@@ -297,7 +297,9 @@ def fitted_text(records: list[dict]) -> str:
 
 def in_sample_mark(records: list[dict] | None, cells, tables, what: str = "cells") -> str:
     """The in-sample mark of a verdict under a model on ``tables`` (" (in-sample: ...)", or
-    "" when none of their cells was fitted or looked at); ``what`` names the cells.
+    "" when none of their cells was fitted or looked at); ``what`` names the cells. A table
+    the model's structure was chosen after looking at is named whether or not cells of it
+    were fitted.
 
     ``cells`` is the model's comparison (``experiment``, ``table``, ``controller`` per
     published cell); ``records`` :func:`fit_records` (None or empty: the model's training
@@ -312,6 +314,9 @@ def in_sample_mark(records: list[dict] | None, cells, tables, what: str = "cells
     ' (in-sample: the model was fitted on these cells)'
     >>> in_sample_mark([{"training": ["e: Tables 8 (pi_sfc)"]}], cells, [8])
     ' (partly in-sample: the model was fitted on 1 of these 2 cells)'
+    >>> in_sample_mark([{"training": ["e: Tables 8 (pi_sfc)"], "looked_at_tables": ["8"]}],
+    ...                cells, [8])
+    ' (partly in-sample: the model was fitted on 1 of these 2 cells; its structure was chosen after looking at Table 8)'
     """
     tables = [str(t) for t in tables]
     if not tables:
@@ -322,12 +327,16 @@ def in_sample_mark(records: list[dict] | None, cells, tables, what: str = "cells
     sel = cells[cells["table"].astype(str).isin(tables)]
     keys = list(zip(sel["experiment"], sel["table"].astype(str), sel["controller"], strict=True))
     n_fit = sum(k in fitted for k in keys)
+    parts = []
     if keys and n_fit == len(keys):
-        return f" (in-sample: the model was fitted on these {what})"
-    if n_fit:
-        return f" (partly in-sample: the model was fitted on {n_fit} of these {len(keys)} {what})"
+        parts.append(f"in-sample: the model was fitted on these {what}")
+    elif n_fit:
+        parts.append(
+            f"partly in-sample: the model was fitted on {n_fit} of these {len(keys)} {what}"
+        )
     looked = {str(t) for rec in records for t in rec.get("looked_at_tables") or []}
     seen = [t for t in tables if t in looked]
     if seen:
-        return f" (its structure was chosen after looking at Tables {table_list(seen)})"
-    return ""
+        table = "Table" if len(seen) == 1 else "Tables"
+        parts.append(f"its structure was chosen after looking at {table} {table_list(seen)}")
+    return f" ({'; '.join(parts)})" if parts else ""

@@ -318,17 +318,18 @@ def _run_model(
 
 
 def write_fit_record(root: Path, ov) -> None:
-    """``models/<model>/fit.json``: what the model was fitted on, the tables of the folds
-    its structure was chosen on (``looked_at_tables``) and its cross-validated scores, so
-    that the report can say which cells are a fit and which a prediction
-    (:mod:`npmdm_cli.published.judged`)."""
+    """``models/<model>/fit.json``: what the model was fitted on, the tables its structure
+    was chosen after looking at (``looked_at_tables``: the overlay's own and those of the
+    cross-validation folds it names) and its cross-validated scores, so that the report can
+    say which cells are a fit and which a prediction (:mod:`npmdm_cli.published.judged`)."""
     cv = ov.scores.get("cross_validated") or {}
-    looked = [t for f in cv.get("looked_at") or [] for t in protocol.FOLDS.get(f, ())]
+    looked = [str(t) for f in cv.get("looked_at") or [] for t in protocol.FOLDS.get(f, ())]
+    looked += [str(t) for t in ov.fitted_on.looked_at_tables]
     doc = {
         "name": ov.name,
         "status": ov.status,
         "training": list(ov.fitted_on.training),
-        "looked_at_tables": sorted(set(looked)),
+        "looked_at_tables": sorted(set(looked), key=lambda t: (not t.isdigit(), t.zfill(4))),
         "protocol": ov.fitted_on.protocol,
         "cross_validated": {
             k: cv[k]

@@ -16,6 +16,8 @@ fitted_on:
   - 'sine_sweep: Tables 4, 5 (pi_sfc, old_mrac_machine)'
   - 'table06_07_sine_frequency_100nm: Tables 6, 7 (pi_sfc, old_mrac_machine)'
   - 'table08_09_sine_frequency_1mm: Tables 8, 9 (pi_sfc, old_mrac_machine)'
+  looked_at_tables:
+  - '9'
 objective: null
 scores: {}
 plant:

@@ -43,7 +43,13 @@ def test_the_mark_follows_the_cells_the_record_fitted():
     other = [{"training": ["other: Tables 8 (dfmrac)"], "looked_at_tables": [9]}]
     assert in_sample_mark(other, cells, [8]) == ""  # another experiment's cells
     assert in_sample_mark(other, cells, [9]) == (
-        " (its structure was chosen after looking at Tables 9)"
+        " (its structure was chosen after looking at Table 9)"
+    )
+    # a looked-at table is named even where cells of it were fitted
+    h3 = [{"training": [BASELINE], "looked_at_tables": ["9"]}]
+    assert in_sample_mark(h3, cells, [8, 9]) == (
+        " (partly in-sample: the model was fitted on 4 of these 6 cells; its structure was "
+        "chosen after looking at Table 9)"
     )
     assert in_sample_mark(None, cells, [8]) == f" {UNRECORDED}"
     assert in_sample_mark([{"training": [ALL]}], cells, []) == ""
@@ -125,3 +131,19 @@ def test_the_claims_table_says_not_judged_in_both_verdict_columns():
     [(_, header, rows, _)] = _claims_blocks(claims)
     row = dict(zip(header, rows[0], strict=True))
     assert (row["verdict"], row["one-sided 'at least'"]) == ("not judged", "not judged")
+
+
+def test_machine_h3_records_the_table_its_hypothesis_was_formed_on(tmp_path):
+    """H3 was formed after looking at Table 9 (its overlay says so): its fit record names
+    it though it has no cross-validation, and machine_cv_h3 keeps its folds' tables."""
+    from npmdm_cli.calibration import registry
+    from npmdm_cli.calibration.output import read_overlay
+    from npmdm_cli.thesis.calibrated import write_fit_record
+
+    looked = {}
+    for name in ("machine_h3", "machine_cv_h3", "machine"):
+        write_fit_record(tmp_path / name, read_overlay(registry.shipped()[name]))
+        looked[name] = json.loads((tmp_path / name / "fit.json").read_text())["looked_at_tables"]
+    assert looked["machine_h3"] == ["9"]
+    assert looked["machine_cv_h3"] == ["4", "5", "8", "9", "14", "15", "18", "19"]
+    assert looked["machine"] == []
