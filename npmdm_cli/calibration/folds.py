@@ -26,6 +26,7 @@ import pandas as pd
 from npmdm_cli.calibration.protocol import HIGH_MOTION, NEW_COLUMNS, OLD_COLUMNS, Protocol
 from npmdm_cli.published.bands import (
     BAND_GROUPS,
+    CONFORMAL_GROUPS,
     LEAVE_ONE_FOLD_OUT,
     POOLED,
     band,
@@ -159,7 +160,7 @@ def band_record(predicted: pd.DataFrame, scored: Iterable[str], level: float = B
         "kind": "conformal",
         "level": level,
         "halfwidth_log10": {g: (v if np.isfinite(v) else None) for g, v in q.items()},
-        "out_of_fold_coverage": coverage(cells),
+        "out_of_fold_coverage": coverage(cells, CONFORMAL_GROUPS),
         "per_fold": fold_bands(cells),
         "scored_folds": sorted(set(scored)),
     }

@@ -45,6 +45,15 @@ GROUPS: tuple[tuple[str, tuple[int, ...] | None, tuple[str, ...] | None], ...] =
 #: The column groups a conformal band's half-width is calibrated apart (their errors differ).
 BAND_GROUPS: dict[str, tuple[str, ...]] = {"adaptive": NEW, "baseline": OLD}
 
+#: The groups a conformal band is scored on, in sample and out of fold alike: as
+#: :data:`GROUPS`, but "overall" is the machine tables' banded columns (adaptive and
+#: baseline), the cells the band's q was calibrated on, not every published cell (the
+#: simulation tables' have no band).
+CONFORMAL_GROUPS: tuple[tuple[str, tuple[int, ...] | None, tuple[str, ...] | None], ...] = (
+    ("overall", MACHINE_TABLES, (*NEW, *OLD)),
+    *GROUPS[1:],
+)
+
 
 #: What a cross-validated model's half-width ``q`` is: the band a new prediction gets.
 POOLED = "pooled (all folds' residuals; not itself scored out of fold)"
@@ -196,12 +205,13 @@ def _select(frame: pd.DataFrame, tables, ctrls) -> pd.Series:
     return sel
 
 
-def coverage(bands: pd.DataFrame) -> dict[str, dict]:
-    """Per :data:`GROUPS` group: published cells, cells inside, coverage, cells without a
-    band, and the median band width high / low (over the cells with a band)."""
+def coverage(bands: pd.DataFrame, groups=GROUPS) -> dict[str, dict]:
+    """Per group of ``groups`` (:data:`GROUPS`, or :data:`CONFORMAL_GROUPS`): published
+    cells, cells inside, coverage, cells without a band, and the median band width
+    high / low (over the cells with a band)."""
     published = pd.to_numeric(bands["published"], errors="coerce")
     out = {}
-    for name, tables, ctrls in GROUPS:
+    for name, tables, ctrls in groups:
         g = bands[_select(bands, tables, ctrls) & np.isfinite(published)]
         n = len(g)
         within = int(inside(g["low"], g["published"], g["high"]).sum())

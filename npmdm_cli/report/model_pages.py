@@ -351,7 +351,8 @@ def _conformal_text(doc: dict) -> str:
         high = doc["groups"].get("high-motion adaptive") or {}
         text += (
             f" The table below is in-sample (the model was fitted on these cells, banded "
-            f"with the pooled q): coverage {_pct(ins)}"
+            f"with the pooled q; overall: the machine tables' adaptive and baseline "
+            f"columns, as out of fold): coverage {_pct(ins)}"
             + (f" (high-motion adaptive {_pct(high)})" if high.get("n") else "")
         )
         if oof.get("n"):

@@ -15,6 +15,7 @@ import pandas as pd
 
 from npmdm_cli.published.bands import (
     CELL,
+    CONFORMAL_GROUPS,
     LEAVE_ONE_FOLD_OUT,
     POOLED,
     band_frame,
@@ -86,7 +87,9 @@ def write_conformal_bands(out_dir: Path, cells: pd.DataFrame, band: dict, record
     every cell ``simulated ×/÷ 10**q`` with the half-widths ``band`` carries
     (:func:`npmdm_cli.calibration.folds.band_record`); returns the coverage on ``cells``.
 
-    The model was fitted on these cells, so this coverage is in-sample. The half-widths
+    The model was fitted on these cells, so this coverage is in-sample; it is counted over
+    the machine tables' banded columns (:data:`npmdm_cli.published.bands.CONFORMAL_GROUPS`),
+    as the out-of-fold one. The half-widths
     are pooled over every scored fold and were themselves scored on no fold; what was
     scored out of fold is the leave-one-fold-out bands (``band["out_of_fold_coverage"]``,
     and per fold its half-width and coverage, ``band["per_fold"]``), written beside it.
@@ -95,7 +98,7 @@ def write_conformal_bands(out_dir: Path, cells: pd.DataFrame, band: dict, record
     out_dir.mkdir(parents=True, exist_ok=True)
     bands = conformal_frame(cells.drop_duplicates(CELL), band["halfwidth_log10"])
     bands.to_csv(out_dir / "band.csv", index=False, float_format="%.6g")
-    stats = coverage(bands)
+    stats = coverage(bands, CONFORMAL_GROUPS)
     doc = {
         "model": record,
         "kind": "conformal",
@@ -106,7 +109,8 @@ def write_conformal_bands(out_dir: Path, cells: pd.DataFrame, band: dict, record
         "out-of-fold errors (split conformal)",
         "coverage": "share of published cells with low <= published <= high",
         "groups": stats,
-        "groups_are": "in-sample: the model was fitted on every fold",
+        "groups_are": "in-sample: the model was fitted on every fold; overall: the machine "
+        "tables' adaptive and baseline columns (the banded cells)",
         "out_of_fold": band.get("out_of_fold_coverage"),
         "out_of_fold_is": f"coverage of {LEAVE_ONE_FOLD_OUT}, not of the pooled q",
         "per_fold": band.get("per_fold"),

@@ -53,7 +53,8 @@ def _text(tmp_path, doc) -> str:
 def test_in_sample_coverage_is_stated_and_compared_with_the_out_of_fold_one(tmp_path):
     text = _text(tmp_path, _doc((293, 34)))
     assert "flatters" not in text
-    assert "in-sample (the model was fitted on these cells, banded with the pooled q): " \
+    assert "in-sample (the model was fitted on these cells, banded with the pooled q; " \
+        "overall: the machine tables' adaptive and baseline columns, as out of fold): " \
         "coverage 293/490 = 60 % (high-motion adaptive 34/136 = 25 %), below the 75 % " \
         "out of fold." in text  # fmt: skip
     text = _text(tmp_path, _doc((480, 130)))
@@ -93,3 +94,26 @@ def test_bands_json_carries_the_per_fold_band_and_what_each_figure_is(tmp_path):
     assert LEAVE_ONE_FOLD_OUT in doc["out_of_fold_is"]
     text = _band_blocks(tmp_path / "bands.json", "m")[0][1]
     assert "coverage 1/2 = 50 %, below the 75 % out of fold" in text  # 11 in 10 x/÷1.38
+
+
+def test_the_in_sample_coverage_counts_the_banded_machine_cells_as_out_of_fold(tmp_path):
+    """Overall in sample is over the machine tables' adaptive and baseline columns, the
+    cells out-of-fold coverage counts: not a simulation table's cells (never banded) nor a
+    column without a band, each of which would count as outside."""
+    import pandas as pd
+
+    from npmdm_cli.thesis.bands import write_conformal_bands
+
+    rec = _doc((0, 0))
+    band = {"level": 0.8, "halfwidth_log10": rec["halfwidth_log10"],
+            "out_of_fold_coverage": rec["out_of_fold"], "scored_folds": rec["scored_folds"]}  # fmt: skip
+    cells = pd.DataFrame(
+        {"experiment": ["e", "e", "s", "e"], "table": [6, 6, 2, 6], "row": ["1", "2", "1", "3"],
+         "controller": ["dfmrac", "pi_sfc", "old_mrac", "old_mrac"], "metric": "rmse_nm",
+         "published": 10.0, "simulated": [11.0, 11.0, 11.0, 11.0]}
+    )  # fmt: skip
+    stats = write_conformal_bands(tmp_path, cells, band, {"name": "m"})
+    assert (stats["overall"]["n"], stats["overall"]["inside"]) == (2, 2)
+    assert stats["overall"]["no_band"] == 0
+    text = _band_blocks(tmp_path / "bands.json", "m")[0][1]
+    assert "coverage 2/2 = 100 %, above the 75 % out of fold" in text
