@@ -141,8 +141,8 @@ def verdict_cell(row) -> str:
     reproduces" table).
 
     A reproduced table shows its share within x1.5 (the bar it met), a not reproduced one its
-    share within x2 (the bar it missed), a partly reproduced one both (the bar it met and the
-    one it missed).
+    share within x2 (the bar it missed), a partly reproduced one both, in that order: within
+    x1.5 (the bar it missed), then within x2 (the bar it met).
     """
     if row["verdict"] == NOT_RUN:
         return NOT_RUN

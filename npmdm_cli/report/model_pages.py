@@ -38,8 +38,10 @@ from npmdm_cli.published.bands import (
     times,
 )
 from npmdm_cli.published.evaluation import claims_held, verdict
+from npmdm_cli.published.judged import fit_records, table_list
 from npmdm_cli.report import plots as P
 from npmdm_cli.report.axes import LOG_SPAN, axis_quantity, decade_ticks, log_axis
+from npmdm_cli.report.claims import left_out
 
 _BANDS = (1.25, 2.0)
 
@@ -232,8 +234,10 @@ def model_blocks(results_root: Path, model: str, row_keys: dict[int, str]) -> li
         ),  # fmt: skip
         ("table", header, rows, {"id": "models", "caption": "Per table: |log10 ratio|"}),
     ]
-    blocks[1:1] = _fit_blocks(d / model / "fit.json", model) + _band_blocks(
-        d / model / "bands.json", model
+    blocks[1:1] = (
+        _fit_blocks(d, model)
+        + _not_judged_blocks(d, model)
+        + _band_blocks(d / model / "bands.json", model)
     )
     if claims_path.is_file():
         claims = pd.read_csv(claims_path)
@@ -251,15 +255,26 @@ def model_blocks(results_root: Path, model: str, row_keys: dict[int, str]) -> li
     return blocks
 
 
-def _fit_blocks(path: Path, model: str) -> list[tuple]:
-    """Which of the model's cells are a fit and what predicts (``fit.json``)."""
-    if not path.is_file():
+def _fit_blocks(models_dir: Path, model: str) -> list[tuple]:
+    """Which of the model's cells are a fit and what predicts (its ``fit.json``; an
+    ensemble's: its members', :func:`npmdm_cli.published.judged.fit_records`)."""
+    own = models_dir / model / "fit.json"
+    docs = [json.loads(own.read_text())] if own.is_file() else fit_records(models_dir, model)
+    texts = [_fit_text(doc, doc.get("name", model)) for doc in docs if doc.get("training")]
+    if not texts:
         return []
-    doc = json.loads(path.read_text())
-    if not doc.get("training"):
-        return []
+    if own.is_file():
+        return [("p", f"**Fit, not prediction.** {texts[0]}")]
+    names = ", ".join(f"`{d.get('name', '?')}`" for d in docs)
+    return [("p", f"**Fit, not prediction.** `{model}` is an ensemble of {names}: its central "
+                  "value and band are computed from theirs, so it is a fit where they are. "
+                  + " ".join(texts))]  # fmt: skip
+
+
+def _fit_text(doc: dict, model: str) -> str:
+    """One model's fit record in words: its training cells, then what predicts."""
     text = (
-        f"**Fit, not prediction.** `{model}` was fitted on "
+        f"`{model}` was fitted on "
         + "; ".join(f"`{t}`" for t in doc["training"])
         + ": its values in those tables and columns are a fit, not a prediction."
     )
@@ -271,19 +286,40 @@ def _fit_blocks(path: Path, model: str) -> list[tuple]:
             return f"×{s['median_factor']:.2f}" if "median_factor" in s else "not scored"
 
         looked = ", ".join(cv.get("looked_at") or []) or "none"
-        text += (
+        return text + (
             f" What predicts is its cross-validation by experiment (each experiment group "
             f"fitted on the others, scored on folds {', '.join(cv['scored_folds'])}; folds its "
             f"structure was formed on, not scored: {looked}): median factor off the "
             f"published cells, adaptive {f('adaptive')}, high-motion adaptive "
             f"{f('high_motion_adaptive')}, baseline {f('baseline')}."
         )
-    else:
+    text += (
+        " Its other cells are predicted from the same experiments (a hold-out); it has no "
+        "cross-validation by experiment."
+    )
+    looked = [str(t) for t in doc.get("looked_at_tables") or []]
+    if looked:
+        word = "Table" if len(looked) == 1 else "Tables"
         text += (
-            " Its other cells are predicted from the same experiments (a hold-out); it has no "
-            "cross-validation by experiment."
+            f" Its structure was chosen after looking at {word} {table_list(looked)}: its "
+            "cells there are no clean test of it."
         )
-    return [("p", text)]
+    return text
+
+
+def _not_judged_blocks(models_dir: Path, model: str) -> list[tuple]:
+    """The model's experiments left out of its verdicts, with why (as ``reproduce --model``
+    prints them; an ensemble's: its members')."""
+    bands = models_dir / model / "bands.json"
+    members = json.loads(bands.read_text()).get("members") or [] if bands.is_file() else []
+    whys = []
+    for name in [model, *members]:
+        root = models_dir / name
+        dirs = sorted(p.parent for p in root.glob("*/manifest.json"))
+        whys += left_out(root, dirs, expected_model=name).values() if dirs else []
+    if not whys:
+        return []
+    return [("p", f"**Not judged under `{model}`:** " + "; ".join(whys) + ".")]
 
 
 def _band_blocks(path: Path, model: str) -> list[tuple]:

@@ -147,3 +147,40 @@ def test_machine_h3_records_the_table_its_hypothesis_was_formed_on(tmp_path):
     assert looked["machine_h3"] == ["9"]
     assert looked["machine_cv_h3"] == ["4", "5", "8", "9", "14", "15", "18", "19"]
     assert looked["machine"] == []
+
+
+def test_the_model_section_describes_an_ensemble_by_its_members_fits(tmp_path):
+    from npmdm_cli.report.model_pages import _fit_blocks
+
+    for name, training in (("a", BASELINE), ("b", ALL)):
+        (tmp_path / name).mkdir()
+        doc = {"name": name, "training": [training], "looked_at_tables": ["9"] * (name == "a")}
+        (tmp_path / name / "fit.json").write_text(json.dumps(doc))
+    (tmp_path / "ens").mkdir()
+    (tmp_path / "ens" / "bands.json").write_text(json.dumps({"members": ["a", "b"]}))
+    [(_, text)] = _fit_blocks(tmp_path, "ens")
+    assert "`ens` is an ensemble of `a`, `b`" in text
+    assert f"`a` was fitted on `{BASELINE}`" in text and f"`b` was fitted on `{ALL}`" in text
+    assert "Its structure was chosen after looking at Table 9" in text
+    [(_, own)] = _fit_blocks(tmp_path, "a")
+    assert own.startswith(f"**Fit, not prediction.** `a` was fitted on `{BASELINE}`")
+    assert _fit_blocks(tmp_path, "none") == []
+
+
+def test_the_model_section_lists_the_experiments_not_judged_under_it(tmp_path):
+    """As reproduce --model prints them: a member's run with a --set of its own."""
+    from npmdm_cli.report.model_pages import _not_judged_blocks
+
+    m = {"experiment": "t89", "overrides": ["duration_s=0.5"], "model": {"name": "a"}}
+    (tmp_path / "a" / "t89").mkdir(parents=True)
+    (tmp_path / "a" / "t89" / "manifest.json").write_text(json.dumps(m))
+    (tmp_path / "ens").mkdir()
+    (tmp_path / "ens" / "bands.json").write_text(json.dumps({"members": ["a"]}))
+    [(_, text)] = _not_judged_blocks(tmp_path, "ens")
+    assert text == "**Not judged under `ens`:** t89 ran with --set duration_s=0.5."
+    assert _not_judged_blocks(tmp_path, "a") == [
+        ("p", "**Not judged under `a`:** t89 ran with --set duration_s=0.5.")
+    ]
+    m["overrides"] = []
+    (tmp_path / "a" / "t89" / "manifest.json").write_text(json.dumps(m))
+    assert _not_judged_blocks(tmp_path, "a") == []
