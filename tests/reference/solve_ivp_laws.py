@@ -12,7 +12,9 @@ Not part of the package: ``solve_ivp_loop.py`` loads this file from beside it.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
+from npmdm_cli.bench import load_module
 from npmdm_cli.control.features import (
     F_BETA4,
     F_BETA5,
@@ -52,6 +54,10 @@ PI_SFC_LAWS: dict[int, str] = {
     none.CODE: "",
     derivative_free.CODE: " (derivative-free law is not an ODE)",
 }
+
+#: python_parts.py, beside this file (its projection operator, Lavretsky & Wise 2013, is
+#: the one both references use; registered under the name python_loop.py gives it)
+_PARTS = load_module(Path(__file__).with_name("python_parts.py"), "npmdm_reference_python_parts")
 
 
 def check_law(law: int) -> None:
@@ -116,23 +122,7 @@ def weight_rates(law, w, phi, s, gain, sigma_leak, mu, wmax, eps, e0):
     if law == e_mod.CODE:
         return [gain[i] * (phi[i] * s - mu * abs(s) * w[i]) for i in range(nf)]
     if law == projection.CODE:
-        return projection_rate(w, [p * s for p in phi], gain, wmax, eps)
+        return _PARTS.project(w, [p * s for p in phi], gain, wmax, eps)  # Proj(W, Gamma y)
     if law == dead_zone.CODE:
         return [gain[i] * phi[i] * s if abs(s) > e0 else 0.0 for i in range(nf)]
     raise ValueError(f"solve_ivp baseline: no branch for law code {law}")
-
-
-def projection_rate(w, y, gamma, wmax, eps):
-    """``Proj(W, Gamma y)`` of Lavretsky & Wise (2013), continuous time."""
-    n = len(w)
-    ww = sum(x * x for x in w)
-    f = ((1.0 + eps) * ww - wmax * wmax) / (eps * wmax * wmax)
-    scale = 2.0 * (1.0 + eps) / (eps * wmax * wmax)
-    gy = sum(scale * w[i] * gamma[i] * y[i] for i in range(n))
-    gg = sum(scale * w[i] * gamma[i] * scale * w[i] for i in range(n))
-    out = [gamma[i] * y[i] for i in range(n)]
-    if f > 0.0 and gy > 0.0 and gg > 0.0:
-        c = f * gy / gg
-        for i in range(n):
-            out[i] -= c * gamma[i] * scale * w[i]
-    return out

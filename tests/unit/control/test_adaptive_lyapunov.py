@@ -13,8 +13,8 @@ loop: with the exact compensation ``W = W_true`` the error ``x~ - x_m`` equals t
 half-sample lag ``~ r_dot Ts / 2`` (3.2e-8 m for a 10 um, 10 Hz sine), and the adaptive law
 "adapts" to it (weights ``[+73.2, +0.377]`` instead of ``[-7.29, -0.666]``, V of Eq. (55) rising
 9.5-fold; found by this file). The package therefore uses the sampled-data nominal loop
-(``design.reference_model: sampled``, the default); this file rebuilds it independently
-(:func:`sampled_reference_model`) and checks the package against it, and checks that the
+(``design.reference_model: sampled``, the default); this file checks it against the nominal
+plant integrated by ``solve_ivp`` under the sampled control of Eq. (31), and checks that the
 ``continuous`` option still shows the documented lag.
 """
 
@@ -24,7 +24,7 @@ import math
 
 import numpy as np
 import pytest
-from scipy.linalg import expm
+from scipy.integrate import solve_ivp
 
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.models.plant_setup import P_FORCE, state_space
@@ -33,37 +33,8 @@ from npmdm_cli.study import simulation
 TS = 1e-4
 
 
-def sampled_reference_model(inputs: simulation.KernelInputs) -> tuple[np.ndarray, np.ndarray]:
-    """``x_m[k+1] = A x_m[k] + B [r, r_dot, r_ddot][k]`` of the nominal plant under the
-    kernel's sampled control: the nominal plant discretised with ``u`` held (ZOH), the
-    state feedback and feed-forward of Eq. (31) evaluated at ``t_k`` and ``x_I`` integrated by
-    forward Euler, exactly as :func:`npmdm_cli.engine.loop.simulate` does it."""
-    ts = float(inputs.kernel.run["ts"])
-    a, b, _, _ = state_space(inputs.nominal)
-    blk = np.zeros((3, 3))
-    blk[:2, :2] = a
-    blk[:2, 2:] = b
-    e = expm(blk * ts)
-    phi, gam = e[:2, :2], e[:2, 2]
-    k = inputs.design.k_tilde
-    ff = bool(inputs.kernel.run["feedforward"])
-    kf = inputs.design.K_f_tilde if ff else np.array([inputs.design.k_p, 0.0, 0.0])
-    am = np.zeros((3, 3))
-    bm = np.zeros((3, 3))
-    am[:2, :2] = phi - np.outer(gam, k[:2])
-    am[:2, 2] = -gam * k[2]
-    am[2] = [-ts, 0.0, 1.0]
-    bm[:2] = np.outer(gam, kf)
-    bm[2, 0] = ts
-    return am, bm
-
-
-def run(cfg: ExperimentConfig, seed: int = 0, every: int = 1, sampled_model: bool = False):
+def run(cfg: ExperimentConfig, seed: int = 0, every: int = 1):
     inputs = simulation.prepare(cfg, cfg.controllers[0], seed)
-    if sampled_model:
-        am, bm = sampled_reference_model(inputs)
-        model = inputs.kernel.model._replace(am_d=am, bm_d=bm)
-        inputs.kernel = inputs.kernel._replace(model=model)
     return inputs, simulation.run(inputs, trace_every=every)
 
 
@@ -173,7 +144,7 @@ def test_lyapunov_function_does_not_rise(case):
     features, rates, force = LYAP_CASES[case]
     rises = []
     for ts, duration in ((TS, 3.0), (TS / 2, 0.5)):
-        inputs, out = run(linear_cfg(features, rates, force, duration, ts), sampled_model=True)
+        inputs, out = run(linear_cfg(features, rates, force, duration, ts))
         assert out.status == 0
         tr = out.traces
         np.testing.assert_array_equal(tr["y"], tr["x1"])  # no noise: x~_1 = y = x1
@@ -200,7 +171,7 @@ def test_weights_converge_to_eq39():
     1.2e-5 relative (tolerance 1e-4), so convergence is what is tested.
     """
     features = ("x1", "x2")
-    inputs, out = run(linear_cfg(features, (3e7, 1e6), duration_s=4.0), sampled_model=True)
+    inputs, out = run(linear_cfg(features, (3e7, 1e6), duration_s=4.0))
     assert out.status == 0
     w_true = w_true_eq39(inputs, features)
     np.testing.assert_allclose(w_true, [-51 / 7, -4.66 / 7])
@@ -224,7 +195,7 @@ def test_constant_feature_weight_stalls():
     (to 1 % of W* at 3 s).
     """
     features = ("x1", "x2", "one")
-    inputs, out = run(linear_cfg(features, (3e7, 1e6, 1e6), 0.05), sampled_model=True)
+    inputs, out = run(linear_cfg(features, (3e7, 1e6, 1e6), 0.05))
     assert out.status == 0
     w_true = w_true_eq39(inputs, features)
     w_end = out.traces["W"][-1]
@@ -237,12 +208,28 @@ def test_constant_feature_weight_stalls():
 
 
 def test_package_reference_model_is_the_sampled_loop():
-    """The package's default reference model equals the independently built sampled loop."""
+    """The package's default reference model steps the nominal plant as the kernel controls
+    it. Built here otherwise than the package's block exponential: each sample integrated
+    by ``solve_ivp`` (DOP853) with ``u`` of Eq. (31), ``-k~^T x~ + K~_f Y~``, held, and
+    ``x_I`` (the integral of ``r - x1``) by forward Euler; random states and references."""
     cfg = linear_cfg(("x1", "x2"), (3e7, 1e6))
     inputs = simulation.prepare(cfg, cfg.controllers[0], 0)
-    am, bm = sampled_reference_model(inputs)
-    np.testing.assert_allclose(inputs.kernel.model.am_d, am, rtol=1e-12, atol=1e-15)
-    np.testing.assert_allclose(inputs.kernel.model.bm_d, bm, rtol=1e-12, atol=1e-15)
+    am, bm = inputs.kernel.model.am_d, inputs.kernel.model.bm_d
+    ts = float(inputs.kernel.run["ts"])
+    a, b, _, _ = state_space(inputs.nominal)
+    d = inputs.design
+    kf = d.K_f_tilde if inputs.kernel.run["feedforward"] else np.array([d.k_p, 0.0, 0.0])
+    rng = np.random.default_rng(0)
+    xm = np.array([1e-6, -2e-5, 3e-9])
+    ref = xm.copy()
+    for _ in range(20):
+        y = rng.normal(size=3) * [1e-5, 1e-4, 1e-3]  # r, r_dot, r_ddot
+        u = -d.k_tilde @ ref + kf @ y
+        sol = solve_ivp(lambda t, x, u=u: a @ x + b.ravel() * u, (0.0, ts), ref[:2],
+                        method="DOP853", rtol=1e-12, atol=1e-20)  # fmt: skip
+        ref = np.array([*sol.y[:, -1], ref[2] + ts * (y[0] - ref[0])])
+        xm = am @ xm + bm @ y
+        np.testing.assert_allclose(xm, ref, rtol=1e-8, atol=1e-15)
 
 
 def test_continuous_reference_model_option_shows_the_half_sample_lag():
@@ -260,7 +247,7 @@ def test_continuous_reference_model_option_shows_the_half_sample_lag():
 
 def test_lyapunov_and_convergence_with_package_reference_model():
     features = ("x1", "x2")
-    inputs, out = run(linear_cfg(features, (3e7, 1e6)), sampled_model=False)
+    inputs, out = run(linear_cfg(features, (3e7, 1e6)))
     w_true = w_true_eq39(inputs, features)
     v = lyapunov(inputs, out, w_true)
     assert rise_above_running_min(v) / v[0] < 5e-3
