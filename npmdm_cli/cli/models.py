@@ -12,6 +12,7 @@ from typing import Any
 from npmdm_cli.cli.app import app, guarded, say
 from npmdm_cli.cli.tables import print_table
 from npmdm_cli.config.errors import ConfigError
+from npmdm_cli.published.judged import fitted_text as cells_text
 
 #: An overlay's ``status`` as the table shows it.
 STATUS_TEXT = {
@@ -50,8 +51,6 @@ def fitted_text(training: list[str], protocol: str) -> str:
     """``Tables 4-9 (pi_sfc, old_mrac_machine), machine protocol`` from an overlay's
     ``fitted_on.training`` entries, in the report's words
     (:func:`npmdm_cli.published.judged.fitted_text`: tables with the same columns together)."""
-    from npmdm_cli.published.judged import fitted_text as cells_text
-
     on = cells_text([{"training": list(training)}]) or "nothing"
     return f"{on}, {protocol} protocol" if protocol else on
 
