@@ -376,7 +376,7 @@ def reproduce_model(
     if stats is not None:
         for line in band_lines(band):  # pooled q; leave-one-fold-out coverage, per fold
             echo(f"  {line}")
-        for line in coverage_lines(stats, "in-sample (pooled q, banded machine cells)"):
+        for line in coverage_lines(stats, "in-sample (banded machine cells)"):
             echo(line)
     echo(
         f"-> {comp.parent / 'side_by_side.csv'}, {comp.parent / 'claims_side_by_side.csv'} "
