@@ -24,8 +24,9 @@ A verdict under a model on the cells the model was fitted on is a fit, not a pre
 (:func:`npmdm_cli.thesis.calibrated.write_fit_record`) keeps the model's training entries,
 one per experiment of its calibration, in the overlay's words: ``"sine_sweep: Tables 4, 5
 (pi_sfc, old_mrac_machine)"`` (the published cells of those tables and columns were
-fitted), and ``looked_at_tables``, the tables of the cross-validation folds its structure
-was chosen on. An ensemble has no record of its own: its members' (``bands.json`` names
+fitted), and ``looked_at_tables``, the tables its structure was chosen after looking at
+(those of the cross-validation folds it names and the overlay's own
+``fitted_on.looked_at_tables``: machine_h3's H3 was formed on Table 9). An ensemble has no record of its own: its members' (``bands.json`` names
 them) stand for it, since its value is computed from theirs.
 """
 
