@@ -18,7 +18,7 @@ if TYPE_CHECKING:
 
 COLUMNS = ["claim", "source", "published", "simulated", "criterion", "holds", "at_least", "note"]
 """The columns of ``claims.csv``: ``holds`` is the two-sided verdict, ``at_least`` the
-earlier one-sided one (:mod:`npmdm_cli.published.claims`)."""
+one-sided 'at least' criterion's, the text's bar alone (:mod:`npmdm_cli.published.claims`)."""
 
 NOT_RUN = "not run"
 """The note of a claim whose experiments are not under the results root."""
@@ -61,7 +61,8 @@ def evaluate(results_root: Path, left_out: dict[str, str] | None = None) -> pd.D
     ``holds`` is empty and its note says "not run: needs ...". A claim needing an
     experiment of ``left_out`` (experiment -> why, :func:`npmdm_cli.published.judged.not_judged`)
     is not computed either, its note "not judged: <why>". A claim whose data is present but
-    incomplete (failed runs, missing traces) is reported in its note.
+    incomplete (failed runs, missing traces) is reported in its note; a computed claim's
+    note is what its simulation shows beside the verdict (the 'un' laws' gap).
     """
     import pandas as pd  # late: what is reused from a stamp needs no pandas
 
@@ -77,7 +78,8 @@ def evaluate(results_root: Path, left_out: dict[str, str] | None = None) -> pd.D
             out, note = empty, f"{NOT_JUDGED}: " + "; ".join(unjudged)
         else:
             try:
-                out, note = c.compute(Path(results_root)), ""
+                out = dict(c.compute(Path(results_root)))
+                note = out.pop("note", "")  # what the simulation shows beside the verdict
                 out.setdefault("at_least", out["holds"])  # the same criterion both ways
             except (FileNotFoundError, KeyError, ValueError) as exc:
                 out, note = empty, f"not evaluated: {type(exc).__name__}: {exc}"

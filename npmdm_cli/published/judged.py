@@ -24,8 +24,9 @@ A verdict under a model on the cells the model was fitted on is a fit, not a pre
 (:func:`npmdm_cli.thesis.calibrated.write_fit_record`) keeps the model's training entries,
 one per experiment of its calibration, in the overlay's words: ``"sine_sweep: Tables 4, 5
 (pi_sfc, old_mrac_machine)"`` (the published cells of those tables and columns were
-fitted), and ``looked_at_tables``, the tables of the cross-validation folds its structure
-was chosen on. An ensemble has no record of its own: its members' (``bands.json`` names
+fitted), and ``looked_at_tables``, the tables its structure was chosen after looking at
+(those of the cross-validation folds it names and the overlay's own
+``fitted_on.looked_at_tables``: machine_h3's H3 was formed on Table 9). An ensemble has no record of its own: its members' (``bands.json`` names
 them) stand for it, since its value is computed from theirs.
 """
 
@@ -133,7 +134,8 @@ def model_sets(model: dict, experiment: str) -> list[str]:
     ``only``, :func:`npmdm_cli.calibration.registry.model_record`). The items are those of
     :func:`npmdm_cli.calibration.output.overlay_sets`: a key with ``only`` applies only in
     the experiments listed, a tagged key ``PATH@TAG`` (always with ``only``) sets ``PATH``
-    there in place of the plain key, and each value is written as its ``repr``.
+    there in place of the plain key (:func:`npmdm_cli.config.overrides.scoped_values`), and
+    each value is written as its ``repr``.
 
     Examples
     --------
@@ -141,17 +143,11 @@ def model_sets(model: dict, experiment: str) -> list[str]:
     >>> model_sets(m, "e"), model_sets(m, "f")
     (['a=1.0', 'b=2.0'], ['a=1.0'])
     """
+    from npmdm_cli.config.overrides import scoped_values  # late: pydantic, as _reference
+
     values = {**(model.get("plant") or {}), **(model.get("implementation") or {})}
-    only = model.get("only") or {}
-    plain, tagged = {}, {}
-    for key, value in values.items():
-        scope = only.get(key)
-        if "@" in key:
-            if scope and experiment in scope:
-                tagged[key.split("@", 1)[0]] = value
-        elif scope is None or experiment in scope:
-            plain[key] = value
-    return [f"{k}={v!r}" for k, v in {**plain, **tagged}.items()]
+    scoped = scoped_values(values, model.get("only") or {}, experiment)
+    return [f"{k}={v!r}" for k, v in scoped.items()]
 
 
 def not_judged(
@@ -273,8 +269,14 @@ def fitted_cells(records: list[dict]) -> set[tuple[str, str, str]]:
 
 def fitted_text(records: list[dict]) -> str:
     """The published cells the records fitted, tables with the same columns together:
-    "Tables 4-9 (pi_sfc, old_mrac_machine); Tables 14/15 (new_mrac)"; empty without a
-    training entry."""
+    "Tables 4-9 (pi_sfc, old_mrac_machine); Table 13 (mrac_un)"; empty without a training
+    entry (``npmdm models`` and the report both describe a fit by it).
+
+    Examples
+    --------
+    >>> fitted_text([{"training": ["a: Tables 4, 5 (pi_sfc)", "b: Tables 13 (mrac_un)"]}])
+    'Tables 4/5 (pi_sfc); Table 13 (mrac_un)'
+    """
     by: dict[str, list[str]] = {}
     for rec in records:
         for text in rec.get("training") or []:
@@ -288,12 +290,17 @@ def fitted_text(records: list[dict]) -> str:
             groups[-1][0].append(t)
         else:
             groups.append(([t], ctrls))
-    return "; ".join(f"Tables {table_list(ts)} ({', '.join(cs)})" for ts, cs in groups)
+    return "; ".join(
+        f"{'Table' if len(ts) == 1 else 'Tables'} {table_list(ts)} ({', '.join(cs)})"
+        for ts, cs in groups
+    )
 
 
 def in_sample_mark(records: list[dict] | None, cells, tables, what: str = "cells") -> str:
     """The in-sample mark of a verdict under a model on ``tables`` (" (in-sample: ...)", or
-    "" when none of their cells was fitted or looked at); ``what`` names the cells.
+    "" when none of their cells was fitted or looked at); ``what`` names the cells. A table
+    the model's structure was chosen after looking at is named whether or not cells of it
+    were fitted.
 
     ``cells`` is the model's comparison (``experiment``, ``table``, ``controller`` per
     published cell); ``records`` :func:`fit_records` (None or empty: the model's training
@@ -308,6 +315,9 @@ def in_sample_mark(records: list[dict] | None, cells, tables, what: str = "cells
     ' (in-sample: the model was fitted on these cells)'
     >>> in_sample_mark([{"training": ["e: Tables 8 (pi_sfc)"]}], cells, [8])
     ' (partly in-sample: the model was fitted on 1 of these 2 cells)'
+    >>> in_sample_mark([{"training": ["e: Tables 8 (pi_sfc)"], "looked_at_tables": ["8"]}],
+    ...                cells, [8])
+    ' (partly in-sample: the model was fitted on 1 of these 2 cells; its structure was chosen after looking at Table 8)'
     """
     tables = [str(t) for t in tables]
     if not tables:
@@ -318,12 +328,16 @@ def in_sample_mark(records: list[dict] | None, cells, tables, what: str = "cells
     sel = cells[cells["table"].astype(str).isin(tables)]
     keys = list(zip(sel["experiment"], sel["table"].astype(str), sel["controller"], strict=True))
     n_fit = sum(k in fitted for k in keys)
+    parts = []
     if keys and n_fit == len(keys):
-        return f" (in-sample: the model was fitted on these {what})"
-    if n_fit:
-        return f" (partly in-sample: the model was fitted on {n_fit} of these {len(keys)} {what})"
+        parts.append(f"in-sample: the model was fitted on these {what}")
+    elif n_fit:
+        parts.append(
+            f"partly in-sample: the model was fitted on {n_fit} of these {len(keys)} {what}"
+        )
     looked = {str(t) for rec in records for t in rec.get("looked_at_tables") or []}
     seen = [t for t in tables if t in looked]
     if seen:
-        return f" (its structure was chosen after looking at Tables {table_list(seen)})"
-    return ""
+        table = "Table" if len(seen) == 1 else "Tables"
+        parts.append(f"its structure was chosen after looking at {table} {table_list(seen)}")
+    return f" ({'; '.join(parts)})" if parts else ""

@@ -43,7 +43,13 @@ def test_the_mark_follows_the_cells_the_record_fitted():
     other = [{"training": ["other: Tables 8 (dfmrac)"], "looked_at_tables": [9]}]
     assert in_sample_mark(other, cells, [8]) == ""  # another experiment's cells
     assert in_sample_mark(other, cells, [9]) == (
-        " (its structure was chosen after looking at Tables 9)"
+        " (its structure was chosen after looking at Table 9)"
+    )
+    # a looked-at table is named even where cells of it were fitted
+    h3 = [{"training": [BASELINE], "looked_at_tables": ["9"]}]
+    assert in_sample_mark(h3, cells, [8, 9]) == (
+        " (partly in-sample: the model was fitted on 4 of these 6 cells; its structure was "
+        "chosen after looking at Table 9)"
     )
     assert in_sample_mark(None, cells, [8]) == f" {UNRECORDED}"
     assert in_sample_mark([{"training": [ALL]}], cells, []) == ""
@@ -111,3 +117,70 @@ def test_a_claim_left_out_under_a_model_says_not_judged_with_its_reason():
     assert _verdict("", why) == why
     assert _verdict("", "not run: needs t89") == "not run"
     assert _verdict(True, "") == "holds"
+    # a computed claim's note is the model's own (the 'un' laws' gap), beside its verdict
+    assert _verdict(True, "simulated: 1e-05 apart") == "holds; simulated: 1e-05 apart"
+
+
+def test_the_claims_table_says_not_judged_in_both_verdict_columns():
+    from npmdm_cli.report.index_page import _claims_blocks
+
+    why = "not judged: t89 ran with --set duration_s=2.0"
+    claims = pd.DataFrame([{"claim": "A beats B", "source": "Table 8", "published": 1.0,
+                            "simulated": None, "criterion": "A < B", "holds": None,
+                            "at_least": None, "note": why}])  # fmt: skip
+    [(_, header, rows, _)] = _claims_blocks(claims)
+    row = dict(zip(header, rows[0], strict=True))
+    assert (row["verdict"], row["one-sided 'at least'"]) == ("not judged", "not judged")
+
+
+def test_machine_h3_records_the_table_its_hypothesis_was_formed_on(tmp_path):
+    """H3 was formed after looking at Table 9 (its overlay says so): its fit record names
+    it though it has no cross-validation, and machine_cv_h3 keeps its folds' tables."""
+    from npmdm_cli.calibration import registry
+    from npmdm_cli.calibration.output import read_overlay
+    from npmdm_cli.thesis.calibrated import write_fit_record
+
+    looked = {}
+    for name in ("machine_h3", "machine_cv_h3", "machine"):
+        write_fit_record(tmp_path / name, read_overlay(registry.shipped()[name]))
+        looked[name] = json.loads((tmp_path / name / "fit.json").read_text())["looked_at_tables"]
+    assert looked["machine_h3"] == ["9"]
+    assert looked["machine_cv_h3"] == ["4", "5", "8", "9", "14", "15", "18", "19"]
+    assert looked["machine"] == []
+
+
+def test_the_model_section_describes_an_ensemble_by_its_members_fits(tmp_path):
+    from npmdm_cli.report.model_pages import _fit_blocks
+
+    for name, training in (("a", BASELINE), ("b", ALL)):
+        (tmp_path / name).mkdir()
+        doc = {"name": name, "training": [training], "looked_at_tables": ["9"] * (name == "a")}
+        (tmp_path / name / "fit.json").write_text(json.dumps(doc))
+    (tmp_path / "ens").mkdir()
+    (tmp_path / "ens" / "bands.json").write_text(json.dumps({"members": ["a", "b"]}))
+    [(_, text)] = _fit_blocks(tmp_path, "ens")
+    assert "`ens` is an ensemble of `a`, `b`" in text
+    assert f"`a` was fitted on `{BASELINE}`" in text and f"`b` was fitted on `{ALL}`" in text
+    assert "Its structure was chosen after looking at Table 9" in text
+    [(_, own)] = _fit_blocks(tmp_path, "a")
+    assert own.startswith(f"**Fit, not prediction.** `a` was fitted on `{BASELINE}`")
+    assert _fit_blocks(tmp_path, "none") == []
+
+
+def test_the_model_section_lists_the_experiments_not_judged_under_it(tmp_path):
+    """As reproduce --model prints them: a member's run with a --set of its own."""
+    from npmdm_cli.report.model_pages import _not_judged_blocks
+
+    m = {"experiment": "t89", "overrides": ["duration_s=0.5"], "model": {"name": "a"}}
+    (tmp_path / "a" / "t89").mkdir(parents=True)
+    (tmp_path / "a" / "t89" / "manifest.json").write_text(json.dumps(m))
+    (tmp_path / "ens").mkdir()
+    (tmp_path / "ens" / "bands.json").write_text(json.dumps({"members": ["a"]}))
+    [(_, text)] = _not_judged_blocks(tmp_path, "ens")
+    assert text == "**Not judged under `ens`:** t89 ran with --set duration_s=0.5."
+    assert _not_judged_blocks(tmp_path, "a") == [
+        ("p", "**Not judged under `a`:** t89 ran with --set duration_s=0.5.")
+    ]
+    m["overrides"] = []
+    (tmp_path / "a" / "t89" / "manifest.json").write_text(json.dumps(m))
+    assert _not_judged_blocks(tmp_path, "a") == []
