@@ -56,7 +56,7 @@ CONFORMAL_GROUPS: tuple[tuple[str, tuple[int, ...] | None, tuple[str, ...] | Non
 
 
 #: What a cross-validated model's half-width ``q`` is: the band a new prediction gets.
-POOLED = "pooled (all folds' residuals; not itself scored out of fold)"
+POOLED = "pooled (the residuals of every scored fold together; not itself scored out of fold)"
 #: What its out-of-fold coverage was measured on.
 LEAVE_ONE_FOLD_OUT = "the leave-one-fold-out bands (each fold's q from the other folds' cells)"
 
@@ -88,8 +88,10 @@ def band_lines(band: dict) -> list[str]:
     q = band.get("halfwidth_log10") or {}
     oof = (band.get("out_of_fold_coverage") or {}).get("overall") or {}
     groups = band.get("out_of_fold_coverage") or {}
+    folds = sorted(band.get("per_fold") or {})
+    over = f" over {', '.join(folds)}" if folds else ""
     lines = [
-        f"conformal band at {100 * band['level']:.0f} %, q {POOLED}: "
+        f"conformal band at {100 * band['level']:.0f} %, q {POOLED}{over}: "
         + ", ".join(f"{g} {times(v)}" for g, v in q.items())
     ]
     if oof.get("n"):

@@ -280,13 +280,19 @@ def reduced_claim(bound: float) -> Callable[[Path], dict]:
                 diffs.append(abs(t["new_mrac_reduced"] / t["new_mrac"] - 1))
                 diffs.append(abs(t["dfmrac_reduced"] / t["dfmrac"] - 1))
         worst = 100.0 * max(diffs)
-        return {
+        out = {
             "published": "performance not affected (Figures 42, 57)",
             "simulated": round(worst, 2),
             "criterion": f"largest relative difference reduced vs full <= {bound:.0f} %, "
             "simulated (published: Figures 42, 57 say so, with no number to check)",
             "holds": bool(worst <= bound),
         }
+        if max(diffs) <= INDISTINGUISHABLE:  # the simulation cannot tell them apart
+            out["note"] = (
+                f"simulated: the reduced presets differ from the full ones by at most "
+                f"{max(diffs):.2g} relative: the simulation cannot tell them apart"
+            )
+        return out
 
     return compute
 

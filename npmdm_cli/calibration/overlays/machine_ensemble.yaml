@@ -1,4 +1,4 @@
-# ENSEMBLE, provisional (kept: configs/tune/dfmrac_robust.yaml and its figures in
+# ENSEMBLE of the hold-out era (kept: configs/tune/dfmrac_robust.yaml and its figures in
 # docs/tuning.md use it; the ensemble chosen by cross-validation is machine_cv_ensemble):
 # the two machine models of before the cross-validation side by side, so that every
 # predicted cell has a low and a high value (npmdm_cli/thesis/bands.py). The members were

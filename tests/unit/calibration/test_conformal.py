@@ -117,7 +117,9 @@ def test_band_lines_label_the_pooled_q_and_give_each_fold_its_own():
 
     rec = band_record(_two_folds(), ["a", "b"])
     lines = band_lines(rec)
-    assert lines[0] == f"conformal band at 80 %, q {POOLED}: adaptive x/÷3.16, baseline x/÷1.58"
+    assert lines[0] == (
+        f"conformal band at 80 %, q {POOLED} over a, b: adaptive x/÷3.16, baseline x/÷1.58"
+    )
     assert "not itself scored out of fold" in POOLED
     assert lines[1].startswith(
         "out of fold, measured on the leave-one-fold-out bands (each fold's q from the other "

@@ -28,11 +28,11 @@ def _problem(path: Path, configs: Path | None = None) -> str:
     return line
 
 
-def test_shipped_ensemble_is_provisional_and_its_members_are_the_current_models():
+def test_shipped_ensemble_of_the_hold_out_era_says_it_was_not_chosen_by_cross_validation():
     path, ens, members = registry.load_ensemble("machine_ensemble")
     assert path == registry.OVERLAYS_DIR / "machine_ensemble.yaml"
     assert [label for label, _, _ in members] == ["machine", "machine_h3"]
-    assert "provisional" in ens.rule and "not yet chosen by cross-validation" in ens.rule
+    assert "hold-out era" in ens.rule and "not chosen by cross-validation" in ens.rule
     assert registry.load_ensemble("machine") is None  # a single overlay
 
 
@@ -80,4 +80,4 @@ def test_an_ensemble_where_one_overlay_is_needed_is_refused():
 def test_listing_names_the_members_and_the_rule():
     line = next(x for x in registry.listing() if x.startswith("machine_ensemble "))
     assert line.split()[1] == "ensemble"
-    assert "members machine, machine_h3; rule: provisional" in line
+    assert "members machine, machine_h3; rule: the hold-out era" in line

@@ -137,3 +137,21 @@ def test_reduced_claim_names_its_published_side(tmp_path):
     out = C.reduced_claim(10)(tmp_path)
     assert out["simulated"] == 5.0 and out["holds"] is True
     assert "no number to check" in out["criterion"]
+
+
+def test_reduced_claim_says_when_the_simulation_cannot_tell_reduced_from_full(tmp_path):
+    """Reduced presets within 3e-8 of the full ones: the claim holds and its note says the
+    simulation cannot tell them apart (5 % apart: no such note)."""
+    for factor, noted in ((1 + 3e-8, True), (1.05, False)):
+        for exp in ("reduced_sine_5mm", "reduced_step_5mm_s"):
+            (tmp_path / exp).mkdir(exist_ok=True)
+            rows = [f"ok,{p},{v},{v}" for p, v in (("new_mrac", 10.0), ("new_mrac_reduced", 10.0 * factor),
+                                                    ("dfmrac", 5.0), ("dfmrac_reduced", 5.0))]  # fmt: skip
+            (tmp_path / exp / "runs.csv").write_text(
+                "status,preset,max_error_nm,rmse_nm\n" + "\n".join(rows) + "\n"
+            )
+        out = C.reduced_claim(10)(tmp_path)
+        assert out["holds"] is True
+        assert ("cannot tell them apart" in out.get("note", "")) is noted
+        if noted:
+            assert "at most 3e-08 relative" in out["note"]

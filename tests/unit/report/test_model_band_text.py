@@ -64,7 +64,7 @@ def test_in_sample_coverage_is_stated_and_compared_with_the_out_of_fold_one(tmp_
 def test_the_pooled_q_is_labelled_and_each_fold_has_its_own(tmp_path):
     text = _text(tmp_path, _doc((293, 34)))
     assert "(adaptive ×/÷1.38, baseline ×/÷2.42) from the cross-validation's out-of-fold " \
-        "errors on folds t1617, t67, pooled (all folds' residuals; not itself scored out " \
+        "errors on folds t1617, t67, pooled (the residuals of every scored fold together; not itself scored out " \
         "of fold)." in text  # fmt: skip
     assert "What was scored out of fold is the leave-one-fold-out bands" in text
     assert "coverage 86/114 = 75 %, median band width x5.22" in text
