@@ -298,7 +298,9 @@ def fitted_text(records: list[dict]) -> str:
 
 def in_sample_mark(records: list[dict] | None, cells, tables, what: str = "cells") -> str:
     """The in-sample mark of a verdict under a model on ``tables`` (" (in-sample: ...)", or
-    "" when none of their cells was fitted or looked at); ``what`` names the cells. A table
+    "" when none of their cells was fitted or looked at); ``what`` names the cells. A fit
+    record names tables and columns, not rows: a cell counts as fitted when its column was
+    (the fit used some of the column's rows), and the mark says so. A table
     the model's structure was chosen after looking at is named whether or not cells of it
     were fitted.
 
@@ -312,12 +314,12 @@ def in_sample_mark(records: list[dict] | None, cells, tables, what: str = "cells
     >>> cells = pd.DataFrame({"experiment": ["e", "e"], "table": [8, 8],
     ...                       "controller": ["pi_sfc", "dfmrac"]})
     >>> in_sample_mark([{"training": ["e: Tables 8 (pi_sfc, dfmrac)"]}], cells, [8])
-    ' (in-sample: the model was fitted on these cells)'
+    ' (in-sample: the model was fitted on the columns of these cells (some rows))'
     >>> in_sample_mark([{"training": ["e: Tables 8 (pi_sfc)"]}], cells, [8])
-    ' (partly in-sample: the model was fitted on 1 of these 2 cells)'
+    ' (partly in-sample: 1 of these 2 cells lie in columns the model was fitted on (some rows))'
     >>> in_sample_mark([{"training": ["e: Tables 8 (pi_sfc)"], "looked_at_tables": ["8"]}],
-    ...                cells, [8])
-    ' (partly in-sample: the model was fitted on 1 of these 2 cells; its structure was chosen after looking at Table 8)'
+    ...                cells, [8])[-57:]
+    'rows); its structure was chosen after looking at Table 8)'
     """
     tables = [str(t) for t in tables]
     if not tables:
@@ -329,11 +331,13 @@ def in_sample_mark(records: list[dict] | None, cells, tables, what: str = "cells
     keys = list(zip(sel["experiment"], sel["table"].astype(str), sel["controller"], strict=True))
     n_fit = sum(k in fitted for k in keys)
     parts = []
+    # the record names tables and columns, the fit used some rows of each
     if keys and n_fit == len(keys):
-        parts.append(f"in-sample: the model was fitted on these {what}")
+        parts.append(f"in-sample: the model was fitted on the columns of these {what} (some rows)")
     elif n_fit:
         parts.append(
-            f"partly in-sample: the model was fitted on {n_fit} of these {len(keys)} {what}"
+            f"partly in-sample: {n_fit} of these {len(keys)} {what} lie in columns the model "
+            "was fitted on (some rows)"
         )
     looked = {str(t) for rec in records for t in rec.get("looked_at_tables") or []}
     seen = [t for t in tables if t in looked]

@@ -35,10 +35,10 @@ def _cells(ratio: float = 1.0) -> pd.DataFrame:
 def test_the_mark_follows_the_cells_the_record_fitted():
     cells = _cells()
     assert in_sample_mark([{"training": [ALL]}], cells, [8]) == (
-        " (in-sample: the model was fitted on these cells)"
+        " (in-sample: the model was fitted on the columns of these cells (some rows))"
     )
     assert in_sample_mark([{"training": [BASELINE]}], cells, [8, 9]) == (
-        " (partly in-sample: the model was fitted on 4 of these 6 cells)"
+        " (partly in-sample: 4 of these 6 cells lie in columns the model was fitted on (some rows))"
     )
     other = [{"training": ["other: Tables 8 (dfmrac)"], "looked_at_tables": [9]}]
     assert in_sample_mark(other, cells, [8]) == ""  # another experiment's cells
@@ -48,7 +48,7 @@ def test_the_mark_follows_the_cells_the_record_fitted():
     # a looked-at table is named even where cells of it were fitted
     h3 = [{"training": [BASELINE], "looked_at_tables": ["9"]}]
     assert in_sample_mark(h3, cells, [8, 9]) == (
-        " (partly in-sample: the model was fitted on 4 of these 6 cells; its structure was "
+        " (partly in-sample: 4 of these 6 cells lie in columns the model was fitted on (some rows); its structure was "
         "chosen after looking at Table 9)"
     )
     assert in_sample_mark(None, cells, [8]) == f" {UNRECORDED}"
@@ -74,8 +74,8 @@ def test_the_report_marks_every_verdict_under_the_model_and_describes_it():
     blocks = verdict_blocks(cells, ("m", cells), fit=[{"training": [ALL]}])
     text = json.dumps(blocks)
     assert "Reproduced under the model m: Tables 8, 9 (in-sample: the model was fitted on " \
-        "these cells)" in text  # fmt: skip
-    assert "reproduced under m: Tables 8, 9 (in-sample: the model was fitted on these" in text
+        "the columns of these cells (some rows))" in text  # fmt: skip
+    assert "reproduced under m: Tables 8, 9 (in-sample: the model was fitted on the columns" in text
     assert 'Reproduced under the nominal simulation: Tables 8, 9"' in text  # no mark
     assert "`m` was fitted on Tables 8/9 (pi_sfc, old_mrac_machine, dfmrac)" in text
     assert "baseline columns" not in text
@@ -99,12 +99,12 @@ def test_the_cli_marks_the_model_and_names_the_tables_that_ran(tmp_path):
         tmp_path / "claims_side_by_side.csv", index=False
     )
     lines = summary_lines(tmp_path, "m")
-    assert "  reproduced under m: Tables 8, 9 (in-sample: the model was fitted on these " \
-        "cells)" in lines  # fmt: skip
+    assert "  reproduced under m: Tables 8, 9 (in-sample: the model was fitted on the " \
+        "columns of these cells (some rows))" in lines  # fmt: skip
     assert "  reproduced under the nominal simulation: Tables 8, 9" in lines
     assert "  claims holding (two-sided), nominal: 0 of 1 evaluated" in lines
     assert "  claims holding (two-sided), m: 1 of 1 evaluated (in-sample: the model was fitted " \
-        "on these cells of their tables)" in lines  # fmt: skip
+        "on the columns of these cells of their tables (some rows))" in lines  # fmt: skip
     groups = [line.split("  ")[1] for line in lines if line.startswith("  baseline columns")]
     assert groups == ["baseline columns, Tables 8/9"]  # not "Tables 4-9": only 8/9 ran
     g = group_errors(wide, "ratio_m").set_index("group")
@@ -184,3 +184,32 @@ def test_the_model_section_lists_the_experiments_not_judged_under_it(tmp_path):
     m["overrides"] = []
     (tmp_path / "a" / "t89" / "manifest.json").write_text(json.dumps(m))
     assert _not_judged_blocks(tmp_path, "a") == []
+
+
+def test_the_report_counts_the_models_claims_two_sided_with_their_in_sample_mark(tmp_path):
+    """The model section's claims caption says two-sided and in-sample, as the CLI line."""
+    from npmdm_cli.published.claims import CLAIMS
+    from npmdm_cli.report.model_pages import model_blocks
+
+    d = tmp_path / "models"
+    (d / "m").mkdir(parents=True)
+    cells = _cells()
+    wide = cells.drop(columns=["simulated", "ratio"]).assign(
+        simulated_nominal=10.0, ratio_nominal=1.0, simulated_m=10.0, ratio_m=1.0, row_value=1.0
+    )
+    wide.to_csv(d / "side_by_side.csv", index=False)
+    (d / "m" / "fit.json").write_text(json.dumps({"training": [ALL]}))
+    t8 = next(c.text for c in CLAIMS if c.tables == (8,))
+    pd.DataFrame({"claim": [t8], "published": [1.0], "criterion": ["c"],
+                  "simulated_nominal": [1.0], "holds_nominal": [False],
+                  "simulated_m": [1.0], "holds_m": [True]}).to_csv(
+        d / "claims_side_by_side.csv", index=False
+    )  # fmt: skip
+    blocks = model_blocks(tmp_path, "m", {8: "reference.frequency_hz"})
+    caption = next(
+        b[3]["caption"] for b in blocks if b[0] == "table" and b[3].get("id") == "model-claims"
+    )
+    assert caption == (
+        "Claims per model; nominal: 0 of 1 hold two-sided, m: 1 of 1 hold two-sided (in-sample: "
+        "the model was fitted on the columns of these cells of their tables (some rows))"
+    )
