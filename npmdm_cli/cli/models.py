@@ -13,6 +13,7 @@ from npmdm_cli.cli.app import app, guarded, say
 from npmdm_cli.cli.tables import print_table
 from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.published.judged import fitted_text as cells_text
+from npmdm_cli.published.judged import table_list
 
 #: An overlay's ``status`` as the table shows it.
 STATUS_TEXT = {
@@ -85,10 +86,18 @@ def model_rows() -> list[list[str]]:
                 STATUS_TEXT.get(ov.status, ov.status),
                 fitted_text(ov.fitted_on.training, ov.fitted_on.protocol),
                 score_text(ov.scores, "train"),
-                score_text(ov.scores, "holdout"),
+                score_text(ov.scores, "holdout") + _looked_at(ov.fitted_on.looked_at_tables),
             ]
         )
     return rows
+
+
+def _looked_at(tables: list[str]) -> str:
+    """What a hold-out score cannot claim: the tables the structure was chosen by."""
+    if not tables:
+        return ""
+    word = "Table" if len(tables) == 1 else "Tables"
+    return f"; its structure was chosen after looking at {word} {table_list(tables)}"
 
 
 @app.command("models")

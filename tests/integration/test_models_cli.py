@@ -237,3 +237,16 @@ def test_reproduce_with_model_prints_warns_and_records(tmp_path):
     assert manifest["model"]["implementation"][H3] == -42.714
     assert set(read_runs(own)["model"]) == {"machine_h3"}
     assert set(read_runs(results / "table03_noise_sim")["model"]) == {"nominal"}
+
+
+def test_a_hold_out_score_names_the_tables_its_structure_was_chosen_by():
+    """machine's hold-out cells include the adaptive columns of Tables 4/5 and 8/9 its dv
+    placement was chosen after reading: the score says so (machine_h3: Table 9)."""
+    from npmdm_cli.cli.models import model_rows
+
+    rows = {r[0]: r for r in model_rows()}
+    assert rows["machine"][4].endswith(
+        "; its structure was chosen after looking at Tables 4/5, 8/9"
+    )
+    assert rows["machine_h3"][4] == "not scored; its structure was chosen after looking at Table 9"
+    assert "looking at" not in rows["thesis_simulation"][4]

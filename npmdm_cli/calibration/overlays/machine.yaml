@@ -15,6 +15,8 @@ fitted_on:
   - 'sine_sweep: Tables 4, 5 (pi_sfc, old_mrac_machine)'
   - 'table06_07_sine_frequency_100nm: Tables 6, 7 (pi_sfc, old_mrac_machine)'
   - 'table08_09_sine_frequency_1mm: Tables 8, 9 (pi_sfc, old_mrac_machine)'
+  # the dv placement (the baselines only) was chosen after reading the adaptive columns
+  looked_at_tables: ['4', '5', '8', '9']
 objective: 0.005778102105454764
 scores:
   train:
