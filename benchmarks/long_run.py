@@ -2,7 +2,7 @@
 
 Runs ``npmdm run`` on a one-controller sine config of ``--duration`` seconds at 10 kHz in a
 fresh interpreter and reads its peak resident set (``ru_maxrss`` of the child) and the
-memory the budget check of ``config.limits.run_memory_bytes`` estimates for it. The
+memory the budget check of ``util.run_size.run_memory_bytes`` estimates for it. The
 baseline is the same command on a 2 s run (interpreter, numpy, scipy, numba and the
 compiled kernel): the run's own need is the difference.
 
@@ -68,14 +68,14 @@ def measure(duration: float, controller: str, work: Path) -> dict[str, float]:
         int(line.split()[1]) for line in proc.stderr.splitlines() if line.startswith("MAXRSS")
     )
     sys.path.insert(0, str(ROOT))
-    from npmdm_cli.config import limits
+    from npmdm_cli.util import run_size
 
     return {
         "duration_s": duration,
         "samples": duration / 1e-4,
         "wall_s": wall,
         "peak_rss_mb": rss_kib / 1024,
-        "estimate_mb": limits.run_memory_bytes(duration, 1e-4) / 2**20,
+        "estimate_mb": run_size.run_memory_bytes(duration, 1e-4) / 2**20,
     }
 
 

@@ -34,6 +34,7 @@ from npmdm_cli.models.friction import sign_code
 from npmdm_cli.models.parameters import NonNegative, Positive, Strict
 from npmdm_cli.models.plant_setup import required_substeps
 from npmdm_cli.models.references.kinds import Reference
+from npmdm_cli.util import run_size
 
 #: Without ``metrics.window_s`` the metrics start at ``min(1 s, duration_s / 2)``: the start
 #: transient (the integrator and the adaptive weights settling from rest) is left out.
@@ -227,7 +228,7 @@ class ExperimentConfig(Strict):
         for index, ctrl in enumerate(self.controllers):
             if why := limits.name_problem(ctrl.label):
                 raise ValueError(f"controllers.{index}.name: {why}")
-        need = limits.run_memory_bytes(
+        need = run_size.run_memory_bytes(
             self.duration_s, self.sample_time_s, streamed=self.scenario is None
         )
         samples = self.duration_s / self.sample_time_s

@@ -31,6 +31,7 @@ from npmdm_cli.control.design import DesignError
 from npmdm_cli.fingerprint import PACKAGE_ROOT, __version__, library_version
 from npmdm_cli.study import design_check, designs  # by module: tests patch them
 from npmdm_cli.study.matrix import Run, content_hash, expand
+from npmdm_cli.util import run_size
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -246,13 +247,13 @@ def check_trace_budget(config: Path | str, runs: list[Run]) -> None:
     """Refuse, before any run, traces that would not fit the run budget (one line, exit 2).
 
     Validation cannot know whether traces are kept (``--save-traces``); a run that keeps
-    them checks :func:`npmdm_cli.config.limits.trace_memory_bytes` here, not in the kernel
+    them checks :func:`npmdm_cli.util.run_size.trace_memory_bytes` here, not in the kernel
     call, so that an over-budget trace is a usage error and never a ``failed`` record.
     """
     for r in runs:
         cfg = r.scenario
         n_features = len(r.ctrl.law_features_gains()[1])
-        need = limits.trace_memory_bytes(
+        need = run_size.trace_memory_bytes(
             cfg.duration_s, cfg.sample_time_s, n_features, cfg.traces.every
         )
         if need > limits.RUN_MEMORY_BUDGET_BYTES:

@@ -49,6 +49,7 @@ from npmdm_cli.study.packing import (
     window_slice,
 )
 from npmdm_cli.study.scenario import scenario_inputs, with_outliers
+from npmdm_cli.util import run_size
 
 __all__ = [
     "CHUNK_SAMPLES",
@@ -67,9 +68,9 @@ __all__ = [
 
 #: Runs longer than this (samples; 419 s at 10 kHz) are streamed in chunks. Every shipped
 #: run is shorter, so its metrics are the whole-record ones of ``error_metrics``.
-STREAM_ABOVE_SAMPLES = limits.STREAM_ABOVE_SAMPLES
+STREAM_ABOVE_SAMPLES = run_size.STREAM_ABOVE_SAMPLES
 #: Samples per chunk of a streamed run (105 s at 10 kHz).
-CHUNK_SAMPLES = limits.CHUNK_SAMPLES
+CHUNK_SAMPLES = run_size.CHUNK_SAMPLES
 
 
 def streamed(cfg: ExperimentConfig) -> bool:
@@ -243,7 +244,7 @@ def run(inputs: KernelInputs, trace_every: int = 0) -> RunOutput:
     """
     if trace_every > 0:  # the traces' own budget: validate cannot know they are kept
         ts = float(inputs.kernel.run["ts"])
-        need = limits.trace_memory_bytes(inputs.n_steps * ts, ts, inputs.n_features, trace_every)
+        need = run_size.trace_memory_bytes(inputs.n_steps * ts, ts, inputs.n_features, trace_every)
         if need > limits.RUN_MEMORY_BUDGET_BYTES:
             raise ValueError(
                 f"traces of {inputs.n_steps} samples every {trace_every} need "

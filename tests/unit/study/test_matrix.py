@@ -9,12 +9,12 @@ from pathlib import Path
 import pytest
 
 from npmdm_cli import fingerprint
-from npmdm_cli.config import limits
 from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.config.overrides import PathError, apply_override, set_path
 from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.engine.codes import N_TRACE
 from npmdm_cli.study import matrix
+from npmdm_cli.util import run_size
 
 BASE = """\
 name: t
@@ -159,9 +159,11 @@ def test_reference_limits_are_per_swept_scenario(tmp_path):
 
 
 def test_memory_estimate_matches_the_trace_layout():
-    assert limits.TRACE_COLUMNS >= N_TRACE
+    assert run_size.TRACE_COLUMNS >= N_TRACE
     # 300 s at 10 kHz, traces every 100 samples: the longest shipped run
-    need = limits.run_memory_bytes(300.0, 1e-4) + limits.trace_memory_bytes(300.0, 1e-4, 12, 100)
+    need = run_size.run_memory_bytes(300.0, 1e-4) + run_size.trace_memory_bytes(
+        300.0, 1e-4, 12, 100
+    )
     assert need < 0.3 * 2**30
 
 

@@ -17,6 +17,7 @@ from npmdm_cli.config import limits
 from npmdm_cli.config.schema import ExperimentConfig
 from npmdm_cli.study import simulation as S
 from npmdm_cli.study.packing import SignalChunks, signals
+from npmdm_cli.util import run_size
 
 BASE = {
     "name": "stream",
@@ -147,10 +148,10 @@ def test_scenario_runs_are_never_streamed(small_chunks):
 
 
 def test_memory_of_a_streamed_run_does_not_grow_with_its_duration():
-    hour = limits.run_memory_bytes(3600.0, 1e-4)
-    assert hour == limits.run_memory_bytes(36_000.0, 1e-4)
-    assert hour < limits.run_memory_bytes(limits.STREAM_ABOVE_SAMPLES * 1e-4, 1e-4)
-    assert S.STREAM_ABOVE_SAMPLES == limits.STREAM_ABOVE_SAMPLES
+    hour = run_size.run_memory_bytes(3600.0, 1e-4)
+    assert hour == run_size.run_memory_bytes(36_000.0, 1e-4)
+    assert hour < run_size.run_memory_bytes(run_size.STREAM_ABOVE_SAMPLES * 1e-4, 1e-4)
+    assert S.STREAM_ABOVE_SAMPLES == run_size.STREAM_ABOVE_SAMPLES
 
 
 def test_an_hour_at_10_khz_validates():
