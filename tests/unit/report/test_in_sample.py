@@ -135,7 +135,8 @@ def test_the_claims_table_says_not_judged_in_both_verdict_columns():
 
 def test_machine_h3_records_the_table_its_hypothesis_was_formed_on(tmp_path):
     """H3 was formed after looking at Table 9 (its overlay says so): its fit record names
-    it though it has no cross-validation, and machine_cv_h3 keeps its folds' tables."""
+    it though it has no cross-validation, machine_cv_h3 keeps its folds' tables, and machine
+    the adaptive columns its dv placement was chosen after (Tables 4/5, 8/9)."""
     from npmdm_cli.calibration import registry
     from npmdm_cli.calibration.output import read_overlay
     from npmdm_cli.thesis.calibrated import write_fit_record
@@ -146,7 +147,7 @@ def test_machine_h3_records_the_table_its_hypothesis_was_formed_on(tmp_path):
         looked[name] = json.loads((tmp_path / name / "fit.json").read_text())["looked_at_tables"]
     assert looked["machine_h3"] == ["9"]
     assert looked["machine_cv_h3"] == ["4", "5", "8", "9", "14", "15", "18", "19"]
-    assert looked["machine"] == []
+    assert looked["machine"] == ["4", "5", "8", "9"]
 
 
 def test_the_model_section_describes_an_ensemble_by_its_members_fits(tmp_path):
