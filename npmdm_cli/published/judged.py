@@ -274,8 +274,8 @@ def fitted_text(records: list[dict]) -> str:
 
     Examples
     --------
-    >>> fitted_text([{"training": ["a: Tables 4, 5 (pi_sfc)", "b: Tables 13 (mrac_un)"]}])
-    'Tables 4/5 (pi_sfc); Table 13 (mrac_un)'
+    >>> fitted_text([{"training": ["a: Tables 4, 5 (pi_sfc)", "b: Tables 13, fig60 (mrac_un)"]}])
+    'Tables 4/5 (pi_sfc); Table 13, Figure 60 (mrac_un)'
     """
     by: dict[str, list[str]] = {}
     for rec in records:
@@ -290,10 +290,17 @@ def fitted_text(records: list[dict]) -> str:
             groups[-1][0].append(t)
         else:
             groups.append(([t], ctrls))
-    return "; ".join(
-        f"{'Table' if len(ts) == 1 else 'Tables'} {table_list(ts)} ({', '.join(cs)})"
-        for ts, cs in groups
-    )
+    return "; ".join(f"{_tables_word(ts)} ({', '.join(cs)})" for ts, cs in groups)
+
+
+def _tables_word(tables: list[str]) -> str:
+    """``Table 13``, ``Tables 4-9``; a figure's cells (``fig60``) as ``Figure 60``."""
+    nums = [t for t in tables if not t.startswith("fig")]
+    figs = [t.removeprefix("fig") for t in tables if t.startswith("fig")]
+    parts = [f"{'Table' if len(nums) == 1 else 'Tables'} {table_list(nums)}"] if nums else []
+    if figs:
+        parts.append(f"{'Figure' if len(figs) == 1 else 'Figures'} {', '.join(figs)}")
+    return ", ".join(parts)
 
 
 def in_sample_mark(records: list[dict] | None, cells, tables, what: str = "cells") -> str:
