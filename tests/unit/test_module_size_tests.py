@@ -1,9 +1,7 @@
 """The tests' and the benchmarks' modules are small too: none over 450 lines.
 
-The package's own modules are checked by ``test_architecture.py``
-(``test_no_module_is_over_450_lines``); this file checks ``tests/`` and ``benchmarks/``.
-``tests/unit/test_architecture.py`` is not checked here (:data:`EXCLUDED`); it leaves that
-set once it is under the limit.
+The package's own modules are checked by ``test_module_size.py``; this file checks
+``tests/`` and ``benchmarks/``.
 """
 
 from __future__ import annotations
@@ -12,8 +10,6 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 MAX_LINES = 450
-#: Not checked here (see the module docstring).
-EXCLUDED = {"tests/unit/test_architecture.py"}
 
 
 def _line_counts() -> dict[str, int]:
@@ -26,6 +22,5 @@ def _line_counts() -> dict[str, int]:
 
 
 def test_no_test_or_benchmark_module_is_over_450_lines():
-    counts = _line_counts()
-    long = {path: n for path, n in counts.items() if n > MAX_LINES and path not in EXCLUDED}
+    long = {path: n for path, n in _line_counts().items() if n > MAX_LINES}
     assert not long, f"over {MAX_LINES} lines: {long}"
