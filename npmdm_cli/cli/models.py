@@ -13,7 +13,7 @@ from npmdm_cli.cli.app import app, guarded, say
 from npmdm_cli.cli.tables import print_table
 from npmdm_cli.config.errors import ConfigError
 from npmdm_cli.published.judged import fitted_text as cells_text
-from npmdm_cli.published.judged import table_list
+from npmdm_cli.published.judged import looked_at_text
 
 #: An overlay's ``status`` as the table shows it.
 STATUS_TEXT = {
@@ -94,10 +94,7 @@ def model_rows() -> list[list[str]]:
 
 def _looked_at(tables: list[str]) -> str:
     """What a hold-out score cannot claim: the tables the structure was chosen by."""
-    if not tables:
-        return ""
-    word = "Table" if len(tables) == 1 else "Tables"
-    return f"; its structure was chosen after looking at {word} {table_list(tables)}"
+    return f"; {looked_at_text(tables)}" if tables else ""
 
 
 @app.command("models")

@@ -349,6 +349,11 @@ def in_sample_mark(records: list[dict] | None, cells, tables, what: str = "cells
     looked = {str(t) for rec in records for t in rec.get("looked_at_tables") or []}
     seen = [t for t in tables if t in looked]
     if seen:
-        table = "Table" if len(seen) == 1 else "Tables"
-        parts.append(f"its structure was chosen after looking at {table} {table_list(seen)}")
+        parts.append(looked_at_text(seen))
     return f" ({'; '.join(parts)})" if parts else ""
+
+
+def looked_at_text(tables: list[str]) -> str:
+    """``its structure was chosen after looking at Tables 4/5, 8/9``: what no score on those
+    tables can claim (the in-sample mark, ``npmdm models``' hold-out column)."""
+    return f"its structure was chosen after looking at {_tables_word([str(t) for t in tables])}"
