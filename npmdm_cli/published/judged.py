@@ -37,6 +37,7 @@ import json
 from pathlib import Path
 
 from npmdm_cli.config.errors import ConfigError, short_repr
+from npmdm_cli.published.evaluation import evaluated_tables
 
 __all__ = [
     "catalogue_reference",
@@ -351,6 +352,16 @@ def in_sample_mark(records: list[dict] | None, cells, tables, what: str = "cells
     if seen:
         parts.append(looked_at_text(seen))
     return f" ({'; '.join(parts)})" if parts else ""
+
+
+def claims_mark(models_dir: Path, model: str, claims, cells) -> str:
+    """The in-sample mark of ``model``'s claims count (:func:`in_sample_mark` over the tables
+    its evaluated claims read, from the ``holds_<model>`` column of ``claims``); "" for the
+    nominal simulation. The CLI's line and the report's caption both carry it."""
+    if model == "nominal":
+        return ""
+    tables = evaluated_tables(claims, f"holds_{model}")
+    return in_sample_mark(fit_records(models_dir, model), cells, tables, "cells of their tables")
 
 
 def looked_at_text(tables: list[str]) -> str:

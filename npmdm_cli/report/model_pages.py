@@ -37,8 +37,8 @@ from npmdm_cli.published.bands import (
     fold_band_lines,
     times,
 )
-from npmdm_cli.published.evaluation import claims_held, evaluated_tables, verdict
-from npmdm_cli.published.judged import fit_records, in_sample_mark, table_list
+from npmdm_cli.published.evaluation import claims_held, verdict
+from npmdm_cli.published.judged import claims_mark, fit_records, table_list
 from npmdm_cli.report import plots as P
 from npmdm_cli.report.axes import LOG_SPAN, axis_quantity, decade_ticks, log_axis
 from npmdm_cli.report.claims import left_out
@@ -245,11 +245,9 @@ def model_blocks(results_root: Path, model: str, row_keys: dict[int, str]) -> li
         cm = [c.removeprefix("holds_") for c in claims.columns if c.startswith("holds_")]
         counts = [
             f"{m}: {'{} of {}'.format(*claims_held(claims, f'holds_{m}'))} hold two-sided"
-            + ("" if m == "nominal" else in_sample_mark(
-                fit_records(d, m), wide, evaluated_tables(claims, f"holds_{m}"),
-                "cells of their tables"))
+            + claims_mark(d, m, claims, wide)
             for m in cm
-        ]  # fmt: skip
+        ]
         crow = []
         for r in claims.astype(object).where(claims.notna(), "").to_dict("records"):
             crow.append([r["claim"], str(r["published"]), r["criterion"],

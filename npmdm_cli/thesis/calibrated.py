@@ -50,8 +50,8 @@ from npmdm_cli.config.controller_overlay import (
 from npmdm_cli.config.yaml import load_yaml
 from npmdm_cli.published import verdicts as V
 from npmdm_cli.published.bands import band_lines, coverage_lines
-from npmdm_cli.published.evaluation import claims_held, evaluated_tables
-from npmdm_cli.published.judged import fit_records, in_sample_mark, table_list
+from npmdm_cli.published.evaluation import claims_held
+from npmdm_cli.published.judged import claims_mark, fit_records, in_sample_mark, table_list
 from npmdm_cli.report.claims import left_out, write_claims
 from npmdm_cli.report.pages import report_experiment
 from npmdm_cli.study.experiment import build_runs, run_experiment
@@ -257,9 +257,8 @@ def summary_lines(out: Path, model: str) -> list[str]:
             if f"at_least_{m}" in claims.columns:
                 old, _ = claims_held(claims, f"at_least_{m}")
                 line += f" (one-sided 'at least': {old})"
-            if m != "nominal" and wide is not None:  # the claims' tables under the model
-                tables = evaluated_tables(claims, f"holds_{m}")
-                line += in_sample_mark(fit_records(out, m), wide, tables, "cells of their tables")
+            if wide is not None:  # the claims' tables under the model
+                line += claims_mark(out, m, claims, wide)
             lines.append(line)
     return lines
 
