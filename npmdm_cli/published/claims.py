@@ -214,17 +214,22 @@ def un_gap(tables: list[pd.DataFrame]) -> float:
     return float(gaps.max()) if gaps.size else float("nan")
 
 
+def differ_by(gap: float) -> str:
+    """``by up to 0.1 relative``; at most :data:`INDISTINGUISHABLE`: ``by at most 4.5e-05
+    relative: the simulation cannot tell them apart`` (the 'un' and reduced claims' notes)."""
+    if not np.isfinite(gap):
+        return "by a gap not computed (no finite pair of cells)"
+    if gap <= INDISTINGUISHABLE:
+        return f"by at most {gap:.2g} relative: the simulation cannot tell them apart"
+    return f"by up to {gap:.2g} relative"
+
+
 def un_gap_text(simulated: float, published: float) -> str:
     """The 'un' claim's note (it depends on the simulation, the criterion does not): how far
-    the simulated 'un' laws are from their base laws, beside the published gap; below
-    :data:`INDISTINGUISHABLE` the simulation cannot tell them apart."""
-    how = f"by up to {simulated:.2g} relative"
-    if not np.isfinite(simulated):
-        how = "by a gap not computed (no finite pair of cells)"
-    elif simulated <= INDISTINGUISHABLE:
-        how = f"by at most {simulated:.2g} relative: the simulation cannot tell them apart"
+    the simulated 'un' laws are from their base laws (:func:`differ_by`), beside the
+    published gap."""
     pub = f"(published: up to {published:.2g})"
-    return f"simulated: the un laws differ from their base laws {how} {pub}"
+    return f"simulated: the un laws differ from their base laws {differ_by(simulated)} {pub}"
 
 
 def unknown_input_claim(bound: float) -> Callable[[Path], dict]:
@@ -289,8 +294,7 @@ def reduced_claim(bound: float) -> Callable[[Path], dict]:
         }
         if max(diffs) <= INDISTINGUISHABLE:  # the simulation cannot tell them apart
             out["note"] = (
-                f"simulated: the reduced presets differ from the full ones by at most "
-                f"{max(diffs):.2g} relative: the simulation cannot tell them apart"
+                f"simulated: the reduced presets differ from the full ones {differ_by(max(diffs))}"
             )
         return out
 
